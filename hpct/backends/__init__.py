@@ -1,0 +1,1 @@
+"""Physics backends behind one plant contract (see :mod:`hpct.backends.base`)."""

@@ -1,0 +1,342 @@
+"""The ``hpct`` command line. Exit codes: 0 ok; 1 an expectation failed or a run diverged;
+2 bad input (one line per problem as ``FILE:LINE:COL: path: message``, no traceback)."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from hpct import __version__
+from hpct.config.errors import ConfigError
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    help="Hierarchical Perceptual Control Theory experiments: run, validate, analyse.",
+)
+out = Console()
+err = Console(stderr=True)
+
+OK, FAILED, BAD_INPUT = 0, 1, 2
+
+SetOpt = Annotated[
+    list[str] | None,
+    typer.Option("--set", "-s", help="override PATH=VALUE (VALUE is YAML); repeatable"),
+]
+
+
+def bad_input(message: str) -> typer.Exit:
+    err.print(message, markup=False, highlight=False, soft_wrap=True)
+    return typer.Exit(BAD_INPUT)
+
+
+def report(exc: ConfigError) -> typer.Exit:
+    for problem in exc.problems:
+        err.print(str(problem), markup=False, highlight=False, soft_wrap=True)
+    return typer.Exit(BAD_INPUT)
+
+
+def _version(value: bool) -> None:
+    if value:
+        out.print(f"hpct {__version__}")
+        raise typer.Exit(OK)
+
+
+@app.callback()
+def main(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_version, is_eager=True, help="show version")
+    ] = False,
+) -> None:
+    """hpct: perceptual control hierarchies declared in YAML, on real physics engines."""
+
+
+# ----------------------------------------------------------------------------- run
+
+
+@app.command()
+def run(
+    config: Annotated[Path, typer.Argument(help="experiment YAML file")],
+    set_: SetOpt = None,
+    seed: Annotated[int | None, typer.Option(help="override the config's seed")] = None,
+    out_dir: Annotated[
+        Path | None, typer.Option("--out", help="write metrics.json, trace.csv, plot.png here")
+    ] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="print only the metrics JSON")] = False,
+    plot: Annotated[bool, typer.Option("--plot", help="write the plot (to --out or cwd)")] = False,
+    gui: Annotated[bool, typer.Option("--gui", help="open the engine's window if it has one")]
+    = False,
+) -> None:
+    """Run one experiment; exit 1 if it diverged or an `expect:` claim failed."""
+    from hpct.experiment import load
+
+    try:
+        experiment = load(config, overrides=set_ or [], seed=seed, gui=gui)
+    except ConfigError as exc:
+        raise report(exc) from None
+    result = _run_with_progress(experiment, quiet=as_json)
+    if out_dir is not None or plot:
+        _write_outputs(result, out_dir or Path("."), trace=out_dir is not None,
+                       plot=plot or out_dir is not None)
+    if as_json:
+        sys.stdout.write(json.dumps(result.metrics, default=_json_default) + "\n")
+    else:
+        _print_summary(result)
+    raise typer.Exit(OK if result.passed else FAILED)
+
+
+def _run_with_progress(experiment: Any, quiet: bool) -> Any:
+    if quiet or not err.is_terminal:
+        return experiment.run()
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    with Progress(TextColumn(f"[bold]{experiment.name}"), BarColumn(),
+                  TextColumn("{task.completed:.1f}/{task.total:.1f} s sim"),
+                  TimeRemainingColumn(), console=err, transient=True) as bar:
+        task = bar.add_task("run", total=experiment.model.timing.duration)
+        return experiment.run(lambda t, _: bar.update(task, completed=t))
+
+
+def _write_outputs(result: Any, directory: Path, trace: bool, plot: bool) -> None:
+    directory.mkdir(parents=True, exist_ok=True)
+    if trace:
+        (directory / "metrics.json").write_text(
+            json.dumps(result.metrics, indent=2, default=_json_default) + "\n")
+        result.rollout.to_csv(directory / "trace.csv")
+    if plot:
+        from hpct.viz.plots import plot_rollout
+
+        plot_rollout(result.rollout, directory / "plot.png", title=result.metrics["name"])
+
+
+def _json_default(value: Any) -> Any:
+    import numpy as np
+
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+def _fmt(value: Any) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
+
+
+def _print_summary(result: Any) -> None:
+    m = result.metrics
+    head = f"[bold]{m['name']}[/]: {m['status']}"
+    if m["status"] != "ok":
+        head += f" at t = {m['diverged_at']:.3f} s ({m['reason']})"
+    out.print(f"{head}  sim {m['sim_time']:.2f} s, {m['steps']} steps, "
+              f"wall {m['wall_time']:.2f} s")
+    table = Table("controller", "rms error", "max |error|", "final error", "settling s")
+    shown = list(m["controllers"].items())
+    for name, c in shown[:24]:
+        table.add_row(name, _fmt(c["rms_error"]), _fmt(c["max_abs_error"]),
+                      _fmt(c["final_error"]), _fmt(c["settling_time"]))
+    if len(shown) > 24:
+        table.add_row(f"... {len(shown) - 24} more", "", "", "", "")
+    out.print(table)
+    if m["plant"]:
+        out.print("plant: " + ", ".join(f"{k} = {_fmt(v)}" for k, v in m["plant"].items()))
+    for e in m["expectations"]:
+        mark = "[green]pass[/]" if e["passed"] else "[red]FAIL[/]"
+        out.print(f"  {mark}  {e['claim']}  (value {_fmt(e['value'])})")
+
+
+# ----------------------------------------------------------------------------- validate
+
+
+@app.command()
+def validate(
+    configs: Annotated[list[Path], typer.Argument(help="experiment YAML files")],
+    set_: SetOpt = None,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="print problems only")] = False,
+) -> None:
+    """Check configs against the schema and the plants' interfaces (no engine imported)."""
+    from hpct.config.loader import load_config
+
+    failed = False
+    for path in configs:
+        try:
+            _, resolved = load_config(path, set_ or [])
+        except ConfigError as exc:
+            failed = True
+            for problem in exc.problems:
+                err.print(str(problem), markup=False, highlight=False, soft_wrap=True)
+            continue
+        if not quiet:
+            n = sum(len(lv.controllers) for lv in resolved.levels)
+            out.print(f"{path}: ok ({resolved.spec.key}, {len(resolved.levels)} levels, "
+                      f"{n} controllers)", markup=False, highlight=False)
+    raise typer.Exit(BAD_INPUT if failed else OK)
+
+
+# ----------------------------------------------------------------------------- schema, list
+
+
+@app.command()
+def schema(
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="write to FILE")] = None,
+) -> None:
+    """Print (or write) the JSON Schema of experiment files."""
+    from hpct.config.schema import schema_text
+
+    text = schema_text()
+    if output is None:
+        sys.stdout.write(text)
+    else:
+        output.write_text(text)
+        out.print(f"wrote {output}")
+
+
+@app.command(name="list")
+def list_(
+    as_json: Annotated[bool, typer.Option("--json", help="machine-readable")] = False,
+) -> None:
+    """Plants with their parameters, signals, actuators and kinematics; linkage patterns."""
+    from hpct.catalog import catalog
+
+    data = catalog()
+    if as_json:
+        sys.stdout.write(json.dumps(data, indent=2, default=str) + "\n")
+        return
+    for plant in data["plants"]:
+        out.print(f"[bold]{plant['backend']}:{plant['model']}[/] - {plant['summary']}")
+        params = ", ".join(f"{k}={v['default']}" for k, v in plant["params"].items())
+        out.print(f"  params: {params}", markup=False)
+        for key in ("signals", "actuators", "kinematics", "metrics"):
+            if plant[key]:
+                out.print(f"  {key}: {', '.join(plant[key])}", markup=False)
+        if plant["disturbances"]:
+            kinds = "; ".join(f"{k}: {', '.join(v)}" for k, v in plant["disturbances"].items())
+            out.print(f"  disturbances: {kinds}", markup=False)
+    out.print("[bold]linkage patterns[/]")
+    for name, summary in data["patterns"].items():
+        out.print(f"  {name}: {summary}", markup=False)
+
+
+# ----------------------------------------------------------------------------- analyze
+
+
+@app.command()
+def analyze(
+    config: Annotated[Path, typer.Argument(help="experiment YAML on a linear plant")],
+    set_: SetOpt = None,
+    as_json: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
+    locus: Annotated[
+        str | None, typer.Option(help="root locus: PATH=A:B:N varies PATH over N values")
+    ] = None,
+    plot: Annotated[Path | None, typer.Option(help="write the root-locus plot to FILE")] = None,
+) -> None:
+    """Closed-loop eigenvalues, damping ratios and dominant time constant (linear plants)."""
+    from hpct.analysis import AnalysisError, analyse, root_locus
+
+    try:
+        if locus is None:
+            result = analyse(config, set_ or [])
+            if as_json:
+                sys.stdout.write(json.dumps(result.as_dict()) + "\n")
+            else:
+                _print_analysis(result)
+            return
+        path, _, span = locus.partition("=")
+        try:
+            a, b, n = span.split(":")
+            values = _linspace(float(a), float(b), int(n))
+        except ValueError:
+            raise bad_input(f"--locus: expected PATH=A:B:N, got {locus!r}") from None
+        loci = root_locus(config, set_ or [], path, values)
+        if plot is not None:
+            from hpct.viz.plots import plot_root_locus
+
+            plot_root_locus(loci, plot, parameter=path)
+        if as_json:
+            sys.stdout.write(json.dumps([x.as_dict() for x in loci]) + "\n")
+        else:
+            for x in loci:
+                out.print(f"{path} = {x.value:.4g}: " + ", ".join(_fmt_complex(z)
+                                                                  for z in x.eigenvalues))
+            if plot is not None:
+                out.print(f"wrote {plot}")
+    except ConfigError as exc:
+        raise report(exc) from None
+    except AnalysisError as exc:
+        raise bad_input(f"{config}: {exc}") from None
+
+
+def _linspace(a: float, b: float, n: int) -> list[float]:
+    if n < 2:
+        raise ValueError
+    return [a + (b - a) * i / (n - 1) for i in range(n)]
+
+
+def _fmt_complex(z: complex) -> str:
+    if abs(z.imag) < 1e-12:
+        return f"{z.real:.6g}"
+    return f"{z.real:.6g}{z.imag:+.6g}j"
+
+
+def _print_analysis(result: Any) -> None:
+    table = Table("eigenvalue", "damping ratio", "time constant s")
+    for z, zeta, tau in zip(result.eigenvalues, result.damping, result.time_constants,
+                            strict=True):
+        table.add_row(_fmt_complex(z), _fmt(zeta), _fmt(tau))
+    out.print(table)
+    out.print(f"stable: {result.stable}; dominant time constant: "
+              f"{_fmt(result.dominant_time_constant)} s")
+
+
+# ----------------------------------------------------------------------------- compare
+
+
+@app.command()
+def compare(
+    topic: Annotated[str, typer.Argument(help="which comparison (see `hpct compare --help`)")],
+    as_json: Annotated[bool, typer.Option("--json", help="print JSON rows")] = False,
+    quick: Annotated[bool, typer.Option("--quick", help="coarser mismatch search")] = False,
+) -> None:
+    """Side-by-side table of HPCT and a conventional baseline on the same plant."""
+    from hpct.baselines import available, load_topic
+
+    topics = available()
+    if topic not in topics:
+        from hpct.backends.registry import did_you_mean
+
+        raise bad_input(f"unknown comparison {topic!r}{did_you_mean(topic, topics)}; "
+                        f"available: {', '.join(topics) or 'none'}")
+    module = load_topic(topic)
+    rows = module.compare(quick=quick)
+    if as_json:
+        sys.stdout.write(json.dumps(rows, default=_json_default) + "\n")
+        return
+    table = Table(title=module.TITLE)
+    keys = list(rows[0]) if rows else []
+    for key in keys:
+        table.add_column(key)
+    for row in rows:
+        table.add_row(*(_fmt(row[k]) for k in keys))
+    out.print(table)
+
+
+def _register_plugins() -> None:
+    """Commands that live with their subsystem (``hpct sweep``, ``hpct results``)."""
+    import importlib.util
+
+    if importlib.util.find_spec("hpct.sweep.commands") is not None:
+        from hpct.sweep.commands import register
+
+        register(app)
+
+
+_register_plugins()

@@ -1,0 +1,1 @@
+"""Experiment files: pydantic models, a loader with file:line errors, overrides."""

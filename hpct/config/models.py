@@ -1,0 +1,319 @@
+"""Pydantic models of an experiment file.
+
+Shape checks live here; checks that need the plant's interface (signal names, linkage
+shapes against expanded controller lists) live in :mod:`hpct.config.semantic`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+NAME = r"^[A-Za-z_][A-Za-z0-9_]*$"
+Name = Annotated[str, Field(pattern=NAME)]
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+# --------------------------------------------------------------------------- plant
+
+
+class PlantConfig(Strict):
+    backend: str = Field(description="physics backend: linear, pymunk or pybullet")
+    model: str = Field(description="plant model of that backend (see `hpct list`)")
+    params: dict[str, Any] = Field(default_factory=dict, description="plant parameters")
+
+
+class Timing(Strict):
+    physics_dt: float | None = Field(None, gt=0, description="physics step, s")
+    control_dt: float | None = Field(None, gt=0, description="control tick, s")
+    duration: float = Field(gt=0, description="simulated time, s")
+
+    @model_validator(mode="after")
+    def _whole_multiple(self) -> Timing:
+        if self.physics_dt is not None and self.control_dt is not None:
+            ratio = self.control_dt / self.physics_dt
+            if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
+                raise ValueError(
+                    f"control_dt ({self.control_dt}) must be a whole multiple of "
+                    f"physics_dt ({self.physics_dt}); ratio is {ratio:.6g}"
+                )
+        return self
+
+
+# --------------------------------------------------------------------------- controllers
+
+Perception = str | dict[str, float]
+
+
+class Gains(Strict):
+    """PID settings; a level's ``defaults`` and each controller use the same fields."""
+
+    kp: float | None = Field(None, description="proportional gain")
+    ki: float | None = Field(None, description="integral gain (per s)")
+    kd: float | None = Field(None, description="derivative gain (s), on the measurement")
+    d_filter: float | None = Field(None, ge=0, description="derivative low-pass time constant, s")
+    limit: float | tuple[float, float] | None = Field(
+        None, description="output limit: symmetric magnitude or [low, high]"
+    )
+    i_limit: float | None = Field(None, gt=0, description="clamp on |ki * integral|")
+    bias: float | None = Field(None, description="constant added to the output")
+    settle_band: float | None = Field(
+        None, gt=0, description="absolute settling band (default 2 % of each reference change)"
+    )
+
+    @field_validator("limit")
+    @classmethod
+    def _limit_order(cls, v: Any) -> Any:
+        if isinstance(v, tuple) and v[0] >= v[1]:
+            raise ValueError(f"limit [low, high] needs low < high, got {list(v)}")
+        if isinstance(v, float | int) and not isinstance(v, tuple) and v <= 0:
+            raise ValueError("a symmetric limit must be positive")
+        return v
+
+
+class Drive(Strict):
+    """Route a controller's output to a parameter of the level below instead of through
+    the linkage: ``target`` is ``CONTROLLER.PARAM`` of the level below (PARAM one of
+    bias, bias_rate, kp, ki, kd, reference) or ``linkage.UPPER.LOWER`` of the level below's
+    own linkage (the matrix between the level below and the one under it)."""
+
+    target: str = Field(description="CONTROLLER.PARAM or linkage.UPPER.LOWER")
+    gain: float = Field(1.0, description="multiplies the output")
+    mode: Literal["add", "set"] = Field(
+        "add", description="add to the configured value, or replace it"
+    )
+
+
+class Controller(Gains):
+    name: str | None = Field(None, description="unique within the experiment")
+    perceive: Perception | None = Field(
+        None, description="a signal, a kinematic function, or {signal: weight, ...}"
+    )
+    each: str | None = Field(
+        None,
+        description="glob over the plant's signals; expands into one controller per match. "
+        "Templates {signal}, {stem} (signal minus last part), {id} (stem with _ for .) "
+        "may be used in name, perceive and actuator",
+    )
+    actuator: str | None = Field(None, description="bottom level: the plant input it drives")
+    drives: list[Drive] = Field(
+        default_factory=list, description="outputs routed to lower-level parameters"
+    )
+
+    @model_validator(mode="after")
+    def _needs_perception(self) -> Controller:
+        if self.perceive is None and self.each is None:
+            raise ValueError("a controller needs `perceive` (or `each` to expand a group)")
+        if self.each is None and self.name is None:
+            raise ValueError("a controller needs a `name`")
+        if self.name is not None and self.each is None and "{" not in self.name:
+            import re
+
+            if not re.match(NAME, self.name):
+                raise ValueError(
+                    f"controller name {self.name!r} must be letters, digits and _ "
+                    "(not starting with a digit)"
+                )
+        return self
+
+
+class Noise(Strict):
+    """Seeded perturbation of a linkage's entries."""
+
+    replace: int | None = Field(
+        None, ge=0, description="replace this many random entries by uniform(-1, 1)"
+    )
+    scale: float | None = Field(
+        None, ge=0, description="multiply every entry by uniform(1 - scale, 1 + scale)"
+    )
+    additive: float | None = Field(None, ge=0, description="add normal(0, additive)")
+    resample: bool = Field(False, description="draw new factors at every jacobian update")
+
+
+class Linkage(Strict):
+    """How the level above's outputs become this level's references.
+
+    ``r_lower = L.T @ o_upper + own references``, with L of shape (n_upper, n_lower):
+    row i says where upper controller i sends its output (the paper's 6 x 12 convention).
+    """
+
+    kind: Literal["identity", "matrix", "pattern", "jacobian"]
+    matrix: list[list[float]] | dict[str, dict[str, float]] | None = Field(
+        None, description="rows per upper controller, or {upper: {lower: weight}}"
+    )
+    pattern: str | None = Field(None, description="generator name (see `hpct list`)")
+    options: dict[str, Any] = Field(default_factory=dict, description="pattern options")
+    update_every: int = Field(1, ge=1, description="jacobian: ticks between evaluations")
+    normalize: Literal["none", "rows", "max"] = Field(
+        "none", description="jacobian: scale rows to unit max-abs, or the whole matrix"
+    )
+    frozen: bool = Field(False, description="jacobian: evaluate once at the start only")
+    noise: Noise | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _shorthand(cls, v: Any) -> Any:
+        if v == "identity" or v == "jacobian":
+            return {"kind": v}
+        if isinstance(v, list):
+            return {"kind": "matrix", "matrix": v}
+        if isinstance(v, dict) and "kind" not in v:
+            for key in ("matrix", "pattern"):
+                if key in v:
+                    return {"kind": key, **v}
+            if "jacobian" in v:
+                rest = {k: x for k, x in v.items() if k != "jacobian"}
+                extra = v["jacobian"] if isinstance(v["jacobian"], dict) else {}
+                return {"kind": "jacobian", **extra, **rest}
+        return v
+
+    @model_validator(mode="after")
+    def _fields_for_kind(self) -> Linkage:
+        if self.kind == "matrix" and self.matrix is None:
+            raise ValueError("a matrix linkage needs `matrix`")
+        if self.kind == "pattern" and not self.pattern:
+            raise ValueError("a pattern linkage needs `pattern`")
+        if isinstance(self.matrix, list):
+            widths = {len(row) for row in self.matrix}
+            if len(widths) > 1:
+                raise ValueError(f"matrix rows have different lengths {sorted(widths)}")
+        return self
+
+
+class Level(Strict):
+    name: Name = Field(description="unique level name")
+    defaults: Gains = Field(default_factory=Gains, description="gains its controllers inherit")
+    controllers: list[Controller] = Field(min_length=1)
+    linkage: Linkage | None = Field(
+        None, description="from the level above (required on every level but the top)"
+    )
+
+
+# --------------------------------------------------------------------------- signals
+
+
+class Steps(Strict):
+    steps: list[tuple[float, float]] = Field(min_length=1, description="[[t, value], ...]")
+    initial: float = 0.0
+
+
+class Waypoints(Strict):
+    waypoints: list[tuple[float, float]] = Field(
+        min_length=1, description="[[t, value], ...] joined by straight lines"
+    )
+
+
+class Sine(Strict):
+    amplitude: float
+    period: float = Field(gt=0)
+    offset: float = 0.0
+    phase: float = Field(0.0, description="radians")
+    start: float = 0.0
+
+
+class SineRef(Strict):
+    sine: Sine
+
+
+Reference = float | Steps | Waypoints | SineRef
+
+
+def _check_times(points: list[tuple[float, float]]) -> None:
+    times = [t for t, _ in points]
+    if any(b < a for a, b in zip(times, times[1:], strict=False)):
+        raise ValueError("times must not decrease")
+
+
+# --------------------------------------------------------------------------- disturbances
+
+
+class RandomKicks(Strict):
+    every: float = Field(gt=0, description="seconds between kicks")
+    magnitude: float = Field(gt=0, description="size of each kick (norm of the vector)")
+    axes: list[int] = Field(default_factory=lambda: [0], description="vector components used")
+    start: float = Field(0.0, ge=0)
+    until: float | None = None
+
+
+class DisturbanceConfig(Strict):
+    kind: str = Field(description="impulse, velocity, force, displace, remove_leg, ...")
+    target: str = Field(description="body or element the plant names")
+    at: float | None = Field(None, ge=0, description="time of the event, s")
+    value: float | list[float] | None = None
+    duration: float | None = Field(None, gt=0, description="force: how long it is held")
+    random: RandomKicks | None = Field(None, description="seeded kicks instead of one event")
+
+    @model_validator(mode="after")
+    def _when(self) -> DisturbanceConfig:
+        if (self.at is None) == (self.random is None):
+            raise ValueError("a disturbance needs exactly one of `at` or `random`")
+        if self.random is None and self.value is None and self.kind != "remove_leg":
+            raise ValueError("a disturbance at a time needs a `value`")
+        return self
+
+
+# --------------------------------------------------------------------------- claims
+
+
+class Expectation(Strict):
+    metric: str = Field(description="dotted path into the metrics, e.g. plant.fell")
+    lt: float | None = None
+    le: float | None = None
+    gt: float | None = None
+    ge: float | None = None
+    eq: float | bool | str | None = None
+    ne: float | bool | str | None = None
+    window: tuple[float, float | None] | None = Field(
+        None, description="controllers.* metrics recomputed over [t0, t1] (t1 null: to end)"
+    )
+
+    @model_validator(mode="after")
+    def _has_test(self) -> Expectation:
+        ops = [k for k in ("lt", "le", "gt", "ge", "eq", "ne") if k in self.model_fields_set]
+        if not ops:
+            raise ValueError("an expectation needs one of lt, le, gt, ge, eq, ne")
+        return self
+
+
+# --------------------------------------------------------------------------- experiment
+
+
+class Experiment(Strict):
+    name: Name
+    description: str = ""
+    seed: int = Field(0, ge=0)
+    plant: PlantConfig
+    timing: Timing
+    levels: list[Level] = Field(min_length=1, description="top level first")
+    actuators: dict[str, str] = Field(
+        default_factory=dict, description="plant input -> bottom-level controller"
+    )
+    references: dict[str, Reference] = Field(
+        default_factory=dict, description="controller -> reference signal (default 0)"
+    )
+    disturbances: list[DisturbanceConfig] = Field(default_factory=list)
+    expect: list[Expectation] = Field(default_factory=list)
+
+    @field_validator("references")
+    @classmethod
+    def _monotone(cls, refs: dict[str, Reference]) -> dict[str, Reference]:
+        for ref in refs.values():
+            if isinstance(ref, Steps):
+                _check_times(ref.steps)
+            elif isinstance(ref, Waypoints):
+                _check_times(ref.waypoints)
+        return refs
+
+    @field_validator("references", mode="before")
+    @classmethod
+    def _finite(cls, refs: Any) -> Any:
+        if isinstance(refs, dict):
+            for k, v in refs.items():
+                if isinstance(v, float) and not math.isfinite(v):
+                    raise ValueError(f"reference {k!r} is not finite")
+        return refs

@@ -1,0 +1,470 @@
+"""Checks that need the plant's interface, and the resolved form the core runs.
+
+Works from the plant's :class:`~hpct.backends.base.PlantSpec` only: no engine is imported.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from pydantic import ValidationError
+
+from hpct.backends.base import Interface, PlantParams, PlantSpec
+from hpct.backends.registry import UnknownPlant, did_you_mean, get_spec
+from hpct.config.errors import Issue, Loc, SemanticError
+from hpct.config.models import Controller, Experiment, Gains, Level, Linkage, Reference
+from hpct.control.patterns import ControllerInfo, PatternError, generate
+
+CONTROLLER_KEYS = ("rms_error", "max_abs_error", "final_error", "settling_time",
+                   "settling_times", "settling_time_max", "final_perception")
+TOP_KEYS = ("status", "sim_time", "steps", "wall_time", "seed", "diverged_at", "reason")
+DRIVABLE = ("bias", "bias_rate", "kp", "ki", "kd", "reference")
+
+
+@dataclass
+class Drive:
+    gain: float
+    mode: str
+    param: str  # one of DRIVABLE, or "linkage"
+    controller: int = -1  # index in the level below (for parameters)
+    entry: tuple[int, int] = (-1, -1)  # (upper, lower) in the level below's linkage
+
+
+@dataclass
+class ControllerSpec:
+    name: str
+    perception: dict[str, float]
+    kp: float
+    ki: float
+    kd: float
+    d_filter: float
+    low: float
+    high: float
+    i_limit: float
+    bias: float
+    settle_band: float | None
+    actuator: str | None
+    drives: list[Drive]
+    loc: Loc
+
+
+@dataclass
+class LevelSpec:
+    name: str
+    controllers: list[ControllerSpec]
+    linkage: Linkage | None
+    matrix: np.ndarray | None  # static linkage before noise; None for jacobian / top
+    loc: Loc
+
+    @property
+    def names(self) -> list[str]:
+        return [c.name for c in self.controllers]
+
+
+@dataclass
+class Resolved:
+    """An experiment with every name checked and every default filled in."""
+
+    model: Experiment
+    spec: PlantSpec
+    params: PlantParams
+    interface: Interface
+    levels: list[LevelSpec]
+    physics_dt: float
+    control_dt: float
+    references: dict[str, Reference]
+    source: str = ""
+    controller_level: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def substeps(self) -> int:
+        return int(round(self.control_dt / self.physics_dt))
+
+
+def resolve(model: Experiment, source: str = "") -> Resolved:
+    issues: list[Issue] = []
+    try:
+        spec = get_spec(model.plant.backend, model.plant.model)
+    except UnknownPlant as exc:
+        field_ = "backend" if "backend" in str(exc).split(";")[0][:16] else "model"
+        raise SemanticError([Issue(("plant", field_), str(exc))]) from None
+    try:
+        params = spec.params.model_validate(model.plant.params)
+    except ValidationError as exc:
+        out = []
+        for err in exc.errors():
+            loc = ("plant", "params", *err["loc"])
+            if err["type"] == "extra_forbidden":
+                key = str(err["loc"][-1])
+                msg = f"{spec.key} has no parameter {key!r}" + (
+                    did_you_mean(key, list(spec.params.model_fields))
+                    or f"; parameters: {', '.join(spec.params.model_fields)}")
+            else:
+                msg = str(err["msg"]).removeprefix("Value error, ")
+            out.append(Issue(loc, msg))
+        raise SemanticError(out) from None
+    interface = spec.describe(params)
+
+    physics_dt = model.timing.physics_dt or spec.default_physics_dt or 0.001
+    control_dt = model.timing.control_dt or physics_dt
+    ratio = control_dt / physics_dt
+    if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
+        issues.append(Issue(("timing", "control_dt"),
+                            f"control_dt ({control_dt}) must be a whole multiple of "
+                            f"physics_dt ({physics_dt})"))
+    if model.timing.duration < control_dt:
+        issues.append(Issue(("timing", "duration"), "duration is shorter than one control tick"))
+
+    levels = _resolve_levels(model, interface, issues)
+    level_of = {c.name: i for i, lv in enumerate(levels) for c in lv.controllers}
+    _check_actuators(model, levels, interface, issues)
+    _check_linkages(model, levels, interface, issues)
+    _check_drives(model, levels, issues)
+    for name in model.references:
+        if name not in level_of:
+            issues.append(Issue(("references", name),
+                                f"no controller named {name!r}{did_you_mean(name, list(level_of))}"))
+    _check_disturbances(model, interface, issues)
+    _check_expectations(model, level_of, interface, issues)
+    if issues:
+        raise SemanticError(issues)
+    return Resolved(model, spec, params, interface, levels, physics_dt, control_dt,
+                    dict(model.references), source, level_of)
+
+
+# ----------------------------------------------------------------- controllers
+
+
+def _expand(ctrl: Controller, interface: Interface) -> list[tuple[Controller, dict[str, str]]]:
+    if ctrl.each is None:
+        return [(ctrl, {})]
+    out = []
+    for signal in interface.readable:
+        if fnmatch.fnmatchcase(signal, ctrl.each):
+            stem = signal.rsplit(".", 1)[0] if "." in signal else signal
+            out.append((ctrl, {"signal": signal, "stem": stem, "id": stem.replace(".", "_")}))
+    return out
+
+
+def _fill(template: str, values: dict[str, str]) -> str:
+    for key, value in values.items():
+        template = template.replace("{" + key + "}", value)
+    return template
+
+
+def _gain(ctrl: Controller, defaults: Gains, name: str) -> Any:
+    value = getattr(ctrl, name)
+    return getattr(defaults, name) if value is None else value
+
+
+def _resolve_levels(model: Experiment, interface: Interface, issues: list[Issue]) -> list[LevelSpec]:
+    readable = set(interface.readable)
+    seen_levels: set[str] = set()
+    seen: dict[str, Loc] = {}
+    levels = []
+    for li, level in enumerate(model.levels):
+        lloc: Loc = ("levels", li)
+        if level.name in seen_levels:
+            issues.append(Issue((*lloc, "name"), f"duplicate level name {level.name!r}"))
+        seen_levels.add(level.name)
+        ctrls: list[ControllerSpec] = []
+        for ci, ctrl in enumerate(level.controllers):
+            cloc: Loc = (*lloc, "controllers", ci)
+            expanded = _expand(ctrl, interface)
+            if not expanded:
+                issues.append(Issue((*cloc, "each"), f"pattern {ctrl.each!r} matches no signal "
+                                    f"of {model.plant.backend}:{model.plant.model}"))
+            for raw, values in expanded:
+                spec = _controller(raw, values, level, cloc, readable, issues)
+                if spec.name in seen:
+                    issues.append(Issue((*cloc, "name"), f"duplicate controller name "
+                                        f"{spec.name!r}"))
+                seen[spec.name] = cloc
+                ctrls.append(spec)
+        levels.append(LevelSpec(level.name, ctrls, level.linkage, None, lloc))
+    return levels
+
+
+def _controller(ctrl: Controller, values: dict[str, str], level: Level, loc: Loc,
+                readable: set[str], issues: list[Issue]) -> ControllerSpec:
+    d = level.defaults
+    name = _fill(ctrl.name or "{id}", values)
+    if ctrl.perceive is None:
+        perception = {values["signal"]: 1.0}
+    elif isinstance(ctrl.perceive, str):
+        perception = {_fill(ctrl.perceive, values): 1.0}
+    else:
+        perception = {_fill(k, values): float(w) for k, w in ctrl.perceive.items()}
+    for signal in perception:
+        if signal not in readable:
+            where = (*loc, "perceive") if isinstance(ctrl.perceive, str) or ctrl.perceive is None \
+                else (*loc, "perceive", signal)
+            issues.append(Issue(where, f"the plant has no signal {signal!r}"
+                                f"{did_you_mean(signal, sorted(readable))}"))
+    kp, ki, kd = (_gain(ctrl, d, g) for g in ("kp", "ki", "kd"))
+    if kp is None and ki is None and kd is None:
+        issues.append(Issue(loc, f"controller {name!r} has no gain: set kp, ki or kd "
+                            "(here or in the level's defaults)"))
+    limit = _gain(ctrl, d, "limit")
+    if limit is None:
+        low, high = -np.inf, np.inf
+    elif isinstance(limit, tuple):
+        low, high = float(limit[0]), float(limit[1])
+    else:
+        low, high = -float(limit), float(limit)
+    i_limit = _gain(ctrl, d, "i_limit")
+    return ControllerSpec(
+        name=name, perception=perception, kp=float(kp or 0.0), ki=float(ki or 0.0),
+        kd=float(kd or 0.0), d_filter=float(_gain(ctrl, d, "d_filter") or 0.0), low=low,
+        high=high, i_limit=float(i_limit) if i_limit is not None else np.inf,
+        bias=float(_gain(ctrl, d, "bias") or 0.0), settle_band=_gain(ctrl, d, "settle_band"),
+        actuator=_fill(ctrl.actuator, values) if ctrl.actuator else None,
+        drives=[], loc=loc,
+    )
+
+
+def _check_actuators(model: Experiment, levels: list[LevelSpec], interface: Interface,
+                     issues: list[Issue]) -> None:
+    bottom = levels[-1]
+    by_name = {c.name: c for c in bottom.controllers}
+    for actuator, ctrl_name in model.actuators.items():
+        loc: Loc = ("actuators", actuator)
+        if ctrl_name not in by_name:
+            others = [c.name for lv in levels[:-1] for c in lv.controllers]
+            why = " (only bottom-level controllers drive actuators)" if ctrl_name in others \
+                else did_you_mean(ctrl_name, list(by_name))
+            issues.append(Issue(loc, f"no bottom-level controller {ctrl_name!r}{why}"))
+            continue
+        if by_name[ctrl_name].actuator not in (None, actuator):
+            issues.append(Issue(loc, f"controller {ctrl_name!r} already drives "
+                                f"{by_name[ctrl_name].actuator!r}"))
+        by_name[ctrl_name].actuator = actuator
+    used: dict[str, str] = {}
+    for lv in levels[:-1]:
+        for c in lv.controllers:
+            if c.actuator:
+                issues.append(Issue((*c.loc, "actuator"), f"{c.name!r} is not on the bottom "
+                                    "level; only the bottom level drives actuators"))
+    for c in bottom.controllers:
+        if c.actuator is None:
+            issues.append(Issue(c.loc, f"bottom-level controller {c.name!r} drives no actuator "
+                                "(give it `actuator:` or list it under `actuators:`)"))
+        elif c.actuator not in interface.actuators:
+            issues.append(Issue((*c.loc, "actuator"), f"the plant has no actuator "
+                                f"{c.actuator!r}{did_you_mean(c.actuator, interface.actuators)}"))
+        elif c.actuator in used:
+            issues.append(Issue((*c.loc, "actuator"), f"actuator {c.actuator!r} is driven by "
+                                f"both {used[c.actuator]!r} and {c.name!r}"))
+        else:
+            used[c.actuator] = c.name
+
+
+# ----------------------------------------------------------------- linkages
+
+
+def _info(level: LevelSpec) -> list[ControllerInfo]:
+    return [ControllerInfo(c.name, dict(c.perception)) for c in level.controllers]
+
+
+def _check_linkages(model: Experiment, levels: list[LevelSpec], interface: Interface,
+                    issues: list[Issue]) -> None:
+    if levels[0].linkage is not None:
+        issues.append(Issue(("levels", 0, "linkage"), "the top level has no level above it: "
+                            "remove `linkage` (its references come from `references:`)"))
+    for li in range(1, len(levels)):
+        upper, lower = levels[li - 1], levels[li]
+        loc: Loc = ("levels", li, "linkage")
+        link = lower.linkage
+        if link is None:
+            issues.append(Issue(("levels", li), f"level {lower.name!r} needs a `linkage` from "
+                                f"level {upper.name!r}"))
+            continue
+        shape = (len(upper.controllers), len(lower.controllers))
+        if link.kind == "identity":
+            if shape[0] != shape[1]:
+                issues.append(Issue(loc, f"identity linkage needs equal counts; {upper.name!r} "
+                                    f"has {shape[0]} controllers, {lower.name!r} has {shape[1]}"))
+            else:
+                lower.matrix = np.eye(shape[0])
+        elif link.kind == "matrix":
+            lower.matrix = _matrix(link, upper, lower, loc, issues)
+        elif link.kind == "pattern":
+            try:
+                lower.matrix = generate(link.pattern or "", _info(upper), _info(lower),
+                                        link.options)
+            except (PatternError, ImportError) as exc:
+                issues.append(Issue((*loc, "pattern"), str(exc)))
+        else:
+            _check_jacobian(upper, lower, interface, loc, issues)
+        if link.noise and link.noise.replace and link.noise.replace > shape[0] * shape[1]:
+            issues.append(Issue((*loc, "noise", "replace"), f"cannot replace {link.noise.replace}"
+                                f" entries of a {shape[0]}x{shape[1]} matrix"))
+
+
+def _matrix(link: Linkage, upper: LevelSpec, lower: LevelSpec, loc: Loc,
+            issues: list[Issue]) -> np.ndarray | None:
+    shape = (len(upper.controllers), len(lower.controllers))
+    if isinstance(link.matrix, list):
+        got = (len(link.matrix), len(link.matrix[0]) if link.matrix else 0)
+        if got != shape:
+            issues.append(Issue((*loc, "matrix"), f"matrix is {got[0]}x{got[1]} but must be "
+                                f"{shape[0]}x{shape[1]} (rows: the {shape[0]} controllers of "
+                                f"{upper.name!r}; columns: the {shape[1]} of {lower.name!r})"))
+            return None
+        return np.array(link.matrix, dtype=float)
+    out = np.zeros(shape)
+    up, lo = upper.names, lower.names
+    for u, row in (link.matrix or {}).items():
+        if u not in up:
+            issues.append(Issue((*loc, "matrix", u), f"{u!r} is not a controller of level "
+                                f"{upper.name!r}{did_you_mean(u, up)}"))
+            continue
+        for lname, w in row.items():
+            if lname not in lo:
+                issues.append(Issue((*loc, "matrix", u, lname), f"{lname!r} is not a controller "
+                                    f"of level {lower.name!r}{did_you_mean(lname, lo)}"))
+                continue
+            out[up.index(u), lo.index(lname)] = w
+    return out
+
+
+def _check_jacobian(upper: LevelSpec, lower: LevelSpec, interface: Interface, loc: Loc,
+                    issues: list[Issue]) -> None:
+    kin = set(interface.kinematics)
+    if not kin:
+        issues.append(Issue(loc, "this plant provides no kinematic functions for a jacobian "
+                            "linkage"))
+        return
+    for c in upper.controllers:
+        bad = [s for s in c.perception if s not in kin]
+        if bad:
+            issues.append(Issue((*c.loc, "perceive"), f"jacobian linkage: {bad[0]!r} is not a "
+                                f"kinematic function (kinematics: {', '.join(interface.kinematics)})"))
+    rates = set(interface.joint_rates)
+    for c in lower.controllers:
+        if len(c.perception) != 1 or next(iter(c.perception)) not in rates:
+            issues.append(Issue((*c.loc, "perceive"), f"jacobian linkage: {c.name!r} must "
+                                "perceive exactly one joint rate "
+                                f"({', '.join(interface.joint_rates)})"))
+
+
+# ----------------------------------------------------------------- drives
+
+
+def _check_drives(model: Experiment, levels: list[LevelSpec], issues: list[Issue]) -> None:
+    for li, level in enumerate(levels):
+        raw_level = model.levels[li]
+        for c in level.controllers:
+            raw = raw_level.controllers[c.loc[-1]]  # type: ignore[index]
+            for di, d in enumerate(raw.drives):
+                dloc: Loc = (*c.loc, "drives", di, "target")
+                if li + 1 >= len(levels):
+                    issues.append(Issue(dloc, "the bottom level has no level below to drive"))
+                    continue
+                below = levels[li + 1]
+                drive = _drive_target(d.target, below, levels[li + 2] if li + 2 < len(levels)
+                                      else None, dloc, issues)
+                if drive is not None:
+                    drive.gain, drive.mode = d.gain, d.mode
+                    c.drives.append(drive)
+
+
+def _drive_target(target: str, below: LevelSpec, under: LevelSpec | None, loc: Loc,
+                  issues: list[Issue]) -> Drive | None:
+    parts = target.split(".")
+    if parts[0] == "linkage":
+        if under is None or len(parts) != 3:
+            issues.append(Issue(loc, "`linkage.UPPER.LOWER` names an entry of the linkage "
+                                f"below level {below.name!r}" + ("" if under else
+                                                                 " (there is none)")))
+            return None
+        link = under.linkage
+        if link is None or link.kind == "jacobian":
+            issues.append(Issue(loc, f"the linkage into {under.name!r} cannot be driven "
+                                "(it is missing or a jacobian)"))
+            return None
+        if parts[1] not in below.names or parts[2] not in under.names:
+            bad, pool = (parts[1], below.names) if parts[1] not in below.names else \
+                (parts[2], under.names)
+            issues.append(Issue(loc, f"no controller {bad!r}{did_you_mean(bad, pool)}"))
+            return None
+        return Drive(1.0, "add", "linkage",
+                     entry=(below.names.index(parts[1]), under.names.index(parts[2])))
+    if len(parts) != 2 or parts[1] not in DRIVABLE:
+        issues.append(Issue(loc, f"target must be CONTROLLER.PARAM with PARAM one of "
+                            f"{', '.join(DRIVABLE)}, or linkage.UPPER.LOWER"))
+        return None
+    if parts[0] not in below.names:
+        issues.append(Issue(loc, f"{parts[0]!r} is not a controller of the level below "
+                            f"({below.name!r}){did_you_mean(parts[0], below.names)}"))
+        return None
+    return Drive(1.0, "add", parts[1], controller=below.names.index(parts[0]))
+
+
+# ----------------------------------------------------------------- disturbances and claims
+
+
+def _check_disturbances(model: Experiment, interface: Interface, issues: list[Issue]) -> None:
+    kinds = interface.disturbances
+    for i, d in enumerate(model.disturbances):
+        loc: Loc = ("disturbances", i)
+        if d.kind not in kinds:
+            issues.append(Issue((*loc, "kind"), f"the plant has no disturbance {d.kind!r}"
+                                f"{did_you_mean(d.kind, list(kinds))}; kinds: "
+                                f"{', '.join(kinds) or 'none'}"))
+            continue
+        targets = kinds[d.kind]
+        if d.target not in targets:
+            issues.append(Issue((*loc, "target"), f"{d.kind} has no target {d.target!r}"
+                                f"{did_you_mean(d.target, list(targets))}; targets: "
+                                f"{', '.join(targets)}"))
+            continue
+        size = targets[d.target]
+        if d.value is not None:
+            n = 1 if isinstance(d.value, float | int) else len(d.value)
+            if n != size:
+                issues.append(Issue((*loc, "value"), f"{d.kind} on {d.target!r} takes "
+                                    f"{size} value(s), got {n}"))
+        if d.random is not None:
+            bad = [a for a in d.random.axes if not 0 <= a < size]
+            if bad:
+                issues.append(Issue((*loc, "random", "axes"), f"axis {bad[0]} out of range for "
+                                    f"a {size}-vector"))
+        when = d.at if d.at is not None else (d.random.start if d.random else 0.0)
+        if when > model.timing.duration:
+            issues.append(Issue((*loc, "at" if d.at is not None else "random"),
+                                f"time {when} is after the end of the run "
+                                f"({model.timing.duration} s)"))
+
+
+def _check_expectations(model: Experiment, level_of: dict[str, int], interface: Interface,
+                        issues: list[Issue]) -> None:
+    for i, e in enumerate(model.expect):
+        loc: Loc = ("expect", i, "metric")
+        parts = e.metric.split(".")
+        head = parts[0]
+        if head == "controllers":
+            if len(parts) != 3:
+                issues.append(Issue(loc, "use controllers.NAME.KEY"))
+            elif parts[1] not in level_of:
+                issues.append(Issue(loc, f"no controller named {parts[1]!r}"
+                                    f"{did_you_mean(parts[1], list(level_of))}"))
+            elif parts[2] not in CONTROLLER_KEYS:
+                issues.append(Issue(loc, f"controllers have no metric {parts[2]!r}"
+                                    f"{did_you_mean(parts[2], CONTROLLER_KEYS)}; keys: "
+                                    f"{', '.join(CONTROLLER_KEYS)}"))
+        elif head == "plant":
+            key = ".".join(parts[1:])
+            if key not in interface.metrics:
+                issues.append(Issue(loc, f"the plant reports no metric {key!r}"
+                                    f"{did_you_mean(key, interface.metrics)}; plant metrics: "
+                                    f"{', '.join(interface.metrics) or 'none'}"))
+        elif len(parts) != 1 or head not in TOP_KEYS:
+            issues.append(Issue(loc, f"unknown metric {e.metric!r}"
+                                f"{did_you_mean(head, [*TOP_KEYS, 'controllers', 'plant'])}"))
+        if e.window is not None and head != "controllers":
+            issues.append(Issue(("expect", i, "window"), "`window` applies to controllers.* "
+                                "metrics only"))

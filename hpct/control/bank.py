@@ -1,0 +1,84 @@
+"""A level's controllers as one vectorised PID bank.
+
+Per controller: ``o = clip(kp e + ki I + kd d + bias, low, high)`` with ``e = r - y``,
+``I`` the integral of e (clamped so ``|ki I| <= i_limit``, and frozen while the output is
+saturated in the direction e pushes), and ``d`` the derivative of ``-y`` (on the
+measurement, so reference steps do not kick) through a first-order filter of time constant
+``d_filter``. ``bias`` moves at ``bias_rate`` per second, which a higher controller may drive.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class Gains:
+    kp: np.ndarray
+    ki: np.ndarray
+    kd: np.ndarray
+    d_filter: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+    i_limit: np.ndarray
+    bias: np.ndarray
+
+    @property
+    def size(self) -> int:
+        return int(self.kp.shape[0])
+
+
+class ControllerBank:
+    def __init__(self, gains: Gains, dt: float) -> None:
+        self.gains = gains
+        self.dt = dt
+        n = gains.size
+        self.integral = np.zeros(n)
+        self.bias = gains.bias.copy()
+        self.bias_rate = np.zeros(n)
+        self._y_filtered = np.zeros(n)
+        self._started = False
+        # filter coefficient per controller: 1 means no filtering
+        self._alpha = dt / (gains.d_filter + dt)
+        self._has_d = bool(np.any(gains.kd != 0))
+        self._has_i = bool(np.any(gains.ki != 0))
+        with np.errstate(divide="ignore"):
+            self._i_cap = np.where(gains.ki != 0, gains.i_limit / np.abs(gains.ki), np.inf)
+
+    def reset(self) -> None:
+        self.integral[:] = 0.0
+        self.bias[:] = self.gains.bias
+        self.bias_rate[:] = 0.0
+        self._started = False
+
+    def update(self, r: np.ndarray, y: np.ndarray, kp: np.ndarray | None = None,
+               ki: np.ndarray | None = None, kd: np.ndarray | None = None,
+               offset: np.ndarray | None = None) -> np.ndarray:
+        """One tick; ``kp``/``ki``/``kd`` override the configured gains for this tick and
+        ``offset`` is added to the bias for this tick only."""
+        g = self.gains
+        kp = g.kp if kp is None else kp
+        ki = g.ki if ki is None else ki
+        kd = g.kd if kd is None else kd
+        e = r - y
+        if self.bias_rate.any():
+            self.bias += self.bias_rate * self.dt
+        u = kp * e + self.bias
+        if offset is not None:
+            u = u + offset
+        if self._has_d or kd is not g.kd:
+            if not self._started:
+                self._y_filtered[:] = y
+            previous = self._y_filtered.copy()
+            self._y_filtered += self._alpha * (y - self._y_filtered)
+            u = u - kd * (self._y_filtered - previous) / self.dt
+        self._started = True
+        if self._has_i or ki is not g.ki:
+            trial = np.clip(self.integral + e * self.dt, -self._i_cap, self._i_cap)
+            u_trial = u + ki * trial
+            pushing = ((u_trial > g.high) & (e * ki > 0)) | ((u_trial < g.low) & (e * ki < 0))
+            self.integral = np.where(pushing, self.integral, trial)
+            u = u + ki * self.integral
+        return np.clip(u, g.low, g.high)

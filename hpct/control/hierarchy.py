@@ -1,0 +1,123 @@
+"""The hierarchy tick: perceptions in, actuator commands out, levels computed top-down.
+
+Each level reads its perceptions as a matrix product over the plant's base signals,
+takes its references from the level above through its linkage (plus its own reference
+signals), and updates its controller bank. Only the bottom level's outputs leave the
+hierarchy. A controller may also drive parameters of the level below (``drives``) or
+entries of the linkage under that level; levels are never skipped.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hpct.control.bank import ControllerBank
+from hpct.control.linkage import Linkage
+
+PARAMS = ("bias", "bias_rate", "kp", "ki", "kd", "reference")
+
+
+@dataclass
+class ParamDrive:
+    """``value = where(set_mask, S @ o_above, base) + A @ o_above`` for one parameter."""
+
+    add: np.ndarray  # (n_level, n_above)
+    set_: np.ndarray  # (n_level, n_above)
+    set_mask: np.ndarray  # (n_level,) bool
+
+    def value(self, base: np.ndarray, above: np.ndarray) -> np.ndarray:
+        out = base + self.add @ above
+        if self.set_mask.any():
+            out = np.where(self.set_mask, self.set_ @ above, out)
+        return out
+
+
+@dataclass
+class EntryDrive:
+    """Linkage entry (upper, lower) driven by controller ``source`` two levels up."""
+
+    upper: int
+    lower: int
+    source: int
+    gain: float
+    mode: str
+
+
+@dataclass
+class Level:
+    name: str
+    bank: ControllerBank
+    perception: np.ndarray  # (n, n_base)
+    linkage: Linkage | None
+    span: slice  # this level's controllers in the concatenated vectors
+    drives: dict[str, ParamDrive] = field(default_factory=dict)
+    entry_drives: list[EntryDrive] = field(default_factory=list)
+
+    @property
+    def size(self) -> int:
+        return self.perception.shape[0]
+
+
+class Hierarchy:
+    def __init__(self, levels: list[Level], actuator_index: np.ndarray) -> None:
+        self.levels = levels
+        self.actuator_index = actuator_index  # bottom-level positions, in actuator order
+        n = levels[-1].span.stop
+        self.perceptions = np.zeros(n)
+        self.references = np.zeros(n)
+        self.outputs = np.zeros(n)
+        self.tick_count = 0
+
+    def reset(self) -> None:
+        for level in self.levels:
+            level.bank.reset()
+        self.tick_count = 0
+
+    def linkage_matrix(self, index: int) -> np.ndarray:
+        """The linkage into level ``index`` as used this tick (with entry drives)."""
+        level = self.levels[index]
+        assert level.linkage is not None
+        matrix = level.linkage.matrix
+        if level.entry_drives:
+            matrix = matrix.copy()
+            nominal = level.linkage.matrix
+            two_up = self.outputs[self.levels[index - 2].span]
+            for d in level.entry_drives:
+                push = d.gain * two_up[d.source]
+                base = 0.0 if d.mode == "set" else nominal[d.upper, d.lower]
+                matrix[d.upper, d.lower] = base + push if d.mode == "add" else push
+        return matrix
+
+    def tick(self, signals: np.ndarray, own_references: np.ndarray) -> np.ndarray:
+        """One control tick. ``signals``: the plant's base readings; ``own_references``:
+        every controller's reference signal at this time. Returns actuator commands."""
+        above = None
+        for index, level in enumerate(self.levels):
+            span = level.span
+            y = level.perception @ signals
+            r = own_references[span]
+            if level.linkage is not None and above is not None:
+                level.linkage.update(self.tick_count)
+                r = r + self.linkage_matrix(index).T @ above
+            gains: dict[str, np.ndarray] = {}
+            offset = None
+            if level.drives and above is not None:
+                bank = level.bank
+                for name, drive in level.drives.items():
+                    if name == "reference":
+                        r = drive.value(r, above)
+                    elif name == "bias":
+                        offset = drive.value(np.zeros(level.size), above)
+                    elif name == "bias_rate":
+                        bank.bias_rate = drive.value(np.zeros(level.size), above)
+                    else:
+                        gains[name] = drive.value(getattr(bank.gains, name), above)
+            o = level.bank.update(r, y, offset=offset, **gains)
+            self.perceptions[span] = y
+            self.references[span] = r
+            self.outputs[span] = o
+            above = o
+        self.tick_count += 1
+        return self.outputs[self.levels[-1].span][self.actuator_index]

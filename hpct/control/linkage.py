@@ -1,0 +1,106 @@
+"""Linkages: how a level's outputs become the references of the level below.
+
+``r_lower = L.T @ o_upper`` with ``L`` of shape (n_upper, n_lower). A static linkage is a
+fixed matrix (identity, explicit or generated), perturbed once by its seeded noise. A
+jacobian linkage re-evaluates ``L[i, j] = d(upper perception i)/d(joint of lower j)`` from
+the plant every ``update_every`` ticks.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+JacobianFn = Callable[[Sequence[str], Sequence[str]], np.ndarray]
+
+
+@dataclass(frozen=True)
+class NoiseSpec:
+    replace: int | None = None
+    scale: float | None = None
+    additive: float | None = None
+    resample: bool = False
+
+
+class Noise:
+    """Seeded perturbation; factors are drawn once unless ``resample``."""
+
+    def __init__(self, spec: NoiseSpec | None, shape: tuple[int, int],
+                 rng: np.random.Generator) -> None:
+        self.spec = spec or NoiseSpec()
+        self.shape = shape
+        self.rng = rng
+        self._draw()
+
+    def _draw(self) -> None:
+        s, n = self.spec, self.shape[0] * self.shape[1]
+        self.factor = (1.0 + self.rng.uniform(-s.scale, s.scale, self.shape)) if s.scale \
+            else None
+        self.offset = self.rng.normal(0.0, s.additive, self.shape) if s.additive else None
+        if s.replace:
+            flat = self.rng.choice(n, size=s.replace, replace=False)
+            self.replaced = np.unravel_index(flat, self.shape)
+            self.values = self.rng.uniform(-1.0, 1.0, s.replace)
+        else:
+            self.replaced = None
+
+    @property
+    def active(self) -> bool:
+        return self.factor is not None or self.offset is not None or self.replaced is not None
+
+    def apply(self, matrix: np.ndarray, fresh: bool = False) -> np.ndarray:
+        if fresh and self.spec.resample:
+            self._draw()
+        out = matrix.copy()
+        if self.factor is not None:
+            out *= self.factor
+        if self.offset is not None:
+            out += self.offset
+        if self.replaced is not None:
+            out[self.replaced] = self.values
+        return out
+
+
+class StaticLinkage:
+    def __init__(self, matrix: np.ndarray, noise: Noise | None = None) -> None:
+        self.nominal = np.asarray(matrix, dtype=float)
+        self.matrix = noise.apply(self.nominal) if noise and noise.active else self.nominal.copy()
+
+    def update(self, tick: int) -> None:
+        """Static: nothing to do."""
+
+
+class JacobianLinkage:
+    """Rows: upper perceptions as weights over base kinematic names; columns: joints."""
+
+    def __init__(self, jacobian: JacobianFn, base: Sequence[str], weights: np.ndarray,
+                 joints: Sequence[str], every: int = 1, normalize: str = "none",
+                 frozen: bool = False, noise: Noise | None = None) -> None:
+        self.jacobian = jacobian
+        self.base = tuple(base)
+        self.weights = weights  # (n_upper, n_base)
+        self.joints = tuple(joints)  # one coordinate per lower controller
+        self.every = every
+        self.normalize = normalize
+        self.frozen = frozen
+        self.noise = noise if noise and noise.active else None
+        self.matrix = np.zeros((weights.shape[0], len(self.joints)))
+        self.evaluations = 0
+
+    def update(self, tick: int) -> None:
+        if (self.frozen and self.evaluations) or tick % self.every:
+            return
+        raw = self.weights @ np.asarray(self.jacobian(self.base, self.joints), dtype=float)
+        if self.normalize == "rows":
+            scale = np.max(np.abs(raw), axis=1, keepdims=True)
+            raw = raw / np.where(scale > 0, scale, 1.0)
+        elif self.normalize == "max":
+            scale = float(np.max(np.abs(raw)))
+            raw = raw / (scale if scale > 0 else 1.0)
+        self.matrix = self.noise.apply(raw, fresh=True) if self.noise else raw
+        self.evaluations += 1
+
+
+Linkage = StaticLinkage | JacobianLinkage

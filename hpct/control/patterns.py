@@ -1,0 +1,64 @@
+"""Named linkage generators: ``linkage: {pattern: NAME, options: {...}}``.
+
+A generator receives the upper and lower controllers (name and perception weights) and
+the pattern's options, and returns the (n_upper, n_lower) matrix. Generators are plain
+numpy; they must not import physics engines.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ControllerInfo:
+    """What a pattern may know of a controller."""
+
+    name: str
+    perception: Mapping[str, float]
+
+
+class PatternError(ValueError):
+    """The pattern cannot be generated for these controllers or options."""
+
+
+Generator = Callable[[list[ControllerInfo], list[ControllerInfo], dict[str, Any]], np.ndarray]
+
+# name -> ("module:function", one-line summary); imported when first used
+_PATTERNS: dict[str, tuple[str, str]] = {
+    "legged": (
+        "hpct.control.legged_pattern:legged",
+        "six body controllers over yaw/pitch/knee rate controllers of N legs (1/0/-1)",
+    ),
+}
+
+
+def names() -> dict[str, str]:
+    """Pattern names and their summaries."""
+    return {name: summary for name, (_, summary) in sorted(_PATTERNS.items())}
+
+
+def generate(
+    name: str, upper: list[ControllerInfo], lower: list[ControllerInfo], options: dict[str, Any]
+) -> np.ndarray:
+    if name not in _PATTERNS:
+        from hpct.backends.registry import did_you_mean
+
+        raise PatternError(
+            f"unknown linkage pattern {name!r}{did_you_mean(name, list(_PATTERNS))}"
+        )
+    module, _, attr = _PATTERNS[name][0].partition(":")
+    fn: Generator = getattr(importlib.import_module(module), attr)
+    matrix = np.asarray(fn(upper, lower, dict(options)), dtype=float)
+    if matrix.shape != (len(upper), len(lower)):
+        raise PatternError(
+            f"pattern {name!r} made a {matrix.shape} matrix, expected "
+            f"({len(upper)}, {len(lower)})"
+        )
+    return matrix
+

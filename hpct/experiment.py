@@ -1,0 +1,322 @@
+"""One run: config -> plant + hierarchy -> control loop -> rollout and metrics.
+
+The loop per control tick: deliver due disturbances, read the plant's base signals, tick
+the hierarchy, write the actuators, step the physics ``control_dt / physics_dt`` times,
+let the plant check its bounds. A divergence ends the run as a result, not a crash.
+"""
+
+from __future__ import annotations
+
+import time as wallclock
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hpct.backends.base import Disturbance, Plant, PlantDiverged
+from hpct.backends.registry import plant_class
+from hpct.config.loader import load_config
+from hpct.config.models import DisturbanceConfig
+from hpct.config.semantic import LevelSpec, Resolved
+from hpct.control.bank import ControllerBank, Gains
+from hpct.control.hierarchy import PARAMS, EntryDrive, Hierarchy, Level, ParamDrive
+from hpct.control.linkage import JacobianLinkage, Noise, NoiseSpec, StaticLinkage
+from hpct.metrics import all_controller_metrics, check, describe, lookup
+from hpct.rollout import Rollout
+from hpct.signals import evaluate
+
+Progress = Callable[[float, float], None]  # (sim time, duration)
+
+
+@dataclass
+class Result:
+    status: str  # "ok" | "diverged"
+    metrics: dict[str, Any]
+    rollout: Rollout
+    reason: str | None = None
+
+    @property
+    def passed(self) -> bool:
+        """Ran to the end and every expectation held."""
+        return self.status == "ok" and all(e["passed"] for e in self.metrics["expectations"])
+
+
+@dataclass
+class Streams:
+    """Independent random streams split from the one run seed."""
+
+    plant: int
+    noise: np.random.Generator
+    disturbance: np.random.Generator
+
+    @classmethod
+    def from_seed(cls, seed: int) -> Streams:
+        plant, noise, disturbance = np.random.SeedSequence(seed).spawn(3)
+        return cls(int(plant.generate_state(1)[0]), np.random.default_rng(noise),
+                   np.random.default_rng(disturbance))
+
+
+@dataclass
+class Experiment:
+    resolved: Resolved
+    seed: int
+    gui: bool = False
+    base_signals: tuple[str, ...] = field(init=False)
+
+    def __post_init__(self) -> None:
+        names: list[str] = []
+        for level in self.resolved.levels:
+            for c in level.controllers:
+                names.extend(s for s in c.perception if s not in names)
+        self.base_signals = tuple(names)
+
+    @property
+    def name(self) -> str:
+        return self.resolved.model.name
+
+    @property
+    def model(self) -> Any:
+        return self.resolved.model
+
+    # ------------------------------------------------------------------ building
+
+    def build_plant(self) -> Plant:
+        r = self.resolved
+        return plant_class(r.spec)(r.params, r.physics_dt, gui=self.gui)
+
+    def build_hierarchy(self, plant: Plant | None, noise_rng: np.random.Generator) -> Hierarchy:
+        r = self.resolved
+        column = {s: i for i, s in enumerate(self.base_signals)}
+        levels: list[Level] = []
+        start = 0
+        for li, spec in enumerate(r.levels):
+            n = len(spec.controllers)
+            perception = np.zeros((n, len(self.base_signals)))
+            for i, c in enumerate(spec.controllers):
+                for s, w in c.perception.items():
+                    perception[i, column[s]] += w
+            bank = ControllerBank(_gains(spec), r.control_dt)
+            linkage = None
+            if li > 0:
+                linkage = self._linkage(li, plant, noise_rng)
+            levels.append(Level(spec.name, bank, perception, linkage, slice(start, start + n)))
+            start += n
+        self._wire_drives(levels)
+        bottom = r.levels[-1]
+        order = {c.actuator: i for i, c in enumerate(bottom.controllers)}
+        index = np.array([order[a] for a in self.actuators], dtype=int)
+        return Hierarchy(levels, index)
+
+    @property
+    def actuators(self) -> list[str]:
+        return [c.actuator for c in self.resolved.levels[-1].controllers if c.actuator]
+
+    def _linkage(self, li: int, plant: Plant | None,
+                 rng: np.random.Generator) -> StaticLinkage | JacobianLinkage:
+        r = self.resolved
+        upper, lower = r.levels[li - 1], r.levels[li]
+        config = lower.linkage
+        assert config is not None
+        shape = (len(upper.controllers), len(lower.controllers))
+        noise = None
+        if config.noise is not None:
+            noise = Noise(NoiseSpec(**config.noise.model_dump()), shape, rng)
+        if config.kind != "jacobian":
+            assert lower.matrix is not None
+            return StaticLinkage(lower.matrix, noise)
+        base: list[str] = []
+        for c in upper.controllers:
+            base.extend(s for s in c.perception if s not in base)
+        weights = np.zeros((shape[0], len(base)))
+        for i, c in enumerate(upper.controllers):
+            for s, w in c.perception.items():
+                weights[i, base.index(s)] += w
+        joint_of = dict(zip(r.interface.joint_rates, r.interface.joints, strict=True))
+        joints = [joint_of[next(iter(c.perception))] for c in lower.controllers]
+        if plant is None:
+            raise ValueError("a jacobian linkage needs the plant")
+        return JacobianLinkage(plant.jacobian, base, weights, joints, config.update_every,
+                               config.normalize, config.frozen, noise)
+
+    def _wire_drives(self, levels: list[Level]) -> None:
+        specs = self.resolved.levels
+        for li, spec in enumerate(specs):
+            for ci, c in enumerate(spec.controllers):
+                for d in c.drives:
+                    if d.param == "linkage":
+                        levels[li + 2].entry_drives.append(
+                            EntryDrive(d.entry[0], d.entry[1], ci, d.gain, d.mode))
+                        continue
+                    below = levels[li + 1]
+                    drive = below.drives.get(d.param)
+                    if drive is None:
+                        size = (below.size, levels[li].size)
+                        drive = ParamDrive(np.zeros(size), np.zeros(size),
+                                           np.zeros(below.size, dtype=bool))
+                        below.drives[d.param] = drive
+                    if d.mode == "set":
+                        drive.set_[d.controller, ci] += d.gain
+                        drive.set_mask[d.controller] = True
+                    else:
+                        drive.add[d.controller, ci] += d.gain
+        for level in levels:  # a fixed order keeps runs reproducible
+            level.drives = {p: level.drives[p] for p in PARAMS if p in level.drives}
+
+    # ------------------------------------------------------------------ running
+
+    def reference_table(self, times: np.ndarray) -> np.ndarray:
+        names = [c.name for lv in self.resolved.levels for c in lv.controllers]
+        table = np.zeros((times.size, len(names)))
+        for name, ref in self.resolved.references.items():
+            table[:, names.index(name)] = evaluate(ref, times)
+        return table
+
+    def disturbance_schedule(self, rng: np.random.Generator) -> list[tuple[int, Disturbance]]:
+        r = self.resolved
+        dt = r.control_dt
+        events: list[tuple[float, int, Disturbance]] = []
+        for order, d in enumerate(r.model.disturbances):
+            size = r.interface.disturbances[d.kind][d.target]
+            for when, value in _expand_disturbance(d, size, r.model.timing.duration, rng):
+                events.append((when, order, Disturbance(d.kind, d.target, value)))
+        events.sort(key=lambda e: (e[0], e[1]))
+        return [(int(np.ceil(when / dt - 1e-9)), ev) for when, _, ev in events]
+
+    def run(self, progress: Progress | None = None) -> Result:
+        r = self.resolved
+        streams = Streams.from_seed(self.seed)
+        started = wallclock.perf_counter()
+        ticks = int(round(r.model.timing.duration / r.control_dt))
+        rollout = Rollout.allocate(ticks, r.control_dt,
+                                   [(lv.name, lv.names) for lv in r.levels], self.actuators)
+        own = self.reference_table(rollout.time)
+        schedule = self.disturbance_schedule(streams.disturbance)
+        plant = self.build_plant()
+        status, reason, done = "ok", None, 0
+        try:
+            plant.reset(streams.plant)
+            hierarchy = self.build_hierarchy(plant, streams.noise)
+            status, reason, done = self._loop(plant, hierarchy, rollout, own, schedule,
+                                              ticks, progress)
+            plant_metrics = plant.metrics()
+        finally:
+            plant.close()
+        rollout.truncate(done)
+        metrics = self._metrics(rollout, own[:done], status, reason, done, plant_metrics,
+                                wallclock.perf_counter() - started)
+        return Result(status, metrics, rollout, reason)
+
+    def _loop(self, plant: Plant, hierarchy: Hierarchy, rollout: Rollout, own: np.ndarray,
+              schedule: list[tuple[int, Disturbance]], ticks: int,
+              progress: Progress | None) -> tuple[str, str | None, int]:
+        substeps = self.resolved.substeps
+        duration = self.resolved.model.timing.duration
+        base, actuators = self.base_signals, tuple(self.actuators)
+        next_event = 0
+        report_every = max(1, ticks // 200)
+        k = 0
+        try:
+            for k in range(ticks):
+                while next_event < len(schedule) and schedule[next_event][0] <= k:
+                    plant.disturb(schedule[next_event][1])
+                    next_event += 1
+                signals = plant.read(base)
+                if not np.all(np.isfinite(signals)):
+                    raise PlantDiverged("non-finite perception")
+                command = hierarchy.tick(signals, own[k])
+                plant.write(actuators, command)
+                for _ in range(substeps):
+                    plant.step()
+                plant.after_tick()
+                rollout.perception[k] = hierarchy.perceptions
+                rollout.reference[k] = hierarchy.references
+                rollout.output[k] = hierarchy.outputs
+                rollout.command[k] = command
+                if progress is not None and k % report_every == 0:
+                    progress(k * self.resolved.control_dt, duration)
+        except PlantDiverged as exc:
+            return "diverged", str(exc), k
+        if progress is not None:
+            progress(duration, duration)
+        return "ok", None, ticks
+
+    def _metrics(self, rollout: Rollout, own: np.ndarray, status: str, reason: str | None,
+                 done: int, plant_metrics: dict[str, Any], wall: float) -> dict[str, Any]:
+        r = self.resolved
+        bands = [c.settle_band for lv in r.levels for c in lv.controllers]
+        metrics: dict[str, Any] = {
+            "name": r.model.name,
+            "status": status,
+            "sim_time": float(done * r.control_dt),
+            "steps": int(done * r.substeps),
+            "wall_time": float(wall),
+            "seed": self.seed,
+            "controllers": all_controller_metrics(rollout, own, bands),
+            "plant": plant_metrics,
+            "expectations": [],
+        }
+        if status != "ok":
+            metrics["diverged_at"] = float(done * r.control_dt)
+            metrics["reason"] = reason
+        for e in r.model.expect:
+            source = metrics
+            if e.window is not None:
+                source = {"controllers": all_controller_metrics(rollout, own, bands, e.window)}
+            try:
+                value = lookup(source, e.metric)
+            except KeyError:
+                value = None
+            metrics["expectations"].append({"metric": e.metric, "claim": describe(e),
+                                            "value": _plain(value), "passed": check(e, value)})
+        return metrics
+
+
+def _gains(spec: LevelSpec) -> Gains:
+    cs = spec.controllers
+
+    def col(attr: str) -> np.ndarray:
+        return np.array([getattr(c, attr) for c in cs], dtype=float)
+
+    return Gains(col("kp"), col("ki"), col("kd"), col("d_filter"), col("low"), col("high"),
+                 col("i_limit"), col("bias"))
+
+
+def _expand_disturbance(d: DisturbanceConfig, size: int, duration: float,
+                        rng: np.random.Generator) -> list[tuple[float, np.ndarray]]:
+    """(time, value) events; random kicks get seeded directions over the chosen axes."""
+    if d.random is None:
+        value = np.atleast_1d(np.asarray(d.value if d.value is not None else [], dtype=float))
+        if value.size == 0:
+            value = np.zeros(size)
+        assert d.at is not None
+        events = [(d.at, value)]
+        if d.kind == "force" and d.duration is not None:
+            events.append((d.at + d.duration, np.zeros(size)))
+        return events
+    spec = d.random
+    out = []
+    when = spec.start
+    end = duration if spec.until is None else min(spec.until, duration)
+    while when <= end + 1e-12:
+        direction = rng.normal(size=len(spec.axes))
+        direction /= np.linalg.norm(direction) or 1.0
+        value = np.zeros(size)
+        value[spec.axes] = spec.magnitude * direction
+        out.append((when, value))
+        when += spec.every
+    return out
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def load(path: str | Path, overrides: list[str] | None = None, seed: int | None = None,
+         gui: bool = False) -> Experiment:
+    """Validate ``path`` (with ``--set`` style overrides) into a runnable experiment."""
+    _, resolved = load_config(path, overrides)
+    return Experiment(resolved, resolved.model.seed if seed is None else seed, gui=gui)

@@ -1,0 +1,1 @@
+"""Plots of rollouts and root loci (matplotlib, headless)."""
