@@ -82,12 +82,12 @@ class Hierarchy:
         matrix = level.linkage.matrix
         if level.entry_drives:
             matrix = matrix.copy()
-            nominal = level.linkage.matrix
             two_up = self.outputs[self.levels[index - 2].span]
+            for d in level.entry_drives:  # a "set" entry starts from zero
+                if d.mode == "set":
+                    matrix[d.upper, d.lower] = 0.0
             for d in level.entry_drives:
-                push = d.gain * two_up[d.source]
-                base = 0.0 if d.mode == "set" else nominal[d.upper, d.lower]
-                matrix[d.upper, d.lower] = base + push if d.mode == "add" else push
+                matrix[d.upper, d.lower] += d.gain * two_up[d.source]
         return matrix
 
     def tick(self, signals: np.ndarray, own_references: np.ndarray) -> np.ndarray:

@@ -1,0 +1,119 @@
+"""The control core on its own (numpy only): banks, linkages, drives, the tick."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hpct.control.bank import ControllerBank, Gains
+from hpct.control.hierarchy import EntryDrive, Hierarchy, Level, ParamDrive
+from hpct.control.linkage import JacobianLinkage, Noise, NoiseSpec, StaticLinkage
+
+
+def gains(n: int = 1, **kw: float) -> Gains:
+    base = {"kp": 0.0, "ki": 0.0, "kd": 0.0, "d_filter": 0.0, "low": -np.inf, "high": np.inf,
+            "i_limit": np.inf, "bias": 0.0}
+    base.update(kw)
+    return Gains(**{k: np.full(n, v, dtype=float) for k, v in base.items()})
+
+
+def test_proportional_and_limits() -> None:
+    bank = ControllerBank(gains(kp=2.0, low=-1.0, high=3.0), 0.01)
+    assert bank.update(np.array([1.0]), np.array([0.0]))[0] == 2.0
+    assert bank.update(np.array([5.0]), np.array([0.0]))[0] == 3.0
+    assert bank.update(np.array([-5.0]), np.array([0.0]))[0] == -1.0
+
+
+def test_integral_clamp_and_anti_windup() -> None:
+    bank = ControllerBank(gains(ki=1.0, i_limit=0.5), 0.1)
+    for _ in range(100):
+        out = bank.update(np.array([1.0]), np.array([0.0]))
+    assert out[0] == pytest.approx(0.5)
+    sat = ControllerBank(gains(kp=1.0, ki=1.0, high=1.0), 0.1)
+    for _ in range(100):
+        sat.update(np.array([2.0]), np.array([0.0]))
+    assert sat.integral[0] == pytest.approx(0.0)  # frozen while saturated
+
+
+def test_derivative_acts_on_measurement_not_reference() -> None:
+    bank = ControllerBank(gains(kd=1.0), 0.1)
+    bank.update(np.array([0.0]), np.array([0.0]))
+    assert bank.update(np.array([10.0]), np.array([0.0]))[0] == 0.0  # reference step: no kick
+    assert bank.update(np.array([10.0]), np.array([1.0]))[0] == pytest.approx(-10.0)
+
+
+def test_bias_rate_integrates() -> None:
+    bank = ControllerBank(gains(), 0.5)
+    bank.bias_rate[:] = 2.0
+    bank.update(np.zeros(1), np.zeros(1))
+    assert bank.update(np.zeros(1), np.zeros(1))[0] == pytest.approx(2.0)
+
+
+def test_noise_is_seeded_and_replaces_k_entries() -> None:
+    matrix = np.ones((6, 12))
+    a = StaticLinkage(matrix, Noise(NoiseSpec(replace=3), matrix.shape,
+                                    np.random.default_rng(7))).matrix
+    b = StaticLinkage(matrix, Noise(NoiseSpec(replace=3), matrix.shape,
+                                    np.random.default_rng(7))).matrix
+    assert np.array_equal(a, b)
+    assert int(np.sum(a != 1.0)) == 3
+    assert np.all(np.abs(a) <= 1.0)
+
+
+def test_jacobian_linkage_updates_every_n_and_freezes() -> None:
+    calls = []
+
+    def jac(base, joints):  # a state-dependent matrix: changes on every call
+        calls.append(1)
+        return np.full((len(base), len(joints)), float(len(calls)))
+
+    link = JacobianLinkage(jac, ["p"], np.array([[2.0]]), ["q"], every=3)
+    for tick in range(7):
+        link.update(tick)
+    assert len(calls) == 3 and link.matrix[0, 0] == 6.0
+    frozen = JacobianLinkage(jac, ["p"], np.array([[1.0]]), ["q"], frozen=True)
+    for tick in range(5):
+        frozen.update(tick)
+    assert frozen.evaluations == 1
+
+
+def _two_levels() -> Hierarchy:
+    top = Level("top", ControllerBank(gains(2, kp=1.0), 0.1), np.eye(2, 3), None, slice(0, 2))
+    bottom = Level("bottom", ControllerBank(gains(2, kp=1.0), 0.1), np.eye(2, 3, 1),
+                   StaticLinkage(np.array([[1.0, 1.0], [1.0, -1.0]])), slice(2, 4))
+    return Hierarchy([top, bottom], np.array([1, 0]))
+
+
+def test_tick_goes_through_the_linkage_transposed() -> None:
+    h = _two_levels()
+    own = np.array([1.0, 2.0, 0.0, 0.0])
+    out = h.tick(np.zeros(3), own)
+    # top outputs (1, 2); lower refs = L.T @ o = (1 + 2, 1 - 2)
+    assert h.references[2:].tolist() == [3.0, -1.0]
+    assert out.tolist() == [-1.0, 3.0]  # actuator order picks bottom index 1 then 0
+
+
+def test_drive_sets_a_lower_parameter() -> None:
+    h = _two_levels()
+    h.levels[1].drives["kp"] = ParamDrive(np.array([[0.0, 0.0], [0.0, 0.0]]),
+                                          np.array([[0.0, 0.0], [1.0, 0.0]]),
+                                          np.array([False, True]))
+    h.tick(np.zeros(3), np.array([3.0, 0.0, 0.0, 0.0]))
+    # lower refs (3, 3); second lower kp set to top output 0 (= 3): output 9
+    assert h.outputs[3] == pytest.approx(9.0)
+
+
+def test_entry_drive_rewrites_a_linkage_two_levels_down() -> None:
+    banks = [ControllerBank(gains(1, kp=1.0), 0.1) for _ in range(2)]
+    levels = [
+        Level("switch", banks[0], np.zeros((1, 1)), None, slice(0, 1)),
+        Level("mid", banks[1], np.zeros((1, 1)), StaticLinkage(np.zeros((1, 1))), slice(1, 2)),
+        Level("low", ControllerBank(gains(1, kp=1.0), 0.1), np.zeros((1, 1)),
+              StaticLinkage(np.array([[1.0]])), slice(2, 3)),
+    ]
+    levels[2].entry_drives.append(EntryDrive(0, 0, 0, gain=-1.0, mode="set"))
+    h = Hierarchy(levels, np.array([0]))
+    own = np.array([1.0, 5.0, 0.0])
+    h.tick(np.zeros(1), own)
+    assert h.linkage_matrix(2)[0, 0] == -1.0  # switch output 1 * gain -1
+    assert h.references[2] == pytest.approx(-5.0)  # mid output 5 through the rewritten entry
