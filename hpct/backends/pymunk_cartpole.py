@@ -1,0 +1,288 @@
+"""Cart-pole on pymunk: the paper's inverted pendulum with its full nonlinear dynamics.
+
+A cart (mass ``cart_mass``, never rotating) slides on a horizontal track: a groove joint
+of length ``track_length`` to the static body, so the track ends are hard stops. A rigid
+pole swivels freely on a pivot joint at the cart's centre; the pole is one body made of a
+uniform rod (``rod_mass``, ``rod_length``) and a disc bob (``bob_mass``, ``bob_radius``)
+centred at the rod's far end, with the combined centre of gravity and moment computed
+explicitly. Being one body, rod and bob cannot separate; the only soft constraint is the
+pivot, whose separation is reported as ``plant.max_joint_error``.
+
+Sign conventions: x to the right, y up; ``pole.angle`` is the pole's angle from upright,
+positive when the bob is to the right of the cart (bob.x - cart.x = L sin angle).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from pydantic import Field
+
+from hpct.backends.base import (
+    Disturbance,
+    Interface,
+    Plant,
+    PlantDiverged,
+    PlantError,
+    PlantParams,
+    PlantSpec,
+    check_finite,
+)
+
+SIGNALS = (
+    "cart.x", "cart.vx", "bob.x", "bob.vx", "bob.y", "bob.vy",
+    "pole.angle", "pole.rate", "cart.applied_force",
+)
+_INDEX = {name: i for i, name in enumerate(SIGNALS)}
+_TARGETS = {"bob": 2, "cart": 2}
+
+
+class CartPoleParams(PlantParams):
+    cart_mass: float = Field(1.0, gt=0, description="cart mass, kg")
+    bob_mass: float = Field(0.1, gt=0, description="bob mass, kg")
+    bob_radius: float = Field(0.05, ge=0, description="bob disc radius, m (its own moment)")
+    rod_length: float = Field(1.0, gt=0, description="pivot to bob centre, m")
+    rod_mass: float = Field(0.0, ge=0, description="uniform rod mass, kg (0: massless rod)")
+    track_length: float = Field(20.0, gt=0, description="track length, m, centred on x=0")
+    max_force: float = Field(20.0, gt=0, description="|cart.force| is clipped to this, N")
+    friction: float = Field(0.0, ge=0, description="viscous cart-track friction, N s/m")
+    pivot_friction: float = Field(0.0, ge=0, description="viscous pivot friction, N m s/rad")
+    gravity: float = Field(9.81, gt=0, description="gravitational acceleration, m/s^2")
+    initial_angle_deg: float = Field(0.0, description="initial pole angle from upright, deg")
+    initial_rate_dps: float = Field(0.0, description="initial pole rate, deg/s")
+    cart_x0: float = Field(0.0, description="initial cart position, m")
+    iterations: int = Field(30, ge=1, description="pymunk solver iterations")
+    max_speed: float = Field(1e3, gt=0, description="|velocity| beyond this counts as diverged")
+
+
+def _interface(p: CartPoleParams) -> Interface:
+    return Interface(
+        signals=SIGNALS,
+        actuators=("cart.force",),
+        disturbances={"impulse": _TARGETS, "velocity": _TARGETS, "force": _TARGETS},
+        metrics=(
+            "fell", "max_angle_deg", "max_force", "cart_travel", "final_angle_deg",
+            "hit_track_end", "max_joint_error",
+        ),
+    )
+
+
+def pole_properties(p: CartPoleParams) -> tuple[float, float, float]:
+    """(mass, centre-of-gravity distance from the pivot, moment about that centre)."""
+    m = p.rod_mass + p.bob_mass
+    length = p.rod_length
+    com = (p.rod_mass * length / 2 + p.bob_mass * length) / m
+    rod = p.rod_mass * length**2 / 12 + p.rod_mass * (length / 2 - com) ** 2
+    bob = p.bob_mass * p.bob_radius**2 / 2 + p.bob_mass * (length - com) ** 2
+    return m, com, rod + bob
+
+
+class CartPole(Plant):
+    """The pymunk cart-pole; see the module docstring for geometry and signs."""
+
+    spec = None  # type: ignore[assignment]  # set below
+
+    def __init__(self, params: Any, physics_dt: float, *, gui: bool = False) -> None:
+        super().__init__(params, physics_dt, gui=gui)
+        self._rows: dict[tuple[str, ...], np.ndarray] = {}
+        self._state = np.zeros(len(SIGNALS))
+        self._fresh = False
+        self.space: Any = None
+
+    # ------------------------------------------------------------------ world
+    def reset(self, seed: int) -> None:
+        from hpct.backends import pymunk_world as pw
+
+        pm = pw.pymunk()
+        p: CartPoleParams = self.params
+        self.time = 0.0
+        self.space = space = pw.new_space(gravity=-p.gravity, iterations=p.iterations)
+        half = p.track_length / 2
+        self.cart = pw.dynamic_body(space, p.cart_mass, math.inf, (p.cart_x0, 0.0))
+        pole_mass, com, moment = pole_properties(p)
+        self.pole = pw.dynamic_body(
+            space, pole_mass, moment, (p.cart_x0, 0.0), (0.0, com),
+            angle=-math.radians(p.initial_angle_deg),
+        )
+        self.pole.angular_velocity = -math.radians(p.initial_rate_dps)
+        self._groove = pw.add_constraint(
+            space, pm.GrooveJoint(space.static_body, self.cart, (-half, 0.0), (half, 0.0), (0, 0))
+        )
+        self._pivot = pw.add_constraint(space, pm.PivotJoint(self.cart, self.pole, (0, 0), (0, 0)))
+        self._force = 0.0
+        self._held: dict[str, tuple[float, float]] = {}
+        self._fresh = False
+        self._fell = False
+        self._max_angle = abs(p.initial_angle_deg)
+        self._max_force = 0.0
+        self._travel = 0.0
+        self._hit_end = False
+        self._joint_error = 0.0
+
+    def _bob_world(self) -> Any:
+        return self.pole.local_to_world((0.0, self.params.rod_length))
+
+    def step(self) -> None:
+        p: CartPoleParams = self.params
+        cart, pole = self.cart, self.pole
+        fx = self._force
+        if p.friction:
+            fx -= p.friction * cart.velocity.x
+        if fx:
+            cart.apply_force_at_local_point((fx, 0.0))
+        if p.pivot_friction:
+            pole.torque -= p.pivot_friction * (pole.angular_velocity - cart.angular_velocity)
+        for target, f in self._held.items():
+            if target == "cart":
+                cart.apply_force_at_local_point(f)
+            else:
+                pole.apply_force_at_world_point(f, self._bob_world())
+        self.space.step(self.physics_dt)
+        self.time += self.physics_dt
+        self._fresh = False
+
+    # ------------------------------------------------------------------ io
+    def _refresh(self) -> np.ndarray:
+        if not self._fresh:
+            cart, pole = self.cart, self.pole
+            cx, cvx = cart.position.x, cart.velocity.x
+            length = self.params.rod_length
+            a, w = pole.angle, pole.angular_velocity
+            s, c = math.sin(a), math.cos(a)
+            bx, by = pole.position.x - length * s, pole.position.y + length * c
+            vel = pole.velocity_at_world_point((bx, by))
+            st = self._state
+            st[0], st[1], st[2], st[3], st[4], st[5] = cx, cvx, bx, vel.x, by, vel.y
+            st[6] = -math.atan2(s, c)
+            st[7] = -w
+            st[8] = self._force
+            self._fresh = True
+        return self._state
+
+    def read(self, names: Sequence[str]) -> np.ndarray:
+        key = tuple(names)
+        rows = self._rows.get(key)
+        if rows is None:
+            try:
+                rows = self._rows[key] = np.array([_INDEX[n] for n in key], dtype=int)
+            except KeyError as e:
+                raise PlantError(f"{self.spec.key} has no signal {e.args[0]!r}") from None
+        return self._refresh()[rows]
+
+    def write(self, names: Sequence[str], values: np.ndarray) -> None:
+        for name, v in zip(names, values, strict=True):
+            if name != "cart.force":
+                raise PlantError(f"{self.spec.key} has no actuator {name!r}")
+            limit = self.params.max_force
+            self._force = min(max(float(v), -limit), limit)
+        self._fresh = False
+
+    def disturb(self, event: Disturbance) -> None:
+        if event.target not in _TARGETS:
+            raise PlantError(f"{self.spec.key}: unknown disturbance target {event.target!r}")
+        value = np.zeros(2)
+        given = np.atleast_1d(np.asarray(event.value, dtype=float))
+        value[: min(2, given.size)] = given[:2]
+        vec = (float(value[0]), float(value[1]))
+        body = self.cart if event.target == "cart" else self.pole
+        if event.kind == "force":
+            if vec == (0.0, 0.0):
+                self._held.pop(event.target, None)
+            else:
+                self._held[event.target] = vec
+        elif event.kind == "impulse":
+            if event.target == "cart":
+                body.apply_impulse_at_local_point(vec)
+            else:
+                body.apply_impulse_at_world_point(vec, self._bob_world())
+        elif event.kind == "velocity":
+            self._add_velocity(event.target, vec)
+        else:
+            raise PlantError(f"{self.spec.key} does not support disturbance {event.kind!r}")
+        self._fresh = False
+
+    def _add_velocity(self, target: str, dv: tuple[float, float]) -> None:
+        if target == "cart":
+            # the cart is constrained to x: only that component applies
+            self.cart.velocity = (self.cart.velocity.x + dv[0], self.cart.velocity.y)
+            return
+        # the bob can only move tangentially about the pivot: change the pole's rate so the
+        # bob's velocity relative to the cart changes by the tangential part of dv
+        a = self.pole.angle
+        tangent = (-math.cos(a), -math.sin(a))  # d(bob)/d(angle) / L
+        along = dv[0] * tangent[0] + dv[1] * tangent[1]
+        self.pole.angular_velocity += along / self.params.rod_length
+
+    # ------------------------------------------------------------------ bookkeeping
+    def after_tick(self) -> None:
+        st = self._refresh()
+        check_finite(st, "cart-pole state")
+        if max(abs(st[1]), abs(st[3]), abs(st[5])) > self.params.max_speed:
+            raise PlantDiverged(f"speed beyond {self.params.max_speed:g} m/s")
+        angle = abs(math.degrees(st[6]))
+        if angle > 90.0:
+            self._fell = True
+        self._max_angle = max(self._max_angle, angle)
+        self._max_force = max(self._max_force, abs(self._force))
+        self._travel = max(self._travel, abs(st[0] - self.params.cart_x0))
+        if abs(st[0]) >= self.params.track_length / 2 - 1e-6:
+            self._hit_end = True
+        pivot = self.pole.position - self.cart.position
+        self._joint_error = max(self._joint_error, math.hypot(pivot.x, pivot.y))
+
+    def metrics(self) -> dict[str, Any]:
+        return {
+            "fell": self._fell,
+            "max_angle_deg": self._max_angle,
+            "max_force": self._max_force,
+            "cart_travel": self._travel,
+            "final_angle_deg": math.degrees(float(self._refresh()[6])),
+            "hit_track_end": self._hit_end,
+            "max_joint_error": self._joint_error,
+        }
+
+    def render(self) -> np.ndarray:
+        return _render(self._refresh(), self.params)
+
+    def close(self) -> None:
+        self.space = None
+
+
+def _render(state: np.ndarray, p: CartPoleParams, size: tuple[int, int] = (240, 480)) -> np.ndarray:
+    """A plain raster of track, cart, rod and bob, centred on the cart."""
+    h, w = size
+    img = np.full((h, w, 3), 255, dtype=np.uint8)
+    scale = h / (2.6 * p.rod_length)
+    ground = int(h * 0.75)
+    cx = float(state[0])
+
+    def px(x: float, y: float) -> tuple[float, float]:
+        return w / 2 + (x - cx) * scale, ground - y * scale
+
+    yy, xx = np.mgrid[0:h, 0:w]
+    img[ground, :] = (120, 120, 120)
+    ux, uy = px(cx, 0.0)
+    cart = (np.abs(xx - ux) < 0.25 * scale) & (np.abs(yy - uy) < 0.08 * scale)
+    img[cart] = (60, 90, 160)
+    bx, by = px(float(state[2]), float(state[4]))
+    t = np.clip(((xx - ux) * (bx - ux) + (yy - uy) * (by - uy))
+                / max((bx - ux) ** 2 + (by - uy) ** 2, 1e-9), 0, 1)
+    dist = np.hypot(xx - (ux + t * (bx - ux)), yy - (uy + t * (by - uy)))
+    img[dist < 2.0] = (40, 40, 40)
+    img[np.hypot(xx - bx, yy - by) < max(3.0, p.bob_radius * scale)] = (200, 50, 50)
+    return img
+
+
+CARTPOLE = PlantSpec(
+    backend="pymunk",
+    model="cartpole",
+    summary="cart on a frictionless track with a rigid pole and bob (inverted pendulum)",
+    params=CartPoleParams,
+    describe=_interface,
+    factory="hpct.backends.pymunk_cartpole:CartPole",
+    default_physics_dt=0.001,
+)
+CartPole.spec = CARTPOLE
