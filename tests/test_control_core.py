@@ -44,7 +44,7 @@ def test_derivative_acts_on_measurement_not_reference() -> None:
 
 def test_bias_rate_integrates() -> None:
     bank = ControllerBank(gains(), 0.5)
-    bank.bias_rate[:] = 2.0
+    bank.bias_rate = np.array([2.0])
     bank.update(np.zeros(1), np.zeros(1))
     assert bank.update(np.zeros(1), np.zeros(1))[0] == pytest.approx(2.0)
 

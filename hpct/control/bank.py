@@ -37,20 +37,34 @@ class ControllerBank:
         n = gains.size
         self.integral = np.zeros(n)
         self.bias = gains.bias.copy()
-        self.bias_rate = np.zeros(n)
+        self._bias_rate = np.zeros(n)
+        self._bias_moving = False
         self._y_filtered = np.zeros(n)
         self._started = False
-        # filter coefficient per controller: 1 means no filtering
-        self._alpha = dt / (gains.d_filter + dt)
+        self._alpha = dt / (gains.d_filter + dt)  # 1: no filtering
         self._has_d = bool(np.any(gains.kd != 0))
         self._has_i = bool(np.any(gains.ki != 0))
+        self._has_bias = bool(np.any(gains.bias != 0))
+        self._limited = bool(np.any(np.isfinite(gains.low)) or np.any(np.isfinite(gains.high)))
         with np.errstate(divide="ignore"):
             self._i_cap = np.where(gains.ki != 0, gains.i_limit / np.abs(gains.ki), np.inf)
+
+    @property
+    def bias_rate(self) -> np.ndarray:
+        return self._bias_rate
+
+    @bias_rate.setter
+    def bias_rate(self, value: np.ndarray) -> None:
+        self._bias_rate = np.asarray(value, dtype=float)
+        self._bias_moving = bool(self._bias_rate.any())
+        if self._bias_moving:
+            self._has_bias = True
 
     def reset(self) -> None:
         self.integral[:] = 0.0
         self.bias[:] = self.gains.bias
-        self.bias_rate[:] = 0.0
+        self.bias_rate = np.zeros(self.gains.size)
+        self._has_bias = bool(np.any(self.gains.bias != 0))
         self._started = False
 
     def update(self, r: np.ndarray, y: np.ndarray, kp: np.ndarray | None = None,
@@ -59,26 +73,28 @@ class ControllerBank:
         """One tick; ``kp``/``ki``/``kd`` override the configured gains for this tick and
         ``offset`` is added to the bias for this tick only."""
         g = self.gains
-        kp = g.kp if kp is None else kp
-        ki = g.ki if ki is None else ki
-        kd = g.kd if kd is None else kd
         e = r - y
-        if self.bias_rate.any():
-            self.bias += self.bias_rate * self.dt
-        u = kp * e + self.bias
+        u = (g.kp if kp is None else kp) * e
+        if self._bias_moving:
+            self.bias += self._bias_rate * self.dt
+        if self._has_bias:
+            u += self.bias
         if offset is not None:
-            u = u + offset
-        if self._has_d or kd is not g.kd:
+            u += offset
+        if self._has_d or kd is not None:
             if not self._started:
                 self._y_filtered[:] = y
             previous = self._y_filtered.copy()
             self._y_filtered += self._alpha * (y - self._y_filtered)
-            u = u - kd * (self._y_filtered - previous) / self.dt
+            u -= (g.kd if kd is None else kd) * (self._y_filtered - previous) / self.dt
         self._started = True
-        if self._has_i or ki is not g.ki:
+        if self._has_i or ki is not None:
+            ki = g.ki if ki is None else ki
             trial = np.clip(self.integral + e * self.dt, -self._i_cap, self._i_cap)
             u_trial = u + ki * trial
             pushing = ((u_trial > g.high) & (e * ki > 0)) | ((u_trial < g.low) & (e * ki < 0))
             self.integral = np.where(pushing, self.integral, trial)
-            u = u + ki * self.integral
-        return np.clip(u, g.low, g.high)
+            u += ki * self.integral
+        if self._limited:
+            return np.minimum(np.maximum(u, g.low), g.high)
+        return u

@@ -94,30 +94,40 @@ class Hierarchy:
         """One control tick. ``signals``: the plant's base readings; ``own_references``:
         every controller's reference signal at this time. Returns actuator commands."""
         above = None
+        tick = self.tick_count
         for index, level in enumerate(self.levels):
             span = level.span
             y = level.perception @ signals
             r = own_references[span]
-            if level.linkage is not None and above is not None:
-                level.linkage.update(self.tick_count)
-                r = r + self.linkage_matrix(index).T @ above
-            gains: dict[str, np.ndarray] = {}
-            offset = None
+            if above is not None and level.linkage is not None:
+                level.linkage.update(tick)
+                matrix = self.linkage_matrix(index) if level.entry_drives \
+                    else level.linkage.matrix
+                r = r + above @ matrix
             if level.drives and above is not None:
-                bank = level.bank
-                for name, drive in level.drives.items():
-                    if name == "reference":
-                        r = drive.value(r, above)
-                    elif name == "bias":
-                        offset = drive.value(np.zeros(level.size), above)
-                    elif name == "bias_rate":
-                        bank.bias_rate = drive.value(np.zeros(level.size), above)
-                    else:
-                        gains[name] = drive.value(getattr(bank.gains, name), above)
-            o = level.bank.update(r, y, offset=offset, **gains)
+                o = self._driven_update(level, r, y, above)
+            else:
+                o = level.bank.update(r, y)
             self.perceptions[span] = y
             self.references[span] = r
             self.outputs[span] = o
             above = o
-        self.tick_count += 1
-        return self.outputs[self.levels[-1].span][self.actuator_index]
+        self.tick_count = tick + 1
+        return above[self.actuator_index]  # type: ignore[index]
+
+    @staticmethod
+    def _driven_update(level: Level, r: np.ndarray, y: np.ndarray,
+                       above: np.ndarray) -> np.ndarray:
+        bank = level.bank
+        gains: dict[str, np.ndarray] = {}
+        offset = None
+        for name, drive in level.drives.items():
+            if name == "reference":
+                r = drive.value(r, above)
+            elif name == "bias":
+                offset = drive.value(np.zeros(level.size), above)
+            elif name == "bias_rate":
+                bank.bias_rate = drive.value(np.zeros(level.size), above)
+            else:
+                gains[name] = drive.value(getattr(bank.gains, name), above)
+        return bank.update(r, y, offset=offset, **gains)
