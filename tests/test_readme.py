@@ -1,0 +1,26 @@
+"""The README's quick start is what CI runs, and its examples use real paths."""
+
+from __future__ import annotations
+
+import re
+
+from tests.conftest import ROOT
+
+
+def _quick_start() -> list[str]:
+    text = (ROOT / "README.md").read_text()
+    section = text.split("## Quick start", 1)[1].split("\n## ", 1)[0]
+    return [line.strip() for line in section.splitlines() if line.startswith("    ")]
+
+
+def test_ci_runs_the_readme_test_command() -> None:
+    commands = _quick_start()
+    assert len(commands) == 2
+    ci = (ROOT / ".ci" / "run").read_text()
+    assert commands[1] in ci
+
+
+def test_readme_configs_exist() -> None:
+    text = (ROOT / "README.md").read_text()
+    for name in set(re.findall(r"configs/([a-z0-9_]+\.yaml)", text)):
+        assert (ROOT / "configs" / name).exists(), name
