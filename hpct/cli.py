@@ -21,8 +21,8 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
     help="Hierarchical Perceptual Control Theory experiments: run, validate, analyse.",
 )
-out = Console()
-err = Console(stderr=True)
+out = Console(emoji=False)
+err = Console(stderr=True, emoji=False)
 
 OK, FAILED, BAD_INPUT = 0, 1, 2
 

@@ -1,0 +1,115 @@
+"""The command line on the linear plants: exit codes, JSON, output files, listings."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from typer.testing import CliRunner
+
+import hpct
+from hpct.cli import app
+from tests.conftest import CONFIGS
+
+runner = CliRunner()
+TWO_LEVEL = str(CONFIGS / "two_level.yaml")
+
+
+def test_version() -> None:
+    result = runner.invoke(app, ["--version"])
+    assert result.exit_code == 0 and hpct.__version__ in result.stdout
+
+
+def test_run_json_prints_exactly_one_object() -> None:
+    result = runner.invoke(app, ["run", TWO_LEVEL, "--json"])
+    assert result.exit_code == 0
+    metrics = json.loads(result.stdout)  # the whole of stdout is one JSON value
+    assert set(metrics) >= {"status", "sim_time", "steps", "wall_time", "seed",
+                            "controllers", "plant", "expectations"}
+    assert metrics["steps"] == 12000 and metrics["sim_time"] == pytest.approx(12.0)
+    assert set(metrics["controllers"]["x"]) >= {"rms_error", "max_abs_error", "final_error",
+                                                "settling_time"}
+    assert all(e["passed"] for e in metrics["expectations"])
+
+
+def test_failed_expectation_exits_1() -> None:
+    result = runner.invoke(app, ["run", TWO_LEVEL, "--json", "--set",
+                                 "expect=[{metric: controllers.x.settling_time, lt: 1.0}]"])
+    assert result.exit_code == 1
+    assert json.loads(result.stdout)["expectations"][0]["passed"] is False
+
+
+def test_diverged_run_exits_1_and_reports_time() -> None:
+    result = runner.invoke(app, ["run", str(CONFIGS / "two_leg.yaml"), "--json", "--set",
+                                 "levels.legs.linkage.matrix.height.x_rate=-1.5"])
+    assert result.exit_code == 1
+    metrics = json.loads(result.stdout)
+    assert metrics["status"] == "diverged" and metrics["diverged_at"] > 1.0
+
+
+def test_seed_option_is_recorded() -> None:
+    result = runner.invoke(app, ["run", TWO_LEVEL, "--json", "--seed", "42"])
+    assert json.loads(result.stdout)["seed"] == 42
+
+
+def test_out_writes_metrics_trace_and_plot(tmp_path: Path) -> None:
+    result = runner.invoke(app, ["run", TWO_LEVEL, "--out", str(tmp_path)])
+    assert result.exit_code == 0
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    trace = pd.read_csv(tmp_path / "trace.csv")
+    assert list(trace.columns[:4]) == ["t", "x.perception", "x.reference", "x.output"]
+    assert len(trace) == metrics["steps"]  # control_dt == physics_dt here
+    assert (tmp_path / "plot.png").stat().st_size > 10_000
+
+
+def test_rollout_exports_agree(tmp_path: Path) -> None:
+    result = hpct.load(TWO_LEVEL).run()
+    frame = result.rollout.to_pandas()
+    result.rollout.to_parquet(tmp_path / "t.parquet")
+    again = pd.read_parquet(tmp_path / "t.parquet")
+    assert frame.equals(again)
+    assert frame["x.perception"].iloc[-1] == pytest.approx(1.0, abs=1e-6)
+
+
+def test_validate_reports_ok() -> None:
+    result = runner.invoke(app, ["validate", TWO_LEVEL, str(CONFIGS / "two_leg.yaml")])
+    assert result.exit_code == 0 and result.stdout.count(": ok") == 2
+
+
+def test_schema_is_json() -> None:
+    result = runner.invoke(app, ["schema"])
+    assert json.loads(result.stdout)["title"] == "hpct experiment"
+
+
+def test_list_names_plants_and_signals() -> None:
+    data = json.loads(runner.invoke(app, ["list", "--json"]).stdout)
+    plants = {f"{p['backend']}:{p['model']}": p for p in data["plants"]}
+    assert "leg_x.rate" in plants["linear:two_leg"]["signals"]
+    assert "mass.force" in plants["linear:point_mass"]["actuators"]
+
+
+def test_analyze_json_and_locus_plot(tmp_path: Path) -> None:
+    result = runner.invoke(app, ["analyze", TWO_LEVEL, "--json"])
+    data = json.loads(result.stdout)
+    assert data["stable"] and data["dominant_time_constant"] == pytest.approx(0.5)
+    plot = tmp_path / "locus.png"
+    result = runner.invoke(app, ["analyze", TWO_LEVEL, "--locus",
+                                 "levels.velocity.defaults.kp=0.5:8:16", "--plot", str(plot)])
+    assert result.exit_code == 0 and plot.stat().st_size > 10_000
+
+
+def test_analyze_rejects_a_bad_locus() -> None:
+    result = runner.invoke(app, ["analyze", TWO_LEVEL, "--locus", "kp=1:2"])
+    assert result.exit_code == 2 and "PATH=A:B:N" in result.output
+
+
+def test_compare_unknown_topic_is_bad_input() -> None:
+    result = runner.invoke(app, ["compare", "pendulm"])
+    assert result.exit_code == 2 and "did you mean" in result.output
+
+
+def test_analyze_refuses_a_nonlinear_plant() -> None:
+    result = runner.invoke(app, ["analyze", str(CONFIGS / "pendulum.yaml")])
+    assert result.exit_code == 2 and "not a linear plant" in result.output
