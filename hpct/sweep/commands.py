@@ -1,0 +1,267 @@
+"""``hpct sweep`` and ``hpct results``.
+
+Exit codes of ``hpct sweep``: 0 every run of the sweep finished ok; 1 some run failed
+(diverged, raised, its worker died or timed out) or ``--fail-fast`` stopped the sweep;
+2 bad input (one-line message); 130 interrupted (finished runs stay stored).
+``hpct results`` exits 0 when it could show the sweep, 2 on bad input.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.console import Console
+
+from hpct.sweep.errors import SweepError
+
+OK, FAILED, BAD_INPUT, INTERRUPTED = 0, 1, 2, 130
+
+_out = Console()
+_err = Console(stderr=True)
+
+
+def _bad(message: str) -> typer.Exit:
+    _err.print(f"error: {message}", markup=False, highlight=False, soft_wrap=True)
+    return typer.Exit(BAD_INPUT)
+
+
+def _point_label(point: dict[str, Any]) -> str:
+    from hpct.sweep.axes import format_value
+
+    return ", ".join(f"{k}={format_value(v)}" for k, v in point.items())
+
+
+def sweep(
+    target: Annotated[
+        Path | None,
+        typer.Argument(help="experiment config, or a sweep file (config + axes + seeds)"),
+    ] = None,
+    file: Annotated[
+        Path | None, typer.Option("--file", "-f", help="sweep file (YAML: config, axes, ...)")
+    ] = None,
+    grid: Annotated[
+        list[str] | None,
+        typer.Option("--grid", "-g", help="axis PATH=1,2,3 | range(a,b,step) | "
+                     "linspace(a,b,n); repeatable (cross product)"),
+    ] = None,
+    random: Annotated[
+        list[str] | None,
+        typer.Option("--random", "-r", help="axis PATH=uniform(a,b) | loguniform(a,b) | "
+                     "normal(m,s) | randint(a,b); needs --samples"),
+    ] = None,
+    samples: Annotated[
+        int | None, typer.Option(help="points drawn for the random axes")
+    ] = None,
+    seeds: Annotated[
+        int | None, typer.Option(help="repeat each point with K seeds: config seed, +1, ...")
+    ] = None,
+    set_: Annotated[
+        list[str] | None,
+        typer.Option("--set", "-s", help="fixed override PATH=VALUE for every run"),
+    ] = None,
+    metric: Annotated[
+        list[str] | None,
+        typer.Option("--metric", "-m", help="metric to summarise (dotted); repeatable"),
+    ] = None,
+    store: Annotated[
+        Path | None, typer.Option(help="SQLite store (default runs/sweeps/NAME.sqlite)")
+    ] = None,
+    executor: Annotated[str, typer.Option(help="local | ray")] = "local",
+    workers: Annotated[
+        int | None, typer.Option(help="parallel runs (default: CPU count)")
+    ] = None,
+    address: Annotated[
+        str | None, typer.Option(help="ray: address of an existing cluster (or 'auto')")
+    ] = None,
+    fail_fast: Annotated[
+        bool, typer.Option("--fail-fast", help="stop at the first failed run")
+    ] = False,
+    timeout: Annotated[
+        float | None, typer.Option(help="fail a run that takes longer (seconds)")
+    ] = None,
+    dry_run: Annotated[
+        bool, typer.Option("--dry-run", help="list the runs and what is already done; run none")
+    ] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
+) -> None:
+    """Run a parameter sweep; resumable (finished runs are kept and skipped)."""
+    from hpct.sweep import plan as plan_mod
+    from hpct.sweep.executors import make_executor
+    from hpct.sweep.runner import default_store, pending
+    from hpct.sweep.store import Store
+
+    try:
+        config: Path | None = target
+        if target is not None and plan_mod.is_sweep_file(target):
+            if file is not None:
+                raise SweepError("give the sweep file once (positionally or with --file)")
+            config, file = None, target
+        if config is None and file is None:
+            raise SweepError("give CONFIG, or a sweep file (positional or --file)")
+        if timeout is not None and timeout <= 0:
+            raise SweepError("--timeout must be positive")
+        sw = plan_mod.build(config, sweep_file=file, grid=grid, random=random,
+                            samples=samples, seeds=seeds, sets=set_, metrics=metric)
+        store_path = store or default_store(sw)
+        n_workers = workers if workers is not None else (
+            None if executor == "ray" and address else os.cpu_count() or 1)
+        ex = None if dry_run else make_executor(executor, n_workers, address=address,
+                                                timeout=timeout)
+        with Store(store_path) as st:
+            todo = pending(sw, st)
+    except SweepError as exc:
+        raise _bad(str(exc)) from None
+
+    n_seeds = len(sw.seeds)
+    _err.print(
+        f"sweep [bold]{sw.name}[/]: {len(sw.points)} points × {n_seeds} seed"
+        f"{'s' if n_seeds != 1 else ''} = {len(sw.runs)} runs; "
+        f"{len(sw.runs) - len(todo)} already done, {len(todo)} to run; store {store_path}",
+        highlight=False,
+    )
+    if dry_run:
+        todo_ids = {r.run_id for r in todo}
+        for r in sw.runs:
+            state = "todo" if r.run_id in todo_ids else "done"
+            _out.print(f"{r.run_id}  {state}  seed={r.seed}  {_point_label(r.point)}",
+                       markup=False, highlight=False)
+        raise typer.Exit(OK)
+    assert ex is not None
+    try:
+        report = _run_with_bar(sw, store_path, ex, fail_fast, quiet or not _err.is_terminal,
+                               len(todo))
+    except SweepError as exc:
+        raise _bad(str(exc)) from None
+    except KeyboardInterrupt:
+        _err.print("interrupted: finished runs are stored; run the same command to resume")
+        raise typer.Exit(INTERRUPTED) from None
+    code = _show(store_path, sw.sweep_id, list(sw.metrics))
+    if report.stopped:
+        _err.print("stopped by --fail-fast; run again to resume", highlight=False)
+    _err.print(f"ran {report.ran} ({report.ok} ok, {report.failed} failed), skipped "
+               f"{report.skipped}; hpct results {store_path}", highlight=False)
+    raise typer.Exit(FAILED if report.stopped or code else OK)
+
+
+def _run_with_bar(sw: Any, store_path: Path, ex: Any, fail_fast: bool, quiet: bool,
+                  todo: int) -> Any:
+    from hpct.sweep.runner import run_sweep
+
+    if quiet:
+        def plain(event: str, spec: Any, outcome: dict[str, Any] | None) -> None:
+            if event == "done" and outcome and outcome["status"] != "ok":
+                _err.print(f"failed: {_point_label(spec.point)} seed={spec.seed}: "
+                           f"{outcome.get('error')}", markup=False, highlight=False)
+
+        return run_sweep(sw, store_path, ex, fail_fast=fail_fast, listener=plain)
+
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    failed = 0
+    with Progress(TextColumn(f"[bold]{sw.name}"), BarColumn(), MofNCompleteColumn(),
+                  TextColumn("[red]{task.fields[failed]} failed"), TimeElapsedColumn(),
+                  TextColumn("ETA"), TimeRemainingColumn(), console=_err) as bar:
+        task = bar.add_task("sweep", total=todo, failed=0)
+
+        def listener(event: str, spec: Any, outcome: dict[str, Any] | None) -> None:
+            nonlocal failed
+            if event != "done" or outcome is None:
+                return
+            if outcome["status"] != "ok":
+                failed += 1
+                bar.console.print(f"[red]failed[/]: {_point_label(spec.point)} "
+                                  f"seed={spec.seed}: {outcome.get('error')}", highlight=False)
+            bar.update(task, advance=1, failed=failed)
+
+        return run_sweep(sw, store_path, ex, fail_fast=fail_fast, listener=listener)
+
+
+def _show(store_path: Path, sweep_id: str | None, metrics: list[str]) -> int:
+    """Print the summary table and failures; returns 1 if the sweep has failed runs."""
+    from hpct.sweep import summary
+    from hpct.sweep.store import Store
+
+    with Store(store_path, create=False) as st:
+        _, plan = st.plan(sweep_id)
+        rows = st.runs([r[0] for r in plan["runs"]])
+    metrics = metrics or list(plan.get("metrics") or []) or summary.default_metrics(rows)
+    summary.check_metrics(rows, metrics)
+    records = summary.summarise(plan, rows, metrics)
+    _out.print(summary.render(plan, records, metrics))
+    fails = summary.failures(plan, rows)
+    for point, seed, reason in fails:
+        _out.print(f"failed: {_point_label(point)} seed={seed}: {reason}", markup=False,
+                   highlight=False)
+    return FAILED if fails else OK
+
+
+def results(
+    store: Annotated[Path, typer.Argument(help="sweep store (.sqlite)")],
+    metric: Annotated[
+        list[str] | None,
+        typer.Option("--metric", "-m", help="metric to summarise (dotted); repeatable"),
+    ] = None,
+    export: Annotated[
+        Path | None, typer.Option(help="write every run to FILE.csv or FILE.parquet")
+    ] = None,
+    plot: Annotated[
+        str | None, typer.Option(help="draw METRIC against the sweep's axis (or two: heatmap)")
+    ] = None,
+    out: Annotated[Path | None, typer.Option(help="plot file (default STORE-METRIC.png)")]
+    = None,
+    x: Annotated[str | None, typer.Option("--x", help="plot: axis on x")] = None,
+    y: Annotated[str | None, typer.Option("--y", help="plot: axis on y (heatmap)")] = None,
+    sweep_id: Annotated[
+        str | None, typer.Option("--sweep", help="which sweep of the store (default: latest)")
+    ] = None,
+) -> None:
+    """Show a stored sweep's summary again; export its runs; plot a metric."""
+    from hpct.sweep import summary
+    from hpct.sweep.store import Store
+
+    try:
+        if export is not None:
+            summary.check_export(export)
+        if not plot and (out is not None or x is not None or y is not None):
+            raise SweepError("--out, --x and --y go with --plot METRIC")
+        with Store(store, create=False) as st:
+            _, plan = st.plan(sweep_id)
+            rows = st.runs([r[0] for r in plan["runs"]])
+        metrics = list(metric or []) or list(plan.get("metrics") or []) or \
+            summary.default_metrics(rows)
+        if plot and plot not in metrics:
+            metrics.append(plot)
+        summary.check_metrics(rows, metrics)
+        if plot:
+            summary.plot_axes(plan, x, y)
+        records = summary.summarise(plan, rows, metrics)
+        _out.print(summary.render(plan, records, metrics))
+        for point, seed, reason in summary.failures(plan, rows):
+            _out.print(f"failed: {_point_label(point)} seed={seed}: {reason}", markup=False,
+                       highlight=False)
+        if export is not None:
+            n = summary.export(plan, rows, export)
+            _err.print(f"wrote {n} runs to {export}", highlight=False)
+        if plot:
+            target = out or store.with_name(f"{store.stem}-{plot.replace('.', '_')}.png")
+            what = summary.plot(plan, records, plot, target, x=x, y=y)
+            _err.print(f"wrote {target}: {what}", highlight=False)
+    except SweepError as exc:
+        raise _bad(str(exc)) from None
+    raise typer.Exit(OK)
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``sweep`` and ``results`` to the hpct app."""
+    app.command(name="sweep")(sweep)
+    app.command(name="results")(results)

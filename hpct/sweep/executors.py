@@ -1,0 +1,399 @@
+"""Run sweep tasks: a supervised pool of spawned processes, or Ray.
+
+A task is a plain dict ``{run_id, config, overrides, seed, die}``; a worker runs
+``hpct.load(config, overrides=overrides, seed=seed).run()`` and returns an outcome dict
+``{run_id, status, run_status, metrics, wall_time, error, detail, worker}``. The parent
+process owns the store; workers never touch it.
+
+The local pool does not use ``concurrent.futures``: there, one dead worker breaks the whole
+pool. Here each worker is a spawned process with its own pipe, given one task at a time;
+the parent waits on every pipe and every process sentinel, so a worker killed by SIGKILL
+or a segfault fails only the run it held, and a fresh worker takes its place.
+
+Test hook: if the environment variable ``HPCT_SWEEP_TEST_DIE`` is set to ``PATH=VALUE``
+when a sweep starts, every run whose point has that value kills its own worker with the
+signal named by ``HPCT_SWEEP_TEST_SIGNAL`` (default ``KILL``; e.g. ``SEGV``) before it
+starts. The tests use it to check that a dying worker fails only its own run.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import signal
+import socket
+import time
+import traceback
+from collections import deque
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from typing import Any
+
+from hpct.sweep.errors import SweepError
+
+Task = dict[str, Any]
+Outcome = dict[str, Any]
+OnStart = Callable[[Task], None]
+OnDone = Callable[[Task, Outcome], bool]  # returns False to stop the sweep
+
+DIE_ENV = "HPCT_SWEEP_TEST_DIE"
+SIGNAL_ENV = "HPCT_SWEEP_TEST_SIGNAL"
+FAILED_RUN_STATUSES = ("diverged", "error")
+_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+# --------------------------------------------------------------------------- one run
+
+
+def run_task(task: Task) -> Outcome:
+    """Run one point in this process (a pool worker or a Ray worker)."""
+    die = task.get("die")
+    if die:
+        os.kill(os.getpid(), getattr(signal, f"SIG{die}"))
+        time.sleep(10.0)  # the signal is delivered before this returns
+    worker = f"{socket.gethostname()}:{os.getpid()}"
+    t0 = time.perf_counter()
+    try:
+        import hpct
+
+        experiment = hpct.load(task["config"], overrides=list(task["overrides"]),
+                               seed=task["seed"])
+        result = experiment.run()
+        metrics = _plain(dict(result.metrics))
+        run_status = str(getattr(result, "status", metrics.get("status", "ok")))
+    except Exception as exc:  # a raising run fails that run only
+        return {
+            "run_id": task["run_id"], "status": "failed", "run_status": "error",
+            "metrics": None, "wall_time": time.perf_counter() - t0,
+            "error": f"{type(exc).__name__}: {_first_line(exc)}",
+            "detail": traceback.format_exc(), "worker": worker,
+        }
+    wall = time.perf_counter() - t0
+    failed = run_status in FAILED_RUN_STATUSES
+    error = None
+    if failed:
+        reason = metrics.get("reason") or metrics.get("error") or ""
+        at = metrics.get("sim_time")
+        error = f"{run_status}" + (f" at t={at:.4g} s" if isinstance(at, int | float) else "")
+        error += f": {reason}" if reason else ""
+    return {
+        "run_id": task["run_id"], "status": "failed" if failed else "ok",
+        "run_status": run_status, "metrics": metrics, "wall_time": wall, "error": error,
+        "detail": None, "worker": worker,
+    }
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip()
+    return text.splitlines()[0] if text else "(no message)"
+
+
+def _plain(obj: Any) -> Any:
+    """Metrics as plain JSON types (numpy scalars and arrays converted)."""
+    if isinstance(obj, dict):
+        return {str(k): _plain(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_plain(v) for v in obj]
+    if hasattr(obj, "tolist"):
+        return obj.tolist()
+    return obj
+
+
+def died_outcome(task: Task, run_status: str, error: str, worker: str | None) -> Outcome:
+    return {
+        "run_id": task["run_id"], "status": "failed", "run_status": run_status,
+        "metrics": None, "wall_time": None, "error": error, "detail": None, "worker": worker,
+    }
+
+
+def exit_reason(code: int | None) -> str:
+    """'worker killed by SIGKILL' / 'worker exited with code 3'."""
+    if code is None:
+        return "worker vanished"
+    if code < 0:
+        try:
+            return f"worker killed by {signal.Signals(-code).name}"
+        except ValueError:
+            return f"worker killed by signal {-code}"
+    return f"worker exited with code {code}"
+
+
+def die_hook(point: dict[str, Any]) -> str | None:
+    """The signal name a task must kill its worker with (test hook), or None."""
+    spec = os.environ.get(DIE_ENV)
+    if not spec:
+        return None
+    from hpct.sweep.axes import format_value
+
+    path, _, value = spec.partition("=")
+    if path.strip() in point and format_value(point[path.strip()]) == value.strip():
+        name = os.environ.get(SIGNAL_ENV, "KILL").upper().removeprefix("SIG")
+        if not hasattr(signal, f"SIG{name}"):
+            raise SweepError(f"{SIGNAL_ENV}={name}: unknown signal")
+        return name
+    return None
+
+
+# --------------------------------------------------------------------------- local pool
+
+
+def _worker_main(conn: Any) -> None:
+    """Worker process: run tasks from the pipe until told to stop or the parent goes."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides on Ctrl-C
+    _die_with_parent()
+    while True:
+        try:
+            task = conn.recv()
+        except (EOFError, OSError):
+            return
+        if task is None:
+            return
+        outcome = run_task(task)
+        try:
+            conn.send(outcome)
+        except (BrokenPipeError, OSError):
+            return
+
+
+def _die_with_parent() -> None:
+    """On Linux, ask the kernel to SIGKILL this worker if the sweep process dies."""
+    with contextlib.suppress(Exception):
+        import ctypes
+
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+        if os.getppid() == 1:  # parent already gone
+            os._exit(0)
+
+
+@contextlib.contextmanager
+def _single_threaded_env() -> Iterator[None]:
+    """Children inherit the environment at start: cap numeric libraries at one thread."""
+    saved = {k: os.environ.get(k) for k in _THREAD_VARS}
+    for k in _THREAD_VARS:
+        os.environ.setdefault(k, "1")
+    try:
+        yield
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+@dataclass(eq=False)
+class _Worker:
+    proc: Any
+    conn: Any
+    task: Task | None = None
+    started: float = 0.0
+    name: str = field(default="")
+
+
+class LocalExecutor:
+    """``workers`` spawned processes, supervised; see the module docstring."""
+
+    def __init__(self, workers: int = 1, *, timeout: float | None = None) -> None:
+        if workers < 1:
+            raise SweepError(f"--workers must be >= 1, got {workers}")
+        self.workers = workers
+        self.timeout = timeout
+        import multiprocessing
+
+        self.ctx = multiprocessing.get_context("spawn")
+
+    def _spawn(self) -> _Worker:
+        parent, child = self.ctx.Pipe(duplex=True)
+        proc = self.ctx.Process(target=_worker_main, args=(child,), daemon=True,
+                                name="hpct-sweep-worker")
+        with _single_threaded_env():
+            proc.start()
+        child.close()
+        return _Worker(proc, parent, name=f"{socket.gethostname()}:{proc.pid}")
+
+    def run(self, tasks: list[Task], on_start: OnStart, on_done: OnDone) -> bool:
+        """Run every task; returns False if ``on_done`` asked to stop early."""
+        from multiprocessing.connection import wait
+
+        pending = deque(tasks)
+        idle: list[_Worker] = []
+        busy: list[_Worker] = []
+        alive: list[_Worker] = []
+        go_on = True
+        try:
+            while go_on and (pending or busy):
+                while pending and (idle or len(alive) < self.workers):
+                    w = idle.pop() if idle else self._spawn()
+                    if w not in alive:
+                        alive.append(w)
+                    task = pending.popleft()
+                    try:
+                        w.conn.send(task)
+                    except (BrokenPipeError, OSError):
+                        self._discard(w, alive)
+                        pending.appendleft(task)
+                        continue
+                    w.task, w.started = task, time.time()
+                    busy.append(w)
+                    on_start(task)
+                waitables = [w.conn for w in busy] + [w.proc.sentinel for w in busy]
+                ready = set(wait(waitables, timeout=self._wait_timeout(busy)))
+                for w in list(busy):
+                    outcome = self._collect(w, ready)
+                    if outcome is None:
+                        continue
+                    task, w.task = w.task, None
+                    busy.remove(w)
+                    if w.proc.is_alive() and outcome["run_status"] not in ("died", "timeout"):
+                        idle.append(w)
+                    else:
+                        self._discard(w, alive)
+                    assert task is not None
+                    if not on_done(task, outcome):
+                        go_on = False
+        finally:
+            for w in alive:
+                if w.task is not None or not go_on:
+                    w.proc.kill()
+                else:
+                    with contextlib.suppress(BrokenPipeError, OSError):
+                        w.conn.send(None)
+            for w in alive:
+                w.proc.join(timeout=5.0)
+                if w.proc.is_alive():
+                    w.proc.kill()
+                    w.proc.join()
+                w.conn.close()
+        return go_on
+
+    def _wait_timeout(self, busy: list[_Worker]) -> float:
+        if not self.timeout or not busy:
+            return 1.0
+        left = min(w.started + self.timeout - time.time() for w in busy)
+        return max(0.01, min(1.0, left))
+
+    def _collect(self, w: _Worker, ready: set[Any]) -> Outcome | None:
+        """The outcome of ``w``'s task if it finished, died or timed out; else None."""
+        assert w.task is not None
+        if w.conn in ready or w.proc.sentinel in ready:
+            try:
+                if w.conn.poll():
+                    return w.conn.recv()
+            except (EOFError, OSError):
+                pass
+            w.proc.join(timeout=5.0)
+            if w.proc.is_alive():  # pipe closed but process still there: stop it
+                w.proc.kill()
+                w.proc.join()
+            return died_outcome(w.task, "died", exit_reason(w.proc.exitcode), w.name)
+        if self.timeout and time.time() - w.started > self.timeout:
+            w.proc.kill()
+            w.proc.join()
+            return died_outcome(w.task, "timeout", f"timed out after {self.timeout:g} s",
+                                w.name)
+        return None
+
+    @staticmethod
+    def _discard(w: _Worker, alive: list[_Worker]) -> None:
+        if w.proc.is_alive():
+            w.proc.kill()
+        w.proc.join()
+        w.conn.close()
+        if w in alive:
+            alive.remove(w)
+
+
+# --------------------------------------------------------------------------- ray
+
+
+class RayExecutor:
+    """Tasks as Ray remote calls (no retries), at most ``workers`` in flight.
+
+    With ``address`` it joins that cluster (``auto`` finds a local one); otherwise it
+    starts a private local Ray with ``workers`` CPUs and shuts it down afterwards.
+    """
+
+    def __init__(self, workers: int | None = None, *, address: str | None = None,
+                 timeout: float | None = None) -> None:
+        try:
+            import ray  # noqa: F401
+        except ImportError:
+            raise SweepError(
+                "the ray executor needs Ray: install the extra, pip install 'hpct[ray]'"
+            ) from None
+        if workers is not None and workers < 1:
+            raise SweepError(f"--workers must be >= 1, got {workers}")
+        self.workers = workers
+        self.address = address
+        self.timeout = timeout
+
+    def run(self, tasks: list[Task], on_start: OnStart, on_done: OnDone) -> bool:
+        import ray
+
+        started_here = not ray.is_initialized()
+        if started_here:
+            kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False,
+                                      "logging_level": "ERROR"}
+            if self.address:
+                kwargs["address"] = self.address
+            else:
+                kwargs["num_cpus"] = self.workers or os.cpu_count() or 1
+            try:
+                ray.init(**kwargs)
+            except Exception as exc:
+                raise SweepError(f"cannot start or reach Ray: {_first_line(exc)}") from None
+        try:
+            limit = self.workers or max(1, int(ray.cluster_resources().get("CPU", 1)))
+            remote = ray.remote(num_cpus=1, max_retries=0)(run_task)
+            pending = deque(tasks)
+            inflight: dict[Any, tuple[Task, float]] = {}
+            go_on = True
+            while go_on and (pending or inflight):
+                while pending and len(inflight) < limit:
+                    task = pending.popleft()
+                    inflight[remote.remote(task)] = (task, time.time())
+                    on_start(task)
+                ready, _ = ray.wait(list(inflight), num_returns=1, timeout=0.5)
+                done: list[tuple[Task, Outcome]] = []
+                for ref in ready:
+                    task, _t0 = inflight.pop(ref)
+                    done.append((task, self._get(ray, ref, task)))
+                if self.timeout:
+                    now = time.time()
+                    for ref, (task, t0) in list(inflight.items()):
+                        if now - t0 > self.timeout:
+                            ray.cancel(ref, force=True)
+                            del inflight[ref]
+                            done.append((task, died_outcome(
+                                task, "timeout", f"timed out after {self.timeout:g} s", None)))
+                for task, outcome in done:
+                    if go_on and not on_done(task, outcome):
+                        go_on = False
+            for ref in inflight:
+                ray.cancel(ref, force=True)
+            return go_on
+        finally:
+            if started_here:
+                ray.shutdown()
+
+    @staticmethod
+    def _get(ray: Any, ref: Any, task: Task) -> Outcome:
+        try:
+            return ray.get(ref)
+        except ray.exceptions.WorkerCrashedError as exc:
+            return died_outcome(task, "died", f"ray worker died: {_first_line(exc)}", None)
+        except ray.exceptions.RayError as exc:
+            return died_outcome(task, "died", f"ray: {type(exc).__name__}: {_first_line(exc)}",
+                                None)
+
+
+def make_executor(kind: str, workers: int | None, *, address: str | None = None,
+                  timeout: float | None = None) -> LocalExecutor | RayExecutor:
+    if kind == "local":
+        if address:
+            raise SweepError("--address is only for --executor ray")
+        return LocalExecutor(workers or 1, timeout=timeout)
+    if kind == "ray":
+        return RayExecutor(workers, address=address, timeout=timeout)
+    raise SweepError(f"unknown executor {kind!r} (use local or ray)")

@@ -1,0 +1,227 @@
+"""SQLite store of a sweep: one row per run, committed the moment the run finishes.
+
+Tables: ``sweeps`` (one row per sweep definition: its plan as JSON) and ``runs`` (one row
+per run, keyed by the run id — a hash of the config content, fixed overrides, point and
+seed — so a run is found again by any sweep that contains it). The database uses WAL
+journaling, so a reader (``hpct results``, a test) can watch a sweep while it runs and a
+SIGKILL of the sweep loses at most the runs still in flight.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sqlite3
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from hpct.sweep.errors import SweepError
+
+SCHEMA_VERSION = "1"
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS sweeps (
+    sweep_id TEXT PRIMARY KEY,
+    created REAL NOT NULL,
+    updated REAL NOT NULL,
+    plan TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS runs (
+    run_id TEXT PRIMARY KEY,
+    sweep_id TEXT NOT NULL,
+    point_index INTEGER NOT NULL,
+    seed_index INTEGER NOT NULL,
+    point TEXT NOT NULL,
+    seed INTEGER NOT NULL,
+    status TEXT NOT NULL,
+    run_status TEXT,
+    metrics TEXT,
+    wall_time REAL,
+    error TEXT,
+    detail TEXT,
+    worker TEXT,
+    started REAL,
+    finished REAL,
+    attempts INTEGER NOT NULL DEFAULT 0
+);
+"""
+
+
+@dataclass(frozen=True)
+class RunRow:
+    """One run as stored. ``status`` is ``ok`` or ``failed``; ``run_status`` is the run's
+    own status (``ok``, ``diverged``) or how it failed (``error``, ``died``, ``timeout``)."""
+
+    run_id: str
+    sweep_id: str
+    point_index: int
+    seed_index: int
+    point: dict[str, Any]
+    seed: int
+    status: str
+    run_status: str | None
+    metrics: dict[str, Any] | None
+    wall_time: float | None
+    error: str | None
+    detail: str | None
+    worker: str | None
+    started: float | None
+    finished: float | None
+    attempts: int
+
+
+def _json_default(obj: Any) -> Any:
+    if hasattr(obj, "tolist"):
+        return obj.tolist()
+    if hasattr(obj, "item"):
+        return obj.item()
+    return str(obj)
+
+
+def dumps(obj: Any) -> str:
+    """Compact JSON; numpy values become plain numbers, NaN stays NaN."""
+    return json.dumps(obj, default=_json_default, separators=(",", ":"))
+
+
+class Store:
+    """A sweep database; use as a context manager or call :meth:`close`."""
+
+    def __init__(self, path: str | Path, *, create: bool = True) -> None:
+        self.path = Path(path)
+        if not create and not self.path.is_file():
+            raise SweepError(f"no sweep store at {self.path}")
+        if create:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            self.db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
+            self.db.execute("PRAGMA journal_mode=WAL")
+            self.db.execute("PRAGMA synchronous=FULL")
+            if create:
+                self.db.executescript(_SCHEMA)
+                self.db.execute(
+                    "INSERT OR IGNORE INTO meta VALUES ('schema', ?)", (SCHEMA_VERSION,)
+                )
+            version = self.db.execute("SELECT value FROM meta WHERE key='schema'").fetchone()
+        except sqlite3.DatabaseError as exc:
+            raise SweepError(f"{self.path} is not a sweep store ({exc})") from None
+        if version is None or version[0] != SCHEMA_VERSION:
+            raise SweepError(f"{self.path}: unsupported store schema {version}")
+
+    def __enter__(self) -> Store:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        self.db.close()
+
+    # ------------------------------------------------------------------ sweeps
+
+    def save_plan(self, sweep_id: str, plan: dict[str, Any]) -> None:
+        now = time.time()
+        self.db.execute(
+            "INSERT INTO sweeps VALUES (?, ?, ?, ?) ON CONFLICT(sweep_id) DO UPDATE SET "
+            "updated=excluded.updated, plan=excluded.plan",
+            (sweep_id, now, now, dumps(plan)),
+        )
+
+    def plan(self, sweep_id: str | None = None) -> tuple[str, dict[str, Any]]:
+        """The given sweep's plan, or the most recently started one."""
+        if sweep_id is None:
+            row = self.db.execute(
+                "SELECT sweep_id, plan FROM sweeps ORDER BY updated DESC LIMIT 1"
+            ).fetchone()
+        else:
+            row = self.db.execute(
+                "SELECT sweep_id, plan FROM sweeps WHERE sweep_id LIKE ? || '%'", (sweep_id,)
+            ).fetchone()
+        if row is None:
+            what = f"sweep {sweep_id!r}" if sweep_id else "no sweep"
+            raise SweepError(f"{self.path}: {what} recorded")
+        return row[0], json.loads(row[1])
+
+    def sweeps(self) -> list[tuple[str, float, float, dict[str, Any]]]:
+        rows = self.db.execute(
+            "SELECT sweep_id, created, updated, plan FROM sweeps ORDER BY updated"
+        ).fetchall()
+        return [(r[0], r[1], r[2], json.loads(r[3])) for r in rows]
+
+    # ------------------------------------------------------------------ runs
+
+    def finished_ok(self, run_ids: list[str]) -> set[str]:
+        """Those of ``run_ids`` that already finished with status ok."""
+        return {r.run_id for r in self.runs(run_ids) if r.status == "ok"}
+
+    def record(
+        self,
+        *,
+        run_id: str,
+        sweep_id: str,
+        point_index: int,
+        seed_index: int,
+        point: dict[str, Any],
+        seed: int,
+        status: str,
+        run_status: str | None,
+        metrics: dict[str, Any] | None,
+        wall_time: float | None,
+        error: str | None,
+        detail: str | None,
+        worker: str | None,
+        started: float | None,
+    ) -> None:
+        """Insert or replace one finished run and commit it at once."""
+        self.db.execute(
+            "INSERT INTO runs (run_id, sweep_id, point_index, seed_index, point, seed, status,"
+            " run_status, metrics, wall_time, error, detail, worker, started, finished,"
+            " attempts) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,1)"
+            " ON CONFLICT(run_id) DO UPDATE SET sweep_id=excluded.sweep_id,"
+            " point_index=excluded.point_index, seed_index=excluded.seed_index,"
+            " point=excluded.point, seed=excluded.seed, status=excluded.status,"
+            " run_status=excluded.run_status, metrics=excluded.metrics,"
+            " wall_time=excluded.wall_time, error=excluded.error, detail=excluded.detail,"
+            " worker=excluded.worker, started=excluded.started, finished=excluded.finished,"
+            " attempts=runs.attempts + 1",
+            (
+                run_id, sweep_id, point_index, seed_index, dumps(point), seed, status,
+                run_status, None if metrics is None else dumps(metrics),
+                None if wall_time is None or not math.isfinite(wall_time) else wall_time,
+                error, detail, worker, started, time.time(),
+            ),
+        )
+
+    def runs(self, run_ids: list[str] | None = None) -> list[RunRow]:
+        """Stored runs (all, or those of ``run_ids`` that exist), in storage order."""
+        cols = (
+            "run_id, sweep_id, point_index, seed_index, point, seed, status, run_status,"
+            " metrics, wall_time, error, detail, worker, started, finished, attempts"
+        )
+        if run_ids is None:
+            rows = self.db.execute(f"SELECT {cols} FROM runs ORDER BY rowid").fetchall()
+        else:
+            rows = []
+            for chunk in _chunks(run_ids, 500):
+                marks = ",".join("?" * len(chunk))
+                rows += self.db.execute(
+                    f"SELECT {cols} FROM runs WHERE run_id IN ({marks})", chunk
+                ).fetchall()
+        return [_row(r) for r in rows]
+
+
+def _row(r: tuple[Any, ...]) -> RunRow:
+    return RunRow(
+        run_id=r[0], sweep_id=r[1], point_index=r[2], seed_index=r[3],
+        point=json.loads(r[4]), seed=r[5], status=r[6], run_status=r[7],
+        metrics=None if r[8] is None else json.loads(r[8]), wall_time=r[9], error=r[10],
+        detail=r[11], worker=r[12], started=r[13], finished=r[14], attempts=r[15],
+    )
+
+
+def _chunks(items: list[str], size: int) -> Iterator[list[str]]:
+    for i in range(0, len(items), size):
+        yield items[i : i + size]
