@@ -13,6 +13,7 @@ from rich.console import Console
 from rich.table import Table
 
 from hpct import __version__
+from hpct.backends.base import PlantError
 from hpct.config.errors import ConfigError
 
 app = typer.Typer(
@@ -73,6 +74,10 @@ def run(
     plot: Annotated[bool, typer.Option("--plot", help="write the plot (to --out or cwd)")] = False,
     gui: Annotated[bool, typer.Option("--gui", help="open the engine's window if it has one")]
     = False,
+    video: Annotated[
+        Path | None, typer.Option("--video", help="write an animated GIF of the run")
+    ] = None,
+    fps: Annotated[float, typer.Option(help="frames per second of --video", min=1)] = 20.0,
 ) -> None:
     """Run one experiment; exit 1 if it diverged or an `expect:` claim failed."""
     from hpct.experiment import load
@@ -81,7 +86,15 @@ def run(
         experiment = load(config, overrides=set_ or [], seed=seed, gui=gui)
     except ConfigError as exc:
         raise report(exc) from None
-    result = _run_with_progress(experiment, quiet=as_json)
+    recorder = None
+    if video is not None:
+        from hpct.viz.video import GifRecorder
+
+        recorder = GifRecorder(video, fps, experiment.resolved.control_dt)
+    try:
+        result = _run_with_progress(experiment, quiet=as_json, video=recorder)
+    except PlantError as exc:
+        raise bad_input(f"{config}: {exc}") from None
     if out_dir is not None or plot:
         _write_outputs(result, out_dir or Path("."), trace=out_dir is not None,
                        plot=plot or out_dir is not None)
@@ -92,16 +105,16 @@ def run(
     raise typer.Exit(OK if result.passed else FAILED)
 
 
-def _run_with_progress(experiment: Any, quiet: bool) -> Any:
+def _run_with_progress(experiment: Any, quiet: bool, video: Any = None) -> Any:
     if quiet or not err.is_terminal:
-        return experiment.run()
+        return experiment.run(video=video)
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     with Progress(TextColumn(f"[bold]{experiment.name}"), BarColumn(),
                   TextColumn("{task.completed:.1f}/{task.total:.1f} s sim"),
                   TimeRemainingColumn(), console=err, transient=True) as bar:
         task = bar.add_task("run", total=experiment.model.timing.duration)
-        return experiment.run(lambda t, _: bar.update(task, completed=t))
+        return experiment.run(lambda t, _: bar.update(task, completed=t), video=video)
 
 
 def _write_outputs(result: Any, directory: Path, trace: bool, plot: bool) -> None:

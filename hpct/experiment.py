@@ -184,11 +184,13 @@ class Experiment:
         events.sort(key=lambda e: (e[0], e[1]))
         return [(int(np.ceil(when / dt - 1e-9)), ev) for when, _, ev in events]
 
-    def run(self, progress: Progress | None = None) -> Result:
+    def run(self, progress: Progress | None = None, video: Any = None) -> Result:
+        """Simulate the whole duration. ``video``: an object with ``every`` (ticks),
+        ``add(frame)`` and ``close()`` (see :class:`hpct.viz.video.GifRecorder`)."""
         r = self.resolved
         streams = Streams.from_seed(self.seed)
         started = wallclock.perf_counter()
-        ticks = int(round(r.model.timing.duration / r.control_dt))
+        ticks = round(r.model.timing.duration / r.control_dt)
         rollout = Rollout.allocate(ticks, r.control_dt,
                                    [(lv.name, lv.names) for lv in r.levels], self.actuators)
         own = self.reference_table(rollout.time)
@@ -199,7 +201,7 @@ class Experiment:
             plant.reset(streams.plant)
             hierarchy = self.build_hierarchy(plant, streams.noise)
             status, reason, done = self._loop(plant, hierarchy, rollout, own, schedule,
-                                              ticks, progress)
+                                              ticks, progress, video)
             plant_metrics = plant.metrics()
         finally:
             plant.close()
@@ -210,7 +212,7 @@ class Experiment:
 
     def _loop(self, plant: Plant, hierarchy: Hierarchy, rollout: Rollout, own: np.ndarray,
               schedule: list[tuple[int, Disturbance]], ticks: int,
-              progress: Progress | None) -> tuple[str, str | None, int]:
+              progress: Progress | None, video: Any) -> tuple[str, str | None, int]:
         substeps = self.resolved.substeps
         duration = self.resolved.model.timing.duration
         base, actuators = self.base_signals, tuple(self.actuators)
@@ -236,8 +238,13 @@ class Experiment:
                 rollout.command[k] = command
                 if progress is not None and k % report_every == 0:
                     progress(k * self.resolved.control_dt, duration)
+                if video is not None and k % video.every == 0:
+                    video.add(plant.render())
         except PlantDiverged as exc:
             return "diverged", str(exc), k
+        finally:
+            if video is not None:
+                video.close()
         if progress is not None:
             progress(duration, duration)
         return "ok", None, ticks

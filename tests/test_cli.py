@@ -113,3 +113,25 @@ def test_compare_unknown_topic_is_bad_input() -> None:
 def test_analyze_refuses_a_nonlinear_plant() -> None:
     result = runner.invoke(app, ["analyze", str(CONFIGS / "pendulum.yaml")])
     assert result.exit_code == 2 and "not a linear plant" in result.output
+
+
+def test_video_writes_a_gif(tmp_path: Path) -> None:
+    from PIL import Image
+
+    gif = tmp_path / "run.gif"
+    result = runner.invoke(app, ["run", str(CONFIGS / "pendulum.yaml"), "--video", str(gif),
+                                 "--fps", "10", "--set", "timing.duration=1.0", "--set",
+                                 "disturbances=[]", "--set", "expect=[]", "--set",
+                                 "plant.params.initial_angle_deg=10"])
+    assert result.exit_code == 0, result.output
+    image = Image.open(gif)
+    durations = []
+    for i in range(image.n_frames):  # identical neighbours are merged, durations summed
+        image.seek(i)
+        durations.append(image.info["duration"])
+    assert image.n_frames > 5 and sum(durations) == 1000  # 10 frames of 100 ms, real time
+
+
+def test_video_of_a_plant_that_cannot_render_is_bad_input(tmp_path: Path) -> None:
+    result = runner.invoke(app, ["run", TWO_LEVEL, "--video", str(tmp_path / "x.gif")])
+    assert result.exit_code == 2 and "cannot render" in result.output
