@@ -22,6 +22,7 @@ _ENTRIES: dict[str, dict[str, str]] = {
         "arm": "hpct.backends.pymunk_arm:SPEC",
         "cartpole": "hpct.backends.pymunk_cartpole:CARTPOLE",
     },
+    "pybullet": {"legged": "hpct.backends.pybullet_legged:SPEC"},
 }
 
 

@@ -1,0 +1,574 @@
+"""The legged robot on pybullet (plant ``pybullet:legged``).
+
+A box body carried by N legs (N even, 4 to 12), each with shoulder yaw, shoulder pitch and
+knee joints driven by torque. Geometry, leg numbering and joint sign conventions are in
+:mod:`hpct.backends.pybullet_world`; the ground is built by
+:mod:`hpct.backends.pybullet_terrain`.
+
+Perceptions. ``body.height`` is the height of the body's origin above the ground directly
+below it (a sensed quantity, not kinematic). The other five body perceptions come from
+forward kinematics of the joint angles of the legs that are still attached, in the body
+frame, never from world foot positions:
+
+* ``body.pitch`` / ``body.roll``: attitude of the body relative to the least-squares plane
+  through the feet; pitch is a right-handed turn about the body's y axis (nose down
+  positive), roll about its x axis (left side up positive).
+* ``body.yaw``: heading of the body relative to the footprint, where the footprint's
+  heading is the 2D rotation that best fits the nominal stance footprint onto the current
+  feet (Kabsch); counter-clockwise positive.
+* ``body.surge`` / ``body.sway``: forward / leftward offset of the body's origin from the
+  footprint centre (the centroid of the attached feet), in footprint axes. When a leg is
+  removed the centroid moves toward the remaining feet, so holding surge and sway at zero
+  carries the body over its new support polygon.
+
+Joint signals ``leg<i>.<yaw|pitch|knee>.angle`` and ``.rate``; actuators
+``leg<i>.<joint>.torque`` (N m, clipped to the joint's torque limit).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+from collections.abc import Sequence
+from typing import Any, ClassVar, Literal
+
+import numpy as np
+from pydantic import Field, field_validator, model_validator
+
+from hpct.backends.base import (
+    Disturbance,
+    Interface,
+    Plant,
+    PlantDiverged,
+    PlantError,
+    PlantParams,
+    PlantSpec,
+)
+from hpct.backends.pybullet_world import JOINTS, LegGeometry, feet, stance_for_height
+
+BODY = ("body.height", "body.pitch", "body.roll", "body.yaw", "body.surge", "body.sway")
+EXTRA = ("body.tilt", "body.x", "body.y", "body.z", "body.heading",
+         "body.vx", "body.vy", "body.vz")
+
+
+class LeggedParams(PlantParams):
+    legs: int = Field(4, ge=4, le=12, description="number of legs (even, 4 to 12)")
+    body_length: float = Field(0.5, gt=0, description="body length along x, m")
+    body_width: float = Field(0.3, gt=0, description="body width along y, m")
+    body_thickness: float = Field(0.08, gt=0, description="body thickness, m")
+    body_mass: float = Field(8.0, gt=0, description="body mass, kg")
+    hip_mass: float = Field(0.1, gt=0, description="mass of each shoulder (yaw) link, kg")
+    thigh_length: float = Field(0.16, gt=0, description="hip to knee, m")
+    thigh_mass: float = Field(0.5, gt=0, description="kg")
+    shin_length: float = Field(0.26, gt=0, description="knee to foot centre, m")
+    shin_mass: float = Field(0.3, gt=0, description="kg")
+    foot_radius: float = Field(0.02, gt=0, description="radius of the spherical foot, m")
+    foot_friction: float = Field(1.0, ge=0, description="lateral friction of the feet")
+    leg_span: float = Field(
+        1.0, gt=0, le=1.0, description="fraction of the body length the hips spread over"
+    )
+    yaw_limits: tuple[float, float] = Field((-0.8, 0.8), description="shoulder yaw range, rad")
+    pitch_limits: tuple[float, float] = Field(
+        (-1.3, 1.3), description="shoulder pitch range, rad (positive lifts the foot)"
+    )
+    knee_limits: tuple[float, float] = Field(
+        (-2.8, -0.3), description="knee range, rad (-pi/2 is a vertical shin)"
+    )
+    yaw_torque: float = Field(20.0, gt=0, description="shoulder yaw torque limit, N m")
+    pitch_torque: float = Field(40.0, gt=0, description="shoulder pitch torque limit, N m")
+    knee_torque: float = Field(30.0, gt=0, description="knee torque limit, N m")
+    joint_damping: float = Field(0.02, ge=0, description="passive joint damping, N m s/rad")
+    start_height: float = Field(
+        0.18, gt=0, description="initial crouch: body height with vertical shins, m"
+    )
+    target_height: float = Field(
+        0.30, gt=0, description="height the metrics compare against (set the height "
+        "controller's reference to the same value), m",
+    )
+    settle_time: float = Field(
+        2.0, ge=0, description="metrics after settling are taken from this time on, s"
+    )
+    start_yaw: float = Field(0.0, description="initial world heading, rad")
+    terrain: Literal["flat", "rough", "stairs"] = Field("flat", description="ground kind")
+    ground_friction: float = Field(1.0, ge=0, description="lateral friction of the ground")
+    rough_amplitude: float = Field(
+        0.04, ge=0, description="rough: heights uniform in [-a, a], m"
+    )
+    rough_cell: float = Field(0.15, gt=0, description="rough: heightfield grid spacing, m")
+    rough_size: float = Field(8.0, gt=0, description="rough: side of the square field, m")
+    stairs_start: float = Field(0.8, description="stairs: x of the first riser, m")
+    stairs_riser: float = Field(0.04, gt=0, description="stairs: step height, m")
+    stairs_tread: float = Field(0.3, gt=0, description="stairs: step depth, m")
+    stairs_count: int = Field(5, ge=1, description="stairs: number of steps")
+    stairs_width: float = Field(2.0, gt=0, description="stairs: width along y, m")
+    fall_tilt_deg: float = Field(45.0, gt=0, description="tilt counted as a fall, degrees")
+    solver_iterations: int = Field(50, ge=1, description="Bullet constraint solver iterations")
+
+    @field_validator("legs")
+    @classmethod
+    def _even(cls, v: int) -> int:
+        if v % 2:
+            raise ValueError(f"legs must be even (pairs), got {v}")
+        return v
+
+    @model_validator(mode="after")
+    def _ranges(self) -> LeggedParams:
+        for name in ("yaw_limits", "pitch_limits", "knee_limits"):
+            lo, hi = getattr(self, name)
+            if lo >= hi:
+                raise ValueError(f"{name} needs low < high, got {[lo, hi]}")
+        return self
+
+
+def geometry(p: LeggedParams) -> LegGeometry:
+    return LegGeometry(
+        legs=p.legs,
+        body_size=(p.body_length, p.body_width, p.body_thickness),
+        body_mass=p.body_mass,
+        hip_mass=p.hip_mass,
+        thigh_length=p.thigh_length,
+        thigh_mass=p.thigh_mass,
+        shin_length=p.shin_length,
+        shin_mass=p.shin_mass,
+        foot_radius=p.foot_radius,
+        leg_span=p.leg_span,
+        limits=(p.yaw_limits, p.pitch_limits, p.knee_limits),
+        torque_limits=(p.yaw_torque, p.pitch_torque, p.knee_torque),
+        joint_damping=p.joint_damping,
+    )
+
+
+def joint_names(legs: int) -> tuple[str, ...]:
+    return tuple(f"leg{i}.{j}" for i in range(legs) for j in JOINTS)
+
+
+def describe(p: LeggedParams) -> Interface:
+    joints = joint_names(p.legs)
+    per_joint = tuple(f"{j}.{part}" for j in joints for part in ("angle", "rate"))
+    return Interface(
+        signals=BODY + per_joint + EXTRA,
+        actuators=tuple(f"{j}.torque" for j in joints),
+        kinematics=BODY,
+        joints=joints,
+        joint_rates=tuple(f"{j}.rate" for j in joints),
+        disturbances={
+            "impulse": {"body": 3},
+            "velocity": {"body": 3, "body.angular": 3},
+            "force": {"body": 3},
+            "displace": {"body": 3},
+            "remove_leg": {f"leg{i}": 0 for i in range(p.legs)},
+        },
+        metrics=("fell", "fell_time", "max_tilt_deg", "max_rel_tilt_deg", "height_rms_error",
+                 "max_height_error", "min_height", "final_height", "legs_removed"),
+    )
+
+
+# --------------------------------------------------------------------------- kinematics
+
+
+class Kinematics:
+    """Forward kinematics of the body relative to its feet.
+
+    ``pose(q)`` gives (height proxy, pitch, roll, yaw, surge, sway) from the flat joint
+    angle sequence (yaw, pitch, knee per leg). The height proxy is the distance from the
+    body origin to the plane through the feet's contact points (used only for jacobians;
+    ``body.height`` itself is sensed). Plain Python floats: for 4 to 12 legs this beats
+    numpy's per-call overhead.
+    """
+
+    def __init__(self, geom: LegGeometry, nominal: np.ndarray) -> None:
+        self.geom = geom
+        hips = geom.hips()
+        self.hx, self.hy = hips[:, 0].tolist(), hips[:, 1].tolist()
+        self.side = geom.side().tolist()
+        self.l1, self.l2 = geom.thigh_length, geom.shin_length
+        self.radius = geom.foot_radius
+        self.nominal = nominal
+        self.set_present(np.ones(geom.legs, dtype=bool))
+
+    def set_present(self, present: np.ndarray) -> None:
+        self.legs = [int(i) for i in np.flatnonzero(present)]
+        p = self.nominal[self.legs]
+        pc = p - p.mean(axis=0)  # centred nominal footprint of the attached legs
+        self.px, self.py = pc[:, 0].tolist(), pc[:, 1].tolist()
+        self.inv_n = 1.0 / len(self.legs)
+
+    def feet(self, q: Sequence[float]) -> list[tuple[float, float, float]]:
+        """Foot-sphere centres (x, y, z) in the body frame of the attached legs."""
+        cos, sin, l1, l2 = math.cos, math.sin, self.l1, self.l2
+        out = []
+        for i in self.legs:
+            yaw, pitch, knee = q[3 * i], q[3 * i + 1], q[3 * i + 2]
+            a2 = pitch + knee
+            r = self.side[i] * (l1 * cos(pitch) + l2 * cos(a2))
+            out.append((self.hx[i] - r * sin(yaw), self.hy[i] + r * cos(yaw),
+                        l1 * sin(pitch) + l2 * sin(a2)))
+        return out
+
+    def pose(self, q: Sequence[float]) -> tuple[float, float, float, float, float, float]:
+        f = self.feet(q)
+        inv = self.inv_n
+        xm = sum(p[0] for p in f) * inv
+        ym = sum(p[1] for p in f) * inv
+        zm = sum(p[2] for p in f) * inv
+        sxx = sxy = sxz = syy = syz = h00 = h01 = h10 = h11 = 0.0
+        for (x, y, z), px, py in zip(f, self.px, self.py, strict=True):
+            x -= xm
+            y -= ym
+            z -= zm
+            sxx += x * x
+            sxy += x * y
+            sxz += x * z
+            syy += y * y
+            syz += y * z
+            h00 += x * px
+            h01 += x * py
+            h10 += y * px
+            h11 += y * py
+        # plane z = a + b x + c y through the feet, least squares
+        det = sxx * syy - sxy * sxy
+        b = (syy * sxz - sxy * syz) / det
+        c = (sxx * syz - sxy * sxz) / det
+        a = zm - b * xm - c * ym
+        height = -a / math.sqrt(1.0 + b * b + c * c) + self.radius
+        pitch = math.atan2(b, math.sqrt(1.0 + c * c))
+        roll = math.atan2(-c, 1.0)
+        # heading: the rotation best fitting the nominal footprint onto the feet (Kabsch)
+        psi = math.atan2(h10 - h01, h00 + h11)
+        cs, sn = math.cos(psi), math.sin(psi)
+        # body origin relative to the centroid of the feet, in footprint axes
+        surge = -(cs * xm + sn * ym)
+        sway = -(-sn * xm + cs * ym)
+        return height, pitch, roll, -psi, surge, sway
+
+
+def body_pose(geom: LegGeometry, angles: np.ndarray, present: np.ndarray,
+              nominal: np.ndarray) -> np.ndarray:
+    """Convenience wrapper: the six body perceptions from ``(legs, 3)`` joint angles."""
+    kin = Kinematics(geom, nominal)
+    kin.set_present(present)
+    return np.array(kin.pose(np.asarray(angles, dtype=float).ravel().tolist()))
+
+
+# --------------------------------------------------------------------------- plant
+
+
+class LeggedPlant(Plant):
+    """Rebuilt from scratch on every reset; one BulletClient per plant."""
+
+    spec: ClassVar[PlantSpec]
+
+    def __init__(self, params: Any, physics_dt: float, *, gui: bool = False) -> None:
+        super().__init__(params, physics_dt, gui=gui)
+        p: LeggedParams = params
+        self.geom = geometry(p)
+        n = p.legs
+        self.n_joints = 3 * n
+        self.client: Any = None
+        # layout of the full signal vector: BODY, angles, rates, EXTRA
+        layout = (list(BODY) + [f"{j}.angle" for j in joint_names(n)]
+                  + [f"{j}.rate" for j in joint_names(n)] + list(EXTRA))
+        self._slot = {name: i for i, name in enumerate(layout)}
+        self._act = {f"{j}.torque": i for i, j in enumerate(joint_names(n))}
+        self._rows: dict[tuple[str, ...], np.ndarray] = {}
+        self._cols: dict[tuple[str, ...], np.ndarray] = {}
+        self.torque_limit = np.tile(np.array(self.geom.torque_limits), n)
+        pitch0, knee0 = stance_for_height(self.geom, p.target_height)
+        stance = np.tile([0.0, pitch0, knee0], (n, 1))
+        self.nominal = feet(self.geom, stance)[:, :2].copy()
+        self.kin = Kinematics(self.geom, self.nominal)
+        self.jids = list(range(self.n_joints))
+        # below this clearance of the body's lowest corner, ask Bullet about contacts
+        self._contact_margin = 0.01 + {
+            "flat": 0.0, "rough": 2.0 * p.rough_amplitude, "stairs": 3.0 * p.stairs_riser
+        }[p.terrain]
+        half = (0.5 * p.body_length, 0.5 * p.body_width, 0.5 * p.body_thickness)
+        self._half = half
+
+    # ------------------------------------------------------------------ world
+
+    def reset(self, seed: int) -> None:
+        import pybullet
+
+        from hpct.backends.pybullet_terrain import Terrain, TerrainSpec
+        from hpct.backends.pybullet_world import connect, load_robot
+
+        self.close()
+        p: LeggedParams = self.params
+        self.time = 0.0
+        self.client = c = connect(self.gui)
+        self._cid = cid = c._client
+        c.setGravity(0, 0, -9.81)
+        c.setPhysicsEngineParameter(fixedTimeStep=self.physics_dt,
+                                    numSolverIterations=p.solver_iterations)
+        spec = TerrainSpec(
+            kind=p.terrain, friction=p.ground_friction, rough_amplitude=p.rough_amplitude,
+            rough_cell=p.rough_cell, rough_size=p.rough_size, stairs_start=p.stairs_start,
+            stairs_riser=p.stairs_riser, stairs_tread=p.stairs_tread,
+            stairs_count=p.stairs_count, stairs_width=p.stairs_width,
+        )
+        self.terrain = Terrain(c, spec, np.random.default_rng(seed))
+        pitch0, knee0 = stance_for_height(self.geom, p.start_height)
+        start = np.tile([0.0, pitch0, knee0], (p.legs, 1))
+        f = feet(self.geom, start)
+        cy, sy = math.cos(p.start_yaw), math.sin(p.start_yaw)
+        world_xy = np.stack([cy * f[:, 0] - sy * f[:, 1], sy * f[:, 0] + cy * f[:, 1]], 1)
+        ground = self.terrain.max_height_near(world_xy)
+        # hip height above the contact point of the feet, plus a hair of clearance
+        z0 = ground - float(f[:, 2].min()) + p.foot_radius + 0.002
+        self.robot = r = load_robot(c, self.geom, (0.0, 0.0, z0), p.start_yaw)
+        if c.getNumJoints(r) != self.n_joints:
+            raise PlantError("robot URDF has an unexpected number of joints")
+        for j in range(self.n_joints):
+            c.resetJointState(r, j, float(start.ravel()[j]), 0.0)
+            c.setJointMotorControl2(r, j, pybullet.VELOCITY_CONTROL, force=0.0)
+        for leg in range(p.legs):
+            c.changeDynamics(r, 3 * leg + 2, lateralFriction=p.foot_friction)
+        self._step = pybullet.stepSimulation
+        self._motor = pybullet.setJointMotorControlArray
+        self._states = pybullet.getJointStates
+        self._base = pybullet.getBasePositionAndOrientation
+        self._vel = pybullet.getBaseVelocity
+        self._contacts = pybullet.getContactPoints
+        self._force = pybullet.applyExternalForce
+        self._matrix = pybullet.getMatrixFromQuaternion
+        self._torque_mode = pybullet.TORQUE_CONTROL
+        self._world_frame = pybullet.WORLD_FRAME
+        self.torque = np.zeros(self.n_joints)
+        self._torque_list = [0.0] * self.n_joints
+        self._mask = np.ones(self.n_joints)
+        self.present = np.ones(p.legs, dtype=bool)
+        self.kin.set_present(self.present)
+        self._held_force: tuple[float, float, float] | None = None
+        self._pending_impulse: tuple[float, float, float] | None = None
+        self._values = np.zeros(len(self._slot))
+        self._list: list[float] = []
+        self._fresh = False
+        self._fell = False
+        self._fell_time: float | None = None
+        self._max_tilt = 0.0
+        self._max_rel_tilt = 0.0
+        self._sq_err = 0.0
+        self._n_err = 0
+        self._max_err = 0.0
+        self._min_h = math.inf
+        _ = cid
+
+    def close(self) -> None:
+        if self.client is not None:
+            with contextlib.suppress(Exception):  # already disconnected
+                self.client.disconnect()
+            self.client = None
+
+    def __del__(self) -> None:
+        self.close()
+
+    # ------------------------------------------------------------------ stepping
+
+    def step(self) -> None:
+        cid = self._cid
+        self._motor(self.robot, self.jids, self._torque_mode, forces=self._torque_list,
+                    physicsClientId=cid)
+        if self._held_force is not None:
+            self._force(self.robot, -1, self._held_force, (0, 0, 0), self._world_frame,
+                        physicsClientId=cid)
+        if self._pending_impulse is not None:
+            j = self._pending_impulse
+            dt = self.physics_dt
+            self._force(self.robot, -1, (j[0] / dt, j[1] / dt, j[2] / dt), (0, 0, 0),
+                        self._world_frame, physicsClientId=cid)
+            self._pending_impulse = None
+        self._step(physicsClientId=cid)
+        self.time += self.physics_dt
+        self._fresh = False
+
+    def _refresh(self) -> None:
+        cid, r = self._cid, self.robot
+        js = self._states(r, self.jids, physicsClientId=cid)
+        q = [s[0] for s in js]
+        pos, orn = self._base(r, physicsClientId=cid)
+        lin, _ = self._vel(r, physicsClientId=cid)
+        self._rot = rot = self._matrix(orn)
+        pose = self.kin.pose(q)
+        self._ground = ground = self.terrain.height_at(
+            pos[0], pos[1], pos[2] - self._half[2] - 0.005)
+        values = [pos[2] - ground, *pose[1:], *q, *[s[1] for s in js],
+                  math.acos(max(-1.0, min(1.0, rot[8]))), *pos,
+                  math.atan2(rot[3], rot[0]), *lin]
+        self._list = values
+        self._values[:] = values
+        self._fresh = True
+
+    def read(self, names: Sequence[str]) -> np.ndarray:
+        if not self._fresh:
+            self._refresh()
+        key = tuple(names)
+        rows = self._rows.get(key)
+        if rows is None:
+            try:
+                rows = self._rows[key] = np.array([self._slot[s] for s in key], dtype=int)
+            except KeyError as err:
+                raise PlantError(f"pybullet:legged has no signal {err.args[0]!r}") from None
+        return self._values[rows]
+
+    def write(self, names: Sequence[str], values: np.ndarray) -> None:
+        key = tuple(names)
+        cols = self._cols.get(key)
+        if cols is None:
+            try:
+                cols = self._cols[key] = np.array([self._act[s] for s in key], dtype=int)
+            except KeyError as err:
+                raise PlantError(f"pybullet:legged has no actuator {err.args[0]!r}") from None
+        lim = self.torque_limit[cols]
+        self.torque[cols] = np.clip(values, -lim, lim)
+        self._torque_list = (self.torque * self._mask).tolist()
+
+    # ------------------------------------------------------------------ events
+
+    def disturb(self, event: Disturbance) -> None:
+        c, r = self.client, self.robot
+        value = np.asarray(event.value, dtype=float).ravel()
+        vec = tuple(float(x) for x in value[:3]) if value.size else (0.0, 0.0, 0.0)
+        kind, target = event.kind, event.target
+        if kind == "remove_leg":
+            self._remove_leg(target, value)
+        elif target not in ("body", "body.angular"):
+            raise PlantError(f"pybullet:legged: unknown disturbance target {target!r}")
+        elif kind == "velocity":
+            lin, ang = c.getBaseVelocity(r)
+            if target == "body":
+                lin = tuple(a + b for a, b in zip(lin, vec, strict=True))
+            else:
+                ang = tuple(a + b for a, b in zip(ang, vec, strict=True))
+            c.resetBaseVelocity(r, lin, ang)
+        elif kind == "impulse":
+            self._pending_impulse = vec
+        elif kind == "force":
+            self._held_force = vec if any(vec) else None
+        elif kind == "displace":
+            pos, orn = c.getBasePositionAndOrientation(r)
+            c.resetBasePositionAndOrientation(
+                r, tuple(a + b for a, b in zip(pos, vec, strict=True)), orn
+            )
+        else:
+            raise PlantError(f"pybullet:legged does not support disturbance {kind!r}")
+        self._fresh = False
+
+    def _remove_leg(self, target: str, value: np.ndarray) -> None:
+        """Detach a leg: its torques are zeroed, it loses its collision shape (so it can
+        no longer touch anything) and keeps only a thousandth of its mass, hanging limp
+        from the body like a phantom; it leaves the footprint used by the perceptions."""
+        try:
+            leg = int(target.removeprefix("leg")) if target.startswith("leg") \
+                else int(value[0])
+        except (ValueError, IndexError):
+            raise PlantError(f"remove_leg: cannot tell which leg from {target!r}") from None
+        if not 0 <= leg < self.params.legs:
+            raise PlantError(f"remove_leg: no leg {leg}")
+        if not self.present[leg]:
+            return
+        if int(self.present.sum()) <= 3:
+            raise PlantError("remove_leg: at least three legs must stay attached")
+        self.present[leg] = False
+        self.kin.set_present(self.present)
+        self._mask[3 * leg:3 * leg + 3] = 0.0
+        self._torque_list = (self.torque * self._mask).tolist()
+        c, r = self.client, self.robot
+        for link in range(3 * leg, 3 * leg + 3):
+            mass, _, inertia, *_ = c.getDynamicsInfo(r, link)
+            c.changeDynamics(r, link, mass=mass * 1e-3,
+                             localInertiaDiagonal=[x * 1e-3 for x in inertia],
+                             jointDamping=0.0)
+            c.setCollisionFilterGroupMask(r, link, 0, 0)
+            c.changeVisualShape(r, link, rgbaColor=(0.85, 0.55, 0.2, 0.15))
+
+    # ------------------------------------------------------------------ metrics
+
+    def after_tick(self) -> None:
+        if not self._fresh:
+            self._refresh()
+        v = self._list
+        k = 6 + 2 * self.n_joints
+        if not math.isfinite(math.fsum(v)):
+            raise PlantDiverged("non-finite legged state")
+        if abs(v[k + 3]) > 1e3 or max(abs(v[k + 5]), abs(v[k + 6]), abs(v[k + 7])) > 100.0:
+            raise PlantDiverged("legged body left the world")
+        tilt = math.degrees(v[k])
+        if tilt > self._max_tilt:
+            self._max_tilt = tilt
+        height = v[0]
+        if not self._fell:
+            rot, (hx, hy, hz) = self._rot, self._half
+            lowest = v[k + 3] - abs(rot[6]) * hx - abs(rot[7]) * hy - abs(rot[8]) * hz
+            touching = lowest - self._ground < self._contact_margin and bool(
+                self._contacts(self.robot, -1, -1, physicsClientId=self._cid))
+            if touching or tilt > self.params.fall_tilt_deg:
+                self._fell = True
+                self._fell_time = self.time
+        if self.time >= self.params.settle_time - 1e-9:
+            err = height - self.params.target_height
+            self._sq_err += err * err
+            self._n_err += 1
+            self._max_err = max(self._max_err, abs(err))
+            rel = math.degrees(math.acos(min(1.0, math.cos(v[1]) * math.cos(v[2]))))
+            self._max_rel_tilt = max(self._max_rel_tilt, rel)
+        if height < self._min_h:
+            self._min_h = height
+
+    def metrics(self) -> dict[str, Any]:
+        rms = math.sqrt(self._sq_err / self._n_err) if self._n_err else None
+        return {
+            "fell": self._fell,
+            "fell_time": self._fell_time,
+            "max_tilt_deg": self._max_tilt,
+            "max_rel_tilt_deg": self._max_rel_tilt,
+            "height_rms_error": rms,
+            "max_height_error": self._max_err if self._n_err else None,
+            "min_height": self._min_h if math.isfinite(self._min_h) else None,
+            "final_height": self._list[0] if self._list else None,
+            "legs_removed": int((~self.present).sum()),
+        }
+
+    # ------------------------------------------------------------------ kinematics
+
+    def jacobian(self, perceptions: Sequence[str], wrt: Sequence[str]) -> np.ndarray:
+        """Central differences of the forward kinematics (``body.height`` uses its
+        kinematic proxy, the distance from the body to the plane of the feet)."""
+        if not self._fresh:
+            self._refresh()
+        names = joint_names(self.params.legs)
+        rows = [BODY.index(s) for s in perceptions]
+        cols = [names.index(w) for w in wrt]
+        q = self._list[6:6 + self.n_joints]
+        out = np.zeros((len(rows), len(cols)))
+        h = 1e-5
+        for jcol, j in enumerate(cols):
+            plus, minus = list(q), list(q)
+            plus[j] += h
+            minus[j] -= h
+            dp = np.subtract(self.kin.pose(plus), self.kin.pose(minus))
+            out[:, jcol] = dp[rows] / (2 * h)
+        return out
+
+    def render(self) -> np.ndarray:
+        import pybullet
+
+        c = self.client
+        pos, _ = c.getBasePositionAndOrientation(self.robot)
+        view = c.computeViewMatrixFromYawPitchRoll(pos, 1.4, 45.0, -25.0, 0.0, 2)
+        proj = c.computeProjectionMatrixFOV(60.0, 4 / 3, 0.05, 20.0)
+        w, h, rgb, _, _ = c.getCameraImage(320, 240, view, proj,
+                                           renderer=pybullet.ER_TINY_RENDERER)
+        return np.asarray(rgb, dtype=np.uint8).reshape(h, w, 4)[:, :, :3].copy()
+
+
+SPEC = PlantSpec(
+    backend="pybullet",
+    model="legged",
+    summary="box body on N three-joint legs (N even, 4-12) over flat, rough or stair ground",
+    params=LeggedParams,
+    describe=describe,
+    factory="hpct.backends.pybullet_legged:LeggedPlant",
+    default_physics_dt=1.0 / 240.0,
+)
+LeggedPlant.spec = SPEC
