@@ -93,8 +93,11 @@ def run(
         recorder = GifRecorder(video, fps, experiment.resolved.control_dt)
     try:
         result = _run_with_progress(experiment, quiet=as_json, video=recorder)
-    except PlantError as exc:
-        raise bad_input(f"{config}: {exc}") from None
+    except PlantError as exc:  # an impossible parameter set: placed at plant.params
+        from hpct.config.loader import read_document
+
+        where = read_document(config, set_ or []).problem(("plant", "params"), str(exc))
+        raise bad_input(str(where)) from None
     if out_dir is not None or plot:
         _write_outputs(result, out_dir or Path("."), trace=out_dir is not None,
                        plot=plot or out_dir is not None)

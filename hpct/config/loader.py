@@ -51,6 +51,23 @@ class Document:
         return Problem(self.file, 1, 1, path, message)
 
 
+MAX_NODES = 200_000  # values after alias expansion; real configs have a few thousand
+
+
+class _NodeError(Exception):
+    """A YAML node that is not allowed, with where it is in the data."""
+
+    def __init__(self, loc: Loc, node: yaml.Node, message: str) -> None:
+        super().__init__(message)
+        self.loc, self.message = loc, message
+        self.mark = (node.start_mark.line + 1, node.start_mark.column + 1)
+
+
+def _tag(tag: str) -> str:
+    return "!!" + tag.removeprefix("tag:yaml.org,2002:") if tag.startswith("tag:yaml.org") \
+        else tag
+
+
 def parse_yaml(text: str, file: str) -> Document:
     """Safe-load YAML, recording marks; duplicate keys and non-standard tags are errors."""
     loader = yaml.SafeLoader(text)
@@ -59,54 +76,77 @@ def parse_yaml(text: str, file: str) -> Document:
         node = loader.get_single_node()
         if node is None:
             raise ConfigError([Problem(file, 1, 1, "", "the file is empty")])
-        doc.data = _construct(loader, node, (), doc)
+        doc.data = _construct(loader, node, (), doc, set(), [0])
+    except _NodeError as exc:
+        path = ".".join(str(e) for e in exc.loc)
+        raise ConfigError([Problem(file, *exc.mark, path, f"YAML: {exc.message}")]) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
         what = exc.problem or str(exc)
-        if "could not determine a constructor" in what:
-            what = f"tag not allowed: {what.split('tag')[-1].strip()}"
         raise ConfigError([Problem(file, line, col, "", f"YAML: {what}")]) from None
     except yaml.YAMLError as exc:
-        raise ConfigError([Problem(file, 1, 1, "", f"YAML: {exc}")]) from None
+        what = " ".join(str(exc).split())
+        raise ConfigError([Problem(file, 1, 1, "", f"YAML: {what}")]) from None
     finally:
         loader.dispose()
     return doc
 
 
-def _construct(loader: yaml.SafeLoader, node: yaml.Node, loc: Loc, doc: Document) -> Any:
+def _construct(loader: yaml.SafeLoader, node: yaml.Node, loc: Loc, doc: Document,
+               active: set[int], count: list[int]) -> Any:
+    """Build plain data from ``node``; ``active`` holds the nodes being built (alias cycles),
+    ``count`` the number of values built so far (alias bombs)."""
     doc.marks[loc] = (node.start_mark.line + 1, node.start_mark.column + 1)
-    if isinstance(node, yaml.MappingNode):
-        if node.tag not in ("tag:yaml.org,2002:map",):
-            raise yaml.constructor.ConstructorError(
-                None, None, f"tag not allowed: {node.tag}", node.start_mark
-            )
-        loader.flatten_mapping(node)
-        out: dict[Any, Any] = {}
-        for key_node, value_node in node.value:
+    count[0] += 1
+    if count[0] > MAX_NODES:
+        raise _NodeError(loc, node, f"more than {MAX_NODES} values (aliases expand too far)")
+    if isinstance(node, yaml.MappingNode | yaml.SequenceNode):
+        if id(node) in active:
+            raise _NodeError(loc, node, "an alias refers to a node that contains it")
+        expected = "map" if isinstance(node, yaml.MappingNode) else "seq"
+        if node.tag != f"tag:yaml.org,2002:{expected}":
+            raise _NodeError(loc, node, f"tag not allowed: {_tag(node.tag)}")
+        active.add(id(node))
+        try:
+            if isinstance(node, yaml.SequenceNode):
+                return [_construct(loader, item, (*loc, i), doc, active, count)
+                        for i, item in enumerate(node.value)]
+            return _construct_mapping(loader, node, loc, doc, active, count)
+        finally:
+            active.discard(id(node))
+    try:
+        return loader.construct_object(node, deep=True)
+    except yaml.constructor.ConstructorError:
+        raise _NodeError(loc, node, f"tag not allowed: {_tag(node.tag)}") from None
+
+
+def _construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, loc: Loc,
+                       doc: Document, active: set[int], count: list[int]) -> dict[str, Any]:
+    own = {id(k) for k, _ in node.value}  # written here, not merged in by `<<: *alias`
+    loader.flatten_mapping(node)
+    out: dict[str, Any] = {}
+    explicit: set[str] = set()
+    for key_node, value_node in node.value:
+        if not isinstance(key_node, yaml.ScalarNode):
+            raise _NodeError(loc, key_node, "mapping keys must be plain scalars")
+        try:
             key = loader.construct_object(key_node, deep=True)
-            if not isinstance(key, str | int | float | bool):
-                raise yaml.constructor.ConstructorError(
-                    None, None, "mapping keys must be plain scalars", key_node.start_mark
-                )
-            key = str(key) if not isinstance(key, str) else key
-            if key in out:
-                raise yaml.constructor.ConstructorError(
-                    None, None, f"duplicate key {key!r}", key_node.start_mark
-                )
-            doc.key_marks[(*loc, key)] = (
-                key_node.start_mark.line + 1,
-                key_node.start_mark.column + 1,
-            )
-            out[key] = _construct(loader, value_node, (*loc, key), doc)
-        return out
-    if isinstance(node, yaml.SequenceNode):
-        if node.tag != "tag:yaml.org,2002:seq":
-            raise yaml.constructor.ConstructorError(
-                None, None, f"tag not allowed: {node.tag}", node.start_mark
-            )
-        return [_construct(loader, item, (*loc, i), doc) for i, item in enumerate(node.value)]
-    return loader.construct_object(node, deep=True)
+        except yaml.constructor.ConstructorError:
+            raise _NodeError(loc, key_node, f"tag not allowed: {_tag(key_node.tag)}") from None
+        if not isinstance(key, str | int | float | bool):
+            raise _NodeError(loc, key_node, "mapping keys must be plain scalars")
+        key = str(key) if not isinstance(key, str) else key
+        if key in explicit:
+            raise _NodeError((*loc, key), key_node, f"duplicate key {key!r}")
+        if id(key_node) in own:
+            explicit.add(key)
+        doc.key_marks[(*loc, key)] = (
+            key_node.start_mark.line + 1,
+            key_node.start_mark.column + 1,
+        )
+        out[key] = _construct(loader, value_node, (*loc, key), doc, active, count)
+    return out
 
 
 def render_path(data: Any, loc: Loc) -> str:
@@ -150,21 +190,30 @@ def _model_at(loc: Loc) -> type[BaseModel] | None:
     """The pydantic model whose fields apply at ``loc`` (for 'did you mean')."""
     current: Any = Experiment
     for elem in loc:
-        if isinstance(current, type) and issubclass(current, BaseModel):
-            info = current.model_fields.get(str(elem))
-            if info is None:
-                return None
-            current = info.annotation
-            continue
-        current = _descend(current)
+        current = _step(current, elem)
         if current is None:
             return None
-        if isinstance(current, type) and issubclass(current, BaseModel):
-            info = current.model_fields.get(str(elem))
-            current = info.annotation if info else None
-    current = _descend(current) if not (
-        isinstance(current, type) and issubclass(current, BaseModel)) else current
-    return current if isinstance(current, type) and issubclass(current, BaseModel) else None
+    if isinstance(current, type) and issubclass(current, BaseModel):
+        return current
+    return _descend(current)
+
+
+def _step(annotation: Any, elem: str | int) -> Any:
+    """The annotation one element further along: a model's field, a list item, a dict value."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        info = annotation.model_fields.get(str(elem))
+        return info.annotation if info is not None else None
+    origin = typing.get_origin(annotation)
+    args = typing.get_args(annotation)
+    if origin is list and args and isinstance(elem, int):
+        return args[0]
+    if origin is dict and len(args) == 2:
+        return args[1]
+    for arg in args:  # Optional / Union: the first member that has this element
+        found = _step(arg, elem)
+        if found is not None:
+            return found
+    return None
 
 
 def _descend(annotation: Any) -> Any:

@@ -6,10 +6,18 @@ shapes against expanded controller lists) live in :mod:`hpct.config.semantic`.
 
 from __future__ import annotations
 
-import math
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    Tag,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 
 NAME = r"^[A-Za-z_][A-Za-z0-9_]*$"
 Name = Annotated[str, Field(pattern=NAME)]
@@ -33,16 +41,18 @@ class Timing(Strict):
     control_dt: float | None = Field(None, gt=0, description="control tick, s")
     duration: float = Field(gt=0, description="simulated time, s")
 
-    @model_validator(mode="after")
-    def _whole_multiple(self) -> Timing:
-        if self.physics_dt is not None and self.control_dt is not None:
-            ratio = self.control_dt / self.physics_dt
+    @field_validator("control_dt")
+    @classmethod
+    def _whole_multiple(cls, control_dt: float | None, info: ValidationInfo) -> float | None:
+        physics_dt = info.data.get("physics_dt")
+        if physics_dt is not None and control_dt is not None:
+            ratio = control_dt / physics_dt
             if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
                 raise ValueError(
-                    f"control_dt ({self.control_dt}) must be a whole multiple of "
-                    f"physics_dt ({self.physics_dt}); ratio is {ratio:.6g}"
+                    f"control_dt ({control_dt}) must be a whole multiple of "
+                    f"physics_dt ({physics_dt}); ratio is {ratio:.6g}"
                 )
-        return self
+        return control_dt
 
 
 # --------------------------------------------------------------------------- controllers
@@ -160,6 +170,14 @@ class Linkage(Strict):
     def _shorthand(cls, v: Any) -> Any:
         if v == "identity" or v == "jacobian":
             return {"kind": v}
+        if isinstance(v, str):
+            import difflib
+
+            close = difflib.get_close_matches(v, ["identity", "jacobian"], n=1, cutoff=0.6)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise ValueError(f"unknown linkage {v!r}{hint}; a linkage is identity, jacobian, "
+                             "a matrix (rows per upper controller) or a mapping with one of "
+                             "kind, matrix, pattern, jacobian")
         if isinstance(v, list):
             return {"kind": "matrix", "matrix": v}
         if isinstance(v, dict) and "kind" not in v:
@@ -201,11 +219,21 @@ class Steps(Strict):
     steps: list[tuple[float, float]] = Field(min_length=1, description="[[t, value], ...]")
     initial: float = 0.0
 
+    @field_validator("steps")
+    @classmethod
+    def _monotone(cls, points: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        return _check_times(points)
+
 
 class Waypoints(Strict):
     waypoints: list[tuple[float, float]] = Field(
         min_length=1, description="[[t, value], ...] joined by straight lines"
     )
+
+    @field_validator("waypoints")
+    @classmethod
+    def _monotone(cls, points: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        return _check_times(points)
 
 
 class Sine(Strict):
@@ -220,13 +248,41 @@ class SineRef(Strict):
     sine: Sine
 
 
-Reference = float | Steps | Waypoints | SineRef
+_REFERENCE_KEYS = {"steps": "Steps", "waypoints": "Waypoints", "sine": "SineRef"}
 
 
-def _check_times(points: list[tuple[float, float]]) -> None:
+def _reference_kind(value: Any) -> str | None:
+    """Which reference form a value is, so a mistake is reported against that form only."""
+    if isinstance(value, BaseModel):
+        return type(value).__name__
+    if isinstance(value, dict):
+        return next((tag for key, tag in _REFERENCE_KEYS.items() if key in value), None)
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        return "float"
+    return None
+
+
+Reference = Annotated[
+    Annotated[float, Field(allow_inf_nan=False), Tag("float")]
+    | Annotated[Steps, Tag("Steps")]
+    | Annotated[Waypoints, Tag("Waypoints")]
+    | Annotated[SineRef, Tag("SineRef")],
+    Discriminator(
+        _reference_kind,
+        custom_error_type="reference_kind",
+        custom_error_message="a reference is a number or a mapping with one of: "
+        "steps, waypoints, sine",
+    ),
+]
+
+
+def _check_times(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
     times = [t for t, _ in points]
-    if any(b < a for a, b in zip(times, times[1:], strict=False)):
-        raise ValueError("times must not decrease")
+    for i in range(1, len(times)):
+        if times[i] < times[i - 1]:
+            raise ValueError(f"times must not decrease: point {i} is at t = {times[i]}, "
+                             f"after t = {times[i - 1]}")
+    return points
 
 
 # --------------------------------------------------------------------------- disturbances
@@ -298,22 +354,3 @@ class Experiment(Strict):
     )
     disturbances: list[DisturbanceConfig] = Field(default_factory=list)
     expect: list[Expectation] = Field(default_factory=list)
-
-    @field_validator("references")
-    @classmethod
-    def _monotone(cls, refs: dict[str, Reference]) -> dict[str, Reference]:
-        for ref in refs.values():
-            if isinstance(ref, Steps):
-                _check_times(ref.steps)
-            elif isinstance(ref, Waypoints):
-                _check_times(ref.waypoints)
-        return refs
-
-    @field_validator("references", mode="before")
-    @classmethod
-    def _finite(cls, refs: Any) -> Any:
-        if isinstance(refs, dict):
-            for k, v in refs.items():
-                if isinstance(v, float) and not math.isfinite(v):
-                    raise ValueError(f"reference {k!r} is not finite")
-        return refs

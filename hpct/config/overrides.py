@@ -28,7 +28,9 @@ def parse_override(text: str, index: int = 1) -> tuple[list[str], Any]:
     try:
         value = yaml.safe_load(raw) if raw.strip() else ""
     except yaml.YAMLError as exc:
-        raise OverrideError(index, path, f"value is not valid YAML: {exc}") from None
+        what = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        raise OverrideError(index, path, f"value {raw.strip()!r} is not valid YAML: {what}") \
+            from None
     return path.split("."), value
 
 

@@ -13,7 +13,7 @@ import numpy as np
 from pydantic import ValidationError
 
 from hpct.backends.base import Interface, PlantParams, PlantSpec
-from hpct.backends.registry import UnknownPlant, did_you_mean, get_spec
+from hpct.backends.registry import UnknownPlant, backends, did_you_mean, get_spec
 from hpct.config.errors import Issue, Loc, SemanticError
 from hpct.config.models import Controller, Experiment, Gains, Level, Linkage, Reference
 from hpct.control.patterns import ControllerInfo, PatternError, generate
@@ -89,7 +89,7 @@ def resolve(model: Experiment, source: str = "") -> Resolved:
     try:
         spec = get_spec(model.plant.backend, model.plant.model)
     except UnknownPlant as exc:
-        field_ = "backend" if "backend" in str(exc).split(";")[0][:16] else "model"
+        field_ = "model" if model.plant.backend in backends() else "backend"
         raise SemanticError([Issue(("plant", field_), str(exc))]) from None
     try:
         params = spec.params.model_validate(model.plant.params)
