@@ -103,6 +103,7 @@ class CartPole(Plant):
         half = p.track_length / 2
         self.cart = pw.dynamic_body(space, p.cart_mass, math.inf, (p.cart_x0, 0.0))
         pole_mass, com, moment = pole_properties(p)
+        self._com = com
         self.pole = pw.dynamic_body(
             space, pole_mass, moment, (p.cart_x0, 0.0), (0.0, com),
             angle=-math.radians(p.initial_angle_deg),
@@ -149,13 +150,16 @@ class CartPole(Plant):
         if not self._fresh:
             cart, pole = self.cart, self.pole
             cx, cvx = cart.position.x, cart.velocity.x
-            length = self.params.rod_length
+            ox, oy = pole.position
+            vx, vy = pole.velocity  # of the centre of gravity
             a, w = pole.angle, pole.angular_velocity
             s, c = math.sin(a), math.cos(a)
-            bx, by = pole.position.x - length * s, pole.position.y + length * c
-            vel = pole.velocity_at_world_point((bx, by))
+            length = self.params.rod_length
+            arm = length - self._com  # centre of gravity to bob centre
             st = self._state
-            st[0], st[1], st[2], st[3], st[4], st[5] = cx, cvx, bx, vel.x, by, vel.y
+            st[0], st[1] = cx, cvx
+            st[2], st[3] = ox - length * s, vx - w * arm * c
+            st[4], st[5] = oy + length * c, vy - w * arm * s
             st[6] = -math.atan2(s, c)
             st[7] = -w
             st[8] = self._force
@@ -178,7 +182,7 @@ class CartPole(Plant):
                 raise PlantError(f"{self.spec.key} has no actuator {name!r}")
             limit = self.params.max_force
             self._force = min(max(float(v), -limit), limit)
-        self._fresh = False
+        self._state[8] = self._force
 
     def disturb(self, event: Disturbance) -> None:
         if event.target not in _TARGETS:
@@ -209,29 +213,43 @@ class CartPole(Plant):
             # the cart is constrained to x: only that component applies
             self.cart.velocity = (self.cart.velocity.x + dv[0], self.cart.velocity.y)
             return
-        # the bob can only move tangentially about the pivot: change the pole's rate so the
-        # bob's velocity relative to the cart changes by the tangential part of dv
+        # the bob can only move tangentially about the pivot: change the pole's rate (and
+        # its centre's velocity with it, so the pivot keeps its velocity) such that the
+        # bob's velocity changes by the tangential part of dv
         a = self.pole.angle
-        tangent = (-math.cos(a), -math.sin(a))  # d(bob)/d(angle) / L
-        along = dv[0] * tangent[0] + dv[1] * tangent[1]
-        self.pole.angular_velocity += along / self.params.rod_length
+        c, s = math.cos(a), math.sin(a)
+        along = -dv[0] * c - dv[1] * s  # along d(bob)/d(angle) / L = (-cos a, -sin a)
+        dw = along / self.params.rod_length
+        vx, vy = self.pole.velocity
+        self.pole.velocity = (vx - dw * self._com * c, vy - dw * self._com * s)
+        self.pole.angular_velocity += dw
 
     # ------------------------------------------------------------------ bookkeeping
     def after_tick(self) -> None:
         st = self._refresh()
-        check_finite(st, "cart-pole state")
-        if max(abs(st[1]), abs(st[3]), abs(st[5])) > self.params.max_speed:
-            raise PlantDiverged(f"speed beyond {self.params.max_speed:g} m/s")
-        angle = abs(math.degrees(st[6]))
+        cx, cvx, _, bvx, _, bvy, angle_rad, rate, _ = st.tolist()
+        if not math.isfinite(cx + cvx + bvx + bvy + angle_rad + rate):
+            check_finite(st, "cart-pole state")
+        p: CartPoleParams = self.params
+        if max(abs(cvx), abs(bvx), abs(bvy)) > p.max_speed:
+            raise PlantDiverged(f"speed beyond {p.max_speed:g} m/s")
+        angle = abs(math.degrees(angle_rad))
         if angle > 90.0:
             self._fell = True
-        self._max_angle = max(self._max_angle, angle)
-        self._max_force = max(self._max_force, abs(self._force))
-        self._travel = max(self._travel, abs(st[0] - self.params.cart_x0))
-        if abs(st[0]) >= self.params.track_length / 2 - 1e-6:
+        if angle > self._max_angle:
+            self._max_angle = angle
+        force = abs(self._force)
+        if force > self._max_force:
+            self._max_force = force
+        travel = abs(cx - p.cart_x0)
+        if travel > self._travel:
+            self._travel = travel
+        if abs(cx) >= p.track_length / 2 - 1e-6:
             self._hit_end = True
-        pivot = self.pole.position - self.cart.position
-        self._joint_error = max(self._joint_error, math.hypot(pivot.x, pivot.y))
+        (ox, oy), (px, py) = self.pole.position, self.cart.position
+        error = math.hypot(ox - px, oy - py)
+        if error > self._joint_error:
+            self._joint_error = error
 
     def metrics(self) -> dict[str, Any]:
         return {
