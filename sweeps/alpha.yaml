@@ -14,7 +14,6 @@ axes:
     label: alpha
 seeds: 1
 metrics:
-  - status
   - controllers.height.settling_time
   - controllers.height.final_error
   - controllers.pitch.settling_time

@@ -168,6 +168,16 @@ def test_fail_fast_stops_and_timeout_fails_one_run(tmp_path: Path) -> None:
     assert rep.failed == 1 and row.run_status == "timeout" and "timed out" in (row.error or "")
 
 
+def test_analysis_metrics_put_the_fastest_pole_at_rho_4(tmp_path: Path) -> None:
+    sw = build(CONFIG, grid=[f"{RHO}=2,4,8"], sets=SHORT, analysis=True)
+    assert sw.runs[0].run_id != small("2,4,8").runs[0].run_id  # other metrics: other run
+    run_sweep(sw, tmp_path / "a.sqlite", LocalExecutor(2))
+    rows = table(tmp_path / "a.sqlite", ["analysis.dominant_time_constant"])
+    tau = {r["point"][RHO]: r["analysis.dominant_time_constant"][1] for r in rows}
+    assert tau[4] == pytest.approx(0.5, rel=1e-6)  # double root at -2 k
+    assert tau[2] == pytest.approx(1.0, rel=1e-6) and tau[8] > 0.5
+
+
 @pytest.mark.parametrize("sig", ["KILL", "SEGV"])
 def test_a_dying_worker_fails_only_its_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                            sig: str) -> None:

@@ -28,6 +28,11 @@ def _bad(message: str) -> typer.Exit:
     return typer.Exit(BAD_INPUT)
 
 
+def _print_table(table: Any) -> None:
+    """Full width when piped (logs, files); the terminal's width otherwise."""
+    (_out if _out.is_terminal else Console(width=240)).print(table)
+
+
 def _point_label(point: dict[str, Any]) -> str:
     from hpct.sweep.axes import format_value
 
@@ -76,6 +81,11 @@ def sweep(
     address: Annotated[
         str | None, typer.Option(help="ray: address of an existing cluster (or 'auto')")
     ] = None,
+    analysis: Annotated[
+        bool | None,
+        typer.Option("--analysis/--no-analysis",
+                     help="also linearise each run (analysis.dominant_time_constant, ...)"),
+    ] = None,
     fail_fast: Annotated[
         bool, typer.Option("--fail-fast", help="stop at the first failed run")
     ] = False,
@@ -104,7 +114,8 @@ def sweep(
         if timeout is not None and timeout <= 0:
             raise SweepError("--timeout must be positive")
         sw = plan_mod.build(config, sweep_file=file, grid=grid, random=random,
-                            samples=samples, seeds=seeds, sets=set_, metrics=metric)
+                            samples=samples, seeds=seeds, sets=set_, metrics=metric,
+                            analysis=analysis)
         store_path = store or default_store(sw)
         n_workers = workers if workers is not None else (
             None if executor == "ray" and address else os.cpu_count() or 1)
@@ -120,14 +131,14 @@ def sweep(
         f"sweep [bold]{sw.name}[/]: {len(sw.points)} points × {n_seeds} seed"
         f"{'s' if n_seeds != 1 else ''} = {len(sw.runs)} runs; "
         f"{len(sw.runs) - len(todo)} already done, {len(todo)} to run; store {store_path}",
-        highlight=False,
+        highlight=False, soft_wrap=True,
     )
     if dry_run:
         todo_ids = {r.run_id for r in todo}
         for r in sw.runs:
             state = "todo" if r.run_id in todo_ids else "done"
             _out.print(f"{r.run_id}  {state}  seed={r.seed}  {_point_label(r.point)}",
-                       markup=False, highlight=False)
+                       markup=False, highlight=False, soft_wrap=True)
         raise typer.Exit(OK)
     assert ex is not None
     try:
@@ -140,9 +151,9 @@ def sweep(
         raise typer.Exit(INTERRUPTED) from None
     code = _show(store_path, sw.sweep_id, list(sw.metrics))
     if report.stopped:
-        _err.print("stopped by --fail-fast; run again to resume", highlight=False)
+        _err.print("stopped by --fail-fast; run again to resume", highlight=False, soft_wrap=True)
     _err.print(f"ran {report.ran} ({report.ok} ok, {report.failed} failed), skipped "
-               f"{report.skipped}; hpct results {store_path}", highlight=False)
+               f"{report.skipped}; hpct results {store_path}", highlight=False, soft_wrap=True)
     raise typer.Exit(FAILED if report.stopped or code else OK)
 
 
@@ -154,10 +165,11 @@ def _run_with_bar(sw: Any, store_path: Path, ex: Any, fail_fast: bool, quiet: bo
         def plain(event: str, spec: Any, outcome: dict[str, Any] | None) -> None:
             if event == "done" and outcome and outcome["status"] != "ok":
                 _err.print(f"failed: {_point_label(spec.point)} seed={spec.seed}: "
-                           f"{outcome.get('error')}", markup=False, highlight=False)
+                           f"{outcome.get('error')}", markup=False, highlight=False, soft_wrap=True)
 
         return run_sweep(sw, store_path, ex, fail_fast=fail_fast, listener=plain)
 
+    from rich.markup import escape
     from rich.progress import (
         BarColumn,
         MofNCompleteColumn,
@@ -179,8 +191,9 @@ def _run_with_bar(sw: Any, store_path: Path, ex: Any, fail_fast: bool, quiet: bo
                 return
             if outcome["status"] != "ok":
                 failed += 1
-                bar.console.print(f"[red]failed[/]: {_point_label(spec.point)} "
-                                  f"seed={spec.seed}: {outcome.get('error')}", highlight=False)
+                text = escape(f"{_point_label(spec.point)} seed={spec.seed}: "
+                              f"{outcome.get('error')}")
+                bar.console.print(f"[red]failed[/]: {text}", highlight=False, soft_wrap=True)
             bar.update(task, advance=1, failed=failed)
 
         return run_sweep(sw, store_path, ex, fail_fast=fail_fast, listener=listener)
@@ -197,11 +210,11 @@ def _show(store_path: Path, sweep_id: str | None, metrics: list[str]) -> int:
     metrics = metrics or list(plan.get("metrics") or []) or summary.default_metrics(rows)
     summary.check_metrics(rows, metrics)
     records = summary.summarise(plan, rows, metrics)
-    _out.print(summary.render(plan, records, metrics))
+    _print_table(summary.render(plan, records, metrics))
     fails = summary.failures(plan, rows)
     for point, seed, reason in fails:
         _out.print(f"failed: {_point_label(point)} seed={seed}: {reason}", markup=False,
-                   highlight=False)
+                   highlight=False, soft_wrap=True)
     return FAILED if fails else OK
 
 
@@ -245,17 +258,17 @@ def results(
         if plot:
             summary.plot_axes(plan, x, y)
         records = summary.summarise(plan, rows, metrics)
-        _out.print(summary.render(plan, records, metrics))
+        _print_table(summary.render(plan, records, metrics))
         for point, seed, reason in summary.failures(plan, rows):
             _out.print(f"failed: {_point_label(point)} seed={seed}: {reason}", markup=False,
-                       highlight=False)
+                       highlight=False, soft_wrap=True)
         if export is not None:
             n = summary.export(plan, rows, export)
-            _err.print(f"wrote {n} runs to {export}", highlight=False)
+            _err.print(f"wrote {n} runs to {export}", highlight=False, soft_wrap=True)
         if plot:
             target = out or store.with_name(f"{store.stem}-{plot.replace('.', '_')}.png")
             what = summary.plot(plan, records, plot, target, x=x, y=y)
-            _err.print(f"wrote {target}: {what}", highlight=False)
+            _err.print(f"wrote {target}: {what}", highlight=False, soft_wrap=True)
     except SweepError as exc:
         raise _bad(str(exc)) from None
     raise typer.Exit(OK)

@@ -1,7 +1,8 @@
 """Run sweep tasks: a supervised pool of spawned processes, or Ray.
 
-A task is a plain dict ``{run_id, config, overrides, seed, die}``; a worker runs
-``hpct.load(config, overrides=overrides, seed=seed).run()`` and returns an outcome dict
+A task is a plain dict ``{run_id, config, overrides, seed, die, analysis}``; a worker runs
+``hpct.load(config, overrides=overrides, seed=seed).run()`` (and, with ``analysis``, the
+linear analysis of the same config) and returns an outcome dict
 ``{run_id, status, run_status, metrics, wall_time, error, detail, worker}``. The parent
 process owns the store; workers never touch it.
 
@@ -61,6 +62,8 @@ def run_task(task: Task) -> Outcome:
         result = experiment.run()
         metrics = _plain(dict(result.metrics))
         run_status = str(getattr(result, "status", metrics.get("status", "ok")))
+        if task.get("analysis"):
+            metrics["analysis"] = _analysis(task)
     except Exception as exc:  # a raising run fails that run only
         return {
             "run_id": task["run_id"], "status": "failed", "run_status": "error",
@@ -80,6 +83,24 @@ def run_task(task: Task) -> Outcome:
         "run_id": task["run_id"], "status": "failed" if failed else "ok",
         "run_status": run_status, "metrics": metrics, "wall_time": wall, "error": error,
         "detail": None, "worker": worker,
+    }
+
+
+def _analysis(task: Task) -> dict[str, Any]:
+    """The linearised closed loop of the run's config: stability, dominant time constant
+    (1/|Re| of the slowest eigenvalue) and slowest decay rate; ``error`` if not linear."""
+    from hpct.analysis import AnalysisError, analyse
+
+    try:
+        a = analyse(task["config"], list(task["overrides"]))
+    except AnalysisError as exc:
+        return {"error": _first_line(exc)}
+    rates = [-z.real for z in a.eigenvalues]
+    return {
+        "stable": a.stable,
+        "dominant_time_constant": a.dominant_time_constant,
+        "slowest_rate": min(rates) if rates else None,
+        "eigenvalues": [[z.real, z.imag] for z in a.eigenvalues],
     }
 
 

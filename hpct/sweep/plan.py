@@ -12,6 +12,7 @@ A sweep file is YAML::
     samples: 8
     seeds: 3                               # count (derived from the config seed) or a list
     metrics: [controllers.x.settling_time]
+    analysis: true                         # also linearise each run: analysis.* metrics
 
 A run is identified by a hash of the config file's content, the fixed overrides, the
 point and the seed: change any of them and it is a different run.
@@ -32,7 +33,8 @@ from hpct.sweep.axes import Axis, Point, derive_seeds, expand, format_value, par
 from hpct.sweep.axes import parse_values as _parse_values
 from hpct.sweep.errors import SweepError
 
-FILE_KEYS = ("name", "description", "config", "set", "axes", "samples", "seeds", "metrics")
+FILE_KEYS = ("name", "description", "config", "set", "axes", "samples", "seeds", "metrics",
+             "analysis")
 
 
 @dataclass(frozen=True)
@@ -59,6 +61,7 @@ class Sweep:
     runs: tuple[RunSpec, ...]
     sweep_id: str
     source: Path | None = None
+    analysis: bool = False
 
     def plan(self) -> dict[str, Any]:
         """JSON-able description stored with the sweep (what ``hpct results`` reads)."""
@@ -73,6 +76,7 @@ class Sweep:
             "samples": self.samples,
             "seeds": list(self.seeds),
             "metrics": list(self.metrics),
+            "analysis": self.analysis,
             "points": [dict(p) for p in self.points],
             "runs": [[r.run_id, r.point_index, r.seed_index, r.seed] for r in self.runs],
         }
@@ -91,13 +95,15 @@ def _canon(value: Any) -> Any:
     return str(value)
 
 
-def run_id(config_hash: str, fixed: tuple[str, ...], point: Point, seed: int) -> str:
-    """Stable id of one run: config content + fixed overrides + point + seed."""
-    key = json.dumps(
-        {"config": config_hash, "set": list(fixed), "point": _canon(dict(point)),
-         "seed": int(seed)},
-        sort_keys=True, separators=(",", ":"),
-    )
+def run_id(config_hash: str, fixed: tuple[str, ...], point: Point, seed: int,
+           analysis: bool = False) -> str:
+    """Stable id of one run: config content + fixed overrides + point + seed (+ whether
+    the run also reports the linear analysis)."""
+    content: dict[str, Any] = {"config": config_hash, "set": list(fixed),
+                               "point": _canon(dict(point)), "seed": int(seed)}
+    if analysis:
+        content["analysis"] = True
+    key = json.dumps(content, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(key.encode()).hexdigest()[:20]
 
 
@@ -173,13 +179,15 @@ def build(
     seeds: int | None = None,
     sets: list[str] | None = None,
     metrics: list[str] | None = None,
+    analysis: bool | None = None,
     validate: bool = True,
 ) -> Sweep:
     """Combine a sweep file (if any) with command-line axes and options into a Sweep.
 
     Command-line values win: a positional config replaces the file's, ``--grid`` and
     ``--random`` on a path the file sweeps replace that axis, ``--seeds`` and ``--metric``
-    replace the file's, ``--set`` adds to the file's ``set``.
+    replace the file's, ``--set`` adds to the file's ``set``. ``analysis`` (linearise each
+    run's config too, for ``analysis.*`` metrics) defaults to the file's.
     """
     data: dict[str, Any] = {}
     source: Path | None = None
@@ -233,13 +241,17 @@ def build(
     if not all(isinstance(m, str) and m for m in metric_list):
         raise SweepError("metrics are dotted names, e.g. controllers.x.settling_time")
 
+    if analysis is None:
+        analysis = data.get("analysis", False)
+        if not isinstance(analysis, bool):
+            raise SweepError(f"{source}: `analysis` is true or false")
     points = expand(list(axes.values()), samples, base_seed)
     runs: list[RunSpec] = []
     for pi, point in enumerate(points):
         overrides = (*fixed, *(f"{p}={format_value(v)}" for p, v in point.items()))
         for si, seed in enumerate(seed_list):
-            runs.append(RunSpec(run_id(config_hash, fixed, point, seed), pi, si, point,
-                                seed, overrides))
+            runs.append(RunSpec(run_id(config_hash, fixed, point, seed, analysis), pi, si,
+                                point, seed, overrides))
     if validate:
         check_points(cfg, [r.overrides for r in runs if r.seed_index == 0], points)
     name = str(data.get("name") or (source.stem if source else cfg.stem))
@@ -251,6 +263,7 @@ def build(
         axes=tuple(axes.values()), samples=samples, seeds=tuple(seed_list),
         metrics=tuple(metric_list), points=tuple(points), runs=tuple(runs),
         sweep_id=hashlib.sha256(sweep_key.encode()).hexdigest()[:16], source=source,
+        analysis=analysis,
     )
 
 

@@ -372,13 +372,19 @@ def _line(ax: Any, plan: dict[str, Any], records: list[dict[str, Any]], metric: 
     ax.grid(alpha=0.3)
     if ax.get_legend_handles_labels()[1]:
         ax.legend(fontsize=8)
-    finite = [(r["point"][x], r["stats"][metric].mean) for r in records
-              if r["stats"][metric].mean is not None and math.isfinite(r["stats"][metric].mean)]
-    if finite and not categorical:
-        bx, by = min(finite, key=lambda t: t[1])
-        return (f"line of {metric} over {label(plan, x)}; minimum {by:.4g} at "
-                f"{label(plan, x)}={format_value(bx)}")
-    return f"line of {metric} over {label(plan, x)}"
+    what = f"line of {metric} over {label(plan, x)}"
+    if categorical:
+        return what
+    minima = []
+    for name, recs in groups.items():
+        finite = [(r["point"][x], r["stats"][metric].mean) for r in recs
+                  if r["stats"][metric].mean is not None
+                  and math.isfinite(r["stats"][metric].mean)]
+        if finite:
+            bx, by = min(finite, key=lambda t: t[1])
+            where = f"{name}: " if name else ""
+            minima.append(f"{where}{by:.4g} at {label(plan, x)}={format_value(bx)}")
+    return f"{what}; minimum {'; '.join(minima)}" if minima else what
 
 
 def _axis_title(plan: dict[str, Any], path: str) -> str:
