@@ -107,7 +107,9 @@ def test_alpha_minus_0_9_settles_slower_than_0() -> None:
     window = ["controllers.height.settling_time"]
     settle = {}
     for alpha in (0.0, -0.9):
+        # a long run at a 5 ms step (exact discretisation; the claim is a ratio)
         result = hpct.load(TWO_LEG, [f"{ALPHA}={alpha}", "timing.duration=200",
+                                     "timing.physics_dt=0.005", "timing.control_dt=0.005",
                                      f"expect=[{{metric: {window[0]}, lt: 1000, "
                                      "window: [1.0, null]}]"]).run()
         settle[alpha] = result.metrics["expectations"][0]["value"]
