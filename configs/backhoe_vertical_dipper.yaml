@@ -1,0 +1,62 @@
+# yaml-language-server: $schema=../schema/hpct.schema.json
+name: backhoe_vertical_dipper
+description: >
+  The backhoe of backhoe.yaml on a traverse that carries the dipper through vertical: the
+  bucket starts tucked in close to the machine (reach 0.9 m, dipper folded back past
+  vertical) and is driven 2 m straight out along lift = -0.3 m at 0.25 m/s, held at
+  -80 deg. d(lift)/d(dipper) starts at -1.56 m (raising the dipper lowers the bucket) and
+  ends at +0.50 m, so a linkage that is not re-evaluated routes the lift controller through
+  the dipper with the wrong sign. Compare with `--set levels.joint_rate.linkage.frozen=true`.
+  See docs/backhoe.md.
+seed: 0
+plant:
+  backend: pymunk
+  model: arm
+  params:
+    n: 3
+    lengths: [2.5, 1.8, 0.7]                 # boom, dipper, bucket (m)
+    masses: [50.0, 36.0, 20.0]               # kg
+    base: [0.0, 1.5]                         # boom pivot (m)
+    torque_limits: [8000.0, 2200.0, 200.0]   # N m, about 3 x the worst gravity torque
+    initial_deg: [-10.63, -148.22, 78.84]    # the bucket at (0.9, -0.3), tilt -80 deg
+    # The commanded traverse again, for plant.path_max_deviation and
+    # plant.tilt_max_error_deg (a plant does not see the references).
+    path_start: [0.9, -0.3]
+    path_end: [2.9, -0.3]
+    path_window: [3.0, 15.0]
+    path_tilt_deg: -80.0
+timing: {physics_dt: 0.001, control_dt: 0.001, duration: 15.0}
+levels:                                      # top first
+  - name: bucket
+    controllers:
+      # outputs: velocity demands in task space, spread over the joints by the Jacobian
+      - {name: reach, perceive: bucket.reach, kp: 12.0, ki: 36.0}
+      - {name: lift, perceive: bucket.lift, kp: 18.0, ki: 54.0}
+      - {name: tilt, perceive: bucket.tilt, kp: 30.0, ki: 90.0}
+  - name: joint_rate
+    # entry (i, j) = d(perception i)/d(joint j) at the current angles; each row scaled to
+    # unit max-abs so the loop gain does not grow with the reach
+    linkage: {kind: jacobian, update_every: 1, normalize: rows}
+    controllers:
+      # output: effort, the fraction of the joint's torque limit (see docs/backhoe.md for
+      # why the three gains differ)
+      - {name: boom, perceive: joint1.rate, actuator: joint1.effort, kp: 0.5, ki: 1.0}
+      - {name: dipper, perceive: joint2.rate, actuator: joint2.effort, kp: 6.0, ki: 12.0}
+      - {name: bucket_joint, perceive: joint3.rate, actuator: joint3.effort, kp: 4.0, ki: 8.0}
+references:
+  # 2 m at 0.25 m/s, easing in and out over 1.5 s (raised-cosine speed profile)
+  reach:
+    waypoints: [[0.0, 0.9], [3.0, 0.9], [3.25, 0.9014], [3.5, 0.9108], [3.75, 0.9341],
+                [4.0, 0.9733], [4.25, 1.0264], [4.5, 1.0875], [11.0, 2.7125],
+                [11.25, 2.7736], [11.5, 2.8267], [11.75, 2.8659], [12.0, 2.8892],
+                [12.25, 2.8986], [12.5, 2.9]]
+  lift: -0.3
+  tilt: -1.3962634                           # -80 deg
+expect:
+  - {metric: status, eq: ok}
+  - {metric: plant.path_max_deviation, le: 0.01}
+  - {metric: plant.tilt_max_error_deg, le: 1.0}
+  # the dipper passes through vertical: d(lift)/d(dipper) changes sign during the window
+  - {metric: plant.dlift_djoint2_min, lt: -1.0}
+  - {metric: plant.dlift_djoint2_max, gt: 0.4}
+  - {metric: controllers.reach.final_error, lt: 0.005}
