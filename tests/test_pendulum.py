@@ -264,12 +264,12 @@ def test_compare_table_numbers_come_from_runs(record_property) -> None:
     for name, run in (("HPCT", baseline.run_hpct), ("LQR", baseline.run_lqr)):
         row = rows[name]
         nominal = run(1.0, 1.0)
-        assert row["settle +1 m (s)"] == nominal.settle_up
-        assert row["push recovery (s)"] == nominal.settle_push
-        assert row["settle -1 m (s)"] == nominal.settle_down
-        assert row["peak angle (deg)"] == nominal.peak_angle_deg
-        assert row["peak force (N)"] == nominal.peak_force
-        for param, key in (("bob_mass", "bob mass x"), ("rod_length", "rod length x")):
+        assert row["settle +1 m s"] == nominal.settle_up
+        assert row["push s"] == nominal.settle_push
+        assert row["settle -1 m s"] == nominal.settle_down
+        assert row["peak deg"] == nominal.peak_angle_deg
+        assert row["peak N"] == nominal.peak_force
+        for param, key in (("bob_mass", "bob x"), ("rod_length", "rod x")):
             for end, direction in (("min", -1), ("max", 1)):
                 reached = row[f"{key} {end}"]
                 k = round(math.log2(reached) / e)

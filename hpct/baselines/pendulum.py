@@ -23,7 +23,8 @@ from typing import Any
 
 import numpy as np
 
-TITLE = "Cart-pole, bob to +1 m then -1 m with a push: HPCT (4 P controllers) vs LQR"
+TITLE = ("Cart-pole (configs/pendulum.yaml): HPCT vs LQR; mismatch factors tried "
+         "2^(k/2), |k| <= 12 (--quick: 2^k, |k| <= 4)")
 CONFIG = Path(__file__).resolve().parents[2] / "configs" / "pendulum.yaml"
 STATE = ("cart.x", "cart.vx", "pole.angle", "pole.rate")
 BOB = "bob_x"
@@ -234,11 +235,6 @@ def factor_grid(quick: bool) -> tuple[float, int]:
     return (1.0, 4) if quick else (0.5, 12)
 
 
-def grid_text(quick: bool) -> str:
-    e, n = factor_grid(quick)
-    return f"2^(k{'' if e == 1 else f'*{e:g}'}), |k|<={n}"
-
-
 def survived_range(run: Runner, param: str, quick: bool) -> tuple[float, float]:
     """Outermost factors of ``param`` reached walking out from 1 with every run surviving
     (the grid end if nothing failed)."""
@@ -278,16 +274,15 @@ def compare(quick: bool = False) -> list[dict[str, object]]:
         rod_lo, rod_hi = survived_range(run, "rod_length", quick)
         rows.append({
             "controller": name,
-            "settle +1 m (s)": nominal.settle_up,
-            "push recovery (s)": nominal.settle_push,
-            "settle -1 m (s)": nominal.settle_down,
-            "peak angle (deg)": nominal.peak_angle_deg,
-            "peak force (N)": nominal.peak_force,
-            "bob mass x min": bob_lo,
-            "bob mass x max": bob_hi,
-            "rod length x min": rod_lo,
-            "rod length x max": rod_hi,
-            "factors tried": grid_text(quick),
+            "settle +1 m s": nominal.settle_up,
+            "push s": nominal.settle_push,
+            "settle -1 m s": nominal.settle_down,
+            "peak deg": nominal.peak_angle_deg,
+            "peak N": nominal.peak_force,
+            "bob x min": bob_lo,
+            "bob x max": bob_hi,
+            "rod x min": rod_lo,
+            "rod x max": rod_hi,
         })
     return rows
 
