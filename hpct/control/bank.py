@@ -48,6 +48,7 @@ class ControllerBank:
         self._limited = bool(np.any(np.isfinite(gains.low)) or np.any(np.isfinite(gains.high)))
         with np.errstate(divide="ignore"):
             self._i_cap = np.where(gains.ki != 0, gains.i_limit / np.abs(gains.ki), np.inf)
+        self._i_capped = bool(np.any(np.isfinite(self._i_cap)))
 
     @property
     def bias_rate(self) -> np.ndarray:
@@ -90,11 +91,21 @@ class ControllerBank:
         self._started = True
         if self._has_i or ki is not None:
             ki = g.ki if ki is None else ki
-            trial = np.clip(self.integral + e * self.dt, -self._i_cap, self._i_cap)
-            u_trial = u + ki * trial
-            pushing = ((u_trial > g.high) & (e * ki > 0)) | ((u_trial < g.low) & (e * ki < 0))
-            self.integral = np.where(pushing, self.integral, trial)
-            u += ki * self.integral
+            trial = self.integral + e * self.dt
+            if self._i_capped:
+                trial = np.minimum(np.maximum(trial, -self._i_cap), self._i_cap)
+            u_new = u + ki * trial
+            if not self._limited:
+                self.integral = trial
+                return u_new
+            out = np.minimum(np.maximum(u_new, g.low), g.high)
+            if (out != u_new).any():  # conditional integration: freeze while pushing a limit
+                push = e * ki
+                hold = ((u_new > g.high) & (push > 0)) | ((u_new < g.low) & (push < 0))
+                trial = np.where(hold, self.integral, trial)
+                out = np.minimum(np.maximum(u + ki * trial, g.low), g.high)
+            self.integral = trial
+            return out
         if self._limited:
             return np.minimum(np.maximum(u, g.low), g.high)
         return u
