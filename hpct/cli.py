@@ -194,7 +194,7 @@ def validate(
         if not quiet:
             n = sum(len(lv.controllers) for lv in resolved.levels)
             out.print(f"{path}: ok ({resolved.spec.key}, {len(resolved.levels)} levels, "
-                      f"{n} controllers)", markup=False, highlight=False)
+                      f"{n} controllers)", markup=False, highlight=False, soft_wrap=True)
     raise typer.Exit(BAD_INPUT if failed else OK)
 
 
