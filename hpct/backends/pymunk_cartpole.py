@@ -282,6 +282,10 @@ def _render(state: np.ndarray, p: CartPoleParams, size: tuple[int, int] = (240, 
 
     yy, xx = np.mgrid[0:h, 0:w]
     img[ground, :] = (120, 120, 120)
+    for mark in range(math.floor(cx - w / (2 * scale)), math.ceil(cx + w / (2 * scale)) + 1):
+        col = round(px(float(mark), 0.0)[0])
+        if 0 <= col < w:  # a tick every metre shows the cart's motion
+            img[ground : ground + 6, col] = (120, 120, 120)
     ux, uy = px(cx, 0.0)
     cart = (np.abs(xx - ux) < 0.25 * scale) & (np.abs(yy - uy) < 0.08 * scale)
     img[cart] = (60, 90, 160)
