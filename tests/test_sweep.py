@@ -119,7 +119,7 @@ def test_bad_points_are_rejected_before_running() -> None:
 
 
 def test_sweep_files_name_config_axes_seeds_metrics(tmp_path: Path) -> None:
-    for name in ("rho", "alpha", "rho_band"):
+    for name in ("rho", "alpha", "rho_band", "linkage_noise"):
         sw = build(sweep_file=ROOT / "sweeps" / f"{name}.yaml")
         assert sw.name == name and sw.runs and sw.metrics
     rho = build(sweep_file=ROOT / "sweeps" / "rho.yaml")
@@ -128,6 +128,8 @@ def test_sweep_files_name_config_axes_seeds_metrics(tmp_path: Path) -> None:
     assert 4.0 in rho.axes[0].values and 2.5 in rho.axes[0].values
     alpha = build(sweep_file=ROOT / "sweeps" / "alpha.yaml")
     assert {1.0, 0.0, -0.9, -1.0, -1.5} <= set(alpha.axes[0].values)
+    noise = build(sweep_file=ROOT / "sweeps" / "linkage_noise.yaml")
+    assert noise.seeds == tuple(range(20)) and len(noise.runs) == 20 * len(noise.points)
     bad = tmp_path / "bad.yaml"
     bad.write_text(f"config: {CONFIG}\naxes: {{a: 1}}\nsedes: 3\n")
     with pytest.raises(SweepError, match="sedes"):

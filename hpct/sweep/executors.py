@@ -162,6 +162,7 @@ def _worker_main(conn: Any) -> None:
     """Worker process: run tasks from the pipe until told to stop or the parent goes."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides on Ctrl-C
     _die_with_parent()
+    _quiet_stdout()
     while True:
         try:
             task = conn.recv()
@@ -174,6 +175,16 @@ def _worker_main(conn: Any) -> None:
             conn.send(outcome)
         except (BrokenPipeError, OSError):
             return
+
+
+def _quiet_stdout() -> None:
+    """Engines print banners on stdout from C (pybullet's build time, argv[0]=); in a
+    worker they would break the progress bar. Results go to the store, so stdout goes to
+    /dev/null at the file-descriptor level; stderr stays for crash messages."""
+    with contextlib.suppress(OSError):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, 1)
+        os.close(devnull)
 
 
 def _die_with_parent() -> None:
