@@ -77,8 +77,8 @@ def all_controller_metrics(rollout: Rollout, own: np.ndarray, bands: list[float 
     mask = np.ones(t.size, dtype=bool)
     if window is not None:
         mask = t >= window[0] - 1e-12
-        if window[1] is not None:
-            mask &= t <= window[1] + 1e-12
+        if window[1] is not None:  # half-open: a change at t1 belongs to the next window
+            mask &= t < window[1] - 1e-12
     out = {}
     for i, name in enumerate(rollout.controllers):
         out[name] = controller_metrics(t[mask], rollout.perception[mask, i],
@@ -117,5 +117,6 @@ def describe(expectation: Expectation) -> str:
              if k in expectation.model_fields_set]
     text = f"{expectation.metric} " + " and ".join(parts)
     if expectation.window is not None:
-        text += f" over [{expectation.window[0]}, {expectation.window[1]}]"
+        end = "end" if expectation.window[1] is None else expectation.window[1]
+        text += f" over [{expectation.window[0]}, {end})"
     return text

@@ -325,7 +325,7 @@ class Expectation(Strict):
     eq: float | bool | str | None = None
     ne: float | bool | str | None = None
     window: tuple[float, float | None] | None = Field(
-        None, description="controllers.* metrics recomputed over [t0, t1] (t1 null: to end)"
+        None, description="controllers.* metrics recomputed over [t0, t1) (t1 null: to the end)"
     )
 
     @model_validator(mode="after")
