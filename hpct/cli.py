@@ -342,7 +342,7 @@ def compare(
         table.add_column(key)
     for row in rows:
         table.add_row(*(_fmt(row[k]) for k in keys))
-    out.print(table)
+    Console(emoji=False, width=max(out.width, 160)).print(table)  # wide tables stay legible
 
 
 def _register_plugins() -> None:
