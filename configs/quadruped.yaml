@@ -20,18 +20,20 @@ levels:                                   # top first
   - name: body
     defaults: {limit: 2.0}                # joint-rate demand, rad/s
     controllers:
-      - {name: height, perceive: body.height, kp: 20.0, settle_band: 0.005}
-      - {name: pitch, perceive: body.pitch, kp: 5.0}
-      - {name: roll, perceive: body.roll, kp: 5.0}
-      - {name: yaw, perceive: body.yaw, kp: 3.0}
-      - {name: surge, perceive: body.surge, kp: 10.0}
-      - {name: sway, perceive: body.sway, kp: 10.0}
+      - {name: height, perceive: body.height, kp: 20.0, limit: 0.6, settle_band: 0.005}
+      - {name: pitch, perceive: body.pitch, kp: 15.0}
+      - {name: roll, perceive: body.roll, kp: 15.0}
+      - {name: yaw, perceive: body.yaw, kp: 8.0}
+      - {name: surge, perceive: body.surge, kp: 20.0}
+      - {name: sway, perceive: body.sway, kp: 20.0}
   - name: joints
-    linkage: {pattern: legged}
+    linkage: {pattern: legged, options: {knees: true}}
     # rate loops: torque = kp (r - rate) + ki * integral; kp well under 2 I / dt
-    defaults: {kp: 1.0, ki: 40.0, i_limit: 40.0}
+    defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0}
     controllers:
-      - {each: "leg*.*.rate", perceive: "{signal}", actuator: "{stem}.torque"}
+      - {each: "leg*.yaw.rate", perceive: "{signal}", actuator: "{stem}.torque"}
+      - {each: "leg*.pitch.rate", perceive: "{signal}", actuator: "{stem}.torque"}
+      - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque"}
 references:
   height: 0.30
 expect:

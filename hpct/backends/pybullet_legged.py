@@ -78,6 +78,10 @@ class LeggedParams(PlantParams):
     pitch_torque: float = Field(40.0, gt=0, description="shoulder pitch torque limit, N m")
     knee_torque: float = Field(30.0, gt=0, description="knee torque limit, N m")
     joint_damping: float = Field(0.02, ge=0, description="passive joint damping, N m s/rad")
+    armature: float = Field(
+        0.02, ge=0, description="reflected rotor inertia of each joint's motor, kg m^2 "
+        "(added to the inertia of the link it turns, on every axis)",
+    )
     start_height: float = Field(
         0.18, gt=0, description="initial crouch: body height with vertical shins, m"
     )
@@ -135,6 +139,7 @@ def geometry(p: LeggedParams) -> LegGeometry:
         limits=(p.yaw_limits, p.pitch_limits, p.knee_limits),
         torque_limits=(p.yaw_torque, p.pitch_torque, p.knee_torque),
         joint_damping=p.joint_damping,
+        armature=p.armature,
     )
 
 

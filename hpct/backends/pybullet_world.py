@@ -45,6 +45,7 @@ class LegGeometry:
     limits: tuple[tuple[float, float], tuple[float, float], tuple[float, float]]
     torque_limits: tuple[float, float, float]
     joint_damping: float
+    armature: float = 0.0  # added to each leg link's inertia (isotropically)
 
     @property
     def pairs(self) -> int:
@@ -144,13 +145,16 @@ def robot_urdf(geom: LegGeometry) -> str:
     for i in range(geom.legs):
         turn = 0.0 if i % 2 == 0 else math.pi
         hx, hy, hz = hips[i]
-        h = geom.hip_mass
-        t1 = _rod(geom.thigh_mass, l1, rad)
-        t2 = _rod(geom.shin_mass, l2, rad)
+        h, arm = geom.hip_mass, geom.armature
+        hip_i = 4e-4 * h / 0.1
+        # a geared motor's reflected rotor inertia, lumped into the link it turns; added on
+        # every axis because Bullet rejects tensors that break the triangle inequality
+        t1 = [x + arm for x in _rod(geom.thigh_mass, l1, rad)]
+        t2 = [x + arm for x in _rod(geom.shin_mass, l2, rad)]
         cyl = 'rpy="1.5707963 0 0"'
         parts += [
             f'<link name="leg{i}_hip">',
-            _inertial(h, 4e-4 * h / 0.1, 4e-4 * h / 0.1, 4e-4 * h / 0.1),
+            _inertial(h, hip_i + arm, hip_i + arm, hip_i + arm),
             f'<visual><geometry><sphere radius="{rad * 1.6}"/></geometry>'
             '<material name="leg"/></visual></link>',
             f'<joint name="leg{i}_yaw" type="revolute"><parent link="body"/>'

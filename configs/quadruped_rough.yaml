@@ -1,0 +1,41 @@
+# yaml-language-server: $schema=../schema/hpct.schema.json
+name: quadruped_rough
+description: >
+  The quadruped on seeded rough ground: a heightfield with heights uniform in +-4 cm on a
+  15 cm grid. The body holds itself level relative to the plane of its feet (the ground
+  plane itself tilts with the terrain under the feet). See docs/legged.md.
+seed: 0
+plant:
+  backend: pybullet
+  model: legged
+  params: {legs: 4, terrain: rough, rough_amplitude: 0.04, rough_cell: 0.15, start_height: 0.18,
+           target_height: 0.30, settle_time: 2.0}
+timing: {duration: 10.0}                 # physics_dt and control_dt default to 1/240 s
+levels:                                   # top first
+  - name: body
+    defaults: {limit: 2.0}                # joint-rate demand, rad/s
+    controllers:
+      - {name: height, perceive: body.height, kp: 20.0, limit: 0.6, settle_band: 0.005}
+      - {name: pitch, perceive: body.pitch, kp: 15.0}
+      - {name: roll, perceive: body.roll, kp: 15.0}
+      - {name: yaw, perceive: body.yaw, kp: 8.0}
+      - {name: surge, perceive: body.surge, kp: 20.0}
+      - {name: sway, perceive: body.sway, kp: 20.0}
+  - name: joints
+    linkage: {pattern: legged, options: {knees: true}}
+    # rate loops: torque = kp (r - rate) + ki * integral; kp well under 2 I / dt
+    defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0}
+    controllers:
+      - {each: "leg*.yaw.rate", perceive: "{signal}", actuator: "{stem}.torque"}
+      - {each: "leg*.pitch.rate", perceive: "{signal}", actuator: "{stem}.torque"}
+      - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque"}
+references:
+  height: 0.30
+expect:
+  - {metric: status, eq: ok}
+  - {metric: plant.fell, eq: false}
+  # tilt relative to the feet's plane within 3 deg after rising
+  - {metric: plant.max_rel_tilt_deg, le: 3.0}
+  - {metric: controllers.pitch.max_abs_error, le: 0.05236, window: [2.0, null]}
+  - {metric: controllers.roll.max_abs_error, le: 0.05236, window: [2.0, null]}
+  - {metric: plant.height_rms_error, le: 0.01}
