@@ -68,9 +68,27 @@ def _tag(tag: str) -> str:
         else tag
 
 
-def parse_yaml(text: str, file: str) -> Document:
-    """Safe-load YAML, recording marks; duplicate keys and non-standard tags are errors."""
-    loader = yaml.SafeLoader(text)
+# libyaml composes ~15x faster than the pure-Python parser (most of `hpct validate`'s time
+# on a valid file). Problems are always reported from the pure-Python parse, whose marks and
+# messages are the reference: load_config re-reads a file that has any problem.
+_FAST_LOADER: Any = getattr(yaml, "CSafeLoader", None)
+
+
+def parse_yaml(text: str, file: str, *, fast: bool = False) -> Document:
+    """Safe-load YAML, recording marks; duplicate keys and non-standard tags are errors.
+
+    ``fast`` uses libyaml when present (for files expected to be valid; on any problem the
+    text is parsed again by the pure-Python parser, which reports it)."""
+    if fast and _FAST_LOADER is not None:
+        try:
+            return _parse(_FAST_LOADER, text, file)
+        except ConfigError:
+            pass
+    return _parse(yaml.SafeLoader, text, file)
+
+
+def _parse(loader_class: Any, text: str, file: str) -> Document:
+    loader = loader_class(text)
     doc = Document(file=file, data=None)
     try:
         node = loader.get_single_node()
@@ -250,10 +268,17 @@ def _message(err: dict[str, Any], loc: Loc) -> str:
     return msg
 
 
+def _is_type_mismatch(kind: str) -> bool:
+    return kind.endswith(("_type", "_parsing"))
+
+
 def problems_from_validation(exc: ValidationError, doc: Document) -> list[Problem]:
+    errors = [(_data_loc(tuple(e["loc"]), e["type"] == "missing"), e) for e in exc.errors()]
+    deeper = {loc[:n] for loc, _ in errors for n in range(len(loc))}
     grouped: dict[Loc, list[str]] = {}
-    for err in exc.errors():
-        loc = _data_loc(tuple(err["loc"]), err["type"] == "missing")
+    for loc, err in errors:
+        if _is_type_mismatch(err["type"]) and loc in deeper:
+            continue  # a union member of another type got further: its errors say more
         message = _message(err, loc)
         msgs = grouped.setdefault(loc, [])
         if message not in msgs:
@@ -268,7 +293,8 @@ def problems_from_validation(exc: ValidationError, doc: Document) -> list[Proble
 # ----------------------------------------------------------------- entry point
 
 
-def read_document(path: str | Path, overrides: list[str] | None = None) -> Document:
+def read_document(path: str | Path, overrides: list[str] | None = None, *,
+                  fast: bool = False) -> Document:
     file = str(path)
     try:
         text = Path(path).read_text(encoding="utf-8")
@@ -276,7 +302,7 @@ def read_document(path: str | Path, overrides: list[str] | None = None) -> Docum
         raise ConfigError([Problem(file, 1, 1, "", f"cannot read: {exc.strerror}")]) from None
     except UnicodeDecodeError:
         raise ConfigError([Problem(file, 1, 1, "", "not UTF-8 text")]) from None
-    doc = parse_yaml(text, file)
+    doc = parse_yaml(text, file, fast=fast)
     if not isinstance(doc.data, dict):
         raise ConfigError([Problem(file, 1, 1, "", "the top level must be a mapping")])
     if overrides:
@@ -292,9 +318,18 @@ def load_config(path: str | Path, overrides: list[str] | None = None) -> tuple[E
 
     Raises :class:`ConfigError` listing every problem found.
     """
+    try:
+        return _load(path, overrides, fast=True)
+    except ConfigError:
+        if _FAST_LOADER is None:
+            raise
+    return _load(path, overrides, fast=False)  # the reference parse places the problems
+
+
+def _load(path: str | Path, overrides: list[str] | None, fast: bool) -> tuple[Experiment, Any]:
     from hpct.config.semantic import resolve
 
-    doc = read_document(path, overrides)
+    doc = read_document(path, overrides, fast=fast)
     try:
         model = Experiment.model_validate(doc.data)
     except ValidationError as exc:

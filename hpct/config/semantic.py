@@ -81,7 +81,7 @@ class Resolved:
 
     @property
     def substeps(self) -> int:
-        return int(round(self.control_dt / self.physics_dt))
+        return round(self.control_dt / self.physics_dt)
 
 
 def resolve(model: Experiment, source: str = "") -> Resolved:
@@ -125,8 +125,8 @@ def resolve(model: Experiment, source: str = "") -> Resolved:
     _check_drives(model, levels, issues)
     for name in model.references:
         if name not in level_of:
-            issues.append(Issue(("references", name),
-                                f"no controller named {name!r}{did_you_mean(name, list(level_of))}"))
+            issues.append(Issue(("references", name), f"no controller named {name!r}"
+                                f"{did_you_mean(name, list(level_of))}"))
     _check_disturbances(model, interface, issues)
     _check_expectations(model, level_of, interface, issues)
     if issues:
@@ -160,7 +160,8 @@ def _gain(ctrl: Controller, defaults: Gains, name: str) -> Any:
     return getattr(defaults, name) if value is None else value
 
 
-def _resolve_levels(model: Experiment, interface: Interface, issues: list[Issue]) -> list[LevelSpec]:
+def _resolve_levels(model: Experiment, interface: Interface,
+                    issues: list[Issue]) -> list[LevelSpec]:
     readable = set(interface.readable)
     seen_levels: set[str] = set()
     seen: dict[str, Loc] = {}
@@ -342,7 +343,8 @@ def _check_jacobian(upper: LevelSpec, lower: LevelSpec, interface: Interface, lo
         bad = [s for s in c.perception if s not in kin]
         if bad:
             issues.append(Issue((*c.loc, "perceive"), f"jacobian linkage: {bad[0]!r} is not a "
-                                f"kinematic function (kinematics: {', '.join(interface.kinematics)})"))
+                                "kinematic function (kinematics: "
+                                f"{', '.join(interface.kinematics)})"))
     rates = set(interface.joint_rates)
     for c in lower.controllers:
         if len(c.perception) != 1 or next(iter(c.perception)) not in rates:
