@@ -129,6 +129,9 @@ CASES = [
          "references.x.steps", r"times must not decrease: point 1 is at t = 0\.5"),
     Case("reference_of_no_known_form", pm("x: {steps:", "^x: {stepz:"), "references.x",
          r"a reference is a number or a mapping with one of: steps, waypoints, sine"),
+    Case("reference_bad_for_capitalised_name",  # `X` is a key of the data, not a type tag
+         edit(pm("{name: x,", "{name: X,"), "  x: {steps:", "  ^X: {stepz:"), "references.X",
+         r"a reference is a number or a mapping"),
     Case("expectation_without_comparison", pm("{metric: status, eq: ok}", "^{metric: status}"),
          "expect.0", r"needs one of lt, le, gt, ge, eq, ne"),
     Case("unknown_linkage_word", pm("linkage: identity", "^linkage: identiti"),

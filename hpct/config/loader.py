@@ -190,10 +190,23 @@ def render_path(data: Any, loc: Loc) -> str:
 _TYPE_TAGS = {"float", "int", "str", "bool", "none", "list", "dict", "tuple"}
 
 
+def _model_names() -> set[str]:
+    from hpct.config import models
+
+    return {name for name, obj in vars(models).items()
+            if isinstance(obj, type) and issubclass(obj, BaseModel)}
+
+
+_MODEL_TAGS = _model_names()  # union members appear in error locations by class name
+
+
 def _is_tag(elem: str | int) -> bool:
+    """A pydantic union-member tag in an error location, not a key of the data (a key such
+    as a controller named ``X`` must stay)."""
     if not isinstance(elem, str):
         return False
-    return "[" in elem or elem in _TYPE_TAGS or elem[:1].isupper() or elem.startswith("function")
+    return "[" in elem or elem in _TYPE_TAGS or elem in _MODEL_TAGS \
+        or elem.startswith("function")
 
 
 def _data_loc(loc: Loc, missing: bool) -> Loc:
