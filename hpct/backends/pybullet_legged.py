@@ -195,56 +195,64 @@ class Kinematics:
         self.legs = [int(i) for i in np.flatnonzero(present)]
         p = self.nominal[self.legs]
         pc = p - p.mean(axis=0)  # centred nominal footprint of the attached legs
-        self.px, self.py = pc[:, 0].tolist(), pc[:, 1].tolist()
         self.inv_n = 1.0 / len(self.legs)
+        self._rows = [(3 * i, self.side[i], self.hx[i], self.hy[i], float(px), float(py))
+                      for i, (px, py) in zip(self.legs, pc, strict=True)]
 
     def feet(self, q: Sequence[float]) -> list[tuple[float, float, float]]:
         """Foot-sphere centres (x, y, z) in the body frame of the attached legs."""
         cos, sin, l1, l2 = math.cos, math.sin, self.l1, self.l2
         out = []
-        for i in self.legs:
-            yaw, pitch, knee = q[3 * i], q[3 * i + 1], q[3 * i + 2]
-            a2 = pitch + knee
-            r = self.side[i] * (l1 * cos(pitch) + l2 * cos(a2))
-            out.append((self.hx[i] - r * sin(yaw), self.hy[i] + r * cos(yaw),
-                        l1 * sin(pitch) + l2 * sin(a2)))
+        for j, side, hx, hy, _, _ in self._rows:
+            yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
+            r = side * (l1 * cos(pitch) + l2 * cos(a2))
+            out.append((hx - r * sin(yaw), hy + r * cos(yaw), l1 * sin(pitch) + l2 * sin(a2)))
         return out
 
     def pose(self, q: Sequence[float]) -> tuple[float, float, float, float, float, float]:
-        f = self.feet(q)
-        inv = self.inv_n
-        xm = sum(p[0] for p in f) * inv
-        ym = sum(p[1] for p in f) * inv
-        zm = sum(p[2] for p in f) * inv
-        sxx = sxy = sxz = syy = syz = h00 = h01 = h10 = h11 = 0.0
-        for (x, y, z), px, py in zip(f, self.px, self.py, strict=True):
-            x -= xm
-            y -= ym
-            z -= zm
+        cos, sin, l1, l2 = math.cos, math.sin, self.l1, self.l2
+        sx = sy = sz = sxx = sxy = sxz = syy = syz = hxx = hxy = hyx = hyy = 0.0
+        for j, side, hx, hy, px, py in self._rows:
+            yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
+            r = side * (l1 * cos(pitch) + l2 * cos(a2))
+            x = hx - r * sin(yaw)
+            y = hy + r * cos(yaw)
+            z = l1 * sin(pitch) + l2 * sin(a2)
+            sx += x
+            sy += y
+            sz += z
             sxx += x * x
             sxy += x * y
             sxz += x * z
             syy += y * y
             syz += y * z
-            h00 += x * px
-            h01 += x * py
-            h10 += y * px
-            h11 += y * py
+            hxx += x * px
+            hxy += x * py
+            hyx += y * px
+            hyy += y * py
+        inv = self.inv_n
+        xm, ym, zm = sx * inv, sy * inv, sz * inv
+        # central moments (the nominal footprint is already centred, so the h sums are too)
+        sxx -= sx * xm
+        sxy -= sx * ym
+        sxz -= sx * zm
+        syy -= sy * ym
+        syz -= sy * zm
         # plane z = a + b x + c y through the feet, least squares
         det = sxx * syy - sxy * sxy
         b = (syy * sxz - sxy * syz) / det
         c = (sxx * syz - sxy * sxz) / det
         a = zm - b * xm - c * ym
         height = -a / math.sqrt(1.0 + b * b + c * c) + self.radius
-        pitch = math.atan2(b, math.sqrt(1.0 + c * c))
+        pitch_ = math.atan2(b, math.sqrt(1.0 + c * c))
         roll = math.atan2(-c, 1.0)
         # heading: the rotation best fitting the nominal footprint onto the feet (Kabsch)
-        psi = math.atan2(h10 - h01, h00 + h11)
-        cs, sn = math.cos(psi), math.sin(psi)
+        psi = math.atan2(hyx - hxy, hxx + hyy)
+        cs, sn = cos(psi), sin(psi)
         # body origin relative to the centroid of the feet, in footprint axes
         surge = -(cs * xm + sn * ym)
         sway = -(-sn * xm + cs * ym)
-        return height, pitch, roll, -psi, surge, sway
+        return height, pitch_, roll, -psi, surge, sway
 
 
 def body_pose(geom: LegGeometry, angles: np.ndarray, present: np.ndarray,

@@ -1,0 +1,249 @@
+"""The legged robot on pybullet (issue 4): kinematics, the linkage pattern, and the shipped
+scenarios with their acceptance claims, in real physics.
+
+Budget: 4 minutes on 2 shared cores for the whole file; it simulates about 440 s at
+240 Hz (about 15 s of wall time on an idle machine).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from pydantic import ValidationError
+
+import hpct
+from hpct.backends.base import Disturbance, PlantError
+from hpct.backends.pybullet_legged import (
+    BODY,
+    LeggedParams,
+    LeggedPlant,
+    describe,
+    joint_names,
+)
+from hpct.backends.pybullet_world import feet, stance_for_height
+from hpct.backends.registry import get_spec
+from hpct.control.legged_pattern import legged
+from hpct.control.patterns import ControllerInfo, PatternError, generate
+from tests.conftest import CONFIGS
+
+DEG = math.pi / 180.0
+
+
+def _run(name: str, overrides: list[str] | None = None, seed: int | None = None) -> dict:
+    return hpct.load(CONFIGS / name, overrides=overrides or [], seed=seed).run().metrics
+
+
+def _failed(metrics: dict) -> list[str]:
+    return [f"{e['claim']} (value {e['value']})" for e in metrics["expectations"]
+            if not e["passed"]]
+
+
+def _infos(legs: int) -> tuple[list[ControllerInfo], list[ControllerInfo]]:
+    upper = [ControllerInfo(s.split(".")[1], {s: 1.0}) for s in BODY]
+    lower = [ControllerInfo(j.replace(".", "_"), {f"{j}.rate": 1.0})
+             for j in joint_names(legs)]
+    return upper, lower
+
+
+def _standing_plant(legs: int) -> LeggedPlant:
+    plant = LeggedPlant(LeggedParams(legs=legs, start_height=0.30), 1 / 240)
+    plant.reset(0)
+    return plant
+
+
+# --------------------------------------------------------------------------- structure
+
+
+def test_registered_and_engine_free_interface() -> None:
+    spec = get_spec("pybullet", "legged")
+    iface = describe(LeggedParams(legs=6))
+    assert spec.default_physics_dt == pytest.approx(1 / 240)
+    assert iface.signals[:6] == BODY
+    assert "leg5.knee.angle" in iface.signals and "leg5.knee.rate" in iface.signals
+    assert len(iface.actuators) == 18 and iface.actuators[0] == "leg0.yaw.torque"
+    assert set(iface.disturbances["remove_leg"]) == {f"leg{i}" for i in range(6)}
+    for key in ("fell", "max_tilt_deg", "height_rms_error", "min_height", "final_height"):
+        assert key in iface.metrics
+
+
+@pytest.mark.parametrize("legs", [3, 5, 2, 14])
+def test_leg_count_must_be_even_4_to_12(legs: int) -> None:
+    with pytest.raises(ValidationError):
+        LeggedParams(legs=legs)
+
+
+def test_forward_kinematics_matches_bullet() -> None:
+    """The perceptions' kinematics agree with Bullet's own link poses to 1e-9 m."""
+    plant = _standing_plant(4)
+    c, r = plant.client, plant.robot
+    rng = np.random.default_rng(3)
+    q = rng.uniform(-0.5, 0.5, (4, 3))
+    q[:, 2] -= 1.5
+    for j in range(12):
+        c.resetJointState(r, j, float(q.ravel()[j]))
+    pos, orn = c.getBasePositionAndOrientation(r)
+    rot = np.array(c.getMatrixFromQuaternion(orn)).reshape(3, 3)
+    for leg, want in enumerate(feet(plant.geom, q)):
+        state = c.getLinkState(r, 3 * leg + 2, computeForwardKinematics=True)
+        link = np.array(c.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        world = np.array(state[4]) + link @ np.array([0.0, plant.geom.shin_length, 0.0])
+        np.testing.assert_allclose(rot.T @ (world - np.array(pos)), want, atol=1e-9)
+    plant.close()
+
+
+# --------------------------------------------------------------------------- pattern
+
+
+@pytest.mark.parametrize("legs", [4, 6, 8, 10, 12])
+def test_pattern_is_uniform_orthogonal_and_signed(legs: int) -> None:
+    upper, lower = _infos(legs)
+    m = legged(upper, lower, {})
+    assert m.shape == (6, 3 * legs)
+    assert set(np.unique(m)) <= {-1.0, 0.0, 1.0}
+    gram = m @ m.T  # every body controller uses its own direction in joint space
+    np.testing.assert_allclose(gram, np.diag(np.diag(gram)))
+    height, pitch, roll, yaw, surge, sway = m
+    assert np.all(height[1::3] == -1) and np.all(height[2::3] == 1)  # thighs down, knees open
+    assert np.all(yaw[0::3] == -1) and np.all(sway[2::3] == np.tile([-1, 1], legs // 2))
+    assert pitch[1] == 1 and pitch[-2] == -1  # front legs shorten to pitch nose down
+    assert roll[1] == -1 and roll[4] == 1 and surge[0] == 1 and surge[3] == -1
+
+
+def test_pattern_follows_names_not_order() -> None:
+    upper, lower = _infos(6)
+    base = legged(upper, lower, {})
+    rng = np.random.default_rng(0)
+    up_order, low_order = rng.permutation(6), rng.permutation(18)
+    shuffled = legged([upper[i] for i in up_order], [lower[j] for j in low_order], {})
+    np.testing.assert_array_equal(shuffled, base[np.ix_(up_order, low_order)])
+    assert generate("legged", upper, lower, {}).shape == (6, 18)
+    with pytest.raises(PatternError):
+        legged([ControllerInfo("spin", {"body.spin": 1.0})], lower, {})
+
+
+@pytest.mark.parametrize("legs", [4, 6, 8])
+def test_pattern_moves_each_perception_its_own_way(legs: int) -> None:
+    """d(perception)/d(joints) @ pattern.T at the stance: each body controller's output
+    moves its own perception the right way (positive diagonal) and dominates its row."""
+    plant = _standing_plant(legs)
+    pitch, knee = stance_for_height(plant.geom, 0.30)
+    for leg in range(legs):
+        plant.client.resetJointState(plant.robot, 3 * leg + 1, pitch)
+        plant.client.resetJointState(plant.robot, 3 * leg + 2, knee)
+    plant._fresh = False
+    gain = plant.jacobian(BODY, joint_names(legs)) @ legged(*_infos(legs), {}).T
+    plant.close()
+    diag = np.diag(gain)
+    assert np.all(diag > 0.05), diag
+    off = np.abs(gain - np.diag(diag))
+    assert np.all(off.max(axis=0) < diag), gain
+
+
+# --------------------------------------------------------------------------- plant events
+
+
+def test_remove_leg_detaches_it() -> None:
+    plant = _standing_plant(4)
+    plant.write(plant.interface.actuators, np.full(12, 5.0))
+    plant.disturb(Disturbance("remove_leg", "leg0", np.zeros(0)))
+    assert plant._torque_list[:3] == [0.0, 0.0, 0.0] and plant._torque_list[3] == 5.0
+    mass = plant.client.getDynamicsInfo(plant.robot, 2)[0]
+    assert mass < 1e-3
+    for _ in range(240):
+        plant.step()
+    plant.after_tick()
+    assert not plant.client.getContactPoints(plant.robot, -1, 2)  # the shin touches nothing
+    assert plant.metrics()["legs_removed"] == 1
+    plant.disturb(Disturbance("remove_leg", "leg0", np.zeros(0)))  # again: no-op
+    with pytest.raises(PlantError):
+        plant.disturb(Disturbance("remove_leg", "leg7", np.zeros(0)))
+    plant.close()
+
+
+def test_velocity_kick_changes_body_velocity() -> None:
+    plant = _standing_plant(4)
+    plant.disturb(Disturbance("velocity", "body", np.array([1.0, 0.0, 0.0])))
+    assert plant.read(("body.vx",))[0] == pytest.approx(1.0, abs=1e-6)
+    plant.close()
+
+
+def test_rough_terrain_is_seeded() -> None:
+    params = LeggedParams(terrain="rough", start_height=0.30)
+    a, b, c = (LeggedPlant(params, 1 / 240) for _ in range(3))
+    a.reset(1)
+    b.reset(1)
+    c.reset(2)
+    assert np.array_equal(a.terrain.heights, b.terrain.heights)
+    assert not np.array_equal(a.terrain.heights, c.terrain.heights)
+    assert np.abs(a.terrain.heights).max() <= 0.04
+    # the sensed height uses the ground right under the body
+    x, y, z = a.read(("body.x", "body.y", "body.z"))
+    ground = a.terrain.height_at(x, y, z - 0.05)  # cast from just under the body
+    assert abs(ground) <= 0.04
+    assert a.read(("body.height",))[0] == pytest.approx(z - ground)
+    for p in (a, b, c):
+        p.close()
+
+
+# --------------------------------------------------------------------------- acceptance
+
+
+def test_quadruped_rises_and_holds() -> None:
+    """1: up from 0.18 m within 2 s, then height RMS <= 5 mm, pitch and roll within 1 deg."""
+    m = _run("quadruped.yaml")
+    assert not _failed(m), _failed(m)
+    assert m["controllers"]["height"]["settling_time"] < 2.0
+
+
+@pytest.mark.parametrize("legs", [6, 8, 10, 12])
+def test_more_legs_same_claims(legs: int) -> None:
+    """4: the quadruped config with legs=6, 8, 10 (and 12) meets the same claims."""
+    m = _run("quadruped.yaml", [f"plant.params.legs={legs}", "timing.duration=5.0"])
+    assert not _failed(m), _failed(m)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_rough_ground(seed: int) -> None:
+    """2: +-4 cm rough ground (three terrains): tilt relative to the feet within 3 deg,
+    no fall."""
+    m = _run("quadruped_rough.yaml", seed=seed)
+    assert not _failed(m), _failed(m)
+    assert m["plant"]["max_rel_tilt_deg"] <= 3.0
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_random_kicks(seed: int) -> None:
+    """3: 1 m/s kicks every 3 s for 30 s (two kick sequences): no fall."""
+    m = _run("quadruped_push.yaml", seed=seed)
+    assert not _failed(m), _failed(m)
+
+
+@pytest.mark.parametrize("name", ["quadruped_leg_loss.yaml", "hexapod_leg_loss.yaml"])
+def test_leg_loss(name: str) -> None:
+    """5: after remove_leg, no fall and height within 3 cm of target for 20 s."""
+    m = _run(name)
+    assert not _failed(m), _failed(m)
+    assert m["plant"]["legs_removed"] == 1 and m["sim_time"] >= 23.0 - 1e-9
+
+
+def test_noisy_linkage_stands_in_18_of_20_seeds() -> None:
+    """6: three random linkage entries (a new draw per seed): it stands in >= 18 of 20."""
+    stood = [not _failed(_run("quadruped_noisy_linkage.yaml", seed=s)) for s in range(20)]
+    assert sum(stood) >= 18, [s for s, ok in enumerate(stood) if not ok]
+
+
+def test_hexapod_and_octopod_configs() -> None:
+    for name in ("hexapod.yaml", "octopod.yaml"):
+        m = _run(name, ["timing.duration=5.0"])
+        assert not _failed(m), (name, _failed(m))
+
+
+def test_configs_exist() -> None:
+    for name in ("quadruped", "quadruped_rough", "quadruped_push", "hexapod", "octopod",
+                 "hexapod_leg_loss", "quadruped_leg_loss", "quadruped_noisy_linkage"):
+        path: Path = CONFIGS / f"{name}.yaml"
+        assert path.exists()
+        assert "expect:" in path.read_text()
