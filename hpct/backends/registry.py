@@ -20,6 +20,7 @@ _ENTRIES: dict[str, dict[str, str]] = {
     },
     "pymunk": {
         "arm": "hpct.backends.pymunk_arm:SPEC",
+        "biped2d": "hpct.backends.pymunk_biped:SPEC",
         "cartpole": "hpct.backends.pymunk_cartpole:CARTPOLE",
     },
     "pybullet": {"legged": "hpct.backends.pybullet_legged:SPEC"},

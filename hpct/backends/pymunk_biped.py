@@ -1,0 +1,614 @@
+"""Planar biped on pymunk: a rigid body on two legs of 2 or 3 revolute joints each.
+
+Geometry (y up, x to the right). The body is a box; the hips sit on its bottom edge at
+``x = -hip_spacing/2`` (leg ``l``) and ``+hip_spacing/2`` (leg ``r``). Each leg is a chain
+of segments (thigh, shank, and with 3 joints a foot segment) ending in a round foot that
+rests on flat ground with friction. Joints are ``hip``, ``knee`` and optionally ``ankle``.
+
+Joint angle convention, the same for both legs (mirror symmetric): ``hip`` positive swings
+the thigh outward from straight down; ``knee`` and ``ankle`` positive flex the chain back
+inward (the knee points outward of the hip-foot line). A positive joint torque drives its
+angle up. Body perceptions come from the joint angles alone (forward kinematics in the
+body frame): ``body.height`` is the distance of the body centre above the line through the
+feet's ground contacts, ``body.pitch`` the body's anticlockwise tilt against that line and
+``body.sway`` the body centre's offset from the feet's midpoint along it (positive right).
+``feet.splay_force`` is the horizontal force the legs exert pushing the feet apart,
+``(f_l - f_r)/2`` with ``f`` the ground's horizontal force on each foot (positive when the
+ground pushes the left foot right and the right foot left), from the contact impulses.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any, Literal
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from hpct.backends.base import (
+    Disturbance,
+    Interface,
+    Plant,
+    PlantDiverged,
+    PlantError,
+    PlantParams,
+    PlantSpec,
+)
+
+LEGS = ("l", "r")
+SIDE = {"l": -1.0, "r": 1.0}
+JOINT_NAMES = ("hip", "knee", "ankle")
+BODY_KINEMATICS = ("body.height", "body.pitch", "body.sway")
+GROUND_Y = 0.0
+
+
+class BipedParams(PlantParams):
+    body_width: float = Field(0.4, gt=0, description="body box width, m")
+    body_height: float = Field(0.1, gt=0, description="body box height, m")
+    body_mass: float = Field(10.0, gt=0, description="body mass, kg")
+    hip_spacing: float = Field(
+        0.3, gt=0, description="distance between the hips on the body's bottom edge, m"
+    )
+    joints_per_leg: Literal[2, 3] = Field(2, description="hip, knee (and ankle)")
+    leg_length: float = Field(0.8, gt=0, description="total leg length (sum of segments), m")
+    segment_lengths: tuple[float, ...] | None = Field(
+        None, description="segment lengths hip->foot, m (default: leg_length split equally)"
+    )
+    leg_mass: float = Field(2.0, gt=0, description="mass of one leg, split by length, kg")
+    segment_masses: tuple[float, ...] | None = Field(
+        None, description="segment masses hip->foot, kg (default: leg_mass split by length)"
+    )
+    foot_radius: float = Field(0.03, gt=0, description="radius of the round foot, m")
+    friction: float = Field(1.0, ge=0, description="foot friction (ground friction is 1)")
+    stance_width: float = Field(0.5, gt=0, description="distance between the feet, m")
+    initial_height: float = Field(0.65, gt=0, description="initial body-centre height, m")
+    initial_pitch: float = Field(0.0, description="initial body pitch, rad")
+    initial_sway: float = Field(0.0, description="initial body sway relative to the feet, m")
+    hip_limits: tuple[float, float] = Field((-1.0, 1.8), description="hip angle range, rad")
+    knee_limits: tuple[float, float] = Field((-0.2, 2.8), description="knee angle range, rad")
+    ankle_limits: tuple[float, float] = Field(
+        (-0.2, 2.8), description="ankle angle range, rad"
+    )
+    max_torque: float = Field(150.0, gt=0, description="actuator torque saturation, N m")
+    joint_damping: float = Field(
+        0.0, ge=0, description="viscous joint friction (gearbox drag), N m s/rad; solved "
+        "implicitly by the engine, so it damps fast leg modes at any time step"
+    )
+    lock_joints: bool = Field(
+        False, description="weld every joint at its initial angle (passive-stance checks)"
+    )
+    force_filter: float = Field(
+        0.01, ge=0, description="low-pass time constant of the contact force signals, s"
+    )
+    solver_iterations: int = Field(40, ge=1, description="pymunk solver iterations")
+    fell_height: float = Field(
+        0.3, gt=0, description="body centre below this height (m) counts as a fall"
+    )
+    fell_angle: float = Field(
+        0.8, gt=0, description="|body world angle| above this (rad) counts as a fall"
+    )
+    metrics_window: tuple[float, float | None] = Field(
+        (5.0, None),
+        description="[t0, t1] (t1 null: to the end) over which splay_force_max/rms and "
+        "equalise_max_error_deg are taken (skip the initial settle)",
+    )
+
+    @model_validator(mode="after")
+    def _lengths(self) -> BipedParams:
+        n = self.joints_per_leg
+        for name, values in (("segment_lengths", self.segment_lengths),
+                             ("segment_masses", self.segment_masses)):
+            if values is not None:
+                if len(values) != n:
+                    raise ValueError(f"{name} needs {n} entries (joints_per_leg), "
+                                     f"got {len(values)}")
+                if min(values) <= 0:
+                    raise ValueError(f"{name} must be positive")
+        for name in ("hip_limits", "knee_limits", "ankle_limits"):
+            lo, hi = getattr(self, name)
+            if lo >= hi:
+                raise ValueError(f"{name} needs low < high, got [{lo}, {hi}]")
+        if self.hip_spacing > self.body_width:
+            raise ValueError("hip_spacing must not exceed body_width")
+        return self
+
+    # derived geometry -----------------------------------------------------------
+    def lengths(self) -> tuple[float, ...]:
+        if self.segment_lengths is not None:
+            return tuple(self.segment_lengths)
+        n = self.joints_per_leg
+        return (self.leg_length / n,) * n
+
+    def masses(self) -> tuple[float, ...]:
+        if self.segment_masses is not None:
+            return tuple(self.segment_masses)
+        lengths = self.lengths()
+        total = sum(lengths)
+        return tuple(self.leg_mass * seg / total for seg in lengths)
+
+    def total_mass(self) -> float:
+        return self.body_mass + 2.0 * sum(self.masses())
+
+
+def joint_names(params: BipedParams) -> tuple[str, ...]:
+    """Joint stems in order: leg_l.hip, leg_l.knee, ..., leg_r.*."""
+    joints = JOINT_NAMES[: params.joints_per_leg]
+    return tuple(f"leg_{leg}.{j}" for leg in LEGS for j in joints)
+
+
+def describe(params: BipedParams) -> Interface:
+    stems = joint_names(params)
+    angles = tuple(f"{s}.angle" for s in stems)
+    rates = tuple(f"{s}.rate" for s in stems)
+    torques = tuple(f"{s}.torque" for s in stems)
+    feet = tuple(f"leg_{leg}.foot.{q}" for leg in LEGS for q in ("fx", "fy", "contact"))
+    signals = (
+        *BODY_KINEMATICS,
+        "body.height_rate", "body.pitch_rate", "body.sway_rate",
+        "body.x", "body.y", "body.angle", "body.vx", "body.vy", "body.omega",
+        *angles, *rates, *torques, *feet,
+        "feet.splay_force", "feet.normal_force",
+    )
+    metrics = (
+        "fell", "fell_time", "fell_reason", "weight", "splay_force_max", "splay_force_rms",
+        "splay_force_peak", "equalise_max_error_deg", "min_height", "max_abs_angle",
+    )
+    return Interface(
+        signals=signals,
+        actuators=torques,
+        kinematics=BODY_KINEMATICS + angles,
+        joints=angles,
+        joint_rates=rates,
+        disturbances={"impulse": {"body": 2}, "velocity": {"body": 2}, "force": {"body": 2}},
+        metrics=metrics,
+    )
+
+
+# ------------------------------------------------------------------ kinematics (no engine)
+
+
+def joint_signs(params: BipedParams) -> np.ndarray:
+    """Physical (anticlockwise, child minus parent) angle per unit of each joint signal."""
+    n = params.joints_per_leg
+    signs = []
+    for leg in LEGS:
+        s = SIDE[leg]
+        signs += [s] + [-s] * (n - 1)
+    return np.array(signs)
+
+
+def foot_centres(params: BipedParams, q: Sequence[float]) -> list[tuple[float, float]]:
+    """Foot centres (x, y) in the body frame for joint signals ``q`` (both legs)."""
+    n = params.joints_per_leg
+    lengths = params.lengths()
+    signs = joint_signs(params)
+    out = []
+    for k, leg in enumerate(LEGS):
+        x = SIDE[leg] * params.hip_spacing / 2.0
+        y = -params.body_height / 2.0
+        phi = 0.0
+        for i in range(n):
+            j = k * n + i
+            phi += signs[j] * q[j]
+            x += lengths[i] * math.sin(phi)
+            y -= lengths[i] * math.cos(phi)
+        out.append((x, y))
+    return out
+
+
+def body_pose(params: BipedParams, q: Sequence[float]) -> tuple[float, float, float]:
+    """(height, pitch, sway) of the body relative to the feet, from joint signals."""
+    (xl, yl), (xr, yr) = foot_centres(params, q)
+    dx, dy = xr - xl, yr - yl
+    norm = math.hypot(dx, dy)
+    ux, uy = dx / norm, dy / norm
+    nx, ny = -uy, ux
+    mx, my = (xl + xr) / 2.0, (yl + yr) / 2.0
+    height = -(mx * nx + my * ny) + params.foot_radius
+    sway = -(mx * ux + my * uy)
+    pitch = -math.atan2(uy, ux)
+    return height, pitch, sway
+
+
+def pose_jacobian(params: BipedParams, q: Sequence[float], eps: float = 1e-6) -> np.ndarray:
+    """d(height, pitch, sway)/d(joint signals), shape (3, n_joints), central differences."""
+    q = np.asarray(q, dtype=float)
+    jac = np.empty((3, q.size))
+    for j in range(q.size):
+        qp, qm = q.copy(), q.copy()
+        qp[j] += eps
+        qm[j] -= eps
+        jac[:, j] = (np.array(body_pose(params, qp)) - np.array(body_pose(params, qm))) / (
+            2 * eps
+        )
+    return jac
+
+
+def initial_angles(params: BipedParams) -> np.ndarray:
+    """Joint signals placing the feet on flat ground at ``stance_width`` for the initial
+    height, pitch and sway; with 3 joints the knee and ankle start equal."""
+    n = params.joints_per_leg
+    th, sway, h = params.initial_pitch, params.initial_sway, params.initial_height
+    c, s = math.cos(th), math.sin(th)
+    q = np.zeros(2 * n)
+    for k, leg in enumerate(LEGS):
+        # foot centre in the world relative to the body centre, then into the body frame
+        wx = SIDE[leg] * params.stance_width / 2.0 - sway
+        wy = -(h - params.foot_radius)
+        target = np.array([c * wx + s * wy, -s * wx + c * wy])
+        ab = np.array([0.8, 1.4])
+
+        def foot(ab: np.ndarray, k: int = k) -> np.ndarray:
+            qq = np.zeros(2 * n)
+            qq[k * n] = ab[0]
+            qq[k * n + 1 : k * n + n] = ab[1]
+            return np.array(foot_centres(params, qq)[k])
+
+        for _ in range(100):
+            err = foot(ab) - target
+            if np.max(np.abs(err)) < 1e-12:
+                break
+            jac = np.empty((2, 2))
+            for i in range(2):
+                d = np.zeros(2)
+                d[i] = 1e-7
+                jac[:, i] = (foot(ab + d) - foot(ab - d)) / 2e-7
+            ab = ab - np.linalg.lstsq(jac, err, rcond=None)[0]
+        if np.max(np.abs(foot(ab) - target)) > 1e-6:
+            raise PlantError(
+                f"initial posture unreachable: leg {leg} cannot put its foot at stance "
+                f"{params.stance_width} m for height {h} m"
+            )
+        q[k * n] = ab[0]
+        q[k * n + 1 : k * n + n] = ab[1]
+    return q
+
+
+# ------------------------------------------------------------------ the plant
+
+FOOT_TYPES = {"l": 11, "r": 12}
+LIMB_TYPE = 13
+GROUND_TYPE = 14
+
+
+class Biped2D(Plant):
+    """The planar biped; see the module docstring for conventions."""
+
+    spec: Any = None  # set below
+
+    def __init__(self, params: BipedParams, physics_dt: float, *, gui: bool = False) -> None:
+        super().__init__(params, physics_dt, gui=gui)
+        self.p = params
+        self.stems = joint_names(params)
+        self.signs = joint_signs(params)
+        self.n_joints = len(self.stems)
+        self.weight = params.total_mass() * 9.81
+        self._act_index = {f"{s}.torque": i for i, s in enumerate(self.stems)}
+        self._sig_index = {name: i for i, name in enumerate(self.interface.signals)}
+        self._read_cache: dict[tuple[str, ...], np.ndarray] = {}
+        self._write_cache: dict[tuple[str, ...], np.ndarray] = {}
+        self.space: Any = None
+
+    # building ----------------------------------------------------------------
+    def reset(self, seed: int) -> None:
+        from hpct.backends.pymunk_world import new_space, pymunk
+
+        pm = pymunk()
+        p = self.p
+        self.time = 0.0
+        self._steps = 0
+        space = new_space(iterations=p.solver_iterations)
+        self.space = space
+        group = pm.ShapeFilter(group=1)
+
+        ground = pm.Segment(space.static_body, (-100.0, GROUND_Y), (100.0, GROUND_Y), 0.0)
+        ground.friction = 1.0
+        ground.elasticity = 0.0
+        ground.collision_type = GROUND_TYPE
+        space.add(ground)
+
+        q0 = initial_angles(p)
+        th = p.initial_pitch
+        c, s = math.cos(th), math.sin(th)
+        # place the body so that the lower foot touches the ground, feet centred on x = 0
+        feet = foot_centres(p, q0)
+        body_y = GROUND_Y + p.foot_radius - min(s * fx + c * fy for fx, fy in feet)
+        body_x = -sum(c * fx - s * fy for fx, fy in feet) / 2.0
+
+        w, h = p.body_width, p.body_height
+        torso = pm.Body(p.body_mass, pm.moment_for_box(p.body_mass, (w, h)))
+        torso.position = (body_x, body_y)
+        torso.angle = th
+        box = pm.Poly.create_box(torso, (w, h))
+        box.filter = group
+        box.friction = 0.8
+        box.collision_type = LIMB_TYPE
+        space.add(torso, box)
+        self.torso = torso
+
+        lengths, masses = p.lengths(), p.masses()
+        n = p.joints_per_leg
+        self.parents: list[Any] = []
+        self.children: list[Any] = []
+        self.segments: dict[str, list[Any]] = {}
+        for k, leg in enumerate(LEGS):
+            parent = torso
+            anchor = (SIDE[leg] * p.hip_spacing / 2.0, -h / 2.0)  # in parent's frame
+            phi = th
+            segs = []
+            for i in range(n):
+                j = k * n + i
+                phi += self.signs[j] * q0[j]
+                length, mass = lengths[i], masses[i]
+                seg = pm.Body(mass, pm.moment_for_segment(mass, (0, length / 2),
+                                                          (0, -length / 2), 0.0))
+                joint_world = parent.local_to_world(anchor)
+                direction = (math.sin(phi), -math.cos(phi))
+                seg.position = (joint_world[0] + direction[0] * length / 2,
+                                joint_world[1] + direction[1] * length / 2)
+                seg.angle = phi
+                # the limb's own shape stops short of the foot, which alone meets the ground
+                inner = length / 2 - (p.foot_radius if i == n - 1 else 0.0)
+                shape = pm.Segment(seg, (0, length / 2), (0, -inner), 0.02)
+                shape.filter = group
+                shape.friction = 0.8
+                shape.collision_type = LIMB_TYPE
+                space.add(seg, shape)
+                pivot = pm.PivotJoint(parent, seg, anchor, (0, length / 2))
+                pivot.collide_bodies = False
+                lo, hi = (p.hip_limits, p.knee_limits, p.ankle_limits)[i]
+                sg = self.signs[j]
+                lim_lo, lim_hi = (lo, hi) if sg > 0 else (-hi, -lo)
+                if p.lock_joints:
+                    rel = seg.angle - parent.angle
+                    lim_lo = lim_hi = rel
+                limit = pm.RotaryLimitJoint(parent, seg, lim_lo, lim_hi)
+                limit.collide_bodies = False
+                space.add(pivot, limit)
+                if p.joint_damping > 0:
+                    drag = pm.DampedRotarySpring(parent, seg, 0.0, 0.0, p.joint_damping)
+                    drag.collide_bodies = False
+                    space.add(drag)
+                self.parents.append(parent)
+                self.children.append(seg)
+                segs.append(seg)
+                parent = seg
+                anchor = (0, -length / 2)
+            foot = pm.Circle(parent, p.foot_radius, (0, -lengths[-1] / 2))
+            foot.filter = group
+            foot.friction = p.friction
+            foot.elasticity = 0.0
+            foot.collision_type = FOOT_TYPES[leg]
+            space.add(foot)
+            self.segments[leg] = segs
+
+        # contact bookkeeping: impulses of the current step, low-passed forces
+        self._impulse = {leg: [0.0, 0.0] for leg in LEGS}
+        self._contact = {leg: 0.0 for leg in LEGS}
+        self._force = {leg: np.zeros(2) for leg in LEGS}
+        self._limb_touch = False
+
+        def foot_post(arbiter: Any, _space: Any, leg: str) -> None:
+            jx, jy = arbiter.total_impulse
+            # total_impulse is the ground's impulse on the handler's first shape (the foot)
+            self._impulse[leg][0] += jx
+            self._impulse[leg][1] += jy
+            self._contact[leg] = 1.0
+
+        def limb_begin(arbiter: Any, _space: Any, _data: Any) -> None:
+            self._limb_touch = True
+
+        for leg in LEGS:
+            space.on_collision(FOOT_TYPES[leg], GROUND_TYPE, post_solve=foot_post, data=leg)
+        space.on_collision(LIMB_TYPE, GROUND_TYPE, begin=limb_begin)
+
+        self.torque = np.zeros(self.n_joints)
+        self.applied = np.zeros(self.n_joints)
+        self.held_force = (0.0, 0.0)
+        self._cached_step = -1
+        self._values = np.zeros(len(self.interface.signals))
+        # metrics
+        self.fell = False
+        self.fell_time: float | None = None
+        self.fell_reason: str | None = None
+        self._splay_sq = 0.0
+        self._splay_n = 0
+        self._splay_max = 0.0
+        self._splay_peak = 0.0
+        self._eq_max = 0.0
+        self._min_height = math.inf
+        self._max_angle = 0.0
+
+    # stepping ----------------------------------------------------------------
+    def step(self) -> None:
+        p = self.p
+        tau = np.clip(self.torque, -p.max_torque, p.max_torque)
+        self.applied = tau
+        for parent, child in zip(self.parents, self.children, strict=True):
+            parent.torque = 0.0
+            child.torque = 0.0
+        for j in range(self.n_joints):
+            t = self.signs[j] * tau[j]
+            self.children[j].torque += t
+            self.parents[j].torque -= t
+        if self.held_force != (0.0, 0.0):
+            self.torso.apply_force_at_local_point(self.held_force, (0.0, 0.0))
+        for leg in LEGS:
+            self._impulse[leg][0] = self._impulse[leg][1] = 0.0
+            self._contact[leg] = 0.0
+        self.space.step(self.physics_dt)
+        self.time += self.physics_dt
+        self._steps += 1
+        dt = self.physics_dt
+        a = 1.0 if p.force_filter <= 0 else min(1.0, dt / p.force_filter)
+        for leg in LEGS:
+            raw = np.array(self._impulse[leg]) / dt
+            self._force[leg] += a * (raw - self._force[leg])
+
+    # reading -----------------------------------------------------------------
+    def _joint_angles(self) -> np.ndarray:
+        return np.array([
+            self.signs[j] * (self.children[j].angle - self.parents[j].angle)
+            for j in range(self.n_joints)
+        ])
+
+    def _joint_rates(self) -> np.ndarray:
+        return np.array([
+            self.signs[j] * (self.children[j].angular_velocity
+                             - self.parents[j].angular_velocity)
+            for j in range(self.n_joints)
+        ])
+
+    def splay_force(self) -> float:
+        return float((self._force["l"][0] - self._force["r"][0]) / 2.0)
+
+    def _all_values(self) -> np.ndarray:
+        if self._cached_step == self._steps:
+            return self._values
+        q, qd = self._joint_angles(), self._joint_rates()
+        pose = body_pose(self.p, q)
+        pose_rate = pose_jacobian(self.p, q) @ qd
+        t = self.torso
+        fl, fr = self._force["l"], self._force["r"]
+        self._values = np.concatenate([
+            pose, pose_rate,
+            [t.position.x, t.position.y, t.angle, t.velocity.x, t.velocity.y,
+             t.angular_velocity],
+            q, qd, self.applied,
+            [fl[0], fl[1], self._contact["l"], fr[0], fr[1], self._contact["r"]],
+            [self.splay_force(), fl[1] + fr[1]],
+        ])
+        self._cached_step = self._steps
+        return self._values
+
+    def read(self, names: Sequence[str]) -> np.ndarray:
+        key = tuple(names)
+        idx = self._read_cache.get(key)
+        if idx is None:
+            try:
+                idx = np.array([self._sig_index[n] for n in key], dtype=int)
+            except KeyError as exc:
+                raise PlantError(f"biped2d has no signal {exc.args[0]!r}") from None
+            self._read_cache[key] = idx
+        return self._all_values()[idx]
+
+    def write(self, names: Sequence[str], values: np.ndarray) -> None:
+        key = tuple(names)
+        idx = self._write_cache.get(key)
+        if idx is None:
+            try:
+                idx = np.array([self._act_index[n] for n in key], dtype=int)
+            except KeyError as exc:
+                raise PlantError(f"biped2d has no actuator {exc.args[0]!r}") from None
+            self._write_cache[key] = idx
+        self.torque[idx] = values
+
+    def jacobian(self, perceptions: Sequence[str], wrt: Sequence[str]) -> np.ndarray:
+        q = self._joint_angles()
+        angle_names = [f"{s}.angle" for s in self.stems]
+        cols = []
+        for w in wrt:
+            if w not in angle_names:
+                raise PlantError(f"biped2d jacobian: {w!r} is not a joint coordinate")
+            cols.append(angle_names.index(w))
+        pose_j = pose_jacobian(self.p, q)
+        out = np.zeros((len(perceptions), len(wrt)))
+        for i, name in enumerate(perceptions):
+            if name in BODY_KINEMATICS:
+                out[i] = pose_j[BODY_KINEMATICS.index(name), cols]
+            elif name in angle_names:
+                out[i] = [1.0 if angle_names.index(name) == c else 0.0 for c in cols]
+            else:
+                raise PlantError(f"biped2d jacobian: {name!r} is not a kinematic signal")
+        return out
+
+    # events and bookkeeping ----------------------------------------------------
+    def disturb(self, event: Disturbance) -> None:
+        if event.target != "body":
+            raise PlantError(f"biped2d disturbance target must be 'body', got {event.target!r}")
+        v = tuple(float(x) for x in np.asarray(event.value, dtype=float).reshape(-1)[:2])
+        if len(v) != 2:
+            raise PlantError("biped2d body disturbances take a 2-vector [x, y]")
+        if event.kind == "impulse":
+            self.torso.apply_impulse_at_local_point(v, (0.0, 0.0))
+        elif event.kind == "velocity":
+            vel = self.torso.velocity
+            self.torso.velocity = (vel.x + v[0], vel.y + v[1])
+        elif event.kind == "force":
+            self.held_force = v
+        else:
+            raise PlantError(f"biped2d does not support disturbance {event.kind!r}")
+
+    def after_tick(self) -> None:
+        values = self._all_values()
+        t = self.torso
+        if not np.all(np.isfinite(values)):
+            raise PlantDiverged("non-finite biped state")
+        if abs(t.velocity.x) + abs(t.velocity.y) > 100.0 or abs(t.angular_velocity) > 200.0:
+            raise PlantDiverged("biped body speed beyond 100 m/s")
+        height = float(t.position.y - GROUND_Y)
+        self._min_height = min(self._min_height, height)
+        self._max_angle = max(self._max_angle, abs(float(t.angle)))
+        if not self.fell:
+            reason = (
+                "low" if height < self.p.fell_height
+                else "tilt" if abs(t.angle) > self.p.fell_angle
+                else "touch" if self._limb_touch
+                else None
+            )
+            if reason is not None:
+                self.fell = True
+                self.fell_time = self.time
+                self.fell_reason = reason
+        t0, t1 = self.p.metrics_window
+        splay = abs(self.splay_force()) / self.weight
+        if self.time >= t0 - 1e-12:
+            self._splay_peak = max(self._splay_peak, splay)
+        if t0 - 1e-12 <= self.time and (t1 is None or self.time <= t1 + 1e-12):
+            self._splay_sq += splay * splay
+            self._splay_n += 1
+            self._splay_max = max(self._splay_max, splay)
+            self._eq_max = max(self._eq_max, self.equalise_error_deg())
+
+    def equalise_error_deg(self) -> float:
+        """Largest |angle_k - angle_(k-1)| over the extra joints (k >= 3) of both legs."""
+        n = self.p.joints_per_leg
+        if n < 3:
+            return 0.0
+        q = self._joint_angles()
+        worst = 0.0
+        for k in range(len(LEGS)):
+            for i in range(2, n):
+                worst = max(worst, abs(q[k * n + i] - q[k * n + i - 1]))
+        return math.degrees(worst)
+
+    def metrics(self) -> dict[str, Any]:
+        rms = math.sqrt(self._splay_sq / self._splay_n) if self._splay_n else None
+        return {
+            "fell": self.fell,
+            "fell_time": self.fell_time,
+            "fell_reason": self.fell_reason,
+            "weight": self.weight,
+            "splay_force_max": self._splay_max if self._splay_n else None,
+            "splay_force_rms": rms,
+            "splay_force_peak": self._splay_peak,
+            "equalise_max_error_deg": self._eq_max if self._splay_n else None,
+            "min_height": self._min_height,
+            "max_abs_angle": self._max_angle,
+        }
+
+    def close(self) -> None:
+        self.space = None
+
+
+SPEC = PlantSpec(
+    backend="pymunk",
+    model="biped2d",
+    summary="planar biped: body on two legs of 2 or 3 joints, round feet with friction",
+    params=BipedParams,
+    describe=describe,
+    factory="hpct.backends.pymunk_biped:Biped2D",
+    default_physics_dt=0.001,
+)
+Biped2D.spec = SPEC
