@@ -106,6 +106,9 @@ class LeggedParams(PlantParams):
     stairs_count: int = Field(5, ge=1, description="stairs: number of steps")
     stairs_width: float = Field(2.0, gt=0, description="stairs: width along y, m")
     fall_tilt_deg: float = Field(45.0, gt=0, description="tilt counted as a fall, degrees")
+    drop_removed_legs: bool = Field(
+        True, description="remove_leg: drop a loose copy of the leg (seen in videos)"
+    )
     solver_iterations: int = Field(50, ge=1, description="Bullet constraint solver iterations")
 
     @field_validator("legs")
@@ -352,6 +355,7 @@ class LeggedPlant(Plant):
         self._mask = np.ones(self.n_joints)
         self.present = np.ones(p.legs, dtype=bool)
         self.kin.set_present(self.present)
+        self.dropped: list[int] = []
         self._held_force: tuple[float, float, float] | None = None
         self._pending_impulse: tuple[float, float, float] | None = None
         self._values = np.zeros(len(self._slot))
@@ -468,9 +472,11 @@ class LeggedPlant(Plant):
         self._fresh = False
 
     def _remove_leg(self, target: str, value: np.ndarray) -> None:
-        """Detach a leg: its torques are zeroed, it loses its collision shape (so it can
-        no longer touch anything) and keeps only a thousandth of its mass, hanging limp
-        from the body like a phantom; it leaves the footprint used by the perceptions."""
+        """Detach a leg. Bullet cannot split a multibody, so the leg stays in the chain as
+        an invisible phantom: torques zeroed, no collision shape (it touches nothing), a
+        thousandth of its mass and inertia, hanging limp. A loose rigid copy of it drops
+        to the ground in its place (``drop_removed_legs``; it never touches the robot).
+        The leg leaves the footprint the body perceptions are computed from."""
         try:
             leg = int(target.removeprefix("leg")) if target.startswith("leg") \
                 else int(value[0])
@@ -487,13 +493,17 @@ class LeggedPlant(Plant):
         self._mask[3 * leg:3 * leg + 3] = 0.0
         self._torque_list = (self.torque * self._mask).tolist()
         c, r = self.client, self.robot
+        if self.params.drop_removed_legs:
+            from hpct.backends.pybullet_world import drop_leg_copy
+
+            self.dropped.append(drop_leg_copy(c, r, leg, self.geom))
         for link in range(3 * leg, 3 * leg + 3):
             mass, _, inertia, *_ = c.getDynamicsInfo(r, link)
             c.changeDynamics(r, link, mass=mass * 1e-3,
                              localInertiaDiagonal=[x * 1e-3 for x in inertia],
                              jointDamping=0.0)
             c.setCollisionFilterGroupMask(r, link, 0, 0)
-            c.changeVisualShape(r, link, rgbaColor=(0.85, 0.55, 0.2, 0.15))
+            c.changeVisualShape(r, link, rgbaColor=(0.85, 0.55, 0.2, 0.0))
 
     # ------------------------------------------------------------------ metrics
 

@@ -105,10 +105,15 @@ class Terrain:
                 return 0.0
             k = int((x - s.stairs_start) // s.stairs_tread)
             return min(k + 1, s.stairs_count) * s.stairs_riser
-        hit = self._ray((x, y, z_from), (x, y, z_from - 5.0), physicsClientId=self._cid)[0]
-        if hit[0] < 0:
-            return 0.0
-        return float(hit[3][2])
+        top = z_from
+        for _ in range(4):  # skip anything lying on the ground (a dropped leg)
+            hit = self._ray((x, y, top), (x, y, top - 5.0), physicsClientId=self._cid)[0]
+            if hit[0] < 0:
+                return 0.0
+            if hit[0] in self.bodies:
+                return float(hit[3][2])
+            top = float(hit[3][2]) - 1e-4
+        return top
 
     def max_height_near(self, points: np.ndarray) -> float:
         """Highest ground under a set of (x, y) points (used to spawn above the terrain)."""

@@ -210,3 +210,38 @@ def load_robot(client: Any, geom: LegGeometry, position: tuple[float, float, flo
                                    flags=pybullet.URDF_USE_INERTIA_FROM_FILE))
     finally:
         os.unlink(path)
+
+
+def drop_leg_copy(client: Any, robot: int, leg: int, geom: LegGeometry) -> int:
+    """A loose rigid copy of leg ``leg`` (thigh, shin and foot at their current pose and
+    velocity) that falls to the ground; it never collides with the robot. Returns its id."""
+    import pybullet
+
+    thigh = client.getLinkState(robot, 3 * leg + 1, computeLinkVelocity=1,
+                                computeForwardKinematics=1)
+    shin = client.getLinkState(robot, 3 * leg + 2, computeForwardKinematics=1)
+    t_pos, t_orn = thigh[4], thigh[5]
+    inv_pos, inv_orn = pybullet.invertTransform(t_pos, t_orn)
+    s_pos, s_orn = pybullet.multiplyTransforms(inv_pos, inv_orn, shin[4], shin[5])
+    l1, l2, rad = geom.thigh_length, geom.shin_length, 0.02
+    along_y = pybullet.getQuaternionFromEuler((math.pi / 2, 0.0, 0.0))
+    seg1 = ((0.0, l1 / 2, 0.0), along_y)
+    seg2 = pybullet.multiplyTransforms(s_pos, s_orn, (0.0, l2 / 2, 0.0), along_y)
+    foot = pybullet.multiplyTransforms(s_pos, s_orn, (0.0, l2, 0.0), (0, 0, 0, 1))
+    kinds = [pybullet.GEOM_CYLINDER, pybullet.GEOM_CYLINDER, pybullet.GEOM_SPHERE]
+    frames = [seg1, seg2, foot]
+    shape = dict(shapeTypes=kinds, radii=[rad, rad, geom.foot_radius], lengths=[l1, l2, 0.0])
+    positions, orientations = [f[0] for f in frames], [f[1] for f in frames]
+    collision = client.createCollisionShapeArray(
+        **shape, collisionFramePositions=positions, collisionFrameOrientations=orientations
+    )
+    visual = client.createVisualShapeArray(
+        **shape, visualFramePositions=positions, visualFrameOrientations=orientations,
+        rgbaColors=[(0.85, 0.55, 0.2, 1), (0.85, 0.55, 0.2, 1), (0.15, 0.15, 0.15, 1)],
+    )
+    body = int(client.createMultiBody(geom.thigh_mass + geom.shin_mass, collision, visual,
+                                      t_pos, t_orn))
+    client.resetBaseVelocity(body, thigh[6], thigh[7])
+    for link in range(-1, client.getNumJoints(robot)):
+        client.setCollisionFilterPair(robot, body, link, -1, 0)
+    return body
