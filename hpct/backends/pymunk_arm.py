@@ -72,8 +72,18 @@ class ArmParams(PlantParams):
         description="initial relative joint angles, degrees (default for n=3: 40, -110, "
         "-50; otherwise the middle joints share -110 deg)",
     )
-    joint_damping: float = Field(
-        0.0, ge=0, description="viscous friction at every joint, N m s/rad"
+    joint_damping: float | tuple[float, ...] = Field(
+        0.0,
+        description="viscous friction per joint (one value for all, or a list), N m s/rad; "
+        "applied explicitly every physics step (keep damping * physics_dt well below the "
+        "smallest link inertia about its joint)",
+    )
+    joint_damper: float | tuple[float, ...] = Field(
+        0.0,
+        description="pymunk DampedRotarySpring damping per joint (stiffness 0), N m s/rad. "
+        "The constraint solver applies it every iteration, so when it is large against the "
+        "two links' own inertias it resists relative motion far more than a viscous "
+        "coefficient of that size (see docs/backhoe.md); stable at any value",
     )
     iterations: int = Field(30, ge=1, description="pymunk solver iterations")
     max_rate: float = Field(50.0, gt=0, description="|joint rate| beyond this is divergence")
@@ -104,6 +114,12 @@ class ArmParams(PlantParams):
             value = getattr(self, name)
             if value is not None and min(value) <= 0:
                 raise ValueError(f"{name} must be positive")
+        for name in ("joint_damping", "joint_damper"):
+            value = getattr(self, name)
+            if isinstance(value, tuple) and len(value) != self.n:
+                raise ValueError(f"{name} has {len(value)} entries; n is {self.n}")
+            if min(np.atleast_1d(np.asarray(value, dtype=float))) < 0:
+                raise ValueError(f"{name} must not be negative")
         for lo, hi in self.joint_limits_deg or ():
             if lo >= hi:
                 raise ValueError(f"joint limit [{lo}, {hi}] needs low < high")
@@ -154,6 +170,12 @@ class ArmParams(PlantParams):
             return np.radians(np.array(_BACKHOE_ANGLES_DEG))
         middle = [-110.0 / (self.n - 2)] * (self.n - 2)
         return np.radians(np.array([40.0, *middle, -50.0]))
+
+    def damping(self) -> np.ndarray:
+        return np.broadcast_to(np.asarray(self.joint_damping, dtype=float), (self.n,)).copy()
+
+    def dampers(self) -> np.ndarray:
+        return np.broadcast_to(np.asarray(self.joint_damper, dtype=float), (self.n,)).copy()
 
     def equalised_pairs(self) -> list[tuple[int, int]]:
         """(i, i+1), 1-based, for the middle joints: n - 3 pairs."""
@@ -260,6 +282,9 @@ class Arm(Plant):
         joint_at = self.base.copy()
         prev = self.space.static_body
         lim = p.limits_joint()
+        self._damping = p.damping()
+        self._damped = bool(np.any(self._damping > 0))
+        dampers = p.dampers()
         for i in range(self.n):
             length, mass = float(self.lengths[i]), float(self.masses[i])
             direction = np.array([math.cos(th[i]), math.sin(th[i])])
@@ -273,8 +298,8 @@ class Arm(Plant):
             limit = pm.RotaryLimitJoint(prev, body, float(lim[i, 0]), float(lim[i, 1]))
             limit.collide_bodies = False
             self.space.add(body, shape, pivot, limit)
-            if p.joint_damping > 0:
-                damper = pm.DampedRotarySpring(prev, body, 0.0, 0.0, p.joint_damping)
+            if dampers[i] > 0:
+                damper = pm.DampedRotarySpring(prev, body, 0.0, 0.0, float(dampers[i]))
                 self.space.add(damper)
             self.bodies.append(body)
             prev = body
@@ -305,6 +330,9 @@ class Arm(Plant):
 
     def step(self) -> None:
         tau = self.torques()
+        if self._damped:  # viscous joint friction, explicit at the physics step
+            w = np.array([b.angular_velocity for b in self.bodies])
+            tau = tau - self._damping * np.diff(w, prepend=0.0)
         net = tau.copy()
         net[:-1] -= tau[1:]  # reaction of joint i+1 on link i
         for body, t in zip(self.bodies, net, strict=True):
