@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import time
 from pathlib import Path
+from typing import Any
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "quadruped.yaml"
 
@@ -75,13 +76,62 @@ def bare_loop(legs: int, steps: int, segment: int = 24) -> float:
     return wall
 
 
+def breakdown(legs: int, seconds: float) -> dict[str, float]:
+    """Microseconds per physics step in one instrumented run: Bullet's stepSimulation, the
+    plant's Python (perceptions, torque writes, metrics) and everything else (hierarchy,
+    loop, rollout, build and final metrics). The timers add a little to the total."""
+    import hpct.backends.pybullet_legged as legged
+    from hpct.experiment import load
+
+    clock = time.perf_counter
+    spent = {"physics": 0.0, "plant": 0.0}
+    cls = legged.LeggedPlant
+    saved = {name: getattr(cls, name) for name in ("reset", "read", "write", "step",
+                                                    "after_tick")}
+
+    def reset(self: legged.LeggedPlant, seed: int) -> None:
+        saved["reset"](self, seed)
+        raw = self._step
+
+        def timed(**kw: int) -> None:
+            start = clock()
+            raw(**kw)
+            spent["physics"] += clock() - start
+
+        self._step = timed
+
+    def wrap(name: str) -> Any:
+        def call(self: legged.LeggedPlant, *args: object) -> object:
+            start = clock()
+            out = saved[name](self, *args)
+            spent["plant"] += clock() - start
+            return out
+        return call
+
+    try:
+        cls.reset = reset  # type: ignore[method-assign]
+        for name in ("read", "write", "step", "after_tick"):
+            setattr(cls, name, wrap(name))
+        exp = load(CONFIG, overrides(legs, seconds))
+        start = clock()
+        steps = int(exp.run().metrics["steps"])
+        total = clock() - start
+    finally:
+        for name, fn in saved.items():
+            setattr(cls, name, fn)
+    plant = spent["plant"] - spent["physics"]
+    return {"physics": spent["physics"] / steps * 1e6, "plant": plant / steps * 1e6,
+            "rest": (total - spent["plant"]) / steps * 1e6, "total": total / steps * 1e6}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seconds", type=float, default=5.0, help="simulated seconds per run")
+    ap.add_argument("--seconds", type=float, default=10.0, help="simulated seconds per run")
     ap.add_argument("--repeat", type=int, default=3, help="interleaved repeats, best kept")
     ap.add_argument("--legs", type=int, nargs="+", default=[4, 6, 8])
     args = ap.parse_args()
-    print(f"{'legs':>4} {'hpct run steps/s':>17} {'bare steps/s':>13} {'ratio':>6}  stood")
+    print(f"{'legs':>4} {'hpct run steps/s':>17} {'bare steps/s':>13} {'ratio':>6}  stood"
+          "   per step (us): physics  plant  rest  total")
     for legs in args.legs:
         run_best, bare_best, steps, stood = float("inf"), float("inf"), 0, True
         for _ in range(args.repeat):
@@ -90,8 +140,11 @@ def main() -> None:
             stood = stood and ok
             bare_best = min(bare_best, bare_loop(legs, steps))
         run_rate, bare_rate = steps / run_best, steps / bare_best
+        split = breakdown(legs, args.seconds)
         print(f"{legs:>4} {run_rate:>17.0f} {bare_rate:>13.0f} {run_rate / bare_rate:>6.2f}"
-              f"  {stood}")
+              f"  {stood!s:5}  {split['physics']:>21.1f} {split['plant']:>6.1f}"
+              f" {split['rest']:>5.1f} {split['total']:>6.1f}")
+    print("goal: ratio >= 0.70")
 
 
 if __name__ == "__main__":

@@ -31,7 +31,9 @@ references:
   height: 0.30
 disturbances:
   # kicks at t = 3, 6, ..., 30 s
-  - {kind: velocity, target: body, random: {every: 3.0, magnitude: 1.0, axes: [0, 1], start: 3.0, until: 30.0}}
+  - kind: velocity
+    target: body
+    random: {every: 3.0, magnitude: 1.0, axes: [0, 1], start: 3.0, until: 30.0}
 expect:
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}

@@ -1,16 +1,18 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
 name: quadruped_rough
 description: >
-  The quadruped on seeded rough ground: a heightfield with heights uniform in +-4 cm on a
-  15 cm grid. The body holds itself level relative to the plane of its feet (the ground
-  plane itself tilts with the terrain under the feet). See docs/legged.md.
+  The quadruped on seeded rough ground (a heightfield with heights uniform in +-4 cm on a
+  15 cm grid; `--seed` draws another field) rises from its crouch and is then nudged every
+  3 s by a 0.5 m/s kick in a random horizontal direction. The body holds itself level
+  relative to the plane of its feet (which itself tilts with the ground under them, up to
+  about 5 degrees) and does not fall. See docs/legged.md.
 seed: 0
 plant:
   backend: pybullet
   model: legged
   params: {legs: 4, terrain: rough, rough_amplitude: 0.04, rough_cell: 0.15, start_height: 0.18,
            target_height: 0.30, settle_time: 2.0}
-timing: {duration: 10.0}                 # physics_dt and control_dt default to 1/240 s
+timing: {duration: 20.0}                 # physics_dt and control_dt default to 1/240 s
 levels:                                   # top first
   - name: body
     defaults: {limit: 2.0}                # joint-rate demand, rad/s
@@ -31,10 +33,14 @@ levels:                                   # top first
       - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque"}
 references:
   height: 0.30
+disturbances:
+  - kind: velocity
+    target: body
+    random: {every: 3.0, magnitude: 0.5, axes: [0, 1], start: 3.0, until: 18.0}
 expect:
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}
-  # tilt relative to the feet's plane within 3 deg after rising
+  # tilt relative to the plane of the feet within 3 deg from 2 s on, kicks included
   - {metric: plant.max_rel_tilt_deg, le: 3.0}
   - {metric: controllers.pitch.max_abs_error, le: 0.05236, window: [2.0, null]}
   - {metric: controllers.roll.max_abs_error, le: 0.05236, window: [2.0, null]}

@@ -247,3 +247,18 @@ def test_configs_exist() -> None:
         path: Path = CONFIGS / f"{name}.yaml"
         assert path.exists()
         assert "expect:" in path.read_text()
+
+
+def test_stairs_terrain_is_ready() -> None:
+    """The stair field for the walking issue: it builds, the robot stands in front of it,
+    and the sensed height counts from the tread below the body."""
+    m = _run("quadruped.yaml", ["plant.params.terrain=stairs", "timing.duration=3.0"])
+    assert not _failed(m), _failed(m)
+    plant = LeggedPlant(LeggedParams(terrain="stairs", stairs_start=0.8, stairs_riser=0.04,
+                                     stairs_tread=0.3, start_height=0.30), 1 / 240)
+    plant.reset(0)
+    plant.disturb(Disturbance("displace", "body", np.array([1.25, 0.0, 0.2])))
+    x, z = plant.read(("body.x", "body.z"))
+    assert x == pytest.approx(1.25)
+    assert plant.read(("body.height",))[0] == pytest.approx(z - 2 * 0.04)  # second tread
+    plant.close()
