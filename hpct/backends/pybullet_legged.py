@@ -288,6 +288,8 @@ class LeggedPlant(Plant):
         self._act = {f"{j}.torque": i for i, j in enumerate(joint_names(n))}
         self._rows: dict[tuple[str, ...], np.ndarray] = {}
         self._cols: dict[tuple[str, ...], np.ndarray] = {}
+        self._in_order: dict[tuple[str, ...], bool] = {}
+        self._want_vel = False
         self.torque_limit = np.tile(np.array(self.geom.torque_limits), n)
         pitch0, knee0 = stance_for_height(self.geom, p.target_height)
         stance = np.tile([0.0, pitch0, knee0], (n, 1))
@@ -354,8 +356,10 @@ class LeggedPlant(Plant):
         self._torque_list = [0.0] * self.n_joints
         self._mask = np.ones(self.n_joints)
         self.present = np.ones(p.legs, dtype=bool)
+        self._all_present = True
         self.kin.set_present(self.present)
         self.dropped: list[int] = []
+        self._last_pos: tuple[float, float, float, float] | None = None
         self._held_force: tuple[float, float, float] | None = None
         self._pending_impulse: tuple[float, float, float] | None = None
         self._values = np.zeros(len(self._slot))
@@ -404,7 +408,7 @@ class LeggedPlant(Plant):
         js = self._states(r, self.jids, physicsClientId=cid)
         q = [s[0] for s in js]
         pos, orn = self._base(r, physicsClientId=cid)
-        lin, _ = self._vel(r, physicsClientId=cid)
+        lin = self._vel(r, physicsClientId=cid)[0] if self._want_vel else (0.0, 0.0, 0.0)
         self._rot = rot = self._matrix(orn)
         pose = self.kin.pose(q)
         self._ground = ground = self.terrain.height_at(
@@ -417,8 +421,6 @@ class LeggedPlant(Plant):
         self._fresh = True
 
     def read(self, names: Sequence[str]) -> np.ndarray:
-        if not self._fresh:
-            self._refresh()
         key = tuple(names)
         rows = self._rows.get(key)
         if rows is None:
@@ -426,6 +428,11 @@ class LeggedPlant(Plant):
                 rows = self._rows[key] = np.array([self._slot[s] for s in key], dtype=int)
             except KeyError as err:
                 raise PlantError(f"pybullet:legged has no signal {err.args[0]!r}") from None
+            if not self._want_vel and {"body.vx", "body.vy", "body.vz"} & set(key):
+                self._want_vel = True  # the base velocity is fetched only once asked for
+                self._fresh = False
+        if not self._fresh:
+            self._refresh()
         return self._values[rows]
 
     def write(self, names: Sequence[str], values: np.ndarray) -> None:
@@ -436,9 +443,16 @@ class LeggedPlant(Plant):
                 cols = self._cols[key] = np.array([self._act[s] for s in key], dtype=int)
             except KeyError as err:
                 raise PlantError(f"pybullet:legged has no actuator {err.args[0]!r}") from None
-        lim = self.torque_limit[cols]
-        self.torque[cols] = np.clip(values, -lim, lim)
-        self._torque_list = (self.torque * self._mask).tolist()
+            self._in_order[key] = bool(np.array_equal(cols, np.arange(self.n_joints)))
+        if len(cols) == self.n_joints and self._in_order.get(key, False):
+            np.clip(values, -self.torque_limit, self.torque_limit, out=self.torque)
+        else:
+            lim = self.torque_limit[cols]
+            self.torque[cols] = np.clip(values, -lim, lim)
+        if self._all_present:
+            self._torque_list = self.torque.tolist()
+        else:
+            self._torque_list = (self.torque * self._mask).tolist()
 
     # ------------------------------------------------------------------ events
 
@@ -489,6 +503,7 @@ class LeggedPlant(Plant):
         if int(self.present.sum()) <= 3:
             raise PlantError("remove_leg: at least three legs must stay attached")
         self.present[leg] = False
+        self._all_present = False
         self.kin.set_present(self.present)
         self._mask[3 * leg:3 * leg + 3] = 0.0
         self._torque_list = (self.torque * self._mask).tolist()
@@ -514,7 +529,13 @@ class LeggedPlant(Plant):
         k = 6 + 2 * self.n_joints
         if not math.isfinite(math.fsum(v)):
             raise PlantDiverged("non-finite legged state")
-        if abs(v[k + 3]) > 1e3 or max(abs(v[k + 5]), abs(v[k + 6]), abs(v[k + 7])) > 100.0:
+        t, x, y, z = self.time, v[k + 1], v[k + 2], v[k + 3]
+        last, self._last_pos = self._last_pos, (t, x, y, z)
+        # a runaway speed, judged from positions (the velocity is not always fetched)
+        if last is not None and t > last[0] and max(
+                abs(x - last[1]), abs(y - last[2]), abs(z - last[3])) > 100.0 * (t - last[0]):
+            raise PlantDiverged("legged body moves faster than 100 m/s")
+        if abs(z) > 1e3:
             raise PlantDiverged("legged body left the world")
         tilt = math.degrees(v[k])
         if tilt > self._max_tilt:
