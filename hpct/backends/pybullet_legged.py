@@ -258,14 +258,6 @@ class Kinematics:
         return height, pitch_, roll, -psi, surge, sway
 
 
-def body_pose(geom: LegGeometry, angles: np.ndarray, present: np.ndarray,
-              nominal: np.ndarray) -> np.ndarray:
-    """Convenience wrapper: the six body perceptions from ``(legs, 3)`` joint angles."""
-    kin = Kinematics(geom, nominal)
-    kin.set_present(present)
-    return np.array(kin.pose(np.asarray(angles, dtype=float).ravel().tolist()))
-
-
 # --------------------------------------------------------------------------- plant
 
 
@@ -315,7 +307,7 @@ class LeggedPlant(Plant):
         p: LeggedParams = self.params
         self.time = 0.0
         self.client = c = connect(self.gui)
-        self._cid = cid = c._client
+        self._cid = c._client
         c.setGravity(0, 0, -9.81)
         c.setPhysicsEngineParameter(fixedTimeStep=self.physics_dt,
                                     numSolverIterations=p.solver_iterations)
@@ -373,7 +365,6 @@ class LeggedPlant(Plant):
         self._n_err = 0
         self._max_err = 0.0
         self._min_h = math.inf
-        _ = cid
 
     def close(self) -> None:
         if self.client is not None:
