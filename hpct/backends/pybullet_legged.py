@@ -367,7 +367,7 @@ class LeggedPlant(Plant):
         self._min_h = math.inf
 
     def close(self) -> None:
-        if self.client is not None:
+        if getattr(self, "client", None) is not None:
             with contextlib.suppress(Exception):  # already disconnected
                 self.client.disconnect()
             self.client = None
