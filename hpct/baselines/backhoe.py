@@ -47,7 +47,7 @@ SCENARIOS = (
     Scenario("4 joints", "backhoe4.yaml"),
     Scenario("6 joints", "arm6.yaml"),
 )
-QUICK = ("backhoe", "backhoe, J noise 30 %")
+QUICK = ("backhoe",)
 
 
 class PinvLinkage:
@@ -131,6 +131,6 @@ def row(scenario: Scenario, controller: str) -> dict[str, object]:
 
 
 def compare(quick: bool = False) -> list[dict[str, object]]:
-    """Both controllers on every scenario (``quick``: the two backhoe scenarios)."""
+    """Both controllers on every scenario (``quick``: the plain backhoe traverse only)."""
     chosen = [s for s in SCENARIOS if not quick or s.name in QUICK]
     return [row(s, c) for s in chosen for c in ("HPCT", "resolved rate")]

@@ -1,0 +1,57 @@
+# yaml-language-server: $schema=../schema/hpct.schema.json
+name: backhoe_noisy
+description: >
+  backhoe.yaml with every entry of the Jacobian linkage multiplied by its own seeded
+  factor drawn from uniform(0.7, 1.3) (drawn once per run: the routing is wrong by up to
+  30 % throughout). Claim: the bucket stays within 3 cm of the line. `--seed N` draws other
+  factors. See docs/backhoe.md.
+seed: 0
+plant:
+  backend: pymunk
+  model: arm
+  params:
+    n: 3
+    lengths: [2.5, 1.8, 0.7]                 # boom, dipper, bucket (m)
+    masses: [50.0, 36.0, 20.0]               # kg
+    base: [0.0, 1.5]                         # boom pivot (m)
+    torque_limits: [8000.0, 2200.0, 200.0]   # N m, about 3 x the worst gravity torque
+    initial_deg: [34.12, -127.93, 33.81]     # the bucket at (2.3, 0.5), tilt -60 deg
+    # The commanded traverse again, for plant.path_max_deviation and
+    # plant.tilt_max_error_deg (a plant does not see the references).
+    path_start: [2.3, 0.5]
+    path_end: [4.3, 0.5]
+    path_window: [3.0, 15.0]
+    path_tilt_deg: -60.0
+timing: {physics_dt: 0.001, control_dt: 0.001, duration: 15.0}
+levels:                                      # top first
+  - name: bucket
+    controllers:
+      # outputs: velocity demands in task space, spread over the joints by the Jacobian
+      - {name: reach, perceive: bucket.reach, kp: 12.0, ki: 36.0}
+      - {name: lift, perceive: bucket.lift, kp: 18.0, ki: 54.0}
+      - {name: tilt, perceive: bucket.tilt, kp: 30.0, ki: 90.0}
+  - name: joint_rate
+    # entry (i, j) = d(perception i)/d(joint j) at the current angles; each row scaled to
+    # unit max-abs so the loop gain does not grow with the reach
+    linkage: {kind: jacobian, update_every: 1, normalize: rows, noise: {scale: 0.3}}
+    controllers:
+      # output: effort, the fraction of the joint's torque limit (see docs/backhoe.md for
+      # why the three gains differ)
+      - {name: boom, perceive: joint1.rate, actuator: joint1.effort, kp: 0.5, ki: 1.0}
+      - {name: dipper, perceive: joint2.rate, actuator: joint2.effort, kp: 6.0, ki: 12.0}
+      - {name: bucket_joint, perceive: joint3.rate, actuator: joint3.effort, kp: 4.0, ki: 8.0}
+references:
+  # 2 m at 0.25 m/s, easing in and out over 1.5 s (raised-cosine speed profile)
+  reach:
+    waypoints: [[0.0, 2.3], [3.0, 2.3], [3.25, 2.3014], [3.5, 2.3108], [3.75, 2.3341],
+                [4.0, 2.3733], [4.25, 2.4264], [4.5, 2.4875], [11.0, 4.1125],
+                [11.25, 4.1736], [11.5, 4.2267], [11.75, 4.2659], [12.0, 4.2892],
+                [12.25, 4.2986], [12.5, 4.3]]
+  lift: 0.5
+  tilt: -1.0471976                           # -60 deg
+expect:
+  - {metric: status, eq: ok}
+  - {metric: plant.path_max_deviation, le: 0.03}
+  - {metric: plant.tilt_max_error_deg, le: 1.0}
+  - {metric: plant.dlift_djoint2_min, gt: 0.0}     # the dipper stays on one side of vertical
+  - {metric: controllers.reach.final_error, lt: 0.02}
