@@ -152,7 +152,8 @@ def describe(params: BipedParams) -> Interface:
     )
     metrics = (
         "fell", "fell_time", "fell_reason", "weight", "splay_force_max", "splay_force_rms",
-        "splay_force_peak", "equalise_max_error_deg", "min_height", "max_abs_angle",
+        "splay_force_peak", "equalise_max_error_deg", "equalise_peak_error_deg", "min_height",
+        "max_abs_angle",
     )
     return Interface(
         signals=signals,
@@ -417,6 +418,7 @@ class Biped2D(Plant):
         self._splay_max = 0.0
         self._splay_peak = 0.0
         self._eq_max = 0.0
+        self._eq_peak = 0.0
         self._min_height = math.inf
         self._max_angle = 0.0
 
@@ -563,13 +565,15 @@ class Biped2D(Plant):
                 self.fell_reason = reason
         t0, t1 = self.p.metrics_window
         splay = abs(self.splay_force()) / self.weight
+        eq = self.equalise_error_deg()
+        self._eq_peak = max(self._eq_peak, eq)
         if self.time >= t0 - 1e-12:
             self._splay_peak = max(self._splay_peak, splay)
         if t0 - 1e-12 <= self.time and (t1 is None or self.time <= t1 + 1e-12):
             self._splay_sq += splay * splay
             self._splay_n += 1
             self._splay_max = max(self._splay_max, splay)
-            self._eq_max = max(self._eq_max, self.equalise_error_deg())
+            self._eq_max = max(self._eq_max, eq)
 
     def equalise_error_deg(self) -> float:
         """Largest |angle_k - angle_(k-1)| over the extra joints (k >= 3) of both legs."""
@@ -594,9 +598,27 @@ class Biped2D(Plant):
             "splay_force_rms": rms,
             "splay_force_peak": self._splay_peak,
             "equalise_max_error_deg": self._eq_max if self._splay_n else None,
+            "equalise_peak_error_deg": self._eq_peak,
             "min_height": self._min_height,
             "max_abs_angle": self._max_angle,
         }
+
+    def render(self) -> np.ndarray:
+        from hpct.backends.pymunk_world import draw_segments
+
+        w, h = self.p.body_width / 2.0, self.p.body_height / 2.0
+        corners = [tuple(self.torso.local_to_world(c))
+                   for c in ((-w, -h), (w, -h), (w, h), (-w, h))]
+        segments = [(corners[i], corners[(i + 1) % 4]) for i in range(4)]
+        for leg in LEGS:
+            for seg, length in zip(self.segments[leg], self.p.lengths(), strict=True):
+                segments.append((tuple(seg.local_to_world((0.0, length / 2.0))),
+                                 tuple(seg.local_to_world((0.0, -length / 2.0)))))
+        x = float(self.torso.position.x)
+        span = self.p.leg_length + self.p.body_height
+        bounds = (x - span, GROUND_Y - 0.1, x + span, GROUND_Y + 2.0 * span - 0.1)
+        ground = [((x - span, GROUND_Y), (x + span, GROUND_Y))]
+        return draw_segments(segments, bounds, guides=ground)
 
     def close(self) -> None:
         self.space = None
