@@ -98,6 +98,25 @@ def test_viscous_joint_damping_is_linear() -> None:
     assert arm.read(("joint3.rate",))[0] == pytest.approx(5.0 / 50.0, rel=0.05)
 
 
+def test_disturbances_and_render() -> None:
+    from hpct.backends.base import Disturbance
+
+    arm = Arm(ArmParams(n=3), 0.001)
+    arm.reset(0)
+    before = arm.read(("bucket.lift",))[0]
+    arm.disturb(Disturbance("force", "bucket", np.array([0.0, -2000.0])))
+    for _ in range(200):
+        arm.step()
+    free = Arm(ArmParams(n=3), 0.001)
+    free.reset(0)
+    for _ in range(200):
+        free.step()
+    # a held downward push on the tip makes the (falling) arm drop further
+    assert arm.read(("bucket.lift",))[0] < free.read(("bucket.lift",))[0] < before
+    frame = arm.render()
+    assert frame.shape == (320, 320, 3) and frame.dtype == np.uint8 and (frame < 100).any()
+
+
 def test_params_are_checked() -> None:
     with pytest.raises(ValidationError, match="lengths has 2 entries"):
         ArmParams(n=3, lengths=(1.0, 1.0))
