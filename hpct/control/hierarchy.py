@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hpct.control.bank import ControllerBank
-from hpct.control.linkage import Linkage
+from hpct.control.linkage import JacobianLinkage, Linkage
 
 PARAMS = ("bias", "bias_rate", "kp", "ki", "kd", "reference")
 
@@ -54,6 +54,11 @@ class Level:
     span: slice  # this level's controllers in the concatenated vectors
     drives: dict[str, ParamDrive] = field(default_factory=dict)
     entry_drives: list[EntryDrive] = field(default_factory=list)
+
+    @property
+    def dynamic(self) -> bool:
+        """Whether the linkage changes with the state (and needs ``update`` each tick)."""
+        return isinstance(self.linkage, JacobianLinkage)
 
     @property
     def size(self) -> int:
@@ -97,19 +102,20 @@ class Hierarchy:
         tick = self.tick_count
         for index, level in enumerate(self.levels):
             span = level.span
-            y = level.perception @ signals
-            r = own_references[span]
-            if above is not None and level.linkage is not None:
-                level.linkage.update(tick)
+            y = np.matmul(level.perception, signals, out=self.perceptions[span])
+            r = self.references[span]
+            if above is None or level.linkage is None:
+                r[:] = own_references[span]
+            else:
+                if level.dynamic:
+                    level.linkage.update(tick)
                 matrix = self.linkage_matrix(index) if level.entry_drives \
                     else level.linkage.matrix
-                r = r + above @ matrix
+                np.add(own_references[span], above @ matrix, out=r)
             if level.drives and above is not None:
-                o = self._driven_update(level, r, y, above)
+                o, r[:] = self._driven_update(level, r.copy(), y, above)
             else:
                 o = level.bank.update(r, y)
-            self.perceptions[span] = y
-            self.references[span] = r
             self.outputs[span] = o
             above = o
         self.tick_count = tick + 1
@@ -117,7 +123,8 @@ class Hierarchy:
 
     @staticmethod
     def _driven_update(level: Level, r: np.ndarray, y: np.ndarray,
-                       above: np.ndarray) -> np.ndarray:
+                       above: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Update with driven parameters; returns (outputs, references used)."""
         bank = level.bank
         gains: dict[str, np.ndarray] = {}
         offset = None
@@ -130,4 +137,4 @@ class Hierarchy:
                 bank.bias_rate = drive.value(np.zeros(level.size), above)
             else:
                 gains[name] = drive.value(getattr(bank.gains, name), above)
-        return bank.update(r, y, offset=offset, **gains)
+        return bank.update(r, y, offset=offset, **gains), r
