@@ -1,6 +1,6 @@
 """Speed-up of a CPU-bound sweep with 2 local workers over 1 (goal >= 1.8x).
 
-Runs the same sweep (the two-level point mass over 16 values of rho, 20 s simulated each)
+Runs the same sweep (the two-level point mass over 16 values of rho, 40 s simulated each)
 into fresh stores with 1 and with 2 workers and prints both wall times (worker start-up
 included) and their ratio. It also prints the CPU time the workers used and the cores
 that amounts to (CPU / wall): on a machine shared with other jobs, fewer than 2 cores for
@@ -33,7 +33,7 @@ def _children_cpu() -> float:
 def timed(workers: int, runs: int, store: Path) -> tuple[float, float]:
     """(wall s, worker CPU s) of one full sweep into a fresh store."""
     sweep = build(CONFIG, grid=[f"levels.velocity.defaults.kp=linspace(2, 10, {runs})"],
-                  sets=["timing.duration=20"])
+                  sets=["timing.duration=40"])
     cpu0 = _children_cpu()
     t0 = time.perf_counter()
     report = run_sweep(sweep, store, LocalExecutor(workers))
@@ -45,7 +45,7 @@ def timed(workers: int, runs: int, store: Path) -> tuple[float, float]:
 def main() -> None:
     runs = int(sys.argv[1]) if len(sys.argv) > 1 else 16
     repeats = int(sys.argv[2]) if len(sys.argv) > 2 else 1
-    print(f"CPU-bound sweep: {runs} runs of configs/two_level.yaml (20 s simulated each); "
+    print(f"CPU-bound sweep: {runs} runs of configs/two_level.yaml (40 s simulated each); "
           f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} before")
     best: dict[int, tuple[float, float]] = {}
     with tempfile.TemporaryDirectory() as tmp:

@@ -284,12 +284,8 @@ def test_ray_executor_matches_local(tmp_path: Path, monkeypatch: pytest.MonkeyPa
 
 
 def _app() -> Any:
-    import typer
+    from hpct.cli import app  # registers `sweep` and `results` from hpct.sweep.commands
 
-    from hpct.sweep.commands import register
-
-    app = typer.Typer()
-    register(app)
     return app
 
 

@@ -368,8 +368,10 @@ class RayExecutor:
             kwargs: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False,
                                       "logging_level": "ERROR"}
             if self.address:
+                _probe(self.address)
                 kwargs["address"] = self.address
-            else:
+            else:  # "local": a new private instance even if a cluster runs on this host
+                kwargs["address"] = "local"
                 kwargs["num_cpus"] = self.workers or os.cpu_count() or 1
             try:
                 ray.init(**kwargs)
@@ -418,6 +420,17 @@ class RayExecutor:
         except ray.exceptions.RayError as exc:
             return died_outcome(task, "died", f"ray: {type(exc).__name__}: {_first_line(exc)}",
                                 None)
+
+
+def _probe(address: str, timeout: float = 5.0) -> None:
+    """Fail fast on a ``host:port`` nobody listens on (Ray itself retries for minutes)."""
+    host, sep, port = address.rpartition(":")
+    if not sep or "://" in address or not port.isdigit():
+        return
+    try:
+        socket.create_connection((host or "127.0.0.1", int(port)), timeout=timeout).close()
+    except OSError as exc:
+        raise SweepError(f"no Ray cluster at {address}: {exc.strerror or exc}") from None
 
 
 def make_executor(kind: str, workers: int | None, *, address: str | None = None,
