@@ -72,8 +72,10 @@ def stat(values: list[Any]) -> Stat:
     if all(isinstance(v, int | float) for v in present):
         xs = [float(v) for v in present]
         mean = math.fsum(xs) / len(xs)
-        std = (math.sqrt(math.fsum((x - mean) ** 2 for x in xs) / (len(xs) - 1))
-               if len(xs) > 1 else 0.0)
+        if min(xs) == max(xs):  # exactly: no 1e-22 from rounding the mean
+            mean, std = xs[0], 0.0
+        else:
+            std = math.sqrt(math.fsum((x - mean) ** 2 for x in xs) / (len(xs) - 1))
         missing = len(values) - len(present)
         if missing:
             return Stat(len(xs), mean, std, f"{Stat(len(xs), mean, std).render()} ({missing}×—)")
