@@ -135,3 +135,16 @@ def test_video_writes_a_gif(tmp_path: Path) -> None:
 def test_video_of_a_plant_that_cannot_render_is_bad_input(tmp_path: Path) -> None:
     result = runner.invoke(app, ["run", TWO_LEVEL, "--video", str(tmp_path / "x.gif")])
     assert result.exit_code == 2 and "cannot render" in result.output
+
+
+def test_json_stdout_stays_clean_with_pybullet() -> None:
+    """pybullet prints banners from C; --json must still be exactly one JSON object."""
+    import subprocess
+    import sys
+
+    code = "from hpct.cli import app; app()"
+    proc = subprocess.run([sys.executable, "-c", code, "run", str(CONFIGS / "quadruped.yaml"),
+                           "--json", "--set", "timing.duration=0.25", "--set", "expect=[]"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout)["status"] == "ok"

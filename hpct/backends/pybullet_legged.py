@@ -298,10 +298,10 @@ class LeggedPlant(Plant):
     # ------------------------------------------------------------------ world
 
     def reset(self, seed: int) -> None:
-        import pybullet
-
         from hpct.backends.pybullet_terrain import Terrain, TerrainSpec
-        from hpct.backends.pybullet_world import connect, load_robot
+        from hpct.backends.pybullet_world import connect, load_robot, pybullet_module
+
+        pybullet = pybullet_module()
 
         self.close()
         p: LeggedParams = self.params
