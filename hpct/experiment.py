@@ -225,7 +225,7 @@ class Experiment:
                     plant.disturb(schedule[next_event][1])
                     next_event += 1
                 signals = plant.read(base)
-                if not np.all(np.isfinite(signals)):
+                if not np.isfinite(signals).all():
                     raise PlantDiverged("non-finite perception")
                 command = hierarchy.tick(signals, own[k])
                 plant.write(actuators, command)

@@ -18,17 +18,12 @@ def _change_segments(ref: np.ndarray, tol: float = 1e-12) -> list[tuple[int, int
     if ref.size < 2:
         return []
     moving = np.abs(np.diff(ref)) > tol * max(1.0, float(np.max(np.abs(ref))))
-    segments = []
-    k = 0
-    n = moving.size
-    while k < n:
-        if moving[k]:
-            start = k
-            while k < n and moving[k]:
-                k += 1
-            segments.append((start + 1, k, float(abs(ref[k] - ref[start]))))
-        k += 1
-    return segments
+    if not moving.any():
+        return []
+    edges = np.diff(np.concatenate(([0], moving.astype(np.int8), [0])))
+    starts, stops = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    return [(int(a) + 1, int(b), float(abs(ref[b] - ref[a])))
+            for a, b in zip(starts, stops, strict=True)]
 
 
 def _settle(t: np.ndarray, err: np.ndarray, start: int, stop: int, band: float) -> float | None:
