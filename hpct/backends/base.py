@@ -29,8 +29,8 @@ class Interface:
     signals: readable names (``cart.x``); kinematics: readable names that are functions
     of the joint coordinates and support :meth:`Plant.jacobian`; joints: the coordinates
     those jacobians are taken with respect to, and joint_rates the signal of each one's
-    rate (how a ``jacobian`` linkage finds the column of a joint-rate controller); disturbances: kind -> target -> vector size;
-    metrics: keys the plant reports under ``plant.``.
+    rate (how a ``jacobian`` linkage finds the column of a joint-rate controller);
+    disturbances: kind -> target -> vector size; metrics: keys reported under ``plant.``.
     """
 
     signals: tuple[str, ...]
@@ -125,7 +125,7 @@ class Plant(ABC):
         """d(perception i)/d(coordinate j) at the current state, shape (len(p), len(wrt))."""
         raise PlantError(f"{self.spec.key} has no kinematic jacobian")
 
-    def after_tick(self) -> None:
+    def after_tick(self) -> None:  # noqa: B027 - optional hook
         """Called once per control tick after stepping: update metrics, raise
         :class:`PlantDiverged` if the state is out of bounds."""
 
@@ -137,13 +137,37 @@ class Plant(ABC):
         """An RGB frame (H, W, 3) uint8 of the current state."""
         raise PlantError(f"{self.spec.key} cannot render")
 
-    def close(self) -> None:
+    def close(self) -> None:  # noqa: B027 - optional hook
         """Release engine resources."""
 
     # Linear plants also provide state-space matrices for ``hpct analyze``.
     def state_space(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple[str, ...]]:
         """(A, B, C, signal names) with x' = A x + B u and signals = C x."""
         raise PlantError(f"{self.spec.key} is not linear")
+
+
+class NameIndex:
+    """Positions of names in a fixed list, computed once per tuple of names.
+
+    ``read`` and ``write`` are called with the same tuple every tick; this turns it into
+    an index array on the first call and raises :class:`PlantError` for unknown names.
+    """
+
+    def __init__(self, names: Sequence[str], owner: str, what: str) -> None:
+        self._position = {name: i for i, name in enumerate(names)}
+        self._owner, self._what = owner, what
+        self._cache: dict[tuple[str, ...], np.ndarray] = {}
+
+    def __call__(self, names: Sequence[str]) -> np.ndarray:
+        key = tuple(names)
+        index = self._cache.get(key)
+        if index is None:
+            try:
+                index = np.array([self._position[n] for n in key], dtype=int)
+            except KeyError as exc:
+                raise PlantError(f"{self._owner} has no {self._what} {exc.args[0]!r}") from None
+            self._cache[key] = index
+        return index
 
 
 def check_finite(values: np.ndarray, what: str) -> None:

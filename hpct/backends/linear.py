@@ -17,6 +17,7 @@ from pydantic import Field
 from hpct.backends.base import (
     Disturbance,
     Interface,
+    NameIndex,
     Plant,
     PlantDiverged,
     PlantError,
@@ -76,14 +77,13 @@ class LinearPlant(Plant):
     def __init__(self, params: Any, physics_dt: float, *, gui: bool = False) -> None:
         super().__init__(params, physics_dt, gui=gui)
         self.A, self.B, self.C, self.names = self.matrices()
-        self._index = {n: i for i, n in enumerate(self.names)}
-        self._act = {n: i for i, n in enumerate(self.interface.actuators)}
+        self._signal_index = NameIndex(self.names, self.spec.key, "signal")
+        self._cols = NameIndex(self.interface.actuators, self.spec.key, "actuator")
         self.Ad, self.Bd = _discretise(self.A, self.B, physics_dt)
         self.x = np.zeros(self.A.shape[0])
         self.u = np.zeros(self.B.shape[1])
         self.u_held = np.zeros(self.B.shape[1])
         self._rows: dict[tuple[str, ...], np.ndarray] = {}
-        self._cols: dict[tuple[str, ...], np.ndarray] = {}
 
     def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple[str, ...]]:
         raise NotImplementedError
@@ -110,15 +110,11 @@ class LinearPlant(Plant):
         key = tuple(names)
         rows = self._rows.get(key)
         if rows is None:
-            rows = self._rows[key] = self.C[[self._index[n] for n in key]]
+            rows = self._rows[key] = self.C[self._signal_index(key)]
         return rows @ self.x
 
     def write(self, names: Sequence[str], values: np.ndarray) -> None:
-        key = tuple(names)
-        cols = self._cols.get(key)
-        if cols is None:
-            cols = self._cols[key] = np.array([self._act[n] for n in key], dtype=int)
-        self.u[cols] = values
+        self.u[self._cols(names)] = values
 
     def after_tick(self) -> None:
         if not np.all(np.isfinite(self.x)) or np.max(np.abs(self.x)) > self.params.bound:

@@ -31,6 +31,7 @@ from pydantic import Field, model_validator
 from hpct.backends.base import (
     Disturbance,
     Interface,
+    NameIndex,
     Plant,
     PlantDiverged,
     PlantError,
@@ -259,12 +260,10 @@ class Arm(Plant):
         self.base = np.array(p.base, dtype=float)
         self.tau_max = p.limits_torque()
         names = self.interface.readable
-        self._index = {name: i for i, name in enumerate(names)}
-        self._act_index = {name: i for i, name in enumerate(self.interface.actuators)}
+        self._rows = NameIndex(names, self.spec.key, "signal")
+        self._cols = NameIndex(self.interface.actuators, self.spec.key, "actuator")
         self._kin_index = {name: i for i, name in enumerate(self.interface.kinematics)}
         self._joint_index = {name: i for i, name in enumerate(self.interface.joints)}
-        self._rows: dict[tuple[str, ...], np.ndarray] = {}
-        self._cols: dict[tuple[str, ...], np.ndarray] = {}
         self._pairs = p.equalised_pairs()
 
     # -- world
@@ -360,24 +359,10 @@ class Arm(Plant):
         return self._values
 
     def read(self, names: Sequence[str]) -> np.ndarray:
-        key = tuple(names)
-        rows = self._rows.get(key)
-        if rows is None:
-            try:
-                rows = self._rows[key] = np.array([self._index[k] for k in key], dtype=int)
-            except KeyError as err:
-                raise PlantError(f"{self.spec.key} has no signal {err.args[0]!r}") from None
-        return self._all()[rows]
+        return self._all()[self._rows(names)]
 
     def write(self, names: Sequence[str], values: np.ndarray) -> None:
-        key = tuple(names)
-        cols = self._cols.get(key)
-        if cols is None:
-            try:
-                cols = self._cols[key] = np.array([self._act_index[k] for k in key], dtype=int)
-            except KeyError as err:
-                raise PlantError(f"{self.spec.key} has no actuator {err.args[0]!r}") from None
-        self._cmd[cols] = values
+        self._cmd[self._cols(names)] = values
 
     def jacobian(self, perceptions: Sequence[str], wrt: Sequence[str]) -> np.ndarray:
         """Analytic d(kinematic)/d(joint angle) at the measured angles."""

@@ -29,6 +29,7 @@ from pydantic import Field, model_validator
 from hpct.backends.base import (
     Disturbance,
     Interface,
+    NameIndex,
     Plant,
     PlantDiverged,
     PlantError,
@@ -285,10 +286,9 @@ class Biped2D(Plant):
         self.signs = joint_signs(params)
         self.n_joints = len(self.stems)
         self.weight = params.total_mass() * 9.81
-        self._act_index = {f"{s}.torque": i for i, s in enumerate(self.stems)}
-        self._sig_index = {name: i for i, name in enumerate(self.interface.signals)}
-        self._read_cache: dict[tuple[str, ...], np.ndarray] = {}
-        self._write_cache: dict[tuple[str, ...], np.ndarray] = {}
+        self._read_index = NameIndex(self.interface.signals, "pymunk:biped2d", "signal")
+        self._write_index = NameIndex([f"{s}.torque" for s in self.stems], "pymunk:biped2d",
+                                      "actuator")
         self.space: Any = None
 
     # building ----------------------------------------------------------------
@@ -485,26 +485,10 @@ class Biped2D(Plant):
         return self._values
 
     def read(self, names: Sequence[str]) -> np.ndarray:
-        key = tuple(names)
-        idx = self._read_cache.get(key)
-        if idx is None:
-            try:
-                idx = np.array([self._sig_index[n] for n in key], dtype=int)
-            except KeyError as exc:
-                raise PlantError(f"biped2d has no signal {exc.args[0]!r}") from None
-            self._read_cache[key] = idx
-        return self._all_values()[idx]
+        return self._all_values()[self._read_index(names)]
 
     def write(self, names: Sequence[str], values: np.ndarray) -> None:
-        key = tuple(names)
-        idx = self._write_cache.get(key)
-        if idx is None:
-            try:
-                idx = np.array([self._act_index[n] for n in key], dtype=int)
-            except KeyError as exc:
-                raise PlantError(f"biped2d has no actuator {exc.args[0]!r}") from None
-            self._write_cache[key] = idx
-        self.torque[idx] = values
+        self.torque[self._write_index(names)] = values
 
     def jacobian(self, perceptions: Sequence[str], wrt: Sequence[str]) -> np.ndarray:
         q = self._joint_angles()

@@ -24,6 +24,7 @@ from pydantic import Field
 from hpct.backends.base import (
     Disturbance,
     Interface,
+    NameIndex,
     Plant,
     PlantDiverged,
     PlantError,
@@ -36,7 +37,6 @@ SIGNALS = (
     "cart.x", "cart.vx", "bob.x", "bob.vx", "bob.y", "bob.vy",
     "pole.angle", "pole.rate", "cart.applied_force",
 )
-_INDEX = {name: i for i, name in enumerate(SIGNALS)}
 _TARGETS = {"bob": 2, "cart": 2}
 
 
@@ -87,7 +87,7 @@ class CartPole(Plant):
 
     def __init__(self, params: Any, physics_dt: float, *, gui: bool = False) -> None:
         super().__init__(params, physics_dt, gui=gui)
-        self._rows: dict[tuple[str, ...], np.ndarray] = {}
+        self._rows = NameIndex(SIGNALS, "pymunk:cartpole", "signal")
         self._state = np.zeros(len(SIGNALS))
         self._fresh = False
         self.space: Any = None
@@ -167,14 +167,7 @@ class CartPole(Plant):
         return self._state
 
     def read(self, names: Sequence[str]) -> np.ndarray:
-        key = tuple(names)
-        rows = self._rows.get(key)
-        if rows is None:
-            try:
-                rows = self._rows[key] = np.array([_INDEX[n] for n in key], dtype=int)
-            except KeyError as e:
-                raise PlantError(f"{self.spec.key} has no signal {e.args[0]!r}") from None
-        return self._refresh()[rows]
+        return self._refresh()[self._rows(names)]
 
     def write(self, names: Sequence[str], values: np.ndarray) -> None:
         for name, v in zip(names, values, strict=True):
