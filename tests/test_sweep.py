@@ -344,3 +344,40 @@ def test_cli_exit_codes(tmp_path: Path) -> None:
         assert res.exit_code == 2, (bad, res.output)
         assert res.output.startswith("error: ") and res.output.count("\n") == 1, res.output
         assert "Traceback" not in res.output
+
+
+# --------------------------------------------------------------------------- the paper's sweeps
+
+ALPHA = "levels.legs.linkage.matrix.height.x_rate"
+
+
+def test_alpha_sweep_file_shows_the_four_regimes(tmp_path: Path) -> None:
+    """sweeps/alpha.yaml, as shipped: 1 and 0 return, -0.9 is slower than 0, -1 leaves the
+    height push uncorrected, -1.5 diverges (recorded failed)."""
+    store = tmp_path / "alpha.sqlite"
+    sw = build(sweep_file=ROOT / "sweeps" / "alpha.yaml")
+    run_sweep(sw, store, LocalExecutor(2))
+    keys = ["controllers.height.settling_time", "controllers.height.final_error"]
+    rows = {r["point"][ALPHA]: r for r in table(store, keys)}
+    settle = {a: rows[a][keys[0]][1] for a in rows}
+    final = {a: rows[a][keys[1]][1] for a in rows}
+    assert final[1.0] < 1e-3 and final[0.0] < 1e-3
+    assert settle[1.0] < settle[0.0] and settle[-0.9] > 5 * settle[0.0]
+    assert final[-1.0] == pytest.approx(0.1, abs=1e-6)
+    diverged = [r for r in rows_by_id(store).values() if r.run_status == "diverged"]
+    assert [r.point[ALPHA] for r in diverged] == [-1.5]
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="measured with sweeps/rho.yaml: the 2 % settling time is smallest at rho = 2.5 "
+    "(2.33 s), not near 4 (2.92 s); the dominant time constant is smallest at 4 "
+    "(test_analysis_metrics_put_the_fastest_pole_at_rho_4)",
+)
+def test_rho_sweep_file_settles_fastest_near_4(tmp_path: Path) -> None:
+    store = tmp_path / "rho.sqlite"
+    run_sweep(build(sweep_file=ROOT / "sweeps" / "rho.yaml"), store, LocalExecutor(2))
+    key = "controllers.x.settling_time"
+    rows = [(r["point"][RHO], r[key][1]) for r in table(store, [key]) if r[key][1] is not None]
+    best = min(rows, key=lambda pv: pv[1])[0]
+    assert 3.5 <= best <= 5.0
