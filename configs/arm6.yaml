@@ -47,11 +47,7 @@ levels:
       - {name: link5, perceive: joint5.rate, actuator: joint5.effort, kp: 1.0, ki: 2.0}
       - {name: bucket_joint, perceive: joint6.rate, actuator: joint6.effort, kp: 1.2, ki: 2.4}
 references:
-  reach:                                                           # as in backhoe.yaml
-    waypoints: [[0.0, 2.3], [3.0, 2.3], [3.25, 2.3014], [3.5, 2.3108], [3.75, 2.3341],
-                [4.0, 2.3733], [4.25, 2.4264], [4.5, 2.4875], [11.0, 4.1125],
-                [11.25, 4.1736], [11.5, 4.2267], [11.75, 4.2659], [12.0, 4.2892],
-                [12.25, 4.2986], [12.5, 4.3]]
+  reach: {move: {start: 3.0, from: 2.3, to: 4.3, speed: 0.25, ease: 1.5}}  # as in backhoe.yaml
   lift: 0.5
   tilt: -1.0471976                                                 # -60 deg
 expect:

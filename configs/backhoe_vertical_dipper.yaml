@@ -45,11 +45,7 @@ levels:                                      # top first
       - {name: bucket_joint, perceive: joint3.rate, actuator: joint3.effort, kp: 4.0, ki: 8.0}
 references:
   # 2 m at 0.25 m/s, easing in and out over 1.5 s (raised-cosine speed profile)
-  reach:
-    waypoints: [[0.0, 0.9], [3.0, 0.9], [3.25, 0.9014], [3.5, 0.9108], [3.75, 0.9341],
-                [4.0, 0.9733], [4.25, 1.0264], [4.5, 1.0875], [11.0, 2.7125],
-                [11.25, 2.7736], [11.5, 2.8267], [11.75, 2.8659], [12.0, 2.8892],
-                [12.25, 2.8986], [12.5, 2.9]]
+  reach: {move: {start: 3.0, from: 0.9, to: 2.9, speed: 0.25, ease: 1.5}}
   lift: -0.3
   tilt: -1.3962634                           # -80 deg
 expect:

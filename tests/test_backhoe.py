@@ -192,3 +192,5 @@ def test_compare_rows_come_from_runs() -> None:
     assert rr_row["path dev mm"] == 1000.0 * result.metrics["plant"]["path_max_deviation"]
     assert rr_row["path dev mm"] != hpct_row["path dev mm"]
     assert all(r["status"] == "ok" for r in rows)
+    # the baseline is a working controller, not a straw man: it tracks the traverse too
+    assert rr_row["path dev mm"] < 10.0 and rr_row["reach final mm"] < 5.0

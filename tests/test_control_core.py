@@ -117,3 +117,19 @@ def test_entry_drive_rewrites_a_linkage_two_levels_down() -> None:
     h.tick(np.zeros(1), own)
     assert h.linkage_matrix(2)[0, 0] == -1.0  # switch output 1 * gain -1
     assert h.references[2] == pytest.approx(-5.0)  # mid output 5 through the rewritten entry
+
+
+def test_any_linkage_object_is_updated_every_tick() -> None:
+    """The tick asks every linkage to update (wrappers such as a pseudo-inverse included)."""
+
+    class Counting(StaticLinkage):
+        calls = 0
+
+        def update(self, tick: int) -> None:
+            Counting.calls += 1
+
+    h = _two_levels()
+    h.levels[1].linkage = Counting(np.eye(2))
+    for _ in range(3):
+        h.tick(np.zeros(3), np.zeros(4))
+    assert Counting.calls == 3

@@ -248,7 +248,55 @@ class SineRef(Strict):
     sine: Sine
 
 
-_REFERENCE_KEYS = {"steps": "Steps", "waypoints": "Waypoints", "sine": "SineRef"}
+class Move(Strict):
+    """An operator's move: from one value to another at a set speed, starting at ``start``,
+    the speed easing in and out over ``ease`` seconds (raised cosine) at each end."""
+
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+
+    start: float = Field(ge=0, description="when the move begins, s")
+    from_: float = Field(alias="from", description="value before the move")
+    to: float = Field(description="value after the move")
+    speed: float = Field(gt=0, description="cruising speed, units per second")
+    ease: float = Field(0.0, ge=0, description="seconds of speed ramp at each end")
+
+    @property
+    def duration(self) -> float:
+        """Time from start to arrival: distance / speed + ease."""
+        return abs(self.to - self.from_) / self.speed + self.ease
+
+    @model_validator(mode="after")
+    def _ease_fits(self) -> Move:
+        if 2 * self.ease > self.duration + 1e-12:
+            raise ValueError(f"ease ({self.ease} s) is too long for a move of "
+                             f"{abs(self.to - self.from_)} at {self.speed} per s")
+        return self
+
+
+class MoveRef(Strict):
+    move: Move | list[Move] = Field(description="one move, or moves one after another")
+
+    @property
+    def moves(self) -> list[Move]:
+        return self.move if isinstance(self.move, list) else [self.move]
+
+    @model_validator(mode="after")
+    def _in_sequence(self) -> MoveRef:
+        moves = self.moves
+        if not moves:
+            raise ValueError("`move` needs at least one move")
+        for a, b in zip(moves, moves[1:], strict=False):
+            if b.start < a.start + a.duration - 1e-9:
+                raise ValueError(f"a move starting at {b.start} s overlaps the one before "
+                                 f"(which ends at {a.start + a.duration:g} s)")
+            if abs(b.from_ - a.to) > 1e-12:
+                raise ValueError(f"a move starting at {b.start} s begins at {b.from_}, but "
+                                 f"the move before ends at {a.to}")
+        return self
+
+
+_REFERENCE_KEYS = {"steps": "Steps", "waypoints": "Waypoints", "sine": "SineRef",
+                   "move": "MoveRef"}
 
 
 def _reference_kind(value: Any) -> str | None:
@@ -266,12 +314,13 @@ Reference = Annotated[
     Annotated[float, Field(allow_inf_nan=False), Tag("float")]
     | Annotated[Steps, Tag("Steps")]
     | Annotated[Waypoints, Tag("Waypoints")]
-    | Annotated[SineRef, Tag("SineRef")],
+    | Annotated[SineRef, Tag("SineRef")]
+    | Annotated[MoveRef, Tag("MoveRef")],
     Discriminator(
         _reference_kind,
         custom_error_type="reference_kind",
         custom_error_message="a reference is a number or a mapping with one of: "
-        "steps, waypoints, sine",
+        "steps, waypoints, sine, move",
     ),
 ]
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hpct.control.bank import ControllerBank
-from hpct.control.linkage import JacobianLinkage, Linkage
+from hpct.control.linkage import Linkage
 
 PARAMS = ("bias", "bias_rate", "kp", "ki", "kd", "reference")
 
@@ -54,11 +54,6 @@ class Level:
     span: slice  # this level's controllers in the concatenated vectors
     drives: dict[str, ParamDrive] = field(default_factory=dict)
     entry_drives: list[EntryDrive] = field(default_factory=list)
-
-    @property
-    def dynamic(self) -> bool:
-        """Whether the linkage changes with the state (and needs ``update`` each tick)."""
-        return isinstance(self.linkage, JacobianLinkage)
 
     @property
     def size(self) -> int:
@@ -107,8 +102,7 @@ class Hierarchy:
             if above is None or level.linkage is None:
                 r[:] = own_references[span]
             else:
-                if level.dynamic:
-                    level.linkage.update(tick)
+                level.linkage.update(tick)  # a no-op for static linkages
                 matrix = self.linkage_matrix(index) if level.entry_drives \
                     else level.linkage.matrix
                 np.add(own_references[span], above @ matrix, out=r)
