@@ -218,12 +218,24 @@ def schema(
 
 @app.command(name="list")
 def list_(
+    plant: Annotated[
+        str | None, typer.Argument(help="only this plant, as BACKEND:MODEL or MODEL")
+    ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="machine-readable")] = False,
 ) -> None:
     """Plants with their parameters, signals, actuators and kinematics; linkage patterns."""
     from hpct.catalog import catalog
 
     data = catalog()
+    if plant is not None:
+        keys = {f"{p['backend']}:{p['model']}": p for p in data["plants"]}
+        chosen = [p for k, p in keys.items() if plant in (k, k.split(":")[1])]
+        if not chosen:
+            from hpct.backends.registry import did_you_mean
+
+            raise bad_input(f"unknown plant {plant!r}{did_you_mean(plant, list(keys))}; "
+                            f"known: {', '.join(keys)}")
+        data = {"plants": chosen, "patterns": data["patterns"]}
     if as_json:
         sys.stdout.write(json.dumps(data, indent=2, default=str) + "\n")
         return

@@ -148,3 +148,10 @@ def test_json_stdout_stays_clean_with_pybullet() -> None:
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert json.loads(proc.stdout)["status"] == "ok"
+
+
+def test_list_one_plant_and_a_wrong_name() -> None:
+    data = json.loads(runner.invoke(app, ["list", "two_leg", "--json"]).stdout)
+    assert [p["model"] for p in data["plants"]] == ["two_leg"]
+    result = runner.invoke(app, ["list", "two_lge"])
+    assert result.exit_code == 2 and "did you mean" in result.output
