@@ -233,7 +233,8 @@ def list_(
         if not chosen:
             from hpct.backends.registry import did_you_mean
 
-            raise bad_input(f"unknown plant {plant!r}{did_you_mean(plant, list(keys))}; "
+            names = [*keys, *(k.split(":")[1] for k in keys)]
+            raise bad_input(f"unknown plant {plant!r}{did_you_mean(plant, names)}; "
                             f"known: {', '.join(keys)}")
         data = {"plants": chosen, "patterns": data["patterns"]}
     if as_json:
