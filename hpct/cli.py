@@ -333,10 +333,13 @@ def _print_analysis(result: Any) -> None:
 def compare(
     topic: Annotated[str, typer.Argument(help="which comparison (see `hpct compare --help`)")],
     as_json: Annotated[bool, typer.Option("--json", help="print JSON rows")] = False,
-    quick: Annotated[bool, typer.Option("--quick", help="coarser mismatch search")] = False,
+    quick: Annotated[bool, typer.Option("--quick", help="fewer scenarios or a coarser search")]
+    = False,
+    markdown: Annotated[bool, typer.Option("--markdown", help="print a markdown table")]
+    = False,
 ) -> None:
     """Side-by-side table of HPCT and a conventional baseline on the same plant."""
-    from hpct.baselines import available, load_topic
+    from hpct.baselines import available, load_topic, markdown_table
 
     topics = available()
     if topic not in topics:
@@ -348,6 +351,9 @@ def compare(
     rows = module.compare(quick=quick)
     if as_json:
         sys.stdout.write(json.dumps(rows, default=_json_default) + "\n")
+        return
+    if markdown:
+        sys.stdout.write(markdown_table(rows) + "\n")
         return
     table = Table(title=module.TITLE)
     keys = list(rows[0]) if rows else []

@@ -19,6 +19,7 @@ from typer.testing import CliRunner
 import hpct
 from hpct.backends.base import Disturbance
 from hpct.backends.registry import get_spec, plant_class
+from hpct.baselines import markdown_table
 from hpct.baselines import pendulum as baseline
 from hpct.cli import app
 from tests.conftest import CONFIGS
@@ -258,7 +259,7 @@ def test_compare_table_numbers_come_from_runs(record_property) -> None:
     assert cli.exit_code == 0, cli.stdout
     rows = {r["controller"]: r for r in json.loads(cli.stdout)}
     assert set(rows) == {"HPCT", "LQR"}
-    print("\n" + baseline.table_markdown(list(rows.values())))
+    print("\n" + markdown_table(list(rows.values())))
     record_property("table", rows)
     e, n = baseline.factor_grid(quick=True)
     for name, run in (("HPCT", baseline.run_hpct), ("LQR", baseline.run_lqr)):

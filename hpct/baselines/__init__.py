@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import importlib
 import pkgutil
+from collections.abc import Sequence
 from types import ModuleType
 
 
@@ -17,3 +18,20 @@ def available() -> list[str]:
 
 def load_topic(topic: str) -> ModuleType:
     return importlib.import_module(f"{__name__}.{topic}")
+
+
+def cell(value: object) -> str:
+    """A table cell: '-' for missing, 3 significant digits for floats."""
+    if value is None:
+        return "-"
+    if isinstance(value, float):
+        return f"{value:.3g}"
+    return str(value)
+
+
+def markdown_table(rows: Sequence[dict[str, object]]) -> str:
+    """Rows (same keys) as a markdown table, as the docs show them."""
+    keys = list(rows[0]) if rows else []
+    lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
+    lines += ["| " + " | ".join(cell(r[k]) for k in keys) + " |" for r in rows]
+    return "\n".join(lines)

@@ -15,7 +15,7 @@ the outermost bob-mass and rod-length factors (gains unchanged) that a walk outw
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
@@ -286,18 +286,3 @@ def compare(quick: bool = False) -> list[dict[str, object]]:
         })
     return rows
 
-
-def table_markdown(rows: Sequence[dict[str, object]]) -> str:
-    """The rows as a markdown table (for docs/pendulum.md)."""
-    keys = list(rows[0])
-
-    def fmt(v: object) -> str:
-        if v is None:
-            return "-"
-        if isinstance(v, float):
-            return f"{v:.3g}"
-        return str(v)
-
-    lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
-    lines += ["| " + " | ".join(fmt(r[k]) for k in keys) + " |" for r in rows]
-    return "\n".join(lines)

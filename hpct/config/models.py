@@ -6,6 +6,7 @@ shapes against expanded controller lists) live in :mod:`hpct.config.semantic`.
 
 from __future__ import annotations
 
+import itertools
 from typing import Annotated, Any, Literal
 
 from pydantic import (
@@ -285,7 +286,7 @@ class MoveRef(Strict):
         moves = self.moves
         if not moves:
             raise ValueError("`move` needs at least one move")
-        for a, b in zip(moves, moves[1:], strict=False):
+        for a, b in itertools.pairwise(moves):
             if b.start < a.start + a.duration - 1e-9:
                 raise ValueError(f"a move starting at {b.start} s overlaps the one before "
                                  f"(which ends at {a.start + a.duration:g} s)")
