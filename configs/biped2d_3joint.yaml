@@ -18,8 +18,8 @@ plant:
     leg_mass: 3.0
     stance_width: 0.5
     initial_height: 0.65
-    metrics_window: [15.0, null]  # splay and equalisation over the last 3 s
-timing: {physics_dt: 0.00025, control_dt: 0.00025, duration: 18.0}
+    metrics_window: [15.0, null]  # splay and equalisation from 15 s to the end
+timing: {physics_dt: 0.00025, control_dt: 0.00025, duration: 30.0}
 levels:
   - name: body
     controllers:
@@ -80,11 +80,11 @@ expect:
   - {metric: controllers.height.settling_time, lt: 2.0, window: [1.9, 4.9]}
   - {metric: controllers.pitch.settling_time, lt: 2.0, window: [4.9, 7.9]}
   - {metric: controllers.sway.settling_time, lt: 2.0, window: [7.9, 10.9]}
-  - {metric: controllers.height.max_abs_error, lt: 0.0025, window: [15.0, 18.0]}
-  - {metric: controllers.pitch.max_abs_error, lt: 0.005, window: [15.0, 18.0]}
-  - {metric: controllers.sway.max_abs_error, lt: 0.0015, window: [15.0, 18.0]}
+  - {metric: controllers.height.max_abs_error, lt: 0.0025, window: [15.0, null]}
+  - {metric: controllers.pitch.max_abs_error, lt: 0.005, window: [15.0, null]}
+  - {metric: controllers.sway.max_abs_error, lt: 0.0015, window: [15.0, null]}
   - {metric: plant.splay_force_max, le: 0.05}
-  # consecutive joint angles (knee, ankle) within 2 deg of each other, 15-18 s
+  # consecutive joint angles (knee, ankle) within 2 deg of each other, 15-30 s
   - {metric: plant.equalise_max_error_deg, le: 2.0}
   # ... and over the whole run, steps and push included
   - {metric: plant.equalise_peak_error_deg, le: 2.0}
