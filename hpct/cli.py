@@ -1,5 +1,6 @@
 """The ``hpct`` command line. Exit codes: 0 ok; 1 an expectation failed or a run diverged;
-2 bad input (one line per problem as ``FILE:LINE:COL: path: message``, no traceback)."""
+2 bad input (one line per problem as ``FILE:LINE:COL: path: message``, no traceback);
+130 interrupted (Ctrl-C: what was simulated is still summarised and written)."""
 
 from __future__ import annotations
 
@@ -25,7 +26,7 @@ app = typer.Typer(
 out = Console(emoji=False)
 err = Console(stderr=True, emoji=False)
 
-OK, FAILED, BAD_INPUT = 0, 1, 2
+OK, FAILED, BAD_INPUT, INTERRUPTED = 0, 1, 2, 130
 
 SetOpt = Annotated[
     list[str] | None,
@@ -105,6 +106,8 @@ def run(
         sys.stdout.write(json.dumps(result.metrics, default=_json_default) + "\n")
     else:
         _print_summary(result)
+    if result.status == "interrupted":
+        raise typer.Exit(INTERRUPTED)
     raise typer.Exit(OK if result.passed else FAILED)
 
 
@@ -152,7 +155,7 @@ def _print_summary(result: Any) -> None:
     m = result.metrics
     head = f"[bold]{m['name']}[/]: {m['status']}"
     if m["status"] != "ok":
-        head += f" at t = {m['diverged_at']:.3f} s ({m['reason']})"
+        head += f" at t = {m[m['status'] + '_at']:.3f} s ({m['reason']})"
     out.print(f"{head}  sim {m['sim_time']:.2f} s, {m['steps']} steps, "
               f"wall {m['wall_time']:.2f} s")
     table = Table("controller", "rms error", "max |error|", "final error", "settling s")

@@ -32,7 +32,7 @@ Progress = Callable[[float, float], None]  # (sim time, duration)
 
 @dataclass
 class Result:
-    status: str  # "ok" | "diverged"
+    status: str  # "ok" | "diverged" | "interrupted"
     metrics: dict[str, Any]
     rollout: Rollout
     reason: str | None = None
@@ -242,6 +242,8 @@ class Experiment:
                     video.add(plant.render())
         except PlantDiverged as exc:
             return "diverged", str(exc), k
+        except KeyboardInterrupt:  # keep what was simulated: the run ends as a result
+            return "interrupted", "interrupted by the user", k
         finally:
             if video is not None:
                 video.close()
@@ -265,7 +267,7 @@ class Experiment:
             "expectations": [],
         }
         if status != "ok":
-            metrics["diverged_at"] = float(done * r.control_dt)
+            metrics[f"{status}_at"] = float(done * r.control_dt)
             metrics["reason"] = reason
         for e in r.model.expect:
             source = metrics

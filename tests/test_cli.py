@@ -155,3 +155,26 @@ def test_list_one_plant_and_a_wrong_name() -> None:
     assert [p["model"] for p in data["plants"]] == ["two_leg"]
     result = runner.invoke(app, ["list", "two_lge"])
     assert result.exit_code == 2 and "did you mean" in result.output
+
+
+def test_ctrl_c_keeps_what_was_simulated(tmp_path: Path,
+                                         monkeypatch: pytest.MonkeyPatch) -> None:
+    """An interrupted run is summarised and written (exit 130), not lost."""
+    from hpct.backends.linear import PointMass
+
+    real_after_tick = PointMass.after_tick
+    ticks = []
+
+    def after_tick(self: PointMass) -> None:  # Ctrl-C arrives during tick 3000
+        real_after_tick(self)
+        ticks.append(1)
+        if len(ticks) == 3000:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(PointMass, "after_tick", after_tick)
+    result = runner.invoke(app, ["run", TWO_LEVEL, "--out", str(tmp_path)])
+    assert result.exit_code == 130
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert metrics["status"] == "interrupted"
+    assert metrics["interrupted_at"] == pytest.approx(2.999)
+    assert len(pd.read_csv(tmp_path / "trace.csv")) == 2999
