@@ -11,6 +11,7 @@ from typing import Annotated, Any
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from hpct import __version__
@@ -155,7 +156,7 @@ def _print_summary(result: Any) -> None:
     m = result.metrics
     head = f"[bold]{m['name']}[/]: {m['status']}"
     if m["status"] != "ok":
-        head += f" at t = {m[m['status'] + '_at']:.3f} s ({m['reason']})"
+        head += f" at t = {m[m['status'] + '_at']:.3f} s ({escape(str(m['reason']))})"
     out.print(f"{head}  sim {m['sim_time']:.2f} s, {m['steps']} steps, "
               f"wall {m['wall_time']:.2f} s")
     table = Table("controller", "rms error", "max |error|", "final error", "settling s")
@@ -167,10 +168,11 @@ def _print_summary(result: Any) -> None:
         table.add_row(f"... {len(shown) - 24} more", "", "", "", "")
     out.print(table)
     if m["plant"]:
-        out.print("plant: " + ", ".join(f"{k} = {_fmt(v)}" for k, v in m["plant"].items()))
+        out.print("plant: " + ", ".join(f"{k} = {_fmt(v)}" for k, v in m["plant"].items()),
+                  markup=False)
     for e in m["expectations"]:
         mark = "[green]pass[/]" if e["passed"] else "[red]FAIL[/]"
-        out.print(f"  {mark}  {e['claim']}  (value {_fmt(e['value'])})")
+        out.print(f"  {mark}  {escape(e['claim'])}  (value {escape(_fmt(e['value']))})")
 
 
 # ----------------------------------------------------------------------------- validate
