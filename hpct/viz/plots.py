@@ -18,32 +18,58 @@ def _pyplot() -> Any:
     return plt
 
 
-MAX_LINES = 8  # per panel; larger levels show their first controllers
+PER_PANEL = 8  # levels with more controllers share one panel (joint-rate banks)
+COLUMNS = 4
+
+
+def _level_rows(names: Sequence[str], columns: int) -> int:
+    return 1 if len(names) > PER_PANEL else -(-len(names) // columns)
 
 
 def plot_rollout(rollout: Any, path: str | Path, title: str = "") -> None:
-    """One panel per level: each controller's perception (solid) and reference (dashed)."""
+    """Perception (solid) and reference (dashed) per controller, one block per level.
+
+    A level with up to eight controllers gets a panel per controller (its own units and
+    scale); a larger bank, such as 3N joint-rate controllers, shares one panel.
+    """
     plt = _pyplot()
-    levels = rollout.levels
-    fig, axes = plt.subplots(len(levels), 1, figsize=(9, 2.4 * len(levels) + 0.6),
-                             sharex=True, squeeze=False)
+    small = [len(names) for _, names in rollout.levels if len(names) <= PER_PANEL]
+    columns = min(COLUMNS, max(small, default=1))
+    rows = sum(_level_rows(names, columns) for _, names in rollout.levels)
+    fig = plt.figure(figsize=(11, 1.9 * rows + 0.8))
+    grid = fig.add_gridspec(rows, columns, hspace=0.9, wspace=0.35)
     colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for ax, (level, names) in zip(axes[:, 0], levels, strict=True):
-        for j, name in enumerate(names[:MAX_LINES]):
+    row = 0
+    first = None
+    for level, names in rollout.levels:
+        if len(names) > PER_PANEL:
+            ax = fig.add_subplot(grid[row, :], sharex=first)
+            for j, name in enumerate(names):
+                i = rollout.index(name)
+                color = colors[j % len(colors)]
+                ax.plot(rollout.time, rollout.perception[:, i], color=color, lw=1.0)
+                ax.plot(rollout.time, rollout.reference[:, i], color=color, lw=0.8, ls="--")
+            ax.set_title(f"level {level}: {len(names)} controllers", fontsize=9, loc="left")
+            ax.grid(alpha=0.3)
+            first = first or ax
+            row += 1
+            continue
+        for j, name in enumerate(names):
+            ax = fig.add_subplot(grid[row + j // columns, j % columns], sharex=first)
             i = rollout.index(name)
-            color = colors[j % len(colors)]
-            ax.plot(rollout.time, rollout.perception[:, i], color=color, lw=1.3, label=name)
-            ax.plot(rollout.time, rollout.reference[:, i], color=color, lw=1.0, ls="--")
-        more = f" (first {MAX_LINES} of {len(names)})" if len(names) > MAX_LINES else ""
-        ax.set_title(f"level {level}{more}: perception (solid), reference (dashed)",
-                     fontsize=9, loc="left")
-        ax.legend(fontsize=7, loc="upper right", ncol=min(4, len(names)))
-        ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel("time (s)")
+            ax.plot(rollout.time, rollout.perception[:, i], lw=1.3, label="perception")
+            ax.plot(rollout.time, rollout.reference[:, i], lw=1.0, ls="--", label="reference")
+            ax.set_title(f"{level} / {name}", fontsize=9, loc="left")
+            ax.tick_params(labelsize=7)
+            ax.grid(alpha=0.3)
+            first = first or ax
+        row += _level_rows(names, columns)
+    if first is not None:
+        first.legend(fontsize=7, loc="best")
+    fig.supxlabel("time (s)", fontsize=9)
     if title:
-        fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+        fig.suptitle(f"{title}: perception (solid) and reference (dashed)", fontsize=11)
+    fig.savefig(path, dpi=100, bbox_inches="tight")
     plt.close(fig)
 
 
