@@ -183,6 +183,9 @@ def validate(
     configs: Annotated[list[Path], typer.Argument(help="experiment YAML files")],
     set_: SetOpt = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="print problems only")] = False,
+    show: Annotated[
+        bool, typer.Option("--show", help="print each hierarchy: perceptions, linkages, outputs")
+    ] = False,
 ) -> None:
     """Check configs against the schema and the plants' interfaces (no engine imported)."""
     from hpct.config.loader import load_config
@@ -200,6 +203,10 @@ def validate(
             n = sum(len(lv.controllers) for lv in resolved.levels)
             out.print(f"{path}: ok ({resolved.spec.key}, {len(resolved.levels)} levels, "
                       f"{n} controllers)", markup=False, highlight=False, soft_wrap=True)
+        if show:
+            from hpct.viz.hierarchy import show as show_hierarchy
+
+            show_hierarchy(resolved, out)
     raise typer.Exit(BAD_INPUT if failed else OK)
 
 

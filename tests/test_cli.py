@@ -178,3 +178,12 @@ def test_ctrl_c_keeps_what_was_simulated(tmp_path: Path,
     assert metrics["status"] == "interrupted"
     assert metrics["interrupted_at"] == pytest.approx(2.999)
     assert len(pd.read_csv(tmp_path / "trace.csv")) == 2999
+
+
+def test_validate_show_prints_the_hierarchy() -> None:
+    result = runner.invoke(app, ["validate", str(CONFIGS / "biped2d.yaml"), "--show"])
+    assert result.exit_code == 0
+    text = result.stdout
+    assert "linkage body -> joints (matrix)" in text
+    assert "leg_l_hip.bias_rate" in text  # the splay controller's drives
+    assert "feet.splay_force" in text
