@@ -24,3 +24,14 @@ def test_readme_configs_exist() -> None:
     text = (ROOT / "README.md").read_text()
     for name in set(re.findall(r"configs/([a-z0-9_]+\.yaml)", text)):
         assert (ROOT / "configs" / name).exists(), name
+
+
+def test_readme_walk_through_is_a_valid_config(tmp_path) -> None:
+    from hpct.config.loader import load_config
+
+    text = (ROOT / "README.md").read_text()
+    block = text.split("## A config, line by line", 1)[1].split("```yaml", 1)[1]
+    path = tmp_path / "walk_through.yaml"
+    path.write_text(block.split("```", 1)[0])
+    _, resolved = load_config(path)
+    assert [lv.name for lv in resolved.levels] == ["body", "legs"]
