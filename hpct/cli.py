@@ -145,11 +145,9 @@ def _json_default(value: Any) -> Any:
 
 
 def _fmt(value: Any) -> str:
-    if value is None:
-        return "-"
-    if isinstance(value, float):
-        return f"{value:.4g}"
-    return str(value)
+    from hpct.viz import cell
+
+    return cell(value, digits=4)
 
 
 def _print_summary(result: Any) -> None:

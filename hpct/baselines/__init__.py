@@ -11,6 +11,8 @@ import pkgutil
 from collections.abc import Sequence
 from types import ModuleType
 
+from hpct.viz import cell
+
 
 def available() -> list[str]:
     return sorted(m.name for m in pkgutil.iter_modules(__path__) if not m.name.startswith("_"))
@@ -18,15 +20,6 @@ def available() -> list[str]:
 
 def load_topic(topic: str) -> ModuleType:
     return importlib.import_module(f"{__name__}.{topic}")
-
-
-def cell(value: object) -> str:
-    """A table cell: '-' for missing, 3 significant digits for floats."""
-    if value is None:
-        return "-"
-    if isinstance(value, float):
-        return f"{value:.3g}"
-    return str(value)
 
 
 def markdown_table(rows: Sequence[dict[str, object]]) -> str:
