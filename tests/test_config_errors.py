@@ -9,7 +9,6 @@ script in a subprocess, so a traceback could not hide in the test runner.
 from __future__ import annotations
 
 import re
-import shutil
 import subprocess
 import sys
 from dataclasses import dataclass
@@ -19,6 +18,7 @@ import pytest
 from typer.testing import CliRunner
 
 from hpct.cli import app
+from tests.conftest import console_script
 
 runner = CliRunner()
 
@@ -407,14 +407,6 @@ def _line_for(lines: list[str], path: str) -> str:
 # ---------------------------------------------------------------------------- real processes
 
 
-def _console_script() -> list[str]:
-    script = Path(sys.executable).with_name("hpct")
-    if script.exists():
-        return [str(script)]
-    found = shutil.which("hpct")
-    return [found] if found else [sys.executable, "-c", "from hpct.cli import app; app()"]
-
-
 PROCESS_CASES = [c for c in CASES if c.id in {
     "unsafe_yaml_tag", "recursive_alias", "yaml_syntax_error", "perception_signal_missing",
     "unknown_controller_key"}]
@@ -428,7 +420,7 @@ def test_real_process_prints_no_traceback(case: Case, command: str, tmp_path: Pa
     assert at is not None
     file = tmp_path / "exp.yaml"
     file.write_text(text)
-    proc = subprocess.run([*_console_script(), command, str(file)], capture_output=True,
+    proc = subprocess.run([*console_script(), command, str(file)], capture_output=True,
                           text=True, timeout=60)
     assert proc.returncode == 2, proc.stderr
     assert "Traceback" not in proc.stdout

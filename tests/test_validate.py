@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import shutil
 import subprocess
 import sys
 import time
@@ -12,7 +11,7 @@ from pathlib import Path
 from typer.testing import CliRunner
 
 from hpct.cli import app
-from tests.conftest import CONFIGS, ROOT
+from tests.conftest import CONFIGS, ROOT, console_script
 
 SCHEMA_LINE = "# yaml-language-server: $schema=../schema/hpct.schema.json"
 WALL_LIMIT = 1.0  # seconds, from the issue: `hpct validate configs/*.yaml` in under 1 s
@@ -24,19 +23,11 @@ def _configs() -> list[Path]:
     return found
 
 
-def _console_script() -> list[str]:
-    script = Path(sys.executable).with_name("hpct")
-    if script.exists():
-        return [str(script)]
-    found = shutil.which("hpct")
-    return [found] if found else [sys.executable, "-c", "from hpct.cli import app; app()"]
-
-
 def test_validate_all_configs_under_one_second() -> None:
     """Wall time of the whole command, interpreter start included. The command needs about
     0.3 s of CPU; the best of up to five runs is taken so that other processes competing for
     the same cores at that moment do not decide it."""
-    command = [*_console_script(), "validate", *(str(p) for p in _configs())]
+    command = [*console_script(), "validate", *(str(p) for p in _configs())]
     walls = []
     for _ in range(5):
         start = time.perf_counter()

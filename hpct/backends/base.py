@@ -151,11 +151,15 @@ class NameIndex:
 
     ``read`` and ``write`` are called with the same tuple every tick; this turns it into
     an index array on the first call and raises :class:`PlantError` for unknown names.
+    ``on_new(names, index)``, if given, runs once for each new tuple (a plant's setup for
+    what it has been asked for).
     """
 
-    def __init__(self, names: Sequence[str], owner: str, what: str) -> None:
+    def __init__(self, names: Sequence[str], owner: str, what: str,
+                 on_new: Callable[[tuple[str, ...], np.ndarray], None] | None = None) -> None:
         self._position = {name: i for i, name in enumerate(names)}
         self._owner, self._what = owner, what
+        self._on_new = on_new
         self._cache: dict[tuple[str, ...], np.ndarray] = {}
 
     def __call__(self, names: Sequence[str]) -> np.ndarray:
@@ -167,6 +171,8 @@ class NameIndex:
             except KeyError as exc:
                 raise PlantError(f"{self._owner} has no {self._what} {exc.args[0]!r}") from None
             self._cache[key] = index
+            if self._on_new is not None:
+                self._on_new(key, index)
         return index
 
 

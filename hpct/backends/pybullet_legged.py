@@ -38,6 +38,7 @@ from pydantic import Field, field_validator, model_validator
 from hpct.backends.base import (
     Disturbance,
     Interface,
+    NameIndex,
     Plant,
     PlantDiverged,
     PlantError,
@@ -276,11 +277,11 @@ class LeggedPlant(Plant):
         # layout of the full signal vector: BODY, angles, rates, EXTRA
         layout = (list(BODY) + [f"{j}.angle" for j in joint_names(n)]
                   + [f"{j}.rate" for j in joint_names(n)] + list(EXTRA))
-        self._slot = {name: i for i, name in enumerate(layout)}
-        self._act = {f"{j}.torque": i for i, j in enumerate(joint_names(n))}
-        self._rows: dict[tuple[str, ...], np.ndarray] = {}
-        self._cols: dict[tuple[str, ...], np.ndarray] = {}
-        self._in_order: dict[tuple[str, ...], bool] = {}
+        self._n_signals = len(layout)
+        self._signal_index = NameIndex(layout, "pybullet:legged", "signal", self._asked_for)
+        self._actuator_index = NameIndex([f"{j}.torque" for j in joint_names(n)],
+                                         "pybullet:legged", "actuator", self._will_write)
+        self._in_order: set[tuple[str, ...]] = set()
         self._want_vel = False
         self.torque_limit = np.tile(np.array(self.geom.torque_limits), n)
         pitch0, knee0 = stance_for_height(self.geom, p.target_height)
@@ -354,7 +355,7 @@ class LeggedPlant(Plant):
         self._last_pos: tuple[float, float, float, float] | None = None
         self._held_force: tuple[float, float, float] | None = None
         self._pending_impulse: tuple[float, float, float] | None = None
-        self._values = np.zeros(len(self._slot))
+        self._values = np.zeros(self._n_signals)
         self._list: list[float] = []
         self._fresh = False
         self._fell = False
@@ -411,31 +412,24 @@ class LeggedPlant(Plant):
         self._values[:] = values
         self._fresh = True
 
+    def _asked_for(self, names: tuple[str, ...], _: np.ndarray) -> None:
+        if not self._want_vel and {"body.vx", "body.vy", "body.vz"} & set(names):
+            self._want_vel = True  # the base velocity is fetched only once asked for
+            self._fresh = False
+
+    def _will_write(self, names: tuple[str, ...], cols: np.ndarray) -> None:
+        if np.array_equal(cols, np.arange(self.n_joints)):
+            self._in_order.add(names)  # all joints in order: clip in place
+
     def read(self, names: Sequence[str]) -> np.ndarray:
-        key = tuple(names)
-        rows = self._rows.get(key)
-        if rows is None:
-            try:
-                rows = self._rows[key] = np.array([self._slot[s] for s in key], dtype=int)
-            except KeyError as err:
-                raise PlantError(f"pybullet:legged has no signal {err.args[0]!r}") from None
-            if not self._want_vel and {"body.vx", "body.vy", "body.vz"} & set(key):
-                self._want_vel = True  # the base velocity is fetched only once asked for
-                self._fresh = False
+        rows = self._signal_index(names)
         if not self._fresh:
             self._refresh()
         return self._values[rows]
 
     def write(self, names: Sequence[str], values: np.ndarray) -> None:
-        key = tuple(names)
-        cols = self._cols.get(key)
-        if cols is None:
-            try:
-                cols = self._cols[key] = np.array([self._act[s] for s in key], dtype=int)
-            except KeyError as err:
-                raise PlantError(f"pybullet:legged has no actuator {err.args[0]!r}") from None
-            self._in_order[key] = bool(np.array_equal(cols, np.arange(self.n_joints)))
-        if len(cols) == self.n_joints and self._in_order.get(key, False):
+        cols = self._actuator_index(names)
+        if tuple(names) in self._in_order:
             np.clip(values, -self.torque_limit, self.torque_limit, out=self.torque)
         else:
             lim = self.torque_limit[cols]
