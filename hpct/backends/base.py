@@ -2,7 +2,9 @@
 
 A plant is described twice. Its :class:`PlantSpec` is light metadata (parameter model,
 signal and actuator names) that validation uses without importing any physics engine.
-Its :class:`Plant` subclass is the simulation itself; it is imported only to run.
+Its :class:`Plant` subclass is the simulation itself; it is imported only to run. The
+spec names its class (``factory``); the class finds its spec through the registry, so a
+plant declares the pair once. docs/plants.md has the contract and a worked example.
 """
 
 from __future__ import annotations
@@ -10,7 +12,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import Any, Generic, TypeVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict
@@ -20,6 +22,9 @@ class PlantParams(BaseModel):
     """Base of every plant's parameter model: unknown keys are errors."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+P = TypeVar("P", bound=PlantParams)
 
 
 @dataclass(frozen=True)
@@ -47,15 +52,15 @@ class Interface:
 
 
 @dataclass(frozen=True)
-class PlantSpec:
+class PlantSpec(Generic[P]):
     """Registry entry: everything known about a plant without building it."""
 
     backend: str
     model: str
     summary: str
-    params: type[PlantParams]
-    describe: Callable[[Any], Interface]
-    factory: str  # "module:Class", imported only when the plant is built
+    params: type[P]
+    describe: Callable[[P], Interface]
+    factory: str  # "module:Class" of the Plant subclass, imported only when built
     linear: bool = False
     default_physics_dt: float | None = None
 
@@ -86,17 +91,23 @@ class PlantDiverged(Exception):
     """The simulation left its valid range; the run ends with ``status: diverged``."""
 
 
-class Plant(ABC):
-    """A simulated plant stepped at a fixed ``physics_dt``.
+class Plant(ABC, Generic[P]):
+    """A simulated plant stepped at a fixed ``physics_dt``; ``P`` is its parameter model.
 
-    Subclasses set ``spec``, build their world in :meth:`reset` (rebuild, never restore)
-    and keep actuator commands applied on every :meth:`step` until the next :meth:`write`.
+    ``spec`` is the registered :class:`PlantSpec` whose ``factory`` names this class (found
+    on construction; a class serves one spec). Subclasses build their world in
+    :meth:`reset` (rebuild, never restore) and keep actuator commands applied on every
+    :meth:`step` until the next :meth:`write`.
     """
 
-    spec: ClassVar[PlantSpec]
+    def __init__(self, params: P, physics_dt: float, *, gui: bool = False) -> None:
+        from hpct.backends.registry import spec_for
 
-    def __init__(self, params: PlantParams, physics_dt: float, *, gui: bool = False) -> None:
-        self.params = params
+        self.spec: PlantSpec[P] = spec_for(type(self))
+        if not isinstance(params, self.spec.params):
+            raise PlantError(f"{self.spec.key} takes {self.spec.params.__name__}, "
+                             f"got {type(params).__name__}")
+        self.params: P = params
         self.physics_dt = physics_dt
         self.gui = gui
         self.interface = self.spec.describe(params)
@@ -122,10 +133,19 @@ class Plant(ABC):
         raise PlantError(f"{self.spec.key} does not support disturbance {event.kind!r}")
 
     def jacobian(self, perceptions: Sequence[str], wrt: Sequence[str]) -> np.ndarray:
-        """d(perception i)/d(coordinate j) at the current state, shape (len(p), len(wrt))."""
+        """d(perception i)/d(coordinate j) at the current state, shape (len(p), len(wrt)).
+
+        Plants whose interface lists ``kinematics`` implement this and
+        :meth:`kinematics_at`; it is the derivative of ``kinematics_at`` at offset 0."""
         raise PlantError(f"{self.spec.key} has no kinematic jacobian")
 
-    def after_tick(self) -> None:  # noqa: B027 - optional hook
+    def kinematics_at(self, perceptions: Sequence[str], offset: np.ndarray) -> np.ndarray:
+        """Kinematic functions ``perceptions`` evaluated with the joint coordinates moved
+        by ``offset`` (one entry per ``interface.joints``) from the current state, which is
+        left untouched: the functions :meth:`jacobian` differentiates."""
+        raise PlantError(f"{self.spec.key} has no kinematic functions")
+
+    def after_tick(self) -> None:
         """Called once per control tick after stepping: update metrics, raise
         :class:`PlantDiverged` if the state is out of bounds."""
 
@@ -137,7 +157,7 @@ class Plant(ABC):
         """An RGB frame (H, W, 3) uint8 of the current state."""
         raise PlantError(f"{self.spec.key} cannot render")
 
-    def close(self) -> None:  # noqa: B027 - optional hook
+    def close(self) -> None:
         """Release engine resources."""
 
     # Linear plants also provide state-space matrices for ``hpct analyze``.

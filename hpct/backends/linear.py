@@ -9,7 +9,7 @@ the model, m h'' = f_x + f_y and I p'' = (f_y - f_x) l.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 from pydantic import Field
@@ -26,20 +26,25 @@ from hpct.backends.base import (
 )
 
 
-class PointMassParams(PlantParams):
-    mass: float = Field(1.0, gt=0, description="kg")
-    x0: float = Field(0.0, description="initial position, m")
-    v0: float = Field(0.0, description="initial velocity, m/s")
+class LinearParams(PlantParams):
     bound: float = Field(1e6, gt=0, description="|state| beyond this counts as diverged")
 
 
-class TwoLegParams(PlantParams):
+L = TypeVar("L", bound=LinearParams)
+
+
+class PointMassParams(LinearParams):
+    mass: float = Field(1.0, gt=0, description="kg")
+    x0: float = Field(0.0, description="initial position, m")
+    v0: float = Field(0.0, description="initial velocity, m/s")
+
+
+class TwoLegParams(LinearParams):
     mass: float = Field(1.0, gt=0, description="body mass m")
     length: float = Field(1.0, gt=0, description="body length l (distance between legs)")
     inertia: float = Field(1.0, gt=0, description="pitch moment of inertia I")
     h0: float = Field(0.0, description="initial height (relative to the reference point)")
     p0: float = Field(0.0, description="initial pitch, rad")
-    bound: float = Field(1e6, gt=0, description="|state| beyond this counts as diverged")
 
 
 _DISTURB_1D = {"impulse": {"mass": 1}, "velocity": {"mass": 1}, "displace": {"mass": 1},
@@ -71,10 +76,10 @@ def _two_leg_interface(p: TwoLegParams) -> Interface:
     )
 
 
-class LinearPlant(Plant):
+class LinearPlant(Plant[L]):
     """x' = A x + B u, signals = C x; exact discretisation over physics_dt."""
 
-    def __init__(self, params: Any, physics_dt: float, *, gui: bool = False) -> None:
+    def __init__(self, params: L, physics_dt: float, *, gui: bool = False) -> None:
         super().__init__(params, physics_dt, gui=gui)
         self.A, self.B, self.C, self.names = self.matrices()
         self._signal_index = NameIndex(self.names, self.spec.key, "signal")
@@ -139,9 +144,7 @@ class LinearPlant(Plant):
         raise NotImplementedError
 
 
-class PointMass(LinearPlant):
-    spec = None  # type: ignore[assignment]  # set below
-
+class PointMass(LinearPlant[PointMassParams]):
     def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple[str, ...]]:
         m = self.params.mass
         A = np.array([[0.0, 1.0], [0.0, 0.0]])
@@ -161,10 +164,8 @@ class PointMass(LinearPlant):
         return {"max_abs_x": float(self._peak_x[0]), "max_force": self._peak_u}
 
 
-class TwoLeg(LinearPlant):
+class TwoLeg(LinearPlant[TwoLegParams]):
     """State (h, p, h', p'); inputs (f_x, f_y)."""
-
-    spec = None  # type: ignore[assignment]
 
     def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple[str, ...]]:
         m, length, inertia = self.params.mass, self.params.length, self.params.inertia
@@ -244,5 +245,3 @@ TWO_LEG = PlantSpec(
     linear=True,
     default_physics_dt=0.001,
 )
-PointMass.spec = POINT_MASS
-TwoLeg.spec = TWO_LEG

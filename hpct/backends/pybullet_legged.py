@@ -30,7 +30,7 @@ from __future__ import annotations
 import contextlib
 import math
 from collections.abc import Sequence
-from typing import Any, ClassVar, Literal
+from typing import Any, Literal
 
 import numpy as np
 from pydantic import Field, field_validator, model_validator
@@ -262,12 +262,10 @@ class Kinematics:
 # --------------------------------------------------------------------------- plant
 
 
-class LeggedPlant(Plant):
+class LeggedPlant(Plant[LeggedParams]):
     """Rebuilt from scratch on every reset; one BulletClient per plant."""
 
-    spec: ClassVar[PlantSpec]
-
-    def __init__(self, params: Any, physics_dt: float, *, gui: bool = False) -> None:
+    def __init__(self, params: LeggedParams, physics_dt: float, *, gui: bool = False) -> None:
         super().__init__(params, physics_dt, gui=gui)
         p: LeggedParams = params
         self.geom = geometry(p)
@@ -600,4 +598,3 @@ SPEC = PlantSpec(
     factory="hpct.backends.pybullet_legged:LeggedPlant",
     default_physics_dt=1.0 / 240.0,
 )
-LeggedPlant.spec = SPEC

@@ -246,12 +246,10 @@ def _line_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
 # ------------------------------------------------------------------ plant
 
 
-class Arm(Plant):
+class Arm(Plant[ArmParams]):
     """The arm in a pymunk space; torques are assigned before every physics step."""
 
-    spec = None  # type: ignore[assignment]  # set below
-
-    def __init__(self, params: Any, physics_dt: float, *, gui: bool = False) -> None:
+    def __init__(self, params: ArmParams, physics_dt: float, *, gui: bool = False) -> None:
         super().__init__(params, physics_dt, gui=gui)
         p: ArmParams = params
         self.n = p.n
@@ -464,4 +462,3 @@ SPEC = PlantSpec(
     factory="hpct.backends.pymunk_arm:Arm",
     default_physics_dt=0.001,
 )
-Arm.spec = SPEC

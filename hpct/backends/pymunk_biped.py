@@ -274,10 +274,8 @@ LIMB_TYPE = 13
 GROUND_TYPE = 14
 
 
-class Biped2D(Plant):
+class Biped2D(Plant[BipedParams]):
     """The planar biped; see the module docstring for conventions."""
-
-    spec: Any = None  # set below
 
     def __init__(self, params: BipedParams, physics_dt: float, *, gui: bool = False) -> None:
         super().__init__(params, physics_dt, gui=gui)
@@ -617,4 +615,3 @@ SPEC = PlantSpec(
     factory="hpct.backends.pymunk_biped:Biped2D",
     default_physics_dt=0.001,
 )
-Biped2D.spec = SPEC

@@ -80,12 +80,10 @@ def pole_properties(p: CartPoleParams) -> tuple[float, float, float]:
     return m, com, rod + bob
 
 
-class CartPole(Plant):
+class CartPole(Plant[CartPoleParams]):
     """The pymunk cart-pole; see the module docstring for geometry and signs."""
 
-    spec = None  # type: ignore[assignment]  # set below
-
-    def __init__(self, params: Any, physics_dt: float, *, gui: bool = False) -> None:
+    def __init__(self, params: CartPoleParams, physics_dt: float, *, gui: bool = False) -> None:
         super().__init__(params, physics_dt, gui=gui)
         self._rows = NameIndex(SIGNALS, "pymunk:cartpole", "signal")
         self._state = np.zeros(len(SIGNALS))
@@ -300,4 +298,3 @@ CARTPOLE = PlantSpec(
     factory="hpct.backends.pymunk_cartpole:CartPole",
     default_physics_dt=0.001,
 )
-CartPole.spec = CARTPOLE

@@ -1,16 +1,26 @@
 """Named plants, found by ``backend`` and ``model`` without importing physics engines.
 
-Each entry points at a module-level :class:`PlantSpec`; the spec's module must not
-import its engine at import time (the plant class imports it when built).
+Plants come from three places: the built-in table below (``module:ATTRIBUTE`` of each
+module-level :class:`PlantSpec`), :func:`register` calls, and the ``hpct.plants`` entry
+points of installed packages (each names a spec: ``spring = "my_plants.spring:SPEC"``;
+see docs/plants.md). A spec's module must not import its engine at import time (the plant
+class imports it when built). Each spec is checked when it is registered or first looked
+up, so a bad one fails at ``hpct validate`` with a message, not at its first run.
 """
 
 from __future__ import annotations
 
 import difflib
 import importlib
-from functools import cache
+import importlib.metadata
+import importlib.util
+import re
+import sys
+from typing import Any
 
-from hpct.backends.base import Plant, PlantSpec
+from hpct.backends.base import Plant, PlantParams, PlantSpec
+
+ENTRY_POINT_GROUP = "hpct.plants"
 
 # backend -> model -> "module:ATTRIBUTE" of the PlantSpec
 _ENTRIES: dict[str, dict[str, str]] = {
@@ -26,14 +36,30 @@ _ENTRIES: dict[str, dict[str, str]] = {
     "pybullet": {"legged": "hpct.backends.pybullet_legged:SPEC"},
 }
 
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_-]*")
+_FACTORY = re.compile(r"[A-Za-z_][\w.]*:[A-Za-z_][\w.]*")
+
+_builtin: dict[tuple[str, str], PlantSpec[Any]] = {}  # loaded built-in specs
+_registered: dict[tuple[str, str], PlantSpec[Any]] = {}  # register() and entry points
+_broken: dict[str, str] = {}  # entry point -> why it was not registered
+_discovered = False
+_by_factory: dict[str, list[PlantSpec[Any]]] | None = None
+
 
 class UnknownPlant(LookupError):
     """Raised with a message that names the closest known backend or model."""
 
 
+class InvalidPlant(ValueError):
+    """A plant spec that cannot be registered, or whose class cannot be built."""
+
+
 def _load(ref: str) -> object:
     module, _, attr = ref.partition(":")
-    return getattr(importlib.import_module(module), attr)
+    obj: object = importlib.import_module(module)
+    for part in attr.split("."):
+        obj = getattr(obj, part)
+    return obj
 
 
 def did_you_mean(word: str, choices: list[str] | tuple[str, ...]) -> str:
@@ -42,37 +68,164 @@ def did_you_mean(word: str, choices: list[str] | tuple[str, ...]) -> str:
     return f" (did you mean {close[0]!r}?)" if close else ""
 
 
-def backends() -> list[str]:
-    return sorted(_ENTRIES)
+# ------------------------------------------------------------------ checking and registering
 
 
-def models(backend: str) -> list[str]:
-    return sorted(_ENTRIES.get(backend, {}))
+def check_spec(spec: object) -> None:
+    """Raise :class:`InvalidPlant` unless ``spec`` is a usable :class:`PlantSpec`: names,
+    a parameter model whose defaults validate, and a ``module:Class`` factory that exists
+    (looked up without importing an engine: the class is checked only if its module is
+    already imported, otherwise only that the module can be found)."""
+    if not isinstance(spec, PlantSpec):
+        raise InvalidPlant(f"{spec!r} is not a PlantSpec")
+    for what, name in (("backend", spec.backend), ("model", spec.model)):
+        if not isinstance(name, str) or not _NAME.fullmatch(name):
+            raise InvalidPlant(f"plant {what} {name!r} must be a name (letters, digits, _ -)")
+    key = spec.key
+    if not (isinstance(spec.params, type) and issubclass(spec.params, PlantParams)):
+        raise InvalidPlant(f"{key}: params must be a PlantParams subclass")
+    try:
+        spec.params()
+    except Exception as exc:  # whatever fails, the plant author has to fix it
+        raise InvalidPlant(f"{key}: every parameter needs a valid default ({exc})") from None
+    if not callable(spec.describe):
+        raise InvalidPlant(f"{key}: describe must be a function of the parameters")
+    if not isinstance(spec.factory, str) or not _FACTORY.fullmatch(spec.factory):
+        raise InvalidPlant(f"{key}: factory {spec.factory!r} must be 'module:Class'")
+    module, _, _ = spec.factory.partition(":")
+    if module in sys.modules:
+        plant_class(spec)
+    else:
+        try:
+            found = importlib.util.find_spec(module)
+        except (ImportError, ValueError):
+            found = None
+        if found is None:
+            raise InvalidPlant(f"{key}: factory module {module!r} not found")
 
 
-@cache
-def get_spec(backend: str, model: str) -> PlantSpec:
-    if backend not in _ENTRIES:
-        raise UnknownPlant(
-            f"unknown backend {backend!r}{did_you_mean(backend, backends())}; "
-            f"known: {', '.join(backends())}"
-        )
-    if model not in _ENTRIES[backend]:
-        raise UnknownPlant(
-            f"backend {backend!r} has no model {model!r}"
-            f"{did_you_mean(model, models(backend))}; known: {', '.join(models(backend))}"
-        )
-    spec = _load(_ENTRIES[backend][model])
-    assert isinstance(spec, PlantSpec)
+def register(spec: PlantSpec[Any], *, replace: bool = False) -> PlantSpec[Any]:
+    """Add a plant (checked with :func:`check_spec`) so configs can name it; returns it.
+
+    A built-in plant cannot be replaced; another registered one only with ``replace``."""
+    check_spec(spec)
+    key = (spec.backend, spec.model)
+    if spec.model in _ENTRIES.get(spec.backend, {}):
+        raise InvalidPlant(f"{spec.key} is a built-in plant")
+    old = _registered.get(key)
+    if old is not None and old is not spec and not replace:
+        raise InvalidPlant(f"{spec.key} is already registered (factory {old.factory})")
+    _registered[key] = spec
+    _changed()
     return spec
 
 
-def all_specs() -> list[PlantSpec]:
+def unregister(backend: str, model: str) -> None:
+    """Remove a plant added with :func:`register` (no error if it is not there)."""
+    _registered.pop((backend, model), None)
+    _changed()
+
+
+def _changed() -> None:
+    global _by_factory
+    _by_factory = None
+
+
+def _discover() -> None:
+    """Register the ``hpct.plants`` entry points once; record the ones that fail."""
+    global _discovered
+    if _discovered:
+        return
+    _discovered = True
+    for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
+        try:
+            register(ep.load())  # checked by register
+        except Exception as exc:  # a broken plugin must not break hpct
+            _broken[ep.name] = f"{ep.value}: {type(exc).__name__}: {exc}"
+
+
+def broken_entry_points() -> dict[str, str]:
+    """Entry points of ``hpct.plants`` that could not be registered, with the reason."""
+    _discover()
+    return dict(_broken)
+
+
+# ------------------------------------------------------------------ looking up
+
+
+def _keys() -> dict[str, list[str]]:
+    _discover()
+    out = {b: list(ms) for b, ms in _ENTRIES.items()}
+    for backend, model in _registered:
+        out.setdefault(backend, []).append(model)
+    return out
+
+
+def backends() -> list[str]:
+    return sorted(_keys())
+
+
+def models(backend: str) -> list[str]:
+    return sorted(_keys().get(backend, []))
+
+
+def get_spec(backend: str, model: str) -> PlantSpec[Any]:
+    ref = _ENTRIES.get(backend, {}).get(model)
+    if ref is not None:
+        spec = _builtin.get((backend, model))
+        if spec is None:
+            loaded = _load(ref)
+            check_spec(loaded)
+            assert isinstance(loaded, PlantSpec)
+            spec = _builtin[(backend, model)] = loaded
+        return spec
+    _discover()
+    found = _registered.get((backend, model))
+    if found is not None:
+        return found
+    broken = "".join(f"; entry point {n!r} failed: {why}" for n, why in _broken.items())
+    if backend not in backends():
+        raise UnknownPlant(
+            f"unknown backend {backend!r}{did_you_mean(backend, backends())}; "
+            f"known: {', '.join(backends())}{broken}"
+        )
+    raise UnknownPlant(
+        f"backend {backend!r} has no model {model!r}"
+        f"{did_you_mean(model, models(backend))}; known: {', '.join(models(backend))}{broken}"
+    )
+
+
+def all_specs() -> list[PlantSpec[Any]]:
+    """Every plant: built-in, registered and from entry points."""
     return [get_spec(b, m) for b in backends() for m in models(b)]
 
 
-def plant_class(spec: PlantSpec) -> type[Plant]:
+def plant_class(spec: PlantSpec[Any]) -> type[Plant[Any]]:
     """Import the plant's simulation class (and with it, its engine)."""
-    cls = _load(spec.factory)
-    assert isinstance(cls, type) and issubclass(cls, Plant)
+    try:
+        cls = _load(spec.factory)
+    except (ImportError, AttributeError) as exc:
+        raise InvalidPlant(f"{spec.key}: factory {spec.factory!r} cannot be loaded: {exc}") from exc
+    if not (isinstance(cls, type) and issubclass(cls, Plant)):
+        raise InvalidPlant(f"{spec.key}: factory {spec.factory!r} is not a Plant subclass")
     return cls
+
+
+def spec_for(cls: type[Plant[Any]]) -> PlantSpec[Any]:
+    """The one registered spec whose ``factory`` names ``cls``."""
+    global _by_factory
+    if _by_factory is None:
+        table: dict[str, list[PlantSpec[Any]]] = {}
+        for spec in all_specs():
+            table.setdefault(spec.factory, []).append(spec)
+        _by_factory = table
+    factory = f"{cls.__module__}:{cls.__qualname__}"
+    found = _by_factory.get(factory, [])
+    if len(found) != 1:
+        why = ("no registered plant spec" if not found
+               else f"{len(found)} plant specs ({', '.join(s.key for s in found)})")
+        raise InvalidPlant(
+            f"{why} has factory {factory!r}: register a PlantSpec(factory={factory!r}) "
+            "(one spec per class; subclass to share code)"
+        )
+    return found[0]
