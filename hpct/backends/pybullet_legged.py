@@ -577,6 +577,15 @@ class LeggedPlant(Plant[LeggedParams]):
             out[:, jcol] = dp[rows] / (2 * h)
         return out
 
+    def kinematics_at(self, perceptions: Sequence[str], offset: np.ndarray) -> np.ndarray:
+        """The body pose of :class:`Kinematics` (``body.height`` as its kinematic proxy) at
+        the measured joint angles plus ``offset``."""
+        if not self._fresh:
+            self._refresh()
+        q = np.add(self._list[6:6 + self.n_joints], offset)
+        pose = self.kin.pose(q.tolist())
+        return np.array([pose[BODY.index(s)] for s in perceptions])
+
     def render(self) -> np.ndarray:
         import pybullet
 

@@ -375,6 +375,15 @@ class Arm(Plant[ArmParams]):
             ) from None
         return full[np.ix_(rows, cols)]
 
+    def kinematics_at(self, perceptions: Sequence[str], offset: np.ndarray) -> np.ndarray:
+        """Tip pose and joint angles at the measured angles plus ``offset``."""
+        q = self._angles()[0] + np.asarray(offset, dtype=float)
+        full = np.concatenate([forward(q, self.lengths, self.base), q, q])
+        try:
+            return full[[self._kin_index[k] for k in perceptions]]
+        except KeyError as err:
+            raise PlantError(f"{self.spec.key}: {err.args[0]!r} is not a kinematic function") from None
+
     def disturb(self, event: Disturbance) -> None:
         if event.target != "bucket":
             raise PlantError(f"{self.spec.key}: unknown disturbance target {event.target!r}")

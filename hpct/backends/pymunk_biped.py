@@ -507,6 +507,17 @@ class Biped2D(Plant[BipedParams]):
                 raise PlantError(f"biped2d jacobian: {name!r} is not a kinematic signal")
         return out
 
+    def kinematics_at(self, perceptions: Sequence[str], offset: np.ndarray) -> np.ndarray:
+        """Body pose relative to the feet and joint signals at the measured joint signals
+        plus ``offset``."""
+        q = self._joint_angles() + np.asarray(offset, dtype=float)
+        values = dict(zip(BODY_KINEMATICS, body_pose(self.p, q), strict=True))
+        values.update(zip(self.interface.joints, q, strict=True))
+        try:
+            return np.array([values[name] for name in perceptions])
+        except KeyError as err:
+            raise PlantError(f"biped2d: {err.args[0]!r} is not a kinematic signal") from None
+
     # events and bookkeeping ----------------------------------------------------
     def disturb(self, event: Disturbance) -> None:
         if event.target != "body":

@@ -50,8 +50,9 @@ class UnknownPlant(LookupError):
     """Raised with a message that names the closest known backend or model."""
 
 
-class InvalidPlant(ValueError):
-    """A plant spec that cannot be registered, or whose class cannot be built."""
+class InvalidPlant(UnknownPlant):
+    """A plant spec that cannot be registered, or whose class cannot be built (an
+    UnknownPlant, so that config validation reports it where it reports a missing plant)."""
 
 
 def _load(ref: str) -> object:
