@@ -130,6 +130,7 @@ def closed_loop(experiment: Experiment) -> tuple[np.ndarray, list[str]]:
     bottom = r.levels[-1]
     U = np.zeros((len(actuators), n))
     for ci, c in enumerate(bottom.controllers):
+        assert c.actuator is not None  # validated: every bottom controller drives one
         U[actuators.index(c.actuator)] += outputs[-1][ci]
     closed = deriv.copy()
     closed[:n_x] = np.hstack([A, np.zeros((n_x, n - n_x))]) + B @ U

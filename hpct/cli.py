@@ -250,15 +250,15 @@ def list_(
     if as_json:
         sys.stdout.write(json.dumps(data, indent=2, default=str) + "\n")
         return
-    for plant in data["plants"]:
-        out.print(f"[bold]{plant['backend']}:{plant['model']}[/] - {plant['summary']}")
-        params = ", ".join(f"{k}={v['default']}" for k, v in plant["params"].items())
+    for entry in data["plants"]:
+        out.print(f"[bold]{entry['backend']}:{entry['model']}[/] - {entry['summary']}")
+        params = ", ".join(f"{k}={v['default']}" for k, v in entry["params"].items())
         out.print(f"  params: {params}", markup=False)
         for key in ("signals", "actuators", "kinematics", "metrics"):
-            if plant[key]:
-                out.print(f"  {key}: {', '.join(plant[key])}", markup=False)
-        if plant["disturbances"]:
-            kinds = "; ".join(f"{k}: {', '.join(v)}" for k, v in plant["disturbances"].items())
+            if entry[key]:
+                out.print(f"  {key}: {', '.join(entry[key])}", markup=False)
+        if entry["disturbances"]:
+            kinds = "; ".join(f"{k}: {', '.join(v)}" for k, v in entry["disturbances"].items())
             out.print(f"  disturbances: {kinds}", markup=False)
     out.print("[bold]linkage patterns[/]")
     for name, summary in data["patterns"].items():

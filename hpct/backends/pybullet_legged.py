@@ -351,8 +351,8 @@ class LeggedPlant(Plant[LeggedParams]):
         self.kin.set_present(self.present)
         self.dropped: list[int] = []
         self._last_pos: tuple[float, float, float, float] | None = None
-        self._held_force: tuple[float, float, float] | None = None
-        self._pending_impulse: tuple[float, float, float] | None = None
+        self._held_force: tuple[float, ...] | None = None
+        self._pending_impulse: tuple[float, ...] | None = None
         self._values = np.zeros(self._n_signals)
         self._list: list[float] = []
         self._fresh = False

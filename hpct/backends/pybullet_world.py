@@ -116,10 +116,11 @@ def _inertial(mass: float, ixx: float, iyy: float, izz: float, xyz: str = "0 0 0
     )
 
 
-def _rod(mass: float, length: float, radius: float) -> tuple[float, float, float]:
-    """Principal inertias of a rod along y about its centre."""
-    across = mass * (3 * radius**2 + length**2) / 12.0
-    along = 0.5 * mass * radius**2
+def _rod(mass: float, length: float, radius: float,
+         armature: float = 0.0) -> tuple[float, float, float]:
+    """Principal inertias of a rod along y about its centre, plus ``armature`` on each."""
+    across = mass * (3 * radius**2 + length**2) / 12.0 + armature
+    along = 0.5 * mass * radius**2 + armature
     return across, along, across
 
 
@@ -153,8 +154,8 @@ def robot_urdf(geom: LegGeometry) -> str:
         hip_i = 4e-4 * h / 0.1
         # a geared motor's reflected rotor inertia, lumped into the link it turns; added on
         # every axis because Bullet rejects tensors that break the triangle inequality
-        t1 = [x + arm for x in _rod(geom.thigh_mass, l1, rad)]
-        t2 = [x + arm for x in _rod(geom.shin_mass, l2, rad)]
+        t1 = _rod(geom.thigh_mass, l1, rad, arm)
+        t2 = _rod(geom.shin_mass, l2, rad, arm)
         cyl = 'rpy="1.5707963 0 0"'
         parts += [
             f'<link name="leg{i}_hip">',

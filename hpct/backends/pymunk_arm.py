@@ -186,7 +186,8 @@ class ArmParams(PlantParams):
 # ------------------------------------------------------------------ kinematics (numpy)
 
 
-def forward(q: np.ndarray, lengths: np.ndarray, base: Sequence[float]) -> np.ndarray:
+def forward(q: np.ndarray, lengths: np.ndarray,
+            base: Sequence[float] | np.ndarray) -> np.ndarray:
     """(reach, lift, tilt) of the tip for relative joint angles q."""
     th = np.cumsum(q)
     return np.array([
@@ -382,7 +383,9 @@ class Arm(Plant[ArmParams]):
         try:
             return full[[self._kin_index[k] for k in perceptions]]
         except KeyError as err:
-            raise PlantError(f"{self.spec.key}: {err.args[0]!r} is not a kinematic function") from None
+            raise PlantError(
+                f"{self.spec.key}: {err.args[0]!r} is not a kinematic function"
+            ) from None
 
     def disturb(self, event: Disturbance) -> None:
         if event.target != "bucket":
@@ -454,7 +457,7 @@ class Arm(Plant[ArmParams]):
         p: ArmParams = self.params
         extra = []
         if p.path_start is not None and p.path_end is not None:
-            extra.append((tuple(p.path_start), tuple(p.path_end)))
+            extra.append((p.path_start, p.path_end))
         reach = float(np.sum(self.lengths))
         bounds = (self.base[0] - 1.0, self.base[1] - reach - 0.5,
                   self.base[0] + reach + 0.5, self.base[1] + reach + 0.5)

@@ -180,7 +180,7 @@ def joint_signs(params: BipedParams) -> np.ndarray:
     return np.array(signs)
 
 
-def foot_centres(params: BipedParams, q: Sequence[float]) -> list[tuple[float, float]]:
+def foot_centres(params: BipedParams, q: Sequence[float] | np.ndarray) -> list[tuple[float, float]]:
     """Foot centres (x, y) in the body frame for joint signals ``q`` (both legs)."""
     n = params.joints_per_leg
     lengths = params.lengths()
@@ -199,7 +199,7 @@ def foot_centres(params: BipedParams, q: Sequence[float]) -> list[tuple[float, f
     return out
 
 
-def body_pose(params: BipedParams, q: Sequence[float]) -> tuple[float, float, float]:
+def body_pose(params: BipedParams, q: Sequence[float] | np.ndarray) -> tuple[float, float, float]:
     """(height, pitch, sway) of the body relative to the feet, from joint signals."""
     (xl, yl), (xr, yr) = foot_centres(params, q)
     dx, dy = xr - xl, yr - yl
@@ -213,12 +213,13 @@ def body_pose(params: BipedParams, q: Sequence[float]) -> tuple[float, float, fl
     return height, pitch, sway
 
 
-def pose_jacobian(params: BipedParams, q: Sequence[float], eps: float = 1e-6) -> np.ndarray:
+def pose_jacobian(params: BipedParams, q: Sequence[float] | np.ndarray,
+                  eps: float = 1e-6) -> np.ndarray:
     """d(height, pitch, sway)/d(joint signals), shape (3, n_joints), central differences."""
-    q = np.asarray(q, dtype=float)
-    jac = np.empty((3, q.size))
-    for j in range(q.size):
-        qp, qm = q.copy(), q.copy()
+    at = np.asarray(q, dtype=float)
+    jac = np.empty((3, at.size))
+    for j in range(at.size):
+        qp, qm = at.copy(), at.copy()
         qp[j] += eps
         qm[j] -= eps
         jac[:, j] = (np.array(body_pose(params, qp)) - np.array(body_pose(params, qm))) / (

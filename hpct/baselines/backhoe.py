@@ -55,7 +55,7 @@ class PinvLinkage:
 
     def __init__(self, inner: JacobianLinkage) -> None:
         self.inner = inner
-        self.matrix = np.zeros_like(inner.matrix)
+        self.matrix: np.ndarray = np.zeros_like(inner.matrix)
         self._evaluations = -1
 
     def update(self, tick: int) -> None:

@@ -14,6 +14,7 @@ from typing import Any
 
 import yaml
 from pydantic import BaseModel, ValidationError
+from pydantic_core import ErrorDetails
 
 from hpct.config.errors import ConfigError, Issue, Loc, Problem, SemanticError
 from hpct.config.models import Experiment
@@ -258,7 +259,7 @@ def _descend(annotation: Any) -> Any:
     return None
 
 
-def _message(err: dict[str, Any], loc: Loc) -> str:
+def _message(err: ErrorDetails, loc: Loc) -> str:
     kind = err["type"]
     if kind == "extra_forbidden":
         key = str(loc[-1])

@@ -39,6 +39,7 @@ class Noise:
         self.factor = (1.0 + self.rng.uniform(-s.scale, s.scale, self.shape)) if s.scale \
             else None
         self.offset = self.rng.normal(0.0, s.additive, self.shape) if s.additive else None
+        self.replaced: tuple[np.ndarray, ...] | None
         if s.replace:
             flat = self.rng.choice(n, size=s.replace, replace=False)
             self.replaced = np.unravel_index(flat, self.shape)

@@ -178,7 +178,9 @@ def parse_values(path: str, spec: Any, *, kind: str = "any") -> Axis:
 
 def _split_top(text: str) -> list[str]:
     """Split on commas outside brackets/braces, so ``[1,2],[3,4]`` gives two values."""
-    parts, depth, cur = [], 0, []
+    parts: list[str] = []
+    cur: list[str] = []
+    depth = 0
     for ch in text:
         if ch in "[{(":
             depth += 1

@@ -275,14 +275,14 @@ class LocalExecutor:
                     outcome = self._collect(w, ready)
                     if outcome is None:
                         continue
-                    task, w.task = w.task, None
+                    done, w.task = w.task, None
                     busy.remove(w)
                     if w.proc.is_alive() and outcome["run_status"] not in ("died", "timeout"):
                         idle.append(w)
                     else:
                         self._discard(w, alive)
-                    assert task is not None
-                    if not on_done(task, outcome):
+                    assert done is not None
+                    if not on_done(done, outcome):
                         go_on = False
         finally:
             for w in alive:

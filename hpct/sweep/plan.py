@@ -271,8 +271,8 @@ def _config_seed(cfg: Path, fixed: list[str]) -> int:
     experiment = _load_checked(cfg, fixed, "")
     seed = getattr(experiment, "seed", None)
     if seed is None:
-        seed = getattr(getattr(experiment, "config", None), "seed", 0)
-    return int(seed)
+        seed = getattr(getattr(experiment, "config", None), "seed", None)
+    return int(seed or 0)
 
 
 def _load_checked(cfg: Path, overrides: list[str], where: str) -> Any:
