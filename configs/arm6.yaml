@@ -21,11 +21,6 @@ plant:
     # Heavy joint friction on the short links (pymunk's damped rotary spring): without it
     # no joint-rate tuning held this chain at a 1 ms control step (docs/backhoe.md).
     joint_damper: [0.0, 1650.0, 1100.0, 650.0, 325.0, 100.0]       # N m s/rad (nominal)
-    path_start: [2.3, 0.5]                                         # the traverse again
-    path_end: [4.3, 0.5]
-    path_window: [3.0, 15.0]
-    path_tilt_deg: -60.0
-    equalise_k: 1.0                                                # k of the equalisers
 timing: {physics_dt: 0.001, control_dt: 0.001, duration: 15.0}
 levels:
   - name: bucket
@@ -50,6 +45,8 @@ references:
   reach: {move: {start: 3.0, from: 2.3, to: 4.3, speed: 0.25, ease: 1.5}}  # as in backhoe.yaml
   lift: 0.5
   tilt: -1.0471976                                                 # -60 deg
+metrics:
+  plant_window: [3.0, null]   # path, tilt and equaliser metrics against their references
 expect:
   - {metric: status, eq: ok}
   - {metric: plant.path_max_deviation, le: 0.01}

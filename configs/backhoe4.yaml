@@ -18,11 +18,6 @@ plant:
     base: [0.0, 1.5]
     torque_limits: [10000.0, 3300.0, 1300.0, 200.0]  # N m, about 3 x the worst gravity torque
     initial_deg: [33.15, -85.2, -85.2, 77.24]       # bucket at (2.3, 0.5), -60 deg, a3 = a2
-    path_start: [2.3, 0.5]                          # the traverse again, for the metrics
-    path_end: [4.3, 0.5]
-    path_window: [3.0, 15.0]
-    path_tilt_deg: -60.0
-    equalise_k: 1.0                                 # the k of the equaliser below
 timing: {physics_dt: 0.001, control_dt: 0.001, duration: 15.0}
 levels:
   - name: bucket
@@ -43,6 +38,8 @@ references:
   lift: 0.5
   tilt: -1.0471976                                  # -60 deg
   equalise23: 0.0
+metrics:
+  plant_window: [3.0, null]   # path, tilt and equaliser metrics against their references
 expect:
   - {metric: status, eq: ok}
   - {metric: plant.path_max_deviation, le: 0.01}

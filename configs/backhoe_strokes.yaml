@@ -16,12 +16,6 @@ plant:
     base: [0.0, 1.5]                         # boom pivot (m)
     torque_limits: [8000.0, 2200.0, 200.0]   # N m, about 3 x the worst gravity torque
     initial_deg: [32.04, -104.89, 12.85]     # the bucket at (3.0, 0.5), tilt -60 deg
-    # The commanded traverse again, for plant.path_max_deviation and
-    # plant.tilt_max_error_deg (a plant does not see the references).
-    path_start: [3.0, 0.5]
-    path_end: [3.0, -0.5]
-    path_window: [3.0, 18.0]
-    path_tilt_deg: -60.0
 timing: {physics_dt: 0.001, control_dt: 0.001, duration: 18.0}
 levels:                                      # top first
   - name: bucket
@@ -48,6 +42,8 @@ references:
       - {start: 3.0, from: 0.5, to: -0.5, speed: 0.25, ease: 1.5}
       - {start: 10.5, from: -0.5, to: 0.5, speed: 0.25, ease: 1.5}
   tilt: -1.0471976                           # -60 deg
+metrics:
+  plant_window: [3.0, null]   # path and tilt metrics against the reach, lift and tilt references
 expect:
   - {metric: status, eq: ok}
   - {metric: plant.path_max_deviation, le: 0.01}

@@ -18,7 +18,6 @@ plant:
     joints_per_leg: 2
     stance_width: 0.5            # m between the feet (the hips are 0.3 m apart)
     initial_height: 0.65         # m, body centre
-    metrics_window: [22.0, null] # splay_force_* over the last 8 s: after the push
 timing: {physics_dt: 0.001, control_dt: 0.001, duration: 30.0}
 levels:                          # top first
   - name: body
@@ -59,6 +58,8 @@ references:
   sway: {steps: [[13.0, 0.03]], initial: 0.0}
 disturbances:
   - {kind: impulse, target: body, at: 18.0, value: [5.0, 0.0]}   # N s, sideways
+metrics:
+  plant_window: [22.0, null]   # plant.splay_force_* over the last 8 s: after the push
 expect:
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}
@@ -70,5 +71,5 @@ expect:
   - {metric: controllers.height.max_abs_error, lt: 0.0025, window: [22.0, 30.0]}
   - {metric: controllers.pitch.max_abs_error, lt: 0.005, window: [22.0, 30.0]}
   - {metric: controllers.sway.max_abs_error, lt: 0.0015, window: [22.0, 30.0]}
-  # steady splay force at most 5 % of the robot's weight (plant.metrics_window: 22-30 s)
+  # steady splay force at most 5 % of the robot's weight (metrics.plant_window: 22-30 s)
   - {metric: plant.splay_force_max, le: 0.05}

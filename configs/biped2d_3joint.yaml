@@ -18,7 +18,6 @@ plant:
     leg_mass: 3.0
     stance_width: 0.5
     initial_height: 0.65
-    metrics_window: [15.0, null]  # splay and equalisation from 15 s to the end
 timing: {physics_dt: 0.00025, control_dt: 0.00025, duration: 30.0}
 levels:
   - name: body
@@ -74,6 +73,8 @@ references:
   sway: {steps: [[8.0, 0.03]], initial: 0.0}
 disturbances:
   - {kind: impulse, target: body, at: 11.0, value: [5.0, 0.0]}   # N s, sideways
+metrics:
+  plant_window: [15.0, null]   # splay and equalisation from 15 s to the end
 expect:
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}

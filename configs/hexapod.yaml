@@ -7,7 +7,7 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 6, start_height: 0.18, target_height: 0.30, settle_time: 2.0}
+  params: {legs: 6, start_height: 0.18}
 timing: {duration: 8.0}                 # physics_dt and control_dt default to 1/240 s
 levels:                                   # top first
   - name: body
@@ -29,6 +29,8 @@ levels:                                   # top first
       - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque"}
 references:
   height: 0.30
+metrics:
+  plant_window: [2.0, null]   # plant.height_rms_error etc. after the rise
 expect:
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}

@@ -13,8 +13,6 @@ plant:
   params:
     legs: 4
     start_height: 0.18
-    target_height: 0.30       # metrics compare body.height with this after settle_time
-    settle_time: 2.0
 timing: {duration: 8.0}                 # physics_dt and control_dt default to 1/240 s
 levels:                                   # top first
   - name: body
@@ -36,6 +34,8 @@ levels:                                   # top first
       - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque"}
 references:
   height: 0.30
+metrics:
+  plant_window: [2.0, null]   # plant.height_rms_error etc. against the references, from 2 s
 expect:
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}

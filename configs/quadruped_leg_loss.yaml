@@ -9,7 +9,7 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 4, start_height: 0.18, target_height: 0.30, settle_time: 2.0}
+  params: {legs: 4, start_height: 0.18}
 timing: {duration: 23.0}                 # physics_dt and control_dt default to 1/240 s
 levels:                                   # top first
   - name: body
@@ -33,6 +33,8 @@ references:
   height: 0.30
 disturbances:
   - {kind: remove_leg, target: leg0, at: 3.0}
+metrics:
+  plant_window: [2.0, null]   # plant.height_rms_error etc. after the rise
 expect:
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}

@@ -8,7 +8,7 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 4, start_height: 0.18, target_height: 0.30, settle_time: 3.0}
+  params: {legs: 4, start_height: 0.18}
 timing: {duration: 8.0}                 # physics_dt and control_dt default to 1/240 s
 levels:                                   # top first
   - name: body
@@ -30,6 +30,8 @@ levels:                                   # top first
       - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque"}
 references:
   height: 0.30
+metrics:
+  plant_window: [3.0, null]   # plant.height_rms_error etc. after the rise
 expect:
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}

@@ -10,8 +10,7 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 4, terrain: rough, rough_amplitude: 0.04, rough_cell: 0.15, start_height: 0.18,
-           target_height: 0.30, settle_time: 2.0}
+  params: {legs: 4, terrain: rough, rough_amplitude: 0.04, rough_cell: 0.15, start_height: 0.18}
 timing: {duration: 20.0}                 # physics_dt and control_dt default to 1/240 s
 levels:                                   # top first
   - name: body
@@ -37,6 +36,8 @@ disturbances:
   - kind: velocity
     target: body
     random: {every: 3.0, magnitude: 0.5, axes: [0, 1], start: 3.0, until: 18.0}
+metrics:
+  plant_window: [2.0, null]   # plant.height_rms_error etc. after the rise
 expect:
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}

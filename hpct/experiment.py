@@ -1,8 +1,11 @@
 """One run: config -> plant + hierarchy -> control loop -> rollout and metrics.
 
-The loop per control tick: deliver due disturbances, read the plant's base signals, tick
-the hierarchy, write the actuators, step the physics ``control_dt / physics_dt`` times,
-let the plant check its bounds. A divergence ends the run as a result, not a crash.
+The loop per control tick: deliver due disturbances, read the plant's base signals (and
+the signals its task metrics need, ``interface.records``, in the same read), tick the
+hierarchy, write the actuators, step the physics ``control_dt / physics_dt`` times, let
+the plant check its bounds. A divergence ends the run as a result, not a crash. After the
+run the plant's task metrics are computed from the recording over the config's
+``metrics.plant_window`` and over each ``expect:`` window.
 """
 
 from __future__ import annotations
@@ -23,7 +26,14 @@ from hpct.config.semantic import LevelSpec, Resolved
 from hpct.control.bank import ControllerBank, Gains
 from hpct.control.hierarchy import PARAMS, EntryDrive, Hierarchy, Level, ParamDrive
 from hpct.control.linkage import JacobianLinkage, Noise, NoiseSpec, StaticLinkage
-from hpct.metrics import all_controller_metrics, check, describe, lookup
+from hpct.metrics import (
+    all_controller_metrics,
+    check,
+    describe,
+    lookup,
+    task_metrics,
+    task_trace,
+)
 from hpct.rollout import Rollout
 from hpct.signals import evaluate
 
@@ -64,6 +74,7 @@ class Experiment:
     seed: int
     gui: bool = False
     base_signals: tuple[str, ...] = field(init=False)
+    read_signals: tuple[str, ...] = field(init=False)  # base, then the other records
 
     def __post_init__(self) -> None:
         names: list[str] = []
@@ -71,6 +82,9 @@ class Experiment:
             for c in level.controllers:
                 names.extend(s for s in c.perception if s not in names)
         self.base_signals = tuple(names)
+        records = self.resolved.interface.records
+        self.read_signals = self.base_signals + tuple(s for s in records if s not in names)
+        self._record_index = np.array([self.read_signals.index(s) for s in records], dtype=int)
 
     @property
     def name(self) -> str:
@@ -192,7 +206,8 @@ class Experiment:
         started = wallclock.perf_counter()
         ticks = round(r.model.timing.duration / r.control_dt)
         rollout = Rollout.allocate(ticks, r.control_dt,
-                                   [(lv.name, lv.names) for lv in r.levels], self.actuators)
+                                   [(lv.name, lv.names) for lv in r.levels], self.actuators,
+                                   list(r.interface.records))
         own = self.reference_table(rollout.time)
         schedule = self.disturbance_schedule(streams.disturbance)
         plant = self.build_plant()
@@ -215,7 +230,8 @@ class Experiment:
               progress: Progress | None, video: Any) -> tuple[str, str | None, int]:
         substeps = self.resolved.substeps
         duration = self.resolved.model.timing.duration
-        base, actuators = self.base_signals, tuple(self.actuators)
+        names, actuators = self.read_signals, tuple(self.actuators)
+        n_base, record = len(self.base_signals), self._record_index
         next_event = 0
         report_every = max(1, ticks // 200)
         k = 0
@@ -224,9 +240,11 @@ class Experiment:
                 while next_event < len(schedule) and schedule[next_event][0] <= k:
                     plant.disturb(schedule[next_event][1])
                     next_event += 1
-                signals = plant.read(base)
+                values = plant.read(names)
+                signals = values[:n_base]
                 if not np.isfinite(signals).all():
                     raise PlantDiverged("non-finite perception")
+                rollout.recorded[k] = values[record]
                 command = hierarchy.tick(signals, own[k])
                 plant.write(actuators, command)
                 for _ in range(substeps):
@@ -255,6 +273,8 @@ class Experiment:
                  done: int, plant_metrics: dict[str, Any], wall: float) -> dict[str, Any]:
         r = self.resolved
         bands = [c.settle_band for lv in r.levels for c in lv.controllers]
+        perceive = {c.name: c.perception for lv in r.levels for c in lv.controllers}
+        trace = task_trace(rollout, perceive, r.params, r.control_dt)
         metrics: dict[str, Any] = {
             "name": r.model.name,
             "status": status,
@@ -263,16 +283,22 @@ class Experiment:
             "wall_time": float(wall),
             "seed": self.seed,
             "controllers": all_controller_metrics(rollout, own, bands),
-            "plant": plant_metrics,
+            "plant": {**plant_metrics,
+                      **task_metrics(r.spec, trace, r.model.metrics.plant_window)},
             "expectations": [],
         }
         if status != "ok":
             metrics[f"{status}_at"] = float(done * r.control_dt)
             metrics["reason"] = reason
+        windowed: dict[tuple[float, float | None], dict[str, Any]] = {}
         for e in r.model.expect:
             source = metrics
             if e.window is not None:
-                source = {"controllers": all_controller_metrics(rollout, own, bands, e.window)}
+                if e.window not in windowed:
+                    windowed[e.window] = {
+                        "controllers": all_controller_metrics(rollout, own, bands, e.window),
+                        "plant": task_metrics(r.spec, trace, e.window)}
+                source = windowed[e.window]
             try:
                 value = lookup(source, e.metric)
             except KeyError:

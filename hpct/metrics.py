@@ -1,12 +1,26 @@
-"""Metrics of a run and the ``expect:`` claims checked against them."""
+"""Metrics of a run and the ``expect:`` claims checked against them.
+
+Controller metrics come from the rollout's perceptions and references; the plant's task
+metrics from its spec's ``task_metrics`` over a :class:`~hpct.backends.base.TaskTrace` of
+the recorded run. Both can be taken over a half-open window [t0, t1).
+"""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
+from hpct.backends.base import (
+    ControllerTrace,
+    PlantParams,
+    PlantSpec,
+    TaskTrace,
+    Window,
+    window_mask,
+)
 from hpct.config.models import Expectation
 from hpct.rollout import Rollout
 
@@ -67,18 +81,42 @@ def controller_metrics(t: np.ndarray, y: np.ndarray, r: np.ndarray, own: np.ndar
 
 
 def all_controller_metrics(rollout: Rollout, own: np.ndarray, bands: list[float | None],
-                           window: tuple[float, float | None] | None = None) -> dict[str, Any]:
+                           window: Window | None = None) -> dict[str, Any]:
     t = rollout.time
-    mask = np.ones(t.size, dtype=bool)
-    if window is not None:
-        mask = t >= window[0] - 1e-12
-        if window[1] is not None:  # half-open: a change at t1 belongs to the next window
-            mask &= t < window[1] - 1e-12
+    mask = window_mask(t, window)
     out = {}
     for i, name in enumerate(rollout.controllers):
         out[name] = controller_metrics(t[mask], rollout.perception[mask, i],
                                        rollout.reference[mask, i], own[mask, i], bands[i])
     return out
+
+
+def task_trace(rollout: Rollout, perceive: Mapping[str, Mapping[str, float]],
+               params: PlantParams, control_dt: float) -> TaskTrace:
+    """The whole recorded run as a task trace. perceive: controller -> its perception's
+    weights; a signal's reference is that of the topmost controller perceiving exactly it."""
+    controllers = {name: ControllerTrace(dict(perceive[name]), rollout.perception[:, i],
+                                         rollout.reference[:, i])
+                   for i, name in enumerate(rollout.controllers)}
+    references: dict[str, np.ndarray] = {}
+    for c in controllers.values():  # top level first
+        if len(c.perceive) == 1:
+            ((signal, weight),) = c.perceive.items()
+            if weight == 1.0:
+                references.setdefault(signal, c.reference)
+    return TaskTrace(
+        rollout.time,
+        {name: rollout.recorded[:, j] for j, name in enumerate(rollout.records)},
+        references, controllers,
+        {name: rollout.command[:, j] for j, name in enumerate(rollout.actuators)},
+        params, control_dt)
+
+
+def task_metrics(spec: PlantSpec, trace: TaskTrace, window: Window | None) -> dict[str, Any]:
+    """The plant's task metrics over the window ({} for a plant without any)."""
+    if spec.task_metrics is None:
+        return {}
+    return spec.task_metrics(trace.window(window))
 
 
 def lookup(metrics: dict[str, Any], path: str) -> Any:

@@ -1,13 +1,16 @@
-"""A run's time series: every perception, reference and output, and the actuators."""
+"""A run's time series: every perception, reference and output, the actuators, and the
+plant signals recorded for the task metrics (``interface.records``)."""
 
 from __future__ import annotations
 
 import csv
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+_SERIES = ("time", "perception", "reference", "output", "command", "recorded")
 
 
 @dataclass
@@ -20,19 +23,23 @@ class Rollout:
     output: np.ndarray
     actuators: list[str]
     command: np.ndarray  # (n, n_actuators)
+    records: list[str] = field(default_factory=list)  # plant signals read every tick
+    recorded: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))  # (n, n_records)
 
     @classmethod
     def allocate(cls, ticks: int, dt: float, levels: list[tuple[str, list[str]]],
-                 actuators: list[str]) -> Rollout:
+                 actuators: list[str], records: list[str] | None = None) -> Rollout:
         names = [c for _, cs in levels for c in cs]
         n = len(names)
+        records = list(records or [])
         return cls(np.arange(ticks) * dt, names, levels, np.full((ticks, n), np.nan),
                    np.full((ticks, n), np.nan), np.full((ticks, n), np.nan), list(actuators),
-                   np.full((ticks, len(actuators)), np.nan))
+                   np.full((ticks, len(actuators)), np.nan), records,
+                   np.full((ticks, len(records)), np.nan))
 
     def truncate(self, ticks: int) -> None:
         """Keep the first ``ticks`` rows (a diverged run)."""
-        for name in ("time", "perception", "reference", "output", "command"):
+        for name in _SERIES:
             setattr(self, name, getattr(self, name)[:ticks])
 
     def index(self, controller: str) -> int:
@@ -46,6 +53,8 @@ class Rollout:
             cols[f"{name}.output"] = self.output[:, i]
         for j, name in enumerate(self.actuators):
             cols[name] = self.command[:, j]
+        for j, name in enumerate(self.records):
+            cols.setdefault(name, self.recorded[:, j])
         return cols
 
     def to_csv(self, path: str | Path) -> None:

@@ -35,7 +35,14 @@ class Interface:
     of the joint coordinates and support :meth:`Plant.jacobian`; joints: the coordinates
     those jacobians are taken with respect to, and joint_rates the signal of each one's
     rate (how a ``jacobian`` linkage finds the column of a joint-rate controller);
-    disturbances: kind -> target -> vector size; metrics: keys reported under ``plant.``.
+    disturbances: kind -> target -> vector size.
+
+    Metrics are reported under ``plant.`` from two sources. metrics: the keys
+    :meth:`Plant.metrics` returns, what only the plant sees while stepping (a fall, a
+    contact, a removed leg), always over the whole run. task_metrics: the keys the spec's
+    ``task_metrics(trace)`` returns from the recorded run, where the references are
+    visible; they honour the config's ``metrics.plant_window`` and ``expect:`` windows.
+    records: the readable signals the run records every control tick for them.
     """
 
     signals: tuple[str, ...]
@@ -45,10 +52,102 @@ class Interface:
     joint_rates: tuple[str, ...] = ()
     disturbances: Mapping[str, Mapping[str, int]] = field(default_factory=dict)
     metrics: tuple[str, ...] = ()
+    task_metrics: tuple[str, ...] = ()
+    records: tuple[str, ...] = ()
 
     @property
     def readable(self) -> tuple[str, ...]:
         return self.signals + tuple(k for k in self.kinematics if k not in self.signals)
+
+    @property
+    def all_metrics(self) -> tuple[str, ...]:
+        """Every key reported under ``plant.``: the plant's own, then the task metrics."""
+        return self.metrics + self.task_metrics
+
+
+Window = tuple[float, float | None]
+
+
+def window_mask(time: np.ndarray, window: Window | None) -> np.ndarray:
+    """Ticks inside the half-open window [t0, t1) (t1 None: to the end; None: all).
+
+    Half-open, so that a change at t1 belongs to the next window and consecutive windows
+    share no tick. Times within 1e-12 s of an edge count as on it.
+    """
+    mask = np.ones(time.size, dtype=bool)
+    if window is not None:
+        mask &= time >= window[0] - 1e-12
+        if window[1] is not None:
+            mask &= time < window[1] - 1e-12
+    return mask
+
+
+@dataclass(frozen=True)
+class ControllerTrace:
+    """One controller over a trace: its perception's weights, perception and reference."""
+
+    perceive: Mapping[str, float]
+    perception: np.ndarray
+    reference: np.ndarray
+
+
+@dataclass(frozen=True)
+class TaskTrace:
+    """What a task-metric function gets: the recorded run over one window.
+
+    Every array has one entry per control tick inside the window, sampled at the start of
+    the tick (the state the controllers saw at ``time``). signals: each name in
+    ``interface.records``; references: signal -> reference of the topmost controller
+    whose perception is exactly that signal with weight 1 (absent when none is);
+    controllers: every controller by name; commands: actuator -> command written.
+    """
+
+    time: np.ndarray
+    signals: Mapping[str, np.ndarray]
+    references: Mapping[str, np.ndarray]
+    controllers: Mapping[str, ControllerTrace]
+    commands: Mapping[str, np.ndarray]
+    params: PlantParams
+    control_dt: float
+
+    def __len__(self) -> int:
+        return int(self.time.size)
+
+    def window(self, window: Window | None) -> TaskTrace:
+        """The same trace restricted to the half-open window (see :func:`window_mask`)."""
+        if window is None:
+            return self
+        m = window_mask(self.time, window)
+        return TaskTrace(
+            self.time[m], {k: v[m] for k, v in self.signals.items()},
+            {k: v[m] for k, v in self.references.items()},
+            {k: ControllerTrace(c.perceive, c.perception[m], c.reference[m])
+             for k, c in self.controllers.items()},
+            {k: v[m] for k, v in self.commands.items()}, self.params, self.control_dt)
+
+
+# Summaries for task-metric functions: a plain float, or None when there is no sample
+# (an empty window, or a reference the config does not have).
+
+
+def rms(x: np.ndarray | None) -> float | None:
+    return None if x is None or x.size == 0 else float(np.sqrt(np.mean(np.square(x))))
+
+
+def max_abs(x: np.ndarray | None) -> float | None:
+    return None if x is None or x.size == 0 else float(np.max(np.abs(x)))
+
+
+def mean(x: np.ndarray | None) -> float | None:
+    return None if x is None or x.size == 0 else float(np.mean(x))
+
+
+def minimum(x: np.ndarray | None) -> float | None:
+    return None if x is None or x.size == 0 else float(np.min(x))
+
+
+def maximum(x: np.ndarray | None) -> float | None:
+    return None if x is None or x.size == 0 else float(np.max(x))
 
 
 @dataclass(frozen=True)
@@ -63,6 +162,8 @@ class PlantSpec(Generic[P]):
     factory: str  # "module:Class" of the Plant subclass, imported only when built
     linear: bool = False
     default_physics_dt: float | None = None
+    # engine-free: the recorded run (one window of it) -> exactly interface.task_metrics
+    task_metrics: Callable[[TaskTrace], dict[str, Any]] | None = None
 
     @property
     def key(self) -> str:
@@ -146,11 +247,12 @@ class Plant(ABC, Generic[P]):
         raise PlantError(f"{self.spec.key} has no kinematic functions")
 
     def after_tick(self) -> None:
-        """Called once per control tick after stepping: update metrics, raise
-        :class:`PlantDiverged` if the state is out of bounds."""
+        """Called once per control tick after stepping: update the plant's own metrics,
+        raise :class:`PlantDiverged` if the state is out of bounds."""
 
     def metrics(self) -> dict[str, Any]:
-        """Plant-specific metrics (JSON-serialisable), reported under ``plant``."""
+        """What the plant measured while stepping (JSON-serialisable), exactly the keys
+        ``interface.metrics``; reported under ``plant`` with the task metrics."""
         return {}
 
     def render(self) -> np.ndarray:

@@ -44,6 +44,10 @@ from hpct.backends.base import (
     PlantError,
     PlantParams,
     PlantSpec,
+    TaskTrace,
+    max_abs,
+    maximum,
+    rms,
 )
 from hpct.backends.pybullet_world import JOINTS, LegGeometry, feet, stance_for_height
 
@@ -86,12 +90,9 @@ class LeggedParams(PlantParams):
     start_height: float = Field(
         0.18, gt=0, description="initial crouch: body height with vertical shins, m"
     )
-    target_height: float = Field(
-        0.30, gt=0, description="height the metrics compare against (set the height "
-        "controller's reference to the same value), m",
-    )
-    settle_time: float = Field(
-        2.0, ge=0, description="metrics after settling are taken from this time on, s"
+    footprint_height: float = Field(
+        0.30, gt=0, description="body height of the vertical-shin stance whose footprint "
+        "is the nominal one body.yaw is fitted against, m",
     )
     start_yaw: float = Field(0.0, description="initial world heading, rad")
     terrain: Literal["flat", "rough", "stairs"] = Field("flat", description="ground kind")
@@ -167,9 +168,27 @@ def describe(p: LeggedParams) -> Interface:
             "displace": {"body": 3},
             "remove_leg": {f"leg{i}": 0 for i in range(p.legs)},
         },
-        metrics=("fell", "fell_time", "max_tilt_deg", "max_rel_tilt_deg", "height_rms_error",
-                 "max_height_error", "min_height", "final_height", "legs_removed"),
+        metrics=("fell", "fell_time", "max_tilt_deg", "min_height", "final_height",
+                 "legs_removed"),
+        task_metrics=TASK_METRICS,
+        records=("body.height", "body.pitch", "body.roll"),
     )
+
+
+TASK_METRICS = ("max_rel_tilt_deg", "height_rms_error", "max_height_error")
+
+
+def task_metrics(trace: TaskTrace) -> dict[str, Any]:
+    """Over the window: the largest tilt relative to the plane of the feet (the angle
+    between the body's z axis and the plane's normal, from pitch and roll), and the RMS and
+    largest error of ``body.height`` against the height controller's reference (None
+    without a controller perceiving exactly ``body.height``)."""
+    pitch, roll = trace.signals["body.pitch"], trace.signals["body.roll"]
+    rel = np.degrees(np.arccos(np.clip(np.cos(pitch) * np.cos(roll), -1.0, 1.0)))
+    ref = trace.references.get("body.height")
+    err = None if ref is None else trace.signals["body.height"] - ref
+    return {"max_rel_tilt_deg": maximum(rel), "height_rms_error": rms(err),
+            "max_height_error": max_abs(err)}
 
 
 # --------------------------------------------------------------------------- kinematics
@@ -282,7 +301,7 @@ class LeggedPlant(Plant[LeggedParams]):
         self._in_order: set[tuple[str, ...]] = set()
         self._want_vel = False
         self.torque_limit = np.tile(np.array(self.geom.torque_limits), n)
-        pitch0, knee0 = stance_for_height(self.geom, p.target_height)
+        pitch0, knee0 = stance_for_height(self.geom, p.footprint_height)
         stance = np.tile([0.0, pitch0, knee0], (n, 1))
         self.nominal = feet(self.geom, stance)[:, :2].copy()
         self.kin = Kinematics(self.geom, self.nominal)
@@ -359,10 +378,6 @@ class LeggedPlant(Plant[LeggedParams]):
         self._fell = False
         self._fell_time: float | None = None
         self._max_tilt = 0.0
-        self._max_rel_tilt = 0.0
-        self._sq_err = 0.0
-        self._n_err = 0
-        self._max_err = 0.0
         self._min_h = math.inf
 
     def close(self) -> None:
@@ -532,25 +547,14 @@ class LeggedPlant(Plant[LeggedParams]):
             if touching or tilt > self.params.fall_tilt_deg:
                 self._fell = True
                 self._fell_time = self.time
-        if self.time >= self.params.settle_time - 1e-9:
-            err = height - self.params.target_height
-            self._sq_err += err * err
-            self._n_err += 1
-            self._max_err = max(self._max_err, abs(err))
-            rel = math.degrees(math.acos(min(1.0, math.cos(v[1]) * math.cos(v[2]))))
-            self._max_rel_tilt = max(self._max_rel_tilt, rel)
         if height < self._min_h:
             self._min_h = height
 
     def metrics(self) -> dict[str, Any]:
-        rms = math.sqrt(self._sq_err / self._n_err) if self._n_err else None
         return {
             "fell": self._fell,
             "fell_time": self._fell_time,
             "max_tilt_deg": self._max_tilt,
-            "max_rel_tilt_deg": self._max_rel_tilt,
-            "height_rms_error": rms,
-            "max_height_error": self._max_err if self._n_err else None,
             "min_height": self._min_h if math.isfinite(self._min_h) else None,
             "final_height": self._list[0] if self._list else None,
             "legs_removed": int((~self.present).sum()),
@@ -606,4 +610,5 @@ SPEC = PlantSpec(
     describe=describe,
     factory="hpct.backends.pybullet_legged:LeggedPlant",
     default_physics_dt=1.0 / 240.0,
+    task_metrics=task_metrics,
 )

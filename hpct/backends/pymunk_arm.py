@@ -12,7 +12,8 @@ positive, radians. With absolute link angles ``th_i = a_1 + ... + a_i``:
 
 so d reach/d a_j = -sum_{i>=j} L_i sin th_i, d lift/d a_j = sum_{i>=j} L_i cos th_i,
 d tilt/d a_j = 1 and d a_i/d a_j = [i == j]. The signals are these functions of the
-measured joint angles; the path metrics use the simulated tip (the bucket body's end).
+measured joint angles; ``tip.x`` / ``tip.y`` are the simulated tip (the bucket body's
+end) in the world, which the path metrics use.
 
 Actuators: ``joint<i>.torque`` (N m, clipped to the joint's torque limit) and
 ``joint<i>.effort`` (a fraction of the torque limit, clipped to [-1, 1]); both add up.
@@ -37,7 +38,12 @@ from hpct.backends.base import (
     PlantError,
     PlantParams,
     PlantSpec,
+    TaskTrace,
     check_finite,
+    max_abs,
+    maximum,
+    minimum,
+    rms,
 )
 
 GRAVITY = 9.81
@@ -88,22 +94,6 @@ class ArmParams(PlantParams):
     )
     iterations: int = Field(30, ge=1, description="pymunk solver iterations")
     max_rate: float = Field(50.0, gt=0, description="|joint rate| beyond this is divergence")
-    # --- traverse metrics (duplicate the commanded line; see docs/backhoe.md)
-    path_start: tuple[float, float] | None = Field(
-        None, description="commanded line start [reach, lift], m (enables the path metrics)"
-    )
-    path_end: tuple[float, float] | None = Field(None, description="commanded line end, m")
-    path_window: tuple[float, float] | None = Field(
-        None, description="[t0, t1]: times over which the path metrics are taken, s"
-    )
-    path_tilt_deg: float | None = Field(
-        None, description="commanded bucket inclination during the window, degrees"
-    )
-    equalise_k: float = Field(
-        1.0,
-        description="k of the equalised pairs a<i+1> - k a<i>, i = 2..n-2, used by "
-        "plant.equalise_max_error_deg (must match the equalisation controllers)",
-    )
 
     @model_validator(mode="after")
     def _sizes(self) -> ArmParams:
@@ -124,10 +114,6 @@ class ArmParams(PlantParams):
         for lo, hi in self.joint_limits_deg or ():
             if lo >= hi:
                 raise ValueError(f"joint limit [{lo}, {hi}] needs low < high")
-        if (self.path_start is None) != (self.path_end is None):
-            raise ValueError("path_start and path_end go together")
-        if self.path_window is not None and self.path_window[1] <= self.path_window[0]:
-            raise ValueError("path_window needs t0 < t1")
         return self
 
     # resolved values ---------------------------------------------------------------
@@ -178,10 +164,6 @@ class ArmParams(PlantParams):
     def dampers(self) -> np.ndarray:
         return np.broadcast_to(np.asarray(self.joint_damper, dtype=float), (self.n,)).copy()
 
-    def equalised_pairs(self) -> list[tuple[int, int]]:
-        """(i, i+1), 1-based, for the middle joints: n - 3 pairs."""
-        return [(i, i + 1) for i in range(2, self.n - 1)]
-
 
 # ------------------------------------------------------------------ kinematics (numpy)
 
@@ -219,29 +201,80 @@ def describe(p: ArmParams) -> Interface:
     task = ("bucket.reach", "bucket.lift", "bucket.tilt")
     return Interface(
         signals=joints + rates + exterior + task
-        + ("bucket.reach_rate", "bucket.lift_rate", "bucket.tilt_rate"),
+        + ("bucket.reach_rate", "bucket.lift_rate", "bucket.tilt_rate", "tip.x", "tip.y"),
         actuators=tuple(f"joint{i}.torque" for i in range(1, n + 1))
         + tuple(f"joint{i}.effort" for i in range(1, n + 1)),
         kinematics=task + exterior + joints,
         joints=joints,
         joint_rates=rates,
         disturbances={"force": {"bucket": 2}, "impulse": {"bucket": 2}},
-        metrics=(
-            "path_max_deviation", "path_rms_deviation", "tilt_max_error_deg",
-            "equalise_max_error_deg", "dlift_djoint2_min", "dlift_djoint2_max",
-            "max_torque_fraction", "tip_travel",
-        ),
+        metrics=("max_torque_fraction", "tip_travel"),
+        task_metrics=TASK_METRICS,
+        records=("tip.x", "tip.y", "bucket.tilt", *exterior),
     )
 
 
-def _line_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
-    """Distance of p from the straight line through a and b (not the segment: lag or
-    overshoot along the line is tracking, not deviation from the path)."""
-    ab = b - a
+# ------------------------------------------------------------------ task metrics (numpy)
+
+TASK_METRICS = (
+    "path_max_deviation", "path_rms_deviation", "tilt_max_error_deg",
+    "equalise_max_error_deg", "dlift_djoint2_min", "dlift_djoint2_max",
+)
+
+
+def path_deviation(tip: np.ndarray, reach: np.ndarray, lift: np.ndarray) -> np.ndarray:
+    """Distance of each tip point (T, 2) from the straight line the reference (reach, lift)
+    traverses: through its first point and the point farthest from that. A line, not a
+    segment: lag or overshoot along it is tracking, not deviation from the path. From the
+    first point itself when the reference stands still."""
+    ref = np.stack([reach, lift], axis=1)
+    a = ref[0]
+    b = ref[int(np.argmax(np.linalg.norm(ref - a, axis=1)))]
+    ab, rel = b - a, tip - a
     length = float(np.linalg.norm(ab))
-    if length == 0.0:
-        return float(np.linalg.norm(p - a))
-    return abs(float(ab[0] * (p[1] - a[1]) - ab[1] * (p[0] - a[0]))) / length
+    if length < 1e-9:
+        return np.asarray(np.linalg.norm(rel, axis=1))
+    return np.asarray(np.abs(ab[0] * rel[:, 1] - ab[1] * rel[:, 0]) / length)
+
+
+def dlift_djoint2(q: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """d lift / d a_2 = sum_{i>=2} L_i cos th_i for each row of joint angles q (T, n)."""
+    th = np.cumsum(q, axis=1)
+    return np.asarray(np.cos(th[:, 1:]) @ lengths[1:])
+
+
+def equaliser_errors_deg(trace: TaskTrace, n: int) -> list[np.ndarray]:
+    """r - p (degrees) of every controller perceiving a combination of two or more joint
+    angles (``a<i>`` or ``joint<i>.angle``): the equalisers, such as a3 - k a2."""
+    angles = {f"a{i}" for i in range(1, n + 1)} | set(joint_names(n))
+    return [np.degrees(c.reference - c.perception) for c in trace.controllers.values()
+            if len(c.perceive) >= 2 and set(c.perceive) <= angles]
+
+
+def task_metrics(trace: TaskTrace) -> dict[str, Any]:
+    """Over the window, against the references of the controllers perceiving exactly
+    bucket.reach, bucket.lift and bucket.tilt (None where a controller is missing): the
+    tip's distance from the reference's straight path, the bucket's tilt error, the
+    equalisers' largest error, and the range of d lift / d a_2."""
+    p: ArmParams = trace.params  # type: ignore[assignment]
+    s, refs = trace.signals, trace.references
+    dev = None
+    if "bucket.reach" in refs and "bucket.lift" in refs and len(trace):
+        tip = np.stack([s["tip.x"], s["tip.y"]], axis=1)
+        dev = path_deviation(tip, refs["bucket.reach"], refs["bucket.lift"])
+    tilt = refs.get("bucket.tilt")
+    tilt_err = None if tilt is None else np.degrees(s["bucket.tilt"] - tilt)
+    peaks = [x for e in equaliser_errors_deg(trace, p.n) if (x := max_abs(e)) is not None]
+    dlift = dlift_djoint2(np.stack([s[f"a{i}"] for i in range(1, p.n + 1)], axis=1),
+                          p.link_lengths())
+    return {
+        "path_max_deviation": max_abs(dev),
+        "path_rms_deviation": rms(dev),
+        "tilt_max_error_deg": max_abs(tilt_err),
+        "equalise_max_error_deg": max(peaks) if peaks else None,
+        "dlift_djoint2_min": minimum(dlift),
+        "dlift_djoint2_max": maximum(dlift),
+    }
 
 
 # ------------------------------------------------------------------ plant
@@ -263,7 +296,6 @@ class Arm(Plant[ArmParams]):
         self._cols = NameIndex(self.interface.actuators, self.spec.key, "actuator")
         self._kin_index = {name: i for i, name in enumerate(self.interface.kinematics)}
         self._joint_index = {name: i for i, name in enumerate(self.interface.joints)}
-        self._pairs = p.equalised_pairs()
 
     # -- world
     def reset(self, seed: int) -> None:
@@ -305,13 +337,6 @@ class Arm(Plant[ArmParams]):
         self._cmd = np.zeros(2 * self.n)
         self._force = np.zeros(2)
         self._values: np.ndarray | None = None
-        self._peak_dev = 0.0
-        self._sum_dev2 = 0.0
-        self._n_dev = 0
-        self._peak_tilt = 0.0
-        self._peak_eq = 0.0
-        self._dlift_min = math.inf
-        self._dlift_max = -math.inf
         self._peak_tau = 0.0
         self._travel = 0.0
         self._last_tip: np.ndarray | None = None
@@ -354,7 +379,7 @@ class Arm(Plant[ArmParams]):
             q, qd = self._angles()
             task = forward(q, self.lengths, self.base)
             task_rate = task_jacobian(q, self.lengths) @ qd
-            self._values = np.concatenate([q, qd, q, task, task_rate])
+            self._values = np.concatenate([q, qd, q, task, task_rate, self._tip_world()])
         return self._values
 
     def read(self, names: Sequence[str]) -> np.ndarray:
@@ -407,45 +432,14 @@ class Arm(Plant[ArmParams]):
         check_finite(np.concatenate([q, qd]), "joint state")
         if np.max(np.abs(qd)) > self.params.max_rate:
             raise PlantDiverged(f"joint rate beyond {self.params.max_rate} rad/s")
-        p: ArmParams = self.params
         tip = self._tip_world()
         if self._last_tip is not None:
             self._travel += float(np.linalg.norm(tip - self._last_tip))
         self._last_tip = tip
         self._peak_tau = max(self._peak_tau, float(np.max(np.abs(self.torques()) / self.tau_max)))
-        window = p.path_window
-        if window is not None and not window[0] <= self.time <= window[1] + 1e-9:
-            return
-        if p.path_start is not None and p.path_end is not None:
-            dev = _line_distance(tip, np.array(p.path_start), np.array(p.path_end))
-            self._peak_dev = max(self._peak_dev, dev)
-            self._sum_dev2 += dev * dev
-            self._n_dev += 1
-        th_n = float(np.sum(q))
-        if p.path_tilt_deg is not None:
-            err = math.degrees(th_n) - p.path_tilt_deg
-            self._peak_tilt = max(self._peak_tilt, abs(err))
-        for i, j in self._pairs:
-            err = math.degrees(q[j - 1] - p.equalise_k * q[i - 1])
-            self._peak_eq = max(self._peak_eq, abs(err))
-        dlift = float(task_jacobian(q, self.lengths)[1, 1])
-        self._dlift_min = min(self._dlift_min, dlift)
-        self._dlift_max = max(self._dlift_max, dlift)
 
     def metrics(self) -> dict[str, Any]:
-        p: ArmParams = self.params
-        has_path = p.path_start is not None and self._n_dev > 0
-        seen = self._dlift_min <= self._dlift_max
-        return {
-            "path_max_deviation": self._peak_dev if has_path else None,
-            "path_rms_deviation": math.sqrt(self._sum_dev2 / self._n_dev) if has_path else None,
-            "tilt_max_error_deg": self._peak_tilt if p.path_tilt_deg is not None else None,
-            "equalise_max_error_deg": self._peak_eq if self._pairs else None,
-            "dlift_djoint2_min": self._dlift_min if seen else None,
-            "dlift_djoint2_max": self._dlift_max if seen else None,
-            "max_torque_fraction": self._peak_tau,
-            "tip_travel": self._travel,
-        }
+        return {"max_torque_fraction": self._peak_tau, "tip_travel": self._travel}
 
     def render(self) -> np.ndarray:
         from hpct.backends.pymunk_world import draw_segments
@@ -454,14 +448,10 @@ class Arm(Plant[ArmParams]):
         points += [tuple(b.local_to_world((float(L) / 2.0, 0.0)))
                    for b, L in zip(self.bodies, self.lengths, strict=True)]
         segments = list(itertools.pairwise(points))
-        p: ArmParams = self.params
-        extra = []
-        if p.path_start is not None and p.path_end is not None:
-            extra.append((p.path_start, p.path_end))
         reach = float(np.sum(self.lengths))
         bounds = (self.base[0] - 1.0, self.base[1] - reach - 0.5,
                   self.base[0] + reach + 0.5, self.base[1] + reach + 0.5)
-        return draw_segments(segments, bounds, guides=extra)
+        return draw_segments(segments, bounds)
 
 
 SPEC = PlantSpec(
@@ -473,4 +463,5 @@ SPEC = PlantSpec(
     describe=describe,
     factory="hpct.backends.pymunk_arm:Arm",
     default_physics_dt=0.001,
+    task_metrics=task_metrics,
 )

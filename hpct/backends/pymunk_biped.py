@@ -35,6 +35,10 @@ from hpct.backends.base import (
     PlantError,
     PlantParams,
     PlantSpec,
+    TaskTrace,
+    max_abs,
+    maximum,
+    rms,
 )
 
 LEGS = ("l", "r")
@@ -88,11 +92,6 @@ class BipedParams(PlantParams):
     )
     fell_angle: float = Field(
         0.8, gt=0, description="|body world angle| above this (rad) counts as a fall"
-    )
-    metrics_window: tuple[float, float | None] = Field(
-        (5.0, None),
-        description="[t0, t1] (t1 null: to the end) over which splay_force_max/rms and "
-        "equalise_max_error_deg are taken (skip the initial settle)",
     )
 
     @model_validator(mode="after")
@@ -151,11 +150,8 @@ def describe(params: BipedParams) -> Interface:
         *angles, *rates, *torques, *feet,
         "feet.splay_force", "feet.normal_force",
     )
-    metrics = (
-        "fell", "fell_time", "fell_reason", "weight", "splay_force_max", "splay_force_rms",
-        "splay_force_peak", "equalise_max_error_deg", "equalise_peak_error_deg", "min_height",
-        "max_abs_angle",
-    )
+    metrics = ("fell", "fell_time", "fell_reason", "weight", "splay_force_peak",
+               "equalise_peak_error_deg", "min_height", "max_abs_angle")
     return Interface(
         signals=signals,
         actuators=torques,
@@ -164,7 +160,37 @@ def describe(params: BipedParams) -> Interface:
         joint_rates=rates,
         disturbances={"impulse": {"body": 2}, "velocity": {"body": 2}, "force": {"body": 2}},
         metrics=metrics,
+        task_metrics=TASK_METRICS,
+        records=("feet.splay_force",
+                 *(f"{stem}.angle" for pair in equalised_pairs(params) for stem in pair)),
     )
+
+
+# ------------------------------------------------------------------ task metrics (numpy)
+
+TASK_METRICS = ("splay_force_max", "splay_force_rms", "equalise_max_error_deg")
+
+
+def equalised_pairs(params: BipedParams) -> list[tuple[str, str]]:
+    """(joint k-1, joint k) stems for the extra joints (k >= 3) of each leg: the pairs
+    whose angles the paper holds equal."""
+    stems = joint_names(params)
+    n = params.joints_per_leg
+    return [(stems[k * n + i - 1], stems[k * n + i]) for k in range(len(LEGS))
+            for i in range(2, n)]
+
+
+def task_metrics(trace: TaskTrace) -> dict[str, Any]:
+    """Over the window: |feet.splay_force| as a fraction of the robot's weight (largest
+    and RMS), and the largest |angle_k - angle_(k-1)| over the extra joints, in degrees
+    (None with two joints per leg)."""
+    p: BipedParams = trace.params  # type: ignore[assignment]
+    splay = np.abs(trace.signals["feet.splay_force"]) / (p.total_mass() * 9.81)
+    s = trace.signals
+    peaks = [x for a, b in equalised_pairs(p)
+             if (x := max_abs(np.degrees(s[f"{b}.angle"] - s[f"{a}.angle"]))) is not None]
+    return {"splay_force_max": maximum(splay), "splay_force_rms": rms(splay),
+            "equalise_max_error_deg": max(peaks) if peaks else None}
 
 
 # ------------------------------------------------------------------ kinematics (no engine)
@@ -412,11 +438,7 @@ class Biped2D(Plant[BipedParams]):
         self.fell = False
         self.fell_time: float | None = None
         self.fell_reason: str | None = None
-        self._splay_sq = 0.0
-        self._splay_n = 0
-        self._splay_max = 0.0
         self._splay_peak = 0.0
-        self._eq_max = 0.0
         self._eq_peak = 0.0
         self._min_height = math.inf
         self._max_angle = 0.0
@@ -557,17 +579,8 @@ class Biped2D(Plant[BipedParams]):
                 self.fell = True
                 self.fell_time = self.time
                 self.fell_reason = reason
-        t0, t1 = self.p.metrics_window
-        splay = abs(self.splay_force()) / self.weight
-        eq = self.equalise_error_deg()
-        self._eq_peak = max(self._eq_peak, eq)
-        if self.time >= t0 - 1e-12:
-            self._splay_peak = max(self._splay_peak, splay)
-        if t0 - 1e-12 <= self.time and (t1 is None or self.time <= t1 + 1e-12):
-            self._splay_sq += splay * splay
-            self._splay_n += 1
-            self._splay_max = max(self._splay_max, splay)
-            self._eq_max = max(self._eq_max, eq)
+        self._splay_peak = max(self._splay_peak, abs(self.splay_force()) / self.weight)
+        self._eq_peak = max(self._eq_peak, self.equalise_error_deg())
 
     def equalise_error_deg(self) -> float:
         """Largest |angle_k - angle_(k-1)| over the extra joints (k >= 3) of both legs."""
@@ -582,16 +595,12 @@ class Biped2D(Plant[BipedParams]):
         return math.degrees(worst)
 
     def metrics(self) -> dict[str, Any]:
-        rms = math.sqrt(self._splay_sq / self._splay_n) if self._splay_n else None
         return {
             "fell": self.fell,
             "fell_time": self.fell_time,
             "fell_reason": self.fell_reason,
             "weight": self.weight,
-            "splay_force_max": self._splay_max if self._splay_n else None,
-            "splay_force_rms": rms,
             "splay_force_peak": self._splay_peak,
-            "equalise_max_error_deg": self._eq_max if self._splay_n else None,
             "equalise_peak_error_deg": self._eq_peak,
             "min_height": self._min_height,
             "max_abs_angle": self._max_angle,
@@ -626,4 +635,5 @@ SPEC = PlantSpec(
     describe=describe,
     factory="hpct.backends.pymunk_biped:Biped2D",
     default_physics_dt=0.001,
+    task_metrics=task_metrics,
 )

@@ -10,6 +10,7 @@ import itertools
 from typing import Annotated, Any, Literal
 
 from pydantic import (
+    AfterValidator,
     BaseModel,
     ConfigDict,
     Discriminator,
@@ -26,6 +27,19 @@ Name = Annotated[str, Field(pattern=NAME)]
 
 class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
+
+
+def _ordered(window: tuple[float, float | None]) -> tuple[float, float | None]:
+    t0, t1 = window
+    if t0 < 0:
+        raise ValueError(f"a window starts at t0 >= 0, got {t0}")
+    if t1 is not None and t1 <= t0:
+        raise ValueError(f"a window needs t0 < t1, got [{t0}, {t1}]")
+    return window
+
+
+# [t0, t1) in seconds, t1 null: to the end of the run
+TimeWindow = Annotated[tuple[float, float | None], AfterValidator(_ordered)]
 
 
 # --------------------------------------------------------------------------- plant
@@ -374,8 +388,9 @@ class Expectation(Strict):
     ge: float | None = None
     eq: float | bool | str | None = None
     ne: float | bool | str | None = None
-    window: tuple[float, float | None] | None = Field(
-        None, description="controllers.* metrics recomputed over [t0, t1) (t1 null: to the end)"
+    window: TimeWindow | None = Field(
+        None, description="controllers.* and the plant's task metrics recomputed over "
+        "[t0, t1) (t1 null: to the end)"
     )
 
     @model_validator(mode="after")
@@ -384,6 +399,17 @@ class Expectation(Strict):
         if not ops:
             raise ValueError("an expectation needs one of lt, le, gt, ge, eq, ne")
         return self
+
+
+# --------------------------------------------------------------------------- metrics
+
+
+class MetricsConfig(Strict):
+    plant_window: TimeWindow | None = Field(
+        None, description="[t0, t1) (t1 null: to the end) over which the plant's task "
+        "metrics (`hpct list` names them) are taken; default the whole run. An expect: "
+        "window overrides it for that claim; controllers.* metrics stay whole-run"
+    )
 
 
 # --------------------------------------------------------------------------- experiment
@@ -403,4 +429,7 @@ class Experiment(Strict):
         default_factory=dict, description="controller -> reference signal (default 0)"
     )
     disturbances: list[DisturbanceConfig] = Field(default_factory=list)
+    metrics: MetricsConfig = Field(
+        default_factory=MetricsConfig, description="how the run's metrics are taken"
+    )
     expect: list[Expectation] = Field(default_factory=list)

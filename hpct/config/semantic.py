@@ -461,13 +461,19 @@ def _check_expectations(model: Experiment, level_of: dict[str, int], interface: 
                                     f"{', '.join(CONTROLLER_KEYS)}"))
         elif head == "plant":
             key = ".".join(parts[1:])
-            if key not in interface.metrics:
+            known = interface.all_metrics
+            if key not in known:
                 issues.append(Issue(loc, f"the plant reports no metric {key!r}"
-                                    f"{did_you_mean(key, interface.metrics)}; plant metrics: "
-                                    f"{', '.join(interface.metrics) or 'none'}"))
+                                    f"{did_you_mean(key, known)}; plant metrics: "
+                                    f"{', '.join(known) or 'none'}"))
+            elif e.window is not None and key not in interface.task_metrics:
+                issues.append(Issue(("expect", i, "window"), f"plant.{key} is measured while "
+                                    "stepping, over the whole run; `window` applies to "
+                                    "controllers.* and the plant's task metrics ("
+                                    f"{', '.join(interface.task_metrics) or 'none'})"))
         elif len(parts) != 1 or head not in TOP_KEYS:
             issues.append(Issue(loc, f"unknown metric {e.metric!r}"
                                 f"{did_you_mean(head, [*TOP_KEYS, 'controllers', 'plant'])}"))
-        if e.window is not None and head != "controllers":
+        if e.window is not None and head not in ("controllers", "plant"):
             issues.append(Issue(("expect", i, "window"), "`window` applies to controllers.* "
-                                "metrics only"))
+                                "and plant.* task metrics only"))
