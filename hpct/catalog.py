@@ -27,6 +27,8 @@ def catalog() -> dict[str, Any]:
             "kinematics": list(iface.kinematics),
             "joints": list(iface.joints),
             "metrics": list(iface.metrics),
+            "task_metrics": list(iface.task_metrics),
+            "records": list(iface.records),
             "disturbances": {k: list(v) for k, v in iface.disturbances.items()},
         })
     return {"plants": plants, "patterns": pattern_names()}

@@ -254,9 +254,10 @@ def list_(
         out.print(f"[bold]{entry['backend']}:{entry['model']}[/] - {entry['summary']}")
         params = ", ".join(f"{k}={v['default']}" for k, v in entry["params"].items())
         out.print(f"  params: {params}", markup=False)
-        for key in ("signals", "actuators", "kinematics", "metrics"):
+        for key in ("signals", "actuators", "kinematics", "metrics", "task_metrics"):
             if entry[key]:
-                out.print(f"  {key}: {', '.join(entry[key])}", markup=False)
+                label = key.replace("_", " ")
+                out.print(f"  {label}: {', '.join(entry[key])}", markup=False)
         if entry["disturbances"]:
             kinds = "; ".join(f"{k}: {', '.join(v)}" for k, v in entry["disturbances"].items())
             out.print(f"  disturbances: {kinds}", markup=False)
