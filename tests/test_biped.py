@@ -45,8 +45,8 @@ def test_interface_names() -> None:
     assert "leg_r.ankle.rate" in three.joint_rates and "leg_r.ankle.rate" not in two.signals
     for name in ("body.height", "body.pitch", "body.sway", "feet.splay_force"):
         assert name in two.signals
-    assert set(two.metrics) >= {"fell", "splay_force_max", "splay_force_rms",
-                                "equalise_max_error_deg"}
+    assert set(two.all_metrics) >= {"fell", "splay_force_max", "splay_force_rms",
+                                    "equalise_max_error_deg"}
     assert two.disturbances["impulse"] == {"body": 2}
 
 

@@ -218,6 +218,18 @@ CASES = [
          "expect.0.metric", r"plant reports no metric 'unknown'; plant metrics: max_abs_x"),
     Case("expectation_unknown_head", pm("{metric: status, eq: ok}", "{^metric: stauts, eq: ok}"),
          "expect.0.metric", r"unknown metric 'stauts' \(did you mean 'status'\?\)"),
+    Case("window_on_a_metric_measured_while_stepping",
+         pm("{metric: status, eq: ok}", "{metric: plant.max_abs_x, lt: 1, ^window: [1.0, null]}"),
+         "expect.0.window", r"plant.max_abs_x is measured while stepping, over the whole run; "
+         r"`window` applies to controllers.\* and the plant's task metrics \(none\)"),
+    Case("expectation_window_reversed",
+         pm("{metric: status, eq: ok}",
+            "{metric: controllers.x.rms_error, lt: 1, ^window: [2.0, 1.0]}"),
+         "expect.0.window", r"a window needs t0 < t1, got \[2.0, 1.0\]"),
+    Case("plant_window_negative", POINT_MASS + "metrics: {^plant_window: [-1.0, null]}\n",
+         "metrics.plant_window", r"a window starts at t0 >= 0, got -1.0"),
+    Case("plant_window_misspelt", POINT_MASS + "metrics: {^window: [1.0, null]}\n",
+         "metrics.window", r"unknown key 'window'"),
     # ---------------------------------------------------------------- disturbances
     Case("disturbance_kind_plant_lacks", pm_disturbed("kind: impulse", "^kind: remove_leg"),
          "disturbances.0.kind", r"no disturbance 'remove_leg'; kinds: impulse"),

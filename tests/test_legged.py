@@ -66,7 +66,7 @@ def test_registered_and_engine_free_interface() -> None:
     assert len(iface.actuators) == 18 and iface.actuators[0] == "leg0.yaw.torque"
     assert set(iface.disturbances["remove_leg"]) == {f"leg{i}" for i in range(6)}
     for key in ("fell", "max_tilt_deg", "height_rms_error", "min_height", "final_height"):
-        assert key in iface.metrics
+        assert key in iface.all_metrics
 
 
 @pytest.mark.parametrize("legs", [3, 5, 2, 14])
