@@ -11,6 +11,6 @@ axes:
 seeds: 20                               # config seed 0, then 1 ... 19
 metrics:
   - plant.fell                          # mean = fraction of seeds that fell
-  - plant.height_rms_error              # m, after the settle time
-  - plant.max_rel_tilt_deg              # deg, after the settle time
+  - plant.height_rms_error              # m, over the config's plant_window (from 3 s)
+  - plant.max_rel_tilt_deg              # deg, over the same window
   - controllers.height.settling_time
