@@ -343,6 +343,22 @@ def test_no_plant_carries_task_parameters() -> None:
         assert (spec.task_metrics is None) == (not iface.task_metrics), spec.key
 
 
+@pytest.mark.parametrize("ticks", [0, 5])
+def test_task_metrics_return_exactly_their_keys(ticks: int) -> None:
+    """Zeros for every record and no controllers (every reference missing), or an empty
+    window: the declared keys, each a float or None."""
+    for spec in all_specs():
+        if spec.task_metrics is None:
+            continue
+        params = spec.params()
+        iface = spec.describe(params)
+        time = np.arange(ticks) * DT
+        trace = _trace(params, {r: np.zeros(ticks) for r in iface.records}, time=time)
+        m = spec.task_metrics(trace)
+        assert tuple(m) == iface.task_metrics, spec.key
+        assert all(v is None or type(v) is float for v in m.values()), (spec.key, m)
+
+
 # ----------------------------------------------------------------- real runs, by hand
 
 
