@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from hpct.backends.base import Disturbance, Plant, PlantDiverged
+from hpct.backends.base import Disturbance, Plant, PlantDiverged, Window
 from hpct.backends.registry import plant_class
 from hpct.config.loader import load_config
 from hpct.config.models import DisturbanceConfig
@@ -75,6 +75,7 @@ class Experiment:
     gui: bool = False
     base_signals: tuple[str, ...] = field(init=False)
     read_signals: tuple[str, ...] = field(init=False)  # base, then the other records
+    _record_index: np.ndarray = field(init=False, repr=False)  # records in read_signals
 
     def __post_init__(self) -> None:
         names: list[str] = []
@@ -290,7 +291,7 @@ class Experiment:
         if status != "ok":
             metrics[f"{status}_at"] = float(done * r.control_dt)
             metrics["reason"] = reason
-        windowed: dict[tuple[float, float | None], dict[str, Any]] = {}
+        windowed: dict[Window, dict[str, Any]] = {}  # claims sharing a window share it
         for e in r.model.expect:
             source = metrics
             if e.window is not None:
