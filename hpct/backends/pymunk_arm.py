@@ -256,7 +256,8 @@ def task_metrics(trace: TaskTrace) -> dict[str, Any]:
     bucket.reach, bucket.lift and bucket.tilt (None where a controller is missing): the
     tip's distance from the reference's straight path, the bucket's tilt error, the
     equalisers' largest error, and the range of d lift / d a_2."""
-    p: ArmParams = trace.params  # type: ignore[assignment]
+    p = trace.params
+    assert isinstance(p, ArmParams)
     s, refs = trace.signals, trace.references
     dev = None
     if "bucket.reach" in refs and "bucket.lift" in refs and len(trace):

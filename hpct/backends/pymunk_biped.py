@@ -184,7 +184,8 @@ def task_metrics(trace: TaskTrace) -> dict[str, Any]:
     """Over the window: |feet.splay_force| as a fraction of the robot's weight (largest
     and RMS), and the largest |angle_k - angle_(k-1)| over the extra joints, in degrees
     (None with two joints per leg)."""
-    p: BipedParams = trace.params  # type: ignore[assignment]
+    p = trace.params
+    assert isinstance(p, BipedParams)
     splay = np.abs(trace.signals["feet.splay_force"]) / (p.total_mass() * 9.81)
     s = trace.signals
     peaks = [x for a, b in equalised_pairs(p)
