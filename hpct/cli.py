@@ -29,10 +29,18 @@ err = Console(stderr=True, emoji=False)
 
 OK, FAILED, BAD_INPUT, INTERRUPTED = 0, 1, 2, 130
 
+CONFIG_HELP = "experiment YAML file, or a packaged config's name (`hpct list --configs`)"
 SetOpt = Annotated[
     list[str] | None,
     typer.Option("--set", "-s", help="override PATH=VALUE (VALUE is YAML); repeatable"),
 ]
+
+
+def resolve(config: Path) -> Path:
+    """A file path as given, or the packaged config it names (ConfigError if neither)."""
+    from hpct.packaged import resolve as resolve_packaged
+
+    return resolve_packaged(config)
 
 
 def bad_input(message: str) -> typer.Exit:
@@ -66,7 +74,7 @@ def main(
 
 @app.command()
 def run(
-    config: Annotated[Path, typer.Argument(help="experiment YAML file")],
+    config: Annotated[Path, typer.Argument(help=CONFIG_HELP)],
     set_: SetOpt = None,
     seed: Annotated[int | None, typer.Option(help="override the config's seed")] = None,
     out_dir: Annotated[
@@ -85,6 +93,7 @@ def run(
     from hpct.experiment import load
 
     try:
+        config = resolve(config)
         experiment = load(config, overrides=set_ or [], seed=seed, gui=gui)
     except ConfigError as exc:
         raise report(exc) from None
@@ -178,7 +187,10 @@ def _print_summary(result: Any) -> None:
 
 @app.command()
 def validate(
-    configs: Annotated[list[Path], typer.Argument(help="experiment YAML files")],
+    configs: Annotated[
+        list[Path],
+        typer.Argument(help="experiment YAML files or packaged configs' names ('hpct:*': all)"),
+    ],
     set_: SetOpt = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="print problems only")] = False,
     show: Annotated[
@@ -187,9 +199,14 @@ def validate(
 ) -> None:
     """Check configs against the schema and the plants' interfaces (no engine imported)."""
     from hpct.config.loader import load_config
+    from hpct.packaged import resolve_all
 
+    try:
+        paths = resolve_all(configs)
+    except ConfigError as exc:
+        raise report(exc) from None
     failed = False
-    for path in configs:
+    for path in paths:
         try:
             _, resolved = load_config(path, set_ or [])
         except ConfigError as exc:
@@ -232,8 +249,14 @@ def list_(
         str | None, typer.Argument(help="only this plant, as BACKEND:MODEL or MODEL")
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="machine-readable")] = False,
+    configs: Annotated[
+        bool, typer.Option("--configs", help="the packaged configs and sweeps instead")
+    ] = False,
 ) -> None:
     """Plants with their parameters, signals, actuators and kinematics; linkage patterns."""
+    if configs:
+        _list_packaged(as_json)
+        return
     from hpct.catalog import catalog
 
     data = catalog()
@@ -266,12 +289,32 @@ def list_(
         out.print(f"  {name}: {summary}", markup=False)
 
 
+def _list_packaged(as_json: bool) -> None:
+    from hpct import packaged
+
+    data = {kind: [{"name": name, "description": packaged.summary(path), "path": str(path)}
+                   for name in packaged.names(kind) if (path := packaged.find(name, kind))]
+            for kind in ("configs", "sweeps")}
+    if as_json:
+        sys.stdout.write(json.dumps(data, indent=2) + "\n")
+        return
+    for kind, entries in data.items():
+        out.print(f"[bold]{kind}[/] (in {packaged.folder(kind)})", highlight=False,
+                  soft_wrap=True)
+        width = max((len(e["name"]) for e in entries), default=0)
+        for e in entries:
+            out.print(f"  {e['name']:<{width}}  {e['description']}", markup=False,
+                      highlight=False, soft_wrap=True)
+
+
 # ----------------------------------------------------------------------------- analyze
 
 
 @app.command()
 def analyze(
-    config: Annotated[Path, typer.Argument(help="experiment YAML on a linear plant")],
+    config: Annotated[
+        Path, typer.Argument(help="experiment YAML on a linear plant, or a packaged config")
+    ],
     set_: SetOpt = None,
     as_json: Annotated[bool, typer.Option("--json", help="print JSON")] = False,
     locus: Annotated[
@@ -283,6 +326,7 @@ def analyze(
     from hpct.analysis import AnalysisError, analyse, root_locus
 
     try:
+        config = resolve(config)
         if locus is None:
             result = analyse(config, set_ or [])
             if as_json:

@@ -353,6 +353,9 @@ def _plain(value: Any) -> Any:
 
 def load(path: str | Path, overrides: list[str] | None = None, seed: int | None = None,
          gui: bool = False) -> Experiment:
-    """Validate ``path`` (with ``--set`` style overrides) into a runnable experiment."""
-    _, resolved = load_config(path, overrides)
+    """Validate ``path`` (with ``--set`` style overrides) into a runnable experiment;
+    ``path`` may also name a packaged config (``"quadruped"``, see :mod:`hpct.packaged`)."""
+    from hpct.packaged import resolve
+
+    _, resolved = load_config(resolve(path), overrides)
     return Experiment(resolved, resolved.model.seed if seed is None else seed, gui=gui)

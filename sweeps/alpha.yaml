@@ -5,6 +5,9 @@
 #   hpct sweep sweeps/alpha.yaml
 #   hpct results runs/sweeps/alpha.sqlite --plot controllers.height.settling_time --out alpha.png
 name: alpha
+description: >
+  The two-leg robot against alpha, the linkage entry from the height controller to the
+  x-leg controller.
 config: ../configs/two_leg.yaml
 set:
   - timing.duration=100               # alpha = -0.9 has a 20 s height time constant

@@ -5,6 +5,9 @@
 #   hpct sweep sweeps/linkage_noise.yaml
 #   hpct results runs/sweeps/linkage_noise.sqlite --plot plant.height_rms_error --out noise.png
 name: linkage_noise
+description: >
+  The standing quadruped with k random entries of its 6 x 12 linkage replaced by
+  uniform(-1, 1), 20 seeds each.
 config: ../configs/quadruped_noisy_linkage.yaml
 axes:
   levels.joints.linkage.noise.replace: {values: [0, 1, 3, 6, 12, 24], label: replaced}

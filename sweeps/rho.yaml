@@ -4,6 +4,8 @@
 #   hpct results runs/sweeps/rho.sqlite --plot controllers.x.settling_time --out rho.png
 #   hpct results runs/sweeps/rho.sqlite --plot analysis.dominant_time_constant --out tau.png
 name: rho
+description: >
+  The two-level controller's settling time and dominant time constant against rho = k'/(m k).
 config: ../configs/two_level.yaml
 axes:
   levels.velocity.defaults.kp: {values: "range(0.5, 12.25, 0.25)", label: rho}  # 0.5 ... 12

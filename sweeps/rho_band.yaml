@@ -6,6 +6,7 @@
 #   hpct results runs/sweeps/rho_band.sqlite --plot controllers.x.settling_time \
 #       --x rho --out rho_band.png
 name: rho_band
+description: The two-level controller's settling time over rho and over the settling band.
 config: ../configs/two_level.yaml
 axes:
   levels.position.controllers.x.settle_band: {values: [0.02, 0.005, 0.001, 0.0001], label: band}

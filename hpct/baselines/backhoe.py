@@ -19,12 +19,13 @@ from typing import Any
 
 import numpy as np
 
+from hpct import packaged
 from hpct.control.linkage import JacobianLinkage
 from hpct.experiment import Experiment, Result
 
 TITLE = ("Arm traverses (configs/backhoe*.yaml, arm6.yaml): HPCT (Jacobian-transpose "
          "linkage) vs resolved rate (pseudo-inverse), same plant and joint-rate loops")
-CONFIGS = Path(__file__).resolve().parents[2] / "configs"
+CONFIGS = packaged.folder("configs")
 NOISE = "levels.joint_rate.linkage.noise={scale: 0.3}"
 FROZEN = "levels.joint_rate.linkage.frozen=true"
 # top-level (kp, ki) of the resolved-rate side: task errors decay at about kp per second

@@ -18,14 +18,15 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from hpct import packaged
+
 TITLE = ("Cart-pole (configs/pendulum.yaml): HPCT vs LQR; mismatch factors tried "
          "2^(k/2), |k| <= 12 (--quick: 2^k, |k| <= 4)")
-CONFIG = Path(__file__).resolve().parents[2] / "configs" / "pendulum.yaml"
+CONFIG = packaged.folder("configs") / "pendulum.yaml"
 STATE = ("cart.x", "cart.vx", "pole.angle", "pole.rate")
 BOB = "bob_x"
 # Bryson's rule: 1 m of cart error, 0.25 rad of pole angle and max_force of push cost alike

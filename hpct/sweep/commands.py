@@ -42,7 +42,8 @@ def _point_label(point: dict[str, Any]) -> str:
 def sweep(
     target: Annotated[
         Path | None,
-        typer.Argument(help="experiment config, or a sweep file (config + axes + seeds)"),
+        typer.Argument(help="experiment config, or a sweep file (config + axes + seeds); "
+                       "either may be a packaged name (`hpct list --configs`)"),
     ] = None,
     file: Annotated[
         Path | None, typer.Option("--file", "-f", help="sweep file (YAML: config, axes, ...)")
@@ -104,6 +105,8 @@ def sweep(
     from hpct.sweep.store import Store
 
     try:
+        if target is not None:
+            target = plan_mod.packaged_file(target, "sweeps", "configs")
         config: Path | None = target
         if target is not None and plan_mod.is_sweep_file(target):
             if file is not None:

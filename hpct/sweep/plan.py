@@ -3,7 +3,7 @@
 A sweep file is YAML::
 
     name: rho                              # store name (default: the file's stem)
-    config: ../configs/two_level.yaml      # relative to the sweep file
+    config: ../configs/two_level.yaml      # relative to the sweep file, or a packaged name
     set: [timing.duration=15]              # fixed overrides for every run (or a mapping)
     axes:                                  # PATH: values, same paths as --set
       levels.velocity.defaults.kp: linspace(0.5, 10, 20)
@@ -25,7 +25,7 @@ import json
 import re
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import yaml
 
@@ -192,15 +192,18 @@ def build(
     data: dict[str, Any] = {}
     source: Path | None = None
     if sweep_file is not None:
-        source = Path(sweep_file).resolve()
+        source = packaged_file(sweep_file, "sweeps").resolve()
         data = read_sweep_file(source)
     if config is None:
         if "config" not in data:
             raise SweepError("no config: give CONFIG or a sweep file with `config:`")
         assert source is not None
-        cfg = (source.parent / str(data["config"])).resolve()
+        cfg = source.parent / str(data["config"])
+        if not cfg.exists() and "/" not in str(data["config"]):  # a packaged config's name
+            cfg = packaged_file(f"hpct:{data['config']}", "configs")
+        cfg = cfg.resolve()
     else:
-        cfg = Path(config).resolve()
+        cfg = packaged_file(config, "configs").resolve()
     if not cfg.is_file():
         raise SweepError(f"no config file {cfg}")
     config_hash = hashlib.sha256(cfg.read_bytes()).hexdigest()
@@ -265,6 +268,17 @@ def build(
         sweep_id=hashlib.sha256(sweep_key.encode()).hexdigest()[:16], source=source,
         analysis=analysis,
     )
+
+
+def packaged_file(target: str | Path, *kinds: Literal["configs", "sweeps"]) -> Path:
+    """``target`` if it is a file, else the packaged file it names (see hpct.packaged)."""
+    from hpct.config.errors import ConfigError
+    from hpct.packaged import resolve
+
+    try:
+        return resolve(target, kinds)
+    except ConfigError as exc:
+        raise SweepError(str(exc)) from None
 
 
 def _config_seed(cfg: Path, fixed: list[str]) -> int:
