@@ -1,28 +1,24 @@
 """The arm plant and the backhoe claims of issue 5, on real pymunk physics.
 
-Each config run happens once per session (cached) and is checked by several tests.
+Each config run happens once per session (tests.conftest.shared_run, shared with
+tests/test_configs.py) and is checked by several tests; the runs are `slow`.
 """
 
 from __future__ import annotations
-
-from functools import cache
-from pathlib import Path
 
 import numpy as np
 import pytest
 from pydantic import ValidationError
 
-import hpct
 from hpct.backends.pymunk_arm import Arm, ArmParams, forward, task_jacobian
 from hpct.baselines import backhoe as baseline
+from tests.conftest import shared_run
 
-CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 FROZEN = "levels.joint_rate.linkage.frozen=true"
 
 
-@cache
 def _run(config: str, *overrides: str) -> dict:
-    result = hpct.load(CONFIGS / config, overrides=list(overrides)).run()
+    result = shared_run(config, overrides)
     assert result.status == "ok", result.reason
     return result.metrics
 
@@ -129,6 +125,7 @@ def test_params_are_checked() -> None:
 # ----------------------------------------------------------------------------- acceptance
 
 
+@pytest.mark.slow
 def test_backhoe_traverse_tracks_the_line() -> None:
     """Acceptance 1: 2 m at 0.25 m/s, within 1 cm of the line and 1 deg of tilt."""
     metrics = _run("backhoe.yaml")
@@ -139,6 +136,7 @@ def test_backhoe_traverse_tracks_the_line() -> None:
     assert plant["tip_travel"] >= 2.0  # it really went the 2 m
 
 
+@pytest.mark.slow
 def test_jacobian_noise_30_percent() -> None:
     """Acceptance 2: every entry off by up to +-30 %: within 3 cm."""
     metrics = _run("backhoe_noisy.yaml")
@@ -148,6 +146,7 @@ def test_jacobian_noise_30_percent() -> None:
     assert metrics["plant"]["path_max_deviation"] != _plant("backhoe.yaml")["path_max_deviation"]
 
 
+@pytest.mark.slow
 def test_dipper_through_vertical_live_and_frozen() -> None:
     """Acceptance 3: d lift/d dipper changes sign; live J tracks as in 1, frozen is worse."""
     live = _plant("backhoe_vertical_dipper.yaml")
@@ -158,11 +157,15 @@ def test_dipper_through_vertical_live_and_frozen() -> None:
     assert frozen["path_max_deviation"] > 2.0 * live["path_max_deviation"]
 
 
+@pytest.mark.slow
 def test_strokes() -> None:
     metrics = _run("backhoe_strokes.yaml")
     assert all(e["passed"] for e in metrics["expectations"])
+    plant = metrics["plant"]
+    assert plant["path_max_deviation"] <= 0.01 and plant["tilt_max_error_deg"] <= 1.0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("config", ["backhoe4.yaml", "arm6.yaml"])
 def test_redundant_arms_track_and_equalise(config: str) -> None:
     """Acceptance 4: 4 and 6 joints track as in 1; every equalised pair within 1 deg."""
@@ -177,6 +180,7 @@ def test_redundant_arms_track_and_equalise(config: str) -> None:
 # ----------------------------------------------------------------------------- baseline
 
 
+@pytest.mark.slow
 def test_compare_rows_come_from_runs() -> None:
     """Acceptance 5: the table's numbers are those of real runs of both controllers."""
     rows = baseline.compare(quick=True)

@@ -23,7 +23,7 @@ from hpct.backends.pymunk_biped import (
     initial_angles,
     pose_jacobian,
 )
-from tests.conftest import CONFIGS
+from tests.conftest import CONFIGS, shared_run
 
 SPLAY_OFF = "levels.body.controllers.splay.kp=0"
 
@@ -132,6 +132,7 @@ def test_velocity_and_impulse_events_act_on_the_body() -> None:
     assert plant.torso.velocity.x == pytest.approx(1.0 / plant.p.body_mass)
 
 
+@pytest.mark.slow
 def test_splay_sign_pushing_the_feet_apart_is_positive() -> None:
     """A torque bias along the feet-distance gradient (hips out, knees straightening),
     scaled to a force F, adds about +F of splay force while the hierarchy holds the body
@@ -165,11 +166,12 @@ def _joints_with_bias(gradient: dict[str, float], force: float) -> str:
 # ----------------------------------------------------------------- acceptance runs
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture
 def two_joint() -> hpct.experiment.Result:
-    return hpct.load(CONFIGS / "biped2d.yaml").run()
+    return shared_run("biped2d.yaml")
 
 
+@pytest.mark.slow
 def test_two_joint_config_meets_its_claims(two_joint: hpct.experiment.Result) -> None:
     """Stands 30 s, settles after steps of height, pitch and sway, survives a 5 N s push,
     and keeps the steady splay force under 5 % of the weight."""
@@ -181,6 +183,7 @@ def test_two_joint_config_meets_its_claims(two_joint: hpct.experiment.Result) ->
     assert two_joint.metrics["sim_time"] == pytest.approx(30.0)
 
 
+@pytest.mark.slow
 def test_two_joint_tracks_each_reference_step(two_joint: hpct.experiment.Result) -> None:
     ro = two_joint.rollout
     names = list(ro.controllers)
@@ -190,6 +193,7 @@ def test_two_joint_tracks_each_reference_step(two_joint: hpct.experiment.Result)
         assert ro.perception[k, names.index(name)] == pytest.approx(target, abs=0.002)
 
 
+@pytest.mark.slow
 def test_without_the_splay_controller_the_splay_force_stays() -> None:
     result = hpct.load(CONFIGS / "biped2d.yaml", overrides=[SPLAY_OFF]).run()
     plant = result.metrics["plant"]
@@ -199,10 +203,11 @@ def test_without_the_splay_controller_the_splay_force_stays() -> None:
     assert plant["splay_force_rms"] > 0.08
 
 
+@pytest.mark.slow
 def test_three_joint_config_meets_its_claims() -> None:
     """Redundant legs: stands, settles, survives the push, and knee and ankle stay within
     2 deg of each other over the whole run."""
-    result = hpct.load(CONFIGS / "biped2d_3joint.yaml").run()
+    result = shared_run("biped2d_3joint.yaml")
     failed = [e for e in result.metrics["expectations"] if not e["passed"]]
     assert result.status == "ok" and not failed, failed
     plant = result.metrics["plant"]

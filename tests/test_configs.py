@@ -1,19 +1,140 @@
 """Every shipped config is an executable claim, and a reproducible one.
 
-Each config in configs/ is run in full, twice: its `expect:` claims must all hold (what
-`hpct run` checks for its exit code), and the second run must give exactly the same
-metrics (but wall time) and the same rollout.
+Each config's `expect:` claims are checked against the table below (the issues' acceptance
+numbers, or the config's own stricter measured claim): a config may claim more, never
+less, so loosening a YAML claim breaks a test. Each config in configs/ is then run in full:
+its claims must all hold (what `hpct run` checks for its exit code), and a second run must
+give exactly the same metrics (but wall time) and the same rollout. The first run is
+shared with the scenario tests (tests.conftest.shared_run).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
+import yaml
 
 import hpct
-from tests.conftest import CONFIGS
+from tests.conftest import CONFIGS, shared_run
+
+Claim = tuple[str, str, Any, tuple[float, float | None] | None]  # metric, op, bound, window
+OK: Claim = ("status", "eq", "ok", None)
+STANDS: Claim = ("plant.fell", "eq", False, None)
+DEG1 = 0.01745  # 1 deg in rad
+AFTER_RISE = (2.0, None)
+
+# The claims each config must make, at least as strict as written here.
+CLAIMS: dict[str, list[Claim]] = {
+    # issue 2: the paper's linear cases (two-level step, two-leg push)
+    "two_level": [OK, ("controllers.x.settling_time", "lt", 3.5, None),
+                  ("controllers.x.final_error", "lt", 0.001, None)],
+    "two_leg": [OK, ("controllers.height.settling_time", "lt", 4.0, (1.0, None)),
+                ("controllers.pitch.settling_time", "lt", 6.0, (1.0, None)),
+                ("controllers.height.final_error", "lt", 0.001, None),
+                ("controllers.pitch.final_error", "lt", 0.001, None)],
+    # issue 3: each 1 m step settles to 2 % in <= 6 s, pole within 30 deg, push recovered
+    "pendulum": [OK, STANDS, ("plant.max_angle_deg", "lt", 30.0, None),
+                 ("plant.hit_track_end", "eq", False, None),
+                 ("controllers.bob_x.settling_time", "le", 6.0, (0.0, 9.0)),
+                 ("controllers.bob_x.settling_time", "lt", 5.9, (9.0, 14.9)),
+                 ("controllers.bob_x.settling_time", "le", 6.0, (14.0, None)),
+                 ("controllers.bob_x.final_error", "lt", 0.02, None)],
+    "pendulum_tilt": [OK, STANDS, ("controllers.bob_x.settling_time", "lt", 6.0, None),
+                      ("plant.final_angle_deg", "gt", -0.5, None),
+                      ("plant.final_angle_deg", "lt", 0.5, None)],
+    # issue 4: rise within 2 s, height <= 5 mm RMS, pitch and roll within 1 deg (any legs)
+    **{name: [OK, STANDS, ("controllers.height.settling_time", "lt", 2.0, None),
+              ("plant.height_rms_error", "le", 0.005, None),
+              *([("controllers.height.rms_error", "le", 0.005, AFTER_RISE)]
+                if name == "quadruped" else []),
+              ("controllers.pitch.max_abs_error", "le", DEG1, AFTER_RISE),
+              ("controllers.roll.max_abs_error", "le", DEG1, AFTER_RISE)]
+       for name in ("quadruped", "hexapod", "octopod")},
+    # issue 4: +-4 cm rough ground, tilt within 3 deg, no fall
+    "quadruped_rough": [OK, STANDS, ("plant.max_rel_tilt_deg", "le", 3.0, None),
+                        ("controllers.pitch.max_abs_error", "le", 0.05236, AFTER_RISE),
+                        ("controllers.roll.max_abs_error", "le", 0.05236, AFTER_RISE),
+                        ("plant.height_rms_error", "le", 0.01, None)],
+    # issue 4: 1 m/s kicks every 3 s for 30 s, no fall
+    "quadruped_push": [OK, STANDS,
+                       ("controllers.height.settling_time", "lt", 2.0, (0.0, 3.0))],
+    # issue 4: after remove_leg no fall and height within 3 cm of target for 20 s
+    **{name: [OK, STANDS, ("plant.legs_removed", "eq", 1, None),
+              ("plant.max_height_error", "le", 0.03, None)]
+       for name in ("quadruped_leg_loss", "hexapod_leg_loss")},
+    # issue 4: 3 random linkage entries, it stands
+    "quadruped_noisy_linkage": [OK, STANDS, ("plant.height_rms_error", "le", 0.01, None),
+                                ("plant.max_rel_tilt_deg", "le", 5.0, None)],
+    # issue 5: 2 m traverse within 1 cm and 1 deg; 3 cm with +-30 % Jacobian noise;
+    # through vertical d lift/d dipper changes sign; 4 and 6 joints equalised within 1 deg
+    "backhoe": [OK, ("plant.path_max_deviation", "le", 0.01, None),
+                ("plant.tilt_max_error_deg", "le", 1.0, None),
+                ("plant.dlift_djoint2_min", "gt", 0.0, None),
+                ("controllers.reach.final_error", "lt", 0.005, None)],
+    "backhoe_noisy": [OK, ("plant.path_max_deviation", "le", 0.03, None),
+                      ("plant.tilt_max_error_deg", "le", 1.0, None),
+                      ("plant.dlift_djoint2_min", "gt", 0.0, None),
+                      ("controllers.reach.final_error", "lt", 0.02, None)],
+    "backhoe_strokes": [OK, ("plant.path_max_deviation", "le", 0.01, None),
+                        ("plant.tilt_max_error_deg", "le", 1.0, None),
+                        ("controllers.lift.final_error", "lt", 0.005, None)],
+    "backhoe_vertical_dipper": [OK, ("plant.path_max_deviation", "le", 0.01, None),
+                                ("plant.tilt_max_error_deg", "le", 1.0, None),
+                                ("plant.dlift_djoint2_min", "lt", -1.0, None),
+                                ("plant.dlift_djoint2_max", "gt", 0.4, None),
+                                ("controllers.reach.final_error", "lt", 0.005, None)],
+    **{name: [OK, ("plant.path_max_deviation", "le", 0.01, None),
+              ("plant.tilt_max_error_deg", "le", 1.0, None),
+              ("plant.equalise_max_error_deg", "le", 1.0, None),
+              ("controllers.reach.final_error", "lt", 0.005, None)]
+       for name in ("backhoe4", "arm6")},
+    # issue 6: stands 30 s, height, pitch and sway settle after steps, splay force <= 5 %
+    # of the weight; 3 joints: consecutive joints within 2 deg
+    "biped2d": [OK, STANDS,
+                ("controllers.height.settling_time", "lt", 2.0, (2.9, 7.9)),
+                ("controllers.pitch.settling_time", "lt", 2.0, (7.9, 12.9)),
+                ("controllers.sway.settling_time", "lt", 2.0, (12.9, 17.9)),
+                ("controllers.height.max_abs_error", "lt", 0.0025, (22.0, 30.0)),
+                ("controllers.pitch.max_abs_error", "lt", 0.005, (22.0, 30.0)),
+                ("controllers.sway.max_abs_error", "lt", 0.0015, (22.0, 30.0)),
+                ("plant.splay_force_max", "le", 0.05, None)],
+    "biped2d_3joint": [OK, STANDS,
+                       ("controllers.height.settling_time", "lt", 2.0, (1.9, 4.9)),
+                       ("controllers.pitch.settling_time", "lt", 2.0, (4.9, 7.9)),
+                       ("controllers.sway.settling_time", "lt", 2.0, (7.9, 10.9)),
+                       ("controllers.height.max_abs_error", "lt", 0.0025, (15.0, None)),
+                       ("controllers.pitch.max_abs_error", "lt", 0.005, (15.0, None)),
+                       ("controllers.sway.max_abs_error", "lt", 0.0015, (15.0, None)),
+                       ("plant.splay_force_max", "le", 0.05, None),
+                       ("plant.equalise_max_error_deg", "le", 2.0, None),
+                       ("plant.equalise_peak_error_deg", "le", 2.0, None)],
+}
+# Configs whose full run takes more than about a second of wall time (CI runs them).
+FAST = {"two_level", "two_leg"}
+OPS = ("lt", "le", "gt", "ge", "eq", "ne")
+PATHS = sorted(CONFIGS.glob("*.yaml"))
+
+
+def _claims(path: Path) -> list[Claim]:
+    """A config's `expect:` block as (metric, op, bound, window), one per comparison."""
+    expect = yaml.safe_load(path.read_text()).get("expect") or []
+    out: list[Claim] = []
+    for e in expect:
+        window = None if e.get("window") is None else tuple(
+            None if w is None else float(w) for w in e["window"])
+        out += [(e["metric"], op, e[op], window) for op in OPS if op in e]
+    return out
+
+
+def _at_least(op: str, bound: Any, wanted: Any) -> bool:
+    if op in ("lt", "le"):
+        return bound <= wanted
+    if op in ("gt", "ge"):
+        return bound >= wanted
+    return bool(bound == wanted and type(bound) is type(wanted))
 
 
 def _run(path: Path, seed: int | None = None, overrides: list[str] | None = None) -> tuple:
@@ -22,13 +143,51 @@ def _run(path: Path, seed: int | None = None, overrides: list[str] | None = None
     return result, metrics
 
 
-@pytest.mark.parametrize("path", sorted(CONFIGS.glob("*.yaml")), ids=lambda p: p.stem)
-def test_claims_hold_and_repeat_exactly(path: Path) -> None:
-    first, metrics_a = _run(path)
-    failed = [e["claim"] for e in first.metrics["expectations"] if not e["passed"]]
-    assert first.status == "ok" and not failed, failed
-    assert first.metrics["expectations"], "a shipped config states its claims"
+def _params(marked: bool) -> list[Any]:
+    return [pytest.param(p, id=p.stem, marks=[] if p.stem in FAST or not marked
+                         else [pytest.mark.slow]) for p in PATHS]
+
+
+@pytest.mark.parametrize("path", _params(marked=False))
+def test_claims_are_at_least_the_tables(path: Path) -> None:
+    """The config claims every number of CLAIMS (same metric, comparison and window), at
+    least as strictly, and nothing the table does not list."""
+    assert path.stem in CLAIMS, f"{path.name}: add its claims to CLAIMS in {__file__}"
+    wanted = sorted(CLAIMS[path.stem], key=repr)
+    have = sorted(_claims(path), key=repr)
+    assert [c[:2] + c[3:] for c in have] == [c[:2] + c[3:] for c in wanted], \
+        f"{path.name}: the expect: block's claims differ from CLAIMS"
+    loosened = [(h, w[2]) for h, w in zip(have, wanted, strict=True)
+                if not _at_least(h[1], h[2], w[2])]
+    assert not loosened, f"{path.name}: claims looser than CLAIMS: {loosened}"
+
+
+def test_the_table_catches_a_loosened_claim(tmp_path: Path) -> None:
+    text = (CONFIGS / "quadruped.yaml").read_text()
+    assert "{metric: plant.height_rms_error, le: 0.005}" in text
+    loose = tmp_path / "quadruped.yaml"
+    loose.write_text(text.replace("{metric: plant.height_rms_error, le: 0.005}",
+                                  "{metric: plant.height_rms_error, le: 0.006}"))
+    with pytest.raises(AssertionError, match="looser"):
+        test_claims_are_at_least_the_tables(loose)
+    tight = tmp_path / "quadruped.yaml"
+    tight.write_text(text.replace("le: 0.005}", "le: 0.004}"))
+    test_claims_are_at_least_the_tables(tight)
+
+
+@pytest.mark.parametrize("path", _params(marked=True))
+def test_claims_hold(path: Path) -> None:
+    result = shared_run(path)
+    failed = [e["claim"] for e in result.metrics["expectations"] if not e["passed"]]
+    assert result.status == "ok" and not failed, failed
+    assert result.metrics["expectations"], "a shipped config states its claims"
+
+
+@pytest.mark.parametrize("path", _params(marked=True))
+def test_repeats_exactly(path: Path) -> None:
+    first = shared_run(path)
     second, metrics_b = _run(path)
+    metrics_a = {k: v for k, v in first.metrics.items() if k != "wall_time"}
     assert metrics_a == metrics_b
     for name in ("perception", "reference", "output", "command"):
         assert np.array_equal(getattr(first.rollout, name), getattr(second.rollout, name),

@@ -2,7 +2,8 @@
 scenarios with their acceptance claims, in real physics.
 
 Budget: 4 minutes on 2 shared cores for the whole file; it simulates about 440 s at
-240 Hz (about 15 s of wall time on an idle machine).
+240 Hz (about 15 s of wall time on an idle machine). The acceptance runs are `slow`; runs
+of a shipped config as it is are shared with tests/test_configs.py.
 """
 
 from __future__ import annotations
@@ -14,7 +15,6 @@ import numpy as np
 import pytest
 from pydantic import ValidationError
 
-import hpct
 from hpct.backends.base import Disturbance, PlantError
 from hpct.backends.pybullet_legged import (
     BODY,
@@ -27,13 +27,13 @@ from hpct.backends.pybullet_world import feet, stance_for_height
 from hpct.backends.registry import get_spec
 from hpct.control.legged_pattern import legged
 from hpct.control.patterns import ControllerInfo, PatternError, generate
-from tests.conftest import CONFIGS
+from tests.conftest import CONFIGS, shared_run
 
 DEG = math.pi / 180.0
 
 
 def _run(name: str, overrides: list[str] | None = None, seed: int | None = None) -> dict:
-    return hpct.load(CONFIGS / name, overrides=overrides or [], seed=seed).run().metrics
+    return shared_run(name, overrides or [], seed).metrics
 
 
 def _failed(metrics: dict) -> list[str]:
@@ -191,13 +191,19 @@ def test_rough_terrain_is_seeded() -> None:
 # --------------------------------------------------------------------------- acceptance
 
 
+@pytest.mark.slow
 def test_quadruped_rises_and_holds() -> None:
     """1: up from 0.18 m within 2 s, then height RMS <= 5 mm, pitch and roll within 1 deg."""
     m = _run("quadruped.yaml")
     assert not _failed(m), _failed(m)
     assert m["controllers"]["height"]["settling_time"] < 2.0
+    assert m["plant"]["height_rms_error"] <= 0.005
+    after_rise = {e["metric"]: e["value"] for e in m["expectations"] if "over [2.0" in e["claim"]}
+    assert after_rise["controllers.pitch.max_abs_error"] <= DEG
+    assert after_rise["controllers.roll.max_abs_error"] <= DEG
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("legs", [6, 8, 10, 12])
 def test_more_legs_same_claims(legs: int) -> None:
     """4: the quadruped config with legs=6, 8, 10 (and 12) meets the same claims."""
@@ -205,6 +211,7 @@ def test_more_legs_same_claims(legs: int) -> None:
     assert not _failed(m), _failed(m)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_rough_ground(seed: int) -> None:
     """2: +-4 cm rough ground (three terrains): tilt relative to the feet within 3 deg,
@@ -214,6 +221,7 @@ def test_rough_ground(seed: int) -> None:
     assert m["plant"]["max_rel_tilt_deg"] <= 3.0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", [0, 1])
 def test_random_kicks(seed: int) -> None:
     """3: 1 m/s kicks every 3 s for 30 s (two kick sequences): no fall."""
@@ -221,6 +229,7 @@ def test_random_kicks(seed: int) -> None:
     assert not _failed(m), _failed(m)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["quadruped_leg_loss.yaml", "hexapod_leg_loss.yaml"])
 def test_leg_loss(name: str) -> None:
     """5: after remove_leg, no fall and height within 3 cm of target for 20 s."""
@@ -229,15 +238,17 @@ def test_leg_loss(name: str) -> None:
     assert m["plant"]["legs_removed"] == 1 and m["sim_time"] >= 23.0 - 1e-9
 
 
+@pytest.mark.slow
 def test_noisy_linkage_stands_in_18_of_20_seeds() -> None:
     """6: three random linkage entries (a new draw per seed): it stands in >= 18 of 20."""
     stood = [not _failed(_run("quadruped_noisy_linkage.yaml", seed=s)) for s in range(20)]
     assert sum(stood) >= 18, [s for s, ok in enumerate(stood) if not ok]
 
 
+@pytest.mark.slow
 def test_hexapod_and_octopod_configs() -> None:
     for name in ("hexapod.yaml", "octopod.yaml"):
-        m = _run(name, ["timing.duration=5.0"])
+        m = _run(name)
         assert not _failed(m), (name, _failed(m))
 
 
@@ -249,6 +260,7 @@ def test_configs_exist() -> None:
         assert "expect:" in path.read_text()
 
 
+@pytest.mark.slow
 def test_stairs_terrain_is_ready() -> None:
     """The stair field for the walking issue: it builds, the robot stands in front of it,
     and the sensed height counts from the tread below the body."""

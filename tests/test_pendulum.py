@@ -22,7 +22,7 @@ from hpct.backends.registry import get_spec, plant_class
 from hpct.baselines import markdown_table
 from hpct.baselines import pendulum as baseline
 from hpct.cli import app
-from tests.conftest import CONFIGS
+from tests.conftest import CONFIGS, shared_run
 
 PENDULUM = CONFIGS / "pendulum.yaml"
 TILT = CONFIGS / "pendulum_tilt.yaml"
@@ -126,8 +126,9 @@ def test_force_is_clipped_and_disturbances_move_momentum() -> None:
 # ----------------------------------------------------------------------------- acceptance 1
 
 
+@pytest.mark.slow
 def test_nominal_steps_settle_push_is_recovered(record_property) -> None:
-    result = hpct.load(PENDULUM).run()
+    result = shared_run(PENDULUM)
     up = _expectation(result, "controllers.bob_x.settling_time", "0.0, 9.0")
     push = _expectation(result, "controllers.bob_x.settling_time", "9.0, 14.9")
     down = _expectation(result, "controllers.bob_x.settling_time", "14.0")
@@ -146,6 +147,7 @@ def test_nominal_steps_settle_push_is_recovered(record_property) -> None:
     assert (outcome.settle_up, outcome.settle_push, outcome.settle_down) == (up, push, down)
 
 
+@pytest.mark.slow
 def test_cli_run_exits_zero_on_the_claims() -> None:
     result = CliRunner().invoke(app, ["run", str(PENDULUM), "--json"])
     assert result.exit_code == 0, result.stdout
@@ -158,6 +160,7 @@ def test_cli_run_exits_zero_on_the_claims() -> None:
 # ----------------------------------------------------------------------------- acceptance 2
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("param,factor", [("bob_mass", 0.5), ("bob_mass", 2.0),
                                           ("rod_length", 0.5), ("rod_length", 2.0)])
 def test_same_gains_survive_mismatch(param: str, factor: float, record_property) -> None:
@@ -177,8 +180,9 @@ def test_same_gains_survive_mismatch(param: str, factor: float, record_property)
 # ----------------------------------------------------------------------------- acceptance 3
 
 
+@pytest.mark.slow
 def test_recovers_from_ten_degrees(record_property) -> None:
-    result = hpct.load(TILT).run()
+    result = shared_run(TILT)
     plant = result.metrics["plant"]
     settle = result.metrics["controllers"]["bob_x"]["settling_time"]
     print(f"\n10 deg start: bob within 2 cm of 0 after {settle} s, final angle "
@@ -192,6 +196,7 @@ def test_recovers_from_ten_degrees(record_property) -> None:
 # ----------------------------------------------------------------------------- acceptance 4
 
 
+@pytest.mark.slow
 def test_forty_five_degrees_outcome_is_recorded(record_property) -> None:
     result = hpct.load(TILT, overrides=["plant.params.initial_angle_deg=45"]).run()
     plant = result.metrics["plant"]
@@ -204,6 +209,7 @@ def test_forty_five_degrees_outcome_is_recorded(record_property) -> None:
     assert outcome == "falls"  # measured: the same gains that recover 10 deg lose 45 deg
 
 
+@pytest.mark.slow
 def test_response_does_not_scale_with_the_tilt() -> None:
     """With the force and velocity caps lifted the loop is linear in everything but the
     physics; a linear plant's response would scale with the initial tilt. Small tilts do
@@ -234,6 +240,7 @@ def test_response_does_not_scale_with_the_tilt() -> None:
 # ----------------------------------------------------------------------------- disturbances
 
 
+@pytest.mark.slow
 def test_seeded_random_pushes_and_held_force() -> None:
     pushes = [{"kind": "impulse", "target": "bob",
                "random": {"every": 1.5, "magnitude": 0.02, "start": 2.0}},
@@ -254,6 +261,7 @@ def test_seeded_random_pushes_and_held_force() -> None:
 # ----------------------------------------------------------------------------- acceptance 5
 
 
+@pytest.mark.slow
 def test_compare_table_numbers_come_from_runs(record_property) -> None:
     cli = CliRunner().invoke(app, ["compare", "pendulum", "--quick", "--json"])
     assert cli.exit_code == 0, cli.stdout

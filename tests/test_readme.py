@@ -35,3 +35,15 @@ def test_readme_walk_through_is_a_valid_config(tmp_path) -> None:
     path.write_text(block.split("```", 1)[0])
     _, resolved = load_config(path)
     assert [lv.name for lv in resolved.levels] == ["body", "legs"]
+
+
+def test_ci_then_runs_the_installed_hpct_outside_the_checkout() -> None:
+    """After the tests, CI leaves the checkout and runs the installed command by name."""
+    ci = (ROOT / ".ci" / "run").read_text()
+    after = ci.split("python -m pytest", 1)[1]
+    lines = [line.strip() for line in after.splitlines()]
+    assert 'cd "$(mktemp -d)"' in lines
+    outside = lines[lines.index('cd "$(mktemp -d)"'):]
+    for command in ("hpct run quadruped", "hpct compare pendulum", "hpct compare backhoe",
+                    "hpct validate 'hpct:*'"):
+        assert command in outside, command
