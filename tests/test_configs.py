@@ -143,8 +143,8 @@ def _run(path: Path, seed: int | None = None, overrides: list[str] | None = None
     return result, metrics
 
 
-def _params(marked: bool) -> list[Any]:
-    return [pytest.param(p, id=p.stem, marks=[] if p.stem in FAST or not marked
+def _params(marked: bool, fast: set[str] = FAST) -> list[Any]:
+    return [pytest.param(p, id=p.stem, marks=[] if p.stem in fast or not marked
                          else [pytest.mark.slow]) for p in PATHS]
 
 
@@ -183,7 +183,7 @@ def test_claims_hold(path: Path) -> None:
     assert result.metrics["expectations"], "a shipped config states its claims"
 
 
-@pytest.mark.parametrize("path", _params(marked=True))
+@pytest.mark.parametrize("path", _params(marked=True, fast=set()))
 def test_repeats_exactly(path: Path) -> None:
     first = shared_run(path)
     second, metrics_b = _run(path)

@@ -69,6 +69,7 @@ def _settling(rho: float) -> float:
     return float(value)
 
 
+@pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
     reason="measured: the 2 % settling time of a unit step is smallest at rho = 2.5 "
@@ -95,6 +96,7 @@ def _two_leg(alpha: float, duration: float = 30.0) -> dict:
     return hpct.load(TWO_LEG, [f"{ALPHA}={alpha}", f"timing.duration={duration}"]).run().metrics
 
 
+@pytest.mark.slow
 def test_alpha_1_and_0_return_to_reference() -> None:
     for alpha in (1.0, 0.0):
         m = _two_leg(alpha)
@@ -103,6 +105,7 @@ def test_alpha_1_and_0_return_to_reference() -> None:
             assert m["controllers"][name]["final_error"] < 1e-3
 
 
+@pytest.mark.slow
 def test_alpha_minus_0_9_settles_slower_than_0() -> None:
     window = ["controllers.height.settling_time"]
     settle = {}
@@ -117,6 +120,7 @@ def test_alpha_minus_0_9_settles_slower_than_0() -> None:
     assert settle[-0.9] > 5 * settle[0.0]
 
 
+@pytest.mark.slow
 def test_alpha_minus_1_leaves_height_uncorrected() -> None:
     m = _two_leg(-1.0)
     assert m["status"] == "ok"

@@ -139,6 +139,7 @@ def test_sweep_files_name_config_axes_seeds_metrics(tmp_path: Path) -> None:
 # --------------------------------------------------------------------------- local runs
 
 
+@pytest.mark.slow
 def test_local_sweep_resumes_and_records_divergence(tmp_path: Path) -> None:
     store = tmp_path / "s.sqlite"
     sw = small("-20,2,4")
@@ -159,6 +160,7 @@ def test_local_sweep_resumes_and_records_divergence(tmp_path: Path) -> None:
     assert rows_by_id(store)[sw.runs[0].run_id].attempts == 2
 
 
+@pytest.mark.slow
 def test_fail_fast_stops_and_timeout_fails_one_run(tmp_path: Path) -> None:
     sw = small("-20,2,4")
     rep = run_sweep(sw, tmp_path / "ff.sqlite", LocalExecutor(1), fail_fast=True)
@@ -170,6 +172,7 @@ def test_fail_fast_stops_and_timeout_fails_one_run(tmp_path: Path) -> None:
     assert rep.failed == 1 and row.run_status == "timeout" and "timed out" in (row.error or "")
 
 
+@pytest.mark.slow
 def test_analysis_metrics_put_the_fastest_pole_at_rho_4(tmp_path: Path) -> None:
     sw = build(CONFIG, grid=[f"{RHO}=2,4,8"], sets=SHORT, analysis=True)
     assert sw.runs[0].run_id != small("2,4,8").runs[0].run_id  # other metrics: other run
@@ -180,6 +183,7 @@ def test_analysis_metrics_put_the_fastest_pole_at_rho_4(tmp_path: Path) -> None:
     assert tau[2] == pytest.approx(1.0, rel=1e-6) and tau[8] > 0.5
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", ["KILL", "SEGV"])
 def test_a_dying_worker_fails_only_its_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
                                            sig: str) -> None:
@@ -209,6 +213,7 @@ def _alive(pid: int) -> bool:
         return False
 
 
+@pytest.mark.slow
 def test_sigkill_mid_sweep_then_resume_keeps_finished_runs(tmp_path: Path) -> None:
     store = tmp_path / "killed.sqlite"
     grid = f"{RHO}=linspace(1, 12, 14)"
@@ -261,6 +266,7 @@ def test_sigkill_mid_sweep_then_resume_keeps_finished_runs(tmp_path: Path) -> No
 # --------------------------------------------------------------------------- ray
 
 
+@pytest.mark.slow
 def test_ray_executor_matches_local(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     pytest.importorskip("ray")
     from hpct.sweep.executors import RayExecutor
@@ -289,6 +295,7 @@ def _app() -> Any:
     return app
 
 
+@pytest.mark.slow
 def test_cli_sweep_results_export_plot(tmp_path: Path) -> None:
     runner = CliRunner()
     app = _app()
@@ -351,6 +358,7 @@ def test_cli_exit_codes(tmp_path: Path) -> None:
 ALPHA = "levels.legs.linkage.matrix.height.x_rate"
 
 
+@pytest.mark.slow
 def test_alpha_sweep_file_shows_the_four_regimes(tmp_path: Path) -> None:
     """sweeps/alpha.yaml, as shipped: 1 and 0 return, -0.9 is slower than 0, -1 leaves the
     height push uncorrected, -1.5 diverges (recorded failed)."""
@@ -368,6 +376,7 @@ def test_alpha_sweep_file_shows_the_four_regimes(tmp_path: Path) -> None:
     assert [r.point[ALPHA] for r in diverged] == [-1.5]
 
 
+@pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
     reason="measured with sweeps/rho.yaml: the 2 % settling time is smallest at rho = 2.5 "
