@@ -112,8 +112,8 @@ CLAIMS: dict[str, list[Claim]] = {
                        ("plant.equalise_max_error_deg", "le", 2.0, None),
                        ("plant.equalise_peak_error_deg", "le", 2.0, None)],
 }
-# Configs whose full run takes more than about a second of wall time (CI runs them).
-FAST = {"two_level", "two_leg"}
+# The one config whose full run is quick enough for `-m "not slow"`; CI runs them all.
+FAST = {"two_level"}
 OPS = ("lt", "le", "gt", "ge", "eq", "ne")
 PATHS = sorted(CONFIGS.glob("*.yaml"))
 
