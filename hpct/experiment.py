@@ -24,8 +24,17 @@ from hpct.config.loader import load_config
 from hpct.config.models import DisturbanceConfig
 from hpct.config.semantic import LevelSpec, Resolved
 from hpct.control.bank import ControllerBank, Gains
-from hpct.control.hierarchy import PARAMS, EntryDrive, Hierarchy, Level, ParamDrive
-from hpct.control.linkage import JacobianLinkage, Noise, NoiseSpec, StaticLinkage
+from hpct.control.gait import GaitSequencer
+from hpct.control.hierarchy import PARAMS, EntryDrive, Hierarchy, Level, ParamDrive, RoleSwitch
+from hpct.control.legged_pattern import JOINT_RE
+from hpct.control.linkage import (
+    JacobianLinkage,
+    Linkage,
+    Noise,
+    NoiseSpec,
+    PartialJacobianLinkage,
+    StaticLinkage,
+)
 from hpct.metrics import (
     all_controller_metrics,
     check,
@@ -112,13 +121,15 @@ class Experiment:
             for i, c in enumerate(spec.controllers):
                 for s, w in c.perception.items():
                     perception[i, column[s]] += w
-            bank = ControllerBank(_gains(spec), r.control_dt)
+            bank: Any = GaitSequencer(spec.gait, r.control_dt) if spec.gait is not None \
+                else ControllerBank(_gains(spec), r.control_dt)
             linkage = None
             if li > 0:
                 linkage = self._linkage(li, plant, noise_rng)
             levels.append(Level(spec.name, bank, perception, linkage, slice(start, start + n)))
             start += n
         self._wire_drives(levels)
+        self._wire_gaits(levels)
         bottom = r.levels[-1]
         order = {c.actuator: i for i, c in enumerate(bottom.controllers)}
         index = np.array([order[a] for a in self.actuators], dtype=int)
@@ -128,8 +139,7 @@ class Experiment:
     def actuators(self) -> list[str]:
         return [c.actuator for c in self.resolved.levels[-1].controllers if c.actuator]
 
-    def _linkage(self, li: int, plant: Plant | None,
-                 rng: np.random.Generator) -> StaticLinkage | JacobianLinkage:
+    def _linkage(self, li: int, plant: Plant | None, rng: np.random.Generator) -> Linkage:
         r = self.resolved
         upper, lower = r.levels[li - 1], r.levels[li]
         config = lower.linkage
@@ -138,22 +148,46 @@ class Experiment:
         noise = None
         if config.noise is not None:
             noise = Noise(NoiseSpec(**config.noise.model_dump()), shape, rng)
-        if config.kind != "jacobian":
+        if config.kind != "jacobian" and not lower.jacobian_rows:
             assert lower.matrix is not None
             return StaticLinkage(lower.matrix, noise)
+        rows = lower.jacobian_rows or list(range(shape[0]))
+        uppers = [upper.controllers[i] for i in rows]
         base: list[str] = []
-        for c in upper.controllers:
+        for c in uppers:
             base.extend(s for s in c.perception if s not in base)
-        weights = np.zeros((shape[0], len(base)))
-        for i, c in enumerate(upper.controllers):
+        weights = np.zeros((len(uppers), len(base)))
+        for i, c in enumerate(uppers):
             for s, w in c.perception.items():
                 weights[i, base.index(s)] += w
         joint_of = dict(zip(r.interface.joint_rates, r.interface.joints, strict=True))
         joints = [joint_of[next(iter(c.perception))] for c in lower.controllers]
         if plant is None:
             raise ValueError("a jacobian linkage needs the plant")
-        return JacobianLinkage(plant.jacobian, base, weights, joints, config.update_every,
-                               config.normalize, config.frozen, noise)
+        jacobian = JacobianLinkage(plant.jacobian, base, weights, joints, config.update_every,
+                                   config.normalize, config.frozen,
+                                   None if lower.jacobian_rows else noise)
+        if not lower.jacobian_rows:
+            return jacobian
+        assert lower.matrix is not None
+        static = StaticLinkage(lower.matrix, noise).matrix
+        return PartialJacobianLinkage(static, rows, jacobian)
+
+    def _wire_gaits(self, levels: list[Level]) -> None:
+        """A gait level's stance outputs switch the linkage two levels below it."""
+        specs = self.resolved.levels
+        for li, spec in enumerate(specs):
+            if spec.gait is None or li + 2 >= len(specs):
+                continue
+            names = spec.names
+            legs_of = []
+            for c in specs[li + 2].controllers:
+                m = JOINT_RE.search(next(iter(c.perception)))
+                legs_of.append(names.index(f"leg{m.group(1)}_stance") if m else -1)
+            rows = specs[li + 2].jacobian_rows  # the foot rows; the others act in support
+            support = np.array([i not in rows
+                                for i in range(len(specs[li + 1].controllers))])[:, None]
+            levels[li + 2].role_switch = RoleSwitch(np.array(legs_of), support)
 
     def _wire_drives(self, levels: list[Level]) -> None:
         specs = self.resolved.levels

@@ -49,11 +49,30 @@ from hpct.backends.base import (
     maximum,
     rms,
 )
+from hpct.backends.legged_walking import (
+    WALKING_METRICS,
+    cost_of_transport,
+    touchdown_error,
+    touchdowns,
+    walking_metrics,
+)
 from hpct.backends.pybullet_world import JOINTS, LegGeometry, feet, stance_for_height
 
 BODY = ("body.height", "body.pitch", "body.roll", "body.yaw", "body.surge", "body.sway")
 EXTRA = ("body.tilt", "body.x", "body.y", "body.z", "body.heading",
          "body.vx", "body.vy", "body.vz")
+# the body's velocity over the ground in its own axes, from the joint rates of the feet
+# that bear load (odometry, not the simulator's truth)
+GROUND = ("body.ground_vx", "body.ground_vy", "body.ground_yaw_rate")
+FOOT = ("foot.x", "foot.y", "foot.z")
+
+
+def foot_names(legs: int) -> tuple[str, ...]:
+    return tuple(f"leg{i}.{f}" for i in range(legs) for f in FOOT)
+
+
+def contact_names(legs: int) -> tuple[str, ...]:
+    return tuple(f"leg{i}.{part}" for part in ("contact", "load") for i in range(legs))
 
 
 class LeggedParams(PlantParams):
@@ -112,6 +131,25 @@ class LeggedParams(PlantParams):
         True, description="remove_leg: drop a loose copy of the leg (seen in videos)"
     )
     solver_iterations: int = Field(50, ge=1, description="Bullet constraint solver iterations")
+    stance: Literal["attached", "sensed"] = Field(
+        "attached", description="feet the body perceptions are fitted over: every attached "
+        "foot, or only those sensed bearing load (for walking)",
+    )
+    contact_on: float = Field(
+        4.0, gt=0, description="foot load above which a foot counts as down, N"
+    )
+    contact_off: float = Field(
+        1.0, ge=0, description="foot load below which a foot counts as lifted, N "
+        "(hysteresis with contact_on)",
+    )
+    contact_release: float = Field(
+        0.05, ge=0, description="a foot counts as lifted only after its load has stayed "
+        "below contact_off this long, s (debounce, as for a foot switch)",
+    )
+    odometry_filter: float = Field(
+        0.1, ge=0, description="time constant of the low-pass filter on the ground "
+        "velocity perceptions body.ground_*, s",
+    )
 
     @field_validator("legs")
     @classmethod
@@ -122,6 +160,8 @@ class LeggedParams(PlantParams):
 
     @model_validator(mode="after")
     def _ranges(self) -> LeggedParams:
+        if self.contact_off >= self.contact_on:
+            raise ValueError("contact_off must be below contact_on")
         for name in ("yaw_limits", "pitch_limits", "knee_limits"):
             lo, hi = getattr(self, name)
             if lo >= hi:
@@ -156,9 +196,10 @@ def describe(p: LeggedParams) -> Interface:
     joints = joint_names(p.legs)
     per_joint = tuple(f"{j}.{part}" for j in joints for part in ("angle", "rate"))
     return Interface(
-        signals=BODY + per_joint + EXTRA,
+        signals=BODY + per_joint + EXTRA + GROUND + foot_names(p.legs)
+        + contact_names(p.legs),
         actuators=tuple(f"{j}.torque" for j in joints),
-        kinematics=BODY,
+        kinematics=BODY + foot_names(p.legs),
         joints=joints,
         joint_rates=tuple(f"{j}.rate" for j in joints),
         disturbances={
@@ -171,11 +212,14 @@ def describe(p: LeggedParams) -> Interface:
         metrics=("fell", "fell_time", "max_tilt_deg", "min_height", "final_height",
                  "legs_removed"),
         task_metrics=TASK_METRICS,
-        records=("body.height", "body.pitch", "body.roll"),
+        records=("body.height", "body.pitch", "body.roll", "body.x", "body.y", "body.heading")
+        + tuple(f"{j}.rate" for j in joints)
+        + (contact_names(p.legs)[:p.legs] + foot_names(p.legs) if p.stance == "sensed"
+           else ()),
     )
 
 
-TASK_METRICS = ("max_rel_tilt_deg", "height_rms_error", "max_height_error")
+TASK_METRICS = ("max_rel_tilt_deg", "height_rms_error", "max_height_error", *WALKING_METRICS)
 
 
 def task_metrics(trace: TaskTrace) -> dict[str, Any]:
@@ -188,7 +232,42 @@ def task_metrics(trace: TaskTrace) -> dict[str, Any]:
     ref = trace.references.get("body.height")
     err = None if ref is None else trace.signals["body.height"] - ref
     return {"max_rel_tilt_deg": maximum(rel), "height_rms_error": rms(err),
-            "max_height_error": max_abs(err)}
+            "max_height_error": max_abs(err), **_walking(trace)}
+
+
+def _walking(trace: TaskTrace) -> dict[str, Any]:
+    """The walking metrics (see :mod:`hpct.backends.legged_walking`); steps and
+    touchdown_error need sensed stance (``stance: sensed``), else they are None."""
+    p = trace.params
+    assert isinstance(p, LeggedParams)
+    sig = trace.signals
+    if "body.x" not in sig:  # a trace recorded without the body's track
+        return dict.fromkeys(WALKING_METRICS)
+    out: dict[str, Any] = walking_metrics(trace.time, sig["body.x"], sig["body.y"],
+                                          sig["body.heading"], trace.control_dt)
+    joints = joint_names(p.legs)
+    torques = np.stack([trace.commands[f"{j}.torque"] for j in joints
+                        if f"{j}.torque" in trace.commands] or [np.zeros(len(trace))])
+    rates = np.stack([sig[f"{j}.rate"] for j in joints if f"{j}.torque" in trace.commands]
+                     or [np.zeros(len(trace))])
+    limit = np.tile(np.array(geometry(p).torque_limits), p.legs)[:len(torques), None]
+    torques = np.clip(torques, -limit, limit)  # what the motors could deliver
+    out["cost_of_transport"] = cost_of_transport(torques, rates, trace.control_dt,
+                                                 geometry(p).total_mass(), out["distance"])
+    if p.stance != "sensed" or len(trace) < 2:
+        out.update(steps=None, touchdown_error=None)
+        return {k: out[k] for k in WALKING_METRICS}
+    events = touchdowns([sig[f"leg{i}.contact"] for i in range(p.legs)])
+    by_signal = {next(iter(c.perceive)): c for c in trace.controllers.values()
+                 if len(c.perceive) == 1}
+    targets, feet_xy = [], []
+    for i in range(p.legs):
+        cx, cy = by_signal.get(f"leg{i}.foot.x"), by_signal.get(f"leg{i}.foot.y")
+        targets.append(None if cx is None or cy is None else (cx.reference, cy.reference))
+        feet_xy.append((sig[f"leg{i}.foot.x"], sig[f"leg{i}.foot.y"]))
+    out["steps"] = int(sum(e.size for e in events))
+    out["touchdown_error"] = touchdown_error(events, targets, feet_xy)
+    return {k: out[k] for k in WALKING_METRICS}
 
 
 # --------------------------------------------------------------------------- kinematics
@@ -202,6 +281,13 @@ class Kinematics:
     body origin to the plane through the feet's contact points (used only for jacobians;
     ``body.height`` itself is sensed). Plain Python floats: for 4 to 12 legs this beats
     numpy's per-call overhead.
+
+    The pose is taken over a *support set* of legs (:meth:`set_support`): the attached legs
+    by default, or those whose feet bear load when the plant senses stance. The plane and
+    the heading fit use the support feet only; surge and sway are measured from where the
+    centroid of all attached feet would be if the support feet held their nominal shape,
+    so lifting a leg does not move the point the body is held over. A support set of fewer
+    than three feet cannot define a plane: the plane then comes from every attached foot.
     """
 
     def __init__(self, geom: LegGeometry, nominal: np.ndarray) -> None:
@@ -212,35 +298,84 @@ class Kinematics:
         self.l1, self.l2 = geom.thigh_length, geom.shin_length
         self.radius = geom.foot_radius
         self.nominal = nominal
+        self._cache: dict[tuple[int, ...], tuple[list[Any], float, float, float]] = {}
         self.set_present(np.ones(geom.legs, dtype=bool))
 
     def set_present(self, present: np.ndarray) -> None:
-        self.legs = [int(i) for i in np.flatnonzero(present)]
-        p = self.nominal[self.legs]
-        pc = p - p.mean(axis=0)  # centred nominal footprint of the attached legs
-        self.inv_n = 1.0 / len(self.legs)
-        self._rows = [(3 * i, self.side[i], self.hx[i], self.hy[i], float(px), float(py))
-                      for i, (px, py) in zip(self.legs, pc, strict=True)]
+        self.legs = tuple(int(i) for i in np.flatnonzero(present))
+        self._cache.clear()
+        self.set_support(self.legs)
+
+    def set_support(self, legs: Sequence[int]) -> None:
+        """Fit the pose over these attached legs (fewer than two: all attached legs)."""
+        key = tuple(legs) if len(legs) >= 2 else self.legs
+        self._rows, self.inv_n, self._offx, self._offy = self._entry(key)
+        self.support = key
+        self._plane_rows = self._rows if len(key) >= 3 else self._entry(self.legs)[0]
+
+    def _entry(self, key: tuple[int, ...]) -> tuple[list[Any], float, float, float]:
+        entry = self._cache.get(key)
+        if entry is None:
+            p = self.nominal[list(key)]
+            centre = p.mean(axis=0)
+            pc = p - centre  # centred nominal footprint of the support legs
+            # nominal offset of the support centroid from the centroid of all attached feet
+            off = centre - self.nominal[list(self.legs)].mean(axis=0)
+            rows = [(3 * i, self.side[i], self.hx[i], self.hy[i], float(px), float(py))
+                    for i, (px, py) in zip(key, pc, strict=True)]
+            entry = (rows, 1.0 / len(key), float(off[0]), float(off[1]))
+            self._cache[key] = entry
+        return entry
+
+    def foot(self, q: Sequence[float], leg: int) -> tuple[float, float, float]:
+        """Foot-sphere centre (x, y, z) of one leg in the body frame."""
+        j = 3 * leg
+        yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
+        r = self.side[leg] * (self.l1 * math.cos(pitch) + self.l2 * math.cos(a2))
+        return (self.hx[leg] - r * math.sin(yaw), self.hy[leg] + r * math.cos(yaw),
+                self.l1 * math.sin(pitch) + self.l2 * math.sin(a2))
+
+    def foot_jacobian(self, q: Sequence[float], leg: int) -> np.ndarray:
+        """d(foot x, y, z)/d(yaw, pitch, knee) of one leg, (3, 3), analytic."""
+        j = 3 * leg
+        yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
+        l1, l2, side = self.l1, self.l2, self.side[leg]
+        reach = l1 * math.cos(pitch) + l2 * math.cos(a2)
+        dr_dp = -(l1 * math.sin(pitch) + l2 * math.sin(a2))
+        dr_dk = -l2 * math.sin(a2)
+        cy, sy = math.cos(yaw), math.sin(yaw)
+        return np.array([
+            [-side * reach * cy, -side * sy * dr_dp, -side * sy * dr_dk],
+            [-side * reach * sy, side * cy * dr_dp, side * cy * dr_dk],
+            [0.0, reach, l2 * math.cos(a2)],
+        ])
 
     def feet(self, q: Sequence[float]) -> list[tuple[float, float, float]]:
         """Foot-sphere centres (x, y, z) in the body frame of the attached legs."""
-        cos, sin, l1, l2 = math.cos, math.sin, self.l1, self.l2
-        out = []
-        for j, side, hx, hy, _, _ in self._rows:
-            yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
-            r = side * (l1 * cos(pitch) + l2 * cos(a2))
-            out.append((hx - r * sin(yaw), hy + r * cos(yaw), l1 * sin(pitch) + l2 * sin(a2)))
-        return out
+        return [self.foot(q, leg) for leg in self.legs]
 
     def pose(self, q: Sequence[float]) -> tuple[float, float, float, float, float, float]:
         cos, sin, l1, l2 = math.cos, math.sin, self.l1, self.l2
-        sx = sy = sz = sxx = sxy = sxz = syy = syz = hxx = hxy = hyx = hyy = 0.0
+        sx = sy = hxx = hxy = hyx = hyy = 0.0
         for j, side, hx, hy, px, py in self._rows:
-            yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
-            r = side * (l1 * cos(pitch) + l2 * cos(a2))
+            yaw, a2 = q[j], q[j + 1] + q[j + 2]
+            r = side * (l1 * cos(q[j + 1]) + l2 * cos(a2))
             x = hx - r * sin(yaw)
             y = hy + r * cos(yaw)
-            z = l1 * sin(pitch) + l2 * sin(a2)
+            sx += x
+            sy += y
+            hxx += x * px
+            hxy += x * py
+            hyx += y * px
+            hyy += y * py
+        inv = self.inv_n
+        xm, ym = sx * inv, sy * inv
+        # plane z = a + b x + c y through the plane feet, least squares
+        sx = sy = sz = sxx = sxy = sxz = syy = syz = 0.0
+        for j, side, hx, hy, _, _ in self._plane_rows:
+            yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
+            r = side * (l1 * cos(pitch) + l2 * cos(a2))
+            x, y, z = hx - r * sin(yaw), hy + r * cos(yaw), l1 * sin(pitch) + l2 * sin(a2)
             sx += x
             sy += y
             sz += z
@@ -249,34 +384,27 @@ class Kinematics:
             sxz += x * z
             syy += y * y
             syz += y * z
-            hxx += x * px
-            hxy += x * py
-            hyx += y * px
-            hyy += y * py
-        inv = self.inv_n
-        xm, ym, zm = sx * inv, sy * inv, sz * inv
-        # central moments (the nominal footprint is already centred, so the h sums are too)
-        sxx -= sx * xm
-        sxy -= sx * ym
-        sxz -= sx * zm
-        syy -= sy * ym
-        syz -= sy * zm
-        # plane z = a + b x + c y through the feet, least squares
+        inv_p = 1.0 / len(self._plane_rows)
+        pxm, pym, pzm = sx * inv_p, sy * inv_p, sz * inv_p
+        sxx -= sx * pxm
+        sxy -= sx * pym
+        sxz -= sx * pzm
+        syy -= sy * pym
+        syz -= sy * pzm
         det = sxx * syy - sxy * sxy
         b = (syy * sxz - sxy * syz) / det
         c = (sxx * syz - sxy * sxz) / det
-        a = zm - b * xm - c * ym
+        a = pzm - b * pxm - c * pym
         height = -a / math.sqrt(1.0 + b * b + c * c) + self.radius
         pitch_ = math.atan2(b, math.sqrt(1.0 + c * c))
         roll = math.atan2(-c, 1.0)
         # heading: the rotation best fitting the nominal footprint onto the feet (Kabsch)
         psi = math.atan2(hyx - hxy, hxx + hyy)
         cs, sn = cos(psi), sin(psi)
-        # body origin relative to the centroid of the feet, in footprint axes
-        surge = -(cs * xm + sn * ym)
-        sway = -(-sn * xm + cs * ym)
+        # body origin relative to the (support-corrected) centroid, in footprint axes
+        surge = -(cs * xm + sn * ym - self._offx)
+        sway = -(-sn * xm + cs * ym - self._offy)
         return height, pitch_, roll, -psi, surge, sway
-
 
 # --------------------------------------------------------------------------- plant
 
@@ -291,10 +419,15 @@ class LeggedPlant(Plant[LeggedParams]):
         n = p.legs
         self.n_joints = 3 * n
         self.client: Any = None
-        # layout of the full signal vector: BODY, angles, rates, EXTRA
+        # layout of the full signal vector: BODY, angles, rates, EXTRA, then the stepping
+        # signals (GROUND, feet, contacts, loads), computed only once asked for
         layout = (list(BODY) + [f"{j}.angle" for j in joint_names(n)]
-                  + [f"{j}.rate" for j in joint_names(n)] + list(EXTRA))
+                  + [f"{j}.rate" for j in joint_names(n)] + list(EXTRA) + list(GROUND)
+                  + list(foot_names(n)) + list(contact_names(n)))
         self._n_signals = len(layout)
+        self._n_base = len(BODY) + 2 * self.n_joints + len(EXTRA)
+        self._sense = p.stance == "sensed"
+        self._want_stepping = False
         self._signal_index = NameIndex(layout, "pybullet:legged", "signal", self._asked_for)
         self._actuator_index = NameIndex([f"{j}.torque" for j in joint_names(n)],
                                          "pybullet:legged", "actuator", self._will_write)
@@ -374,6 +507,11 @@ class LeggedPlant(Plant[LeggedParams]):
         self._pending_impulse: tuple[float, ...] | None = None
         self._values = np.zeros(self._n_signals)
         self._list: list[float] = []
+        self.load = [0.0] * p.legs
+        self.contact = [False] * p.legs
+        self._loaded_at = [0.0] * p.legs  # last time each foot's load reached contact_off
+        self._ground_vel = [0.0, 0.0, 0.0]
+        self._odometry_time: float | None = None
         self._fresh = False
         self._fell = False
         self._fell_time: float | None = None
@@ -412,22 +550,87 @@ class LeggedPlant(Plant[LeggedParams]):
         cid, r = self._cid, self.robot
         js = self._states(r, self.jids, physicsClientId=cid)
         q = [s[0] for s in js]
+        rates = [s[1] for s in js]
         pos, orn = self._base(r, physicsClientId=cid)
         lin = self._vel(r, physicsClientId=cid)[0] if self._want_vel else (0.0, 0.0, 0.0)
         self._rot = rot = self._matrix(orn)
+        if self._sense or self._want_stepping:
+            self._sense_contacts()
         pose = self.kin.pose(q)
         self._ground = ground = self.terrain.height_at(
             pos[0], pos[1], pos[2] - self._half[2] - 0.005)
-        values = [pos[2] - ground, *pose[1:], *q, *[s[1] for s in js],
+        values = [pos[2] - ground, *pose[1:], *q, *rates,
                   math.acos(max(-1.0, min(1.0, rot[8]))), *pos,
                   math.atan2(rot[3], rot[0]), *lin]
         self._list = values
-        self._values[:] = values
+        self._values[:self._n_base] = values
+        if self._want_stepping:
+            self._values[self._n_base:] = self._stepping_signals(q, rates)
+        self._q = q
         self._fresh = True
 
-    def _asked_for(self, names: tuple[str, ...], _: np.ndarray) -> None:
+    def _sense_contacts(self) -> None:
+        """Foot loads from Bullet's contact points; contact with hysteresis; the support
+        set of the body perceptions when stance is sensed."""
+        load = [0.0] * self.params.legs
+        for pt in self._contacts(self.robot, physicsClientId=self._cid):
+            link = pt[3]
+            if link % 3 == 2:
+                load[link // 3] += pt[9]
+        p, now = self.params, self.time
+        for i, f in enumerate(load):
+            if f > p.contact_on:
+                self.contact[i] = True
+            if f >= p.contact_off:
+                self._loaded_at[i] = now
+            elif self.contact[i] and now - self._loaded_at[i] >= p.contact_release - 1e-9:
+                self.contact[i] = False
+        self.load = load
+        if self._sense:
+            support = tuple(i for i in self.kin.legs if self.contact[i])
+            if support != self.kin.support:
+                self.kin.set_support(support)
+
+    def _stepping_signals(self, q: list[float], rates: list[float]) -> list[float]:
+        """GROUND odometry, foot positions, contacts and loads, in layout order."""
+        kin = self.kin
+        feet_xyz: list[float] = []
+        sx = sy = svx = svy = 0.0
+        moving: list[tuple[float, float, float, float]] = []
+        for leg in range(self.params.legs):
+            x, y, z = kin.foot(q, leg)
+            feet_xyz += (x, y, z)
+            if leg in kin.support:
+                jac = kin.foot_jacobian(q, leg)
+                v = jac[:2] @ rates[3 * leg:3 * leg + 3]
+                moving.append((x, y, float(v[0]), float(v[1])))
+                sx, sy, svx, svy = sx + x, sy + y, svx + v[0], svy + v[1]
+        n = len(moving)
+        xm, ym, vxm, vym = sx / n, sy / n, svx / n, svy / n
+        # feet fixed on the ground move in the body frame by -(v + w x r): fit v and w
+        num = den = 0.0
+        for x, y, vx, vy in moving:
+            dx, dy = x - xm, y - ym
+            num += dx * (vy - vym) - dy * (vx - vxm)
+            den += dx * dx + dy * dy
+        w = -num / den if den > 1e-12 else 0.0
+        raw = (-vxm + w * ym, -vym - w * xm, w)
+        last, self._odometry_time = self._odometry_time, self.time
+        tau = self.params.odometry_filter
+        if last is None or tau <= 0:
+            self._ground_vel = list(raw)
+        else:
+            a = min(1.0, (self.time - last) / tau)
+            self._ground_vel = [g + a * (x - g) for g, x in zip(self._ground_vel, raw,
+                                                                 strict=True)]
+        return [*self._ground_vel, *feet_xyz, *(1.0 * c for c in self.contact), *self.load]
+
+    def _asked_for(self, names: tuple[str, ...], index: np.ndarray) -> None:
         if not self._want_vel and {"body.vx", "body.vy", "body.vz"} & set(names):
             self._want_vel = True  # the base velocity is fetched only once asked for
+            self._fresh = False
+        if not self._want_stepping and bool((index >= self._n_base).any()):
+            self._want_stepping = True  # feet, contacts and odometry likewise
             self._fresh = False
 
     def _will_write(self, names: tuple[str, ...], cols: np.ndarray) -> None:
@@ -563,32 +766,57 @@ class LeggedPlant(Plant[LeggedParams]):
     # ------------------------------------------------------------------ kinematics
 
     def jacobian(self, perceptions: Sequence[str], wrt: Sequence[str]) -> np.ndarray:
-        """Central differences of the forward kinematics (``body.height`` uses its
-        kinematic proxy, the distance from the body to the plane of the feet)."""
+        """d(perception)/d(joint angle). Foot positions ``leg<i>.foot.*``: that leg's
+        analytic block (zero for other legs' joints). Body perceptions: central
+        differences of the forward kinematics (``body.height`` uses its kinematic proxy,
+        the distance from the body to the plane of the feet)."""
         if not self._fresh:
             self._refresh()
         names = joint_names(self.params.legs)
-        rows = [BODY.index(s) for s in perceptions]
         cols = [names.index(w) for w in wrt]
         q = self._list[6:6 + self.n_joints]
-        out = np.zeros((len(rows), len(cols)))
-        h = 1e-5
-        for jcol, j in enumerate(cols):
-            plus, minus = list(q), list(q)
-            plus[j] += h
-            minus[j] -= h
-            dp = np.subtract(self.kin.pose(plus), self.kin.pose(minus))
-            out[:, jcol] = dp[rows] / (2 * h)
+        out = np.zeros((len(perceptions), len(cols)))
+        body = [(i, BODY.index(s)) for i, s in enumerate(perceptions) if s in BODY]
+        blocks: dict[int, np.ndarray] = {}
+        for i, s in enumerate(perceptions):
+            if s in BODY:
+                continue
+            leg_part, _, axis = s.rpartition(".")
+            leg = int(leg_part.removeprefix("leg").removesuffix(".foot"))
+            if leg not in blocks:
+                blocks[leg] = self.kin.foot_jacobian(q, leg)
+            row = blocks[leg]["xyz".index(axis)]
+            for jcol, j in enumerate(cols):
+                if j // 3 == leg:
+                    out[i, jcol] = row[j % 3]
+        if body:
+            rows = [r for _, r in body]
+            at = [i for i, _ in body]
+            h = 1e-5
+            for jcol, j in enumerate(cols):
+                plus, minus = list(q), list(q)
+                plus[j] += h
+                minus[j] -= h
+                dp = np.subtract(self.kin.pose(plus), self.kin.pose(minus))
+                out[at, jcol] = dp[rows] / (2 * h)
         return out
 
     def kinematics_at(self, perceptions: Sequence[str], offset: np.ndarray) -> np.ndarray:
-        """The body pose of :class:`Kinematics` (``body.height`` as its kinematic proxy) at
-        the measured joint angles plus ``offset``."""
+        """The body pose of :class:`Kinematics` (``body.height`` as its kinematic proxy) and
+        the feet ``leg<i>.foot.*`` at the measured joint angles plus ``offset``."""
         if not self._fresh:
             self._refresh()
-        q = np.add(self._list[6:6 + self.n_joints], offset)
-        pose = self.kin.pose(q.tolist())
-        return np.array([pose[BODY.index(s)] for s in perceptions])
+        q = np.add(self._list[6:6 + self.n_joints], offset).tolist()
+        pose = self.kin.pose(q) if any(s in BODY for s in perceptions) else ()
+        out = []
+        for s in perceptions:
+            if s in BODY:
+                out.append(pose[BODY.index(s)])
+            else:
+                leg_part, _, axis = s.rpartition(".")
+                leg = int(leg_part.removeprefix("leg").removesuffix(".foot"))
+                out.append(self.kin.foot(q, leg)["xyz".index(axis)])
+        return np.array(out)
 
     def render(self) -> np.ndarray:
         import pybullet

@@ -122,7 +122,8 @@ class Controller(Gains):
     each: str | None = Field(
         None,
         description="glob over the plant's signals; expands into one controller per match. "
-        "Templates {signal}, {stem} (signal minus last part), {id} (stem with _ for .) "
+        "Templates {signal}, {stem} (signal minus last part), {id} (stem with _ for .), "
+        "{sid} (signal with _ for .) "
         "may be used in name, perceive and actuator",
     )
     actuator: str | None = Field(None, description="bottom level: the plant input it drives")
@@ -178,6 +179,11 @@ class Linkage(Strict):
         "none", description="jacobian: scale rows to unit max-abs, or the whole matrix"
     )
     frozen: bool = Field(False, description="jacobian: evaluate once at the start only")
+    jacobian_rows: str | None = Field(
+        None, description="pattern or matrix linkage: upper controllers whose perception "
+        "matches this glob (e.g. 'leg*.foot.*') take their rows from the plant's jacobian "
+        "instead, re-evaluated every update_every ticks",
+    )
     noise: Noise | None = None
 
     @model_validator(mode="before")
@@ -218,13 +224,65 @@ class Linkage(Strict):
         return self
 
 
+class Gait(Strict):
+    """A stepping sequencer level (see :mod:`hpct.control.gait`): its controllers are
+    generated (stride_vx, stride_vy, stride_yaw_rate, and per leg leg<i>_step_x|y|z and
+    leg<i>_stance), and its stance outputs switch each leg between the body rows and the
+    foot rows of the linkage two levels down."""
+
+    pattern: Literal["wave", "ripple", "tripod", "trot"] | None = Field(
+        None, description="a named gait; or give `offsets`"
+    )
+    offsets: list[float] | None = Field(
+        None, description="phase offset of each leg, fractions of a cycle in [0, 1)"
+    )
+    period: float = Field(gt=0, description="step cycle, s")
+    duty: float = Field(gt=0, lt=1, description="fraction of the cycle a leg supports")
+    step_height: float = Field(0.05, ge=0, description="height of the swing arc, m")
+    min_support: int | None = Field(
+        None, ge=0, description="other legs that must bear load before one lifts "
+        "(default: 3, or all but the largest group that steps together when fewer)",
+    )
+    start: float = Field(0.0, ge=0, description="time stepping begins, s")
+    touchdown_after: float = Field(
+        0.6, ge=0, le=1, description="fraction of the swing after which a sensed contact "
+        "ends it early",
+    )
+    descend_speed: float = Field(
+        0.3, gt=0, description="a late foot keeps descending at this speed, m/s"
+    )
+    reach: float = Field(
+        0.1, gt=0, description="a foot is sent at most this far from its home position, m"
+    )
+
+    @model_validator(mode="after")
+    def _one_source(self) -> Gait:
+        if (self.pattern is None) == (self.offsets is None):
+            raise ValueError("a gait needs exactly one of `pattern` or `offsets`")
+        for o in self.offsets or []:
+            if not 0.0 <= o < 1.0:
+                raise ValueError(f"phase offsets are fractions of a cycle in [0, 1), got {o}")
+        return self
+
+
 class Level(Strict):
     name: Name = Field(description="unique level name")
     defaults: Gains = Field(default_factory=Gains, description="gains its controllers inherit")
-    controllers: list[Controller] = Field(min_length=1)
+    controllers: list[Controller] = Field(
+        default_factory=list, description="at least one, unless the level is a `gait`"
+    )
+    gait: Gait | None = Field(None, description="make this level a stepping sequencer")
     linkage: Linkage | None = Field(
         None, description="from the level above (required on every level but the top)"
     )
+
+    @model_validator(mode="after")
+    def _has_controllers(self) -> Level:
+        if self.gait is None and not self.controllers:
+            raise ValueError("a level needs at least one controller")
+        if self.gait is not None and self.controllers:
+            raise ValueError("a gait level generates its controllers: remove `controllers`")
+        return self
 
 
 # --------------------------------------------------------------------------- signals

@@ -16,6 +16,9 @@ from hpct.backends.base import Interface, PlantParams, PlantSpec
 from hpct.backends.registry import UnknownPlant, backends, did_you_mean, get_spec
 from hpct.config.errors import Issue, Loc, SemanticError
 from hpct.config.models import Controller, Experiment, Gains, Level, Linkage, Reference
+from hpct.control.gait import GaitSettings, channel_names, channel_perceptions
+from hpct.control.gait import default_min_support as gait_min_support
+from hpct.control.gait import offsets as gait_offsets
 from hpct.control.patterns import ControllerInfo, PatternError, generate
 
 CONTROLLER_KEYS = ("rms_error", "max_abs_error", "final_error", "settling_time",
@@ -59,6 +62,8 @@ class LevelSpec:
     linkage: Linkage | None
     matrix: np.ndarray | None  # static linkage before noise; None for jacobian / top
     loc: Loc
+    gait: GaitSettings | None = None
+    jacobian_rows: list[int] = field(default_factory=list)  # rows evaluated from the plant
 
     @property
     def names(self) -> list[str]:
@@ -146,7 +151,8 @@ def _expand(ctrl: Controller, interface: Interface) -> list[tuple[Controller, di
     for signal in interface.readable:
         if fnmatch.fnmatchcase(signal, ctrl.each):
             stem = signal.rsplit(".", 1)[0] if "." in signal else signal
-            out.append((ctrl, {"signal": signal, "stem": stem, "id": stem.replace(".", "_")}))
+            out.append((ctrl, {"signal": signal, "stem": stem, "id": stem.replace(".", "_"),
+                               "sid": signal.replace(".", "_")}))
     return out
 
 
@@ -173,6 +179,11 @@ def _resolve_levels(model: Experiment, interface: Interface,
             issues.append(Issue((*lloc, "name"), f"duplicate level name {level.name!r}"))
         seen_levels.add(level.name)
         ctrls: list[ControllerSpec] = []
+        gait = None
+        if level.gait is not None:
+            gait, ctrls = _gait_level(level, lloc, interface, readable, issues)
+            for c in ctrls:
+                seen[c.name] = c.loc
         for ci, ctrl in enumerate(level.controllers):
             cloc: Loc = (*lloc, "controllers", ci)
             expanded = _expand(ctrl, interface)
@@ -186,8 +197,41 @@ def _resolve_levels(model: Experiment, interface: Interface,
                                         f"{spec.name!r}"))
                 seen[spec.name] = cloc
                 ctrls.append(spec)
-        levels.append(LevelSpec(level.name, ctrls, level.linkage, None, lloc))
+        levels.append(LevelSpec(level.name, ctrls, level.linkage, None, lloc, gait))
     return levels
+
+
+def _gait_level(level: Level, loc: Loc, interface: Interface, readable: set[str],
+                issues: list[Issue]) -> tuple[GaitSettings | None, list[ControllerSpec]]:
+    """The generated channels of a gait level and its settings."""
+    g = level.gait
+    assert g is not None
+    gloc: Loc = (*loc, "gait")
+    legs = sum(1 for s in interface.signals if s.endswith(".contact") and s.startswith("leg"))
+    if legs == 0:
+        issues.append(Issue(gloc, "a gait level needs a legged plant with foot contact "
+                            "signals leg<i>.contact"))
+        return None, []
+    offsets = list(g.offsets) if g.offsets is not None else gait_offsets(g.pattern or "", legs)
+    if len(offsets) != legs:
+        issues.append(Issue((*gloc, "offsets"), f"{len(offsets)} phase offsets for a plant "
+                            f"with {legs} legs"))
+        return None, []
+    min_support = g.min_support if g.min_support is not None else gait_min_support(offsets)
+    if min_support > legs - 1:
+        issues.append(Issue((*gloc, "min_support"), f"min_support {min_support} leaves no leg "
+                            f"free to step ({legs} legs)"))
+    settings = GaitSettings(tuple(offsets), g.period, g.duty, g.step_height, min_support,
+                            g.start, g.touchdown_after, g.descend_speed, g.reach)
+    ctrls = []
+    for name, signal in zip(channel_names(legs), channel_perceptions(legs), strict=True):
+        if signal not in readable:
+            issues.append(Issue(gloc, f"a gait level needs the plant signal {signal!r}"))
+        ctrls.append(ControllerSpec(
+            name=name, perception={signal: 1.0}, kp=0.0, ki=0.0, kd=0.0, d_filter=0.0,
+            low=-np.inf, high=np.inf, i_limit=np.inf, bias=0.0, settle_band=None,
+            actuator=None, drives=[], loc=gloc))
+    return settings, ctrls
 
 
 def _controller(ctrl: Controller, values: dict[str, str], level: Level, loc: Loc,
@@ -285,6 +329,9 @@ def _check_linkages(model: Experiment, levels: list[LevelSpec], interface: Inter
                                 f"level {upper.name!r}"))
             continue
         shape = (len(upper.controllers), len(lower.controllers))
+        if link.jacobian_rows is not None and link.kind != "pattern":
+            issues.append(Issue((*loc, "jacobian_rows"), "jacobian_rows goes with a "
+                                "pattern linkage"))
         if link.kind == "identity":
             if shape[0] != shape[1]:
                 issues.append(Issue(loc, f"identity linkage needs equal counts; {upper.name!r} "
@@ -294,9 +341,13 @@ def _check_linkages(model: Experiment, levels: list[LevelSpec], interface: Inter
         elif link.kind == "matrix":
             lower.matrix = _matrix(link, upper, lower, loc, issues)
         elif link.kind == "pattern":
+            rows = _jacobian_rows(link, upper, lower, interface, loc, issues)
+            static = [i for i in range(shape[0]) if i not in rows]
             try:
-                lower.matrix = generate(link.pattern or "", _info(upper), _info(lower),
-                                        link.options)
+                part = generate(link.pattern or "", [_info(upper)[i] for i in static],
+                                _info(lower), link.options)
+                lower.matrix = np.zeros(shape)
+                lower.matrix[static] = part
             except (PatternError, ImportError) as exc:
                 issues.append(Issue((*loc, "pattern"), str(exc)))
         else:
@@ -304,6 +355,22 @@ def _check_linkages(model: Experiment, levels: list[LevelSpec], interface: Inter
         if link.noise and link.noise.replace and link.noise.replace > shape[0] * shape[1]:
             issues.append(Issue((*loc, "noise", "replace"), f"cannot replace {link.noise.replace}"
                                 f" entries of a {shape[0]}x{shape[1]} matrix"))
+
+
+def _jacobian_rows(link: Linkage, upper: LevelSpec, lower: LevelSpec, interface: Interface,
+                   loc: Loc, issues: list[Issue]) -> list[int]:
+    """Rows of ``jacobian_rows`` (upper controllers whose perception matches the glob)."""
+    if link.jacobian_rows is None:
+        return []
+    rows = [i for i, c in enumerate(upper.controllers)
+            if all(fnmatch.fnmatchcase(sig, link.jacobian_rows) for sig in c.perception)]
+    if not rows:
+        issues.append(Issue((*loc, "jacobian_rows"), f"{link.jacobian_rows!r} matches no "
+                            f"controller of level {upper.name!r}"))
+    sub = LevelSpec(upper.name, [upper.controllers[i] for i in rows], None, None, upper.loc)
+    _check_jacobian(sub, lower, interface, loc, issues)
+    lower.jacobian_rows = rows
+    return rows
 
 
 def _matrix(link: Linkage, upper: LevelSpec, lower: LevelSpec, loc: Loc,
@@ -360,6 +427,8 @@ def _check_jacobian(upper: LevelSpec, lower: LevelSpec, interface: Interface, lo
 def _check_drives(model: Experiment, levels: list[LevelSpec], issues: list[Issue]) -> None:
     for li, level in enumerate(levels):
         raw_level = model.levels[li]
+        if level.gait is not None:
+            continue  # generated channels drive nothing themselves
         for c in level.controllers:
             raw = raw_level.controllers[c.loc[-1]]  # type: ignore[index]
             for di, d in enumerate(raw.drives):

@@ -46,6 +46,21 @@ class EntryDrive:
 
 
 @dataclass
+class RoleSwitch:
+    """A gait's rewrite of the linkage two levels below it: each column belongs to a leg
+    whose stance output (two levels up) scales it, by ``s`` on support rows (the body
+    controllers) and by ``1 - s`` on the other rows (the leg's foot controllers)."""
+
+    stance: np.ndarray  # (n_lower,) index of each column's stance output two levels up
+    # (-1: a column of no leg, always support)
+    support_rows: np.ndarray  # (n_upper, 1) bool
+
+    def apply(self, matrix: np.ndarray, two_up: np.ndarray) -> np.ndarray:
+        s = np.append(two_up, 1.0)[self.stance][None, :]
+        return matrix * np.where(self.support_rows, s, 1.0 - s)
+
+
+@dataclass
 class Level:
     name: str
     bank: ControllerBank
@@ -54,6 +69,7 @@ class Level:
     span: slice  # this level's controllers in the concatenated vectors
     drives: dict[str, ParamDrive] = field(default_factory=dict)
     entry_drives: list[EntryDrive] = field(default_factory=list)
+    role_switch: RoleSwitch | None = None
 
     @property
     def size(self) -> int:
@@ -80,6 +96,8 @@ class Hierarchy:
         level = self.levels[index]
         assert level.linkage is not None
         matrix = level.linkage.matrix
+        if level.role_switch is not None:
+            matrix = level.role_switch.apply(matrix, self.outputs[self.levels[index - 2].span])
         if level.entry_drives:
             matrix = matrix.copy()
             two_up = self.outputs[self.levels[index - 2].span]
@@ -103,7 +121,8 @@ class Hierarchy:
                 r[:] = own_references[span]
             else:
                 level.linkage.update(tick)  # a no-op for static linkages
-                matrix = self.linkage_matrix(index) if level.entry_drives \
+                matrix = self.linkage_matrix(index) \
+                    if level.entry_drives or level.role_switch is not None \
                     else level.linkage.matrix
                 np.add(own_references[span], above @ matrix, out=r)
             if level.drives and above is not None:

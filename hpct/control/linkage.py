@@ -104,4 +104,22 @@ class JacobianLinkage:
         self.evaluations += 1
 
 
-Linkage = StaticLinkage | JacobianLinkage
+class PartialJacobianLinkage:
+    """A static matrix whose rows ``rows`` come from a jacobian linkage (a walking robot's
+    foot rows beside its patterned body rows)."""
+
+    def __init__(self, static: np.ndarray, rows: Sequence[int],
+                 jacobian: JacobianLinkage) -> None:
+        self.matrix = np.asarray(static, dtype=float).copy()
+        self.rows = np.asarray(rows, dtype=int)
+        self.jacobian = jacobian
+        self._seen = -1
+
+    def update(self, tick: int) -> None:
+        self.jacobian.update(tick)
+        if self.jacobian.evaluations != self._seen:
+            self._seen = self.jacobian.evaluations
+            self.matrix[self.rows] = self.jacobian.matrix
+
+
+Linkage = StaticLinkage | JacobianLinkage | PartialJacobianLinkage

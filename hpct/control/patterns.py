@@ -35,7 +35,28 @@ _PATTERNS: dict[str, tuple[str, str]] = {
         "hpct.control.legged_pattern:legged",
         "six body controllers over yaw/pitch/knee rate controllers of N legs (1/0/-1)",
     ),
+    "matching": (
+        "hpct.control.patterns:matching",
+        "1 where an upper and a lower controller perceive the same signal, else 0",
+    ),
 }
+
+
+def matching(upper: list[ControllerInfo], lower: list[ControllerInfo],
+             options: dict[str, Any]) -> np.ndarray:
+    """Each upper controller sends its output to the lower controllers that perceive
+    exactly its own signal (a gait's step targets to the foot controllers)."""
+    if options:
+        raise PatternError(f"matching pattern: takes no options, got {sorted(options)}")
+    out = np.zeros((len(upper), len(lower)))
+    for i, u in enumerate(upper):
+        for j, lo in enumerate(lower):
+            if len(u.perception) == 1 and dict(u.perception) == dict(lo.perception):
+                out[i, j] = 1.0
+    if not out.any():
+        raise PatternError("matching pattern: no upper and lower controllers perceive the "
+                           "same signal")
+    return out
 
 
 def names() -> dict[str, str]:

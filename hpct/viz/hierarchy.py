@@ -49,6 +49,12 @@ def show(resolved: Resolved, console: Console) -> None:
     for index, level in enumerate(resolved.levels):
         if index > 0:
             _linkage(resolved, index, console)
+        if level.gait is not None:
+            g = level.gait
+            console.print(f"level {level.name}: gait, period {g.period:g} s, duty {g.duty:g}, "
+                          f"step height {g.step_height:g} m, reach {g.reach:g} m, lifts "
+                          f"with >= {g.min_support} others down, from {g.start:g} s; phase "
+                          f"offsets {', '.join(f'{o:g}' for o in g.offsets)}", markup=False)
         table = Table("controller", "perceives", "gains", "reference", "output to",
                       title=f"level {level.name}" + (" (top)" if index == 0 else ""),
                       title_justify="left")
@@ -80,12 +86,24 @@ def _linkage(resolved: Resolved, index: int, console: Console) -> None:
         return
     title = f"linkage {upper.name} -> {lower.name} ({link.kind}{noise})"
     matrix: Any = lower.matrix
+    names = upper.names
+    if lower.jacobian_rows:  # show the patterned rows; say where the others come from
+        rows = lower.jacobian_rows
+        console.print(f"{title}: rows of {', '.join(names[i] for i in rows[:3])}"
+                      f"{' ...' if len(rows) > 3 else ''} ({len(rows)} in all) from the "
+                      f"plant's jacobian every {link.update_every} tick(s)", markup=False)
+        keep = [i for i in range(len(names)) if i not in rows]
+        matrix, names = matrix[keep], [names[i] for i in keep]
+    if index >= 2 and resolved.levels[index - 2].gait is not None:
+        console.print(f"{title}: switched per leg by the stance outputs of gait level "
+                      f"{resolved.levels[index - 2].name!r} (support rows x stance, foot rows "
+                      "x (1 - stance))", markup=False)
     if matrix.shape[1] > MAX_ROWS:
         console.print(f"{title}: {matrix.shape[0]} x {matrix.shape[1]}, "
                       f"{int((matrix != 0).sum())} non-zero entries", markup=False)
         return
     # one row per lower controller: its reference is this weighted sum of upper outputs
-    table = Table(f"reference of {lower.name}", *upper.names,
+    table = Table(f"reference of {lower.name}", *names,
                   title=f"{title}: r = L.T o", title_justify="left")
     for name, column in zip(lower.names, matrix.T, strict=True):
         table.add_row(name, *(f"{w:g}" if w else "." for w in column))

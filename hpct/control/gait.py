@@ -1,0 +1,215 @@
+"""The gait level: a stepping sequencer that switches legs between support and stepping.
+
+It sits above the body and foot controllers and is the phase source of the hierarchy. Its
+channels, one output each:
+
+* ``stride_vx``, ``stride_vy``, ``stride_yaw_rate``: the stride the commands above ask
+  for (m/s, m/s, rad/s of ground speed); each channel's reference is passed through;
+* per leg ``leg<i>_step_x|y|z``: the foot position (body frame) the leg's foot
+  controllers are sent to while it steps;
+* per leg ``leg<i>_stance``: 1 while the leg supports the body, 0 while it steps. These
+  outputs rewrite the linkage two levels down (body rows times stance, foot rows times
+  1 - stance): that is how the gait acts, by means of the levels below, never past them.
+
+A central phase advances at 1/period; leg i is due to step while its phase
+``(phase - offset_i) mod 1`` is below ``1 - duty``. A due leg lifts only when at least
+``min_support`` of the other legs support the body and bear load (in stance since a
+sensed touchdown, and sensed in contact now); until then the central phase waits.
+
+A lifted foot is swung from where it left the ground to its home position (where it stood
+when walking began) plus half a stride, ``stride * period / 2`` in the direction of the
+commanded ground velocity of that foot (translation plus yaw rate about the body centre),
+at most ``reach`` from home, on an arc ``step_height`` high. The swing ends at sensed
+touchdown: a foot that touches down after ``touchdown_after`` of its swing is put down
+early; a foot that has not touched down when its swing time is over keeps descending at
+``descend_speed`` while the central phase waits for it.
+
+Perceptions, in channel order: the three ground velocities, then per leg foot x, y, z and
+contact. Plain numpy; no backend is imported.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+STRIDE = ("stride_vx", "stride_vy", "stride_yaw_rate")
+STRIDE_SIGNALS = ("body.ground_vx", "body.ground_vy", "body.ground_yaw_rate")
+STEP_AXES = ("x", "y", "z")
+
+
+def channel_names(legs: int) -> list[str]:
+    """Names of the gait level's controllers, in output order."""
+    out = list(STRIDE)
+    for i in range(legs):
+        out += [f"leg{i}_step_{a}" for a in STEP_AXES] + [f"leg{i}_stance"]
+    return out
+
+
+def channel_perceptions(legs: int) -> list[str]:
+    """The signal each channel perceives, in the same order."""
+    out = list(STRIDE_SIGNALS)
+    for i in range(legs):
+        out += [f"leg{i}.foot.{a}" for a in STEP_AXES] + [f"leg{i}.contact"]
+    return out
+
+
+def offsets(pattern: str, legs: int) -> list[float]:
+    """Phase offsets of a named gait for ``legs`` legs (leg 2k left, 2k+1 right of pair
+    k, pair 0 at the front). ``wave``: one leg at a time, back to front, left side then
+    right; ``ripple``: a back-to-front wave on each side, the sides half a cycle apart;
+    ``tripod`` (``trot`` on four legs): alternate legs in two groups half a cycle apart."""
+    pairs = legs // 2
+    out = [0.0] * legs
+    for k in range(pairs):
+        back = pairs - 1 - k  # 0 for the rear pair
+        if pattern == "wave":
+            out[2 * k], out[2 * k + 1] = back / legs, 0.5 + back / legs
+        elif pattern == "ripple":
+            out[2 * k], out[2 * k + 1] = back / pairs, (back / pairs + 0.5) % 1.0
+        elif pattern in ("tripod", "trot"):
+            out[2 * k], out[2 * k + 1] = (0.0, 0.5) if k % 2 == 0 else (0.5, 0.0)
+        else:
+            raise ValueError(f"unknown gait {pattern!r}")
+    return out
+
+
+def default_min_support(phase_offsets: Sequence[float]) -> int:
+    """Other legs that must bear load for one to lift: three (a support triangle), or all
+    but the largest group stepping together when that is fewer (a trot's diagonal)."""
+    groups: dict[float, int] = {}
+    for o in phase_offsets:
+        key = round(o % 1.0, 9)
+        groups[key] = groups.get(key, 0) + 1
+    return min(3, len(phase_offsets) - max(groups.values()))
+
+
+@dataclass(frozen=True)
+class GaitSettings:
+    offsets: tuple[float, ...]
+    period: float
+    duty: float
+    step_height: float
+    min_support: int
+    start: float = 0.0
+    touchdown_after: float = 0.6
+    descend_speed: float = 0.3
+    reach: float = 0.1
+
+
+STANCE, SWING, DESCEND = 0, 1, 2
+
+
+class GaitSequencer:
+    """Stateful stepping sequencer with the controller bank's ``update(r, y)`` interface."""
+
+    def __init__(self, settings: GaitSettings, dt: float) -> None:
+        self.settings = settings
+        self.dt = dt
+        self.legs = len(settings.offsets)
+        self._offsets = np.asarray(settings.offsets, dtype=float)
+        self.reset()
+
+    @property
+    def size(self) -> int:
+        return 3 + 4 * self.legs
+
+    def reset(self) -> None:
+        n = self.legs
+        self.time = 0.0
+        self.phase = 0.0
+        self.state = np.full(n, STANCE)
+        self.home: np.ndarray | None = None
+        self.lift = np.zeros((n, 3))
+        self.land = np.zeros((n, 3))
+        self.progress = np.zeros(n)
+        self.lifted = np.zeros(n, dtype=bool)  # the foot has left the ground this swing
+        self.done = np.zeros(n, dtype=bool)  # stepped in this cycle's window
+        self.depth = np.zeros(n)
+        self.waiting = False
+        self.touchdowns = 0
+
+    def update(self, r: np.ndarray, y: np.ndarray) -> np.ndarray:
+        s, n = self.settings, self.legs
+        stride = r[:3]
+        legs = y[3:].reshape(n, 4)
+        feet, contact = legs[:, :3], legs[:, 3] > 0.5
+        out = np.empty(self.size)
+        out[:3] = stride
+        per_leg = out[3:].reshape(n, 4)
+        per_leg[:, :3] = feet
+        walking = self.time >= s.start - 1e-12
+        self.time += self.dt
+        if not walking:
+            per_leg[:, 3] = 1.0
+            return out
+        if self.home is None:
+            self.home = feet.copy()
+        if not (self.state == DESCEND).any() and not self.waiting:
+            self.phase += self.dt / s.period
+        swing_part = 1.0 - s.duty
+        local = (self.phase - self._offsets) % 1.0
+        due = local < swing_part
+        self.done &= due  # a new window opens once the old one has passed
+        self.waiting = False
+        for i in range(n):
+            if self.state[i] == STANCE and due[i] and not self.done[i]:
+                others = (self.state == STANCE) & contact
+                others[i] = False
+                if int(np.count_nonzero(others)) >= s.min_support:
+                    self._lift(i, feet[i], stride)
+                else:
+                    self.waiting = True  # the cycle holds until the leg can lift
+            if self.state[i] == SWING:
+                self.progress[i] = min(1.0, local[i] / swing_part) if due[i] else 1.0
+                self.lifted[i] |= not contact[i]
+                early = contact[i] and self.lifted[i] and self.progress[i] > s.touchdown_after
+                if early:
+                    self._touch(i)
+                elif self.progress[i] >= 1.0:
+                    self.state[i] = DESCEND
+                    self.depth[i] = 0.0
+            if self.state[i] == DESCEND:
+                if contact[i]:
+                    self._touch(i)
+                else:
+                    self.depth[i] += s.descend_speed * self.dt
+        for i in range(n):
+            if self.state[i] == SWING:
+                per_leg[i, :3] = self._arc(i)
+            elif self.state[i] == DESCEND:
+                per_leg[i, :3] = self.land[i] - (0.0, 0.0, self.depth[i])
+        per_leg[:, 3] = self.state == STANCE
+        return out
+
+    def _lift(self, i: int, foot: np.ndarray, stride: np.ndarray) -> None:
+        assert self.home is not None
+        hx, hy, hz = self.home[i]
+        half = 0.5 * self.settings.period
+        vx = stride[0] - stride[2] * hy  # ground velocity of this foot's home point
+        vy = stride[1] + stride[2] * hx
+        dx, dy = vx * half, vy * half
+        step = math.hypot(dx, dy)
+        if step > self.settings.reach:  # a foot is sent no further than it can reach
+            dx, dy = dx * self.settings.reach / step, dy * self.settings.reach / step
+        self.state[i] = SWING
+        self.lift[i] = foot
+        self.land[i] = (hx + dx, hy + dy, hz)
+        self.progress[i] = 0.0
+        self.lifted[i] = False
+        self.done[i] = True
+
+    def _touch(self, i: int) -> None:
+        self.state[i] = STANCE
+        self.touchdowns += 1
+
+    def _arc(self, i: int) -> np.ndarray:
+        s = self.progress[i]
+        ease = s * s * (3.0 - 2.0 * s)
+        a, b = self.lift[i], self.land[i]
+        return np.array([a[0] + (b[0] - a[0]) * ease, a[1] + (b[1] - a[1]) * ease,
+                         a[2] + (b[2] - a[2]) * s
+                         + self.settings.step_height * math.sin(math.pi * s)])

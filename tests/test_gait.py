@@ -1,0 +1,166 @@
+"""The gait level and the linkage rewrite it drives (issue 11): control core only, no
+physics. The walking scenarios themselves are in test_walking.py."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hpct.control.gait import (
+    DESCEND,
+    STANCE,
+    SWING,
+    GaitSequencer,
+    GaitSettings,
+    channel_names,
+    default_min_support,
+    offsets,
+)
+from hpct.control.hierarchy import RoleSwitch
+from hpct.control.linkage import JacobianLinkage, PartialJacobianLinkage
+
+DT = 0.01
+
+
+def _settings(legs: int = 4, pattern: str = "wave", **kw: float) -> GaitSettings:
+    o = offsets(pattern, legs)
+    args = dict(offsets=tuple(o), period=1.0, duty=0.75, step_height=0.05,
+                min_support=default_min_support(o), start=0.0)
+    args.update(kw)
+    return GaitSettings(**args)  # type: ignore[arg-type]
+
+
+def _perceptions(feet: np.ndarray, contact: np.ndarray) -> np.ndarray:
+    legs = np.concatenate([feet, contact[:, None]], axis=1).ravel()
+    return np.concatenate([np.zeros(3), legs])
+
+
+def _home(legs: int) -> np.ndarray:
+    feet = np.zeros((legs, 3))
+    feet[:, 0] = np.repeat(np.linspace(0.25, -0.25, legs // 2), 2)
+    feet[:, 1] = np.tile([0.3, -0.3], legs // 2)
+    feet[:, 2] = -0.28
+    return feet
+
+
+def test_named_gaits_for_any_even_number_of_legs() -> None:
+    assert offsets("wave", 4) == [0.25, 0.75, 0.0, 0.5]  # rear left first, then front left
+    assert offsets("tripod", 6) == [0.0, 0.5, 0.5, 0.0, 0.0, 0.5]
+    assert offsets("trot", 4) == [0.0, 0.5, 0.5, 0.0]  # diagonal pairs
+    for legs in range(4, 13, 2):
+        for name in ("wave", "ripple", "tripod"):
+            o = offsets(name, legs)
+            assert len(o) == legs and all(0.0 <= x < 1.0 for x in o)
+        assert len(set(offsets("wave", legs))) == legs  # one leg at a time
+    assert default_min_support(offsets("wave", 6)) == 3  # a support triangle
+    assert default_min_support(offsets("tripod", 6)) == 3
+    assert default_min_support(offsets("trot", 4)) == 2
+    with pytest.raises(ValueError, match="unknown gait"):
+        offsets("gallop", 4)
+
+
+def test_channels_name_every_output() -> None:
+    names = channel_names(4)
+    assert names[:3] == ["stride_vx", "stride_vy", "stride_yaw_rate"]
+    assert names[3:7] == ["leg0_step_x", "leg0_step_y", "leg0_step_z", "leg0_stance"]
+    assert len(names) == GaitSequencer(_settings(), DT).size
+
+
+def test_a_due_leg_lifts_swings_forward_and_lands_on_contact() -> None:
+    gait = GaitSequencer(_settings(), DT)
+    home = _home(4)
+    contact = np.ones(4)
+    stride = np.array([0.1, 0.0, 0.0])
+    out = gait.update(stride, _perceptions(home, contact))
+    # leg 2 (rear left, offset 0) is due first and the other three bear load: it lifts
+    assert gait.state[2] == SWING and (gait.state[[0, 1, 3]] == STANCE).all()
+    assert out[3 + 4 * 2 + 3] == 0.0 and out[3 + 4 * 0 + 3] == 1.0
+    # it is sent half a stride ahead of home: 0.1 m/s * 1 s / 2
+    np.testing.assert_allclose(gait.land[2], home[2] + [0.05, 0.0, 0.0])
+    feet = home.copy()
+    heights = []
+    contact[2] = 0.0
+    for _ in range(12):  # mid-swing: the target rises on the arc
+        out = gait.update(stride, _perceptions(feet, contact))
+        heights.append(out[3 + 4 * 2 + 2])
+    assert max(heights) > home[2, 2] + 0.04
+    contact[2] = 1.0  # sensed touchdown after most of the swing ends it early
+    for _ in range(10):
+        gait.update(stride, _perceptions(feet, contact))
+    assert gait.state[2] == STANCE and gait.touchdowns == 1
+
+
+def test_no_leg_lifts_without_enough_support_and_the_cycle_waits() -> None:
+    gait = GaitSequencer(_settings(), DT)
+    contact = np.array([1.0, 0.0, 1.0, 1.0])  # leg 1 bears no load
+    for _ in range(50):
+        gait.update(np.zeros(3), _perceptions(_home(4), contact))
+    assert (gait.state == STANCE).all()  # leg 2 is due but only two others bear load
+    assert gait.phase == pytest.approx(DT)  # and the cycle holds for it
+    contact[1] = 1.0
+    gait.update(np.zeros(3), _perceptions(_home(4), contact))
+    assert gait.state[2] == SWING
+
+
+def test_a_late_foot_keeps_descending_and_the_phase_waits() -> None:
+    gait = GaitSequencer(_settings(), DT)
+    home, contact = _home(4), np.ones(4)
+    gait.update(np.zeros(3), _perceptions(home, contact))
+    contact[2] = 0.0
+    for _ in range(30):  # past the swing time (0.25 s), no touchdown
+        out = gait.update(np.zeros(3), _perceptions(home, contact))
+    assert gait.state[2] == DESCEND
+    phase = gait.phase
+    z1 = out[3 + 4 * 2 + 2]
+    out = gait.update(np.zeros(3), _perceptions(home, contact))
+    assert gait.phase == phase  # waiting for the late foot
+    assert out[3 + 4 * 2 + 2] < z1 < home[2, 2]  # still going down, below home
+    contact[2] = 1.0
+    gait.update(np.zeros(3), _perceptions(home, contact))
+    assert gait.state[2] == STANCE
+    for _ in range(2):  # the next leg (0) lifts, then the cycle goes on
+        gait.update(np.zeros(3), _perceptions(home, contact))
+    assert gait.state[0] == SWING and gait.phase > phase
+
+
+def test_feet_are_sent_no_further_than_reach_and_turn_about_the_centre() -> None:
+    gait = GaitSequencer(_settings(reach=0.08), DT)
+    home = _home(4)
+    gait.update(np.array([1.0, 0.0, 0.0]), _perceptions(home, np.ones(4)))
+    np.testing.assert_allclose(gait.land[2, :2] - home[2, :2], [0.08, 0.0])
+    gait = GaitSequencer(_settings(), DT)
+    gait.update(np.array([0.0, 0.0, 0.2]), _perceptions(home, np.ones(4)))
+    # yaw rate w about the centre: the rear-left foot (x -0.25, y 0.3) is sent along
+    # (-w y, w x) * period / 2
+    np.testing.assert_allclose(gait.land[2, :2] - home[2, :2], [-0.03, -0.025])
+
+
+def test_nothing_steps_before_start() -> None:
+    gait = GaitSequencer(_settings(start=0.5), DT)
+    for _ in range(40):
+        out = gait.update(np.array([0.1, 0, 0]), _perceptions(_home(4), np.ones(4)))
+    assert (gait.state == STANCE).all() and (out[6::4] == 1.0).all()
+
+
+def test_role_switch_scales_body_rows_by_stance_and_foot_rows_by_swing() -> None:
+    matrix = np.ones((3, 4))  # rows: a body controller, then two foot controllers
+    switch = RoleSwitch(np.array([0, 0, 1, -1]), np.array([[True], [False], [False]]))
+    out = switch.apply(matrix, np.array([1.0, 0.0]))  # leg 0 supports, leg 1 steps
+    np.testing.assert_array_equal(out, [[1, 1, 0, 1], [0, 0, 1, 0], [0, 0, 1, 0]])
+
+
+def test_partial_jacobian_linkage_refreshes_only_its_rows() -> None:
+    calls = []
+
+    def jac(_: object, wrt: object) -> np.ndarray:
+        calls.append(1)
+        return np.full((1, 2), float(len(calls)))
+
+    inner = JacobianLinkage(jac, ["leg0.foot.z"], np.ones((1, 1)), ["a", "b"], every=2)
+    link = PartialJacobianLinkage(np.array([[5.0, 6.0], [0.0, 0.0]]), [1], inner)
+    link.update(0)
+    np.testing.assert_array_equal(link.matrix, [[5, 6], [1, 1]])
+    link.update(1)  # not due
+    np.testing.assert_array_equal(link.matrix, [[5, 6], [1, 1]])
+    link.update(2)
+    np.testing.assert_array_equal(link.matrix, [[5, 6], [2, 2]])

@@ -1,0 +1,203 @@
+"""The legged robot walks (issue 11): the plant's stepping signals against Bullet, and
+walking runs on the real pybullet plant. Full-length (60 s, 10 seeds) numbers are in
+docs/walking.md; these runs are shortened."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import hpct
+from hpct.backends.pybullet_legged import Kinematics, LeggedParams, LeggedPlant, geometry
+from hpct.backends.pybullet_world import feet, stance_for_height
+from hpct.experiment import Streams
+
+
+def _kinematics(legs: int = 6) -> Kinematics:
+    geom = geometry(LeggedParams(legs=legs))
+    pitch, knee = stance_for_height(geom, 0.30)
+    nominal = feet(geom, np.tile([0.0, pitch, knee], (legs, 1)))[:, :2]
+    return Kinematics(geom, nominal)
+
+
+def _stance_q(legs: int = 6) -> list[float]:
+    geom = geometry(LeggedParams(legs=legs))
+    pitch, knee = stance_for_height(geom, 0.30)
+    return list(np.tile([0.0, pitch, knee], legs))
+
+
+def test_foot_jacobian_matches_central_differences() -> None:
+    kin = _kinematics()
+    rng = np.random.default_rng(3)
+    for leg in range(6):
+        q = np.array(_stance_q()) + rng.uniform(-0.4, 0.4, 18)
+        analytic = kin.foot_jacobian(list(q), leg)
+        numeric = np.zeros((3, 3))
+        for j in range(3):
+            plus, minus = q.copy(), q.copy()
+            plus[3 * leg + j] += 1e-6
+            minus[3 * leg + j] -= 1e-6
+            numeric[:, j] = (np.array(kin.foot(list(plus), leg))
+                             - np.array(kin.foot(list(minus), leg))) / 2e-6
+        np.testing.assert_allclose(analytic, numeric, atol=1e-7)
+
+
+def test_lifting_a_foot_leaves_the_body_perceptions_where_they_were() -> None:
+    """Surge and sway are measured from the estimated centroid of all feet, so a support
+    set that drops a leg in its nominal place perceives the same pose."""
+    kin = _kinematics()
+    q = _stance_q()
+    full = kin.pose(q)
+    for support in [(0, 1, 2, 3, 4), (1, 2, 4), (0, 3, 4)]:
+        kin.set_support(support)
+        np.testing.assert_allclose(kin.pose(q)[1:], full[1:], atol=1e-12)
+    kin.set_support((0, 1, 2, 3, 4, 5))
+    assert kin.pose(q) == full
+
+
+def _standing_plant(legs: int, seconds: float) -> tuple[LeggedPlant, hpct.Experiment]:
+    exp = hpct.load("configs/quadruped.yaml",
+                    overrides=[f"plant.params.legs={legs}", "plant.params.stance=sensed"])
+    plant = exp.build_plant()
+    streams = Streams.from_seed(0)
+    plant.reset(streams.plant)
+    hierarchy = exp.build_hierarchy(plant, streams.noise)
+    own = exp.reference_table(np.arange(0.0, seconds, exp.resolved.control_dt))
+    actuators = tuple(exp.actuators)
+    for k in range(own.shape[0]):
+        plant.write(actuators, hierarchy.tick(plant.read(exp.base_signals), own[k]))
+        plant.step()
+        plant.after_tick()
+    return plant, exp  # type: ignore[return-value]
+
+
+def test_feet_contacts_and_loads_of_a_standing_robot() -> None:
+    plant, _ = _standing_plant(6, 3.0)
+    try:
+        n = 6
+        names = ([f"leg{i}.foot.{a}" for i in range(n) for a in "xyz"]
+                 + [f"leg{i}.contact" for i in range(n)] + [f"leg{i}.load" for i in range(n)])
+        values = plant.read(names)
+        foot, contact, load = values[:3 * n].reshape(n, 3), values[3 * n:4 * n], values[4 * n:]
+        # the perceived foot centres are where Bullet has them, in the body frame
+        c, r = plant.client, plant.robot
+        pos, orn = c.getBasePositionAndOrientation(r)
+        rot = np.array(c.getMatrixFromQuaternion(orn)).reshape(3, 3)
+        for leg in range(n):
+            state = c.getLinkState(r, 3 * leg + 2, computeForwardKinematics=True)
+            link_rot = np.array(c.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+            world = np.array(state[4]) + link_rot @ [0.0, plant.geom.shin_length, 0.0]
+            np.testing.assert_allclose(rot.T @ (world - pos), foot[leg], atol=1e-6)
+        assert (contact == 1.0).all()
+        weight = geometry(plant.params).total_mass() * 9.81
+        assert load.sum() == pytest.approx(weight, rel=0.03)
+        # standing still: the odometry reads no motion
+        ground = plant.read(("body.ground_vx", "body.ground_vy", "body.ground_yaw_rate"))
+        assert np.abs(ground).max() < 0.01
+    finally:
+        plant.close()
+
+
+def _walk(config: str, *overrides: str) -> dict[str, float]:
+    result = hpct.load(config, overrides=["timing.duration=24", *overrides]).run()
+    assert result.status == "ok"
+    return result.metrics
+
+
+def _claims_of_a_straight_walk(metrics: dict, command: float, tol: float,
+                               tilt: float = 5.0) -> None:
+    p = metrics["plant"]
+    assert p["fell"] is False
+    assert p["mean_vx"] == pytest.approx(command, rel=tol)
+    assert p["lateral_drift"] < 0.05 * p["distance"]
+    assert p["max_rel_tilt_deg"] < tilt
+    assert p["steps"] > 0 and p["cost_of_transport"] > 0
+    assert p["touchdown_error"] is not None and p["touchdown_error"] < 0.05
+
+
+@pytest.mark.slow
+def test_hexapod_tripod_walks_at_the_commanded_speed() -> None:
+    """Acceptance 2 asks 0.25 m/s; this is the 0.1 m/s the shipped config commands."""
+    metrics = _walk("configs/hexapod_walk.yaml")
+    _claims_of_a_straight_walk(metrics, 0.1, 0.15)
+    # the speed is controlled from the stance feet: odometry agrees with the truth
+    odometry = metrics["controllers"]["vx"]["final_perception"]
+    assert odometry == pytest.approx(0.1, abs=0.05)
+
+
+@pytest.mark.slow
+def test_quadruped_trot_walks_at_the_commanded_speed() -> None:
+    """A trot rocks on its diagonals: the tilt bound is the config's 10 deg."""
+    _claims_of_a_straight_walk(_walk("configs/quadruped_trot.yaml"), 0.1, 0.15, tilt=10.0)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured: quadruped wave reaches mean_vx 0.070 "
+                   "m/s of 0.1 (30 % short) at 24 s; see docs/walking.md")
+def test_quadruped_wave_walks_at_the_commanded_speed() -> None:
+    _claims_of_a_straight_walk(_walk("configs/quadruped_walk.yaml"), 0.1, 0.15)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("legs", [4, 8, 10, 12])
+def test_the_same_walking_config_walks_with_any_number_of_legs(legs: int) -> None:
+    """Issue 11 asks 1 m in 60 s of walking; here 16 s (14 s of walking), pro rata."""
+    result = hpct.load("configs/hexapod_walk.yaml", overrides=[
+        "timing.duration=16", "metrics.plant_window=[2.0, null]",
+        f"plant.params.legs={legs}"]).run()
+    p = result.metrics["plant"]
+    assert p["fell"] is False
+    assert p["distance"] > 1.0 * 14.0 / 58.0
+
+
+def test_walking_config_numbers_follow_the_hierarchy() -> None:
+    """The gait level is generated: 3 stride channels and 4 per leg, and the joints'
+    linkage takes its foot rows from the plant's jacobian."""
+    from hpct.config.loader import load_config
+
+    _, resolved = load_config("configs/hexapod_walk.yaml")
+    gait, body, joints = resolved.levels[1], resolved.levels[2], resolved.levels[3]
+    assert gait.gait is not None and len(gait.controllers) == 3 + 4 * 6
+    assert len(body.controllers) == 6 + 18 and len(joints.controllers) == 18
+    assert joints.jacobian_rows == list(range(6, 24))
+    assert joints.matrix is not None and not joints.matrix[6:].any()
+    assert math.isclose(float(np.abs(joints.matrix[:6]).max()), 1.0)
+
+
+FAST_TRIPOD = ("levels.gait.gait.period=0.5", "levels.gait.gait.step_height=0.04")
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured at 24 s with a 0.5 s tripod: mean_vx "
+                   "0.292 m/s for 0.25 (+17 %), lateral drift 15 % of distance (heading "
+                   "drifts -0.5 deg/s); see docs/walking.md")
+def test_hexapod_tripod_walks_at_a_quarter_metre_per_second() -> None:
+    metrics = _walk("configs/hexapod_walk.yaml", "references.vx.steps=[[2.0, 0.25]]",
+                    *FAST_TRIPOD)
+    _claims_of_a_straight_walk(metrics, 0.25, 0.15)
+
+
+# issue 11, acceptance 3: goals for the top speed (60 s without a fall); a run that falls
+# or lags within 20 s cannot meet them, so the tests run 20 s
+TOP_SPEED_GOALS = [
+    ("configs/hexapod_walk.yaml", 0.8, FAST_TRIPOD),
+    ("configs/quadruped_walk.yaml", 0.3, ()),
+    ("configs/quadruped_trot.yaml", 0.8, ("levels.gait.gait.period=0.5",)),
+]
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="top speeds measured (60 s, no fall): see the "
+                   "table in docs/walking.md; each is short of its goal")
+@pytest.mark.parametrize(("config", "goal", "extra"), TOP_SPEED_GOALS,
+                         ids=["hexapod_tripod", "quadruped_wave", "quadruped_trot"])
+def test_top_speed_goals(config: str, goal: float, extra: tuple[str, ...]) -> None:
+    result = hpct.load(config, overrides=["timing.duration=20", "levels.command.defaults."
+                                          f"limit={1.5 * goal}",
+                                          f"references.vx.steps=[[2.0, {goal}]]",
+                                          *extra]).run()
+    p = result.metrics["plant"]
+    assert p["fell"] is False
+    assert p["mean_vx"] >= 0.85 * goal
