@@ -5,6 +5,7 @@ docs/walking.md; these runs are shortened."""
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 import pytest
@@ -13,6 +14,7 @@ import hpct
 from hpct.backends.pybullet_legged import Kinematics, LeggedParams, LeggedPlant, geometry
 from hpct.backends.pybullet_world import feet, stance_for_height
 from hpct.experiment import Streams
+from tests.conftest import shared_run
 
 
 def _kinematics(legs: int = 6) -> Kinematics:
@@ -100,10 +102,18 @@ def test_feet_contacts_and_loads_of_a_standing_robot() -> None:
         plant.close()
 
 
-def _walk(config: str, *overrides: str) -> dict[str, float]:
+def _walk(config: str, *overrides: str) -> dict[str, Any]:
+    """A shortened run (24 s, window [10, 24)) of a walking config with overrides."""
     result = hpct.load(config, overrides=["timing.duration=24", *overrides]).run()
     assert result.status == "ok"
-    return result.metrics
+    return dict(result.metrics)
+
+
+def _shipped(name: str) -> dict[str, Any]:
+    """The shipped config's full run (30 s, window [10, 30)), shared with test_configs."""
+    result = shared_run(name)
+    assert result.status == "ok"
+    return dict(result.metrics)
 
 
 def _claims_of_a_straight_walk(metrics: dict, command: float, tol: float,
@@ -120,7 +130,7 @@ def _claims_of_a_straight_walk(metrics: dict, command: float, tol: float,
 @pytest.mark.slow
 def test_hexapod_tripod_walks_at_the_commanded_speed() -> None:
     """Acceptance 2 asks 0.25 m/s; this is the 0.1 m/s the shipped config commands."""
-    metrics = _walk("configs/hexapod_walk.yaml")
+    metrics = _shipped("hexapod_walk.yaml")
     _claims_of_a_straight_walk(metrics, 0.1, 0.15)
     # the speed is controlled from the stance feet: odometry agrees with the truth
     odometry = metrics["controllers"]["vx"]["final_perception"]
@@ -130,14 +140,20 @@ def test_hexapod_tripod_walks_at_the_commanded_speed() -> None:
 @pytest.mark.slow
 def test_quadruped_trot_walks_at_the_commanded_speed() -> None:
     """A trot rocks on its diagonals: the tilt bound is the config's 10 deg."""
-    _claims_of_a_straight_walk(_walk("configs/quadruped_trot.yaml"), 0.1, 0.15, tilt=10.0)
+    _claims_of_a_straight_walk(_shipped("quadruped_trot.yaml"), 0.1, 0.15, tilt=10.0)
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured: quadruped wave reaches mean_vx 0.070 "
-                   "m/s of 0.1 (30 % short) at 24 s; see docs/walking.md")
+@pytest.mark.xfail(strict=True, reason="measured: the wave-gait quadruped reaches mean_vx "
+                   "0.072 m/s of 0.1 (28 % short) over [10, 30) s, 0.059 over [10, 60) s "
+                   "with 17 % lateral drift and 7.4 deg tilt; see docs/walking.md")
 def test_quadruped_wave_walks_at_the_commanded_speed() -> None:
-    _claims_of_a_straight_walk(_walk("configs/quadruped_walk.yaml"), 0.1, 0.15)
+    _claims_of_a_straight_walk(_shipped("quadruped_walk.yaml"), 0.1, 0.15)
+
+
+@pytest.mark.slow
+def test_octopod_ripple_walks_at_the_commanded_speed() -> None:
+    _claims_of_a_straight_walk(_shipped("octopod_walk.yaml"), 0.1, 0.15)
 
 
 @pytest.mark.slow
