@@ -292,13 +292,15 @@ def list_(
 def _list_packaged(as_json: bool) -> None:
     from hpct import packaged
 
+    kinds: tuple[packaged.Kind, ...] = ("configs", "sweeps")
     data = {kind: [{"name": name, "description": packaged.summary(path), "path": str(path)}
                    for name in packaged.names(kind) if (path := packaged.find(name, kind))]
-            for kind in ("configs", "sweeps")}
+            for kind in kinds}
     if as_json:
         sys.stdout.write(json.dumps(data, indent=2) + "\n")
         return
-    for kind, entries in data.items():
+    for kind in kinds:
+        entries = data[kind]
         out.print(f"[bold]{kind}[/] (in {packaged.folder(kind)})", highlight=False,
                   soft_wrap=True)
         width = max((len(e["name"]) for e in entries), default=0)

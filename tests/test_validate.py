@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 import time
@@ -28,10 +29,14 @@ def test_validate_all_configs_under_one_second() -> None:
     0.3 s of CPU; the best of up to five runs is taken so that other processes competing for
     the same cores at that moment do not decide it."""
     command = [*console_script(), "validate", *(str(p) for p in _configs())]
+    # as a user's shell runs it: Python may cache compiled modules (an environment that
+    # forbids that, PYTHONDONTWRITEBYTECODE, would time the compiler instead)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     walls = []
     for _ in range(5):
         start = time.perf_counter()
-        proc = subprocess.run(command, capture_output=True, text=True, timeout=60, cwd=ROOT)
+        proc = subprocess.run(command, capture_output=True, text=True, timeout=60, cwd=ROOT,
+                              env=env)
         walls.append(time.perf_counter() - start)
         assert proc.returncode == 0, proc.stderr
         assert proc.stdout.count(": ok (") == len(_configs()), proc.stdout
