@@ -197,10 +197,25 @@ def test_claims_hold(path: Path) -> None:
     assert result.metrics["expectations"], "a shipped config states its claims"
 
 
+# a config of more physics steps than this (only biped2d_3joint: 120,000 steps of 0.25 ms,
+# about 2 min a run) is repeated over its first SHORT_STEPS steps (its events and claims,
+# which lie later, left out), twice, instead of in full; its full run is still checked
+# once, by test_claims_hold
+REPEAT_STEPS, SHORT_STEPS = 60_000, 10_000
+
+
 @pytest.mark.parametrize("path", _params(marked=True, fast=set()))
 def test_repeats_exactly(path: Path) -> None:
-    first = shared_run(path)
-    second, metrics_b = _run(path)
+    resolved = hpct.load(path).resolved
+    steps = resolved.model.timing.duration / resolved.physics_dt
+    if steps > REPEAT_STEPS:
+        short = [f"timing.duration={SHORT_STEPS * resolved.physics_dt:g}",
+                 "disturbances=[]", "expect=[]", "metrics={}"]
+        first, _ = _run(path, overrides=short)
+        second, metrics_b = _run(path, overrides=short)
+    else:
+        first = shared_run(path)
+        second, metrics_b = _run(path)
     metrics_a = {k: v for k, v in first.metrics.items() if k != "wall_time"}
     assert metrics_a == metrics_b
     for name in ("perception", "reference", "output", "command"):

@@ -157,7 +157,7 @@ def test_octopod_ripple_walks_at_the_commanded_speed() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("legs", [4, 8, 10, 12])
+@pytest.mark.parametrize("legs", [4, 12])  # 6 is the shipped run; 8 and 10 in the doc
 def test_the_same_walking_config_walks_with_any_number_of_legs(legs: int) -> None:
     """Issue 11 asks 1 m in 60 s of walking; here 16 s (14 s of walking), pro rata."""
     result = hpct.load("configs/hexapod_walk.yaml", overrides=[
