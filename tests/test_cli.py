@@ -54,6 +54,7 @@ def test_seed_option_is_recorded() -> None:
     assert json.loads(result.stdout)["seed"] == 42
 
 
+@pytest.mark.slow  # a real process or a full run: CI runs it, the quick set does not
 def test_out_writes_metrics_trace_and_plot(tmp_path: Path) -> None:
     result = runner.invoke(app, ["run", TWO_LEVEL, "--out", str(tmp_path)])
     assert result.exit_code == 0

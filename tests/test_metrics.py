@@ -400,6 +400,7 @@ def test_legged_run_metrics_by_hand(tmp_path: Path) -> None:
     assert late.sum() == 120  # 0.5 s at 240 Hz
 
 
+@pytest.mark.slow  # a real process or a full run: CI runs it, the quick set does not
 def test_arm_run_metrics_by_hand(tmp_path: Path) -> None:
     """backhoe.yaml for 4.5 s: the reference runs along lift = 0.5, so the path deviation
     is |tip.y - 0.5|; the tilt error |tilt + 60 deg|; windows [3, end) and [4, end)."""

@@ -62,6 +62,7 @@ def _hpct(where: Path, *args: str) -> subprocess.CompletedProcess[str]:
                           timeout=120, cwd=where, env=env)
 
 
+@pytest.mark.slow  # a real process or a full run: CI runs it, the quick set does not
 def test_the_doc_plant_validates_and_runs_through_the_cli(installed: Path) -> None:
     listed = _hpct(installed, "list", "example:puck")
     assert listed.returncode == 0, listed.stderr

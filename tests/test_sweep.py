@@ -331,6 +331,7 @@ def test_cli_sweep_results_export_plot(tmp_path: Path) -> None:
     assert not math.isnan(float(frame["controllers.x.rms_error"].iloc[0]))
 
 
+@pytest.mark.slow  # a real process or a full run: CI runs it, the quick set does not
 def test_cli_exit_codes(tmp_path: Path) -> None:
     runner = CliRunner()
     app = _app()

@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
 from typer.testing import CliRunner
 
 from hpct.cli import app
@@ -24,6 +25,7 @@ def _configs() -> list[Path]:
     return found
 
 
+@pytest.mark.slow  # a real process or a full run: CI runs it, the quick set does not
 def test_validate_all_configs_under_one_second() -> None:
     """Wall time of the whole command, interpreter start included. The command needs about
     0.3 s of CPU; the best of up to five runs is taken so that other processes competing for
