@@ -71,6 +71,12 @@ def foot_names(legs: int) -> tuple[str, ...]:
     return tuple(f"leg{i}.{f}" for i in range(legs) for f in FOOT)
 
 
+def _foot(name: str) -> tuple[int, int]:
+    """(leg, axis index) of a ``leg<i>.foot.<x|y|z>`` signal."""
+    leg_part, _, axis = name.rpartition(".")
+    return int(leg_part.removeprefix("leg").removesuffix(".foot")), "xyz".index(axis)
+
+
 def contact_names(legs: int) -> tuple[str, ...]:
     return tuple(f"leg{i}.{part}" for part in ("contact", "load") for i in range(legs))
 
@@ -781,11 +787,10 @@ class LeggedPlant(Plant[LeggedParams]):
         for i, s in enumerate(perceptions):
             if s in BODY:
                 continue
-            leg_part, _, axis = s.rpartition(".")
-            leg = int(leg_part.removeprefix("leg").removesuffix(".foot"))
+            leg, axis = _foot(s)
             if leg not in blocks:
                 blocks[leg] = self.kin.foot_jacobian(q, leg)
-            row = blocks[leg]["xyz".index(axis)]
+            row = blocks[leg][axis]
             for jcol, j in enumerate(cols):
                 if j // 3 == leg:
                     out[i, jcol] = row[j % 3]
@@ -813,9 +818,8 @@ class LeggedPlant(Plant[LeggedParams]):
             if s in BODY:
                 out.append(pose[BODY.index(s)])
             else:
-                leg_part, _, axis = s.rpartition(".")
-                leg = int(leg_part.removeprefix("leg").removesuffix(".foot"))
-                out.append(self.kin.foot(q, leg)["xyz".index(axis)])
+                leg, axis = _foot(s)
+                out.append(self.kin.foot(q, leg)[axis])
         return np.array(out)
 
     def render(self) -> np.ndarray:
