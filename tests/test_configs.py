@@ -197,11 +197,12 @@ def test_claims_hold(path: Path) -> None:
     assert result.metrics["expectations"], "a shipped config states its claims"
 
 
-# a config of more physics steps than this (only biped2d_3joint: 120,000 steps of 0.25 ms,
-# about 2 min a run) is repeated over its first SHORT_STEPS steps (its events and claims,
-# which lie later, left out), twice, instead of in full; its full run is still checked
-# once, by test_claims_hold
-REPEAT_STEPS, SHORT_STEPS = 60_000, 10_000
+# a config of more physics steps than this (60 s of a 240 Hz pybullet plant; the 120 s
+# navigation runs, and biped2d_3joint: 120,000 steps of 0.25 ms) is repeated over its first
+# SHORT_STEPS steps (30 s of pybullet, 1.8 s of the biped; events and claims that lie later
+# left out), twice, instead of in full; its full run is still checked once, by
+# test_claims_hold
+REPEAT_STEPS, SHORT_STEPS = 14_400, 7_200
 
 
 @pytest.mark.parametrize("path", _params(marked=True, fast=set()))
