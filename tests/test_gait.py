@@ -135,6 +135,59 @@ def test_feet_are_sent_no_further_than_reach_and_turn_about_the_centre() -> None
     np.testing.assert_allclose(gait.land[2, :2] - home[2, :2], [-0.03, -0.025])
 
 
+def _turning(home: np.ndarray, stride: list[float], **kw: float) -> GaitSequencer:
+    settings = _settings(**kw)
+    gait = GaitSequencer(GaitSettings(**{**settings.__dict__, "turn": "rotate"}), DT)
+    lead = np.array([0.0])  # the heading_lead channel perceives body.yaw (unused)
+    gait.update(np.array(stride), np.concatenate([_perceptions(home, np.ones(4)), lead]))
+    return gait
+
+
+def _rot(a: float) -> np.ndarray:
+    return np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+
+
+def test_rotate_turns_the_homes_about_the_footprint_centre_and_leads_the_heading() -> None:
+    """turn: rotate with yaw rate w: the lifted foot is sent to its home turned by
+    w * period / 4 about the footprint centre, and the heading lead is the same angle; a
+    translation is added as for linear; every foot is scaled down together to reach."""
+    home = _home(4)
+    home[:, 0] += 0.1  # footprint centre at (0.1, 0), not the body origin
+    gait = _turning(home, [0.0, 0.0, 0.8])
+    assert channel_names(4, lead=True)[-1] == "heading_lead" and gait.size == 3 + 16 + 1
+    phi = 0.8 * 1.0 / 4
+    centre = np.array([0.1, 0.0])
+    np.testing.assert_allclose(gait.land[2, :2], centre + _rot(phi) @ (home[2, :2] - centre))
+    assert gait.land[2, 2] == home[2, 2]
+    assert gait.lead(np.array([0.0, 0.0, 0.8])) == pytest.approx(phi)
+    out = gait.update(np.array([0.0, 0.0, 0.8]),
+                      np.concatenate([_perceptions(home, np.ones(4)), [0.0]]))
+    assert out[-1] == pytest.approx(phi)
+    gait = _turning(home, [0.1, 0.0, -0.8], reach=0.3)  # an arc: turned, then moved
+    expect = centre + _rot(-phi) @ (home[2, :2] - centre) + [0.05, 0.0]
+    np.testing.assert_allclose(gait.land[2, :2], expect)
+    # 2 rad/s wants 0.5 rad (0.19 m for a foot 0.39 m out): all scaled to a 0.1 m reach
+    gait = _turning(home, [0.0, 0.0, 2.0], reach=0.1)
+    land = gait._turned(np.array([0.0, 0.0, 2.0]))
+    moved = np.hypot(*(land - home)[:, :2].T)
+    assert moved.max() == pytest.approx(0.1)
+    scaled = np.arctan2(*(land[2, :2] - centre)[::-1]) - np.arctan2(*(home[2, :2] - centre)[::-1])
+    assert gait.lead(np.array([0.0, 0.0, 2.0])) == pytest.approx(scaled)
+
+
+def test_a_rotated_foot_swings_round_the_footprint_centre() -> None:
+    """Mid-swing the foot is on the circle about the centre (the feet of a turn in place
+    keep their distance from it), not on the chord, which cuts inside."""
+    home = _home(4)
+    gait = _turning(home, [0.0, 0.0, 2.0], reach=0.3)
+    radius = np.hypot(*home[2, :2])
+    gait.progress[2] = 0.5
+    mid = gait._arc(2)
+    assert np.hypot(mid[0], mid[1]) == pytest.approx(radius)
+    chord = 0.5 * (gait.lift[2, :2] + gait.land[2, :2])
+    assert np.hypot(*chord) < radius - 0.005
+
+
 def test_nothing_steps_before_start() -> None:
     gait = GaitSequencer(_settings(start=0.5), DT)
     for _ in range(40):

@@ -246,6 +246,46 @@ def test_legged_tilt_relative_to_the_feet_and_no_reference() -> None:
     assert all(v is None for v in legged.task_metrics(empty).values())
 
 
+def _ground_track(x: np.ndarray, y: np.ndarray, heading: np.ndarray) -> dict[str, float]:
+    flat = np.zeros(x.size)
+    sig = {"body.height": np.full(x.size, 0.3), "body.pitch": flat, "body.roll": flat,
+           "body.x": x, "body.y": y, "body.heading": heading}
+    return legged.task_metrics(_trace(legged.LeggedParams(), sig, time=np.arange(x.size) * DT))
+
+
+def test_turn_radius_of_an_arc_and_none_for_a_straight_walk() -> None:
+    """An arc of radius 0.5 m about (3, -2) over 120 deg, with 5 mm of wobble: the circle
+    fit gives 0.5; a 2 m straight walk with a 1 % drift sweeps under a degree about its
+    fitted centre, so it is straight (None), and so is an arc of 20 deg."""
+    rng = np.random.default_rng(0)
+    a = np.linspace(0.0, math.radians(120.0), 400)
+    wobble = 0.005 * rng.standard_normal((2, a.size))
+    m = _ground_track(3.0 + 0.5 * np.cos(a) + wobble[0], -2.0 + 0.5 * np.sin(a) + wobble[1],
+                      a + math.pi / 2)
+    assert m["turn_radius"] == pytest.approx(0.5, rel=0.02)
+    assert m["mean_yaw_rate_deg"] == pytest.approx(120.0 / (T[-1]), rel=1e-9)
+    line = np.linspace(0.0, 2.0, 400)
+    m = _ground_track(line, 0.01 * line + 0.002 * np.sin(20 * line), np.zeros(400))
+    assert m["turn_radius"] is None
+    short = np.linspace(0.0, math.radians(20.0), 400)
+    assert _ground_track(np.cos(short), np.sin(short), short)["turn_radius"] is None
+    assert legged.turn_radius(np.ones(5), np.ones(5)) is None  # all in one place
+
+
+def test_centroid_drift_is_the_largest_distance_from_the_mean_position() -> None:
+    """Turning in place (heading 2 turns) while the body circles a point 3 cm away and
+    slides 4 cm: the drift is the largest distance of the track from its mean."""
+    a = np.linspace(0.0, 4 * math.pi, 400, endpoint=False)  # whole turns: mean at 1, 0
+    x, y = 1.0 + 0.03 * np.cos(a), 0.03 * np.sin(a)
+    m = _ground_track(x, y, a)
+    assert m["centroid_drift"] == pytest.approx(0.03, rel=1e-3)
+    assert m["turn_radius"] == pytest.approx(0.03, rel=1e-6)  # it circles, 720 deg
+    slide = np.linspace(0.0, 0.04, 400)
+    m = _ground_track(slide, np.zeros(400), a)
+    assert m["centroid_drift"] == pytest.approx(0.02)  # each end 2 cm from the mean
+    assert m["distance"] == pytest.approx(0.04)
+
+
 # ----------------------------------------------------------------- arm task metrics
 
 

@@ -14,7 +14,11 @@ import numpy as np
 G = 9.81
 
 WALKING_METRICS = ("mean_vx", "mean_vy", "mean_yaw_rate_deg", "distance", "lateral_drift",
-                   "heading_change_deg", "steps", "cost_of_transport", "touchdown_error")
+                   "heading_change_deg", "steps", "cost_of_transport", "touchdown_error",
+                   "turn_radius", "centroid_drift")
+# a ground track whose points sweep less than this about the centre of their fitted circle
+# is straight: turn_radius is None
+STRAIGHT_SWEEP_DEG = 30.0
 
 
 def walking_metrics(time: np.ndarray, x: np.ndarray, y: np.ndarray, heading: np.ndarray,
@@ -74,3 +78,40 @@ def cost_of_transport(torques: np.ndarray, rates: np.ndarray, dt: float, mass: f
         return None
     work = float(np.sum(np.abs(torques * rates)) * dt)
     return work / (mass * G * distance)
+
+
+def turn_radius(x: np.ndarray, y: np.ndarray,
+                straight_sweep_deg: float = STRAIGHT_SWEEP_DEG) -> float | None:
+    """Radius (m) of the least-squares circle through the ground track (x, y): the
+    algebraic (Kasa) fit, x^2 + y^2 = 2 a x + 2 b y + c, radius sqrt(c + a^2 + b^2).
+
+    None for a straight track: one whose points turn by less than ``straight_sweep_deg``
+    (net, unwrapped) about the fitted centre from the first to the last, i.e. an arc too
+    short for its curvature to mean anything (a straight walk with a little drift fits a
+    huge circle it sweeps a degree of), or when the fit is degenerate (fewer than three
+    points, all in one place or on a line)."""
+    if x.size < 3:
+        return None
+    x0, y0 = float(np.mean(x)), float(np.mean(y))
+    u, v = x - x0, y - y0  # centred: the fit is well conditioned far from the origin
+    a = np.stack([2.0 * u, 2.0 * v, np.ones_like(u)], axis=1)
+    sol, _, rank, _ = np.linalg.lstsq(a, u * u + v * v, rcond=None)
+    if rank < 3:
+        return None
+    cu, cv, c = (float(k) for k in sol)
+    radius_sq = c + cu * cu + cv * cv
+    if not radius_sq > 0.0:
+        return None
+    swept = np.unwrap(np.arctan2(v - cv, u - cu))
+    if abs(math.degrees(float(swept[-1] - swept[0]))) < straight_sweep_deg:
+        return None
+    return math.sqrt(radius_sq)
+
+
+def centroid_drift(x: np.ndarray, y: np.ndarray) -> float | None:
+    """How far the body's ground position wanders (m): the largest distance of the ground
+    track (x, y) from its mean over the window. For turning in place: 0 for a body that
+    spins about one point, the radius for one that circles it."""
+    if x.size < 1:
+        return None
+    return float(np.max(np.hypot(x - np.mean(x), y - np.mean(y))))

@@ -51,9 +51,11 @@ from hpct.backends.base import (
 )
 from hpct.backends.legged_walking import (
     WALKING_METRICS,
+    centroid_drift,
     cost_of_transport,
     touchdown_error,
     touchdowns,
+    turn_radius,
     walking_metrics,
 )
 from hpct.backends.pybullet_world import JOINTS, LegGeometry, feet, stance_for_height
@@ -260,6 +262,8 @@ def _walking(trace: TaskTrace) -> dict[str, Any]:
     torques = np.clip(torques, -limit, limit)  # what the motors could deliver
     out["cost_of_transport"] = cost_of_transport(torques, rates, trace.control_dt,
                                                  geometry(p).total_mass(), out["distance"])
+    out["turn_radius"] = turn_radius(sig["body.x"], sig["body.y"])
+    out["centroid_drift"] = centroid_drift(sig["body.x"], sig["body.y"])
     if p.stance != "sensed" or len(trace) < 2:
         out.update(steps=None, touchdown_error=None)
         return {k: out[k] for k in WALKING_METRICS}

@@ -254,6 +254,11 @@ class Gait(Strict):
     reach: float = Field(
         0.1, gt=0, description="a foot is sent at most this far from its home position, m"
     )
+    turn: Literal["linear", "rotate"] = Field(
+        "linear", description="where turned feet are sent: `linear`, each foot along its "
+        "home point's ground velocity; `rotate`, the homes rotated about the footprint "
+        "centre (the instantaneous centre of rotation when also moving), swung round it",
+    )
 
     @model_validator(mode="after")
     def _one_source(self) -> Gait:

@@ -222,9 +222,11 @@ def _gait_level(level: Level, loc: Loc, interface: Interface, readable: set[str]
         issues.append(Issue((*gloc, "min_support"), f"min_support {min_support} leaves no leg "
                             f"free to step ({legs} legs)"))
     settings = GaitSettings(tuple(offsets), g.period, g.duty, g.step_height, min_support,
-                            g.start, g.touchdown_after, g.descend_speed, g.reach)
+                            g.start, g.touchdown_after, g.descend_speed, g.reach, g.turn)
     ctrls = []
-    for name, signal in zip(channel_names(legs), channel_perceptions(legs), strict=True):
+    lead = g.turn == "rotate"
+    for name, signal in zip(channel_names(legs, lead), channel_perceptions(legs, lead),
+                            strict=True):
         if signal not in readable:
             issues.append(Issue(gloc, f"a gait level needs the plant signal {signal!r}"))
         ctrls.append(ControllerSpec(

@@ -19,13 +19,22 @@ sensed touchdown, and sensed in contact now); until then the central phase waits
 A lifted foot is swung from where it left the ground to its home position (where it stood
 when walking began) plus half a stride, ``stride * period / 2`` in the direction of the
 commanded ground velocity of that foot (translation plus yaw rate about the body centre),
-at most ``reach`` from home, on an arc ``step_height`` high. The swing ends at sensed
+at most ``reach`` from home, on an arc ``step_height`` high. With ``turn="rotate"`` the
+landing points are instead the homes turned about the footprint centre (the centroid of
+the homes) by half the stride's rotation, ``yaw_rate * period / 4``, plus the translation
+as above, all scaled down together so that no foot is sent further than ``reach`` from
+its home (the footprint keeps its shape); an extra channel ``heading_lead`` (perceiving
+``body.yaw``, so that a ``matching`` linkage adds it to the body yaw controller's
+reference) holds the body the other half ahead of its footprint, so that the stance feet
+sweep symmetrically about their homes. A lifted foot is swung
+round the footprint centre (its angle and radius about it eased from lift to landing)
+rather than along the straight line. The swing ends at sensed
 touchdown: a foot that touches down after ``touchdown_after`` of its swing is put down
 early; a foot that has not touched down when its swing time is over keeps descending at
 ``descend_speed`` while the central phase waits for it.
 
 Perceptions, in channel order: the three ground velocities, then per leg foot x, y, z and
-contact. Plain numpy; no backend is imported.
+contact (then body.yaw for the lead, unused). Plain numpy; no backend is imported.
 """
 
 from __future__ import annotations
@@ -41,20 +50,24 @@ STRIDE_SIGNALS = ("body.ground_vx", "body.ground_vy", "body.ground_yaw_rate")
 STEP_AXES = ("x", "y", "z")
 
 
-def channel_names(legs: int) -> list[str]:
-    """Names of the gait level's controllers, in output order."""
+LEAD, LEAD_SIGNAL = "heading_lead", "body.yaw"
+
+
+def channel_names(legs: int, lead: bool = False) -> list[str]:
+    """Names of the gait level's controllers, in output order (``heading_lead`` last,
+    with ``turn="rotate"``)."""
     out = list(STRIDE)
     for i in range(legs):
         out += [f"leg{i}_step_{a}" for a in STEP_AXES] + [f"leg{i}_stance"]
-    return out
+    return out + [LEAD] * lead
 
 
-def channel_perceptions(legs: int) -> list[str]:
+def channel_perceptions(legs: int, lead: bool = False) -> list[str]:
     """The signal each channel perceives, in the same order."""
     out = list(STRIDE_SIGNALS)
     for i in range(legs):
         out += [f"leg{i}.foot.{a}" for a in STEP_AXES] + [f"leg{i}.contact"]
-    return out
+    return out + [LEAD_SIGNAL] * lead
 
 
 def offsets(pattern: str, legs: int) -> list[float]:
@@ -98,6 +111,7 @@ class GaitSettings:
     touchdown_after: float = 0.6
     descend_speed: float = 0.3
     reach: float = 0.1
+    turn: str = "linear"  # "rotate": turned feet are rotations about the footprint centre
 
 
 STANCE, SWING, DESCEND = 0, 1, 2
@@ -111,11 +125,12 @@ class GaitSequencer:
         self.dt = dt
         self.legs = len(settings.offsets)
         self._offsets = np.asarray(settings.offsets, dtype=float)
+        self._lead = settings.turn == "rotate"
         self.reset()
 
     @property
     def size(self) -> int:
-        return 3 + 4 * self.legs
+        return 3 + 4 * self.legs + self._lead
 
     def reset(self) -> None:
         n = self.legs
@@ -135,11 +150,13 @@ class GaitSequencer:
     def update(self, r: np.ndarray, y: np.ndarray) -> np.ndarray:
         s, n = self.settings, self.legs
         stride = r[:3]
-        legs = y[3:].reshape(n, 4)
+        legs = y[3:3 + 4 * n].reshape(n, 4)
         feet, contact = legs[:, :3], legs[:, 3] > 0.5
         out = np.empty(self.size)
         out[:3] = stride
-        per_leg = out[3:].reshape(n, 4)
+        per_leg = out[3:3 + 4 * n].reshape(n, 4)
+        if self._lead:
+            out[-1] = 0.0
         per_leg[:, :3] = feet
         walking = self.time >= s.start - 1e-12
         self.time += self.dt
@@ -183,10 +200,15 @@ class GaitSequencer:
             elif self.state[i] == DESCEND:
                 per_leg[i, :3] = self.land[i] - (0.0, 0.0, self.depth[i])
         per_leg[:, 3] = self.state == STANCE
+        if self._lead:
+            out[-1] = self.lead(stride)
         return out
 
     def _lift(self, i: int, foot: np.ndarray, stride: np.ndarray) -> None:
         assert self.home is not None
+        if self.settings.turn == "rotate":
+            self._start_swing(i, foot, self._turned(stride)[i])
+            return
         hx, hy, hz = self.home[i]
         half = 0.5 * self.settings.period
         vx = stride[0] - stride[2] * hy  # ground velocity of this foot's home point
@@ -195,9 +217,57 @@ class GaitSequencer:
         step = math.hypot(dx, dy)
         if step > self.settings.reach:  # a foot is sent no further than it can reach
             dx, dy = dx * self.settings.reach / step, dy * self.settings.reach / step
+        self._start_swing(i, foot, np.array([hx + dx, hy + dy, hz]))
+
+    def _turned(self, stride: np.ndarray) -> np.ndarray:
+        """Landing points of every leg for ``turn="rotate"``: each home turned by half the
+        rotation of a stride, phi / 2 with phi = yaw_rate * period / 2, about the
+        footprint centre m (the centroid of the homes), then moved by the translation
+        (vx, vy) * period / 2 as for ``linear``; all scaled down together so that no foot
+        lands more than ``reach`` from its home. The other half of the rotation is the
+        heading lead (:meth:`lead`)."""
+        return self._rotated(stride * self._reach_scale(stride))
+
+    def lead(self, stride: np.ndarray) -> float:
+        """The body's heading lead over its footprint for ``turn="rotate"`` (rad, the
+        reference added to the body yaw controller's): phi / 2 of the stride as scaled for
+        reach. A footprint that lands turned by phi / 2 and a body held phi / 2 ahead of
+        it sweep the stance feet from +phi / 2 to -phi / 2 about their homes, using the
+        shoulders' yaw range both ways instead of from phi to 0."""
+        if self.home is None:
+            return 0.0
+        return 0.25 * float(stride[2]) * self._reach_scale(stride) * self.settings.period
+
+    def _reach_scale(self, stride: np.ndarray) -> float:
+        """The factor (<= 1) on the stride that brings the farthest landing point to
+        ``reach`` from its home (a few fixed-point steps: the distance is nearly linear
+        in the stride)."""
+        assert self.home is not None
+        scale = 1.0
+        for _ in range(8):
+            land = self._rotated(stride * scale)
+            worst = float(np.max(np.hypot(*(land - self.home)[:, :2].T)))
+            if worst <= self.settings.reach * (1.0 + 1e-9):
+                break
+            scale *= self.settings.reach / worst
+        return scale
+
+    def _rotated(self, stride: np.ndarray) -> np.ndarray:
+        assert self.home is not None
+        half = 0.5 * self.settings.period
+        vx, vy, w = (float(v) for v in stride)
+        c, s = math.cos(0.5 * w * half), math.sin(0.5 * w * half)
+        m = self.home[:, :2].mean(axis=0)
+        rel = self.home[:, :2] - m
+        land = self.home.copy()
+        land[:, 0] = m[0] + c * rel[:, 0] - s * rel[:, 1] + vx * half
+        land[:, 1] = m[1] + s * rel[:, 0] + c * rel[:, 1] + vy * half
+        return land
+
+    def _start_swing(self, i: int, foot: np.ndarray, land: np.ndarray) -> None:
         self.state[i] = SWING
         self.lift[i] = foot
-        self.land[i] = (hx + dx, hy + dy, hz)
+        self.land[i] = land
         self.progress[i] = 0.0
         self.lifted[i] = False
         self.done[i] = True
@@ -210,6 +280,13 @@ class GaitSequencer:
         s = self.progress[i]
         ease = s * s * (3.0 - 2.0 * s)
         a, b = self.lift[i], self.land[i]
-        return np.array([a[0] + (b[0] - a[0]) * ease, a[1] + (b[1] - a[1]) * ease,
-                         a[2] + (b[2] - a[2]) * s
-                         + self.settings.step_height * math.sin(math.pi * s)])
+        z = a[2] + (b[2] - a[2]) * s + self.settings.step_height * math.sin(math.pi * s)
+        if self.settings.turn == "rotate" and self.home is not None:
+            # swung round the footprint centre: angle and radius about it eased together
+            m = self.home[:, :2].mean(axis=0)
+            ra, rb = math.hypot(a[0] - m[0], a[1] - m[1]), math.hypot(b[0] - m[0], b[1] - m[1])
+            ta, tb = math.atan2(a[1] - m[1], a[0] - m[0]), math.atan2(b[1] - m[1], b[0] - m[0])
+            turn = (tb - ta + math.pi) % (2 * math.pi) - math.pi
+            r, t = ra + (rb - ra) * ease, ta + turn * ease
+            return np.array([m[0] + r * math.cos(t), m[1] + r * math.sin(t), z])
+        return np.array([a[0] + (b[0] - a[0]) * ease, a[1] + (b[1] - a[1]) * ease, z])

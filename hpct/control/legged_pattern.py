@@ -13,13 +13,19 @@ swings the foot outward, yaw counter-clockwise from above). The intuition per ro
 * pitch (nose down positive): shorten the front legs and lengthen the rear ones (pitch
   +1 / -1, knees the opposite); middle pairs of an odd number of pairs take no part;
 * roll (left side up positive): lengthen the left legs, shorten the right (pitch -1 / +1);
-* yaw (counter-clockwise positive): swing every shoulder clockwise (yaw -1);
+* yaw (counter-clockwise positive): swing every shoulder clockwise (yaw -1); with the
+  ``yaw_knees`` option w, also move the front and rear feet along the radius as a turn
+  about the body centre needs (front left in, front right out, rear left out, rear right
+  in: knee -w on the left front and right rear legs, +w on the others);
 * surge (forward positive): swing the feet backward (left yaw +1, right yaw -1);
 * sway (leftward positive): draw the left feet in and push the right feet out (left knee
   -1, right knee +1).
 
 Options: ``knees`` (default true) adds the knee terms of the height and pitch rows;
-``legs`` fixes the number of legs instead of inferring it from the lower controllers.
+``legs`` fixes the number of legs instead of inferring it from the lower controllers;
+``yaw_knees`` (default 0) weights the knee terms of the yaw row (0.5 matches the default
+legged robot: a foot 0.25 m fore or aft of the centre, shin 0.26 m, shoulder 0.16 m from
+its foot).
 """
 
 from __future__ import annotations
@@ -61,7 +67,8 @@ def _column(info: ControllerInfo) -> tuple[int, str]:
     return int(m.group(1)), m.group(2)
 
 
-def entry(kind: str, leg: int, joint: str, pairs: int, knees: bool = True) -> float:
+def entry(kind: str, leg: int, joint: str, pairs: int, knees: bool = True,
+          yaw_knees: float = 0.0) -> float:
     """Weight from body controller ``kind`` to ``joint`` of ``leg``."""
     side = 1.0 if leg % 2 == 0 else -1.0
     pair = leg // 2
@@ -73,6 +80,8 @@ def entry(kind: str, leg: int, joint: str, pairs: int, knees: bool = True) -> fl
     if kind == "roll":
         return -side if joint == "pitch" else 0.0
     if kind == "yaw":
+        if joint == "knee":
+            return -side * front * yaw_knees if yaw_knees else 0.0
         return -1.0 if joint == "yaw" else 0.0
     if kind == "surge":
         return side if joint == "yaw" else 0.0
@@ -84,7 +93,7 @@ def entry(kind: str, leg: int, joint: str, pairs: int, knees: bool = True) -> fl
 def legged(upper: list[ControllerInfo], lower: list[ControllerInfo],
            options: dict[str, Any]) -> np.ndarray:
     """The (len(upper), len(lower)) body-to-joint matrix."""
-    unknown = set(options) - {"knees", "legs"}
+    unknown = set(options) - {"knees", "legs", "yaw_knees"}
     if unknown:
         raise PatternError(f"legged pattern: unknown options {sorted(unknown)}")
     kinds = [_row_kind(u) for u in upper]
@@ -93,8 +102,9 @@ def legged(upper: list[ControllerInfo], lower: list[ControllerInfo],
     if legs % 2:
         legs += 1  # the highest-numbered leg's partner has no controller
     knees = bool(options.get("knees", True))
+    yaw_knees = float(options.get("yaw_knees", 0.0))
     out = np.zeros((len(upper), len(lower)))
     for i, kind in enumerate(kinds):
         for j, (leg, joint) in enumerate(cols):
-            out[i, j] = entry(kind, leg, joint, legs // 2, knees)
+            out[i, j] = entry(kind, leg, joint, legs // 2, knees, yaw_knees)
     return out
