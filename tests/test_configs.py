@@ -125,6 +125,21 @@ CLAIMS: dict[str, list[Claim]] = {
                        ("plant.lateral_drift", "lt", 0.1, None),
                        ("plant.max_rel_tilt_deg", "lt", 5.0, None),
                        ("plant.touchdown_error", "lt", 0.02, None)],
+    # issue 12: turning in place, quadruped >= 30 and hexapod >= 60 deg/s, each within
+    # 20 % of its command, the body within 0.25 body lengths (0.125 m) of its mean position
+    # over the window (about one full turn for the quadruped); an arc of vx 0.2 m/s and
+    # 0.4 rad/s within 20 % of the 0.5 m radius
+    "hexapod_turn": [OK, STANDS, ("plant.mean_yaw_rate_deg", "ge", 60.0, None),
+                     ("plant.mean_yaw_rate_deg", "le", 1.2 * 74.48, None),
+                     ("plant.centroid_drift", "le", 0.125, None),
+                     ("plant.max_rel_tilt_deg", "lt", 5.0, None)],
+    "quadruped_turn": [OK, STANDS, ("plant.mean_yaw_rate_deg", "ge", 0.8 * 40.11, None),
+                       ("plant.mean_yaw_rate_deg", "le", 1.2 * 40.11, None),
+                       ("plant.centroid_drift", "le", 0.125, None),
+                       ("plant.max_rel_tilt_deg", "lt", 10.0, None)],
+    "hexapod_arc": [OK, STANDS, ("plant.turn_radius", "ge", 0.4, None),
+                    ("plant.turn_radius", "le", 0.6, None),
+                    ("plant.max_rel_tilt_deg", "lt", 5.0, None)],
 }
 # The one config whose full run is quick enough for `-m "not slow"`; CI runs them all.
 FAST = {"two_level"}

@@ -217,3 +217,49 @@ def test_top_speed_goals(config: str, goal: float, extra: tuple[str, ...]) -> No
     p = result.metrics["plant"]
     assert p["fell"] is False
     assert p["mean_vx"] >= 0.85 * goal
+
+
+# issue 12: turning. The shipped turning configs run 15 s (window [6, 15)); the 60 s
+# numbers, both ways round, are in docs/walking.md.
+TURNS = [("hexapod_turn.yaml", 1.3, 60.0), ("quadruped_turn.yaml", 0.7, 30.0)]
+
+
+def _claims_of_a_turn_in_place(p: dict, command: float, least_deg: float) -> None:
+    rate = p["mean_yaw_rate_deg"]
+    assert p["fell"] is False
+    assert abs(rate) >= least_deg and math.copysign(1.0, rate) == math.copysign(1.0, command)
+    assert rate == pytest.approx(math.degrees(command), rel=0.2)
+    assert p["centroid_drift"] <= 0.25 * LeggedParams().body_length  # about one turn
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("config", "command", "least"), TURNS, ids=["hexapod", "quadruped"])
+@pytest.mark.parametrize("way", [1.0, -1.0], ids=["anticlockwise", "clockwise"])
+def test_turns_in_place_both_ways(config: str, command: float, least: float,
+                                  way: float) -> None:
+    if way > 0:
+        metrics = _shipped(config)
+    else:
+        result = hpct.load(f"configs/{config}", overrides=[
+            f"references.yaw_rate.steps=[[2.0, {-command}]]"]).run()
+        metrics = dict(result.metrics)
+    _claims_of_a_turn_in_place(metrics["plant"], way * command, least)
+
+
+@pytest.mark.slow
+def test_hexapod_walks_an_arc_of_radius_vx_over_yaw_rate() -> None:
+    p = _shipped("hexapod_arc.yaml")["plant"]
+    assert p["fell"] is False
+    assert p["turn_radius"] == pytest.approx(0.2 / 0.4, rel=0.2)
+    assert p["mean_vx"] > 0 and p["mean_yaw_rate_deg"] > 0
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured: MEASURED; see docs/walking.md")
+def test_hexapod_turns_in_place_at_the_goal_rate() -> None:
+    """Issue 12's goal: 150 deg/s (a hand-written IK controller reaches 204)."""
+    result = hpct.load("configs/hexapod_turn.yaml", overrides=[
+        "references.yaw_rate.steps=[[2.0, 2.62]]"]).run()
+    p = result.metrics["plant"]
+    assert p["fell"] is False
+    assert p["mean_yaw_rate_deg"] >= 150.0
