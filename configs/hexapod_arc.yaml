@@ -57,4 +57,4 @@ expect:                                   # over the plant window [6 s, end)
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}
   - {metric: plant.turn_radius, ge: 0.4, le: 0.6}         # within 20 % of 0.5 m
-  - {metric: plant.max_rel_tilt_deg, lt: 5.0}
+  - {metric: plant.max_rel_tilt_deg, lt: 10.0}

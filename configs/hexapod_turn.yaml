@@ -13,7 +13,7 @@ plant:
   backend: pybullet
   model: legged
   params: {legs: 6, start_height: 0.18,
-           stance: sensed, contact_release: 0.01}   # a lifted foot leaves the odometry sooner
+           stance: sensed}
 timing: {duration: 15.0}                  # short for CI; 60 s runs in docs/walking.md
 levels:                                   # top first
   - name: command

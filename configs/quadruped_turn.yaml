@@ -12,21 +12,19 @@ plant:
   backend: pybullet
   model: legged
   params: {legs: 4, start_height: 0.18,
-           stance: sensed, contact_release: 0.01}   # a lifted foot leaves the odometry sooner
+           stance: sensed, contact_release: 0.02}   # a lifted foot leaves the odometry sooner
 timing: {duration: 15.0}                  # short for CI; 60 s runs in docs/walking.md
 levels:                                   # top first
   - name: command
     # stride (m/s, rad/s) = ki * integral of the speed error (odometry is too noisy for kp)
     defaults: {kp: 0.0, ki: 1.0, limit: 1.0}
+    # yaw rate only: the odometry's translation noise while trotting round (RMS 0.06 m/s),
+    # integrated into a stride by vx and vy loops, walked the body off its spot
     controllers:
-      - {name: vx, perceive: body.ground_vx}
-      - {name: vy, perceive: body.ground_vy}
       - {name: yaw_rate, perceive: body.ground_yaw_rate, limit: 4.0}
   - name: gait
     linkage:
       matrix:
-        vx: {stride_vx: 1.0}
-        vy: {stride_vy: 1.0}
         yaw_rate: {stride_yaw_rate: 1.0}
     gait: {pattern: trot, period: 0.5, duty: 0.5, step_height: 0.04, start: 2.0,
            turn: rotate, reach: 0.12}

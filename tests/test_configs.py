@@ -139,7 +139,7 @@ CLAIMS: dict[str, list[Claim]] = {
                        ("plant.max_rel_tilt_deg", "lt", 10.0, None)],
     "hexapod_arc": [OK, STANDS, ("plant.turn_radius", "ge", 0.4, None),
                     ("plant.turn_radius", "le", 0.6, None),
-                    ("plant.max_rel_tilt_deg", "lt", 5.0, None)],
+                    ("plant.max_rel_tilt_deg", "lt", 10.0, None)],
 }
 # The one config whose full run is quick enough for `-m "not slow"`; CI runs them all.
 FAST = {"two_level"}

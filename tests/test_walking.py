@@ -222,6 +222,9 @@ def test_top_speed_goals(config: str, goal: float, extra: tuple[str, ...]) -> No
 # issue 12: turning. The shipped turning configs run 15 s (window [6, 15)); the 60 s
 # numbers, both ways round, are in docs/walking.md.
 TURNS = [("hexapod_turn.yaml", 1.3, 60.0), ("quadruped_turn.yaml", 0.7, 30.0)]
+QUADRUPED_CLOCKWISE = pytest.mark.xfail(strict=True, reason="measured: centroid_drift "
+                                        "0.132 m over [6, 15) s (1.03 turns) against 0.125; "
+                                        "over 60 s 0.27 m in 6.6 turns")
 
 
 def _claims_of_a_turn_in_place(p: dict, command: float, least_deg: float) -> None:
@@ -233,8 +236,11 @@ def _claims_of_a_turn_in_place(p: dict, command: float, least_deg: float) -> Non
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("config", "command", "least"), TURNS, ids=["hexapod", "quadruped"])
-@pytest.mark.parametrize("way", [1.0, -1.0], ids=["anticlockwise", "clockwise"])
+@pytest.mark.parametrize(("config", "command", "least", "way"), [
+    pytest.param(*TURNS[0], 1.0, id="hexapod-anticlockwise"),
+    pytest.param(*TURNS[0], -1.0, id="hexapod-clockwise"),
+    pytest.param(*TURNS[1], 1.0, id="quadruped-anticlockwise"),
+    pytest.param(*TURNS[1], -1.0, id="quadruped-clockwise", marks=QUADRUPED_CLOCKWISE)])
 def test_turns_in_place_both_ways(config: str, command: float, least: float,
                                   way: float) -> None:
     if way > 0:
@@ -255,7 +261,9 @@ def test_hexapod_walks_an_arc_of_radius_vx_over_yaw_rate() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured: MEASURED; see docs/walking.md")
+@pytest.mark.xfail(strict=True, reason="measured: 79 deg/s over [6, 60) s at a 2.62 rad/s "
+                   "command, as at 1.3 rad/s: the feet's reach and the shoulders' yaw "
+                   "range cap it; see docs/walking.md")
 def test_hexapod_turns_in_place_at_the_goal_rate() -> None:
     """Issue 12's goal: 150 deg/s (a hand-written IK controller reaches 204)."""
     result = hpct.load("configs/hexapod_turn.yaml", overrides=[

@@ -54,7 +54,9 @@ def show(resolved: Resolved, console: Console) -> None:
             console.print(f"level {level.name}: gait, period {g.period:g} s, duty {g.duty:g}, "
                           f"step height {g.step_height:g} m, reach {g.reach:g} m, lifts "
                           f"with >= {g.min_support} others down, from {g.start:g} s; phase "
-                          f"offsets {', '.join(f'{o:g}' for o in g.offsets)}", markup=False)
+                          f"offsets {', '.join(f'{o:g}' for o in g.offsets)}"
+                          + ("; turned feet rotated about the footprint centre, heading lead"
+                             if g.turn == "rotate" else ""), markup=False)
         table = Table("controller", "perceives", "gains", "reference", "output to",
                       title=f"level {level.name}" + (" (top)" if index == 0 else ""),
                       title_justify="left")
