@@ -26,12 +26,12 @@ as above, all scaled down together so that no foot is sent further than ``reach`
 its home (the footprint keeps its shape); an extra channel ``heading_lead`` (perceiving
 ``body.yaw``, so that a ``matching`` linkage adds it to the body yaw controller's
 reference) holds the body the other half ahead of its footprint, so that the stance feet
-sweep symmetrically about their homes. A lifted foot is swung
-round the footprint centre (its angle and radius about it eased from lift to landing)
-rather than along the straight line. The swing ends at sensed
-touchdown: a foot that touches down after ``touchdown_after`` of its swing is put down
-early; a foot that has not touched down when its swing time is over keeps descending at
-``descend_speed`` while the central phase waits for it.
+sweep symmetrically about their homes. A lifted foot is then swung round the footprint
+centre (its angle and radius about it eased from lift to landing), not along the chord.
+
+The swing ends at sensed touchdown: a foot that touches down after ``touchdown_after`` of
+its swing is put down early; a foot that has not touched down when its swing time is over
+keeps descending at ``descend_speed`` while the central phase waits for it.
 
 Perceptions, in channel order: the three ground velocities, then per leg foot x, y, z and
 contact (then body.yaw for the lead, unused). Plain numpy; no backend is imported.
