@@ -19,6 +19,7 @@ WALKING_METRICS = ("mean_vx", "mean_vy", "mean_yaw_rate_deg", "distance", "later
 # a ground track whose points sweep less than this about the centre of their fitted circle
 # is straight: turn_radius is None
 STRAIGHT_SWEEP_DEG = 30.0
+TERRAIN_METRICS = ("climbed", "stairs_cleared")
 
 
 def walking_metrics(time: np.ndarray, x: np.ndarray, y: np.ndarray, heading: np.ndarray,
@@ -115,3 +116,21 @@ def centroid_drift(x: np.ndarray, y: np.ndarray) -> float | None:
     if x.size < 1:
         return None
     return float(np.max(np.hypot(x - np.mean(x), y - np.mean(y))))
+
+
+def climbed(z: np.ndarray) -> float | None:
+    """Height the body gained over the window (m): its world height at the end minus at
+    the start. The body is held at a set height above its feet, so on stairs this is the
+    rise of the treads gained, negative going down; the terrain's height at the start is
+    subtracted by measuring from the start."""
+    return float(z[-1] - z[0]) if z.size >= 2 else None
+
+
+def stairs_cleared(x: np.ndarray, edges: Sequence[float]) -> int | None:
+    """Stair edges (risers, at world x ``edges``) the body centre has crossed forward over
+    the window: those between its x at the start and its x at the end. Crossing riser k
+    puts the centre over the next tread (going down, the last one onto the ground)."""
+    if x.size < 2:
+        return None
+    x0, x1 = float(x[0]), float(x[-1])
+    return sum(1 for e in edges if x0 < e <= x1)

@@ -50,9 +50,12 @@ from hpct.backends.base import (
     rms,
 )
 from hpct.backends.legged_walking import (
+    TERRAIN_METRICS,
     WALKING_METRICS,
     centroid_drift,
+    climbed,
     cost_of_transport,
+    stairs_cleared,
     touchdown_error,
     touchdowns,
     turn_radius,
@@ -134,6 +137,14 @@ class LeggedParams(PlantParams):
     stairs_tread: float = Field(0.3, gt=0, description="stairs: step depth, m")
     stairs_count: int = Field(5, ge=1, description="stairs: number of steps")
     stairs_width: float = Field(2.0, gt=0, description="stairs: width along y, m")
+    stairs_landing: float | None = Field(
+        None, gt=0, description="stairs up: length of the landing at the top, m (default "
+        "three treads)",
+    )
+    stairs_direction: Literal["up", "down"] = Field(
+        "up", description="stairs: `up` from the ground to a landing, or `down` from a "
+        "landing (the robot starts on it) to the ground",
+    )
     fall_tilt_deg: float = Field(45.0, gt=0, description="tilt counted as a fall, degrees")
     drop_removed_legs: bool = Field(
         True, description="remove_leg: drop a loose copy of the leg (seen in videos)"
@@ -153,6 +164,11 @@ class LeggedParams(PlantParams):
     contact_release: float = Field(
         0.05, ge=0, description="a foot counts as lifted only after its load has stayed "
         "below contact_off this long, s (debounce, as for a foot switch)",
+    )
+    height_sensing: Literal["ground", "feet"] = Field(
+        "ground", description="body.height: above the ground directly below the body (a "
+        "range sensor), or above the plane of the feet the pose is fitted over (from the "
+        "joint angles; on stairs it does not jump as the body passes a riser)",
     )
     odometry_filter: float = Field(
         0.1, ge=0, description="time constant of the low-pass filter on the ground "
@@ -220,14 +236,16 @@ def describe(p: LeggedParams) -> Interface:
         metrics=("fell", "fell_time", "max_tilt_deg", "min_height", "final_height",
                  "legs_removed"),
         task_metrics=TASK_METRICS,
-        records=("body.height", "body.pitch", "body.roll", "body.x", "body.y", "body.heading")
+        records=("body.height", "body.pitch", "body.roll", "body.x", "body.y", "body.z",
+                 "body.heading")
         + tuple(f"{j}.rate" for j in joints)
         + (contact_names(p.legs)[:p.legs] + foot_names(p.legs) if p.stance == "sensed"
            else ()),
     )
 
 
-TASK_METRICS = ("max_rel_tilt_deg", "height_rms_error", "max_height_error", *WALKING_METRICS)
+TASK_METRICS = ("max_rel_tilt_deg", "height_rms_error", "max_height_error", *WALKING_METRICS,
+                *TERRAIN_METRICS)
 
 
 def task_metrics(trace: TaskTrace) -> dict[str, Any]:
@@ -240,7 +258,20 @@ def task_metrics(trace: TaskTrace) -> dict[str, Any]:
     ref = trace.references.get("body.height")
     err = None if ref is None else trace.signals["body.height"] - ref
     return {"max_rel_tilt_deg": maximum(rel), "height_rms_error": rms(err),
-            "max_height_error": max_abs(err), **_walking(trace)}
+            "max_height_error": max_abs(err), **_walking(trace), **_terrain(trace)}
+
+
+def _terrain(trace: TaskTrace) -> dict[str, Any]:
+    """``climbed`` (m, from the body's world height) and ``stairs_cleared`` (on stairs
+    only, else None); see :mod:`hpct.backends.legged_walking`."""
+    p = trace.params
+    assert isinstance(p, LeggedParams)
+    sig = trace.signals
+    z, x = sig.get("body.z"), sig.get("body.x")
+    edges = [p.stairs_start + k * p.stairs_tread for k in range(p.stairs_count)]
+    return {"climbed": None if z is None else climbed(z),
+            "stairs_cleared": stairs_cleared(x, edges)
+            if x is not None and p.terrain == "stairs" else None}
 
 
 def _walking(trace: TaskTrace) -> dict[str, Any]:
@@ -437,6 +468,7 @@ class LeggedPlant(Plant[LeggedParams]):
         self._n_signals = len(layout)
         self._n_base = len(BODY) + 2 * self.n_joints + len(EXTRA)
         self._sense = p.stance == "sensed"
+        self._height_from_feet = p.height_sensing == "feet"
         self._want_stepping = False
         self._signal_index = NameIndex(layout, "pybullet:legged", "signal", self._asked_for)
         self._actuator_index = NameIndex([f"{j}.torque" for j in joint_names(n)],
@@ -477,6 +509,7 @@ class LeggedPlant(Plant[LeggedParams]):
             rough_cell=p.rough_cell, rough_size=p.rough_size, stairs_start=p.stairs_start,
             stairs_riser=p.stairs_riser, stairs_tread=p.stairs_tread,
             stairs_count=p.stairs_count, stairs_width=p.stairs_width,
+            stairs_direction=p.stairs_direction, stairs_landing=p.stairs_landing,
         )
         self.terrain = Terrain(c, spec, np.random.default_rng(seed))
         pitch0, knee0 = stance_for_height(self.geom, p.start_height)
@@ -569,7 +602,8 @@ class LeggedPlant(Plant[LeggedParams]):
         pose = self.kin.pose(q)
         self._ground = ground = self.terrain.height_at(
             pos[0], pos[1], pos[2] - self._half[2] - 0.005)
-        values = [pos[2] - ground, *pose[1:], *q, *rates,
+        height = pose[0] if self._height_from_feet else pos[2] - ground
+        values = [height, *pose[1:], *q, *rates,
                   math.acos(max(-1.0, min(1.0, rot[8]))), *pos,
                   math.atan2(rot[3], rot[0]), *lin]
         self._list = values

@@ -259,6 +259,16 @@ class Gait(Strict):
         "home point's ground velocity; `rotate`, the homes rotated about the footprint "
         "centre (the instantaneous centre of rotation when also moving), swung round it",
     )
+    swing: Literal["arc", "clear"] = Field(
+        "arc", description="swing path: `arc` (a sine arc step_height over the straight "
+        "line from lift-off to landing) or `clear` (up to step_height above the higher of "
+        "lift-off and landing before moving forward, down only over the landing point: "
+        "clears a riser)",
+    )
+    seek: bool = Field(
+        False, description="a supporting foot sensed off the ground reaches down for it "
+        "(at descend_speed) instead of hanging",
+    )
 
     @model_validator(mode="after")
     def _one_source(self) -> Gait:

@@ -222,7 +222,8 @@ def _gait_level(level: Level, loc: Loc, interface: Interface, readable: set[str]
         issues.append(Issue((*gloc, "min_support"), f"min_support {min_support} leaves no leg "
                             f"free to step ({legs} legs)"))
     settings = GaitSettings(tuple(offsets), g.period, g.duty, g.step_height, min_support,
-                            g.start, g.touchdown_after, g.descend_speed, g.reach, g.turn)
+                            g.start, g.touchdown_after, g.descend_speed, g.reach, g.turn,
+                            g.swing, g.seek)
     ctrls = []
     lead = g.turn == "rotate"
     for name, signal in zip(channel_names(legs, lead), channel_perceptions(legs, lead),

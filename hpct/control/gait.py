@@ -112,9 +112,14 @@ class GaitSettings:
     descend_speed: float = 0.3
     reach: float = 0.1
     turn: str = "linear"  # "rotate": turned feet are rotations about the footprint centre
+    swing: str = "arc"  # arc | clear (see GaitSequencer._clear)
+    seek: bool = False  # a support foot that loses contact reaches down for the ground
 
 
-STANCE, SWING, DESCEND = 0, 1, 2
+STANCE, SWING, DESCEND, SEEK = 0, 1, 2, 3
+# the "clear" swing: the foot rises over the first CLEAR_RISE of the swing, descends over
+# the last CLEAR_RISE, and moves over the ground between CLEAR_MOVE and 1 - CLEAR_MOVE
+CLEAR_RISE, CLEAR_MOVE = 0.3, 0.2
 
 
 class GaitSequencer:
@@ -173,7 +178,13 @@ class GaitSequencer:
         self.done &= due  # a new window opens once the old one has passed
         self.waiting = False
         for i in range(n):
-            if self.state[i] == STANCE and due[i] and not self.done[i]:
+            if s.seek and self.state[i] == STANCE and not contact[i]:
+                self.state[i] = SEEK  # a support foot off the ground reaches down for it
+                self.land[i] = feet[i]
+                self.depth[i] = 0.0
+            elif self.state[i] == SEEK and contact[i]:
+                self.state[i] = STANCE
+            if self.state[i] in (STANCE, SEEK) and due[i] and not self.done[i]:
                 others = (self.state == STANCE) & contact
                 others[i] = False
                 if int(np.count_nonzero(others)) >= s.min_support:
@@ -194,10 +205,12 @@ class GaitSequencer:
                     self._touch(i)
                 else:
                     self.depth[i] += s.descend_speed * self.dt
+            elif self.state[i] == SEEK:
+                self.depth[i] += s.descend_speed * self.dt
         for i in range(n):
             if self.state[i] == SWING:
                 per_leg[i, :3] = self._arc(i)
-            elif self.state[i] == DESCEND:
+            elif self.state[i] in (DESCEND, SEEK):
                 per_leg[i, :3] = self.land[i] - (0.0, 0.0, self.depth[i])
         per_leg[:, 3] = self.state == STANCE
         if self._lead:
@@ -277,6 +290,8 @@ class GaitSequencer:
         self.touchdowns += 1
 
     def _arc(self, i: int) -> np.ndarray:
+        if self.settings.swing == "clear":
+            return self._clear(i)
         s = self.progress[i]
         ease = s * s * (3.0 - 2.0 * s)
         a, b = self.lift[i], self.land[i]
@@ -290,3 +305,22 @@ class GaitSequencer:
             r, t = ra + (rb - ra) * ease, ta + turn * ease
             return np.array([m[0] + r * math.cos(t), m[1] + r * math.sin(t), z])
         return np.array([a[0] + (b[0] - a[0]) * ease, a[1] + (b[1] - a[1]) * ease, z])
+
+    def _clear(self, i: int) -> np.ndarray:
+        """A swing that clears an obstacle of up to ``step_height`` anywhere between lift-off
+        and landing: the foot rises to ``step_height`` above the higher of the two before it
+        moves forward, and comes down only once it is over the landing point."""
+        s, (a, b) = self.progress[i], (self.lift[i], self.land[i])
+        apex = max(a[2], b[2]) + self.settings.step_height
+        if s < CLEAR_RISE:
+            z = a[2] + (apex - a[2]) * _ease(s / CLEAR_RISE)
+        elif s > 1.0 - CLEAR_RISE:
+            z = apex + (b[2] - apex) * _ease((s - 1.0 + CLEAR_RISE) / CLEAR_RISE)
+        else:
+            z = apex
+        m = _ease(min(1.0, max(0.0, (s - CLEAR_MOVE) / (1.0 - 2.0 * CLEAR_MOVE))))
+        return np.array([a[0] + (b[0] - a[0]) * m, a[1] + (b[1] - a[1]) * m, z])
+
+
+def _ease(u: float) -> float:
+    return u * u * (3.0 - 2.0 * u)
