@@ -8,6 +8,7 @@ import pytest
 
 from hpct.control.gait import (
     DESCEND,
+    SEEK,
     STANCE,
     SWING,
     GaitSequencer,
@@ -217,3 +218,54 @@ def test_partial_jacobian_linkage_refreshes_only_its_rows() -> None:
     np.testing.assert_array_equal(link.matrix, [[5, 6], [1, 1]])
     link.update(2)
     np.testing.assert_array_equal(link.matrix, [[5, 6], [2, 2]])
+
+
+def test_a_support_foot_off_the_ground_reaches_down_for_it_only_with_seek() -> None:
+    """seek: a supporting foot sensed off the ground leaves the body rows and is sent
+    down from where it is until it senses the ground; it is no support for another leg's
+    lift. Without seek it stays a support leg (the default, as before)."""
+    home = _home(4)
+    contact = np.array([1.0, 0.0, 1.0, 1.0])  # leg 1 hangs over a hollow
+    plain = GaitSequencer(_settings(), DT)
+    plain.update(np.zeros(3), _perceptions(home, contact))
+    assert plain.state[1] == STANCE
+    gait = GaitSequencer(_settings(seek=True), DT)
+    depth = []
+    for _ in range(10):
+        out = gait.update(np.zeros(3), _perceptions(home, contact))
+        depth.append(home[1, 2] - out[3 + 4 * 1 + 2])
+    assert gait.state[1] == SEEK and out[3 + 4 * 1 + 3] == 0.0  # a foot row, not a body row
+    np.testing.assert_allclose(out[3 + 4 * 1:3 + 4 * 1 + 2], home[1, :2])  # straight down
+    assert depth[-1] == pytest.approx(10 * 0.3 * DT) and np.all(np.diff(depth) > 0)
+    assert gait.state[2] == STANCE and gait.waiting  # leg 2 is due, two others bear load
+    contact[1] = 1.0
+    gait.update(np.zeros(3), _perceptions(home, contact))
+    assert gait.state[1] == STANCE
+
+
+def test_a_clear_swing_rises_before_it_moves_and_lands_from_above() -> None:
+    """swing: clear: up to step_height above the higher of lift-off and landing before
+    the foot moves forward, down only once it is over the landing point."""
+    gait = GaitSequencer(_settings(swing="clear", step_height=0.06), DT)
+    gait.lift[0] = (0.0, 0.3, -0.30)
+    gait.land[0] = (0.08, 0.3, -0.26)  # a higher tread ahead
+    path = []
+    for s in np.linspace(0.0, 1.0, 101):
+        gait.progress[0] = s
+        path.append(gait._arc(0))
+    x, z = np.array(path)[:, 0], np.array(path)[:, 2]
+    np.testing.assert_allclose(path[0], gait.lift[0], atol=1e-12)
+    np.testing.assert_allclose(path[-1], gait.land[0], atol=1e-12)
+    assert z.max() == pytest.approx(-0.26 + 0.06)
+    # wherever a 4 cm riser lies in the step, the foot is 1 cm above it: it has risen
+    # before it has moved 1 mm forward, and it descends only within 1 mm of the landing
+    between = (x > 0.001) & (x < 0.079)
+    assert between.sum() > 30 and np.all(z[between] > -0.25)
+    arc = GaitSequencer(_settings(step_height=0.06), DT)  # the default sine arc does not
+    arc.lift[0], arc.land[0] = gait.lift[0], gait.land[0]
+    low = []
+    for s in np.linspace(0.0, 1.0, 101):
+        arc.progress[0] = s
+        foot = arc._arc(0)
+        low.append(0.001 < foot[0] < 0.079 and foot[2] <= -0.25)
+    assert any(low)

@@ -274,3 +274,28 @@ def test_stairs_terrain_is_ready() -> None:
     assert x == pytest.approx(1.25)
     assert plant.read(("body.height",))[0] == pytest.approx(z - 2 * 0.04)  # second tread
     plant.close()
+
+
+def test_stairs_up_and_down_surfaces() -> None:
+    """The stair surface (what body.height and the spawn use) matches the built boxes: up,
+    five 4 cm risers from x 0.8 m every 0.3 m to a landing of stairs_landing; down, from a
+    landing at 0.2 m behind the start to the ground."""
+    from hpct.backends.pybullet_terrain import TerrainSpec, stairs_height
+
+    up = TerrainSpec("stairs", 1.0, 0.0, 0.15, 8.0, 0.8, 0.04, 0.3, 5, 2.0, "up", 1.0)
+    assert [stairs_height(up, x, 0.0) for x in (0.0, 0.79, 0.81, 1.15, 2.05, 2.99, 3.01)] \
+        == pytest.approx([0.0, 0.0, 0.04, 0.08, 0.2, 0.2, 0.0])
+    assert stairs_height(up, 1.0, 1.5) == 0.0  # beside the flight
+    down = TerrainSpec("stairs", 1.0, 0.0, 0.15, 8.0, 0.8, 0.04, 0.3, 5, 2.0, "down")
+    assert [stairs_height(down, x, 0.0) for x in (-1.0, 0.0, 0.79, 0.81, 1.15, 1.75, 2.05)] \
+        == pytest.approx([0.2, 0.2, 0.2, 0.16, 0.12, 0.04, 0.0])
+    plant = LeggedPlant(LeggedParams(terrain="stairs", stairs_direction="down",
+                                     start_height=0.30), 1 / 240)
+    plant.reset(0)
+    try:  # it stands on the landing; the ray from above meets the box where the sum says
+        for x in (0.0, 0.95, 1.55, 2.3):
+            hit = plant.client.rayTest((x, 0.5, 1.0), (x, 0.5, -1.0))[0]
+            assert hit[3][2] == pytest.approx(stairs_height(down, x, 0.5), abs=1e-6)
+        assert plant.read(("body.z",))[0] > 0.2
+    finally:
+        plant.close()

@@ -284,6 +284,26 @@ def test_centroid_drift_is_the_largest_distance_from_the_mean_position() -> None
     m = _ground_track(slide, np.zeros(400), a)
     assert m["centroid_drift"] == pytest.approx(0.02)  # each end 2 cm from the mean
     assert m["distance"] == pytest.approx(0.04)
+def test_legged_climbed_and_stairs_cleared_of_a_known_track() -> None:
+    """A body that walks x 0.5 -> 2.5 m over 4 s and rises 0.16 m: climbed 0.16; of five
+    risers at 0.8, 1.1, ..., 2.0 m it crossed all five; stopping at 1.2 m, two. On other
+    terrain stairs_cleared is None."""
+    x = np.linspace(0.5, 2.5, T.size)
+    z = np.linspace(0.30, 0.46, T.size)
+    sig = {"body.height": np.full(T.size, 0.3), "body.pitch": np.zeros(T.size),
+           "body.roll": np.zeros(T.size), "body.x": x, "body.y": np.zeros(T.size),
+           "body.z": z, "body.heading": np.zeros(T.size)}
+    stairs = legged.LeggedParams(terrain="stairs", stairs_start=0.8, stairs_tread=0.3,
+                                 stairs_count=5)
+    m = legged.task_metrics(_trace(stairs, sig))
+    assert set(m) == set(legged.TASK_METRICS)
+    assert m["climbed"] == pytest.approx(0.16) and m["stairs_cleared"] == 5
+    sig["body.x"] = np.linspace(0.5, 1.2, T.size)
+    sig["body.z"] = z[::-1]  # going down
+    m = legged.task_metrics(_trace(stairs, sig))
+    assert m["stairs_cleared"] == 2 and m["climbed"] == pytest.approx(-0.16)
+    flat = legged.task_metrics(_trace(legged.LeggedParams(), sig))
+    assert flat["stairs_cleared"] is None and flat["climbed"] == pytest.approx(-0.16)
 
 
 # ----------------------------------------------------------------- arm task metrics
