@@ -2,17 +2,20 @@
 name: hexapod_walk_rough
 description: >
   The hexapod walks at the commanded 0.1 m/s with a tripod gait over seeded rough ground
-  (heights uniform in +-4 cm on a 15 cm grid, 12 m square: twice a 60 s walk; `--seed`
-  draws another field). The body controllers hold the body level relative to the plane of
-  the feet that are down; a supporting foot sensed off the ground reaches down for it
-  (`seek`), and a swinging foot comes down wherever it meets the ground (sensed contact).
-  The hierarchy and gains are those of `hexapod_walk` on flat ground. See docs/walking.md.
+  (heights uniform in +-4 cm on a 15 cm grid; `--seed` draws another field), a 14 m
+  square centred on the start: twice the 6 m of a 60 s walk. A supporting foot sensed
+  off the ground reaches down for it (`seek`), a swinging foot comes down wherever it
+  meets the ground (sensed contact), and the body is held level with the plane of the
+  footholds (`plane: footholds`: each foot where it is down, or where it was last down,
+  so the plane does not jump as a foot lifts). Otherwise the hierarchy and gains are
+  those of `hexapod_walk` on flat ground. See docs/walking.md.
 seed: 0
 plant:
   backend: pybullet
   model: legged
   params: {legs: 6, start_height: 0.18, stance: sensed,
-           terrain: rough, rough_amplitude: 0.04, rough_cell: 0.15, rough_size: 12.0}
+           terrain: rough, rough_amplitude: 0.04, rough_cell: 0.15, rough_size: 14.0,
+           plane: footholds}
 timing: {duration: 30.0}                  # 60 s runs in docs/walking.md
 levels:                                   # top first
   - name: command

@@ -6,13 +6,15 @@ knee joints driven by torque. Geometry, leg numbering and joint sign conventions
 :mod:`hpct.backends.pybullet_terrain`.
 
 Perceptions. ``body.height`` is the height of the body's origin above the ground directly
-below it (a sensed quantity, not kinematic). The other five body perceptions come from
+below it (a sensed quantity, not kinematic; with ``height_sensing: feet``, its distance
+from the plane of the feet, from the joint angles). The other five body perceptions come from
 forward kinematics of the joint angles of the legs that are still attached, in the body
 frame, never from world foot positions:
 
 * ``body.pitch`` / ``body.roll``: attitude of the body relative to the least-squares plane
-  through the feet; pitch is a right-handed turn about the body's y axis (nose down
-  positive), roll about its x axis (left side up positive).
+  through the feet (``plane: footholds``: every foot where it is down or was last down);
+  pitch is a right-handed turn about the body's y axis (nose down positive), roll about
+  its x axis (left side up positive).
 * ``body.yaw``: heading of the body relative to the footprint, where the footprint's
   heading is the 2D rotation that best fits the nominal stance footprint onto the current
   feet (Kabsch); counter-clockwise positive.
@@ -164,6 +166,12 @@ class LeggedParams(PlantParams):
     contact_release: float = Field(
         0.05, ge=0, description="a foot counts as lifted only after its load has stayed "
         "below contact_off this long, s (debounce, as for a foot switch)",
+    )
+    plane: Literal["support", "footholds"] = Field(
+        "support", description="the plane body.pitch and body.roll are measured against "
+        "(and body.height with height_sensing: feet): through the feet that are down "
+        "(three or more, else every attached foot), or through every attached foot where "
+        "it is down or was last down (footholds: it does not jump when a foot lifts)",
     )
     height_sensing: Literal["ground", "feet"] = Field(
         "ground", description="body.height: above the ground directly below the body (a "
@@ -329,6 +337,8 @@ class Kinematics:
     centroid of all attached feet would be if the support feet held their nominal shape,
     so lifting a leg does not move the point the body is held over. A support set of fewer
     than three feet cannot define a plane: the plane then comes from every attached foot.
+    With footholds (:meth:`use_footholds`) the plane comes from every attached foot, each
+    where it is while in the support set and where it last was otherwise.
     """
 
     def __init__(self, geom: LegGeometry, nominal: np.ndarray) -> None:
@@ -340,6 +350,7 @@ class Kinematics:
         self.radius = geom.foot_radius
         self.nominal = nominal
         self._cache: dict[tuple[int, ...], tuple[list[Any], float, float, float]] = {}
+        self.footholds: list[tuple[float, float, float]] | None = None
         self.set_present(np.ones(geom.legs, dtype=bool))
 
     def set_present(self, present: np.ndarray) -> None:
@@ -352,7 +363,23 @@ class Kinematics:
         key = tuple(legs) if len(legs) >= 2 else self.legs
         self._rows, self.inv_n, self._offx, self._offy = self._entry(key)
         self.support = key
-        self._plane_rows = self._rows if len(key) >= 3 else self._entry(self.legs)[0]
+        if self.footholds is not None:  # every attached foot, down or last down
+            self._plane_rows = self._entry(self.legs)[0]
+        else:
+            self._plane_rows = self._rows if len(key) >= 3 else self._entry(self.legs)[0]
+
+    def use_footholds(self, q: Sequence[float]) -> None:
+        """Fit the plane through every attached foot: those in the support set where they
+        are, the others where they last were in it (call :meth:`hold_footholds` each
+        tick). A foot that lifts then leaves the plane where it was."""
+        self.footholds = [self.foot(q, leg) for leg in range(self.geom.legs)]
+        self.set_support(self.support)
+
+    def hold_footholds(self, q: Sequence[float]) -> None:
+        """Remember where the support feet are now."""
+        if self.footholds is not None:
+            for leg in self.support:
+                self.footholds[leg] = self.foot(q, leg)
 
     def _entry(self, key: tuple[int, ...]) -> tuple[list[Any], float, float, float]:
         entry = self._cache.get(key)
@@ -414,9 +441,13 @@ class Kinematics:
         # plane z = a + b x + c y through the plane feet, least squares
         sx = sy = sz = sxx = sxy = sxz = syy = syz = 0.0
         for j, side, hx, hy, _, _ in self._plane_rows:
-            yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
-            r = side * (l1 * cos(pitch) + l2 * cos(a2))
-            x, y, z = hx - r * sin(yaw), hy + r * cos(yaw), l1 * sin(pitch) + l2 * sin(a2)
+            if self.footholds is not None and j // 3 not in self.support:
+                x, y, z = self.footholds[j // 3]  # where this foot was last down
+            else:
+                yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
+                r = side * (l1 * cos(pitch) + l2 * cos(a2))
+                x, y = hx - r * sin(yaw), hy + r * cos(yaw)
+                z = l1 * sin(pitch) + l2 * sin(a2)
             sx += x
             sy += y
             sz += z
@@ -469,6 +500,7 @@ class LeggedPlant(Plant[LeggedParams]):
         self._n_base = len(BODY) + 2 * self.n_joints + len(EXTRA)
         self._sense = p.stance == "sensed"
         self._height_from_feet = p.height_sensing == "feet"
+        self._footholds = p.plane == "footholds"
         self._want_stepping = False
         self._signal_index = NameIndex(layout, "pybullet:legged", "signal", self._asked_for)
         self._actuator_index = NameIndex([f"{j}.torque" for j in joint_names(n)],
@@ -544,6 +576,9 @@ class LeggedPlant(Plant[LeggedParams]):
         self.present = np.ones(p.legs, dtype=bool)
         self._all_present = True
         self.kin.set_present(self.present)
+        self.kin.footholds = None
+        if self._footholds:
+            self.kin.use_footholds(start.ravel().tolist())
         self.dropped: list[int] = []
         self._last_pos: tuple[float, float, float, float] | None = None
         self._held_force: tuple[float, ...] | None = None
@@ -599,6 +634,8 @@ class LeggedPlant(Plant[LeggedParams]):
         self._rot = rot = self._matrix(orn)
         if self._sense or self._want_stepping:
             self._sense_contacts()
+        if self._footholds:
+            self.kin.hold_footholds(q)
         pose = self.kin.pose(q)
         self._ground = ground = self.terrain.height_at(
             pos[0], pos[1], pos[2] - self._half[2] - 0.005)

@@ -33,6 +33,13 @@ The swing ends at sensed touchdown: a foot that touches down after ``touchdown_a
 its swing is put down early; a foot that has not touched down when its swing time is over
 keeps descending at ``descend_speed`` while the central phase waits for it.
 
+Options for terrain (both off by default): ``swing: clear`` sends the foot up to
+``step_height`` above the higher of lift-off and landing before it moves forward and down
+only over the landing point, so it clears a riser anywhere in the step; ``seek`` sends a
+supporting foot that is sensed off the ground (over a hollow, or left hanging as the body
+tilts) straight down from where it is at ``descend_speed`` until it senses the ground; it
+counts as stepping meanwhile (foot rows, no support for another leg's lift).
+
 Perceptions, in channel order: the three ground velocities, then per leg foot x, y, z and
 contact (then body.yaw for the lead, unused). Plain numpy; no backend is imported.
 """
