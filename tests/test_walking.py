@@ -59,6 +59,25 @@ def test_lifting_a_foot_leaves_the_body_perceptions_where_they_were() -> None:
     assert kin.pose(q) == full
 
 
+def test_footholds_keep_a_lifted_foot_in_the_plane_where_it_was() -> None:
+    """plane: footholds: a foot leaving the support set stays in the plane where it was
+    last down, so lifting it moves nothing; the support plane (the default) jumps."""
+    q = _stance_q()
+    q[1] -= 0.1  # leg 0 stands 2-3 cm lower than the others (a hollow)
+    lifted = list(q)
+    lifted[1] += 0.5  # then it lifts
+    kin = _kinematics()
+    kin.use_footholds()
+    before = kin.pose(q)
+    kin.hold_footholds(q, [True] * 6)
+    kin.set_support((1, 2, 3, 4, 5))
+    np.testing.assert_allclose(kin.pose(lifted)[:3], before[:3], atol=1e-12)
+    plain = _kinematics()
+    assert plain.pose(q)[:3] == before[:3]  # all six down: the same plane either way
+    plain.set_support((1, 2, 3, 4, 5))
+    assert abs(plain.pose(lifted)[1] - before[1]) > math.radians(0.5)  # 0.84 deg
+
+
 def _standing_plant(legs: int, seconds: float) -> tuple[LeggedPlant, hpct.Experiment]:
     exp = hpct.load("configs/quadruped.yaml",
                     overrides=[f"plant.params.legs={legs}", "plant.params.stance=sensed"])

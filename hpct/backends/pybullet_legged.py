@@ -350,7 +350,7 @@ class Kinematics:
         self.radius = geom.foot_radius
         self.nominal = nominal
         self._cache: dict[tuple[int, ...], tuple[list[Any], float, float, float]] = {}
-        self.footholds: list[tuple[float, float, float]] | None = None
+        self.footholds: list[tuple[float, float, float] | None] | None = None
         self.set_present(np.ones(geom.legs, dtype=bool))
 
     def set_present(self, present: np.ndarray) -> None:
@@ -368,18 +368,20 @@ class Kinematics:
         else:
             self._plane_rows = self._rows if len(key) >= 3 else self._entry(self.legs)[0]
 
-    def use_footholds(self, q: Sequence[float]) -> None:
+    def use_footholds(self) -> None:
         """Fit the plane through every attached foot: those in the support set where they
-        are, the others where they last were in it (call :meth:`hold_footholds` each
-        tick). A foot that lifts then leaves the plane where it was."""
-        self.footholds = [self.foot(q, leg) for leg in range(self.geom.legs)]
+        are, the others where they were last down (:meth:`hold_footholds`, each tick), or
+        where they are if they have not been down yet. A foot that lifts then stays in
+        the plane where it was."""
+        self.footholds = [None] * self.geom.legs
         self.set_support(self.support)
 
-    def hold_footholds(self, q: Sequence[float]) -> None:
-        """Remember where the support feet are now."""
+    def hold_footholds(self, q: Sequence[float], down: Sequence[bool]) -> None:
+        """Remember where the feet that are down are now."""
         if self.footholds is not None:
-            for leg in self.support:
-                self.footholds[leg] = self.foot(q, leg)
+            for leg in self.legs:
+                if down[leg]:
+                    self.footholds[leg] = self.foot(q, leg)
 
     def _entry(self, key: tuple[int, ...]) -> tuple[list[Any], float, float, float]:
         entry = self._cache.get(key)
@@ -441,8 +443,10 @@ class Kinematics:
         # plane z = a + b x + c y through the plane feet, least squares
         sx = sy = sz = sxx = sxy = sxz = syy = syz = 0.0
         for j, side, hx, hy, _, _ in self._plane_rows:
-            if self.footholds is not None and j // 3 not in self.support:
-                x, y, z = self.footholds[j // 3]  # where this foot was last down
+            held = None if self.footholds is None or j // 3 in self.support \
+                else self.footholds[j // 3]
+            if held is not None:
+                x, y, z = held  # where this foot was last down
             else:
                 yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
                 r = side * (l1 * cos(pitch) + l2 * cos(a2))
@@ -578,7 +582,7 @@ class LeggedPlant(Plant[LeggedParams]):
         self.kin.set_present(self.present)
         self.kin.footholds = None
         if self._footholds:
-            self.kin.use_footholds(start.ravel().tolist())
+            self.kin.use_footholds()
         self.dropped: list[int] = []
         self._last_pos: tuple[float, float, float, float] | None = None
         self._held_force: tuple[float, ...] | None = None
@@ -635,7 +639,7 @@ class LeggedPlant(Plant[LeggedParams]):
         if self._sense or self._want_stepping:
             self._sense_contacts()
         if self._footholds:
-            self.kin.hold_footholds(q)
+            self.kin.hold_footholds(q, self.contact)
         pose = self.kin.pose(q)
         self._ground = ground = self.terrain.height_at(
             pos[0], pos[1], pos[2] - self._half[2] - 0.005)
