@@ -58,4 +58,8 @@ references:
   vx: {steps: [[2.0, 0.1]]}
 metrics:
   plant_window: [2.0, null]                # the whole walk, from the start of stepping
-expect: []
+expect:                                   # over the walk [2 s, end)
+  - {metric: status, eq: ok}
+  - {metric: plant.fell, eq: false}
+  - {metric: plant.stairs_cleared, eq: 5}              # the body centre passed all five risers
+  - {metric: plant.climbed, le: -0.18}                 # of the 0.2 m the five risers fall

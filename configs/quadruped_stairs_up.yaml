@@ -15,7 +15,8 @@ plant:
   model: legged
   params: {legs: 4, start_height: 0.18, stance: sensed, height_sensing: feet,
            terrain: stairs, stairs_riser: 0.04, stairs_tread: 0.3, stairs_count: 5,
-           stairs_landing: 5.0}
+           stairs_landing: 5.0,
+           plane: footholds}   # a trot has two feet down: the plane is that of the footholds
 timing: {duration: 30.0}                  # 60 s runs in docs/walking.md
 levels:                                   # top first
   - name: command
@@ -41,7 +42,7 @@ levels:                                   # top first
       - {name: pitch, perceive: body.pitch, kp: 15.0}
       - {name: roll, perceive: body.roll, kp: 15.0}
       - {name: yaw, perceive: body.yaw, kp: 8.0}
-      - {name: surge, perceive: body.surge, kp: 20.0}
+      - {name: surge, perceive: body.surge, kp: 20.0, ki: 20.0}   # PI, as the tripod's
       - {name: sway, perceive: body.sway, kp: 20.0}
       # foot position while stepping, through the leg's jacobian
       - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 30.0}

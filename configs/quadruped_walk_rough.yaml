@@ -57,4 +57,8 @@ references:
   vx: {steps: [[2.0, 0.1]]}
 metrics:
   plant_window: [10.0, null]
-expect: []
+expect:                                   # over the plant window [10 s, end)
+  - {metric: status, eq: ok}
+  - {metric: plant.fell, eq: false}
+  - {metric: plant.mean_vx, ge: 0.07}                 # 70 % of quadruped_trot's 0.100 (flat)
+  - {metric: plant.max_rel_tilt_deg, le: 5.0}         # seed 0; not every seed: docs/walking.md

@@ -140,6 +140,17 @@ CLAIMS: dict[str, list[Claim]] = {
     "hexapod_arc": [OK, STANDS, ("plant.turn_radius", "ge", 0.4, None),
                     ("plant.turn_radius", "le", 0.6, None),
                     ("plant.max_rel_tilt_deg", "lt", 10.0, None)],
+    # issue 12: +-4 cm rough ground, no fall, at least 70 % of the flat-ground mean_vx
+    # (hexapod_walk 0.107, quadruped_trot 0.100 m/s), tilt to the feet within 5 deg
+    **{name: [OK, STANDS, ("plant.mean_vx", "ge", vx, None),
+              ("plant.max_rel_tilt_deg", "le", 5.0, None)]
+       for name, vx in (("hexapod_walk_rough", 0.075), ("quadruped_walk_rough", 0.07))},
+    # issue 12: five 4 cm risers up and down: the body centre passes all five and gains
+    # (loses) at least 90 % of their 0.2 m
+    "hexapod_stairs_up": [OK, STANDS, ("plant.stairs_cleared", "eq", 5, None),
+                          ("plant.climbed", "ge", 0.18, None)],
+    "hexapod_stairs_down": [OK, STANDS, ("plant.stairs_cleared", "eq", 5, None),
+                            ("plant.climbed", "le", -0.18, None)],
 }
 # The one config whose full run is quick enough for `-m "not slow"`; CI runs them all.
 FAST = {"two_level"}

@@ -290,3 +290,64 @@ def test_hexapod_turns_in_place_at_the_goal_rate() -> None:
     p = result.metrics["plant"]
     assert p["fell"] is False
     assert p["mean_yaw_rate_deg"] >= 150.0
+
+
+# issue 12: rough ground and stairs. The shipped 30 s runs (seed 0) are shared with
+# test_configs; the 60 s numbers over seeds 0-9 are in docs/walking.md.
+FLAT_SPEED = {"hexapod_walk_rough.yaml": 0.107, "quadruped_walk_rough.yaml": 0.100}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("config", sorted(FLAT_SPEED))
+def test_walks_on_rough_ground_at_seventy_percent_of_its_flat_speed(config: str) -> None:
+    """+-4 cm ground: no fall, and at least 70 % of mean_vx on flat ground at the same
+    command (the shipped hexapod_walk and quadruped_trot, 60 s)."""
+    p = _shipped(config)["plant"]
+    assert p["fell"] is False
+    assert p["mean_vx"] >= 0.7 * FLAT_SPEED[config]
+    assert p["steps"] > 0 and p["touchdown_error"] is not None
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("config", ["hexapod_stairs_up.yaml", "hexapod_stairs_down.yaml"])
+def test_hexapod_walks_up_and_down_five_four_centimetre_steps(config: str) -> None:
+    p = _shipped(config)["plant"]
+    sign = 1.0 if config.endswith("up.yaml") else -1.0
+    assert p["fell"] is False
+    assert p["stairs_cleared"] == 5
+    assert sign * p["climbed"] == pytest.approx(5 * 0.04, abs=0.02)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured: QUAD_STAIRS")
+def test_quadruped_walks_up_and_down_five_four_centimetre_steps() -> None:
+    """Issue 12 asks the quadruped up and down five 4 cm risers too."""
+    p = _shipped("quadruped_stairs_up.yaml")["plant"]
+    assert p["fell"] is False and p["stairs_cleared"] == 5
+    down = _walk("configs/quadruped_stairs_up.yaml", "plant.params.stairs_direction=down",
+                 "timing.duration=30")["plant"]
+    assert down["fell"] is False and down["stairs_cleared"] == 5
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured: HEX8")
+def test_hexapod_walks_up_and_down_five_eight_centimetre_steps() -> None:
+    """Issue 12's goal: 8 cm risers (about 0.2 leg lengths), with 11 cm steps."""
+    for config in ("configs/hexapod_stairs_up.yaml", "configs/hexapod_stairs_down.yaml"):
+        p = _walk(config, "timing.duration=30", "plant.params.stairs_riser=0.08",
+                  "levels.gait.gait.step_height=0.11")
+        assert p["plant"]["fell"] is False and p["plant"]["stairs_cleared"] == 5
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured: ROUGH_TILT")
+@pytest.mark.parametrize(("config", "seed"), [("configs/hexapod_walk_rough.yaml", 1),
+                                              ("configs/quadruped_walk_rough.yaml", 0)],
+                         ids=["hexapod_seed1", "quadruped_seed0"])
+def test_rough_ground_tilt_to_the_feet_within_five_degrees_on_every_seed(config: str,
+                                                                         seed: int) -> None:
+    """Issue 12 asks max_rel_tilt_deg <= 5 on seeds 0-9 over 60 s; the shipped runs (seed
+    0, 30 s) claim it; these seeds' 60 s runs are over (docs/walking.md has all ten)."""
+    result = hpct.load(config, overrides=["timing.duration=60"], seed=seed).run()
+    assert result.metrics["plant"]["fell"] is False
+    assert result.metrics["plant"]["max_rel_tilt_deg"] <= 5.0
