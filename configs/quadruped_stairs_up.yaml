@@ -1,22 +1,22 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
 name: quadruped_stairs_up
 description: >
-  The quadruped walks at the commanded 0.1 m/s with a trot up a flight of five 4 cm
-  risers and 30 cm treads (the first riser 0.8 m ahead) onto a 5 m landing. A swinging
-  foot rises 7 cm above the higher of lift-off and landing before it moves forward
-  (`swing: clear`), so it clears a riser wherever the riser lies in the step, and comes
-  down until it senses the tread; a supporting foot off the ground reaches down for it
-  (`seek`). body.height is sensed from the plane of the feet that are down
-  (`height_sensing: feet`), so the body does not jump as it passes a riser, and pitch
-  and roll hold the body parallel to that plane. See docs/walking.md.
+  The quadruped trots at the commanded 0.1 m/s toward a flight of five 4 cm risers and
+  30 cm treads (the first riser 0.8 m ahead) onto a 5 m landing. A swinging foot rises 7
+  cm above the higher of lift-off and landing before it moves forward (`swing: clear`)
+  and comes down until it senses the tread; a supporting foot off the ground reaches
+  down for it (`seek`). It does not climb the flight: it turns aside on the first treads
+  and walks off the side of the 2 m wide flight without falling (the claims are what
+  holds; tests/test_walking.py keeps issue 12's as a strict xfail). With the height
+  sensed from the feet (`height_sensing: feet`), as the hexapod's stairs configs do, it
+  falls backwards at the first riser. See docs/walking.md.
 seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 4, start_height: 0.18, stance: sensed, height_sensing: feet,
+  params: {legs: 4, start_height: 0.18, stance: sensed,
            terrain: stairs, stairs_riser: 0.04, stairs_tread: 0.3, stairs_count: 5,
-           stairs_landing: 5.0,
-           plane: footholds}   # a trot has two feet down: the plane is that of the footholds
+           stairs_landing: 5.0}
 timing: {duration: 30.0}                  # 60 s runs in docs/walking.md
 levels:                                   # top first
   - name: command
@@ -42,7 +42,7 @@ levels:                                   # top first
       - {name: pitch, perceive: body.pitch, kp: 15.0}
       - {name: roll, perceive: body.roll, kp: 15.0}
       - {name: yaw, perceive: body.yaw, kp: 8.0}
-      - {name: surge, perceive: body.surge, kp: 20.0, ki: 20.0}   # PI, as the tripod's
+      - {name: surge, perceive: body.surge, kp: 20.0}
       - {name: sway, perceive: body.sway, kp: 20.0}
       # foot position while stepping, through the leg's jacobian
       - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 30.0}
@@ -58,4 +58,6 @@ references:
   vx: {steps: [[2.0, 0.1]]}
 metrics:
   plant_window: [2.0, null]                # the whole walk, from the start of stepping
-expect: []
+expect:                                   # over the walk [2 s, end)
+  - {metric: status, eq: ok}
+  - {metric: plant.fell, eq: false}

@@ -151,6 +151,9 @@ CLAIMS: dict[str, list[Claim]] = {
                           ("plant.climbed", "ge", 0.18, None)],
     "hexapod_stairs_down": [OK, STANDS, ("plant.stairs_cleared", "eq", 5, None),
                             ("plant.climbed", "le", -0.18, None)],
+    # the quadruped does not climb them (a strict xfail in test_walking.py keeps the
+    # issue's claim): the config claims what holds
+    "quadruped_stairs_up": [OK, STANDS],
 }
 # The one config whose full run is quick enough for `-m "not slow"`; CI runs them all.
 FAST = {"two_level"}
