@@ -319,7 +319,10 @@ def test_hexapod_walks_up_and_down_five_four_centimetre_steps(config: str) -> No
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured: QUAD_STAIRS")
+@pytest.mark.xfail(strict=True, reason="measured (30 s): the trotting quadruped turns "
+                   "aside on the first treads and walks off the side of the flight "
+                   "(stairs_cleared 2, climbed 0.002 m, lateral drift 1.29 m); with "
+                   "height_sensing feet it falls at 17.7 s; see docs/walking.md")
 def test_quadruped_walks_up_and_down_five_four_centimetre_steps() -> None:
     """Issue 12 asks the quadruped up and down five 4 cm risers too."""
     p = _shipped("quadruped_stairs_up.yaml")["plant"]
@@ -330,7 +333,9 @@ def test_quadruped_walks_up_and_down_five_four_centimetre_steps() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured: HEX8")
+@pytest.mark.xfail(strict=True, reason="measured (30 s, 11 cm steps): 8 cm risers "
+                   "down: all five (climbed -0.401 m); up: stuck after the first "
+                   "(stairs_cleared 1); 6 cm up falls at 22.4 s; see docs/walking.md")
 def test_hexapod_walks_up_and_down_five_eight_centimetre_steps() -> None:
     """Issue 12's goal: 8 cm risers (about 0.2 leg lengths), with 11 cm steps."""
     for config in ("configs/hexapod_stairs_up.yaml", "configs/hexapod_stairs_down.yaml"):
@@ -340,14 +345,21 @@ def test_hexapod_walks_up_and_down_five_eight_centimetre_steps() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured: ROUGH_TILT")
-@pytest.mark.parametrize(("config", "seed"), [("configs/hexapod_walk_rough.yaml", 1),
-                                              ("configs/quadruped_walk_rough.yaml", 0)],
-                         ids=["hexapod_seed1", "quadruped_seed0"])
-def test_rough_ground_tilt_to_the_feet_within_five_degrees_on_every_seed(config: str,
-                                                                         seed: int) -> None:
-    """Issue 12 asks max_rel_tilt_deg <= 5 on seeds 0-9 over 60 s; the shipped runs (seed
-    0, 30 s) claim it; these seeds' 60 s runs are over (docs/walking.md has all ten)."""
-    result = hpct.load(config, overrides=["timing.duration=60"], seed=seed).run()
-    assert result.metrics["plant"]["fell"] is False
-    assert result.metrics["plant"]["max_rel_tilt_deg"] <= 5.0
+@pytest.mark.xfail(strict=True, reason="measured over seeds 0-9, 60 s: the hexapod "
+                   "stalls on seed 5 (mean_vx 0.000: a swing frozen while the cycle waits); "
+                   "max_rel_tilt_deg exceeds 5 on most seeds (quadruped seed 0: 5.93); "
+                   "see docs/walking.md")
+@pytest.mark.parametrize(("config", "seed", "duration"),
+                         [("hexapod_walk_rough.yaml", 5, 20.0),
+                          ("quadruped_walk_rough.yaml", 0, 60.0)],
+                         ids=["hexapod_seed5", "quadruped_seed0"])
+def test_rough_ground_claims_on_every_seed(config: str, seed: int, duration: float) -> None:
+    """Issue 12 asks the claims of the shipped runs (seed 0, 30 s) on seeds 0-9 over 60 s:
+    these two seeds break them (docs/walking.md has all ten); the hexapod's stalls from
+    3 s, so 20 s show it."""
+    result = hpct.load(f"configs/{config}", overrides=[f"timing.duration={duration}"],
+                       seed=seed).run()
+    p = result.metrics["plant"]
+    assert p["fell"] is False
+    assert p["mean_vx"] >= 0.7 * FLAT_SPEED[config]
+    assert p["max_rel_tilt_deg"] <= 5.0
