@@ -319,10 +319,11 @@ def test_hexapod_walks_up_and_down_five_four_centimetre_steps(config: str) -> No
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured (30 s): the trotting quadruped turns "
-                   "aside on the first treads and walks off the side of the flight "
-                   "(stairs_cleared 2, climbed 0.002 m, lateral drift 1.29 m); with "
-                   "height_sensing feet it falls at 17.7 s; see docs/walking.md")
+@pytest.mark.xfail(strict=True, reason="measured (30 s): down, all five (climbed "
+                   "-0.202 m); up, the trotting quadruped turns aside on the first treads "
+                   "and walks off the side of the flight (stairs_cleared 2, climbed "
+                   "0.002 m, lateral drift 1.29 m); with height_sensing feet it falls at "
+                   "17.7 s; see docs/walking.md")
 def test_quadruped_walks_up_and_down_five_four_centimetre_steps() -> None:
     """Issue 12 asks the quadruped up and down five 4 cm risers too."""
     p = _shipped("quadruped_stairs_up.yaml")["plant"]
