@@ -336,7 +336,7 @@ def test_quadruped_walks_up_and_down_five_four_centimetre_steps() -> None:
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="measured (30 s, 11 cm steps): 8 cm risers "
                    "down: all five (climbed -0.401 m); up: stuck after the first "
-                   "(stairs_cleared 1); 6 cm up falls at 22.4 s; see docs/walking.md")
+                   "(stairs_cleared 1); 5 and 6 cm up fall; see docs/walking.md")
 def test_hexapod_walks_up_and_down_five_eight_centimetre_steps() -> None:
     """Issue 12's goal: 8 cm risers (about 0.2 leg lengths), with 11 cm steps."""
     for config in ("configs/hexapod_stairs_up.yaml", "configs/hexapod_stairs_down.yaml"):
