@@ -13,8 +13,7 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 4, start_height: 0.18,
-           stance: sensed, contact_release: 0.15}   # debounce the diagonal rocking
+  params: {legs: 4, start_height: 0.18, stance: sensed}
 timing: {duration: 30.0}                  # 60 s runs in docs/walking.md
 levels:                                   # top first
   - name: command
@@ -30,7 +29,12 @@ levels:                                   # top first
         vx: {stride_vx: 1.0}
         vy: {stride_vy: 1.0}
         yaw_rate: {stride_yaw_rate: 1.0}
-    gait: {pattern: wave, period: 1.6, duty: 0.75, step_height: 0.05, start: 2.0}
+    # crawl: the wave's order (rear left, front left, rear right, front right) with the
+    # two steps on a side back to back and a four-foot phase (0.2 of a cycle) at each
+    # change of side, in which the body is shifted across, toward the feet that stay down
+    # (shift); a support foot that loses the ground is lowered again (reseat_after)
+    gait: {pattern: crawl, period: 1.6, duty: 0.85, step_height: 0.05, start: 2.0,
+           shift: 0.3, shift_lead: 0.2, reseat_after: 0.05}
   - name: body
     linkage: {pattern: matching}          # each step target to its foot controller
     defaults: {limit: 2.0}                # joint-rate demand, rad/s
@@ -39,7 +43,7 @@ levels:                                   # top first
       - {name: pitch, perceive: body.pitch, kp: 15.0}
       - {name: roll, perceive: body.roll, kp: 15.0}
       - {name: yaw, perceive: body.yaw, kp: 8.0}
-      - {name: surge, perceive: body.surge, kp: 20.0}
+      - {name: surge, perceive: body.surge, kp: 20.0, ki: 40.0}   # PI: no lag
       - {name: sway, perceive: body.sway, kp: 20.0}
       # foot position while stepping, through the leg's jacobian
       - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 30.0}
@@ -58,9 +62,7 @@ metrics:
 expect:                                   # over the plant window [10 s, end)
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}
-  # walks, but short of the command: issue 11 asks 0.1 +- 15 %; the measured speed and
-  # why are in docs/walking.md (tests/test_walking.py keeps that claim as a strict xfail)
-  - {metric: plant.mean_vx, gt: 0.05}
-  - {metric: plant.lateral_drift, lt: 0.1}
+  - {metric: plant.mean_vx, ge: 0.085, le: 0.115}      # within 15 % of the 0.1 m/s command
+  - {metric: plant.lateral_drift, lt: 0.1}             # under 5 % of the ~2 m walked
   - {metric: plant.max_rel_tilt_deg, lt: 5.0}
-  - {metric: plant.touchdown_error, lt: 0.02}
+  - {metric: plant.touchdown_error, lt: 0.02}          # feet land within 2 cm of where sent

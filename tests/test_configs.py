@@ -118,13 +118,7 @@ CLAIMS: dict[str, list[Claim]] = {
               ("plant.max_rel_tilt_deg", "lt", tilt, None),
               ("plant.touchdown_error", "lt", 0.02, None)]
        for name, tilt in (("hexapod_walk", 5.0), ("octopod_walk", 5.0),
-                          ("quadruped_trot", 10.0))},
-    # issue 11 asks the wave-gait quadruped for 0.1 +- 15 %; it reaches less (a strict
-    # xfail in test_walking.py keeps the issue's number): the config claims what holds
-    "quadruped_walk": [OK, STANDS, ("plant.mean_vx", "gt", 0.05, None),
-                       ("plant.lateral_drift", "lt", 0.1, None),
-                       ("plant.max_rel_tilt_deg", "lt", 5.0, None),
-                       ("plant.touchdown_error", "lt", 0.02, None)],
+                          ("quadruped_walk", 5.0), ("quadruped_trot", 10.0))},
     # issue 12: turning in place, quadruped >= 30 and hexapod >= 60 deg/s, each within
     # 20 % of its command, the body within 0.25 body lengths (0.125 m) of its mean position
     # over the window (about one full turn for the quadruped); an arc of vx 0.2 m/s and

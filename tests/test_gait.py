@@ -13,9 +13,13 @@ from hpct.control.gait import (
     SWING,
     GaitSequencer,
     GaitSettings,
+    body_shift,
     channel_names,
+    channel_perceptions,
     default_min_support,
     offsets,
+    shift_weights,
+    support_offsets,
 )
 from hpct.control.hierarchy import RoleSwitch
 from hpct.control.linkage import JacobianLinkage, PartialJacobianLinkage
@@ -53,6 +57,9 @@ def test_named_gaits_for_any_even_number_of_legs() -> None:
             o = offsets(name, legs)
             assert len(o) == legs and all(0.0 <= x < 1.0 for x in o)
         assert len(set(offsets("wave", legs))) == legs  # one leg at a time
+    # crawl: the wave's order, a side's steps back to back, the other side half a cycle on
+    assert offsets("crawl", 4, duty=0.85) == [0.15, 0.65, 0.0, 0.5]
+    assert offsets("crawl", 6, duty=0.9) == [0.2, 0.7, 0.1, 0.6, 0.0, 0.5]
     assert default_min_support(offsets("wave", 6)) == 3  # a support triangle
     assert default_min_support(offsets("tripod", 6)) == 3
     assert default_min_support(offsets("trot", 4)) == 2
@@ -194,6 +201,96 @@ def test_nothing_steps_before_start() -> None:
     for _ in range(40):
         out = gait.update(np.array([0.1, 0, 0]), _perceptions(_home(4), np.ones(4)))
     assert (gait.state == STANCE).all() and (out[6::4] == 1.0).all()
+
+
+# the quadruped's crawl: the two steps on a side back to back
+SIDES = (0.15, 0.65, 0.0, 0.5)  # front left, front right, rear left, rear right
+
+
+def _shifting(**kw: float) -> GaitSettings:
+    args = dict(offsets=SIDES, period=1.0, duty=0.85, step_height=0.05, min_support=3,
+                shift=0.5, shift_lead=0.2)
+    args.update(kw)
+    return GaitSettings(**args)  # type: ignore[arg-type]
+
+
+def test_shift_channels_follow_the_leg_channels_and_perceive_the_body() -> None:
+    names, signals = channel_names(4, shift=True), channel_perceptions(4, shift=True)
+    assert names[-2:] == ["surge_shift", "sway_shift"]
+    assert signals[-2:] == ["body.surge", "body.sway"]  # `matching` links them below
+    assert names[:-2] == channel_names(4)
+    assert len(names) == GaitSequencer(_shifting(), DT).size
+    assert GaitSequencer(_shifting(shift=0.0), DT).size == len(channel_names(4))
+
+
+def test_shift_window_rises_before_the_lift_holds_through_the_swing_and_falls() -> None:
+    local = np.array([0.5, 0.79, 0.9, 0.999, 0.0, 0.1, 0.2, 0.35, 0.5])
+    w = shift_weights(local, 0.15, 0.2)
+    assert w[0] == 0.0 and w[1] == 0.0  # far from the swing
+    assert 0.0 < w[2] < 1.0 and w[3] == pytest.approx(1.0, abs=1e-4)  # rising
+    assert w[4] == 1.0 and w[5] == 1.0  # through the swing [0, 0.15)
+    assert 0.0 < w[6] < 1.0 and w[7] == 0.0 and w[8] == 0.0  # falling, then gone
+
+
+def test_support_offset_points_to_the_centroid_of_the_other_feet() -> None:
+    d = support_offsets(_home(4))
+    # rear left (x -0.25, y 0.3) lifting: the other three's centroid is forward and right
+    np.testing.assert_allclose(d[2], [0.25 / 3, -0.1])
+    np.testing.assert_allclose(d.sum(axis=0), [0.0, 0.0], atol=1e-12)
+
+
+def test_the_body_shifts_away_from_the_stepping_side_and_crosses_between_sides() -> None:
+    s = _shifting()
+    d = support_offsets(_home(4))
+
+    def shift(phase: float) -> np.ndarray:
+        return body_shift((phase - np.array(SIDES)) % 1.0, d, s)
+
+    # the rear left leg lifts at phase 0: the body is already to the right, and forward
+    # (less than half of d: the front left's window is rising)
+    at_lift = shift(0.0)
+    assert at_lift[1] == pytest.approx(0.5 * d[2, 1]) and 0.02 < at_lift[0] < 0.5 * d[2, 0]
+    # between the two left steps (phase 0.15) it is halfway, straight to the right
+    between = shift(0.15)
+    assert between[1] == pytest.approx(-0.05) and abs(between[0]) < 1e-9
+    # through both left swings it stays on the right; through both right swings, left
+    assert all(shift(p)[1] < -0.02 for p in np.arange(0.0, 0.3, 0.01))
+    assert all(shift(p)[1] > 0.02 for p in np.arange(0.5, 0.8, 0.01))
+    # it crosses over in the four-foot phase between the sides, smoothly
+    path = np.array([shift(p) for p in np.arange(0.0, 1.0, 0.005)])
+    assert np.abs(np.diff(path, axis=0)).max() < 0.01
+
+
+def test_the_sequencer_outputs_the_shift_once_walking() -> None:
+    gait = GaitSequencer(_shifting(start=0.05), DT)
+    perceptions = np.concatenate([_perceptions(_home(4), np.ones(4)), [0.0, 0.0]])
+    out = gait.update(np.zeros(3), perceptions)
+    assert (out[-2:] == 0.0).all()  # standing: no shift
+    for _ in range(6):
+        out = gait.update(np.zeros(3), perceptions)
+    assert out[-1] < -0.04 and out[-2] > 0.0  # rear left due: forward and to the right
+
+
+def test_a_support_foot_off_the_ground_is_lowered_again_without_holding_the_cycle() -> None:
+    gait = GaitSequencer(_shifting(reseat_after=0.05), DT)
+    home = _home(4)
+    perceptions = np.concatenate([_perceptions(home, np.ones(4)), [0.0, 0.0]])
+    gait.update(np.zeros(3), perceptions)
+    assert gait.state[2] == SWING
+    perceptions[3 + 4 * 1 + 3] = 0.0  # the front right foot is rocked off the ground
+    for _ in range(4):
+        out = gait.update(np.zeros(3), perceptions)
+    assert gait.state[1] == STANCE  # not yet: 40 ms
+    phase = gait.phase
+    for _ in range(3):
+        out = gait.update(np.zeros(3), perceptions)
+    assert gait.state[1] == DESCEND and gait.reseating[1] and gait.reseats == 1
+    assert out[3 + 4 * 1 + 3] == 0.0  # handed to its foot controllers
+    assert out[3 + 4 * 1 + 2] < home[1, 2]  # and sent down from where it is
+    assert gait.phase > phase  # the cycle goes on
+    perceptions[3 + 4 * 1 + 3] = 1.0
+    gait.update(np.zeros(3), perceptions)
+    assert gait.state[1] == STANCE and not gait.reseating[1]
 
 
 def test_role_switch_scales_body_rows_by_stance_and_foot_rows_by_swing() -> None:

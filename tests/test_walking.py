@@ -13,7 +13,7 @@ import pytest
 import hpct
 from hpct.backends.pybullet_legged import Kinematics, LeggedParams, LeggedPlant, geometry
 from hpct.backends.pybullet_world import feet, stance_for_height
-from hpct.experiment import Streams
+from hpct.experiment import Result, Streams
 from tests.conftest import shared_run
 
 
@@ -163,11 +163,47 @@ def test_quadruped_trot_walks_at_the_commanded_speed() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured: the wave-gait quadruped reaches mean_vx "
-                   "0.072 m/s of 0.1 (28 % short) over [10, 30) s, 0.059 over [10, 60) s "
-                   "with 17 % lateral drift and 7.4 deg tilt; see docs/walking.md")
 def test_quadruped_wave_walks_at_the_commanded_speed() -> None:
+    """The crawl: the body is shifted toward the feet that stay down before each lift."""
     _claims_of_a_straight_walk(_shipped("quadruped_walk.yaml"), 0.1, 0.15)
+
+
+def _mean_vx(result: Result, start: float, stop: float) -> float:
+    """True forward speed of the body over [start, stop), from the recorded track."""
+    from hpct.backends.legged_walking import walking_metrics
+
+    r = result.rollout
+    cols = {name: r.recorded[:, r.records.index(name)]
+            for name in ("body.x", "body.y", "body.heading")}
+    m = (r.time >= start) & (r.time < stop)
+    out = walking_metrics(r.time[m], cols["body.x"][m], cols["body.y"][m],
+                          cols["body.heading"][m], float(r.time[1] - r.time[0]))
+    value = out["mean_vx"]
+    assert value is not None
+    return value
+
+
+@pytest.mark.slow
+def test_quadruped_wave_starts_within_3_s_and_stands_still_when_told_0() -> None:
+    """Issue 11, acceptance 5, shortened: 0.1 m/s from 2 s, 0 from 12 s."""
+    result = hpct.load("configs/quadruped_walk.yaml", overrides=[
+        "timing.duration=22", "references.vx.steps=[[2.0, 0.1], [12.0, 0.0]]"]).run()
+    assert result.status == "ok" and result.metrics["plant"]["fell"] is False
+    assert _mean_vx(result, 5.0, 12.0) == pytest.approx(0.1, rel=0.15)
+    assert abs(_mean_vx(result, 15.0, 22.0)) < 0.01
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured over [10, 60) s: backwards mean_vx -0.064 "
+                   "(64 %), crab walk: see docs/walking.md")
+@pytest.mark.parametrize(("axis", "command"), [("vx", -0.1), ("vy", 0.05)],
+                         ids=["backwards", "crab"])
+def test_quadruped_wave_walks_backwards_and_sideways(axis: str, command: float) -> None:
+    """Issue 11, acceptance 4: within 20 % of the command, no fall."""
+    p = _walk("configs/quadruped_walk.yaml", "references.vx.steps=[[2.0, 0.0]]",
+              f"references.{axis}={{steps: [[2.0, {command}]]}}")["plant"]
+    assert p["fell"] is False
+    assert p[f"mean_{axis}"] == pytest.approx(command, rel=0.2)
 
 
 @pytest.mark.slow

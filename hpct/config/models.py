@@ -230,7 +230,7 @@ class Gait(Strict):
     leg<i>_stance), and its stance outputs switch each leg between the body rows and the
     foot rows of the linkage two levels down."""
 
-    pattern: Literal["wave", "ripple", "tripod", "trot"] | None = Field(
+    pattern: Literal["wave", "crawl", "ripple", "tripod", "trot"] | None = Field(
         None, description="a named gait; or give `offsets`"
     )
     offsets: list[float] | None = Field(
@@ -268,6 +268,19 @@ class Gait(Strict):
     seek: bool = Field(
         False, description="a supporting foot sensed off the ground reaches down for it "
         "(at descend_speed) instead of hanging",
+    )
+    shift: float = Field(
+        0.0, ge=0, le=1, description="before a leg lifts, send the body this fraction of "
+        "the way to the centroid of the other legs' feet (adds the channels surge_shift "
+        "and sway_shift, which set the body surge and sway references; 0: off)",
+    )
+    reseat_after: float | None = Field(
+        None, gt=0, description="a support foot sensed off the ground this long (s) is "
+        "lowered again by its foot controllers until it touches down (none: never)",
+    )
+    shift_lead: float = Field(
+        0.1, ge=0, le=0.5, description="fraction of a cycle over which the body shift "
+        "rises before a lift (and falls after the swing)",
     )
 
     @model_validator(mode="after")

@@ -212,7 +212,8 @@ def _gait_level(level: Level, loc: Loc, interface: Interface, readable: set[str]
         issues.append(Issue(gloc, "a gait level needs a legged plant with foot contact "
                             "signals leg<i>.contact"))
         return None, []
-    offsets = list(g.offsets) if g.offsets is not None else gait_offsets(g.pattern or "", legs)
+    offsets = list(g.offsets) if g.offsets is not None else gait_offsets(g.pattern or "", legs,
+                                                                              g.duty)
     if len(offsets) != legs:
         issues.append(Issue((*gloc, "offsets"), f"{len(offsets)} phase offsets for a plant "
                             f"with {legs} legs"))
@@ -223,10 +224,12 @@ def _gait_level(level: Level, loc: Loc, interface: Interface, readable: set[str]
                             f"free to step ({legs} legs)"))
     settings = GaitSettings(tuple(offsets), g.period, g.duty, g.step_height, min_support,
                             g.start, g.touchdown_after, g.descend_speed, g.reach, g.turn,
-                            g.swing, g.seek)
+                            g.swing, g.seek, g.shift, g.shift_lead, g.reseat_after)
     ctrls = []
     lead = g.turn == "rotate"
-    for name, signal in zip(channel_names(legs, lead), channel_perceptions(legs, lead),
+    shift = g.shift > 0.0
+    for name, signal in zip(channel_names(legs, lead, shift),
+                            channel_perceptions(legs, lead, shift),
                             strict=True):
         if signal not in readable:
             issues.append(Issue(gloc, f"a gait level needs the plant signal {signal!r}"))

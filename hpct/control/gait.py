@@ -40,8 +40,26 @@ supporting foot that is sensed off the ground (over a hollow, or left hanging as
 tilts) straight down from where it is at ``descend_speed`` until it senses the ground; it
 counts as stepping meanwhile (foot rows, no support for another leg's lift).
 
+With ``shift`` set, two more channels, ``surge_shift`` and ``sway_shift`` (perceiving
+``body.surge`` and ``body.sway``), move the body over the support polygon before a leg
+lifts: their outputs set the references of the body's surge and sway controllers below
+(the ``matching`` pattern). For each leg, its support offset is the centroid of the other
+legs' feet relative to the centroid of all of them, over the footprint the feet will
+have once the swings under way are over (support feet where they are perceived,
+stepping feet where they are sent); the body is sent ``shift`` of the way there, blended
+over the legs by a window that rises over ``shift_lead`` of a cycle before the leg's
+lift, holds through its swing and falls over ``shift_lead`` after it (a weighted mean
+when windows overlap). Legs that swing back to back share a side of the footprint, and
+the blend moves the body across only between them.
+
+With ``reseat_after`` set, a support foot sensed off the ground that long (a foot the
+body has rocked off) is handed back to its foot controllers and lowered from where it is
+until it is sensed down again; the cycle does not wait for it, and it may lift from
+there when its step falls due.
+
 Perceptions, in channel order: the three ground velocities, then per leg foot x, y, z and
-contact (then body.yaw for the lead, unused). Plain numpy; no backend is imported.
+contact (then body.yaw for the lead with ``turn="rotate"``, then body surge and sway with
+``shift``; unused). Plain numpy; no backend is imported.
 """
 
 from __future__ import annotations
@@ -55,39 +73,47 @@ import numpy as np
 STRIDE = ("stride_vx", "stride_vy", "stride_yaw_rate")
 STRIDE_SIGNALS = ("body.ground_vx", "body.ground_vy", "body.ground_yaw_rate")
 STEP_AXES = ("x", "y", "z")
+SHIFT = ("surge_shift", "sway_shift")
+SHIFT_SIGNALS = ("body.surge", "body.sway")
 
 
 LEAD, LEAD_SIGNAL = "heading_lead", "body.yaw"
 
 
-def channel_names(legs: int, lead: bool = False) -> list[str]:
-    """Names of the gait level's controllers, in output order (``heading_lead`` last,
-    with ``turn="rotate"``)."""
+def channel_names(legs: int, lead: bool = False, shift: bool = False) -> list[str]:
+    """Names of the gait level's controllers, in output order (then ``heading_lead``,
+    with ``turn="rotate"``, then ``surge_shift`` and ``sway_shift``, with ``shift``)."""
     out = list(STRIDE)
     for i in range(legs):
         out += [f"leg{i}_step_{a}" for a in STEP_AXES] + [f"leg{i}_stance"]
-    return out + [LEAD] * lead
+    return out + [LEAD] * lead + list(SHIFT) * shift
 
 
-def channel_perceptions(legs: int, lead: bool = False) -> list[str]:
+def channel_perceptions(legs: int, lead: bool = False, shift: bool = False) -> list[str]:
     """The signal each channel perceives, in the same order."""
     out = list(STRIDE_SIGNALS)
     for i in range(legs):
         out += [f"leg{i}.foot.{a}" for a in STEP_AXES] + [f"leg{i}.contact"]
-    return out + [LEAD_SIGNAL] * lead
+    return out + [LEAD_SIGNAL] * lead + list(SHIFT_SIGNALS) * shift
 
 
-def offsets(pattern: str, legs: int) -> list[float]:
+def offsets(pattern: str, legs: int, duty: float = 0.75) -> list[float]:
     """Phase offsets of a named gait for ``legs`` legs (leg 2k left, 2k+1 right of pair
     k, pair 0 at the front). ``wave``: one leg at a time, back to front, left side then
     right; ``ripple``: a back-to-front wave on each side, the sides half a cycle apart;
-    ``tripod`` (``trot`` on four legs): alternate legs in two groups half a cycle apart."""
+    ``tripod`` (``trot`` on four legs): alternate legs in two groups half a cycle apart;
+    ``crawl``: the wave's order, but the steps on a side follow each other back to back
+    (``1 - duty`` apart), the other side half a cycle later, so that the body has the
+    rest of each half cycle on all feet to move across."""
     pairs = legs // 2
     out = [0.0] * legs
     for k in range(pairs):
         back = pairs - 1 - k  # 0 for the rear pair
         if pattern == "wave":
             out[2 * k], out[2 * k + 1] = back / legs, 0.5 + back / legs
+        elif pattern == "crawl":
+            lag = round(back * (1.0 - duty), 12)  # 0.15, not 0.15000000000000002
+            out[2 * k], out[2 * k + 1] = lag % 1.0, round(0.5 + lag, 12) % 1.0
         elif pattern == "ripple":
             out[2 * k], out[2 * k + 1] = back / pairs, (back / pairs + 0.5) % 1.0
         elif pattern in ("tripod", "trot"):
@@ -121,6 +147,42 @@ class GaitSettings:
     turn: str = "linear"  # "rotate": turned feet are rotations about the footprint centre
     swing: str = "arc"  # arc | clear (see GaitSequencer._clear)
     seek: bool = False  # a support foot that loses contact reaches down for the ground
+    shift: float = 0.0  # fraction of the way to the other legs' centroid; 0: no channels
+    shift_lead: float = 0.1  # cycles over which the shift rises before a lift
+    reseat_after: float | None = None  # s off the ground before a support foot is lowered
+
+
+def _smoothstep(x: np.ndarray) -> np.ndarray:
+    x = np.clip(x, 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+def shift_weights(local: np.ndarray, swing_part: float, lead: float) -> np.ndarray:
+    """Each leg's share of the body shift at its phase ``local`` in [0, 1): 1 through its
+    swing [0, swing_part), rising smoothly over ``lead`` before it and falling over
+    ``lead`` after it, 0 otherwise."""
+    if lead <= 0.0:
+        return (local < swing_part).astype(float)
+    rise = _smoothstep((local - (1.0 - lead)) / lead)
+    fall = 1.0 - _smoothstep((local - swing_part) / lead)
+    return np.where(local < swing_part, 1.0, np.maximum(rise, fall))
+
+
+def support_offsets(feet: np.ndarray) -> np.ndarray:
+    """(legs, 2): per leg, the centroid of the other legs' feet minus that of all feet."""
+    xy = np.asarray(feet, dtype=float)[:, :2]
+    n = xy.shape[0]
+    total = xy.sum(axis=0)
+    return (total[None, :] - xy) / (n - 1) - total[None, :] / n
+
+
+def body_shift(local: np.ndarray, offsets_xy: np.ndarray, settings: GaitSettings
+               ) -> np.ndarray:
+    """(surge, sway) the body is sent to at these leg phases: ``shift`` times the
+    window-weighted mean of the legs' support offsets."""
+    w = shift_weights(local, 1.0 - settings.duty, settings.shift_lead)
+    total = float(w.sum())
+    return settings.shift * (w @ offsets_xy) / max(1.0, total)
 
 
 STANCE, SWING, DESCEND, SEEK = 0, 1, 2, 3
@@ -142,7 +204,7 @@ class GaitSequencer:
 
     @property
     def size(self) -> int:
-        return 3 + 4 * self.legs + self._lead
+        return 3 + 4 * self.legs + self._lead + (len(SHIFT) if self.settings.shift else 0)
 
     def reset(self) -> None:
         n = self.legs
@@ -158,6 +220,9 @@ class GaitSequencer:
         self.depth = np.zeros(n)
         self.waiting = False
         self.touchdowns = 0
+        self.unloaded = np.zeros(n)  # s a support foot has been sensed off the ground
+        self.reseats = 0
+        self.reseating = np.zeros(n, dtype=bool)  # lowered again, not late: no waiting
 
     def update(self, r: np.ndarray, y: np.ndarray) -> np.ndarray:
         s, n = self.settings, self.legs
@@ -167,8 +232,7 @@ class GaitSequencer:
         out = np.empty(self.size)
         out[:3] = stride
         per_leg = out[3:3 + 4 * n].reshape(n, 4)
-        if self._lead:
-            out[-1] = 0.0
+        out[3 + 4 * n:] = 0.0  # no heading lead or body shift until walking begins
         per_leg[:, :3] = feet
         walking = self.time >= s.start - 1e-12
         self.time += self.dt
@@ -177,7 +241,7 @@ class GaitSequencer:
             return out
         if self.home is None:
             self.home = feet.copy()
-        if not (self.state == DESCEND).any() and not self.waiting:
+        if not ((self.state == DESCEND) & ~self.reseating).any() and not self.waiting:
             self.phase += self.dt / s.period
         swing_part = 1.0 - s.duty
         local = (self.phase - self._offsets) % 1.0
@@ -191,7 +255,8 @@ class GaitSequencer:
                 self.depth[i] = 0.0
             elif self.state[i] == SEEK and contact[i]:
                 self.state[i] = STANCE
-            if self.state[i] in (STANCE, SEEK) and due[i] and not self.done[i]:
+            if (self.state[i] in (STANCE, SEEK) or self.reseating[i]) and due[i] \
+                    and not self.done[i]:
                 others = (self.state == STANCE) & contact
                 others[i] = False
                 if int(np.count_nonzero(others)) >= s.min_support:
@@ -214,6 +279,8 @@ class GaitSequencer:
                     self.depth[i] += s.descend_speed * self.dt
             elif self.state[i] == SEEK:
                 self.depth[i] += s.descend_speed * self.dt
+        if s.reseat_after is not None:
+            self._reseat(feet, contact)
         for i in range(n):
             if self.state[i] == SWING:
                 per_leg[i, :3] = self._arc(i)
@@ -221,7 +288,13 @@ class GaitSequencer:
                 per_leg[i, :3] = self.land[i] - (0.0, 0.0, self.depth[i])
         per_leg[:, 3] = self.state == STANCE
         if self._lead:
-            out[-1] = self.lead(stride)
+            out[3 + 4 * n] = self.lead(stride)
+        if s.shift:
+            # the footprint once the swings under way are over: stance feet where they are,
+            # stepping feet where they are sent
+            footprint = np.where((self.state == STANCE)[:, None], feet, self.land)
+            out[3 + 4 * n + self._lead:] = body_shift((self.phase - self._offsets) % 1.0,
+                                                      support_offsets(footprint), s)
         return out
 
     def _lift(self, i: int, foot: np.ndarray, stride: np.ndarray) -> None:
@@ -286,14 +359,31 @@ class GaitSequencer:
 
     def _start_swing(self, i: int, foot: np.ndarray, land: np.ndarray) -> None:
         self.state[i] = SWING
+        self.reseating[i] = False
         self.lift[i] = foot
         self.land[i] = land
         self.progress[i] = 0.0
         self.lifted[i] = False
         self.done[i] = True
 
+    def _reseat(self, feet: np.ndarray, contact: np.ndarray) -> None:
+        """A support foot that has lost the ground for ``reseat_after`` is lowered from
+        where it is, like a late foot, until it is sensed down again; the cycle does not
+        wait for it, and it may lift from there when its step is due."""
+        assert self.settings.reseat_after is not None
+        lost = (self.state == STANCE) & ~contact
+        self.unloaded = np.where(lost, self.unloaded + self.dt, 0.0)
+        for i in np.flatnonzero(self.unloaded >= self.settings.reseat_after - 1e-12):
+            self.state[i] = DESCEND
+            self.reseating[i] = True
+            self.land[i] = feet[i]
+            self.depth[i] = 0.0
+            self.unloaded[i] = 0.0
+            self.reseats += 1
+
     def _touch(self, i: int) -> None:
         self.state[i] = STANCE
+        self.reseating[i] = False
         self.touchdowns += 1
 
     def _arc(self, i: int) -> np.ndarray:
