@@ -18,7 +18,9 @@ from hpct.control.gait import (
     channel_perceptions,
     default_min_support,
     offsets,
+    regroup,
     shift_weights,
+    support_margin,
     support_offsets,
 )
 from hpct.control.hierarchy import RoleSwitch
@@ -366,3 +368,79 @@ def test_a_clear_swing_rises_before_it_moves_and_lands_from_above() -> None:
         foot = arc._arc(0)
         low.append(0.001 < foot[0] < 0.079 and foot[2] <= -0.25)
     assert any(low)
+# ------------------------------------------------------------ disturbances (issue 12)
+
+
+def test_support_margin_is_the_distance_to_the_hull_edge() -> None:
+    square = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
+    assert support_margin(square, np.zeros(2)) == pytest.approx(1.0)
+    assert support_margin(square, np.array([0.5, 0.0])) == pytest.approx(0.5)
+    assert support_margin(square, np.array([2.0, 0.0])) == pytest.approx(-1.0)
+    assert support_margin(square[:2], np.zeros(2)) == -np.inf  # two feet hold nothing
+
+
+def test_regroup_finds_the_fewest_stable_groups_for_the_legs_that_remain() -> None:
+    home = _home(6)
+    legs = [1, 2, 3, 4, 5]  # the front left leg is lost
+    groups = regroup(home, legs)
+    assert groups is not None and len(groups) == 3  # two groups would leave two feet down
+    assert sorted(i for g in groups for i in g) == legs
+    centre = home[legs, :2].mean(axis=0)
+    for g in groups:
+        down = [i for i in legs if i not in g]
+        assert len(down) >= 3 and support_margin(home[down, :2], centre) > 0.0
+    assert regroup(home, list(range(6))) == [[0, 3, 4], [1, 2, 5]]  # six: the tripod
+    assert regroup(_home(4), [1, 2, 3]) is None  # three legs cannot step at all
+
+
+def _regrouping(legs: int = 6) -> GaitSequencer:
+    o = offsets("tripod", legs)
+    return GaitSequencer(GaitSettings(tuple(o), 0.8, 0.5, 0.05, 3, regroup=True), DT)
+
+
+def _with_attached(feet: np.ndarray, contact: np.ndarray, attached: np.ndarray) -> np.ndarray:
+    return np.concatenate([_perceptions(feet, contact), attached])
+
+
+def test_a_lost_leg_is_never_stepped_and_the_rest_are_regrouped() -> None:
+    gait = _regrouping()
+    assert gait.size == 3 + 5 * 6 and len(channel_names(6, attached=True)) == gait.size
+    home, contact, attached = _home(6), np.ones(6), np.ones(6)
+    gait.update(np.zeros(3), _with_attached(home, contact, attached))
+    assert gait.state[0] == SWING  # the tripod's first group lifts
+    attached[0] = contact[0] = 0.0  # leg 0 is lost mid-swing
+    out = gait.update(np.zeros(3), _with_attached(home, contact, attached))
+    assert gait.state[0] == STANCE and not gait.present[0] and gait.regroup_pending
+    np.testing.assert_array_equal(out[-6:], attached)  # the attached channels pass on
+    lifted: set[int] = set()
+    for _ in range(400):  # 4 s: the other swinging legs land, then the five regroup
+        for i in range(6):
+            contact[i] = 0.0 if gait.state[i] == SWING and gait.progress[i] < 0.7 else 1.0
+        contact[0] = 0.0
+        gait.update(np.zeros(3), _with_attached(home, contact, attached))
+        lifted |= set(np.flatnonzero(gait.state == SWING).tolist())
+        assert gait.state[0] == STANCE
+    assert gait.groups is not None and len(gait.groups) == 3
+    assert gait.duty == pytest.approx(2.0 / 3.0)
+    assert gait.period == pytest.approx(3 * 0.4)  # each group keeps the tripod's swing
+    assert lifted == {1, 2, 3, 4, 5}
+
+
+def test_a_recovering_gait_lifts_a_group_whole_or_not_at_all() -> None:
+    o = offsets("tripod", 6)
+    gait = GaitSequencer(GaitSettings(tuple(o), 0.8, 0.5, 0.05, 3, recover=True), DT)
+    home, contact = _home(6), np.ones(6)
+    contact[5] = 0.0  # a foot of the other group hangs (a kick lifted it)
+    gait.update(np.zeros(3), _perceptions(home, contact))
+    # group {0, 3, 4} would leave two feet down: none of it lifts, the cycle waits and
+    # the hanging foot is lowered until it is sensed down again
+    assert (gait.state[[0, 3, 4]] == STANCE).all() and gait.waiting
+    assert gait.state[5] == DESCEND
+    contact[5] = 1.0
+    gait.update(np.zeros(3), _perceptions(home, contact))
+    gait.update(np.zeros(3), _perceptions(home, contact))
+    assert (gait.state[[0, 3, 4]] == SWING).all()
+    plain = GaitSequencer(GaitSettings(tuple(o), 0.8, 0.5, 0.05, 3), DT)
+    contact[5] = 0.0
+    plain.update(np.zeros(3), _perceptions(home, contact))
+    assert plain.state[0] == SWING and plain.state[4] == STANCE  # half lifted, waiting

@@ -88,6 +88,11 @@ def contact_names(legs: int) -> tuple[str, ...]:
     return tuple(f"leg{i}.{part}" for part in ("contact", "load") for i in range(legs))
 
 
+def attached_names(legs: int) -> tuple[str, ...]:
+    """1 while the leg is attached, 0 once ``remove_leg`` took it (a presence switch)."""
+    return tuple(f"leg{i}.attached" for i in range(legs))
+
+
 class LeggedParams(PlantParams):
     legs: int = Field(4, ge=4, le=12, description="number of legs (even, 4 to 12)")
     body_length: float = Field(0.5, gt=0, description="body length along x, m")
@@ -229,7 +234,7 @@ def describe(p: LeggedParams) -> Interface:
     per_joint = tuple(f"{j}.{part}" for j in joints for part in ("angle", "rate"))
     return Interface(
         signals=BODY + per_joint + EXTRA + GROUND + foot_names(p.legs)
-        + contact_names(p.legs),
+        + contact_names(p.legs) + attached_names(p.legs),
         actuators=tuple(f"{j}.torque" for j in joints),
         kinematics=BODY + foot_names(p.legs),
         joints=joints,
@@ -496,10 +501,10 @@ class LeggedPlant(Plant[LeggedParams]):
         self.n_joints = 3 * n
         self.client: Any = None
         # layout of the full signal vector: BODY, angles, rates, EXTRA, then the stepping
-        # signals (GROUND, feet, contacts, loads), computed only once asked for
+        # signals (GROUND, feet, contacts, loads, attached), computed only once asked for
         layout = (list(BODY) + [f"{j}.angle" for j in joint_names(n)]
                   + [f"{j}.rate" for j in joint_names(n)] + list(EXTRA) + list(GROUND)
-                  + list(foot_names(n)) + list(contact_names(n)))
+                  + list(foot_names(n)) + list(contact_names(n)) + list(attached_names(n)))
         self._n_signals = len(layout)
         self._n_base = len(BODY) + 2 * self.n_joints + len(EXTRA)
         self._sense = p.stance == "sensed"
@@ -677,7 +682,8 @@ class LeggedPlant(Plant[LeggedParams]):
                 self.kin.set_support(support)
 
     def _stepping_signals(self, q: list[float], rates: list[float]) -> list[float]:
-        """GROUND odometry, foot positions, contacts and loads, in layout order."""
+        """GROUND odometry, foot positions, contacts, loads and attached, in layout
+        order."""
         kin = self.kin
         feet_xyz: list[float] = []
         sx = sy = svx = svy = 0.0
@@ -708,7 +714,8 @@ class LeggedPlant(Plant[LeggedParams]):
             a = min(1.0, (self.time - last) / tau)
             self._ground_vel = [g + a * (x - g) for g, x in zip(self._ground_vel, raw,
                                                                  strict=True)]
-        return [*self._ground_vel, *feet_xyz, *(1.0 * c for c in self.contact), *self.load]
+        return [*self._ground_vel, *feet_xyz, *(1.0 * c for c in self.contact), *self.load,
+                *(1.0 * a for a in self.present)]
 
     def _asked_for(self, names: tuple[str, ...], index: np.ndarray) -> None:
         if not self._want_vel and {"body.vx", "body.vy", "body.vz"} & set(names):

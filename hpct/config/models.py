@@ -282,6 +282,14 @@ class Gait(Strict):
         0.1, ge=0, le=0.5, description="fraction of a cycle over which the body shift "
         "rises before a lift (and falls after the swing)",
     )
+    recover: bool = Field(
+        False, description="legs that share a phase offset lift together or not at all, "
+        "and while the cycle waits for support, feet that lost the ground are lowered",
+    )
+    leg_loss: Literal["none", "regroup"] = Field(
+        "none", description="regroup: perceive leg<i>.attached and, when a leg is lost, "
+        "step the legs that remain in groups that keep a stable support",
+    )
 
     @model_validator(mode="after")
     def _one_source(self) -> Gait:

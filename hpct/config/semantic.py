@@ -222,14 +222,16 @@ def _gait_level(level: Level, loc: Loc, interface: Interface, readable: set[str]
     if min_support > legs - 1:
         issues.append(Issue((*gloc, "min_support"), f"min_support {min_support} leaves no leg "
                             f"free to step ({legs} legs)"))
+    regroup = g.leg_loss == "regroup"
     settings = GaitSettings(tuple(offsets), g.period, g.duty, g.step_height, min_support,
                             g.start, g.touchdown_after, g.descend_speed, g.reach, g.turn,
-                            g.swing, g.seek, g.shift, g.shift_lead, g.reseat_after)
+                            g.swing, g.seek, g.shift, g.shift_lead, g.reseat_after, regroup,
+                            g.recover)
     ctrls = []
     lead = g.turn == "rotate"
     shift = g.shift > 0.0
-    for name, signal in zip(channel_names(legs, lead, shift),
-                            channel_perceptions(legs, lead, shift),
+    for name, signal in zip(channel_names(legs, lead, shift, regroup),
+                            channel_perceptions(legs, lead, shift, regroup),
                             strict=True):
         if signal not in readable:
             issues.append(Issue(gloc, f"a gait level needs the plant signal {signal!r}"))

@@ -60,6 +60,21 @@ there when its step falls due.
 Perceptions, in channel order: the three ground velocities, then per leg foot x, y, z and
 contact (then body.yaw for the lead with ``turn="rotate"``, then body surge and sway with
 ``shift``; unused). Plain numpy; no backend is imported.
+
+Recovering (``recover``, and always once regrouped): the legs that share a phase offset
+lift together or not at all (a group half lifted while the rest waits for support would
+hold the cycle with feet in the air), and while the cycle waits for support, a supporting
+foot that has lost the ground (a kick can leave one hanging) is lowered again at
+``descend_speed`` until it is sensed down.
+
+Losing a leg (``regroup``): the gait then also perceives ``leg<i>.attached`` (one more
+channel per leg, ``leg<i>_attached``, after the others; its output passes the perception
+on). A detached leg is no longer stepped, waited for or counted as support. Once no
+remaining leg is stepping, the remaining legs are regrouped (:func:`regroup`): the fewest
+groups, stepping one after another, such that the feet left down while any group steps
+hold the centroid of the remaining footprint inside their support polygon; each group keeps
+the swing time of the original gait, so the cycle lengthens to ``groups * swing time``.
+When no grouping leaves a stable support the remaining legs stand.
 """
 
 from __future__ import annotations
@@ -80,21 +95,26 @@ SHIFT_SIGNALS = ("body.surge", "body.sway")
 LEAD, LEAD_SIGNAL = "heading_lead", "body.yaw"
 
 
-def channel_names(legs: int, lead: bool = False, shift: bool = False) -> list[str]:
+def channel_names(legs: int, lead: bool = False, shift: bool = False,
+                  attached: bool = False) -> list[str]:
     """Names of the gait level's controllers, in output order (then ``heading_lead``,
-    with ``turn="rotate"``, then ``surge_shift`` and ``sway_shift``, with ``shift``)."""
+    with ``turn="rotate"``, then ``surge_shift`` and ``sway_shift``, with ``shift``, then
+    ``leg<i>_attached`` per leg, with ``regroup``)."""
     out = list(STRIDE)
     for i in range(legs):
         out += [f"leg{i}_step_{a}" for a in STEP_AXES] + [f"leg{i}_stance"]
-    return out + [LEAD] * lead + list(SHIFT) * shift
+    return (out + [LEAD] * lead + list(SHIFT) * shift
+            + ([f"leg{i}_attached" for i in range(legs)] if attached else []))
 
 
-def channel_perceptions(legs: int, lead: bool = False, shift: bool = False) -> list[str]:
+def channel_perceptions(legs: int, lead: bool = False, shift: bool = False,
+                        attached: bool = False) -> list[str]:
     """The signal each channel perceives, in the same order."""
     out = list(STRIDE_SIGNALS)
     for i in range(legs):
         out += [f"leg{i}.foot.{a}" for a in STEP_AXES] + [f"leg{i}.contact"]
-    return out + [LEAD_SIGNAL] * lead + list(SHIFT_SIGNALS) * shift
+    return (out + [LEAD_SIGNAL] * lead + list(SHIFT_SIGNALS) * shift
+            + ([f"leg{i}.attached" for i in range(legs)] if attached else []))
 
 
 def offsets(pattern: str, legs: int, duty: float = 0.75) -> list[float]:
@@ -133,6 +153,80 @@ def default_min_support(phase_offsets: Sequence[float]) -> int:
     return min(3, len(phase_offsets) - max(groups.values()))
 
 
+def support_margin(points: np.ndarray, target: np.ndarray) -> float:
+    """Signed distance (m) from ``target`` to the edge of the convex hull of ``points``
+    (x, y rows): positive inside, negative outside; -inf for fewer than three points."""
+    if len(points) < 3:
+        return -math.inf
+    pts = sorted(map(tuple, np.asarray(points, dtype=float)))
+
+    def cross(o: tuple, a: tuple, b: tuple) -> float:
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    hull: list[tuple] = []  # Andrew's monotone chain, counter-clockwise
+    for seq in (pts, pts[::-1]):
+        part: list[tuple] = []
+        for p in seq:
+            while len(part) >= 2 and cross(part[-2], part[-1], p) <= 0:
+                part.pop()
+            part.append(p)
+        hull += part[:-1]
+    if len(hull) < 3:
+        return -math.inf
+    margin = math.inf
+    for a, b in zip(hull, hull[1:] + hull[:1], strict=True):
+        edge = math.hypot(b[0] - a[0], b[1] - a[1])
+        margin = min(margin, cross(a, b, (float(target[0]), float(target[1]))) / edge)
+    return margin
+
+
+def _partitions(items: list[int], k: int) -> list[list[list[int]]]:
+    """Every partition of ``items`` into exactly ``k`` non-empty groups."""
+    out: list[list[list[int]]] = []
+
+    def grow(i: int, groups: list[list[int]]) -> None:
+        if len(groups) + len(items) - i < k:
+            return
+        if i == len(items):
+            out.append([list(g) for g in groups])
+            return
+        for g in groups:
+            g.append(items[i])
+            grow(i + 1, groups)
+            g.pop()
+        if len(groups) < k:
+            groups.append([items[i]])
+            grow(i + 1, groups)
+            groups.pop()
+
+    grow(0, [])
+    return out
+
+
+def regroup(home: np.ndarray, legs: Sequence[int], min_support: int = 3,
+            max_groups: int = 6) -> list[list[int]] | None:
+    """The stepping groups for the legs that remain: the fewest groups such that while
+    any one steps, at least ``min_support`` others stay down and hold the centroid of all
+    ``legs``' home positions (x, y of ``home``) inside their support polygon; of those,
+    the grouping with the largest least margin. Groups are ordered back to front (by the
+    mean x of their feet). None when no grouping of at most ``max_groups`` is stable."""
+    legs = [int(i) for i in legs]
+    xy = np.asarray(home, dtype=float)[:, :2]
+    centre = xy[legs].mean(axis=0)
+    for k in range(2, min(max_groups, len(legs)) + 1):
+        best: tuple[float, list[list[int]]] | None = None
+        for groups in _partitions(legs, k):
+            if any(len(legs) - len(g) < max(3, min_support) for g in groups):
+                continue
+            margin = min(support_margin(xy[[i for i in legs if i not in g]], centre)
+                         for g in groups)
+            if margin > 0.0 and (best is None or margin > best[0] + 1e-12):
+                best = (margin, groups)
+        if best is not None:
+            return sorted(best[1], key=lambda g: float(xy[g, 0].mean()))
+    return None
+
+
 @dataclass(frozen=True)
 class GaitSettings:
     offsets: tuple[float, ...]
@@ -150,6 +244,8 @@ class GaitSettings:
     shift: float = 0.0  # fraction of the way to the other legs' centroid; 0: no channels
     shift_lead: float = 0.1  # cycles over which the shift rises before a lift
     reseat_after: float | None = None  # s off the ground before a support foot is lowered
+    regroup: bool = False  # perceive leg<i>.attached and regroup the legs that remain
+    recover: bool = False  # lift groups whole; re-lower lost feet while waiting
 
 
 def _smoothstep(x: np.ndarray) -> np.ndarray:
@@ -198,13 +294,13 @@ class GaitSequencer:
         self.settings = settings
         self.dt = dt
         self.legs = len(settings.offsets)
-        self._offsets = np.asarray(settings.offsets, dtype=float)
         self._lead = settings.turn == "rotate"
+        self._extra = int(self._lead) + (len(SHIFT) if settings.shift else 0)
         self.reset()
 
     @property
     def size(self) -> int:
-        return 3 + 4 * self.legs + self._lead + (len(SHIFT) if self.settings.shift else 0)
+        return 3 + 4 * self.legs + self._extra + (self.legs if self.settings.regroup else 0)
 
     def reset(self) -> None:
         n = self.legs
@@ -223,6 +319,12 @@ class GaitSequencer:
         self.unloaded = np.zeros(n)  # s a support foot has been sensed off the ground
         self.reseats = 0
         self.reseating = np.zeros(n, dtype=bool)  # lowered again, not late: no waiting
+        s = self.settings
+        self._offsets = np.asarray(s.offsets, dtype=float)
+        self.period, self.duty, self.min_support = s.period, s.duty, s.min_support
+        self.present = np.ones(n, dtype=bool)
+        self.regroup_pending = False
+        self.groups: list[list[int]] | None = None  # after a regroup; None: stand still
 
     def update(self, r: np.ndarray, y: np.ndarray) -> np.ndarray:
         s, n = self.settings, self.legs
@@ -234,6 +336,10 @@ class GaitSequencer:
         per_leg = out[3:3 + 4 * n].reshape(n, 4)
         out[3 + 4 * n:] = 0.0  # no heading lead or body shift until walking begins
         per_leg[:, :3] = feet
+        if s.regroup:
+            at = 3 + 4 * n + self._extra
+            out[at:] = y[at:]
+            self._sense_attached(y[at:] > 0.5)
         walking = self.time >= s.start - 1e-12
         self.time += self.dt
         if not walking:
@@ -241,13 +347,20 @@ class GaitSequencer:
             return out
         if self.home is None:
             self.home = feet.copy()
+        if self.regroup_pending and bool((self.state[self.present] == STANCE).all()):
+            self._regroup()  # once no remaining leg is stepping
         if not ((self.state == DESCEND) & ~self.reseating).any() and not self.waiting:
-            self.phase += self.dt / s.period
-        swing_part = 1.0 - s.duty
+            self.phase += self.dt / self.period
+        swing_part = 1.0 - self.duty
         local = (self.phase - self._offsets) % 1.0
         due = local < swing_part
+        if self.regroup_pending or (s.regroup and self.groups is None
+                                    and not self.present.all()):
+            due &= self.state != STANCE  # no new lifts until regrouped (or ever)
+        due &= self.present
         self.done &= due  # a new window opens once the old one has passed
         self.waiting = False
+        together = s.recover or self.groups is not None
         for i in range(n):
             if s.seek and self.state[i] == STANCE and not contact[i]:
                 self.state[i] = SEEK  # a support foot off the ground reaches down for it
@@ -257,12 +370,22 @@ class GaitSequencer:
                 self.state[i] = STANCE
             if (self.state[i] in (STANCE, SEEK) or self.reseating[i]) and due[i] \
                     and not self.done[i]:
-                others = (self.state == STANCE) & contact
-                others[i] = False
-                if int(np.count_nonzero(others)) >= s.min_support:
-                    self._lift(i, feet[i], stride)
+                # recovering (or regrouped), legs that share an offset lift together or
+                # not at all: a group half lifted can hold the cycle with feet in the air
+                mates = [i] if not together else [
+                    int(j) for j in np.flatnonzero(np.abs(self._offsets - self._offsets[i])
+                                                   < 1e-9)
+                    if self.state[j] == STANCE and due[j] and not self.done[j]
+                    and self.present[j]]
+                others = (self.state == STANCE) & contact & self.present
+                others[mates] = False
+                if int(np.count_nonzero(others)) >= self.min_support:
+                    for j in mates:
+                        self._lift(j, feet[j], stride)
                 else:
                     self.waiting = True  # the cycle holds until the leg can lift
+                    if together:
+                        self._relower(feet, contact, mates)
             if self.state[i] == SWING:
                 self.progress[i] = min(1.0, local[i] / swing_part) if due[i] else 1.0
                 self.lifted[i] |= not contact[i]
@@ -293,9 +416,51 @@ class GaitSequencer:
             # the footprint once the swings under way are over: stance feet where they are,
             # stepping feet where they are sent
             footprint = np.where((self.state == STANCE)[:, None], feet, self.land)
-            out[3 + 4 * n + self._lead:] = body_shift((self.phase - self._offsets) % 1.0,
+            at = 3 + 4 * n + self._lead
+            out[at:at + len(SHIFT)] = body_shift((self.phase - self._offsets) % 1.0,
                                                       support_offsets(footprint), s)
         return out
+
+    def _relower(self, feet: np.ndarray, contact: np.ndarray, mates: list[int]) -> None:
+        """A recovering gait that waits for support lowers every other supporting foot
+        that has lost the ground (from where it is, at ``descend_speed``) until it is
+        sensed down again."""
+        for j in np.flatnonzero((self.state == STANCE) & self.present & ~contact):
+            if j not in mates:
+                self.state[j] = DESCEND
+                self.land[j] = feet[j]
+                self.depth[j] = 0.0
+
+    def _sense_attached(self, attached: np.ndarray) -> None:
+        """A leg found detached is dropped at once (it is put in stance, never due and
+        never support); the regrouping waits until no remaining leg is stepping."""
+        lost = self.present & ~attached
+        if not lost.any():
+            return
+        self.present &= ~lost
+        self.state[lost] = STANCE
+        self.done[lost] = False
+        self.regroup_pending = True
+
+    def _regroup(self) -> None:
+        """Offsets, duty and cycle for the legs that remain (see :func:`regroup`)."""
+        assert self.home is not None
+        s = self.settings
+        self.regroup_pending = False
+        legs = [int(i) for i in np.flatnonzero(self.present)]
+        self.groups = regroup(self.home, legs, s.min_support)
+        if self.groups is None:
+            return
+        k = len(self.groups)
+        swing_time = (1.0 - s.duty) * s.period
+        self.duty = 1.0 - 1.0 / k
+        self.period = k * swing_time
+        self.min_support = min(s.min_support, len(legs) - max(map(len, self.groups)))
+        self._offsets = np.zeros(self.legs)
+        for j, group in enumerate(self.groups):
+            self._offsets[group] = j / k
+        self.phase = 1e-9  # just inside the first group's window, clear of the last's
+        self.done[:] = False
 
     def _lift(self, i: int, foot: np.ndarray, stride: np.ndarray) -> None:
         assert self.home is not None

@@ -56,7 +56,10 @@ def show(resolved: Resolved, console: Console) -> None:
                           f"with >= {g.min_support} others down, from {g.start:g} s; phase "
                           f"offsets {', '.join(f'{o:g}' for o in g.offsets)}"
                           + ("; turned feet rotated about the footprint centre, heading lead"
-                             if g.turn == "rotate" else ""), markup=False)
+                             if g.turn == "rotate" else "")
+                          + ("; groups lift whole" if g.recover else "")
+                          + ("; regroups when a leg is lost" if g.regroup else ""),
+                          markup=False)
         table = Table("controller", "perceives", "gains", "reference", "output to",
                       title=f"level {level.name}" + (" (top)" if index == 0 else ""),
                       title_justify="left")
