@@ -119,6 +119,13 @@ CLAIMS: dict[str, list[Claim]] = {
               ("plant.touchdown_error", "lt", 0.02, None)]
        for name, tilt in (("hexapod_walk", 5.0), ("octopod_walk", 5.0),
                           ("quadruped_walk", 5.0), ("quadruped_trot", 10.0))},
+    # issue 11: the hexapod at 0.25 m/s (half a body length per second), the same claims
+    # (drift under 5 % of the ~5 m walked over [10, 30))
+    "hexapod_walk_fast": [OK, STANDS, ("plant.mean_vx", "ge", 0.2125, None),
+                          ("plant.mean_vx", "le", 0.2875, None),
+                          ("plant.lateral_drift", "lt", 0.25, None),
+                          ("plant.max_rel_tilt_deg", "lt", 5.0, None),
+                          ("plant.touchdown_error", "lt", 0.02, None)],
     # issue 12: turning in place, quadruped >= 30 and hexapod >= 60 deg/s, each within
     # 20 % of its command, the body within 0.25 body lengths (0.125 m) of its mean position
     # over the window (about one full turn for the quadruped); an arc of vx 0.2 m/s and

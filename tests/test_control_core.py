@@ -35,6 +35,19 @@ def test_integral_clamp_and_anti_windup() -> None:
     assert sat.integral[0] == pytest.approx(0.0)  # frozen while saturated
 
 
+def test_reference_feedforward_adds_to_the_loop() -> None:
+    """``feedforward`` passes the reference on at once; the integral corrects the rest."""
+    bank = ControllerBank(gains(ki=1.0, feedforward=1.0), 0.1)
+    assert bank.update(np.array([0.25]), np.array([0.0]))[0] == pytest.approx(0.25 + 0.025)
+    plain = ControllerBank(gains(ki=1.0), 0.1)
+    assert plain.update(np.array([0.25]), np.array([0.0]))[0] == pytest.approx(0.025)
+    bank.reset()
+    out = 0.0
+    for _ in range(200):  # a plant that does 80 % of what it is told
+        out = bank.update(np.array([0.25]), np.array([0.8 * out]))[0]
+    assert 0.8 * out == pytest.approx(0.25, abs=1e-3)
+
+
 def test_derivative_acts_on_measurement_not_reference() -> None:
     bank = ControllerBank(gains(kd=1.0), 0.1)
     bank.update(np.array([0.0]), np.array([0.0]))

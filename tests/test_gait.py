@@ -444,3 +444,29 @@ def test_a_recovering_gait_lifts_a_group_whole_or_not_at_all() -> None:
     contact[5] = 0.0
     plain.update(np.zeros(3), _perceptions(home, contact))
     assert plain.state[0] == SWING and plain.state[4] == STANCE  # half lifted, waiting
+
+
+@pytest.mark.parametrize("timed", [False, True])
+def test_a_timed_swing_goes_on_while_the_cycle_waits(timed: bool) -> None:
+    """Leg 1 is due 0.1 cycle after leg 0 but cannot lift while leg 0 is off the ground
+    (two others bear load, three are needed), so the central phase holds. A phase-driven
+    swing holds with it, mid-air; a timed swing goes on and comes down after its swing
+    time (0.4 s), so leg 1 can lift once leg 0 is down."""
+    settings = _settings(offsets=(0.0, 0.1, 0.5, 0.6), duty=0.6, timed_swing=timed)
+    gait = GaitSequencer(settings, DT)
+    home, contact = _home(4), np.ones(4)
+    gait.update(np.zeros(3), _perceptions(home, contact))
+    assert gait.state[0] == SWING
+    contact[0] = 0.0
+    for _ in range(60):
+        gait.update(np.zeros(3), _perceptions(home, contact))
+    assert gait.waiting and gait.state[1] == STANCE
+    if not timed:
+        assert gait.state[0] == SWING  # held at phase 0.11, not far into its swing
+        assert gait.progress[0] == pytest.approx(0.11 / 0.4)
+        return
+    assert gait.state[0] == DESCEND
+    contact[0] = 1.0
+    for _ in range(2):
+        gait.update(np.zeros(3), _perceptions(home, contact))
+    assert gait.state[0] == STANCE and gait.state[1] == SWING

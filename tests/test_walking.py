@@ -237,31 +237,58 @@ def test_walking_config_numbers_follow_the_hierarchy() -> None:
     assert math.isclose(float(np.abs(joints.matrix[:6]).max()), 1.0)
 
 
-FAST_TRIPOD = ("levels.gait.gait.period=0.5", "levels.gait.gait.step_height=0.04")
+@pytest.mark.slow
+def test_hexapod_tripod_walks_at_a_quarter_metre_per_second() -> None:
+    """Acceptance 2: hexapod_walk_fast (0.5 s tripod, load-weighted odometry, the command
+    fed forward into the stride) at 0.25 m/s over [10, 30) s."""
+    metrics = _shipped("hexapod_walk_fast.yaml")
+    _claims_of_a_straight_walk(metrics, 0.25, 0.15)
+    # the load-weighted odometry agrees with the truth (the equal-weighted one read 15 %
+    # low at this speed: a foot being lifted still counted, moving forward)
+    odometry = metrics["controllers"]["vx"]["final_perception"]
+    assert odometry == pytest.approx(0.25, abs=0.03)
+
+
+def _forward_speed(result: Any) -> tuple[np.ndarray, np.ndarray]:
+    """True forward velocity in the heading frame (per tick) and its trailing 1 s mean."""
+    ro = result.rollout
+    rec = {n: ro.recorded[:, i] for i, n in enumerate(ro.records)}
+    h = np.unwrap(rec["body.heading"])
+    mid = 0.5 * (h[1:] + h[:-1])
+    dt = float(ro.time[1] - ro.time[0])
+    v = (np.cos(mid) * np.diff(rec["body.x"]) + np.sin(mid) * np.diff(rec["body.y"])) / dt
+    w = round(1.0 / dt)
+    return ro.time[1:], np.convolve(v, np.ones(w) / w, mode="full")[:v.size]
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured at 24 s with a 0.5 s tripod: mean_vx "
-                   "0.292 m/s for 0.25 (+17 %), lateral drift 15 % of distance (heading "
-                   "drifts -0.5 deg/s); see docs/walking.md")
-def test_hexapod_tripod_walks_at_a_quarter_metre_per_second() -> None:
-    metrics = _walk("configs/hexapod_walk.yaml", "references.vx.steps=[[2.0, 0.25]]",
-                    *FAST_TRIPOD)
-    _claims_of_a_straight_walk(metrics, 0.25, 0.15)
+def test_hexapod_follows_a_change_of_command_within_three_seconds() -> None:
+    """Acceptance 5, shortened: told 0 it stands still; 0 -> 0.1 m/s at 5 s is followed
+    (trailing 1 s mean of the true speed within 0.02 m/s of the command for 3 s) within
+    3 s. The 60 s sequence 0, 0.1, 0, -0.1 is in docs/walking.md."""
+    result = hpct.load("configs/hexapod_walk_fast.yaml", overrides=[
+        "timing.duration=11.5", "references.vx={steps: [[0, 0.0], [5, 0.1]]}"]).run()
+    assert result.status == "ok" and result.metrics["plant"]["fell"] is False
+    t, mean = _forward_speed(result)
+    assert np.abs(mean[(t >= 3.0) & (t < 5.0)]).max() < 0.01
+    settled = [a for a in np.arange(5.0, 8.0, 0.05)
+               if (np.abs(mean[(t >= a) & (t <= a + 3.0)] - 0.1) < 0.02).all()]
+    assert settled, "not settled within 3 s of the change"
 
 
 # issue 11, acceptance 3: goals for the top speed (60 s without a fall); a run that falls
 # or lags within 20 s cannot meet them, so the tests run 20 s
 TOP_SPEED_GOALS = [
-    ("configs/hexapod_walk.yaml", 0.8, FAST_TRIPOD),
+    ("configs/hexapod_walk_fast.yaml", 0.8, ()),
     ("configs/quadruped_walk.yaml", 0.3, ()),
     ("configs/quadruped_trot.yaml", 0.8, ("levels.gait.gait.period=0.5",)),
 ]
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="top speeds measured (60 s, no fall): see the "
-                   "table in docs/walking.md; each is short of its goal")
+@pytest.mark.xfail(strict=True, reason="top speeds measured (60 s, no fall): hexapod "
+                   "0.351 m/s of 0.8 (hexapod_walk_fast at a 0.4 command), the others in "
+                   "the table in docs/walking.md; each is short of its goal")
 @pytest.mark.parametrize(("config", "goal", "extra"), TOP_SPEED_GOALS,
                          ids=["hexapod_tripod", "quadruped_wave", "quadruped_trot"])
 def test_top_speed_goals(config: str, goal: float, extra: tuple[str, ...]) -> None:

@@ -187,6 +187,11 @@ class LeggedParams(PlantParams):
         0.1, ge=0, description="time constant of the low-pass filter on the ground "
         "velocity perceptions body.ground_*, s",
     )
+    odometry_weights: Literal["equal", "load"] = Field(
+        "equal", description="weights of the support feet in the odometry fit: equal, or "
+        "each foot's sensed load (a foot being lifted or set down, still counted in "
+        "contact by the debounce, bears little and counts little)",
+    )
 
     @field_validator("legs")
     @classmethod
@@ -686,24 +691,27 @@ class LeggedPlant(Plant[LeggedParams]):
         order."""
         kin = self.kin
         feet_xyz: list[float] = []
-        sx = sy = svx = svy = 0.0
-        moving: list[tuple[float, float, float, float]] = []
+        sx = sy = svx = svy = sw = 0.0
+        moving: list[tuple[float, float, float, float, float]] = []
+        by_load = self.params.odometry_weights == "load" and sum(
+            self.load[leg] for leg in kin.support) > 1e-9
         for leg in range(self.params.legs):
             x, y, z = kin.foot(q, leg)
             feet_xyz += (x, y, z)
             if leg in kin.support:
                 jac = kin.foot_jacobian(q, leg)
                 v = jac[:2] @ rates[3 * leg:3 * leg + 3]
-                moving.append((x, y, float(v[0]), float(v[1])))
-                sx, sy, svx, svy = sx + x, sy + y, svx + v[0], svy + v[1]
-        n = len(moving)
-        xm, ym, vxm, vym = sx / n, sy / n, svx / n, svy / n
+                k = self.load[leg] if by_load else 1.0
+                moving.append((x, y, float(v[0]), float(v[1]), k))
+                sx, sy, svx, svy = sx + k * x, sy + k * y, svx + k * v[0], svy + k * v[1]
+                sw += k
+        xm, ym, vxm, vym = sx / sw, sy / sw, svx / sw, svy / sw
         # feet fixed on the ground move in the body frame by -(v + w x r): fit v and w
         num = den = 0.0
-        for x, y, vx, vy in moving:
+        for x, y, vx, vy, k in moving:
             dx, dy = x - xm, y - ym
-            num += dx * (vy - vym) - dy * (vx - vxm)
-            den += dx * dx + dy * dy
+            num += k * (dx * (vy - vym) - dy * (vx - vxm))
+            den += k * (dx * dx + dy * dy)
         w = -num / den if den > 1e-12 else 0.0
         raw = (-vxm + w * ym, -vym - w * xm, w)
         last, self._odometry_time = self._odometry_time, self.time

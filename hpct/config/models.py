@@ -87,6 +87,10 @@ class Gains(Strict):
     )
     i_limit: float | None = Field(None, gt=0, description="clamp on |ki * integral|")
     bias: float | None = Field(None, description="constant added to the output")
+    feedforward: float | None = Field(
+        None, description="adds feedforward x reference to the output (a reference "
+        "feed-forward: the loop then only corrects what the reference alone gets wrong)",
+    )
     settle_band: float | None = Field(
         None, gt=0, description="absolute settling band (default 2 % of each reference change)"
     )
@@ -289,6 +293,10 @@ class Gait(Strict):
     leg_loss: Literal["none", "regroup"] = Field(
         "none", description="regroup: perceive leg<i>.attached and, when a leg is lost, "
         "step the legs that remain in groups that keep a stable support",
+    )
+    timed_swing: bool = Field(
+        False, description="a swing lasts its swing time from lift-off, on its own clock, "
+        "instead of following the central phase (which holds while a leg waits for support)",
     )
 
     @model_validator(mode="after")

@@ -53,6 +53,7 @@ class ControllerSpec:
     actuator: str | None
     drives: list[Drive]
     loc: Loc
+    feedforward: float = 0.0
 
 
 @dataclass
@@ -226,7 +227,7 @@ def _gait_level(level: Level, loc: Loc, interface: Interface, readable: set[str]
     settings = GaitSettings(tuple(offsets), g.period, g.duty, g.step_height, min_support,
                             g.start, g.touchdown_after, g.descend_speed, g.reach, g.turn,
                             g.swing, g.seek, g.shift, g.shift_lead, g.reseat_after, regroup,
-                            g.recover)
+                            g.recover, g.timed_swing)
     ctrls = []
     lead = g.turn == "rotate"
     shift = g.shift > 0.0
@@ -276,7 +277,7 @@ def _controller(ctrl: Controller, values: dict[str, str], level: Level, loc: Loc
         high=high, i_limit=float(i_limit) if i_limit is not None else np.inf,
         bias=float(_gain(ctrl, d, "bias") or 0.0), settle_band=_gain(ctrl, d, "settle_band"),
         actuator=_fill(ctrl.actuator, values) if ctrl.actuator else None,
-        drives=[], loc=loc,
+        drives=[], loc=loc, feedforward=float(_gain(ctrl, d, "feedforward") or 0.0),
     )
 
 

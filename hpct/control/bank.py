@@ -1,10 +1,11 @@
 """A level's controllers as one vectorised PID bank.
 
-Per controller: ``o = clip(kp e + ki I + kd d + bias, low, high)`` with ``e = r - y``,
+Per controller: ``o = clip(kp e + ki I + kd d + bias + ff r, low, high)`` with ``e = r - y``,
 ``I`` the integral of e (clamped so ``|ki I| <= i_limit``, and frozen while the output is
 saturated in the direction e pushes), and ``d`` the derivative of ``-y`` (on the
 measurement, so reference steps do not kick) through a first-order filter of time constant
 ``d_filter``. ``bias`` moves at ``bias_rate`` per second, which a higher controller may drive.
+``ff`` (``feedforward``) passes the reference on directly, a reference feed-forward.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ class Gains:
     high: np.ndarray
     i_limit: np.ndarray
     bias: np.ndarray
+    feedforward: np.ndarray | None = None  # multiplies the reference, added to the output
 
     @property
     def size(self) -> int:
@@ -45,6 +47,7 @@ class ControllerBank:
         self._has_d = bool(np.any(gains.kd != 0))
         self._has_i = bool(np.any(gains.ki != 0))
         self._has_bias = bool(np.any(gains.bias != 0))
+        self._has_ff = gains.feedforward is not None and bool(np.any(gains.feedforward != 0))
         self._limited = bool(np.any(np.isfinite(gains.low)) or np.any(np.isfinite(gains.high)))
         with np.errstate(divide="ignore"):
             self._i_cap = np.where(gains.ki != 0, gains.i_limit / np.abs(gains.ki), np.inf)
@@ -82,6 +85,8 @@ class ControllerBank:
             u += self.bias
         if offset is not None:
             u += offset
+        if self._has_ff:
+            u += g.feedforward * r
         if self._has_d or kd is not None:
             if not self._started:
                 self._y_filtered[:] = y

@@ -31,7 +31,11 @@ centre (its angle and radius about it eased from lift to landing), not along the
 
 The swing ends at sensed touchdown: a foot that touches down after ``touchdown_after`` of
 its swing is put down early; a foot that has not touched down when its swing time is over
-keeps descending at ``descend_speed`` while the central phase waits for it.
+keeps descending at ``descend_speed`` while the central phase waits for it. The swing
+follows the central phase, so it pauses while the phase waits; with ``timed_swing`` it runs
+on its own clock, one swing time from lift-off (a leg waiting for support then no longer
+holds others mid-air, which at speed can deadlock: the lifted feet wait for the phase, the
+phase for support).
 
 Options for terrain (both off by default): ``swing: clear`` sends the foot up to
 ``step_height`` above the higher of lift-off and landing before it moves forward and down
@@ -246,6 +250,7 @@ class GaitSettings:
     reseat_after: float | None = None  # s off the ground before a support foot is lowered
     regroup: bool = False  # perceive leg<i>.attached and regroup the legs that remain
     recover: bool = False  # lift groups whole; re-lower lost feet while waiting
+    timed_swing: bool = False  # a swing runs on its own clock from lift-off
 
 
 def _smoothstep(x: np.ndarray) -> np.ndarray:
@@ -387,7 +392,11 @@ class GaitSequencer:
                     if together:
                         self._relower(feet, contact, mates)
             if self.state[i] == SWING:
-                self.progress[i] = min(1.0, local[i] / swing_part) if due[i] else 1.0
+                if s.timed_swing:  # its own clock: a held cycle does not hold it mid-air
+                    self.progress[i] = min(1.0, self.progress[i]
+                                           + self.dt / (swing_part * s.period))
+                else:
+                    self.progress[i] = min(1.0, local[i] / swing_part) if due[i] else 1.0
                 self.lifted[i] |= not contact[i]
                 early = contact[i] and self.lifted[i] and self.progress[i] > s.touchdown_after
                 if early:
