@@ -84,6 +84,13 @@ def test_schema_is_json() -> None:
     assert json.loads(result.stdout)["title"] == "hpct experiment"
 
 
+def test_the_shipped_schema_is_the_one_hpct_writes() -> None:
+    """schema/hpct.schema.json (what editors complete configs with) is regenerated with
+    every change to the config models: `hpct schema -o schema/hpct.schema.json`."""
+    shipped = json.loads((CONFIGS.parent / "schema" / "hpct.schema.json").read_text())
+    assert json.loads(runner.invoke(app, ["schema"]).stdout) == shipped
+
+
 def test_list_names_plants_and_signals() -> None:
     data = json.loads(runner.invoke(app, ["list", "--json"]).stdout)
     plants = {f"{p['backend']}:{p['model']}": p for p in data["plants"]}

@@ -165,6 +165,15 @@ CLAIMS: dict[str, list[Claim]] = {
                               ("plant.mean_vx", "ge", 0.045, (12.0, None))],
     "quadruped_leg_loss_push": [OK, STANDS, ("plant.legs_removed", "eq", 1, None),
                                 ("plant.max_height_error", "le", 0.03, None)],
+    # issue 13: a landmark 3 m behind, reached within 40 s, path efficiency >= 0.7; the
+    # forage of 8 blobs over 4 m x 4 m in 120 s: at least 5 eaten (hexapod), 3 (quadruped)
+    "hexapod_landmark": [OK, STANDS, ("plant.landmark_reached", "eq", True, None),
+                         ("plant.time_to_landmark", "lt", 40.0, None),
+                         ("plant.path_efficiency", "ge", 0.7, None)],
+    "hexapod_food": [OK, STANDS, ("plant.food_eaten", "ge", 5, None)],
+    "quadruped_food": [OK, STANDS, ("plant.food_eaten", "ge", 3, None)],
+    # issue 13: on +-4 cm rough ground the hexapod still eats at least 4 of 8 in 120 s
+    "hexapod_food_rough": [OK, STANDS, ("plant.food_eaten", "ge", 4, None)],
 }
 # The one config whose full run is quick enough for `-m "not slow"`; CI runs them all.
 FAST = {"two_level"}

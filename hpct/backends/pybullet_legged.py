@@ -51,6 +51,15 @@ from hpct.backends.base import (
     maximum,
     rms,
 )
+from hpct.backends.legged_navigation import (
+    FOOD_METRICS,
+    FOOD_SIGNALS,
+    LANDMARK_METRICS,
+    Food,
+    Targets,
+    landmark_signals,
+    scatter,
+)
 from hpct.backends.legged_walking import (
     TERRAIN_METRICS,
     WALKING_METRICS,
@@ -193,6 +202,19 @@ class LeggedParams(PlantParams):
         "contact by the debounce, bears little and counts little)",
     )
 
+    food: Food | None = Field(
+        None, description="food blobs scattered from the seed (senses food.bearing, "
+        "food.distance, food.ahead, food.visible)",
+    )
+    landmarks: tuple[tuple[float, float], ...] = Field(
+        (), max_length=100, description="landmark positions (x, y) in the world, m "
+        "(senses landmark<k>.bearing, .distance, .ahead)",
+    )
+    landmark_radius: float = Field(
+        0.3, gt=0, le=100.0, description="a landmark counts as reached within this "
+        "horizontal distance of the body centre, m",
+    )
+
     @field_validator("legs")
     @classmethod
     def _even(cls, v: int) -> int:
@@ -234,12 +256,23 @@ def joint_names(legs: int) -> tuple[str, ...]:
     return tuple(f"leg{i}.{j}" for i in range(legs) for j in JOINTS)
 
 
+def target_signals(p: LeggedParams) -> tuple[str, ...]:
+    """The senses of food and landmarks (see :mod:`hpct.backends.legged_navigation`)."""
+    return (FOOD_SIGNALS if p.food is not None else ()) + landmark_signals(len(p.landmarks))
+
+
+def target_metrics(p: LeggedParams) -> tuple[str, ...]:
+    names = (FOOD_METRICS if p.food is not None else ()) \
+        + (LANDMARK_METRICS if p.landmarks else ())
+    return tuple(dict.fromkeys(names))
+
+
 def describe(p: LeggedParams) -> Interface:
     joints = joint_names(p.legs)
     per_joint = tuple(f"{j}.{part}" for j in joints for part in ("angle", "rate"))
     return Interface(
         signals=BODY + per_joint + EXTRA + GROUND + foot_names(p.legs)
-        + contact_names(p.legs) + attached_names(p.legs),
+        + contact_names(p.legs) + attached_names(p.legs) + target_signals(p),
         actuators=tuple(f"{j}.torque" for j in joints),
         kinematics=BODY + foot_names(p.legs),
         joints=joints,
@@ -252,7 +285,7 @@ def describe(p: LeggedParams) -> Interface:
             "remove_leg": {f"leg{i}": 0 for i in range(p.legs)},
         },
         metrics=("fell", "fell_time", "max_tilt_deg", "min_height", "final_height",
-                 "legs_removed"),
+                 "legs_removed", *target_metrics(p)),
         task_metrics=TASK_METRICS,
         records=("body.height", "body.pitch", "body.roll", "body.x", "body.y", "body.z",
                  "body.heading")
@@ -510,6 +543,8 @@ class LeggedPlant(Plant[LeggedParams]):
         layout = (list(BODY) + [f"{j}.angle" for j in joint_names(n)]
                   + [f"{j}.rate" for j in joint_names(n)] + list(EXTRA) + list(GROUND)
                   + list(foot_names(n)) + list(contact_names(n)) + list(attached_names(n)))
+        self._n_stepping_end = len(layout)
+        layout += list(target_signals(p))
         self._n_signals = len(layout)
         self._n_base = len(BODY) + 2 * self.n_joints + len(EXTRA)
         self._sense = p.stance == "sensed"
@@ -609,6 +644,28 @@ class LeggedPlant(Plant[LeggedParams]):
         self._fell_time: float | None = None
         self._max_tilt = 0.0
         self._min_h = math.inf
+        self.targets = Targets(p.food, np.zeros((0, 2)) if p.food is None
+                               else scatter(p.food, seed), np.array(p.landmarks, dtype=float)
+                               .reshape(-1, 2), p.landmark_radius)
+        self._blob_bodies = self._draw_targets(c)
+        self._has_targets = self._n_signals > self._n_stepping_end
+
+    def _draw_targets(self, c: Any) -> list[int]:
+        """Food as green spheres and landmarks as red poles: drawn, never touched."""
+        blobs: list[int] = []
+        food = self.params.food
+        for x, y in self.targets.blobs:
+            assert food is not None
+            shape = c.createVisualShape(c.GEOM_SPHERE, radius=food.radius,
+                                        rgbaColor=(0.2, 0.8, 0.2, 1.0))
+            z = self.terrain.height_at(float(x), float(y), 2.0) + food.radius
+            blobs.append(c.createMultiBody(0.0, -1, shape, (float(x), float(y), z)))
+        for x, y in self.targets.landmarks:
+            shape = c.createVisualShape(c.GEOM_CYLINDER, radius=0.03, length=0.6,
+                                        rgbaColor=(0.85, 0.2, 0.2, 1.0))
+            z = self.terrain.height_at(float(x), float(y), 2.0) + 0.3
+            c.createMultiBody(0.0, -1, shape, (float(x), float(y), z))
+        return blobs
 
     def close(self) -> None:
         if getattr(self, "client", None) is not None:
@@ -660,7 +717,10 @@ class LeggedPlant(Plant[LeggedParams]):
         self._list = values
         self._values[:self._n_base] = values
         if self._want_stepping:
-            self._values[self._n_base:] = self._stepping_signals(q, rates)
+            self._values[self._n_base:self._n_stepping_end] = self._stepping_signals(q, rates)
+        if self._has_targets:
+            self._values[self._n_stepping_end:] = self.targets.signals(
+                pos[0], pos[1], values[len(BODY) + 2 * self.n_joints + 4])
         self._q = q
         self._fresh = True
 
@@ -852,6 +912,10 @@ class LeggedPlant(Plant[LeggedParams]):
                 self._fell_time = self.time
         if height < self._min_h:
             self._min_h = height
+        if self._has_targets:
+            for i in self.targets.update(t, x, y):
+                self.client.removeBody(self._blob_bodies[i])
+            self._values[self._n_stepping_end:] = self.targets.signals(x, y, v[k + 4])
 
     def metrics(self) -> dict[str, Any]:
         return {
@@ -861,6 +925,7 @@ class LeggedPlant(Plant[LeggedParams]):
             "min_height": self._min_h if math.isfinite(self._min_h) else None,
             "final_height": self._list[0] if self._list else None,
             "legs_removed": int((~self.present).sum()),
+            **self.targets.metrics(),
         }
 
     # ------------------------------------------------------------------ kinematics

@@ -1,0 +1,67 @@
+# yaml-language-server: $schema=../schema/hpct.schema.json
+name: hexapod_food_rough
+description: >
+  The walking hexapod forages on +-4 cm rough ground: eight food blobs lie scattered from
+  the seed over 4 m x 4 m around it. A navigation level above the walking commands
+  perceives the direction of the nearest blob and how far it lies ahead (a direction
+  sensor on the body, not the simulator's map) and sets the yaw_rate and vx commands: it
+  turns toward the blob, walks to it, slower as it nears, and eats it on arrival; then
+  the next nearest is sensed. No planner, no map. See docs/navigation.md.
+seed: 0
+plant:
+  backend: pybullet
+  model: legged
+  params: {legs: 6, start_height: 0.18, stance: sensed,
+           food: {count: 8, area: 4.0},
+           terrain: rough, rough_amplitude: 0.04, rough_size: 8.0, plane: footholds}
+timing: {duration: 120.0}
+levels:                                   # top first
+  - name: navigate
+    # no planner, no map: turn toward the nearest blob, walk on as far as it lies ahead
+    controllers:
+      - {name: turn_to, perceive: {food.bearing: -1.0}, kp: 1.5, limit: 0.8}
+      - {name: approach, perceive: {food.ahead: -1.0}, kp: 0.5, limit: [0.0, 0.15]}
+  - name: command
+    linkage:
+      matrix:
+        turn_to: {yaw_rate: 1.0}
+        approach: {vx: 1.0}
+    # stride (m/s, rad/s) = ki * integral of the speed error (odometry is too noisy for kp)
+    defaults: {kp: 0.0, ki: 1.0, limit: 1.0, i_limit: 0.5}   # no windup while turning
+    controllers:
+      - {name: vx, perceive: body.ground_vx}
+      - {name: vy, perceive: body.ground_vy}
+      - {name: yaw_rate, perceive: body.ground_yaw_rate, limit: 1.5}
+  - name: gait
+    linkage:
+      matrix:
+        vx: {stride_vx: 1.0}
+        vy: {stride_vy: 1.0}
+        yaw_rate: {stride_yaw_rate: 1.0}
+    gait: {pattern: tripod, period: 0.8, duty: 0.5, step_height: 0.05, start: 2.0,
+           timed_swing: true, seek: true}
+  - name: body
+    linkage: {pattern: matching}          # each step target to its foot controller
+    defaults: {limit: 2.0}                # joint-rate demand, rad/s
+    controllers:
+      - {name: height, perceive: body.height, kp: 20.0, limit: 0.6, settle_band: 0.005}
+      - {name: pitch, perceive: body.pitch, kp: 15.0}
+      - {name: roll, perceive: body.roll, kp: 15.0}
+      - {name: yaw, perceive: body.yaw, kp: 8.0}
+      - {name: surge, perceive: body.surge, kp: 20.0, ki: 20.0}   # PI: no lag behind a moving footprint
+      - {name: sway, perceive: body.sway, kp: 20.0}
+      # foot position while stepping, through the leg's jacobian
+      - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 30.0}
+  - name: joints
+    linkage: {pattern: legged, options: {knees: true}, jacobian_rows: "leg*.foot.*"}
+    defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0}
+    controllers:
+      - {each: "leg*.yaw.rate", perceive: "{signal}", actuator: "{stem}.torque"}
+      - {each: "leg*.pitch.rate", perceive: "{signal}", actuator: "{stem}.torque"}
+      - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque"}
+references:
+  height: 0.30
+expect:
+  - {metric: status, eq: ok}
+  - {metric: plant.fell, eq: false}
+  - {metric: plant.food_eaten, ge: 4}
