@@ -95,10 +95,10 @@ class Targets:
         self.eaten_at: list[float | None] = [None] * len(blobs)
         self.reached_at: list[float | None] = [None] * len(landmarks)
         self.efficiency: list[float] = []
-        self._path = 0.0  # walked since the current food target was set
-        self._from: tuple[float, float] | None = None
-        self._landmark_path = [0.0] * len(landmarks)
-        self._landmark_from: list[tuple[float, float] | None] = [None] * len(landmarks)
+        self._walked = 0.0  # length of the sampled ground track so far
+        self._start: tuple[float, float] | None = None  # where landmarks became targets
+        self._from: tuple[float, float] | None = None  # where the food target was set
+        self._from_walked = 0.0  # the track length then
         self._last: tuple[float, float] | None = None
         self._last_t = 0.0
         self._nearest: int | None = None
@@ -106,9 +106,8 @@ class Targets:
     def update(self, t: float, x: float, y: float) -> list[int]:
         """Advance to the body at (x, y) at time t; the blobs eaten now."""
         if self._last is None:
-            self._from = (x, y)
-            self._landmark_from = [(x, y)] * len(self.landmarks)
-            self._last, self._last_t = (x, y), t
+            self._start = self._from = self._last = (x, y)
+            self._last_t = t
         eaten: list[int] = []
         if self.food is not None:
             for i, (bx, by) in enumerate(self.blobs):
@@ -117,15 +116,15 @@ class Targets:
                     eaten.append(i)
             if eaten:
                 self._walk(t, x, y)
-                self._credit(self._from, self._path, [self.blobs[i] for i in eaten],
-                             self.food.eat_radius)
-                self._from, self._path = (x, y), 0.0
+                self._credit(self._from, self._walked - self._from_walked,
+                             [self.blobs[i] for i in eaten], self.food.eat_radius)
+                self._from, self._from_walked = (x, y), self._walked
         for k, (lx, ly) in enumerate(self.landmarks):
             if self.reached_at[k] is None and math.hypot(lx - x, ly - y) <= self.reach_radius:
                 self.reached_at[k] = t
                 self._walk(t, x, y)
-                self._credit(self._landmark_from[k], self._landmark_path[k],
-                             [self.landmarks[k]], self.reach_radius)
+                self._credit(self._start, self._walked, [self.landmarks[k]],
+                             self.reach_radius)
         if t - self._last_t >= TRACK_SAMPLE - 1e-9:
             self._walk(t, x, y)
         self._nearest = self._nearest_blob(x, y)
@@ -134,9 +133,7 @@ class Targets:
     def _walk(self, t: float, x: float, y: float) -> None:
         """Extend the sampled ground track to (x, y)."""
         assert self._last is not None
-        step = math.hypot(x - self._last[0], y - self._last[1])
-        self._path += step
-        self._landmark_path = [p + step for p in self._landmark_path]
+        self._walked += math.hypot(x - self._last[0], y - self._last[1])
         self._last, self._last_t = (x, y), t
 
     def _credit(self, start: tuple[float, float] | None, path: float,

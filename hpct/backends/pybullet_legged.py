@@ -915,7 +915,7 @@ class LeggedPlant(Plant[LeggedParams]):
         if self._has_targets:
             for i in self.targets.update(t, x, y):
                 self.client.removeBody(self._blob_bodies[i])
-            self._values[self._n_stepping_end:] = self.targets.signals(x, y, v[k + 4])
+                self._fresh = False  # sense the next blob from here on
 
     def metrics(self) -> dict[str, Any]:
         return {
