@@ -106,8 +106,7 @@ def test_hexapod_turns_round_and_walks_to_a_landmark_behind_it() -> None:
 
 
 def test_hexapod_eats_its_first_blob_within_20_s() -> None:
-    """A shortened forage (20 s): the robot finds and eats the nearest blob, and the
-    blob's body is gone from the world."""
+    """A shortened forage (20 s): the robot finds and eats the nearest blob."""
     exp = hpct.load(CONFIGS / "hexapod_food.yaml",
                     overrides=["timing.duration=20", "expect=[]"])
     result = exp.run()
