@@ -13,14 +13,17 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 4, start_height: 0.18, stance: sensed}
+  params: {legs: 4, start_height: 0.18, stance: sensed, odometry_weights: load}
 timing: {duration: 30.0}                  # 60 s runs in docs/walking.md
 levels:                                   # top first
   - name: command
     # stride (m/s, rad/s) = ki * integral of the speed error (odometry is too noisy for kp)
     defaults: {kp: 0.0, ki: 1.0, limit: 1.0}
     controllers:
-      - {name: vx, perceive: body.ground_vx}
+      # vx: the command is stepped at once (feedforward) and a slow, capped integral makes
+      # up the rest; a stride past 0.125 m/s is cut by the reach (0.1 m in half a cycle),
+      # so a larger integral would only wind up and overshoot at the next change
+      - {name: vx, perceive: body.ground_vx, feedforward: 1.0, ki: 0.3, i_limit: 0.03}
       - {name: vy, perceive: body.ground_vy}
       - {name: yaw_rate, perceive: body.ground_yaw_rate, limit: 1.5}
   - name: gait

@@ -17,11 +17,13 @@ from hpct.control.gait import (
     channel_names,
     channel_perceptions,
     default_min_support,
+    mirrored,
     offsets,
     regroup,
     shift_weights,
     support_margin,
     support_offsets,
+    travel_orders,
 )
 from hpct.control.hierarchy import RoleSwitch
 from hpct.control.linkage import JacobianLinkage, PartialJacobianLinkage
@@ -67,6 +69,40 @@ def test_named_gaits_for_any_even_number_of_legs() -> None:
     assert default_min_support(offsets("trot", 4)) == 2
     with pytest.raises(ValueError, match="unknown gait"):
         offsets("gallop", 4)
+
+
+def test_the_order_runs_from_the_trailing_legs_whichever_way_it_walks() -> None:
+    """Backwards the pairs are taken front to back; sideways each pair steps across the
+    body, trailing leg first. The sequencer takes the order of the direction nearest the
+    stride once no leg is stepping, with a band against switching back and forth."""
+    crawl = offsets("crawl", 4, duty=0.85)
+    assert mirrored(crawl) == [0.0, 0.5, 0.15, 0.65]  # front left first, then rear left
+    assert mirrored(offsets("ripple", 6)) == pytest.approx([0.0, 0.5, 1 / 3, 5 / 6, 2 / 3,
+                                                            1 / 6])
+    assert mirrored(mirrored(crawl)) == crawl
+    orders = travel_orders("crawl", 4, 0.85)
+    assert orders["left"] == (0.15, 0.0, 0.65, 0.5)  # front right, front left, rear right..
+    assert orders["right"] == (0.0, 0.15, 0.5, 0.65)
+    assert set(travel_orders("ripple", 6, 0.75)) == {"forward", "backward"}
+    gait = GaitSequencer(_settings(travel_offsets=tuple(travel_orders("wave", 4, 0.75)
+                                                        .items()), start=2.0), DT)
+    home, contact = _home(4), np.ones(4)
+    for _ in range(201):  # the direction is that of the stride over about a cycle (1 s)
+        gait.update(np.array([-0.1, 0.0, 0.0]), _perceptions(home, contact))
+    # backwards, the front left leg (0) lifts first, not the rear left (2)
+    assert gait.travel == "backward" and gait.state[0] == SWING and gait.state[2] == STANCE
+    assert gait.land[0][0] == pytest.approx(home[0, 0] - 0.05)
+    for _ in range(20):  # the stride turns to the left: its mean swings round, but the
+        # order waits while leg 0 is stepping
+        gait.update(np.array([0.0, 0.3, 0.0]), _perceptions(home, np.array([0, 1, 1, 1.])))
+    assert gait.travel == "backward" and gait.mean_stride[1] > 0.05
+    for _ in range(10):  # a stride that swings to and fro within a cycle does not count
+        gait.update(np.array([-0.5, 0.0, 0.0]), _perceptions(home, contact))
+        gait.update(np.array([0.5, 0.0, 0.0]), _perceptions(home, contact))
+    assert gait.state[0] == STANCE and gait.travel == "backward"
+    for _ in range(20):
+        gait.update(np.array([0.0, 0.3, 0.0]), _perceptions(home, contact))
+    assert gait.travel == "left"
 
 
 def test_channels_name_every_output() -> None:

@@ -184,22 +184,29 @@ def _mean_vx(result: Result, start: float, stop: float) -> float:
 
 
 @pytest.mark.slow
-def test_quadruped_wave_starts_within_3_s_and_stands_still_when_told_0() -> None:
-    """Issue 11, acceptance 5, shortened: 0.1 m/s from 2 s, 0 from 12 s."""
+def test_quadruped_wave_follows_a_change_within_3_s_and_stands_still_when_told_0() -> None:
+    """Issue 11, acceptance 5, shortened: 0.1 m/s from 2 s, 0 from 12 s. Followed: the
+    speed averaged over one gait cycle (1.6 s; within a cycle the crawl's body shifts move
+    the body to and fro) within 0.02 m/s of the command for 3 s, from at most 3 s after
+    each change."""
     result = hpct.load("configs/quadruped_walk.yaml", overrides=[
         "timing.duration=22", "references.vx.steps=[[2.0, 0.1], [12.0, 0.0]]"]).run()
     assert result.status == "ok" and result.metrics["plant"]["fell"] is False
     assert _mean_vx(result, 5.0, 12.0) == pytest.approx(0.1, rel=0.15)
     assert abs(_mean_vx(result, 15.0, 22.0)) < 0.01
+    t, mean = _forward_speed(result, window=1.6)
+    for change, command in ((2.0, 0.1), (12.0, 0.0)):
+        settled = [a for a in np.arange(change, change + 3.0, 0.05)
+                   if (np.abs(mean[(t >= a) & (t <= a + 3.0)] - command) < 0.02).all()]
+        assert settled, f"not settled within 3 s of the change at {change} s"
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured over [10, 60) s: backwards mean_vx -0.064 "
-                   "(64 %), crab walk: see docs/walking.md")
 @pytest.mark.parametrize(("axis", "command"), [("vx", -0.1), ("vy", 0.05)],
                          ids=["backwards", "crab"])
 def test_quadruped_wave_walks_backwards_and_sideways(axis: str, command: float) -> None:
-    """Issue 11, acceptance 4: within 20 % of the command, no fall."""
+    """Issue 11, acceptance 4: within 20 % of the command, no fall. Backwards, the crawl's
+    order is mirrored (front legs first: the steps run from the trailing legs)."""
     p = _walk("configs/quadruped_walk.yaml", "references.vx.steps=[[2.0, 0.0]]",
               f"references.{axis}={{steps: [[2.0, {command}]]}}")["plant"]
     assert p["fell"] is False
@@ -249,15 +256,16 @@ def test_hexapod_tripod_walks_at_a_quarter_metre_per_second() -> None:
     assert odometry == pytest.approx(0.25, abs=0.03)
 
 
-def _forward_speed(result: Any) -> tuple[np.ndarray, np.ndarray]:
-    """True forward velocity in the heading frame (per tick) and its trailing 1 s mean."""
+def _forward_speed(result: Any, window: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """True forward velocity in the heading frame (per tick) and its trailing mean over
+    ``window`` s."""
     ro = result.rollout
     rec = {n: ro.recorded[:, i] for i, n in enumerate(ro.records)}
     h = np.unwrap(rec["body.heading"])
     mid = 0.5 * (h[1:] + h[:-1])
     dt = float(ro.time[1] - ro.time[0])
     v = (np.cos(mid) * np.diff(rec["body.x"]) + np.sin(mid) * np.diff(rec["body.y"])) / dt
-    w = round(1.0 / dt)
+    w = round(window / dt)
     return ro.time[1:], np.convolve(v, np.ones(w) / w, mode="full")[:v.size]
 
 

@@ -298,6 +298,12 @@ class Gait(Strict):
         False, description="a swing lasts its swing time from lift-off, on its own clock, "
         "instead of following the central phase (which holds while a leg waits for support)",
     )
+    order: Literal["travel", "fixed"] = Field(
+        "travel", description="for the back-to-front gaits (wave, crawl, ripple): `travel` "
+        "steps from the trailing legs to the leading ones whichever way the stride goes "
+        "(mirrored front to back walking backwards; the wave and crawl step each pair "
+        "across the body walking sideways); `fixed` keeps the forward order",
+    )
 
     @model_validator(mode="after")
     def _one_source(self) -> Gait:

@@ -16,7 +16,13 @@ from hpct.backends.base import Interface, PlantParams, PlantSpec
 from hpct.backends.registry import UnknownPlant, backends, did_you_mean, get_spec
 from hpct.config.errors import Issue, Loc, SemanticError
 from hpct.config.models import Controller, Experiment, Gains, Level, Linkage, Reference
-from hpct.control.gait import GaitSettings, channel_names, channel_perceptions
+from hpct.control.gait import (
+    TRAVEL_ORDERED,
+    GaitSettings,
+    channel_names,
+    channel_perceptions,
+    travel_orders,
+)
 from hpct.control.gait import default_min_support as gait_min_support
 from hpct.control.gait import offsets as gait_offsets
 from hpct.control.patterns import ControllerInfo, PatternError, generate
@@ -227,7 +233,9 @@ def _gait_level(level: Level, loc: Loc, interface: Interface, readable: set[str]
     settings = GaitSettings(tuple(offsets), g.period, g.duty, g.step_height, min_support,
                             g.start, g.touchdown_after, g.descend_speed, g.reach, g.turn,
                             g.swing, g.seek, g.shift, g.shift_lead, g.reseat_after, regroup,
-                            g.recover, g.timed_swing)
+                            g.recover, g.timed_swing,
+                            tuple(travel_orders(g.pattern, legs, g.duty).items())
+                            if g.pattern in TRAVEL_ORDERED and g.order == "travel" else None)
     ctrls = []
     lead = g.turn == "rotate"
     shift = g.shift > 0.0

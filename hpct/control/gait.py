@@ -37,6 +37,13 @@ on its own clock, one swing time from lift-off (a leg waiting for support then n
 holds others mid-air, which at speed can deadlock: the lifted feet wait for the phase, the
 phase for support).
 
+The named back-to-front gaits (``wave``, ``crawl``, ``ripple``) follow the direction of
+travel (``travel_offsets``, see :func:`travel_orders`): walking backwards their order is
+mirrored front to back, and the wave and crawl walking sideways step each pair of legs
+across the body from its trailing leg to its leading one, so the steps always run from the
+trailing legs to the leading ones. The order is that of the direction nearest the stride
+(vx, vy, averaged over about a cycle); a switch waits until no leg is stepping.
+
 Options for terrain (both off by default): ``swing: clear`` sends the foot up to
 ``step_height`` above the higher of lift-off and landing before it moves forward and down
 only over the landing point, so it clears a riser anywhere in the step; ``seek`` sends a
@@ -147,6 +154,46 @@ def offsets(pattern: str, legs: int, duty: float = 0.75) -> list[float]:
     return out
 
 
+TRAVEL_ORDERED = ("wave", "crawl", "ripple")  # named gaits whose order runs back to front
+# the directions of travel a gait may have an order for, as unit vectors in the body frame
+TRAVEL = {"forward": (1.0, 0.0), "backward": (-1.0, 0.0), "left": (0.0, 1.0),
+          "right": (0.0, -1.0)}
+
+
+def mirrored(phase_offsets: Sequence[float]) -> list[float]:
+    """The same offsets with the pairs of legs taken front to back (pair k's legs get the
+    offsets of pair ``pairs - 1 - k``): a back-to-front wave becomes a front-to-back one."""
+    legs = len(phase_offsets)
+    pairs = legs // 2
+    return [float(phase_offsets[2 * (pairs - 1 - i // 2) + i % 2]) for i in range(legs)]
+
+
+def sideways(pattern: str, legs: int, duty: float, left: bool) -> list[float]:
+    """Offsets of a ``wave`` or ``crawl`` turned a quarter turn, for walking sideways: the
+    pairs step one after another, front to back (``1 / pairs`` of a cycle apart), each
+    from its trailing leg (the right one, walking left) to its leading one, ``1 - duty``
+    apart for the crawl and ``1 / legs`` for the wave."""
+    pairs = legs // 2
+    lag = round(1.0 - duty, 12) if pattern == "crawl" else 1.0 / legs
+    out = [0.0] * legs
+    for k in range(pairs):
+        trailing, leading = (2 * k + 1, 2 * k) if left else (2 * k, 2 * k + 1)
+        out[trailing] = round(k / pairs, 12) % 1.0
+        out[leading] = round(k / pairs + lag, 12) % 1.0
+    return out
+
+
+def travel_orders(pattern: str, legs: int, duty: float) -> dict[str, tuple[float, ...]]:
+    """The orders of a back-to-front named gait by direction of travel (:data:`TRAVEL`):
+    its own forwards, mirrored backwards; the wave and crawl also sideways."""
+    forward = offsets(pattern, legs, duty)
+    out = {"forward": tuple(forward), "backward": tuple(mirrored(forward))}
+    if pattern in ("wave", "crawl"):
+        out["left"] = tuple(sideways(pattern, legs, duty, left=True))
+        out["right"] = tuple(sideways(pattern, legs, duty, left=False))
+    return out
+
+
 def default_min_support(phase_offsets: Sequence[float]) -> int:
     """Other legs that must bear load for one to lift: three (a support triangle), or all
     but the largest group stepping together when that is fewer (a trot's diagonal)."""
@@ -251,6 +298,8 @@ class GaitSettings:
     regroup: bool = False  # perceive leg<i>.attached and regroup the legs that remain
     recover: bool = False  # lift groups whole; re-lower lost feet while waiting
     timed_swing: bool = False  # a swing runs on its own clock from lift-off
+    # orders by direction of travel (a TRAVEL key each; see travel_orders); none: fixed
+    travel_offsets: tuple[tuple[str, tuple[float, ...]], ...] | None = None
 
 
 def _smoothstep(x: np.ndarray) -> np.ndarray:
@@ -287,6 +336,7 @@ def body_shift(local: np.ndarray, offsets_xy: np.ndarray, settings: GaitSettings
 
 
 STANCE, SWING, DESCEND, SEEK = 0, 1, 2, 3
+TRAVEL_BAND = 0.03  # m/s of stride: the hysteresis of a switch of travel order
 # the "clear" swing: the foot rises over the first CLEAR_RISE of the swing, descends over
 # the last CLEAR_RISE, and moves over the ground between CLEAR_MOVE and 1 - CLEAR_MOVE
 CLEAR_RISE, CLEAR_MOVE = 0.3, 0.2
@@ -326,6 +376,8 @@ class GaitSequencer:
         self.reseating = np.zeros(n, dtype=bool)  # lowered again, not late: no waiting
         s = self.settings
         self._offsets = np.asarray(s.offsets, dtype=float)
+        self.travel = "forward"  # the direction whose order is stepped (_follow_travel)
+        self.mean_stride = np.zeros(2)  # (vx, vy) stride low-passed over about a cycle
         self.period, self.duty, self.min_support = s.period, s.duty, s.min_support
         self.present = np.ones(n, dtype=bool)
         self.regroup_pending = False
@@ -346,6 +398,7 @@ class GaitSequencer:
             out[at:] = y[at:]
             self._sense_attached(y[at:] > 0.5)
         walking = self.time >= s.start - 1e-12
+        self.mean_stride += (stride[:2] - self.mean_stride) * min(1.0, self.dt / self.period)
         self.time += self.dt
         if not walking:
             per_leg[:, 3] = 1.0
@@ -354,6 +407,8 @@ class GaitSequencer:
             self.home = feet.copy()
         if self.regroup_pending and bool((self.state[self.present] == STANCE).all()):
             self._regroup()  # once no remaining leg is stepping
+        if s.travel_offsets is not None:
+            self._follow_travel(stride)
         if not ((self.state == DESCEND) & ~self.reseating).any() and not self.waiting:
             self.phase += self.dt / self.period
         swing_part = 1.0 - self.duty
@@ -429,6 +484,27 @@ class GaitSequencer:
             out[at:at + len(SHIFT)] = body_shift((self.phase - self._offsets) % 1.0,
                                                       support_offsets(footprint), s)
         return out
+
+    def _follow_travel(self, stride: np.ndarray) -> None:
+        """Step from the trailing legs to the leading ones: take the order of the direction
+        of travel nearest the stride (vx, vy; low-passed over a cycle, so that the body's
+        shifts within a cycle do not count) once it goes that way faster than
+        TRAVEL_BAND, and faster by TRAVEL_BAND than along the current direction (stepping
+        in place, the order stays). The switch waits until no leg is stepping, and a leg
+        whose window in the new order is already under way waits for its next one."""
+        s = self.settings
+        assert s.travel_offsets is not None
+        orders = dict(s.travel_offsets)
+        vx, vy = (float(v) for v in self.mean_stride)
+        along = {d: TRAVEL[d][0] * vx + TRAVEL[d][1] * vy for d in orders}
+        best = max(along, key=along.__getitem__)
+        if along[best] <= TRAVEL_BAND or along[best] - along[self.travel] <= TRAVEL_BAND \
+                or self.groups is not None or self.regroup_pending:
+            return
+        self.travel = best
+        self._offsets = np.asarray(orders[best], dtype=float)
+        local = (self.phase - self._offsets) % 1.0
+        self.done = (local < 1.0 - self.duty) & (local > 1.5 * self.dt / self.period)
 
     def _relower(self, feet: np.ndarray, contact: np.ndarray, mates: list[int]) -> None:
         """A recovering gait that waits for support lowers every other supporting foot
