@@ -10,7 +10,7 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 6, start_height: 0.18, stance: sensed,
+  params: {legs: 6, start_height: 0.18, stance: sensed, odometry_weights: load,
            landmarks: [[-3.0, 0.0]]}
 timing: {duration: 45.0}
 levels:                                   # top first
@@ -24,10 +24,11 @@ levels:                                   # top first
       matrix:
         turn_to: {yaw_rate: 1.0}
         approach: {vx: 1.0}
-    # stride (m/s, rad/s) = ki * integral of the speed error (odometry is too noisy for kp)
-    defaults: {kp: 0.0, ki: 1.0, limit: 1.0, i_limit: 0.5}   # no windup while turning
+    # as hexapod_walk_fast: the command is stepped at once (feedforward), the loop on the
+    # load-weighted odometry corrects the rest; i_limit: no windup while turning
+    defaults: {kp: 0.0, ki: 1.0, feedforward: 1.0, limit: 1.0, i_limit: 0.5}
     controllers:
-      - {name: vx, perceive: body.ground_vx}
+      - {name: vx, perceive: body.ground_vx, kp: 0.5, ki: 0.5, feedforward: 0.7}
       - {name: vy, perceive: body.ground_vy}
       - {name: yaw_rate, perceive: body.ground_yaw_rate, limit: 1.5}
   - name: gait
@@ -36,8 +37,9 @@ levels:                                   # top first
         vx: {stride_vx: 1.0}
         vy: {stride_vy: 1.0}
         yaw_rate: {stride_yaw_rate: 1.0}
-    gait: {pattern: tripod, period: 0.8, duty: 0.5, step_height: 0.05, start: 2.0,
-           timed_swing: true}
+    # hexapod_arc's 0.5 s tripod: turned feet are swung round the footprint centre
+    gait: {pattern: tripod, period: 0.5, duty: 0.5, step_height: 0.04, start: 2.0,
+           turn: rotate, timed_swing: true}
   - name: body
     linkage: {pattern: matching}          # each step target to its foot controller
     defaults: {limit: 2.0}                # joint-rate demand, rad/s
@@ -46,7 +48,7 @@ levels:                                   # top first
       - {name: pitch, perceive: body.pitch, kp: 15.0}
       - {name: roll, perceive: body.roll, kp: 15.0}
       - {name: yaw, perceive: body.yaw, kp: 8.0}
-      - {name: surge, perceive: body.surge, kp: 20.0, ki: 20.0}   # PI: no lag behind a moving footprint
+      - {name: surge, perceive: body.surge, kp: 30.0, ki: 40.0, limit: 4.0}   # as hexapod_walk_fast
       - {name: sway, perceive: body.sway, kp: 20.0}
       # foot position while stepping, through the leg's jacobian
       - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 30.0}

@@ -11,7 +11,7 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 4, start_height: 0.18, stance: sensed,
+  params: {legs: 4, start_height: 0.18, stance: sensed, odometry_weights: load,
            food: {count: 8, area: 4.0}}
 timing: {duration: 120.0}
 levels:                                   # top first
@@ -25,10 +25,11 @@ levels:                                   # top first
       matrix:
         turn_to: {yaw_rate: 1.0}
         approach: {vx: 1.0}
-    # stride (m/s, rad/s) = ki * integral of the speed error (odometry is too noisy for kp)
-    defaults: {kp: 0.0, ki: 1.0, limit: 1.0, i_limit: 0.5}   # no windup while turning
+    # as hexapod_walk_fast: the command is stepped at once (feedforward), the loop on the
+    # load-weighted odometry corrects the rest; i_limit: no windup while turning
+    defaults: {kp: 0.0, ki: 1.0, feedforward: 1.0, limit: 1.0, i_limit: 0.5}
     controllers:
-      - {name: vx, perceive: body.ground_vx}
+      - {name: vx, perceive: body.ground_vx, kp: 0.5, ki: 0.5, feedforward: 0.7}
       - {name: vy, perceive: body.ground_vy}
       - {name: yaw_rate, perceive: body.ground_yaw_rate, limit: 1.5}
   - name: gait
@@ -37,8 +38,9 @@ levels:                                   # top first
         vx: {stride_vx: 1.0}
         vy: {stride_vy: 1.0}
         yaw_rate: {stride_yaw_rate: 1.0}
-    gait: {pattern: trot, period: 0.8, duty: 0.5, step_height: 0.05, start: 2.0,
-           timed_swing: true}
+    # quadruped_turn's 0.5 s trot: turned feet are swung round the footprint centre
+    gait: {pattern: trot, period: 0.5, duty: 0.5, step_height: 0.04, start: 2.0,
+           turn: rotate, reach: 0.12, timed_swing: true}
   - name: body
     linkage: {pattern: matching}          # each step target to its foot controller
     defaults: {limit: 2.0}                # joint-rate demand, rad/s
@@ -47,12 +49,13 @@ levels:                                   # top first
       - {name: pitch, perceive: body.pitch, kp: 15.0}
       - {name: roll, perceive: body.roll, kp: 15.0}
       - {name: yaw, perceive: body.yaw, kp: 8.0}
-      - {name: surge, perceive: body.surge, kp: 20.0}
+      - {name: surge, perceive: body.surge, kp: 20.0, ki: 20.0}   # PI: no lag
       - {name: sway, perceive: body.sway, kp: 20.0}
       # foot position while stepping, through the leg's jacobian
       - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 30.0}
   - name: joints
-    linkage: {pattern: legged, options: {knees: true}, jacobian_rows: "leg*.foot.*"}
+    linkage: {pattern: legged, options: {knees: true, yaw_knees: 0.25},
+              jacobian_rows: "leg*.foot.*"}
     defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0}
     controllers:
       - {each: "leg*.yaw.rate", perceive: "{signal}", actuator: "{stem}.torque"}

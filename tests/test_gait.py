@@ -378,6 +378,49 @@ def test_a_support_foot_off_the_ground_reaches_down_for_it_only_with_seek() -> N
     assert gait.state[1] == STANCE
 
 
+def test_before_walking_a_hanging_foot_reaches_down_only_with_seek_standing() -> None:
+    """seek_standing: before the first lift a foot sensed off the ground (for
+    reseat_after) is sent straight down until it senses the ground, so the robot stands
+    on every foot; without it all feet stay on the body rows until walking begins."""
+    home = _home(4)
+    contact = np.array([1.0, 1.0, 1.0, 0.0])  # leg 3 hangs as the robot stands up
+    plain = GaitSequencer(_settings(start=1.0), DT)
+    for _ in range(20):
+        out = plain.update(np.zeros(3), _perceptions(home, contact))
+    assert (plain.state == STANCE).all() and out[3 + 4 * 3 + 3] == 1.0
+    gait = GaitSequencer(_settings(start=1.0, seek_standing=True, reseat_after=0.05), DT)
+    for _ in range(4):  # not yet off the ground for 0.05 s
+        out = gait.update(np.zeros(3), _perceptions(home, contact))
+    assert gait.state[3] == STANCE
+    for _ in range(16):
+        out = gait.update(np.zeros(3), _perceptions(home, contact))
+    assert gait.state[3] == SEEK and out[3 + 4 * 3 + 3] == 0.0  # a foot row now
+    assert out[3 + 4 * 3 + 2] < home[3, 2] and gait.phase == 0.0  # going down; no walking
+    contact[3] = 1.0
+    out = gait.update(np.zeros(3), _perceptions(home, contact))
+    assert gait.state[3] == STANCE and out[3 + 4 * 3 + 3] == 1.0
+
+
+@pytest.mark.parametrize("search", [None, 0.05])
+def test_a_foot_that_can_reach_no_further_down_is_stepped_again(search: float | None) -> None:
+    """search_depth: a late foot that stays that far above where it is sent (it can go
+    no further and has found no ground) is stepped again, to its home; without it the
+    foot is sent ever deeper while the cycle waits."""
+    gait = GaitSequencer(_settings(search_depth=search), DT)
+    home, contact = _home(4), np.ones(4)
+    gait.update(np.zeros(3), _perceptions(home, contact))  # leg 2 lifts
+    contact[2] = 0.0
+    feet = home.copy()
+    for _ in range(60):  # the swing ends (0.25 s) and the foot finds nothing below home
+        gait.update(np.zeros(3), _perceptions(feet, contact))
+    if search is None:
+        assert gait.state[2] == DESCEND and gait.depth[2] > 0.05 and gait.searches == 0
+    else:
+        assert gait.searches >= 1 and gait.state[2] in (SWING, DESCEND)
+        assert gait.depth[2] <= search + 0.3 * DT + 1e-9 or gait.state[2] == SWING
+        np.testing.assert_allclose(gait.land[2], home[2])  # stepped again, to its home
+
+
 def test_a_clear_swing_rises_before_it_moves_and_lands_from_above() -> None:
     """swing: clear: up to step_height above the higher of lift-off and landing before
     the foot moves forward, down only once it is over the landing point."""

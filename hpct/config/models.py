@@ -298,6 +298,17 @@ class Gait(Strict):
         False, description="a swing lasts its swing time from lift-off, on its own clock, "
         "instead of following the central phase (which holds while a leg waits for support)",
     )
+    seek_standing: bool = Field(
+        False, description="before walking begins, a foot sensed off the ground (for "
+        "reseat_after, if set) reaches straight down for it at descend_speed, so the robot "
+        "stands on every foot when the first leg lifts",
+    )
+    search_depth: float | None = Field(
+        None, gt=0, le=1.0, description="a descending or seeking foot that stays this far "
+        "(m) above where it is sent down (it can go no further) without sensing the ground "
+        "is stepped again, to its home (none: it keeps reaching down, and the cycle may "
+        "wait for it)",
+    )
     order: Literal["travel", "fixed"] = Field(
         "travel", description="for the back-to-front gaits (wave, crawl, ripple): `travel` "
         "steps from the trailing legs to the leading ones whichever way the stride goes "

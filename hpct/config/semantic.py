@@ -233,7 +233,7 @@ def _gait_level(level: Level, loc: Loc, interface: Interface, readable: set[str]
     settings = GaitSettings(tuple(offsets), g.period, g.duty, g.step_height, min_support,
                             g.start, g.touchdown_after, g.descend_speed, g.reach, g.turn,
                             g.swing, g.seek, g.shift, g.shift_lead, g.reseat_after, regroup,
-                            g.recover, g.timed_swing,
+                            g.recover, g.timed_swing, g.seek_standing, g.search_depth,
                             tuple(travel_orders(g.pattern, legs, g.duty).items())
                             if g.pattern in TRAVEL_ORDERED and g.order == "travel" else None)
     ctrls = []

@@ -298,6 +298,8 @@ class GaitSettings:
     regroup: bool = False  # perceive leg<i>.attached and regroup the legs that remain
     recover: bool = False  # lift groups whole; re-lower lost feet while waiting
     timed_swing: bool = False  # a swing runs on its own clock from lift-off
+    seek_standing: bool = False  # before walking, feet off the ground reach down for it
+    search_depth: float | None = None  # m: a foot this far down without ground steps again
     # orders by direction of travel (a TRAVEL key each; see travel_orders); none: fixed
     travel_offsets: tuple[tuple[str, tuple[float, ...]], ...] | None = None
 
@@ -373,6 +375,7 @@ class GaitSequencer:
         self.touchdowns = 0
         self.unloaded = np.zeros(n)  # s a support foot has been sensed off the ground
         self.reseats = 0
+        self.searches = 0  # feet stepped again after finding no ground (search_depth)
         self.reseating = np.zeros(n, dtype=bool)  # lowered again, not late: no waiting
         s = self.settings
         self._offsets = np.asarray(s.offsets, dtype=float)
@@ -401,7 +404,11 @@ class GaitSequencer:
         self.mean_stride += (stride[:2] - self.mean_stride) * min(1.0, self.dt / self.period)
         self.time += self.dt
         if not walking:
-            per_leg[:, 3] = 1.0
+            if s.seek_standing:
+                self._seek_standing(feet, contact)
+            per_leg[:, 3] = self.state == STANCE
+            for i in np.flatnonzero(self.state == SEEK):
+                per_leg[i, :3] = self.land[i] - (0.0, 0.0, self.depth[i])
             return out
         if self.home is None:
             self.home = feet.copy()
@@ -466,6 +473,9 @@ class GaitSequencer:
                     self.depth[i] += s.descend_speed * self.dt
             elif self.state[i] == SEEK:
                 self.depth[i] += s.descend_speed * self.dt
+            if s.search_depth is not None and self.state[i] in (DESCEND, SEEK) \
+                    and feet[i][2] - (self.land[i][2] - self.depth[i]) > s.search_depth:
+                self._search(i, feet[i])
         if s.reseat_after is not None:
             self._reseat(feet, contact)
         for i in range(n):
@@ -505,6 +515,23 @@ class GaitSequencer:
         self._offsets = np.asarray(orders[best], dtype=float)
         local = (self.phase - self._offsets) % 1.0
         self.done = (local < 1.0 - self.duty) & (local > 1.5 * self.dt / self.period)
+
+    def _seek_standing(self, feet: np.ndarray, contact: np.ndarray) -> None:
+        """Before walking: a foot sensed off the ground for ``reseat_after`` (or at once)
+        reaches straight down for it at ``descend_speed`` until it senses it, so that the
+        robot stands on every foot (and its foothold plane is the ground's) when the first
+        leg lifts."""
+        wait = self.settings.reseat_after or 0.0
+        lost = (self.state == STANCE) & ~contact
+        self.unloaded = np.where(lost, self.unloaded + self.dt, 0.0)
+        for i in np.flatnonzero(lost & (self.unloaded >= wait - 1e-12)):
+            self.state[i] = SEEK
+            self.land[i] = feet[i]
+            self.depth[i] = 0.0
+            self.unloaded[i] = 0.0
+        found = (self.state == SEEK) & contact
+        self.state[found] = STANCE
+        self.depth[self.state == SEEK] += self.settings.descend_speed * self.dt
 
     def _relower(self, feet: np.ndarray, contact: np.ndarray, mates: list[int]) -> None:
         """A recovering gait that waits for support lowers every other supporting foot
@@ -630,6 +657,15 @@ class GaitSequencer:
             self.depth[i] = 0.0
             self.unloaded[i] = 0.0
             self.reseats += 1
+
+    def _search(self, i: int, foot: np.ndarray) -> None:
+        """A foot sent down for the ground that stays ``search_depth`` above where it is
+        sent (it can go no further: a hollow deeper than the leg reaches, or the foot is
+        caught) is stepped again, to its home, where the leg reaches furthest down; the
+        cycle goes on meanwhile."""
+        assert self.home is not None
+        self._start_swing(i, foot, self.home[i].copy())
+        self.searches += 1
 
     def _touch(self, i: int) -> None:
         self.state[i] = STANCE
