@@ -4,8 +4,9 @@ description: >
   The hexapod walks at the commanded 0.1 m/s with a tripod gait over seeded rough ground
   (heights uniform in +-4 cm on a 15 cm grid; `--seed` draws another field), a 14 m
   square centred on the start: twice the 6 m of a 60 s walk. A supporting foot sensed
-  off the ground reaches down for it (`seek`), a swinging foot comes down wherever it
-  meets the ground (sensed contact), and the body is held level with the plane of the
+  off the ground reaches down for it (`seek`, and before walking `seek_standing`), a
+  swinging foot comes down wherever it meets the ground (sensed contact) and one that
+  finds none within reach is stepped again (`search_depth`), and the body is held level with the plane of the
   footholds (`plane: footholds`: each foot where it is down, or where it was last down,
   so the plane does not jump as a foot lifts). Otherwise the hierarchy and gains are
   those of `hexapod_walk` on flat ground. See docs/walking.md.
@@ -31,8 +32,13 @@ levels:                                   # top first
         vx: {stride_vx: 1.0}
         vy: {stride_vy: 1.0}
         yaw_rate: {stride_yaw_rate: 1.0}
+    # seek: a support foot off the ground reaches down for it; seek_standing: so does a
+    # foot left hanging as the robot stands up; search_depth: a foot that can reach no
+    # further down without ground is stepped again; recover: a tripod lifts whole;
+    # timed_swing: a swing is not held mid-air while the cycle waits
     gait: {pattern: tripod, period: 0.8, duty: 0.5, step_height: 0.05, start: 2.0,
-           seek: true}
+           seek: true, seek_standing: true, search_depth: 0.06, recover: true,
+           timed_swing: true}
   - name: body
     linkage: {pattern: matching}          # each step target to its foot controller
     defaults: {limit: 2.0}                # joint-rate demand, rad/s

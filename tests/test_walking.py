@@ -418,17 +418,17 @@ def test_hexapod_walks_up_and_down_five_eight_centimetre_steps() -> None:
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="measured over seeds 0-9, 60 s: the hexapod "
-                   "stalls on seed 5 (mean_vx 0.000: a swing frozen while the cycle waits); "
-                   "max_rel_tilt_deg exceeds 5 on most seeds (quadruped seed 0: 5.93); "
-                   "see docs/walking.md")
+                   "stalls on seed 1 (mean_vx 0.003; 0.016 over [10, 20) s, tilt 6.3 deg); "
+                   "max_rel_tilt_deg exceeds 5 on every hexapod seed (5.7-7.8 deg) and "
+                   "8 of 10 quadruped seeds (seed 0: 5.93); see docs/walking.md")
 @pytest.mark.parametrize(("config", "seed", "duration"),
-                         [("hexapod_walk_rough.yaml", 5, 20.0),
+                         [("hexapod_walk_rough.yaml", 1, 20.0),
                           ("quadruped_walk_rough.yaml", 0, 60.0)],
-                         ids=["hexapod_seed5", "quadruped_seed0"])
+                         ids=["hexapod_seed1", "quadruped_seed0"])
 def test_rough_ground_claims_on_every_seed(config: str, seed: int, duration: float) -> None:
     """Issue 12 asks the claims of the shipped runs (seed 0, 30 s) on seeds 0-9 over 60 s:
-    these two seeds break them (docs/walking.md has all ten); the hexapod's stalls from
-    3 s, so 20 s show it."""
+    these two seeds break them (docs/walking.md has all ten); the hexapod's stalls by
+    12 s, so 20 s show it."""
     result = hpct.load(f"configs/{config}", overrides=[f"timing.duration={duration}"],
                        seed=seed).run()
     p = result.metrics["plant"]
