@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from hpct.config.models import Gait
 from hpct.control.gait import (
     DESCEND,
     SEEK,
@@ -503,6 +504,71 @@ def test_a_lost_leg_is_never_stepped_and_the_rest_are_regrouped() -> None:
     assert gait.duty == pytest.approx(2.0 / 3.0)
     assert gait.period == pytest.approx(3 * 0.4)  # each group keeps the tripod's swing
     assert lifted == {1, 2, 3, 4, 5}
+
+
+def _lose_leg0(gait: GaitSequencer, ticks: int = 400, extra: int = 0) -> np.ndarray:
+    """Walk in place, lose leg 0 after a tick, run on; the last output. ``extra``: the
+    channels between the legs' and the attached ones (their perceptions are 0)."""
+    home, contact, attached = _home(6), np.ones(6), np.ones(6)
+
+    def y() -> np.ndarray:
+        return np.concatenate([_perceptions(home, contact), np.zeros(extra), attached])
+
+    out = gait.update(np.zeros(3), y())
+    attached[0] = 0.0
+    for _ in range(ticks):
+        for i in range(6):
+            contact[i] = 0.0 if gait.state[i] == SWING and gait.progress[i] < 0.7 else 1.0
+        contact[0] = 0.0
+        out = gait.update(np.zeros(3), y())
+    return out
+
+
+def test_rehome_moves_the_homes_part_way_under_the_body_and_holds_it_over_them() -> None:
+    o = offsets("tripod", 6)
+    gait = GaitSequencer(GaitSettings(tuple(o), 0.8, 0.5, 0.05, 3, regroup=True,
+                                      rehome=0.4), DT)
+    names = channel_names(6, shift=True, attached=True)
+    assert gait.size == len(names) and names[3 + 4 * 6:3 + 4 * 6 + 2] == [
+        "surge_shift", "sway_shift"]
+    assert channel_perceptions(6, shift=True, attached=True)[3 + 4 * 6:3 + 4 * 6 + 2] == [
+        "body.surge", "body.sway"]
+    home = _home(6)
+    out = gait.update(np.zeros(3), np.concatenate([_perceptions(home, np.ones(6)),
+                                                   np.zeros(2), np.ones(6)]))
+    np.testing.assert_array_equal(out[27:29], 0.0)  # six legs: the body over their centroid
+    gait.reset()
+    out = _lose_leg0(gait, extra=2)
+    assert gait.groups is not None
+    legs = [1, 2, 3, 4, 5]
+    c = home[legs, :2].mean(axis=0)  # (-0.05, -0.06): back and right of the body's centre
+    assert gait.home is not None
+    np.testing.assert_allclose(gait.home[legs, :2], home[legs, :2] - 0.4 * c)
+    np.testing.assert_allclose(gait.home[:, 2], home[:, 2])
+    # the body is held 0.6 of the way from the centroid of the remaining feet (which the
+    # body's surge and sway are measured from) to where it stood on all six
+    np.testing.assert_allclose(out[27:29], -0.6 * c)
+    np.testing.assert_allclose(gait.home[legs, :2].mean(axis=0) + out[27:29], 0.0,
+                               atol=1e-12)  # the homes' centre is the body's
+    # a step is aimed at the new home (in place: no stride)
+    gait.state[1] = STANCE
+    gait._lift(1, home[1], np.zeros(3))
+    np.testing.assert_allclose(gait.land[1, :2], home[1, :2] - 0.4 * c)
+
+
+def test_rehome_needs_regroup() -> None:
+    base = {"pattern": "tripod", "period": 0.6, "duty": 0.5}
+    assert Gait(**base, leg_loss="regroup", rehome=0.5).rehome == 0.5
+    with pytest.raises(ValueError, match="leg_loss: regroup"):
+        Gait(**base, rehome=0.5)
+
+
+def test_without_rehome_the_homes_stay_and_no_shift_channels_appear() -> None:
+    gait = _regrouping()
+    assert gait.size == 3 + 5 * 6
+    _lose_leg0(gait)
+    assert gait.groups is not None and gait.home is not None
+    np.testing.assert_array_equal(gait.home, _home(6))
 
 
 def test_a_recovering_gait_lifts_a_group_whole_or_not_at_all() -> None:

@@ -309,6 +309,14 @@ class Gait(Strict):
         "is stepped again, to its home (none: it keeps reaching down, and the cycle may "
         "wait for it)",
     )
+    rehome: float | None = Field(
+        None, ge=0, le=1, description="with leg_loss regroup: once regrouped, move the "
+        "remaining legs' homes this fraction of the way to centring them under the body, "
+        "and hold the body over the new homes' centre, the rest of the way from the "
+        "centroid of the remaining feet to where it stood on all its legs (adds the "
+        "channels surge_shift and sway_shift, which set the body surge and sway "
+        "references); none: homes unchanged, the body over the centroid",
+    )
     order: Literal["travel", "fixed"] = Field(
         "travel", description="for the back-to-front gaits (wave, crawl, ripple): `travel` "
         "steps from the trailing legs to the leading ones whichever way the stride goes "
@@ -320,6 +328,9 @@ class Gait(Strict):
     def _one_source(self) -> Gait:
         if (self.pattern is None) == (self.offsets is None):
             raise ValueError("a gait needs exactly one of `pattern` or `offsets`")
+        if self.rehome is not None and self.leg_loss != "regroup":
+            raise ValueError("rehome moves the homes after a regroup: it needs "
+                             "leg_loss: regroup")
         for o in self.offsets or []:
             if not 0.0 <= o < 1.0:
                 raise ValueError(f"phase offsets are fractions of a cycle in [0, 1), got {o}")

@@ -235,10 +235,11 @@ def _gait_level(level: Level, loc: Loc, interface: Interface, readable: set[str]
                             g.swing, g.seek, g.shift, g.shift_lead, g.reseat_after, regroup,
                             g.recover, g.timed_swing, g.seek_standing, g.search_depth,
                             tuple(travel_orders(g.pattern, legs, g.duty).items())
-                            if g.pattern in TRAVEL_ORDERED and g.order == "travel" else None)
+                            if g.pattern in TRAVEL_ORDERED and g.order == "travel" else None,
+                            rehome=g.rehome)
     ctrls = []
     lead = g.turn == "rotate"
-    shift = g.shift > 0.0
+    shift = g.shift > 0.0 or g.rehome is not None
     for name, signal in zip(channel_names(legs, lead, shift, regroup),
                             channel_perceptions(legs, lead, shift, regroup),
                             strict=True):

@@ -86,6 +86,17 @@ groups, stepping one after another, such that the feet left down while any group
 hold the centroid of the remaining footprint inside their support polygon; each group keeps
 the swing time of the original gait, so the cycle lengthens to ``groups * swing time``.
 When no grouping leaves a stable support the remaining legs stand.
+
+Rehoming (``rehome``, a fraction f, with ``regroup``): the body's surge and sway are
+measured from the centroid of the remaining feet, which lies off the body's centre (for
+the hexapod without its front left leg, 5-6 cm back and to the right), so a body held over
+it stands off the homes the steps aim at, and every step pulls the footprint that way.
+Once regrouped, the homes of the remaining legs are moved by -f times their centroid's
+offset c, and the channels ``surge_shift`` and ``sway_shift`` (as with ``shift``) hold the
+body over the homes' new centre, -(1 - f) c from the centroid of the feet: between the
+centroid (the widest support margins, f = 1, where the feet on the side with more legs
+are drawn in toward their hips and the shoulders' yaw range leaves a short step) and
+where the body stood on all its legs (f = 0, over an edge of some group's support).
 """
 
 from __future__ import annotations
@@ -302,6 +313,7 @@ class GaitSettings:
     search_depth: float | None = None  # m: a foot this far down without ground steps again
     # orders by direction of travel (a TRAVEL key each; see travel_orders); none: fixed
     travel_offsets: tuple[tuple[str, tuple[float, ...]], ...] | None = None
+    rehome: float | None = None  # after a regroup: homes moved this far under the body
 
 
 def _smoothstep(x: np.ndarray) -> np.ndarray:
@@ -352,7 +364,8 @@ class GaitSequencer:
         self.dt = dt
         self.legs = len(settings.offsets)
         self._lead = settings.turn == "rotate"
-        self._extra = int(self._lead) + (len(SHIFT) if settings.shift else 0)
+        self._shift = bool(settings.shift) or settings.rehome is not None  # surge, sway
+        self._extra = int(self._lead) + (len(SHIFT) if self._shift else 0)
         self.reset()
 
     @property
@@ -385,6 +398,7 @@ class GaitSequencer:
         self.present = np.ones(n, dtype=bool)
         self.regroup_pending = False
         self.groups: list[list[int]] | None = None  # after a regroup; None: stand still
+        self.hold = np.zeros(2)  # (surge, sway) the body is held at (rehome)
 
     def update(self, r: np.ndarray, y: np.ndarray) -> np.ndarray:
         s, n = self.settings, self.legs
@@ -486,13 +500,15 @@ class GaitSequencer:
         per_leg[:, 3] = self.state == STANCE
         if self._lead:
             out[3 + 4 * n] = self.lead(stride)
+        if self._shift:
+            at = 3 + 4 * n + self._lead
+            out[at:at + len(SHIFT)] = self.hold
         if s.shift:
             # the footprint once the swings under way are over: stance feet where they are,
             # stepping feet where they are sent
             footprint = np.where((self.state == STANCE)[:, None], feet, self.land)
-            at = 3 + 4 * n + self._lead
-            out[at:at + len(SHIFT)] = body_shift((self.phase - self._offsets) % 1.0,
-                                                      support_offsets(footprint), s)
+            out[at:at + len(SHIFT)] += body_shift((self.phase - self._offsets) % 1.0,
+                                                  support_offsets(footprint), s)
         return out
 
     def _follow_travel(self, stride: np.ndarray) -> None:
@@ -573,6 +589,18 @@ class GaitSequencer:
             self._offsets[group] = j / k
         self.phase = 1e-9  # just inside the first group's window, clear of the last's
         self.done[:] = False
+        if s.rehome is not None:
+            self._rehome(legs)
+
+    def _rehome(self, legs: list[int]) -> None:
+        """Move the remaining legs' homes by -f c (c: their centroid in the body frame, f:
+        ``rehome``) and hold the body over their new centre: surge and sway references
+        -(1 - f) c, the body's offset from the centroid of the feet once they stand at
+        their homes."""
+        assert self.home is not None and self.settings.rehome is not None
+        centre = self.home[legs, :2].mean(axis=0)
+        self.home[legs, :2] -= self.settings.rehome * centre
+        self.hold = -(1.0 - self.settings.rehome) * centre
 
     def _lift(self, i: int, foot: np.ndarray, stride: np.ndarray) -> None:
         assert self.home is not None

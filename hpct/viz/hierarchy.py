@@ -58,7 +58,9 @@ def show(resolved: Resolved, console: Console) -> None:
                           + ("; turned feet rotated about the footprint centre, heading lead"
                              if g.turn == "rotate" else "")
                           + ("; groups lift whole" if g.recover else "")
-                          + ("; regroups when a leg is lost" if g.regroup else ""),
+                          + ("; regroups when a leg is lost" if g.regroup else "")
+                          + (f"; then rehomes {g.rehome:g} of the way under the body"
+                             if g.rehome is not None else ""),
                           markup=False)
         table = Table("controller", "perceives", "gains", "reference", "output to",
                       title=f"level {level.name}" + (" (top)" if index == 0 else ""),
