@@ -156,13 +156,14 @@ CLAIMS: dict[str, list[Claim]] = {
     # issue's claim): the config claims what holds
     "quadruped_stairs_up": [OK, STANDS],
     # issue 12: 0.5 m/s kicks every 3 s while walking: no fall, >= 70 % of the unpushed
-    # 0.107 m/s; a leg lost at 10 s while walking: no fall, walks on (the issue's 50 % of
-    # the speed before the loss is a strict xfail in test_walking_disturbances.py); the
-    # standing quadruped on three legs survives 1 m/s kicks every 3 s for 30 s
+    # 0.107 m/s; a leg lost at 10 s while walking: no fall, walks on within 15 % of its
+    # 0.1 m/s command (the issue's 50 % of the speed before the loss is checked in
+    # test_walking_disturbances.py); the standing quadruped on three legs survives 1 m/s
+    # kicks every 3 s for 30 s
     "hexapod_walk_push": [OK, STANDS, ("plant.mean_vx", "ge", 0.075, None),
                           ("plant.touchdown_error", "lt", 0.02, None)],
     "hexapod_walk_leg_loss": [OK, STANDS, ("plant.legs_removed", "eq", 1, None),
-                              ("plant.mean_vx", "ge", 0.045, (12.0, None))],
+                              ("plant.mean_vx", "ge", 0.085, (12.0, None))],
     "quadruped_leg_loss_push": [OK, STANDS, ("plant.legs_removed", "eq", 1, None),
                                 ("plant.max_height_error", "le", 0.03, None)],
     # issue 13: a landmark 3 m behind, reached within 40 s, path efficiency >= 0.7; the

@@ -58,12 +58,20 @@ def test_a_lost_leg_leaves_the_gait_and_the_others_walk_on() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured 0.053 m/s over [12, 30) s after 0.118 over "
-                   "[5, 10) s (45 %); 0.043 over [12, 60) s (36 %); see docs/walking.md")
 def test_hexapod_walks_on_at_half_its_speed_after_losing_a_leg() -> None:
     result = shared_run(LOSS)
     before = _mean_vx(result, 5.0, LOSS_AT)
     assert _mean_vx(result, LOSS_AT + 2.0, END) >= 0.5 * before
+
+
+@pytest.mark.slow
+def test_the_leg_may_go_at_another_phase_of_the_stride() -> None:
+    """The leg goes 0.3 s later (half a tripod cycle): other legs are in the air then.
+    Shortened to 22 s (10 s of the regrouped walk)."""
+    at = LOSS_AT + 0.3
+    result = shared_run(LOSS, ["timing.duration=22", f"disturbances.0.at={at}"])
+    assert result.metrics["plant"]["fell"] is False
+    assert _mean_vx(result, at + 2.0, 22.0) >= 0.5 * _mean_vx(result, 5.0, at)
 
 
 @pytest.mark.slow
