@@ -21,6 +21,7 @@ import numpy as np
 
 import hpct
 from hpct.backends.legged_navigation import scatter
+from hpct.experiment import Streams
 
 
 def _track(config: Path, seed: int, runs: Path | None) -> tuple[np.ndarray, np.ndarray]:
@@ -48,7 +49,7 @@ def main() -> None:
         seeds = list(range(lo, hi + 1))
     else:
         seeds = [int(s) for s in args.seeds.split(",")]
-    params = hpct.load(args.config).resolved.model.plant.params
+    params = hpct.load(args.config).resolved.params  # validated, with defaults
     food = getattr(params, "food", None)
     eat = 0.15 if food is None else food.eat_radius
     cols = min(5, len(seeds))
@@ -59,7 +60,7 @@ def main() -> None:
         ax.plot(x, y, lw=1.0, color="tab:blue")
         ax.plot(x[0], y[0], "k^", ms=5)
         if food is not None:
-            blobs = scatter(food, seed)
+            blobs = scatter(food, Streams.from_seed(seed).plant)  # the plant's own stream
             near = np.hypot(blobs[:, None, 0] - x[None], blobs[:, None, 1] - y[None]).min(1)
             eaten = near <= eat
             ax.scatter(blobs[eaten, 0], blobs[eaten, 1], c="tab:green", s=25)
