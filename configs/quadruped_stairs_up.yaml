@@ -1,29 +1,36 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
 name: quadruped_stairs_up
 description: >
-  The quadruped trots at the commanded 0.1 m/s toward a flight of five 4 cm risers and
-  30 cm treads (the first riser 0.8 m ahead) onto a 5 m landing. A swinging foot rises 7
-  cm above the higher of lift-off and landing before it moves forward (`swing: clear`)
-  and comes down until it senses the tread; a supporting foot off the ground reaches
-  down for it (`seek`). It does not climb the flight: it turns aside on the first treads
-  and walks off the side of the 2 m wide flight without falling (the claims are what
-  holds; tests/test_walking.py keeps issue 12's as a strict xfail). With the height
-  sensed from the feet (`height_sensing: feet`), as the hexapod's stairs configs do, it
-  falls backwards at the first riser. See docs/walking.md.
+  The quadruped crawls (one leg at a time, as quadruped_walk) toward a flight of five 4
+  cm risers and 30 cm treads (the first riser 0.8 m ahead) onto a 5 m landing, and up
+  it. A swinging foot rises 7 cm above the higher of lift-off and landing before it
+  moves forward (`swing: clear`) and comes down until it senses the tread; a supporting
+  foot off the ground reaches down for it (`seek`), and one the body has rocked off is
+  lowered again (`reseat_after`). Before each change of side the body is shifted toward
+  the feet that stay down (`shift`). Two changes from quadruped_walk: a 2.6 s cycle, not
+  1.6 s (with the shorter swing a front foot lifted from against a riser did not rise
+  clear of it and stuck at the first riser), and a contact ends a swing only after 80 %
+  of it, not 60 % (a foot that brushes a riser face on its way over it is not taken to
+  have landed there; with 60 %, the flight 5 cm nearer, the body centre passed only
+  three risers in 50 s). The stride is capped by the 0.1 m reach, so the commanded 0.1
+  m/s becomes about 0.055 m/s, and the body centre passes the last riser at about 38 s.
+  See docs/walking.md.
 seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 4, start_height: 0.18, stance: sensed,
+  params: {legs: 4, start_height: 0.18, stance: sensed, odometry_weights: load,
            terrain: stairs, stairs_riser: 0.04, stairs_tread: 0.3, stairs_count: 5,
            stairs_landing: 5.0}
-timing: {duration: 30.0}                  # 60 s runs in docs/walking.md
+timing: {duration: 45.0}                  # the body centre passes the last riser at ~40 s
 levels:                                   # top first
   - name: command
     # stride (m/s, rad/s) = ki * integral of the speed error (odometry is too noisy for kp)
     defaults: {kp: 0.0, ki: 1.0, limit: 1.0}
     controllers:
-      - {name: vx, perceive: body.ground_vx}
+      # vx: the command is stepped at once (feedforward) and a slow, capped integral makes
+      # up the rest (as quadruped_walk)
+      - {name: vx, perceive: body.ground_vx, feedforward: 1.0, ki: 0.3, i_limit: 0.03}
       - {name: vy, perceive: body.ground_vy}
       - {name: yaw_rate, perceive: body.ground_yaw_rate, limit: 1.5}
   - name: gait
@@ -32,8 +39,9 @@ levels:                                   # top first
         vx: {stride_vx: 1.0}
         vy: {stride_vy: 1.0}
         yaw_rate: {stride_yaw_rate: 1.0}
-    gait: {pattern: trot, period: 0.8, duty: 0.5, step_height: 0.07, start: 2.0,
-           swing: clear, seek: true}
+    gait: {pattern: crawl, period: 2.6, duty: 0.85, step_height: 0.07, start: 2.0,
+           shift: 0.3, shift_lead: 0.2, reseat_after: 0.05, swing: clear, seek: true,
+           touchdown_after: 0.8}
   - name: body
     linkage: {pattern: matching}          # each step target to its foot controller
     defaults: {limit: 2.0}                # joint-rate demand, rad/s
@@ -42,7 +50,7 @@ levels:                                   # top first
       - {name: pitch, perceive: body.pitch, kp: 15.0}
       - {name: roll, perceive: body.roll, kp: 15.0}
       - {name: yaw, perceive: body.yaw, kp: 8.0}
-      - {name: surge, perceive: body.surge, kp: 20.0}
+      - {name: surge, perceive: body.surge, kp: 20.0, ki: 40.0}   # PI: no lag
       - {name: sway, perceive: body.sway, kp: 20.0}
       # foot position while stepping, through the leg's jacobian
       - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 30.0}
@@ -61,3 +69,5 @@ metrics:
 expect:                                   # over the walk [2 s, end)
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}
+  - {metric: plant.stairs_cleared, eq: 5}              # the body centre passed all five risers
+  - {metric: plant.climbed, ge: 0.18}                  # of the 0.2 m the five risers rise

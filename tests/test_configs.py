@@ -152,9 +152,10 @@ CLAIMS: dict[str, list[Claim]] = {
                           ("plant.climbed", "ge", 0.18, None)],
     "hexapod_stairs_down": [OK, STANDS, ("plant.stairs_cleared", "eq", 5, None),
                             ("plant.climbed", "le", -0.18, None)],
-    # the quadruped does not climb them (a strict xfail in test_walking.py keeps the
-    # issue's claim): the config claims what holds
-    "quadruped_stairs_up": [OK, STANDS],
+    "quadruped_stairs_up": [OK, STANDS, ("plant.stairs_cleared", "eq", 5, None),
+                            ("plant.climbed", "ge", 0.18, None)],
+    "quadruped_stairs_down": [OK, STANDS, ("plant.stairs_cleared", "eq", 5, None),
+                              ("plant.climbed", "le", -0.18, None)],
     # issue 12: 0.5 m/s kicks every 3 s while walking: no fall, >= 70 % of the unpushed
     # 0.107 m/s; a leg lost at 10 s while walking: no fall, walks on within 15 % of its
     # 0.1 m/s command (the issue's 50 % of the speed before the loss is checked in

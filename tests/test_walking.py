@@ -390,18 +390,15 @@ def test_hexapod_walks_up_and_down_five_four_centimetre_steps(config: str) -> No
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured (30 s): down, all five (climbed "
-                   "-0.202 m); up, the trotting quadruped turns aside on the first treads "
-                   "and walks off the side of the flight (stairs_cleared 2, climbed "
-                   "0.002 m, lateral drift 1.29 m); with height_sensing feet it falls at "
-                   "17.7 s; see docs/walking.md")
-def test_quadruped_walks_up_and_down_five_four_centimetre_steps() -> None:
-    """Issue 12 asks the quadruped up and down five 4 cm risers too."""
-    p = _shipped("quadruped_stairs_up.yaml")["plant"]
-    assert p["fell"] is False and p["stairs_cleared"] == 5
-    down = _walk("configs/quadruped_stairs_up.yaml", "plant.params.stairs_direction=down",
-                 "timing.duration=30")["plant"]
-    assert down["fell"] is False and down["stairs_cleared"] == 5
+@pytest.mark.parametrize("config", ["quadruped_stairs_up.yaml", "quadruped_stairs_down.yaml"])
+def test_quadruped_crawls_up_and_down_five_four_centimetre_steps(config: str) -> None:
+    """The crawl, one leg at a time (up with a 2.6 s cycle, a 45 s run: the body centre
+    passes the last riser at about 38 s; down with quadruped_walk's 1.6 s, 30 s)."""
+    p = _shipped(config)["plant"]
+    sign = 1.0 if config.endswith("up.yaml") else -1.0
+    assert p["fell"] is False
+    assert p["stairs_cleared"] == 5
+    assert sign * p["climbed"] == pytest.approx(5 * 0.04, abs=0.02)
 
 
 @pytest.mark.slow
