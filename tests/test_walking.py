@@ -403,8 +403,8 @@ def test_quadruped_crawls_up_and_down_five_four_centimetre_steps(config: str) ->
 
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="measured (30 s, 11 cm steps): 8 cm risers "
-                   "down: all five (climbed -0.401 m); up: stuck after the first "
-                   "(stairs_cleared 1); 5 and 6 cm up fall; see docs/walking.md")
+                   "down: all five (climbed -0.401 m); up: turns over at 13.2 s "
+                   "(stairs_cleared 0); 5 and 6 cm up fall too; see docs/walking.md")
 def test_hexapod_walks_up_and_down_five_eight_centimetre_steps() -> None:
     """Issue 12's goal: 8 cm risers (about 0.2 leg lengths), with 11 cm steps."""
     for config in ("configs/hexapod_stairs_up.yaml", "configs/hexapod_stairs_down.yaml"):
