@@ -156,6 +156,11 @@ CLAIMS: dict[str, list[Claim]] = {
                             ("plant.climbed", "ge", 0.18, None)],
     "quadruped_stairs_down": [OK, STANDS, ("plant.stairs_cleared", "eq", 5, None),
                               ("plant.climbed", "le", -0.18, None)],
+    # issue 12's goal: five 8 cm risers up and down (hexapod, a wave gait)
+    "hexapod_stairs_up_8cm": [OK, STANDS, ("plant.stairs_cleared", "eq", 5, None),
+                              ("plant.climbed", "ge", 0.36, None)],
+    "hexapod_stairs_down_8cm": [OK, STANDS, ("plant.stairs_cleared", "eq", 5, None),
+                                ("plant.climbed", "le", -0.36, None)],
     # issue 12: 0.5 m/s kicks every 3 s while walking: no fall, >= 70 % of the unpushed
     # 0.107 m/s; a leg lost at 10 s while walking: no fall, walks on within 15 % of its
     # 0.1 m/s command (the issue's 50 % of the speed before the loss is checked in

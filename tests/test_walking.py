@@ -402,15 +402,17 @@ def test_quadruped_crawls_up_and_down_five_four_centimetre_steps(config: str) ->
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured (30 s, 11 cm steps): 8 cm risers "
-                   "down: all five (climbed -0.401 m); up: turns over at 13.2 s "
-                   "(stairs_cleared 0); 5 and 6 cm up fall too; see docs/walking.md")
-def test_hexapod_walks_up_and_down_five_eight_centimetre_steps() -> None:
-    """Issue 12's goal: 8 cm risers (about 0.2 leg lengths), with 11 cm steps."""
-    for config in ("configs/hexapod_stairs_up.yaml", "configs/hexapod_stairs_down.yaml"):
-        p = _walk(config, "timing.duration=30", "plant.params.stairs_riser=0.08",
-                  "levels.gait.gait.step_height=0.11")
-        assert p["plant"]["fell"] is False and p["plant"]["stairs_cleared"] == 5
+@pytest.mark.parametrize("config", ["hexapod_stairs_up_8cm.yaml",
+                                    "hexapod_stairs_down_8cm.yaml"])
+def test_hexapod_walks_up_and_down_five_eight_centimetre_steps(config: str) -> None:
+    """Issue 12's goal: 8 cm risers (about 0.2 leg lengths), with 11 cm steps and a wave
+    gait on a 3.6 s cycle (the shipped runs, 70 s up and 60 s down, shared with
+    test_configs). The tripod of the 4 cm configs turns over at 13.2 s going up."""
+    p = _shipped(config)["plant"]
+    sign = 1.0 if "_up" in config else -1.0
+    assert p["fell"] is False
+    assert p["stairs_cleared"] == 5
+    assert sign * p["climbed"] == pytest.approx(5 * 0.08, abs=0.04)
 
 
 @pytest.mark.slow
