@@ -421,8 +421,8 @@ class GaitSequencer:
             if s.seek_standing:
                 self._seek_standing(feet, contact)
             per_leg[:, 3] = self.state == STANCE
-            for i in np.flatnonzero(self.state == SEEK):
-                per_leg[i, :3] = self.land[i] - (0.0, 0.0, self.depth[i])
+            seeking = self.state == SEEK
+            per_leg[seeking, :3] = self.land[seeking] - self.depth[seeking, None] * (0, 0, 1)
             return out
         if self.home is None:
             self.home = feet.copy()
