@@ -113,3 +113,16 @@ def test_hexapod_eats_its_first_blob_within_20_s() -> None:
     plant = result.metrics["plant"]
     assert plant["food_eaten"] >= 1 and plant["time_to_first_food"] < 20.0
     assert not plant["fell"]
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured over seeds 0-9 (120 s): at least 4 eaten "
+                   "on 6 of 10; seed 7 eats 2 (it barely turns on rough ground); see "
+                   "docs/navigation.md")
+def test_hexapod_eats_four_on_rough_ground_on_every_seed() -> None:
+    """Issue 13, acceptance 3: at least 4 of 8 in 120 s on every seed; seed 7 is one that
+    breaks it (the shipped config's claim is seed 0's)."""
+    result = hpct.load(CONFIGS / "hexapod_food_rough.yaml", seed=7,
+                       overrides=["expect=[]"]).run()
+    plant = result.metrics["plant"]
+    assert not plant["fell"] and plant["food_eaten"] >= 4
