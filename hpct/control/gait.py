@@ -42,7 +42,15 @@ travel (``travel_offsets``, see :func:`travel_orders`): walking backwards their 
 mirrored front to back, and the wave and crawl walking sideways step each pair of legs
 across the body from its trailing leg to its leading one, so the steps always run from the
 trailing legs to the leading ones. The order is that of the direction nearest the stride
-(vx, vy, averaged over about a cycle); a switch waits until no leg is stepping.
+(vx, vy, averaged over about a cycle); at a switch, a leg whose window in the new order
+is already under way waits for its next one, and swings under way go on.
+
+Two more terrain options, both off by default: ``seek_standing`` lets a foot sensed off
+the ground before walking begins (for ``reseat_after``, if set) reach straight down for
+it, so that the robot stands on every foot when the first leg lifts; ``search_depth``
+steps a descending or seeking foot again, to its home, once it stays that far above
+where it is sent (it can go no further and has found no ground), instead of holding the
+cycle for it.
 
 Options for terrain (both off by default): ``swing: clear`` sends the foot up to
 ``step_height`` above the higher of lift-off and landing before it moves forward and down
@@ -516,8 +524,8 @@ class GaitSequencer:
         of travel nearest the stride (vx, vy; low-passed over a cycle, so that the body's
         shifts within a cycle do not count) once it goes that way faster than
         TRAVEL_BAND, and faster by TRAVEL_BAND than along the current direction (stepping
-        in place, the order stays). The switch waits until no leg is stepping, and a leg
-        whose window in the new order is already under way waits for its next one."""
+        in place, the order stays). Swings under way go on; a leg whose window in the new
+        order is already under way waits for its next one."""
         s = self.settings
         assert s.travel_offsets is not None
         orders = dict(s.travel_offsets)
