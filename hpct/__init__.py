@@ -7,8 +7,8 @@ __version__ = "0.1.0"
 __all__ = ["__version__", "load"]
 
 
-def load(path, overrides=None, seed=None):  # type: ignore[no-untyped-def]
+def load(path, overrides=None, seed=None, *, text=None):  # type: ignore[no-untyped-def]
     """Load and validate an experiment file; see :func:`hpct.experiment.load`."""
     from hpct.experiment import load as _load
 
-    return _load(path, overrides=overrides, seed=seed)
+    return _load(path, overrides=overrides, seed=seed, text=text)

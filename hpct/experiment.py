@@ -20,6 +20,8 @@ import numpy as np
 
 from hpct.backends.base import Disturbance, Plant, PlantDiverged, Window
 from hpct.backends.registry import plant_class
+from hpct.config.errors import ConfigError, Problem
+from hpct.config.limits import MAX_SEED
 from hpct.config.loader import load_config
 from hpct.config.models import DisturbanceConfig
 from hpct.config.semantic import LevelSpec, Resolved
@@ -386,10 +388,15 @@ def _plain(value: Any) -> Any:
 
 
 def load(path: str | Path, overrides: list[str] | None = None, seed: int | None = None,
-         gui: bool = False) -> Experiment:
+         gui: bool = False, *, text: str | None = None) -> Experiment:
     """Validate ``path`` (with ``--set`` style overrides) into a runnable experiment;
-    ``path`` may also name a packaged config (``"quadruped"``, see :mod:`hpct.packaged`)."""
+    ``path`` may also name a packaged config (``"quadruped"``, see :mod:`hpct.packaged`).
+    With ``text``, that is the config's content (``path`` only names it in messages)."""
     from hpct.packaged import resolve
 
-    _, resolved = load_config(resolve(path), overrides)
+    if seed is not None and not (isinstance(seed, int) and 0 <= seed <= MAX_SEED):
+        raise ConfigError([Problem("--seed", 1, 1, "seed", f"a seed is a whole number in "
+                                   f"0 .. 2^63-1 ({MAX_SEED}), got {seed!r}")])
+    source = path if text is not None else resolve(path)
+    _, resolved = load_config(source, overrides, text=text)
     return Experiment(resolved, resolved.model.seed if seed is None else seed, gui=gui)

@@ -19,9 +19,9 @@ from pydantic import BaseModel, ConfigDict
 
 
 class PlantParams(BaseModel):
-    """Base of every plant's parameter model: unknown keys are errors."""
+    """Base of every plant's parameter model: unknown keys are errors, numbers finite."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 P = TypeVar("P", bound=PlantParams)

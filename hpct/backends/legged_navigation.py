@@ -40,7 +40,7 @@ TRACK_SAMPLE = 0.5  # s between the points of the ground track the path is measu
 class Food(BaseModel):
     """Food blobs scattered from the run's seed over a square centred on the start."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     count: int = Field(8, ge=1, le=1000, description="number of blobs")
     area: float = Field(4.0, gt=0, le=1000.0, description="side of the square they are "

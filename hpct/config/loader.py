@@ -7,6 +7,7 @@ column and field path; :func:`load_config` raises one :class:`ConfigError` with 
 from __future__ import annotations
 
 import difflib
+import math
 import typing
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -307,15 +308,36 @@ def problems_from_validation(exc: ValidationError, doc: Document) -> list[Proble
 # ----------------------------------------------------------------- entry point
 
 
-def read_document(path: str | Path, overrides: list[str] | None = None, *,
-                  fast: bool = False) -> Document:
+def non_finite(data: Any, loc: Loc = ()) -> list[tuple[Loc, float]]:
+    """Every NaN or infinite number in plain data, with where it is."""
+    if isinstance(data, float):
+        return [] if math.isfinite(data) else [(loc, data)]
+    if isinstance(data, dict):
+        return [hit for k, v in data.items() for hit in non_finite(v, (*loc, k))]
+    if isinstance(data, list):
+        return [hit for i, v in enumerate(data) for hit in non_finite(v, (*loc, i))]
+    return []
+
+
+def read_text(path: str | Path) -> str:
+    """A config file's text (ConfigError if it cannot be read or is not UTF-8)."""
     file = str(path)
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        return Path(path).read_text(encoding="utf-8")
     except OSError as exc:
         raise ConfigError([Problem(file, 1, 1, "", f"cannot read: {exc.strerror}")]) from None
-    except UnicodeDecodeError:
-        raise ConfigError([Problem(file, 1, 1, "", "not UTF-8 text")]) from None
+    except UnicodeDecodeError as exc:
+        line = exc.object[:exc.start].count(b"\n") + 1
+        raise ConfigError([Problem(file, line, 1, "", "not UTF-8 text")]) from None
+
+
+def read_document(path: str | Path, overrides: list[str] | None = None, *,
+                  fast: bool = False, text: str | None = None) -> Document:
+    """Parse ``path`` (or ``text``, reported as ``path``), apply the overrides; every
+    number must be finite."""
+    file = str(path)
+    if text is None:
+        text = read_text(path)
     doc = parse_yaml(text, file, fast=fast)
     if not isinstance(doc.data, dict):
         raise ConfigError([Problem(file, 1, 1, "", "the top level must be a mapping")])
@@ -324,26 +346,35 @@ def read_document(path: str | Path, overrides: list[str] | None = None, *,
             doc.overridden = apply_overrides(doc.data, overrides)
         except OverrideError as exc:
             raise ConfigError([Problem("--set", exc.index, 1, exc.path, exc.message)]) from None
+    bad = non_finite(doc.data)
+    if bad:
+        raise ConfigError([doc.problem(loc, f"must be a finite number, got {value}")
+                           for loc, value in bad])
     return doc
 
 
-def load_config(path: str | Path, overrides: list[str] | None = None) -> tuple[Experiment, Any]:
-    """Validate a file fully; returns the model and its resolved form.
+def load_config(path: str | Path, overrides: list[str] | None = None, *,
+                text: str | None = None) -> tuple[Experiment, Any]:
+    """Validate a file fully (or ``text``, reported as ``path``); returns the model and its
+    resolved form.
 
     Raises :class:`ConfigError` listing every problem found.
     """
+    if text is None:
+        text = read_text(path)
     try:
-        return _load(path, overrides, fast=True)
+        return _load(path, overrides, fast=True, text=text)
     except ConfigError:
         if _FAST_LOADER is None:
             raise
-    return _load(path, overrides, fast=False)  # the reference parse places the problems
+    return _load(path, overrides, fast=False, text=text)  # the reference parse places them
 
 
-def _load(path: str | Path, overrides: list[str] | None, fast: bool) -> tuple[Experiment, Any]:
+def _load(path: str | Path, overrides: list[str] | None, fast: bool,
+          text: str | None = None) -> tuple[Experiment, Any]:
     from hpct.config.semantic import resolve
 
-    doc = read_document(path, overrides, fast=fast)
+    doc = read_document(path, overrides, fast=fast, text=text)
     try:
         model = Experiment.model_validate(doc.data)
     except ValidationError as exc:
@@ -355,4 +386,5 @@ def _load(path: str | Path, overrides: list[str] | None, fast: bool) -> tuple[Ex
     return model, resolved
 
 
-__all__ = ["ConfigError", "Document", "Issue", "load_config", "parse_yaml", "read_document"]
+__all__ = ["ConfigError", "Document", "Issue", "load_config", "non_finite", "parse_yaml",
+           "read_document", "read_text"]

@@ -21,12 +21,16 @@ from pydantic import (
     model_validator,
 )
 
+from hpct.config.limits import MAX_SEED
+
 NAME = r"^[A-Za-z_][A-Za-z0-9_]*$"
 Name = Annotated[str, Field(pattern=NAME)]
 
 
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    """Unknown keys are errors; every number is finite (NaN and inf are refused)."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 def _ordered(window: tuple[float, float | None]) -> tuple[float, float | None]:
@@ -397,7 +401,7 @@ class Move(Strict):
     """An operator's move: from one value to another at a set speed, starting at ``start``,
     the speed easing in and out over ``ease`` seconds (raised cosine) at each end."""
 
-    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+    model_config = ConfigDict(extra="forbid", populate_by_name=True, allow_inf_nan=False)
 
     start: float = Field(ge=0, description="when the move begins, s")
     from_: float = Field(alias="from", description="value before the move")
@@ -548,7 +552,7 @@ class MetricsConfig(Strict):
 class Experiment(Strict):
     name: Name
     description: str = ""
-    seed: int = Field(0, ge=0)
+    seed: int = Field(0, ge=0, le=MAX_SEED, description="0 .. 2^63-1")
     plant: PlantConfig
     timing: Timing
     levels: list[Level] = Field(min_length=1, description="top level first")

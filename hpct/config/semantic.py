@@ -14,6 +14,7 @@ from pydantic import ValidationError
 
 from hpct.backends.base import Interface, PlantParams, PlantSpec
 from hpct.backends.registry import UnknownPlant, backends, did_you_mean, get_spec
+from hpct.config import limits
 from hpct.config.errors import Issue, Loc, SemanticError
 from hpct.config.models import Controller, Experiment, Gains, Level, Linkage, Reference
 from hpct.control.gait import (
@@ -31,6 +32,7 @@ CONTROLLER_KEYS = ("rms_error", "max_abs_error", "final_error", "settling_time",
                    "settling_times", "settling_time_max", "final_perception")
 TOP_KEYS = ("status", "sim_time", "steps", "wall_time", "seed", "diverged_at", "interrupted_at",
             "reason")
+MIN_LEGS_ATTACHED = 3  # remove_leg: the legged plant refuses to go below (pybullet_legged)
 DRIVABLE = ("bias", "bias_rate", "kp", "ki", "kd", "reference")
 
 
@@ -132,6 +134,7 @@ def resolve(model: Experiment, source: str = "") -> Resolved:
         issues.append(Issue(("timing", "duration"), "duration is shorter than one control tick"))
 
     levels = _resolve_levels(model, interface, issues)
+    _check_size(model, levels, interface, physics_dt, control_dt, issues)
     level_of = {c.name: i for i, lv in enumerate(levels) for c in lv.controllers}
     _check_actuators(model, levels, interface, issues)
     _check_linkages(model, levels, interface, issues)
@@ -141,11 +144,36 @@ def resolve(model: Experiment, source: str = "") -> Resolved:
             issues.append(Issue(("references", name), f"no controller named {name!r}"
                                 f"{did_you_mean(name, list(level_of))}"))
     _check_disturbances(model, interface, issues)
+    _check_leg_removals(model, interface, issues)
     _check_expectations(model, level_of, interface, issues)
     if issues:
         raise SemanticError(issues)
     return Resolved(model, spec, params, interface, levels, physics_dt, control_dt,
                     dict(model.references), source, level_of)
+
+
+def _check_size(model: Experiment, levels: list[LevelSpec], interface: Interface,
+                physics_dt: float, control_dt: float, issues: list[Issue]) -> None:
+    """Physics steps, control ticks and the rollout's bytes, before any is allocated."""
+    duration = model.timing.duration
+    steps = duration / physics_dt
+    if steps > limits.MAX_PHYSICS_STEPS:
+        where = "physics_dt" if model.timing.physics_dt is not None else "duration"
+        issues.append(Issue(("timing", where), f"{duration:g} s at physics_dt {physics_dt:g} s "
+                            f"is {steps:.3g} physics steps (limit {limits.MAX_PHYSICS_STEPS:.3g}):"
+                            " raise timing.physics_dt or shorten timing.duration"))
+    ticks = duration / control_dt
+    n = sum(len(lv.controllers) for lv in levels)
+    actuators = len(interface.actuators)
+    columns = 1 + 4 * n + actuators + len(interface.records)  # + the reference table
+    size = ticks * columns * 8.0
+    if ticks > limits.MAX_TICKS or size > limits.MAX_ROLLOUT_BYTES:
+        issues.append(Issue(("timing", "duration"), f"{duration:g} s at control_dt "
+                            f"{control_dt:g} s is {ticks:.3g} control ticks, a rollout of "
+                            f"about {limits.size_text(size)} (limits: "
+                            f"{limits.MAX_TICKS:.3g} ticks, "
+                            f"{limits.size_text(limits.MAX_ROLLOUT_BYTES)}): shorten "
+                            "timing.duration or raise timing.control_dt"))
 
 
 # ----------------------------------------------------------------- controllers
@@ -523,11 +551,37 @@ def _check_disturbances(model: Experiment, interface: Interface, issues: list[Is
             if bad:
                 issues.append(Issue((*loc, "random", "axes"), f"axis {bad[0]} out of range for "
                                     f"a {size}-vector"))
+        if d.random is not None:
+            end = model.timing.duration if d.random.until is None \
+                else min(d.random.until, model.timing.duration)
+            events = max(0.0, end - d.random.start) / d.random.every + 1
+            if events > limits.MAX_EVENTS:
+                issues.append(Issue((*loc, "random", "every"), f"a kick every "
+                                    f"{d.random.every:g} s is {events:.3g} events (limit "
+                                    f"{limits.MAX_EVENTS:.3g}): raise random.every"))
         when = d.at if d.at is not None else (d.random.start if d.random else 0.0)
         if when > model.timing.duration:
             issues.append(Issue((*loc, "at" if d.at is not None else "random"),
                                 f"time {when} is after the end of the run "
                                 f"({model.timing.duration} s)"))
+
+
+def _check_leg_removals(model: Experiment, interface: Interface, issues: list[Issue]) -> None:
+    """remove_leg events, in time order, must leave MIN_LEGS_ATTACHED legs attached."""
+    legs = interface.disturbances.get("remove_leg", {})
+    events = sorted((d.at, i, d.target) for i, d in enumerate(model.disturbances)
+                    if d.kind == "remove_leg" and d.at is not None and d.target in legs)
+    removed: list[str] = []
+    for _, i, target in events:
+        if target in removed:
+            continue
+        removed.append(target)
+        left = len(legs) - len(removed)
+        if left < MIN_LEGS_ATTACHED:
+            issues.append(Issue(("disturbances", i, "target"), f"removing {target} leaves "
+                                f"{left} of {len(legs)} legs (removed: {', '.join(removed)});"
+                                f" at least {MIN_LEGS_ATTACHED} must stay attached"))
+            return
 
 
 def _check_expectations(model: Experiment, level_of: dict[str, int], interface: Interface,

@@ -1,0 +1,148 @@
+"""Hostile and mistaken inputs (issue 14): each is refused as one located line
+(``FILE:LINE:COL: path: message``, exit 2) before anything is simulated or allocated, or
+ends as a result; outputs are written atomically; sweep stores never mix results.
+
+Each test here failed on the code before the hardening: the cases named in the issue.
+"""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from tests.conftest import CONFIGS, console_script
+from tests.test_config_errors import (
+    DISTURB,
+    POINT_MASS,
+    Case,
+    _place,
+    body,
+    check_report,
+    invoke,
+    pm,
+    pm_disturbed,
+)
+
+FINITE = r"must be a finite number, got (nan|inf|-inf)|finite number"
+
+NON_FINITE = [
+    Case("nan_gain", pm("kp: 1.0}", "^kp: .nan}"), body("kp"), FINITE),
+    Case("inf_gain_in_defaults", pm("defaults: {kp: 4.0}", "defaults: {^kp: .inf}"),
+         "levels.velocity.defaults.kp", FINITE),
+    Case("nan_gain_as_string", pm("kp: 1.0}", '^kp: "nan"}'), body("kp"), FINITE),
+    Case("inf_limit", pm("kp: 1.0}", "kp: 1.0, ^limit: .inf}"), body("limit"), FINITE),
+    Case("inf_limit_in_a_pair", pm("kp: 1.0}", "kp: 1.0, limit: [-1.0, ^.inf]}"),
+         body("limit.1"), FINITE),
+    Case("nan_step_time", pm("{steps: [[1.0, 1.0]]}", "{steps: [[^.nan, 1.0]]}"),
+         "references.x.steps.0.0", FINITE),
+    Case("nan_step_value", pm("{steps: [[1.0, 1.0]]}", "{steps: [[1.0, ^.NaN]]}"),
+         "references.x.steps.0.1", FINITE),
+    Case("nan_disturbance_value", pm_disturbed("value: 1.0", "^value: .nan"),
+         "disturbances.0.value", FINITE),
+    Case("inf_disturbance_time", pm_disturbed("at: 1.0", "^at: .inf"),
+         "disturbances.0.at", FINITE),
+    Case("inf_plant_parameter", pm("{mass: 1.0}", "{^mass: .inf}"), "plant.params.mass",
+         FINITE),
+    Case("inf_plant_parameter_as_string", pm("{mass: 1.0}", '{^mass: "inf"}'),
+         "plant.params.mass", FINITE),
+    Case("nan_perception_weight", pm("perceive: mass.x,", "perceive: {^mass.x: .nan},"),
+         body("perceive.mass.x"), FINITE),
+    Case("inf_linkage_entry", pm("linkage: identity", "linkage: [[^.inf]]"),
+         "levels.velocity.linkage.0.0", FINITE),
+    Case("nan_number_reference", pm("x: {steps: [[1.0, 1.0]]}", "^x: .nan"), "references.x",
+         FINITE),
+    Case("inf_duration", pm("duration: 2.0", "^duration: .inf"), "timing.duration", FINITE),
+    Case("nan_in_a_pattern_option", pm("linkage: identity",
+                                       "linkage: {pattern: legged, options: {^gain: .nan}}"),
+         "levels.velocity.linkage.options.gain", FINITE, lines=None),
+    Case("inf_expectation_bound", pm("{metric: status, eq: ok}",
+                                     "{metric: sim_time, ^lt: .inf}"),
+         "expect.0.lt", FINITE),
+]
+
+SIZES = [
+    Case("huge_duration", pm("duration: 2.0", "^duration: 1e9"), "timing.duration",
+         r"1e\+09 s at control_dt 0\.001 s is 1e\+12 control ticks, a rollout of about "
+         r"[\d.]+ TiB \(limits: .*\): shorten timing\.duration or raise timing\.control_dt",
+         lines=2),  # and the physics steps
+    Case("tiny_physics_dt", pm("physics_dt: 0.001, control_dt: 0.001",
+                               "^physics_dt: 1e-300, control_dt: 0.001"),
+         "timing.physics_dt", r"is 2e\+300 physics steps \(limit .*\): raise timing\."
+         r"physics_dt", lines=None),
+    Case("seed_beyond_int64", pm("seed: 0", "^seed: 9223372036854775808"), "seed",
+         r"less than or equal to 9223372036854775807"),
+    Case("kicks_every_nanosecond",
+         POINT_MASS + "disturbances:\n  - kind: impulse\n    target: mass\n"
+         "    random: {^every: 1.0e-9, magnitude: 1.0}\n",
+         "disturbances.0.random.every", r"is 2e\+09 events \(limit .*\): raise random\.every"),
+]
+
+
+@pytest.mark.parametrize("case", NON_FINITE + SIZES, ids=[c.id for c in NON_FINITE + SIZES])
+def test_refused_at_its_token(case: Case, tmp_path: Path) -> None:
+    text, at = _place(case.text)
+    assert at is not None
+    file = tmp_path / "exp.yaml"
+    file.write_text(text)
+    for command in ("validate", "run"):  # run refuses before it allocates or simulates
+        code, _, stderr = invoke([command, str(file)])
+        assert code == 2, stderr
+        check_report(stderr, str(file), at, case.path, case.message, case.lines)
+
+
+@pytest.mark.parametrize(("value", "path"), [
+    ("levels.position.controllers.x.kp=.nan", "levels.position.controllers.x.kp"),
+    ("plant.params.mass=-.inf", "plant.params.mass"),
+    ("references.x=[.nan]", "references.x.0"),
+])
+def test_non_finite_set_value_names_the_argument(value: str, path: str,
+                                                 tmp_path: Path) -> None:
+    file = tmp_path / "exp.yaml"
+    file.write_text(POINT_MASS)
+    code, _, stderr = invoke(["validate", str(file), "--set", "seed=1", "--set", value])
+    assert code == 2
+    check_report(stderr, "--set", (2, 1), path, FINITE)
+
+
+def test_infinite_bob_mass_does_not_abort_the_process() -> None:
+    """pymunk aborted the whole process (SIGABRT) on an infinite mass."""
+    proc = subprocess.run([*console_script(), "run", str(CONFIGS / "pendulum.yaml"),
+                           "--set", "plant.params.bob_mass=.inf", "--json"],
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2, proc.stderr
+    check_report(proc.stderr, "--set", (1, 1), "plant.params.bob_mass", FINITE)
+
+
+@pytest.mark.parametrize("seed", ["9223372036854775808", "-1"])
+def test_run_seed_option_out_of_range(seed: str, tmp_path: Path) -> None:
+    file = tmp_path / "exp.yaml"
+    file.write_text(POINT_MASS)
+    code, _, stderr = invoke(["run", str(file), "--seed", seed])
+    assert code == 2
+    check_report(stderr, "--seed", (1, 1), "seed", r"0 \.\. 2\^63-1")
+
+
+def test_removing_a_second_quadruped_leg_is_refused_by_validate() -> None:
+    """The plant refused it mid-run (blamed on plant.params); validate passed it."""
+    two = ("disturbances=[{kind: remove_leg, target: leg0, at: 3.0}, "
+           "{kind: remove_leg, target: leg2, at: 4.0}]")
+    code, _, stderr = invoke(["validate", str(CONFIGS / "quadruped_leg_loss.yaml"),
+                              "--set", two])
+    assert code == 2
+    check_report(stderr, "--set", (1, 1), "disturbances.1.target",
+                 r"removing leg2 leaves 2 of 4 legs \(removed: leg0, leg2\); at least 3")
+    one_twice = ("disturbances=[{kind: remove_leg, target: leg0, at: 3.0}, "
+                 "{kind: remove_leg, target: leg0, at: 4.0}]")
+    code, _, stderr = invoke(["validate", str(CONFIGS / "quadruped_leg_loss.yaml"),
+                              "--set", one_twice])
+    assert code == 0, stderr
+
+
+def test_the_base_configs_are_valid(tmp_path: Path) -> None:
+    for i, text in enumerate((POINT_MASS, POINT_MASS + DISTURB)):
+        file = tmp_path / f"ok{i}.yaml"
+        file.write_text(text)
+        code, _, stderr = invoke(["validate", str(file)])
+        assert code == 0, stderr
