@@ -137,8 +137,9 @@ def closed_loop(experiment: Experiment) -> tuple[np.ndarray, list[str]]:
     return closed, state
 
 
-def analyse(config: str | Path, overrides: list[str], value: float | None = None) -> Analysis:
-    experiment = load(config, overrides)
+def analyse(config: str | Path, overrides: list[str], value: float | None = None, *,
+            text: str | None = None) -> Analysis:
+    experiment = load(config, overrides, text=text)
     matrix, state = closed_loop(experiment)
     eig = np.linalg.eigvals(matrix)
     order = np.lexsort((eig.imag, eig.real))

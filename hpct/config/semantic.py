@@ -590,31 +590,43 @@ def _check_expectations(model: Experiment, level_of: dict[str, int], interface: 
         loc: Loc = ("expect", i, "metric")
         parts = e.metric.split(".")
         head = parts[0]
-        if head == "controllers":
-            if len(parts) != 3:
-                issues.append(Issue(loc, "use controllers.NAME.KEY"))
-            elif parts[1] not in level_of:
-                issues.append(Issue(loc, f"no controller named {parts[1]!r}"
-                                    f"{did_you_mean(parts[1], list(level_of))}"))
-            elif parts[2] not in CONTROLLER_KEYS:
-                issues.append(Issue(loc, f"controllers have no metric {parts[2]!r}"
-                                    f"{did_you_mean(parts[2], CONTROLLER_KEYS)}; keys: "
-                                    f"{', '.join(CONTROLLER_KEYS)}"))
+        problem = metric_problem(e.metric, level_of, interface)
+        if problem is not None:
+            issues.append(Issue(loc, problem))
         elif head == "plant":
             key = ".".join(parts[1:])
-            known = interface.all_metrics
-            if key not in known:
-                issues.append(Issue(loc, f"the plant reports no metric {key!r}"
-                                    f"{did_you_mean(key, known)}; plant metrics: "
-                                    f"{', '.join(known) or 'none'}"))
-            elif e.window is not None and key not in interface.task_metrics:
+            if e.window is not None and key not in interface.task_metrics:
                 issues.append(Issue(("expect", i, "window"), f"plant.{key} is measured while "
                                     "stepping, over the whole run; `window` applies to "
                                     "controllers.* and the plant's task metrics ("
                                     f"{', '.join(interface.task_metrics) or 'none'})"))
-        elif len(parts) != 1 or head not in TOP_KEYS:
-            issues.append(Issue(loc, f"unknown metric {e.metric!r}"
-                                f"{did_you_mean(head, [*TOP_KEYS, 'controllers', 'plant'])}"))
         if e.window is not None and head not in ("controllers", "plant"):
             issues.append(Issue(("expect", i, "window"), "`window` applies to controllers.* "
                                 "and plant.* task metrics only"))
+
+
+def metric_problem(metric: str, level_of: dict[str, int], interface: Interface) -> str | None:
+    """Why ``metric`` names nothing a run of this config reports, or None if it does."""
+    parts = metric.split(".")
+    head = parts[0]
+    if head == "controllers":
+        if len(parts) != 3:
+            return "use controllers.NAME.KEY"
+        if parts[1] not in level_of:
+            return f"no controller named {parts[1]!r}{did_you_mean(parts[1], list(level_of))}"
+        if parts[2] not in CONTROLLER_KEYS:
+            return (f"controllers have no metric {parts[2]!r}"
+                    f"{did_you_mean(parts[2], CONTROLLER_KEYS)}; keys: "
+                    f"{', '.join(CONTROLLER_KEYS)}")
+        return None
+    if head == "plant":
+        key = ".".join(parts[1:])
+        known = interface.all_metrics
+        if key not in known:
+            return (f"the plant reports no metric {key!r}{did_you_mean(key, known)}; "
+                    f"plant metrics: {', '.join(known) or 'none'}")
+        return None
+    if len(parts) != 1 or head not in TOP_KEYS:
+        return (f"unknown metric {metric!r}"
+                f"{did_you_mean(head, [*TOP_KEYS, 'controllers', 'plant'])}")
+    return None

@@ -10,6 +10,7 @@ sweep seed and the axis path, so adding an axis does not change the others' valu
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 import re
@@ -20,6 +21,8 @@ from typing import Any
 
 import yaml
 
+from hpct.config.limits import MAX_SEED, MAX_SWEEP_RUNS, MAX_SWEEP_SEEDS
+from hpct.config.loader import non_finite
 from hpct.sweep.errors import SweepError
 
 Point = dict[str, Any]
@@ -27,7 +30,6 @@ Point = dict[str, Any]
 GRID_FUNCS = ("range", "linspace")
 RANDOM_FUNCS = ("uniform", "loguniform", "normal", "randint")
 _CALL = re.compile(r"^\s*([a-z]+)\s*\((.*)\)\s*$")
-_MAX_RUNS = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -66,6 +68,17 @@ def tidy(v: float) -> float:
 
 def format_value(value: Any) -> str:
     """Render a value so that the core's ``--set`` (YAML) parser reads it back unchanged."""
+    if isinstance(value, str | int | float | bool) or value is None:
+        return _format_scalar(type(value).__name__, value)  # values repeat across points
+    return _dump(value)
+
+
+@functools.lru_cache(maxsize=65536)
+def _format_scalar(_kind: str, value: Any) -> str:
+    return _dump(value)
+
+
+def _dump(value: Any) -> str:
     text = yaml.safe_dump(value, default_flow_style=True, width=1_000_000)
     return text.removesuffix("\n...\n").strip()
 
@@ -91,13 +104,23 @@ def _numbers(text: str, func: str, count: int) -> list[float]:
     return out
 
 
+def _too_many(n: float, spec: str) -> None:
+    """Refuse an axis longer than a whole sweep may be, before its values are made."""
+    if n > MAX_SWEEP_RUNS:
+        raise SweepError(f"{spec} has {n:.3g} values; a sweep has at most "
+                         f"{MAX_SWEEP_RUNS:,} runs")
+
+
 def _range(a: float, b: float, step: float, spec: str) -> tuple[Any, ...]:
     if step == 0:
         raise SweepError(f"range step must not be zero: {spec}")
     if all(isinstance(x, int) for x in (a, b, step)):
-        vals: tuple[Any, ...] = tuple(range(int(a), int(b), int(step)))
+        ints = range(int(a), int(b), int(step))
+        _too_many(len(ints), spec)
+        vals: tuple[Any, ...] = tuple(ints)
     else:
         n = math.ceil((b - a) / step - 1e-9)
+        _too_many(n, spec)
         vals = tuple(tidy(a + i * step) for i in range(max(n, 0)))
     if not vals:
         raise SweepError(f"range is empty: {spec}")
@@ -107,6 +130,7 @@ def _range(a: float, b: float, step: float, spec: str) -> tuple[Any, ...]:
 def _linspace(a: float, b: float, n: float, spec: str) -> tuple[Any, ...]:
     if not float(n).is_integer() or n < 1:
         raise SweepError(f"linspace needs a whole number of points >= 1: {spec}")
+    _too_many(n, spec)
     k = int(n)
     if k == 1:
         return (tidy(float(a)),)
@@ -131,6 +155,10 @@ def parse_values(path: str, spec: Any, *, kind: str = "any") -> Axis:
             raise SweepError(f"random axis {path}: expected e.g. uniform(a, b), got a list")
         if not spec:
             raise SweepError(f"axis {path} has no values")
+        _too_many(len(spec), f"axis {path}")
+        bad = non_finite(list(spec))
+        if bad:
+            raise SweepError(f"axis {path}: value {bad[0][1]} is not finite")
         return Axis(path, format_value(list(spec)), "grid", tuple(spec))
     if not isinstance(spec, str):
         spec = format_value(spec)
@@ -173,6 +201,9 @@ def parse_values(path: str, spec: Any, *, kind: str = "any") -> Axis:
     values = tuple(_scalar(part) for part in _split_top(text))
     if not values or values == ("",):
         raise SweepError(f"axis {path} has no values")
+    bad = non_finite(list(values))
+    if bad:
+        raise SweepError(f"axis {path}: value {bad[0][1]} is not finite")
     return Axis(path, text, "grid", values)
 
 
@@ -220,14 +251,15 @@ def expand(axes: Sequence[Axis], samples: int | None, seed: int) -> list[Point]:
         raise SweepError("random axes need --samples N (N >= 1)")
     if samples and not rand:
         raise SweepError("--samples given but there is no --random axis")
+    check_size(axes, samples, 1)
     draws: list[tuple[Any, ...]] = [()]
     if rand:
         assert samples is not None
         columns = [a.sample(samples, seed) for a in rand]
         draws = list(zip(*columns, strict=True))
-    total = math.prod(len(a.values) for a in grid) * len(draws)
-    if total > _MAX_RUNS:
-        raise SweepError(f"sweep has {total} points; the limit is {_MAX_RUNS}")
+    if not rand and [a.path for a in grid] == paths:  # the common case, made fast
+        return [dict(zip(paths, combo, strict=True))
+                for combo in itertools.product(*(a.values for a in grid))]
     points: list[Point] = []
     for combo in itertools.product(*(a.values for a in grid)):
         for draw in draws:
@@ -237,9 +269,37 @@ def expand(axes: Sequence[Axis], samples: int | None, seed: int) -> list[Point]:
     return points
 
 
+def size(axes: Sequence[Axis], samples: int | None) -> int:
+    """Points of the sweep, from the axis specs (nothing expanded)."""
+    grid = math.prod(len(a.values) for a in axes if a.kind == "grid")
+    return grid * ((samples or 1) if any(a.kind == "random" for a in axes) else 1)
+
+
+def check_size(axes: Sequence[Axis], samples: int | None, seeds: int) -> None:
+    """Points x seeds within the limit, computed before any point is made."""
+    points = size(axes, samples)
+    total = points * seeds
+    if total > MAX_SWEEP_RUNS:
+        what = f"{points:,} points x {seeds:,} seeds = {total:,} runs" if seeds > 1 \
+            else f"{points:,} points"
+        raise SweepError(f"the sweep has {what}; the limit is {MAX_SWEEP_RUNS:,} runs")
+
+
 def derive_seeds(base: int, count: int) -> list[int]:
     """``count`` run seeds from the config seed: base, base + 1, ... (so any run can be
     repeated with ``hpct run --seed S``)."""
     if count < 1:
         raise SweepError(f"--seeds must be >= 1, got {count}")
+    if count > MAX_SWEEP_SEEDS:
+        raise SweepError(f"--seeds {count:,}: at most {MAX_SWEEP_SEEDS:,} seeds per point")
+    if base + count - 1 > MAX_SEED:
+        raise SweepError(f"seeds {base} .. {base + count - 1} go beyond 2^63-1 ({MAX_SEED}), "
+                         "the largest seed")
     return [base + i for i in range(count)]
+
+
+def check_seeds(seeds: Sequence[int]) -> None:
+    """Every seed in 0 .. 2^63-1."""
+    for s in seeds:
+        if not 0 <= s <= MAX_SEED:
+            raise SweepError(f"seed {s} is outside 0 .. 2^63-1 ({MAX_SEED})")

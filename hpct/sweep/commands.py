@@ -9,6 +9,7 @@ Exit codes of ``hpct sweep``: 0 every run of the sweep finished ok; 1 some run f
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -116,6 +117,8 @@ def sweep(
             raise SweepError("give CONFIG, or a sweep file (positional or --file)")
         if timeout is not None and timeout <= 0:
             raise SweepError("--timeout must be positive")
+        if workers is not None and workers < 1:
+            raise SweepError(f"--workers must be >= 1, got {workers}")
         sw = plan_mod.build(config, sweep_file=file, grid=grid, random=random,
                             samples=samples, seeds=seeds, sets=set_, metrics=metric,
                             analysis=analysis)
@@ -124,8 +127,11 @@ def sweep(
             None if executor == "ray" and address else os.cpu_count() or 1)
         ex = None if dry_run else make_executor(executor, n_workers, address=address,
                                                 timeout=timeout)
-        with Store(store_path) as st:
-            todo = pending(sw, st)
+        if dry_run and not store_path.exists():
+            todo = list(sw.runs)  # a dry run creates nothing
+        else:
+            with Store(store_path, create=not dry_run) as st:
+                todo = pending(sw, st)
     except SweepError as exc:
         raise _bad(str(exc)) from None
 
@@ -138,10 +144,11 @@ def sweep(
     )
     if dry_run:
         todo_ids = {r.run_id for r in todo}
+        write = sys.stdout.write  # plain lines: a million of them print in seconds
         for r in sw.runs:
             state = "todo" if r.run_id in todo_ids else "done"
-            _out.print(f"{r.run_id}  {state}  seed={r.seed}  {_point_label(r.point)}",
-                       markup=False, highlight=False, soft_wrap=True)
+            write(f"{r.run_id}  {state}  seed={r.seed}  {_point_label(r.point)}\n")
+        sys.stdout.flush()
         raise typer.Exit(OK)
     assert ex is not None
     try:

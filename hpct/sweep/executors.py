@@ -1,8 +1,10 @@
 """Run sweep tasks: a supervised pool of spawned processes, or Ray.
 
-A task is a plain dict ``{run_id, config, overrides, seed, die, analysis}``; a worker runs
-``hpct.load(config, overrides=overrides, seed=seed).run()`` (and, with ``analysis``, the
-linear analysis of the same config) and returns an outcome dict
+A task is a plain dict ``{run_id, config, text, overrides, seed, die, analysis}``; a worker
+runs ``hpct.load(config, overrides=overrides, seed=seed, text=text).run()`` (and, with
+``analysis``, the linear analysis of the same config): ``text`` is the config as read when
+the sweep started, so the file may change or vanish meanwhile without changing a run; it
+returns an outcome dict
 ``{run_id, status, run_status, metrics, wall_time, error, detail, worker}``. The parent
 process owns the store; workers never touch it.
 
@@ -58,7 +60,7 @@ def run_task(task: Task) -> Outcome:
         import hpct
 
         experiment = hpct.load(task["config"], overrides=list(task["overrides"]),
-                               seed=task["seed"])
+                               seed=task["seed"], text=task.get("text"))
         result = experiment.run()
         metrics = _plain(dict(result.metrics))
         run_status = str(getattr(result, "status", metrics.get("status", "ok")))
@@ -92,7 +94,7 @@ def _analysis(task: Task) -> dict[str, Any]:
     from hpct.analysis import AnalysisError, analyse
 
     try:
-        a = analyse(task["config"], list(task["overrides"]))
+        a = analyse(task["config"], list(task["overrides"]), text=task.get("text"))
     except AnalysisError as exc:
         return {"error": _first_line(exc)}
     rates = [-z.real for z in a.eigenvalues]
@@ -438,7 +440,7 @@ def make_executor(kind: str, workers: int | None, *, address: str | None = None,
     if kind == "local":
         if address:
             raise SweepError("--address is only for --executor ray")
-        return LocalExecutor(workers or 1, timeout=timeout)
+        return LocalExecutor(1 if workers is None else workers, timeout=timeout)
     if kind == "ray":
         return RayExecutor(workers, address=address, timeout=timeout)
     raise SweepError(f"unknown executor {kind!r} (use local or ray)")

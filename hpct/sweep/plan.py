@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import re
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -29,7 +30,16 @@ from typing import Any, Literal
 
 import yaml
 
-from hpct.sweep.axes import Axis, Point, derive_seeds, expand, format_value, parse_axis
+from hpct.sweep.axes import (
+    Axis,
+    Point,
+    check_seeds,
+    check_size,
+    derive_seeds,
+    expand,
+    format_value,
+    parse_axis,
+)
 from hpct.sweep.axes import parse_values as _parse_values
 from hpct.sweep.errors import SweepError
 
@@ -62,6 +72,7 @@ class Sweep:
     sweep_id: str
     source: Path | None = None
     analysis: bool = False
+    config_text: str = ""  # the config as read when the sweep was built: what every run runs
 
     def plan(self) -> dict[str, Any]:
         """JSON-able description stored with the sweep (what ``hpct results`` reads)."""
@@ -69,6 +80,7 @@ class Sweep:
             "name": self.name,
             "config": str(self.config),
             "config_hash": self.config_hash,
+            "config_text": self.config_text,
             "source": None if self.source is None else str(self.source),
             "set": list(self.fixed),
             "axes": [{"path": a.path, "kind": a.kind, "spec": a.spec, "label": a.label}
@@ -99,37 +111,84 @@ def run_id(config_hash: str, fixed: tuple[str, ...], point: Point, seed: int,
            analysis: bool = False) -> str:
     """Stable id of one run: config content + fixed overrides + point + seed (+ whether
     the run also reports the linear analysis)."""
-    content: dict[str, Any] = {"config": config_hash, "set": list(fixed),
-                               "point": _canon(dict(point)), "seed": int(seed)}
-    if analysis:
-        content["analysis"] = True
-    key = json.dumps(content, sort_keys=True, separators=(",", ":"))
+    # json.dumps({"analysis"?, "config", "point", "seed", "set"}, sort_keys=True, compact),
+    # assembled from its parts (a million-run sweep is planned in seconds)
+    key = "".join((
+        '{"analysis":true,' if analysis else "{",
+        '"config":', json.dumps(config_hash),
+        ',"point":', json.dumps(_canon(dict(point)), sort_keys=True, separators=(",", ":")),
+        ',"seed":', str(int(seed)),
+        ',"set":', json.dumps(list(fixed), separators=(",", ":")), "}",
+    ))
     return hashlib.sha256(key.encode()).hexdigest()[:20]
+
+
+class RunIds:
+    """:func:`run_id` for many points of one sweep: the same ids, the constant parts of the
+    hashed text made once (a million-run sweep is planned in seconds)."""
+
+    def __init__(self, config_hash: str, fixed: tuple[str, ...], analysis: bool = False) -> None:
+        self.head = ('{"analysis":true,' if analysis else "{") + '"config":' + \
+            json.dumps(config_hash) + ',"point":'
+        self.tail = ',"set":' + json.dumps(list(fixed), separators=(",", ":")) + "}"
+        self.parts: dict[tuple[str, type, Any], str] = {}  # (path, type, value) -> JSON
+
+    def _part(self, k: str, v: Any) -> str:
+        key = json.dumps(str(k)) + ":"
+        if isinstance(v, float | int) and not isinstance(v, bool) and math.isfinite(v):
+            return key + float.__repr__(float(v))
+        return key + json.dumps(_canon(v), sort_keys=True, separators=(",", ":"))
+
+    def __call__(self, point: Point, seed: int) -> str:
+        parts = []
+        for k in sorted(point):
+            v = point[k]
+            if isinstance(v, list | dict):
+                parts.append(self._part(k, v))
+                continue
+            part = self.parts.get((k, type(v), v))
+            if part is None:
+                part = self.parts[(k, type(v), v)] = self._part(k, v)
+            parts.append(part)
+        text = f"{self.head}{{{','.join(parts)}}},\"seed\":{int(seed)}{self.tail}"
+        return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
 def read_sweep_file(path: str | Path) -> dict[str, Any]:
     p = Path(path)
     if not p.is_file():
         raise SweepError(f"no sweep file {p}")
-    try:
-        data = yaml.safe_load(p.read_text())
-    except yaml.YAMLError as exc:
-        raise SweepError(f"{p}: not valid YAML: {str(exc).splitlines()[0]}") from None
+    from hpct.config.errors import ConfigError
+    from hpct.config.loader import parse_yaml, read_text
+
+    try:  # the config reader's safe, located YAML (tags, aliases, duplicates, bombs)
+        data = parse_yaml(read_text(p), str(p)).data
+    except ConfigError as exc:
+        raise SweepError(str(exc.problems[0])) from None
     if not isinstance(data, dict):
         raise SweepError(f"{p}: a sweep file is a mapping with config, axes, seeds, ...")
     unknown = sorted(set(data) - set(FILE_KEYS))
     if unknown:
-        raise SweepError(f"{p}: unknown key(s) {', '.join(unknown)}; known: {', '.join(FILE_KEYS)}")
+        import difflib
+
+        hints = [f"{k!r} (did you mean {close[0]!r}?)" if close else repr(k)
+                 for k in unknown
+                 if (close := difflib.get_close_matches(k, FILE_KEYS, n=1)) or True]
+        raise SweepError(f"{p}: unknown key(s) {', '.join(hints)}; known: "
+                         f"{', '.join(FILE_KEYS)}")
     return data
 
 
 def is_sweep_file(path: str | Path) -> bool:
-    """A YAML mapping with ``axes`` and no ``levels`` is a sweep file, not a config."""
+    """A YAML mapping with neither ``levels`` nor ``plant`` is a sweep file, not a config
+    (so a sweep file with a misspelled key, or broken YAML, is reported as one)."""
     try:
         data = yaml.safe_load(Path(path).read_text())
-    except (OSError, yaml.YAMLError):
+    except OSError:
         return False
-    return isinstance(data, dict) and "axes" in data and "levels" not in data
+    except (yaml.YAMLError, UnicodeDecodeError, RecursionError):
+        return True
+    return isinstance(data, dict) and "levels" not in data and "plant" not in data
 
 
 def _file_axis(path: str, spec: Any, where: Path | None) -> Axis:
@@ -206,7 +265,9 @@ def build(
         cfg = packaged_file(config, "configs").resolve()
     if not cfg.is_file():
         raise SweepError(f"no config file {cfg}")
-    config_hash = hashlib.sha256(cfg.read_bytes()).hexdigest()
+    raw = _read_config(cfg)  # read once: every run of the sweep runs this text
+    config_hash = hashlib.sha256(raw).hexdigest()
+    config_text = _decode(raw, cfg)
 
     fixed = tuple(_fixed_from_file(data.get("set"), source or cfg) + list(sets or []))
     axes: dict[str, Axis] = {}
@@ -233,12 +294,14 @@ def build(
     if samples is not None and samples < 1:
         raise SweepError(f"--samples must be >= 1, got {samples}")
 
-    base_seed = _config_seed(cfg, list(fixed))
+    base_seed, resolved = _base_config(cfg, list(fixed), config_text)
     seed_spec = seeds if seeds is not None else _seeds_from_file(data.get("seeds"), source or cfg)
-    if isinstance(seed_spec, list):
-        seed_list = list(seed_spec)
-    else:
-        seed_list = derive_seeds(base_seed, 1 if seed_spec is None else int(seed_spec))
+    n_seeds = len(seed_spec) if isinstance(seed_spec, list) else \
+        1 if seed_spec is None else int(seed_spec)
+    check_size(list(axes.values()), samples, max(n_seeds, 1))
+    seed_list = list(seed_spec) if isinstance(seed_spec, list) \
+        else derive_seeds(base_seed, n_seeds)
+    check_seeds(seed_list)
 
     metric_list = list(metrics) if metrics else list(data.get("metrics") or [])
     if not all(isinstance(m, str) and m for m in metric_list):
@@ -248,15 +311,26 @@ def build(
         analysis = data.get("analysis", False)
         if not isinstance(analysis, bool):
             raise SweepError(f"{source}: `analysis` is true or false")
+    check_metric_names(metric_list, resolved, analysis)
     points = expand(list(axes.values()), samples, base_seed)
-    runs: list[RunSpec] = []
-    for pi, point in enumerate(points):
-        overrides = (*fixed, *(f"{p}={format_value(v)}" for p, v in point.items()))
-        for si, seed in enumerate(seed_list):
-            runs.append(RunSpec(run_id(config_hash, fixed, point, seed, analysis), pi, si,
-                                point, seed, overrides))
     if validate:
-        check_points(cfg, [r.overrides for r in runs if r.seed_index == 0], points)
+        check_points(cfg, fixed, points, config_text)
+    runs: list[RunSpec] = []
+    ids = RunIds(config_hash, fixed, analysis)
+    texts: dict[tuple[str, type, Any], str] = {}  # (path, type, value) -> "path=value"
+
+    def setting(path: str, value: Any) -> str:
+        if isinstance(value, list | dict):
+            return f"{path}={format_value(value)}"
+        text = texts.get((path, type(value), value))
+        if text is None:
+            text = texts[(path, type(value), value)] = f"{path}={format_value(value)}"
+        return text
+
+    for pi, point in enumerate(points):
+        overrides = (*fixed, *(setting(p, v) for p, v in point.items()))
+        for si, seed in enumerate(seed_list):
+            runs.append(RunSpec(ids(point, seed), pi, si, point, seed, overrides))
     name = str(data.get("name") or (source.stem if source else cfg.stem))
     sweep_key = json.dumps(
         {"config": config_hash, "runs": [r.run_id for r in runs]}, separators=(",", ":")
@@ -266,7 +340,7 @@ def build(
         axes=tuple(axes.values()), samples=samples, seeds=tuple(seed_list),
         metrics=tuple(metric_list), points=tuple(points), runs=tuple(runs),
         sweep_id=hashlib.sha256(sweep_key.encode()).hexdigest()[:16], source=source,
-        analysis=analysis,
+        analysis=analysis, config_text=config_text,
     )
 
 
@@ -281,20 +355,50 @@ def packaged_file(target: str | Path, *kinds: Literal["configs", "sweeps"]) -> P
         raise SweepError(str(exc)) from None
 
 
-def _config_seed(cfg: Path, fixed: list[str]) -> int:
-    experiment = _load_checked(cfg, fixed, "")
-    seed = getattr(experiment, "seed", None)
-    if seed is None:
-        seed = getattr(getattr(experiment, "config", None), "seed", None)
-    return int(seed or 0)
+def _read_config(cfg: Path) -> bytes:
+    try:
+        return cfg.read_bytes()
+    except OSError as exc:
+        raise SweepError(f"cannot read {cfg}: {exc.strerror}") from None
 
 
-def _load_checked(cfg: Path, overrides: list[str], where: str) -> Any:
+def _decode(raw: bytes, cfg: Path) -> str:
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise SweepError(f"{cfg}: not UTF-8 text") from None
+    return text.replace("\r\n", "\n").replace("\r", "\n")  # as read_text() reads it
+
+
+def check_metric_names(metrics: list[str], resolved: Any, analysis: bool) -> None:
+    """Every metric must be one a run of the config reports (before the first run)."""
+    from hpct.config.semantic import metric_problem
+
+    for m in metrics:
+        if m == "wall_time":
+            continue
+        if m.split(".")[0] == "analysis":
+            if not analysis:
+                raise SweepError(f"metric {m!r}: analysis.* metrics need --analysis")
+            continue
+        problem = metric_problem(m, resolved.controller_level, resolved.interface)
+        if problem is not None:
+            raise SweepError(f"metric {m!r}: {problem}")
+
+
+def _base_config(cfg: Path, fixed: list[str], text: str) -> tuple[int, Any]:
+    """The config's seed (after the fixed overrides) and its resolved form."""
+    experiment, resolved = _load_checked(cfg, fixed, "", text)
+    return int(experiment.seed or 0), resolved
+
+
+def _load_checked(cfg: Path, overrides: list[str], where: str,
+                  text: str) -> tuple[Any, Any]:
     """Validate config + overrides the way a run will (without running); SweepError if bad."""
     try:
         from hpct.config.loader import load_config
 
-        experiment, _ = load_config(cfg, overrides)
+        experiment, resolved = load_config(cfg, overrides, text=text)
     except SweepError:
         raise
     except Exception as exc:
@@ -303,11 +407,41 @@ def _load_checked(cfg: Path, overrides: list[str], where: str) -> Any:
         lines[0] = re.sub(r" \(from --set [^)]*\)$", "", lines[0])
         more = f" (+{len(lines) - 1} more)" if len(lines) > 1 else ""
         raise SweepError(f"{where}{lines[0]}{more}") from None
-    return experiment
+    return experiment, resolved
 
 
-def check_points(cfg: Path, overrides: list[tuple[str, ...]], points: list[Point]) -> None:
-    """Every point must give a valid config; the first bad one is reported."""
-    for ov, point in zip(overrides, points, strict=True):
+FULL_CHECK = 64  # sweeps up to this many points have every point validated
+
+
+def check_points(cfg: Path, fixed: tuple[str, ...], points: list[Point], text: str) -> None:
+    """Every point must give a valid config; the first bad one is reported.
+
+    A larger sweep is not validated point by point (a million points would take hours):
+    each axis's extreme values (first, last, smallest, largest) are, with the other axes at
+    the first point's values. A point that still fails fails as its run does, stored."""
+    chosen = points if len(points) <= FULL_CHECK else _corners(points)
+    for point in chosen:
         label = ", ".join(f"{k}={format_value(v)}" for k, v in point.items())
-        _load_checked(cfg, list(ov), f"point {label}: ")
+        overrides = [*fixed, *(f"{p}={format_value(v)}" for p, v in point.items())]
+        _load_checked(cfg, overrides, f"point {label}: ", text)
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _corners(points: list[Point]) -> list[Point]:
+    """The first point, and the points that move one axis from it to an extreme value."""
+    first = points[0]
+    out = [first]
+    for path in first:
+        column = [p[path] for p in points]
+        picks = [column[0], column[-1]]
+        numbers = [v for v in column if _number(v)]
+        if numbers:
+            picks += [min(numbers), max(numbers)]
+        for value in picks:
+            point = {**first, path: value}
+            if point not in out:
+                out.append(point)
+    return out

@@ -49,7 +49,8 @@ def run_sweep(sweep: Sweep, store_path: str | Path, executor: LocalExecutor | Ra
         by_id = {r.run_id: r for r in todo}
         started: dict[str, float] = {}
         tasks: list[Task] = [
-            {"run_id": r.run_id, "config": str(sweep.config), "overrides": list(r.overrides),
+            {"run_id": r.run_id, "config": str(sweep.config), "text": sweep.config_text,
+             "overrides": list(r.overrides),
              "seed": r.seed, "die": die_hook(r.point), "analysis": sweep.analysis}
             for r in todo
         ]

@@ -91,25 +91,66 @@ class Store:
     """A sweep database; use as a context manager or call :meth:`close`."""
 
     def __init__(self, path: str | Path, *, create: bool = True) -> None:
+        """``create``: open for a sweep (made if missing; an existing file must already be a
+        sweep store). Otherwise read-only: nothing is created, converted or written."""
         self.path = Path(path)
+        if self.path.exists() and not self.path.is_file():
+            raise SweepError(f"{self.path} is not a file")
         if not create and not self.path.is_file():
             raise SweepError(f"no sweep store at {self.path}")
+        if not create and self.path.stat().st_size == 0:
+            raise SweepError(f"{self.path} is empty, not a sweep store")
+        fresh = not self.path.is_file() or self.path.stat().st_size == 0
         if create:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
+            try:
+                self.path.parent.mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                raise SweepError(f"cannot create {self.path.parent}: {exc.strerror}") from None
         try:
-            self.db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
-            self.db.execute("PRAGMA journal_mode=WAL")
-            self.db.execute("PRAGMA synchronous=FULL")
             if create:
-                self.db.executescript(_SCHEMA)
-                self.db.execute(
-                    "INSERT OR IGNORE INTO meta VALUES ('schema', ?)", (SCHEMA_VERSION,)
-                )
-            version = self.db.execute("SELECT value FROM meta WHERE key='schema'").fetchone()
+                self.db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
+            else:
+                # no -wal file: no sweep is writing, so read the file as it is (immutable:
+                # SQLite then creates no -shm/-wal beside it); else share the writer's
+                idle = not Path(f"{self.path}-wal").exists()
+                uri = f"{self.path.resolve().as_uri()}?mode=ro" + ("&immutable=1" if idle else "")
+                self.db = sqlite3.connect(uri, uri=True, timeout=30.0, isolation_level=None)
+        except sqlite3.Error as exc:
+            raise SweepError(f"cannot open {self.path}: {exc}") from None
+        try:
+            if not fresh:
+                version = self._version()
+            if create:
+                self.db.execute("PRAGMA journal_mode=WAL")
+                self.db.execute("PRAGMA synchronous=FULL")
+                if fresh:
+                    self.db.executescript(_SCHEMA)
+                    self.db.execute(
+                        "INSERT OR IGNORE INTO meta VALUES ('schema', ?)", (SCHEMA_VERSION,)
+                    )
+                    version = self._version()
+        except SweepError:
+            self.db.close()
+            raise
+        except sqlite3.OperationalError as exc:
+            self.db.close()
+            raise SweepError(f"cannot use {self.path}: {exc}") from None
         except sqlite3.DatabaseError as exc:
+            self.db.close()
             raise SweepError(f"{self.path} is not a sweep store ({exc})") from None
-        if version is None or version[0] != SCHEMA_VERSION:
+        if version != SCHEMA_VERSION:
+            self.db.close()
             raise SweepError(f"{self.path}: unsupported store schema {version}")
+
+    def _version(self) -> str | None:
+        """The store's schema version; SweepError for an SQLite file that is not a store."""
+        tables = {r[0] for r in self.db.execute(
+            "SELECT name FROM sqlite_master WHERE type='table'").fetchall()}
+        if not {"meta", "sweeps", "runs"} <= tables:
+            raise SweepError(f"{self.path} is an SQLite database but not a sweep store "
+                             f"(tables: {', '.join(sorted(tables)) or 'none'})")
+        row = self.db.execute("SELECT value FROM meta WHERE key='schema'").fetchone()
+        return None if row is None else str(row[0])
 
     def __enter__(self) -> Store:
         return self
