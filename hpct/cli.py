@@ -1,4 +1,5 @@
-"""The ``hpct`` command line. Exit codes: 0 ok; 1 an expectation failed or a run diverged;
+"""The ``hpct`` command line. Exit codes: 0 ok; 1 an expectation failed, a run diverged or
+failed mid-run (``status: error``);
 2 bad input (one line per problem as ``FILE:LINE:COL: path: message``, no traceback);
 130 interrupted (Ctrl-C: what was simulated is still summarised and written)."""
 
@@ -97,6 +98,15 @@ def run(
         experiment = load(config, overrides=set_ or [], seed=seed, gui=gui)
     except ConfigError as exc:
         raise report(exc) from None
+    if out_dir is not None or plot:  # before the run: an unusable --out would lose it
+        _prepare_outputs(out_dir, plot)
+    if video is not None:
+        _check_target("--video", video)
+        from hpct.backends.base import Plant
+        from hpct.backends.registry import plant_class
+
+        if plant_class(experiment.resolved.spec).render is Plant.render:
+            raise bad_input(f"--video:1:1: {experiment.resolved.spec.key} cannot render")
     recorder = None
     if video is not None:
         from hpct.viz.video import GifRecorder
@@ -104,14 +114,22 @@ def run(
         recorder = GifRecorder(video, fps, experiment.resolved.control_dt)
     try:
         result = _run_with_progress(experiment, quiet=as_json, video=recorder)
-    except PlantError as exc:  # an impossible parameter set: placed at plant.params
+    except PlantError as exc:  # the plant could not be built: placed at plant.params
         from hpct.config.loader import read_document
 
         where = read_document(config, set_ or []).problem(("plant", "params"), str(exc))
         raise bad_input(str(where)) from None
     if out_dir is not None or plot:
-        _write_outputs(result, out_dir or Path("."), trace=out_dir is not None,
-                       plot=plot or out_dir is not None)
+        try:
+            _write_outputs(result, out_dir or Path("."), trace=out_dir is not None,
+                           plot=plot or out_dir is not None)
+        except KeyboardInterrupt:  # a second Ctrl-C: what is written is whole, the rest not
+            err.print("interrupted while writing the outputs: the files written are "
+                      "complete, the others were not written", markup=False)
+            raise typer.Exit(INTERRUPTED) from None
+        except OSError as exc:
+            raise bad_input(f"--out:1:1: cannot write {exc.filename}: {exc.strerror}") \
+                from None
     if as_json:
         sys.stdout.write(json.dumps(result.metrics, default=_json_default) + "\n")
     else:
@@ -133,11 +151,44 @@ def _run_with_progress(experiment: Any, quiet: bool, video: Any = None) -> Any:
         return experiment.run(lambda t, _: bar.update(task, completed=t), video=video)
 
 
+OUTPUTS = ("metrics.json", "trace.csv", "plot.png")  # what `run --out DIR` writes
+
+
+def _prepare_outputs(out_dir: Path | None, plot: bool) -> None:
+    """Refuse an --out that cannot be written (a file in its place, no permission), and
+    remove the files this run will write from a reused one, so none is left from before."""
+    from hpct.atomic import check_writable
+
+    directory = out_dir or Path(".")
+    problem = check_writable(directory)
+    if problem is not None:
+        raise bad_input(f"{'--out' if out_dir is not None else '--plot'}:1:1: {problem}")
+    if out_dir is None:
+        return
+    for name in OUTPUTS:
+        target = out_dir / name
+        if target.is_dir():
+            raise bad_input(f"--out:1:1: {target} is a directory; the run writes a file there")
+        target.unlink(missing_ok=True)
+
+
+def _check_target(option: str, target: Path) -> None:
+    from hpct.atomic import check_writable
+
+    if target.is_dir():
+        raise bad_input(f"{option}:1:1: {target} is a directory")
+    problem = check_writable(target.parent)
+    if problem is not None:
+        raise bad_input(f"{option}:1:1: {problem}")
+
+
 def _write_outputs(result: Any, directory: Path, trace: bool, plot: bool) -> None:
+    from hpct.atomic import write_text
+
     directory.mkdir(parents=True, exist_ok=True)
     if trace:
-        (directory / "metrics.json").write_text(
-            json.dumps(result.metrics, indent=2, default=_json_default) + "\n")
+        write_text(directory / "metrics.json",
+                   json.dumps(result.metrics, indent=2, default=_json_default) + "\n")
         result.rollout.to_csv(directory / "trace.csv")
     if plot:
         from hpct.viz.plots import plot_rollout
@@ -235,12 +286,17 @@ def schema(
     """Print (or write) the JSON Schema of experiment files."""
     from hpct.config.schema import schema_text
 
-    text = schema_text()
     if output is None:
-        sys.stdout.write(text)
-    else:
-        output.write_text(text)
-        out.print(f"wrote {output}")
+        sys.stdout.write(schema_text())
+        return
+    from hpct.atomic import write_text
+
+    _check_target("-o", output)
+    try:
+        write_text(output, schema_text())
+    except OSError as exc:
+        raise bad_input(f"{output}:1:1: cannot write: {exc.strerror}") from None
+    out.print(f"wrote {output}")
 
 
 @app.command(name="list")

@@ -3,7 +3,8 @@
 The loop per control tick: deliver due disturbances, read the plant's base signals (and
 the signals its task metrics need, ``interface.records``, in the same read), tick the
 hierarchy, write the actuators, step the physics ``control_dt / physics_dt`` times, let
-the plant check its bounds. A divergence ends the run as a result, not a crash. After the
+the plant check its bounds. A divergence, an error raised mid-run (``status: error``, with
+the reason and the time) and Ctrl-C each end the run as a result, not a crash. After the
 run the plant's task metrics are computed from the recording over the config's
 ``metrics.plant_window`` and over each ``expect:`` window.
 """
@@ -53,7 +54,7 @@ Progress = Callable[[float, float], None]  # (sim time, duration)
 
 @dataclass
 class Result:
-    status: str  # "ok" | "diverged" | "interrupted"
+    status: str  # "ok" | "diverged" | "interrupted" | "error" (raised mid-run)
     metrics: dict[str, Any]
     rollout: Rollout
     reason: str | None = None
@@ -299,6 +300,9 @@ class Experiment:
             return "diverged", str(exc), k
         except KeyboardInterrupt:  # keep what was simulated: the run ends as a result
             return "interrupted", "interrupted by the user", k
+        except Exception as exc:  # the plant (or engine) failed mid-run: a result too
+            text = " ".join(str(exc).split()) or "(no message)"
+            return "error", f"{type(exc).__name__}: {text}", k
         finally:
             if video is not None:
                 video.close()

@@ -58,8 +58,11 @@ class Rollout:
         return cols
 
     def to_csv(self, path: str | Path) -> None:
+        """Write every column (atomically: the file is complete or not there)."""
+        from hpct.atomic import atomic_path
+
         cols = self.columns()
-        with open(path, "w", newline="") as fh:
+        with atomic_path(path) as tmp, open(tmp, "w", newline="") as fh:
             writer = csv.writer(fh)
             writer.writerow(cols)
             writer.writerows(zip(*(np.asarray(c).tolist() for c in cols.values()), strict=True))

@@ -7,6 +7,7 @@ Each test here failed on the code before the hardening: the cases named in the i
 
 from __future__ import annotations
 
+import os
 import subprocess
 from pathlib import Path
 
@@ -146,3 +147,146 @@ def test_the_base_configs_are_valid(tmp_path: Path) -> None:
         file.write_text(text)
         code, _, stderr = invoke(["validate", str(file)])
         assert code == 0, stderr
+
+
+# ---------------------------------------------------------------------------- outputs
+
+
+def _config(tmp_path: Path, duration: float = 2.0) -> Path:
+    file = tmp_path / "exp.yaml"
+    file.write_text(POINT_MASS.replace("duration: 2.0", f"duration: {duration}"))
+    return file
+
+
+@pytest.mark.parametrize("where", ["file_in_place", "under_a_file"])
+def test_unusable_out_is_refused_before_the_run(where: str, tmp_path: Path,
+                                                monkeypatch: pytest.MonkeyPatch) -> None:
+    """The run was simulated, then lost when --out could not be written."""
+    from hpct.experiment import Experiment
+
+    def no_run(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the run started")
+
+    monkeypatch.setattr(Experiment, "run", no_run)
+    blocker = tmp_path / "taken"
+    blocker.write_text("a file")
+    out = blocker if where == "file_in_place" else blocker / "sub"
+    code, stdout, stderr = invoke(["run", str(_config(tmp_path)), "--out", str(out)])
+    assert code == 2 and stdout == ""
+    message = "is a file, not a directory" if where == "file_in_place" else "cannot write in"
+    check_report(stderr, "--out", (1, 1), "", message)
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
+def test_read_only_out_is_refused_before_the_run(tmp_path: Path) -> None:
+    out = tmp_path / "ro"
+    out.mkdir()
+    out.chmod(0o555)
+    code, _, stderr = invoke(["run", str(_config(tmp_path)), "--out", str(out)])
+    assert code == 2
+    check_report(stderr, "--out", (1, 1), "", "cannot write in")
+
+
+def test_reused_out_keeps_no_stale_file(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A second Ctrl-C while plotting left the previous run's plot.png beside new metrics."""
+    import json
+
+    import hpct.viz.plots
+
+    out = tmp_path / "out"
+    out.mkdir()
+    for name in ("metrics.json", "trace.csv", "plot.png"):
+        (out / name).write_text("from the previous run")
+
+    def interrupted(*args: object, **kwargs: object) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(hpct.viz.plots, "plot_rollout", interrupted)
+    code, _, stderr = invoke(["run", str(_config(tmp_path)), "--out", str(out)])
+    assert code == 130, stderr
+    assert json.loads((out / "metrics.json").read_text())["status"] == "ok"
+    assert (out / "trace.csv").read_text().startswith("t,")
+    assert not (out / "plot.png").exists()
+    assert sorted(p.name for p in out.iterdir()) == ["metrics.json", "trace.csv"]
+
+
+def test_second_ctrl_c_while_writing_leaves_no_truncated_trace(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import csv
+
+    import hpct.rollout
+
+    real = csv.writer
+
+    class Interrupted:
+        def __init__(self, fh: object) -> None:
+            self.inner = real(fh)  # type: ignore[arg-type]
+
+        def writerow(self, row: object) -> None:
+            self.inner.writerow(row)  # type: ignore[arg-type]
+
+        def writerows(self, rows: object) -> None:
+            for i, row in enumerate(rows):  # type: ignore[attr-defined]
+                if i == 100:
+                    raise KeyboardInterrupt
+                self.inner.writerow(row)
+
+    monkeypatch.setattr(hpct.rollout.csv, "writer", Interrupted)
+    out = tmp_path / "out"
+    code, _, stderr = invoke(["run", str(_config(tmp_path)), "--out", str(out)])
+    assert code == 130, stderr
+    assert not (out / "trace.csv").exists()  # whole or absent, never truncated
+    assert sorted(p.name for p in out.iterdir()) == ["metrics.json"]
+
+
+def test_outputs_are_whole_and_leave_no_temporary_files(tmp_path: Path) -> None:
+    out = tmp_path / "out"
+    code, _, stderr = invoke(["run", str(_config(tmp_path)), "--out", str(out)])
+    assert code == 0, stderr
+    assert sorted(p.name for p in out.iterdir()) == ["metrics.json", "plot.png", "trace.csv"]
+    assert (out / "plot.png").stat().st_mode & 0o044  # readable like a plainly written file
+
+
+@pytest.mark.parametrize("where", ["a_directory", "under_a_file"])
+def test_schema_output_that_cannot_be_written(where: str, tmp_path: Path) -> None:
+    blocker = tmp_path / "taken"
+    blocker.write_text("a file")
+    target = tmp_path if where == "a_directory" else blocker / "schema.json"
+    code, _, stderr = invoke(["schema", "-o", str(target)])
+    assert code == 2
+    check_report(stderr, "-o", (1, 1), "", "is a directory|is a file, not a directory")
+    assert blocker.read_text() == "a file"
+
+
+# ---------------------------------------------------------------------------- errors mid-run
+
+
+def test_an_error_in_the_plant_mid_run_ends_as_a_result(tmp_path: Path,
+                                                        monkeypatch: pytest.MonkeyPatch) -> None:
+    """It was reported as a configuration error at plant.params (exit 2), the run lost."""
+    import csv
+    import json
+
+    from hpct.backends.base import PlantError
+    from hpct.backends.linear import LinearPlant
+
+    real = LinearPlant.step
+    steps = [0]
+
+    def failing(self: LinearPlant) -> None:  # type: ignore[type-arg]
+        steps[0] += 1
+        if steps[0] > 1000:  # 1 s at physics_dt 0.001
+            raise PlantError("the engine gave up")
+        real(self)
+
+    monkeypatch.setattr(LinearPlant, "step", failing)
+    out = tmp_path / "out"
+    code, stdout, stderr = invoke(["run", str(_config(tmp_path)), "--out", str(out)])
+    assert code == 1, stderr
+    assert "plant.params" not in stderr
+    assert "error at t = 1.000 s (PlantError: the engine gave up)" in stdout
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["status"] == "error" and metrics["error_at"] == pytest.approx(1.0)
+    assert metrics["reason"] == "PlantError: the engine gave up"
+    rows = list(csv.reader((out / "trace.csv").open()))
+    assert len(rows) == 1 + 1000  # the header and every finished tick

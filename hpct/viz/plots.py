@@ -69,8 +69,13 @@ def plot_rollout(rollout: Any, path: str | Path, title: str = "") -> None:
     fig.supxlabel("time (s)", fontsize=9)
     if title:
         fig.suptitle(f"{title}: perception (solid) and reference (dashed)", fontsize=11)
-    fig.savefig(path, dpi=100, bbox_inches="tight")
-    plt.close(fig)
+    from hpct.atomic import atomic_path
+
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=100, bbox_inches="tight")
+    finally:
+        plt.close(fig)
 
 
 def plot_root_locus(loci: Sequence[Any], path: str | Path, parameter: str) -> None:
@@ -91,5 +96,10 @@ def plot_root_locus(loci: Sequence[Any], path: str | Path, parameter: str) -> No
     ax.set_aspect("equal", adjustable="datalim")
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    from hpct.atomic import atomic_path
+
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=110)
+    finally:
+        plt.close(fig)
