@@ -290,3 +290,53 @@ def test_an_error_in_the_plant_mid_run_ends_as_a_result(tmp_path: Path,
     assert metrics["reason"] == "PlantError: the engine gave up"
     rows = list(csv.reader((out / "trace.csv").open()))
     assert len(rows) == 1 + 1000  # the header and every finished tick
+
+
+# ---------------------------------------------------------------------------- the YAML reader
+
+YAML_CASES = [
+    ("deeply_nested_list", "name: a\nx: " + "[" * 5000 + "]" * 5000 + "\n", (1, 1),
+     r"YAML: nested more than 100 levels deep"),
+    ("deeply_nested_mapping", "name: a\nx: " + "{a: " * 3000 + "1" + "}" * 3000 + "\n",
+     (1, 1), r"YAML: nested more than 100 levels deep"),
+    ("control_character", "name: a\x01b\n", (1, 8), r"YAML: control character U\+0001"),
+    ("nul_character", "seed: 0\nname: a\x00\n", (2, 8), r"YAML: control character U\+0000"),
+    ("integer_of_5000_digits", "name: a\nseed: " + "9" * 5000 + "\n", (2, 7),
+     r"unreadable value: Exceeds the limit"),
+]
+
+
+@pytest.mark.parametrize(("text", "at", "message"), [c[1:] for c in YAML_CASES],
+                         ids=[c[0] for c in YAML_CASES])
+def test_the_yaml_reader_locates_every_problem(text: str, at: tuple[int, int], message: str,
+                                               tmp_path: Path) -> None:
+    """Each raised RecursionError, ReaderError or ValueError: a traceback, exit 1."""
+    file = tmp_path / "exp.yaml"
+    file.write_text(text)
+    proc = subprocess.run([*console_script(), "validate", str(file)], capture_output=True,
+                          text=True, timeout=60)
+    assert proc.returncode == 2, proc.stderr
+    check_report(proc.stderr, str(file), at, "", message, lines=None)
+
+
+@pytest.mark.parametrize(("value", "message"), [
+    ("x=" + "[" * 3000, r"nested more than 100 levels deep"),
+    ("seed=" + "9" * 5000, r"unreadable value"),
+    ("description=&a [*a]", r"an alias refers to a node that contains it"),
+    ("description=!!python/object/apply:os.system [x]", r"tag not allowed"),
+])
+def test_set_values_get_the_readers_guards(value: str, message: str, tmp_path: Path) -> None:
+    file = tmp_path / "exp.yaml"
+    file.write_text(POINT_MASS)
+    code, _, stderr = invoke(["validate", str(file), "--set", value])
+    assert code == 2
+    check_report(stderr, "--set", (1, 1), value.split("=")[0], message)
+
+
+def test_set_path_typo_gets_did_you_mean(tmp_path: Path) -> None:
+    file = tmp_path / "exp.yaml"
+    file.write_text(POINT_MASS)
+    code, _, stderr = invoke(["validate", str(file), "--set", "timming.duration=3"])
+    assert code == 2
+    check_report(stderr, "--set", (1, 1), "timming.duration",
+                 r"no key 'timming' under the top level \(did you mean 'timing'\?\)")

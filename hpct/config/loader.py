@@ -89,10 +89,14 @@ def parse_yaml(text: str, file: str, *, fast: bool = False) -> Document:
     return _parse(yaml.SafeLoader, text, file)
 
 
+MAX_DEPTH = 100  # nesting of mappings and lists; real configs nest fewer than 10 deep
+
+
 def _parse(loader_class: Any, text: str, file: str) -> Document:
-    loader = loader_class(text)
     doc = Document(file=file, data=None)
+    loader = None
     try:
+        loader = loader_class(text)  # the reader refuses control characters here
         node = loader.get_single_node()
         if node is None:
             raise ConfigError([Problem(file, 1, 1, "", "the file is empty")])
@@ -105,11 +109,22 @@ def _parse(loader_class: Any, text: str, file: str) -> Document:
         line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
         what = exc.problem or str(exc)
         raise ConfigError([Problem(file, line, col, "", f"YAML: {what}")]) from None
+    except yaml.reader.ReaderError as exc:
+        line = text[:exc.position].count("\n") + 1
+        col = exc.position - (text.rfind("\n", 0, exc.position) + 1) + 1
+        char = exc.character
+        code = ord(char) if isinstance(char, str) else int(char)
+        what = f"control character U+{code:04X} is not allowed (YAML is printable text)"
+        raise ConfigError([Problem(file, line, col, "", f"YAML: {what}")]) from None
     except yaml.YAMLError as exc:
         what = " ".join(str(exc).split())
         raise ConfigError([Problem(file, 1, 1, "", f"YAML: {what}")]) from None
+    except RecursionError:
+        raise ConfigError([Problem(file, 1, 1, "", f"YAML: nested more than {MAX_DEPTH} "
+                                   "levels deep")]) from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
     return doc
 
 
@@ -121,6 +136,8 @@ def _construct(loader: yaml.SafeLoader, node: yaml.Node, loc: Loc, doc: Document
     count[0] += 1
     if count[0] > MAX_NODES:
         raise _NodeError(loc, node, f"more than {MAX_NODES} values (aliases expand too far)")
+    if len(loc) > MAX_DEPTH:
+        raise _NodeError(loc[:MAX_DEPTH], node, f"nested more than {MAX_DEPTH} levels deep")
     if isinstance(node, yaml.MappingNode | yaml.SequenceNode):
         if id(node) in active:
             raise _NodeError(loc, node, "an alias refers to a node that contains it")
@@ -139,6 +156,8 @@ def _construct(loader: yaml.SafeLoader, node: yaml.Node, loc: Loc, doc: Document
         return loader.construct_object(node, deep=True)
     except yaml.constructor.ConstructorError:
         raise _NodeError(loc, node, f"tag not allowed: {_tag(node.tag)}") from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits
+        raise _NodeError(loc, node, f"unreadable value: {str(exc).split(':')[0]}") from None
 
 
 def _construct_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode, loc: Loc,

@@ -9,8 +9,6 @@ from __future__ import annotations
 
 from typing import Any
 
-import yaml
-
 from hpct.config.errors import Loc
 
 
@@ -25,11 +23,17 @@ def parse_override(text: str, index: int = 1) -> tuple[list[str], Any]:
     path = path.strip()
     if not sep or not path:
         raise OverrideError(index, text, "expected PATH=VALUE")
-    try:
-        value = yaml.safe_load(raw) if raw.strip() else ""
-    except yaml.YAMLError as exc:
-        what = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise OverrideError(index, path, f"value {raw.strip()!r} is not valid YAML: {what}") \
+    if not raw.strip():
+        return path.split("."), ""
+    from hpct.config.errors import ConfigError
+    from hpct.config.loader import parse_yaml
+
+    try:  # the config reader: safe, guarded against bombs and deep nesting
+        value = parse_yaml(raw, "--set").data
+    except ConfigError as exc:
+        what = exc.problems[0].message.removeprefix("YAML: ")
+        shown = raw.strip() if len(raw.strip()) < 60 else raw.strip()[:57] + "..."
+        raise OverrideError(index, path, f"value {shown!r} is not valid YAML: {what}") \
             from None
     return path.split("."), value
 
@@ -54,7 +58,12 @@ def locate(data: Any, segments: list[str]) -> tuple[Loc, Any, str | int]:
         if i + width >= len(segments):
             return tuple(loc), cur, key
         if isinstance(cur, dict) and key not in cur:
-            raise KeyError(f"no key {key!r} under {'.'.join(map(str, loc)) or 'the top level'}")
+            import difflib
+
+            close = difflib.get_close_matches(str(key), [str(k) for k in cur], n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise KeyError(f"no key {key!r} under {'.'.join(map(str, loc)) or 'the top level'}"
+                           f"{hint}")
         loc.append(key)
         cur = cur[key]
         i += width
