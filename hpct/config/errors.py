@@ -17,8 +17,15 @@ class Problem:
     message: str
 
     def __str__(self) -> str:
-        where = f"{self.file}:{self.line}:{self.col}"
-        return f"{where}: {self.path}: {self.message}" if self.path else f"{where}: {self.message}"
+        """One line, whatever the message quotes (line breaks are shown as \\n)."""
+        where = f"{_one_line(self.file)}:{self.line}:{self.col}"
+        message = _one_line(self.message)
+        return f"{where}: {_one_line(self.path)}: {message}" if self.path \
+            else f"{where}: {message}"
+
+
+def _one_line(text: str) -> str:
+    return text.replace("\r", "\\r").replace("\n", "\\n")
 
 
 class ConfigError(Exception):

@@ -231,6 +231,7 @@ def _is_tag(elem: str | int) -> bool:
 
 
 def _data_loc(loc: Loc, missing: bool) -> Loc:
+    """``missing`` also for an unknown key: the last element is then a key, not a tag."""
     kept = [e for e in loc[:-1] if not _is_tag(e)]
     last = loc[-1] if loc else None
     if last is not None and (missing or not _is_tag(last)):
@@ -307,7 +308,8 @@ def _is_type_mismatch(kind: str) -> bool:
 
 
 def problems_from_validation(exc: ValidationError, doc: Document) -> list[Problem]:
-    errors = [(_data_loc(tuple(e["loc"]), e["type"] == "missing"), e) for e in exc.errors()]
+    errors = [(_data_loc(tuple(e["loc"]), e["type"] in ("missing", "extra_forbidden")), e)
+              for e in exc.errors()]
     deeper = {loc[:n] for loc, _ in errors for n in range(len(loc))}
     grouped: dict[Loc, list[str]] = {}
     for loc, err in errors:
