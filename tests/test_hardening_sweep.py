@@ -198,3 +198,25 @@ def test_run_ids_are_unchanged() -> None:
     ids = plan_mod.RunIds("h", ("a=1",), True)
     for point in ({"k": 2}, {"k": 2.5, "j": "x"}, {"k": [1, 2]}, {"k": True}, {"k": None}):
         assert ids(point, 3) == plan_mod.run_id("h", ("a=1",), point, 3, True)
+
+
+def test_unknown_or_wildcard_sweep_ids_are_errors(tmp_path: Path) -> None:
+    store = tmp_path / "s.sqlite"
+    with Store(store) as st:
+        st.save_plan("abc123", {"runs": [], "points": [], "axes": [], "metrics": []})
+    for sweep_id, message in (("zzz", "no sweep 'zzz' recorded (sweeps: abc123)"),
+                              ("%", "no sweep '%' recorded"), ("_", "no sweep '_' recorded")):
+        res = runner.invoke(app, ["results", str(store), "--sweep", sweep_id])
+        assert res.exit_code == 2 and message in res.output, res.output
+
+
+def test_a_store_that_cannot_be_written_is_a_clear_error(tmp_path: Path) -> None:
+    store = tmp_path / "s.sqlite"
+    with Store(store) as st:
+        st.db.execute("PRAGMA query_only = ON")  # as a read-only file or a full disk refuses
+        with pytest.raises(SweepError, match=r"cannot write to the store .*s\.sqlite"):
+            st.save_plan("x", {})
+        with pytest.raises(SweepError, match=r"cannot write to the store"):
+            st.record(run_id="r", sweep_id="x", point_index=0, seed_index=0, point={}, seed=0,
+                      status="ok", run_status="ok", metrics={}, wall_time=1.0, error=None,
+                      detail=None, worker=None, started=None)

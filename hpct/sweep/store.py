@@ -165,11 +165,14 @@ class Store:
 
     def save_plan(self, sweep_id: str, plan: dict[str, Any]) -> None:
         now = time.time()
-        self.db.execute(
-            "INSERT INTO sweeps VALUES (?, ?, ?, ?) ON CONFLICT(sweep_id) DO UPDATE SET "
-            "updated=excluded.updated, plan=excluded.plan",
-            (sweep_id, now, now, dumps(plan)),
-        )
+        try:
+            self.db.execute(
+                "INSERT INTO sweeps VALUES (?, ?, ?, ?) ON CONFLICT(sweep_id) DO UPDATE SET "
+                "updated=excluded.updated, plan=excluded.plan",
+                (sweep_id, now, now, dumps(plan)),
+            )
+        except sqlite3.Error as exc:
+            raise SweepError(f"cannot write to the store {self.path}: {exc}") from None
 
     def plan(self, sweep_id: str | None = None) -> tuple[str, dict[str, Any]]:
         """The given sweep's plan, or the most recently started one."""
@@ -177,14 +180,25 @@ class Store:
             row = self.db.execute(
                 "SELECT sweep_id, plan FROM sweeps ORDER BY updated DESC LIMIT 1"
             ).fetchone()
-        else:
-            row = self.db.execute(
-                "SELECT sweep_id, plan FROM sweeps WHERE sweep_id LIKE ? || '%'", (sweep_id,)
-            ).fetchone()
+        else:  # a prefix of the id, matched literally (no LIKE wildcards)
+            rows = self.db.execute(
+                "SELECT sweep_id, plan FROM sweeps WHERE substr(sweep_id, 1, length(?)) = ?",
+                (sweep_id, sweep_id),
+            ).fetchall()
+            if len(rows) > 1:
+                raise SweepError(f"{self.path}: sweep id {sweep_id!r} is ambiguous: "
+                                 f"{', '.join(r[0] for r in rows)}")
+            row = rows[0] if rows else None
         if row is None:
-            what = f"sweep {sweep_id!r}" if sweep_id else "no sweep"
-            raise SweepError(f"{self.path}: {what} recorded")
-        return row[0], json.loads(row[1])
+            if sweep_id is None:
+                raise SweepError(f"{self.path}: no sweep recorded")
+            known = [r[0] for r in self.db.execute("SELECT sweep_id FROM sweeps").fetchall()]
+            raise SweepError(f"{self.path}: no sweep {sweep_id!r} recorded (sweeps: "
+                             f"{', '.join(known) or 'none'})")
+        try:
+            return row[0], json.loads(row[1])
+        except ValueError:
+            raise SweepError(f"{self.path}: the plan of sweep {row[0]} is damaged") from None
 
     def sweeps(self) -> list[tuple[str, float, float, dict[str, Any]]]:
         rows = self.db.execute(
@@ -217,6 +231,16 @@ class Store:
         started: float | None,
     ) -> None:
         """Insert or replace one finished run and commit it at once."""
+        try:
+            self._record(run_id, sweep_id, point_index, seed_index, point, seed, status,
+                         run_status, metrics, wall_time, error, detail, worker, started)
+        except sqlite3.Error as exc:  # a full disk, a read-only file: say so, plainly
+            raise SweepError(f"cannot write to the store {self.path}: {exc}") from None
+
+    def _record(self, run_id: str, sweep_id: str, point_index: int, seed_index: int,
+                point: dict[str, Any], seed: int, status: str, run_status: str | None,
+                metrics: dict[str, Any] | None, wall_time: float | None, error: str | None,
+                detail: str | None, worker: str | None, started: float | None) -> None:
         self.db.execute(
             "INSERT INTO runs (run_id, sweep_id, point_index, seed_index, point, seed, status,"
             " run_status, metrics, wall_time, error, detail, worker, started, finished,"
