@@ -220,3 +220,8 @@ def test_a_store_that_cannot_be_written_is_a_clear_error(tmp_path: Path) -> None
             st.record(run_id="r", sweep_id="x", point_index=0, seed_index=0, point={}, seed=0,
                       status="ok", run_status="ok", metrics={}, wall_time=1.0, error=None,
                       detail=None, worker=None, started=None)
+
+
+def test_too_many_seeds_per_point_are_refused() -> None:
+    with pytest.raises(SweepError, match=r"at most 100,000 seeds per point"):
+        build(CONFIG, grid=[f"{RHO}=2"], seeds=200_000)
