@@ -8,6 +8,7 @@ Each test here failed on the code before the hardening: the cases named in the i
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 from pathlib import Path
 
@@ -340,3 +341,15 @@ def test_set_path_typo_gets_did_you_mean(tmp_path: Path) -> None:
     assert code == 2
     check_report(stderr, "--set", (1, 1), "timming.duration",
                  r"no key 'timming' under the top level \(did you mean 'timing'\?\)")
+
+
+@pytest.mark.parametrize(("value", "message"), [
+    ("plant.params.rough_cell=1e-6", r"heightfield of 6\.4e\+13 cells \(limit 1,000,000\)"),
+    ("plant.params.solver_iterations=1000000000", r"less than or equal to 10000"),
+    ("plant.params.stairs_count=100000", r"less than or equal to 1000"),
+])
+def test_terrain_and_solver_sizes_are_bounded(value: str, message: str) -> None:
+    """Each was accepted and sized the engine's work without limit."""
+    code, _, stderr = invoke(["validate", str(CONFIGS / "quadruped_rough.yaml"), "--set", value])
+    assert code == 2
+    assert len(stderr.splitlines()) == 1 and re.search(message, stderr), stderr

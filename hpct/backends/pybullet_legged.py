@@ -102,6 +102,9 @@ def attached_names(legs: int) -> tuple[str, ...]:
     return tuple(f"leg{i}.attached" for i in range(legs))
 
 
+MAX_HEIGHTFIELD_CELLS = 1_000_000  # rough terrain: (rough_size / rough_cell + 1)^2
+
+
 class LeggedParams(PlantParams):
     legs: int = Field(4, ge=4, le=12, description="number of legs (even, 4 to 12)")
     body_length: float = Field(0.5, gt=0, description="body length along x, m")
@@ -151,7 +154,7 @@ class LeggedParams(PlantParams):
     stairs_start: float = Field(0.8, description="stairs: x of the first riser, m")
     stairs_riser: float = Field(0.04, gt=0, description="stairs: step height, m")
     stairs_tread: float = Field(0.3, gt=0, description="stairs: step depth, m")
-    stairs_count: int = Field(5, ge=1, description="stairs: number of steps")
+    stairs_count: int = Field(5, ge=1, le=1000, description="stairs: number of steps")
     stairs_width: float = Field(2.0, gt=0, description="stairs: width along y, m")
     stairs_landing: float | None = Field(
         None, gt=0, description="stairs up: length of the landing at the top, m (default "
@@ -165,7 +168,8 @@ class LeggedParams(PlantParams):
     drop_removed_legs: bool = Field(
         True, description="remove_leg: drop a loose copy of the leg (seen in videos)"
     )
-    solver_iterations: int = Field(50, ge=1, description="Bullet constraint solver iterations")
+    solver_iterations: int = Field(50, ge=1, le=10_000,
+                                   description="Bullet constraint solver iterations")
     stance: Literal["attached", "sensed"] = Field(
         "attached", description="feet the body perceptions are fitted over: every attached "
         "foot, or only those sensed bearing load (for walking)",
@@ -224,6 +228,11 @@ class LeggedParams(PlantParams):
 
     @model_validator(mode="after")
     def _ranges(self) -> LeggedParams:
+        cells = (round(self.rough_size / self.rough_cell) + 1) ** 2
+        if self.terrain == "rough" and cells > MAX_HEIGHTFIELD_CELLS:
+            raise ValueError(f"rough_size / rough_cell gives a heightfield of {cells:.3g} "
+                             f"cells (limit {MAX_HEIGHTFIELD_CELLS:,}): raise rough_cell or "
+                             "lower rough_size")
         if self.contact_off >= self.contact_on:
             raise ValueError("contact_off must be below contact_on")
         for name in ("yaw_limits", "pitch_limits", "knee_limits"):
