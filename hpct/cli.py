@@ -397,7 +397,8 @@ def analyze(
             a, b, n = span.split(":")
             values = _linspace(float(a), float(b), int(n))
         except ValueError:
-            raise bad_input(f"--locus: expected PATH=A:B:N, got {locus!r}") from None
+            raise bad_input(f"--locus:1:1: expected PATH=A:B:N (A, B finite, N whole in 2 .. "
+                            f"{MAX_LOCUS_POINTS:,}), got {locus!r}") from None
         loci = root_locus(config, set_ or [], path, values)
         if plot is not None:
             from hpct.viz.plots import plot_root_locus
@@ -417,8 +418,13 @@ def analyze(
         raise bad_input(f"{config}: {exc}") from None
 
 
+MAX_LOCUS_POINTS = 10_000
+
+
 def _linspace(a: float, b: float, n: int) -> list[float]:
-    if n < 2:
+    import math
+
+    if n < 2 or n > MAX_LOCUS_POINTS or not (math.isfinite(a) and math.isfinite(b)):
         raise ValueError
     return [a + (b - a) * i / (n - 1) for i in range(n)]
 

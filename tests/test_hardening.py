@@ -353,3 +353,13 @@ def test_terrain_and_solver_sizes_are_bounded(value: str, message: str) -> None:
     code, _, stderr = invoke(["validate", str(CONFIGS / "quadruped_rough.yaml"), "--set", value])
     assert code == 2
     assert len(stderr.splitlines()) == 1 and re.search(message, stderr), stderr
+
+
+@pytest.mark.parametrize("locus", ["levels.velocity.defaults.kp=1:2:100000000",
+                                   "levels.velocity.defaults.kp=.nan:2:10",
+                                   "levels.velocity.defaults.kp=1:inf:10"])
+def test_root_locus_size_and_bounds(locus: str) -> None:
+    """10^8 analyses ran (a hang); a NaN bound was analysed as a value."""
+    code, _, stderr = invoke(["analyze", str(CONFIGS / "two_level.yaml"), "--locus", locus])
+    assert code == 2
+    check_report(stderr, "--locus", (1, 1), "", r"expected PATH=A:B:N \(A, B finite")

@@ -225,3 +225,16 @@ def test_a_store_that_cannot_be_written_is_a_clear_error(tmp_path: Path) -> None
 def test_too_many_seeds_per_point_are_refused() -> None:
     with pytest.raises(SweepError, match=r"at most 100,000 seeds per point"):
         build(CONFIG, grid=[f"{RHO}=2"], seeds=200_000)
+
+
+@pytest.mark.parametrize("timeout", ["nan", "inf", "0"])
+def test_timeout_must_be_finite_and_positive(timeout: str, tmp_path: Path) -> None:
+    res = sweep_cli(str(CONFIG), "--grid", f"{RHO}=2", "--timeout", timeout,
+                    "--store", str(tmp_path / "t.sqlite"))
+    assert res.exit_code == 2 and "--timeout must be a positive number" in res.output
+
+
+def test_the_plan_records_the_code_version(tmp_path: Path) -> None:
+    sw = build(CONFIG, grid=[f"{RHO}=2"])
+    assert sw.plan()["hpct_version"] == hpct.__version__
+    assert sw.plan()["config_text"] == CONFIG.read_text()

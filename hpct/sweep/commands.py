@@ -115,8 +115,8 @@ def sweep(
             config, file = None, target
         if config is None and file is None:
             raise SweepError("give CONFIG, or a sweep file (positional or --file)")
-        if timeout is not None and timeout <= 0:
-            raise SweepError("--timeout must be positive")
+        if timeout is not None and not 0 < timeout < float("inf"):
+            raise SweepError(f"--timeout must be a positive number of seconds, got {timeout}")
         if workers is not None and workers < 1:
             raise SweepError(f"--workers must be >= 1, got {workers}")
         sw = plan_mod.build(config, sweep_file=file, grid=grid, random=random,

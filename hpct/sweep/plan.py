@@ -81,6 +81,7 @@ class Sweep:
             "config": str(self.config),
             "config_hash": self.config_hash,
             "config_text": self.config_text,
+            "hpct_version": _version(),
             "source": None if self.source is None else str(self.source),
             "set": list(self.fixed),
             "axes": [{"path": a.path, "kind": a.kind, "spec": a.spec, "label": a.label}
@@ -92,6 +93,12 @@ class Sweep:
             "points": [dict(p) for p in self.points],
             "runs": [[r.run_id, r.point_index, r.seed_index, r.seed] for r in self.runs],
         }
+
+
+def _version() -> str:
+    from hpct import __version__
+
+    return __version__
 
 
 def _canon(value: Any) -> Any:
