@@ -374,6 +374,10 @@ class GaitSequencer:
         self._lead = settings.turn == "rotate"
         self._shift = bool(settings.shift) or settings.rehome is not None  # surge, sway
         self._extra = int(self._lead) + (len(SHIFT) if self._shift else 0)
+        travel = dict(settings.travel_offsets or ())
+        self._travel_names = list(travel)  # directions with an order, their unit vectors
+        self._travel_dirs = np.array([TRAVEL[d] for d in travel]).reshape(-1, 2)
+        self._travel_orders = [np.asarray(o, dtype=float) for o in travel.values()]
         self.reset()
 
     @property
@@ -423,7 +427,8 @@ class GaitSequencer:
             out[at:] = y[at:]
             self._sense_attached(y[at:] > 0.5)
         walking = self.time >= s.start - 1e-12
-        self.mean_stride += (stride[:2] - self.mean_stride) * min(1.0, self.dt / self.period)
+        if s.travel_offsets is not None:
+            self.mean_stride += (stride[:2] - self.mean_stride) * min(1.0, self.dt / self.period)
         self.time += self.dt
         if not walking:
             if s.seek_standing:
@@ -526,17 +531,14 @@ class GaitSequencer:
         TRAVEL_BAND, and faster by TRAVEL_BAND than along the current direction (stepping
         in place, the order stays). Swings under way go on; a leg whose window in the new
         order is already under way waits for its next one."""
-        s = self.settings
-        assert s.travel_offsets is not None
-        orders = dict(s.travel_offsets)
-        vx, vy = (float(v) for v in self.mean_stride)
-        along = {d: TRAVEL[d][0] * vx + TRAVEL[d][1] * vy for d in orders}
-        best = max(along, key=along.__getitem__)
-        if along[best] <= TRAVEL_BAND or along[best] - along[self.travel] <= TRAVEL_BAND \
+        along = self._travel_dirs @ self.mean_stride
+        best = int(np.argmax(along))
+        now = along[self._travel_names.index(self.travel)]
+        if along[best] <= TRAVEL_BAND or along[best] - now <= TRAVEL_BAND \
                 or self.groups is not None or self.regroup_pending:
             return
-        self.travel = best
-        self._offsets = np.asarray(orders[best], dtype=float)
+        self.travel = self._travel_names[best]
+        self._offsets = self._travel_orders[best].copy()
         local = (self.phase - self._offsets) % 1.0
         self.done = (local < 1.0 - self.duty) & (local > 1.5 * self.dt / self.period)
 
@@ -545,14 +547,10 @@ class GaitSequencer:
         reaches straight down for it at ``descend_speed`` until it senses it, so that the
         robot stands on every foot (and its foothold plane is the ground's) when the first
         leg lifts."""
-        wait = self.settings.reseat_after or 0.0
-        lost = (self.state == STANCE) & ~contact
-        self.unloaded = np.where(lost, self.unloaded + self.dt, 0.0)
-        for i in np.flatnonzero(lost & (self.unloaded >= wait - 1e-12)):
+        for i in self._lost_for(contact, self.settings.reseat_after or 0.0):
             self.state[i] = SEEK
             self.land[i] = feet[i]
             self.depth[i] = 0.0
-            self.unloaded[i] = 0.0
         found = (self.state == SEEK) & contact
         self.state[found] = STANCE
         self.depth[self.state == SEEK] += self.settings.descend_speed * self.dt
@@ -684,15 +682,21 @@ class GaitSequencer:
         where it is, like a late foot, until it is sensed down again; the cycle does not
         wait for it, and it may lift from there when its step is due."""
         assert self.settings.reseat_after is not None
-        lost = (self.state == STANCE) & ~contact
-        self.unloaded = np.where(lost, self.unloaded + self.dt, 0.0)
-        for i in np.flatnonzero(self.unloaded >= self.settings.reseat_after - 1e-12):
+        for i in self._lost_for(contact, self.settings.reseat_after):
             self.state[i] = DESCEND
             self.reseating[i] = True
             self.land[i] = feet[i]
             self.depth[i] = 0.0
-            self.unloaded[i] = 0.0
             self.reseats += 1
+
+    def _lost_for(self, contact: np.ndarray, wait: float) -> np.ndarray:
+        """The support feet sensed off the ground for at least ``wait`` s (each foot's
+        time off the ground is counted in ``unloaded``; theirs restarts)."""
+        lost = (self.state == STANCE) & ~contact
+        self.unloaded = np.where(lost, self.unloaded + self.dt, 0.0)
+        out = np.flatnonzero(lost & (self.unloaded >= wait - 1e-12))
+        self.unloaded[out] = 0.0
+        return out
 
     def _search(self, i: int, foot: np.ndarray) -> None:
         """A foot sent down for the ground that stays ``search_depth`` above where it is
