@@ -81,6 +81,7 @@ EXTRA = ("body.tilt", "body.x", "body.y", "body.z", "body.heading",
 # that bear load (odometry, not the simulator's truth)
 GROUND = ("body.ground_vx", "body.ground_vy", "body.ground_yaw_rate")
 FOOT = ("foot.x", "foot.y", "foot.z")
+MIN_LEGS_ATTACHED = 3  # remove_leg never leaves fewer (hpct validate checks it too)
 
 
 def foot_names(legs: int) -> tuple[str, ...]:
@@ -870,7 +871,7 @@ class LeggedPlant(Plant[LeggedParams]):
             raise PlantError(f"remove_leg: no leg {leg}")
         if not self.present[leg]:
             return
-        if int(self.present.sum()) <= 3:
+        if int(self.present.sum()) <= MIN_LEGS_ATTACHED:
             raise PlantError("remove_leg: at least three legs must stay attached")
         self.present[leg] = False
         self._all_present = False

@@ -32,7 +32,6 @@ CONTROLLER_KEYS = ("rms_error", "max_abs_error", "final_error", "settling_time",
                    "settling_times", "settling_time_max", "final_perception")
 TOP_KEYS = ("status", "sim_time", "steps", "wall_time", "seed", "diverged_at", "interrupted_at",
             "reason")
-MIN_LEGS_ATTACHED = 3  # remove_leg: the legged plant refuses to go below (pybullet_legged)
 DRIVABLE = ("bias", "bias_rate", "kp", "ki", "kd", "reference")
 
 
@@ -567,8 +566,12 @@ def _check_disturbances(model: Experiment, interface: Interface, issues: list[Is
 
 
 def _check_leg_removals(model: Experiment, interface: Interface, issues: list[Issue]) -> None:
-    """remove_leg events, in time order, must leave MIN_LEGS_ATTACHED legs attached."""
+    """remove_leg events, in time order, must leave the legs the legged plant keeps
+    (MIN_LEGS_ATTACHED) attached."""
     legs = interface.disturbances.get("remove_leg", {})
+    if not legs:
+        return
+    from hpct.backends.pybullet_legged import MIN_LEGS_ATTACHED  # its rule; no engine
     events = sorted((d.at, i, d.target) for i, d in enumerate(model.disturbances)
                     if d.kind == "remove_leg" and d.at is not None and d.target in legs)
     removed: list[str] = []
