@@ -68,12 +68,18 @@ def test_changing_the_config_during_a_sweep_changes_no_stored_number(
         assert plain(stored)["controllers"] == plain(fresh.metrics)["controllers"]
 
 
-def test_results_never_creates_or_converts_a_file(tmp_path: Path) -> None:
+def _foreign_store(tmp_path: Path) -> Path:
+    """An SQLite file that is not a sweep store."""
     foreign = tmp_path / "foreign.sqlite"
     db = sqlite3.connect(foreign)
     db.execute("CREATE TABLE t (x)")
     db.commit()
     db.close()
+    return foreign
+
+
+def test_results_never_creates_or_converts_a_file(tmp_path: Path) -> None:
+    foreign = _foreign_store(tmp_path)
     empty = tmp_path / "empty.sqlite"
     empty.touch()
     for path, message in ((foreign, "not a sweep store"), (empty, "empty")):
@@ -88,11 +94,7 @@ def test_results_never_creates_or_converts_a_file(tmp_path: Path) -> None:
 
 
 def test_a_sweep_refuses_a_foreign_store(tmp_path: Path) -> None:
-    foreign = tmp_path / "foreign.sqlite"
-    db = sqlite3.connect(foreign)
-    db.execute("CREATE TABLE t (x)")
-    db.commit()
-    db.close()
+    foreign = _foreign_store(tmp_path)
     before = foreign.read_bytes()
     res = sweep_cli(str(CONFIG), "--grid", f"{RHO}=2", "--store", str(foreign), "-q")
     assert res.exit_code == 2 and "not a sweep store" in res.output, res.output
