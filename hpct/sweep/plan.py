@@ -21,8 +21,10 @@ point and the seed: change any of them and it is a different run.
 from __future__ import annotations
 
 import hashlib
+import itertools
 import json
 import math
+import operator
 import re
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -54,7 +56,12 @@ class RunSpec:
     seed_index: int
     point: Point
     seed: int
-    overrides: tuple[str, ...]
+    fixed: tuple[str, ...] = ()
+
+    @property
+    def overrides(self) -> tuple[str, ...]:
+        """The run's ``--set`` overrides: the sweep's fixed ones, then the point's."""
+        return (*self.fixed, *(f"{p}={format_value(v)}" for p, v in self.point.items()))
 
 
 @dataclass(frozen=True)
@@ -147,6 +154,10 @@ class RunIds:
         return key + json.dumps(_canon(v), sort_keys=True, separators=(",", ":"))
 
     def __call__(self, point: Point, seed: int) -> str:
+        return self.of_seed(self.point_text(point), seed)
+
+    def point_text(self, point: Point) -> str:
+        """The hashed text of a point (made once per point, whatever the number of seeds)."""
         parts = []
         for k in sorted(point):
             v = point[k]
@@ -157,7 +168,21 @@ class RunIds:
             if part is None:
                 part = self.parts[(k, type(v), v)] = self._part(k, v)
             parts.append(part)
-        text = f"{self.head}{{{','.join(parts)}}},\"seed\":{int(seed)}{self.tail}"
+        return f"{self.head}{{{','.join(parts)}}},\"seed\":"
+
+    def grid_texts(self, axes: list[Axis]) -> list[str]:
+        """:meth:`point_text` of every point of a grid-only sweep, in :func:`expand`'s
+        order (first axis slowest), from each axis's value texts made once."""
+        columns = [[self._part(a.path, v) for v in a.values] for a in axes]
+        order = sorted(range(len(axes)), key=lambda i: axes[i].path)
+        head, tail = self.head + "{", "},\"seed\":"
+        if len(axes) == 1:
+            return [f"{head}{part}{tail}" for part in columns[0]]
+        pick = operator.itemgetter(*order)
+        return [f"{head}{','.join(pick(combo))}{tail}" for combo in itertools.product(*columns)]
+
+    def of_seed(self, point_text: str, seed: int) -> str:
+        text = f"{point_text}{int(seed)}{self.tail}"
         return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
@@ -321,23 +346,15 @@ def build(
     check_metric_names(metric_list, resolved, analysis)
     points = expand(list(axes.values()), samples, base_seed)
     if validate:
-        check_points(cfg, fixed, points, config_text)
+        check_points(cfg, fixed, points, config_text, list(axes.values()))
     runs: list[RunSpec] = []
     ids = RunIds(config_hash, fixed, analysis)
-    texts: dict[tuple[str, type, Any], str] = {}  # (path, type, value) -> "path=value"
-
-    def setting(path: str, value: Any) -> str:
-        if isinstance(value, list | dict):
-            return f"{path}={format_value(value)}"
-        text = texts.get((path, type(value), value))
-        if text is None:
-            text = texts[(path, type(value), value)] = f"{path}={format_value(value)}"
-        return text
-
+    grid_only = all(a.kind == "grid" for a in axes.values())
+    texts = ids.grid_texts(list(axes.values())) if grid_only else None
     for pi, point in enumerate(points):
-        overrides = (*fixed, *(setting(p, v) for p, v in point.items()))
+        text = texts[pi] if texts is not None else ids.point_text(point)
         for si, seed in enumerate(seed_list):
-            runs.append(RunSpec(ids(point, seed), pi, si, point, seed, overrides))
+            runs.append(RunSpec(ids.of_seed(text, seed), pi, si, point, seed, fixed))
     name = str(data.get("name") or (source.stem if source else cfg.stem))
     sweep_key = json.dumps(
         {"config": config_hash, "runs": [r.run_id for r in runs]}, separators=(",", ":")
@@ -420,13 +437,14 @@ def _load_checked(cfg: Path, overrides: list[str], where: str,
 FULL_CHECK = 64  # sweeps up to this many points have every point validated
 
 
-def check_points(cfg: Path, fixed: tuple[str, ...], points: list[Point], text: str) -> None:
+def check_points(cfg: Path, fixed: tuple[str, ...], points: list[Point], text: str,
+                 axes: list[Axis] | None = None) -> None:
     """Every point must give a valid config; the first bad one is reported.
 
     A larger sweep is not validated point by point (a million points would take hours):
     each axis's extreme values (first, last, smallest, largest) are, with the other axes at
     the first point's values. A point that still fails fails as its run does, stored."""
-    chosen = points if len(points) <= FULL_CHECK else _corners(points)
+    chosen = points if len(points) <= FULL_CHECK else _corners(points, axes or [])
     for point in chosen:
         label = ", ".join(f"{k}={format_value(v)}" for k, v in point.items())
         overrides = [*fixed, *(f"{p}={format_value(v)}" for p, v in point.items())]
@@ -437,12 +455,14 @@ def _number(value: Any) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
 
 
-def _corners(points: list[Point]) -> list[Point]:
-    """The first point, and the points that move one axis from it to an extreme value."""
+def _corners(points: list[Point], axes: list[Axis]) -> list[Point]:
+    """The first point, and the points that move one axis from it to an extreme value
+    (a grid axis's values are its column's, so its column is not gathered)."""
+    grid = {a.path: a.values for a in axes if a.kind == "grid"}
     first = points[0]
     out = [first]
     for path in first:
-        column = [p[path] for p in points]
+        column = grid.get(path) or [p[path] for p in points]
         picks = [column[0], column[-1]]
         numbers = [v for v in column if _number(v)]
         if numbers:
