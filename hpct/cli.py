@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
+import typer.core
 from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
@@ -19,7 +20,47 @@ from hpct import __version__
 from hpct.backends.base import PlantError
 from hpct.config.errors import ConfigError
 
+
+class _OneLineUsageErrors(typer.core.TyperGroup):
+    """Command-line mistakes (an unknown option, a bad or missing value) as one located line,
+    ``--option:1:1: message``, exit 2, like every other refusal; help is still help."""
+
+    def main(self, *args: Any, standalone_mode: bool = True, **kwargs: Any) -> Any:
+        errors: Any = getattr(getattr(typer.core, "_click", None), "exceptions", None)
+        if errors is None:  # pragma: no cover - a typer without its own click: click's
+            import click.exceptions as errors
+        if not standalone_mode:
+            return super().main(*args, standalone_mode=False, **kwargs)
+        try:
+            code = super().main(*args, standalone_mode=False, **kwargs)
+        except errors.NoArgsIsHelpError as exc:
+            exc.show()
+            sys.exit(exc.exit_code)
+        except errors.UsageError as exc:
+            err.print(_usage_line(exc), markup=False, highlight=False, soft_wrap=True)
+            sys.exit(BAD_INPUT)
+        except errors.ClickException as exc:
+            exc.show()
+            sys.exit(exc.exit_code)
+        except errors.Abort:
+            sys.exit(INTERRUPTED)
+        sys.exit(code if isinstance(code, int) else OK)
+
+
+def _usage_line(exc: Any) -> str:
+    """``WHERE:1:1: message (see hpct CMD --help)``, WHERE the option or argument at fault."""
+    param = getattr(exc, "param", None)
+    where = getattr(exc, "option_name", None)
+    if where is None and param is not None:
+        opts = getattr(param, "opts", None) or []
+        where = opts[0] if opts and opts[0].startswith("-") else str(param.name or "").upper()
+    command = exc.ctx.command_path if exc.ctx is not None else "hpct"
+    message = exc.format_message().replace("\n", " ")
+    return f"{where or command}:1:1: {message} (see {command} --help)"
+
+
 app = typer.Typer(
+    cls=_OneLineUsageErrors,
     add_completion=False,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
@@ -323,7 +364,7 @@ def list_(
             from hpct.backends.registry import did_you_mean
 
             names = [*keys, *(k.split(":")[1] for k in keys)]
-            raise bad_input(f"unknown plant {plant!r}{did_you_mean(plant, names)}; "
+            raise bad_input(f"PLANT:1:1: unknown plant {plant!r}{did_you_mean(plant, names)}; "
                             f"known: {', '.join(keys)}")
         data = {"plants": chosen, "patterns": data["patterns"]}
     if as_json:
@@ -415,7 +456,7 @@ def analyze(
     except ConfigError as exc:
         raise report(exc) from None
     except AnalysisError as exc:
-        raise bad_input(f"{config}: {exc}") from None
+        raise bad_input(f"{config}:1:1: {exc}") from None
 
 
 MAX_LOCUS_POINTS = 10_000
@@ -464,7 +505,7 @@ def compare(
     if topic not in topics:
         from hpct.backends.registry import did_you_mean
 
-        raise bad_input(f"unknown comparison {topic!r}{did_you_mean(topic, topics)}; "
+        raise bad_input(f"TOPIC:1:1: unknown comparison {topic!r}{did_you_mean(topic, topics)}; "
                         f"available: {', '.join(topics) or 'none'}")
     module = load_topic(topic)
     rows = module.compare(quick=quick)

@@ -363,3 +363,45 @@ def test_root_locus_size_and_bounds(locus: str) -> None:
     code, _, stderr = invoke(["analyze", str(CONFIGS / "two_level.yaml"), "--locus", locus])
     assert code == 2
     check_report(stderr, "--locus", (1, 1), "", r"expected PATH=A:B:N \(A, B finite")
+
+
+LOCATED_LINE = re.compile(r"^(.+?):(\d+):(\d+): \S")
+
+COMMAND_LINE_MISTAKES = [
+    (["list", "--plant", "x"], "--plant:1:1: No such option"),
+    (["run"], "CONFIG:1:1: Missing argument"),
+    (["run", "configs/pendulum.yaml", "extra"], r"\S+ run:1:1: Got unexpected extra"),
+    (["run", "configs/pendulum.yaml", "--seed", "x"], "--seed:1:1: Invalid value"),
+    (["run", "configs/pendulum.yaml", "--sett", "x"], "--sett:1:1: No such option.*--set"),
+    (["sweep", "configs/two_level.yaml", "--grid"], "--grid:1:1: Option '--grid' requires"),
+    (["analyze", "configs/two_level.yaml", "--locus"], "--locus:1:1: "),
+    (["results"], "STORE:1:1: Missing argument"),
+    (["nosuchcommand"], r"\S+:1:1: No such command"),
+    (["compare", "nosuchtopic"], "TOPIC:1:1: unknown comparison"),
+    (["list", "nosuchplant"], "PLANT:1:1: unknown plant"),
+]
+
+
+@pytest.mark.parametrize(("args", "where"), COMMAND_LINE_MISTAKES,
+                         ids=[" ".join(a) for a, _ in COMMAND_LINE_MISTAKES])
+def test_command_line_mistakes_are_one_located_line(args: list[str], where: str) -> None:
+    """Click's usage errors were a boxed block of lines; now one located line, exit 2."""
+    code, stdout, stderr = invoke(args)
+    assert code == 2 and stdout == "", (stdout, stderr)
+    assert stderr.count("\n") == 1 and LOCATED_LINE.match(stderr), stderr
+    assert re.match(where, stderr), stderr
+
+
+def test_usage_errors_of_the_installed_command_are_one_line() -> None:
+    """The console script (not only the test runner's entry) prints one line, exit 2, and
+    help and --version still exit 0."""
+    root = Path(__file__).resolve().parent.parent
+    bad = subprocess.run([*console_script(), "run", "--nope"], capture_output=True, text=True,
+                         cwd=root, timeout=60)
+    assert bad.returncode == 2 and bad.stdout == "", bad
+    assert re.fullmatch(r"--nope:1:1: No such option: --nope \(see hpct run --help\)\n",
+                        bad.stderr), bad.stderr
+    for args in (["--help"], ["run", "--help"], ["--version"]):
+        ok = subprocess.run([*console_script(), *args], capture_output=True, text=True,
+                            cwd=root, timeout=60)
+        assert ok.returncode == 0 and ok.stdout, (args, ok)

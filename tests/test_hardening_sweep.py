@@ -86,7 +86,7 @@ def test_results_never_creates_or_converts_a_file(tmp_path: Path) -> None:
         before = path.read_bytes()
         res = runner.invoke(app, ["results", str(path)])
         assert res.exit_code == 2 and message in res.output, res.output
-        assert res.output.startswith("error: ") and res.output.count("\n") == 1
+        assert res.output.startswith(f"{path}:1:1: ") and res.output.count("\n") == 1
         assert path.read_bytes() == before
         assert not Path(f"{path}-wal").exists() and not Path(f"{path}-shm").exists()
     mode = sqlite3.connect(foreign).execute("PRAGMA journal_mode").fetchone()[0]
@@ -116,7 +116,7 @@ def test_misspelled_metric_is_refused_before_the_first_run(tmp_path: Path) -> No
 def test_zero_workers_is_refused(tmp_path: Path) -> None:
     store = tmp_path / "w.sqlite"
     res = sweep_cli(str(CONFIG), "--grid", f"{RHO}=2", "--store", str(store), "--workers", "0")
-    assert res.exit_code == 2 and "--workers must be >= 1, got 0" in res.output
+    assert res.exit_code == 2 and res.output == "--workers:1:1: must be >= 1, got 0\n"
     assert not store.exists()
 
 
@@ -169,8 +169,8 @@ def test_non_finite_axis_values_are_refused() -> None:
 
 
 @pytest.mark.parametrize(("text", "message"), [
-    ("config: two_level\naxis: {a: [1, 2]}\n", r"unknown key\(s\) 'axis' \(did you mean "
-     r"'axes'\?\)"),
+    ("config: two_level\naxis: {a: [1, 2]}\n", r"s\.yaml:2:1: axis: unknown key \(did you "
+     r"mean 'axes'\?\)"),
     ("config: two_level\naxes: {a: [1, 2}\n", r"s\.yaml:2:16: YAML: expected ',' or '\]'"),
     ("config: two_level\naxes: !!python/object/apply:os.system [x]\n", r"tag not allowed"),
 ])
@@ -206,8 +206,10 @@ def test_unknown_or_wildcard_sweep_ids_are_errors(tmp_path: Path) -> None:
     store = tmp_path / "s.sqlite"
     with Store(store) as st:
         st.save_plan("abc123", {"runs": [], "points": [], "axes": [], "metrics": []})
-    for sweep_id, message in (("zzz", "no sweep 'zzz' recorded (sweeps: abc123)"),
-                              ("%", "no sweep '%' recorded"), ("_", "no sweep '_' recorded")):
+    zzz = f"--sweep:1:1: no sweep 'zzz' recorded in {store} (sweeps: abc123)"
+    for sweep_id, message in (("zzz", zzz),
+                              ("%", "--sweep:1:1: no sweep '%' recorded"),
+                              ("_", "--sweep:1:1: no sweep '_' recorded")):
         res = runner.invoke(app, ["results", str(store), "--sweep", sweep_id])
         assert res.exit_code == 2 and message in res.output, res.output
 
@@ -216,7 +218,7 @@ def test_a_store_that_cannot_be_written_is_a_clear_error(tmp_path: Path) -> None
     store = tmp_path / "s.sqlite"
     with Store(store) as st:
         st.db.execute("PRAGMA query_only = ON")  # as a read-only file or a full disk refuses
-        with pytest.raises(SweepError, match=r"cannot write to the store .*s\.sqlite"):
+        with pytest.raises(SweepError, match=r"s\.sqlite:1:1: cannot write to the store"):
             st.save_plan("x", {})
         with pytest.raises(SweepError, match=r"cannot write to the store"):
             st.record(run_id="r", sweep_id="x", point_index=0, seed_index=0, point={}, seed=0,
@@ -233,7 +235,7 @@ def test_too_many_seeds_per_point_are_refused() -> None:
 def test_timeout_must_be_finite_and_positive(timeout: str, tmp_path: Path) -> None:
     res = sweep_cli(str(CONFIG), "--grid", f"{RHO}=2", "--timeout", timeout,
                     "--store", str(tmp_path / "t.sqlite"))
-    assert res.exit_code == 2 and "--timeout must be a positive number" in res.output
+    assert res.exit_code == 2 and res.output.startswith("--timeout:1:1: must be a positive number")
 
 
 def test_the_plan_records_the_code_version(tmp_path: Path) -> None:

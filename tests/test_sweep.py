@@ -9,6 +9,7 @@ from __future__ import annotations
 import csv
 import math
 import os
+import re
 import signal
 import sqlite3
 import subprocess
@@ -339,18 +340,30 @@ def test_cli_exit_codes(tmp_path: Path) -> None:
     res = runner.invoke(app, ["sweep", str(CONFIG), "--grid", f"{RHO}=-20,4", "--set", SHORT[0],
                               "--workers", "1", "--store", str(store), "-q"])
     assert res.exit_code == 1 and "diverged" in res.output
-    for bad in (["sweep", str(CONFIG), "--grid", f"{RHO}=linspace(1,2)"],
-                ["sweep", str(CONFIG), "--grid", "levels.velocity.defaults.kpp=1"],
-                ["sweep", str(CONFIG)],
-                ["sweep", str(tmp_path / "missing.yaml"), "--grid", f"{RHO}=1"],
-                ["sweep", str(CONFIG), "--grid", f"{RHO}=1", "--executor", "slurm"],
-                ["results", str(tmp_path / "none.sqlite")],
-                ["results", str(store), "--metric", "controllers.x.no_such"],
-                ["results", str(store), "--export", str(tmp_path / "x.xlsx")],
-                ["results", str(store), "--plot", "controllers.x.rms_error", "--x", "nope"]):
+    missing = tmp_path / "missing.yaml"
+    for bad, where in (
+            (["sweep", str(CONFIG), "--grid", f"{RHO}=linspace(1,2)"], "--grid:1:1: "),
+            (["sweep", str(CONFIG), "--grid", f"{RHO}=1", "--grid",
+              "levels.velocity.defaults.kpp=1"], "--grid:2:1: .*kpp"),
+            (["sweep", str(CONFIG)], "--grid:1:1: nothing to sweep"),
+            (["sweep", str(missing), "--grid", f"{RHO}=1"], re.escape(f"{missing}:1:1: ")),
+            (["sweep", str(CONFIG), "--grid", f"{RHO}=1", "--executor", "slurm"],
+             "--executor:1:1: "),
+            (["sweep", str(CONFIG), "--grid", f"{RHO}=1", "--metric", "controllers.x.rms_error",
+              "--metric", "controllers.x.nope"], "--metric:2:1: "),
+            (["sweep", str(CONFIG), "--grid", f"{RHO}=1", "--set", "timing.duration=-1"],
+             "--set:1:1: timing.duration"),
+            (["sweep", str(CONFIG), "--grid", f"{RHO}=1", "--seeds", "0"], "--seeds:1:1: "),
+            (["results", str(tmp_path / "none.sqlite")],
+             re.escape(f"{tmp_path / 'none.sqlite'}:1:1: no sweep store")),
+            (["results", str(store), "--metric", "controllers.x.no_such"], "--metric:1:1: "),
+            (["results", str(store), "--export", str(tmp_path / "x.xlsx")], "--export:1:1: "),
+            (["results", str(store), "--plot", "controllers.x.rms_error", "--x", "nope"],
+             "--x:1:1: "),
+            (["results", str(store), "--sweep", "nope"], "--sweep:1:1: ")):
         res = runner.invoke(app, bad)
         assert res.exit_code == 2, (bad, res.output)
-        assert res.output.startswith("error: ") and res.output.count("\n") == 1, res.output
+        assert res.output.count("\n") == 1 and re.match(where, res.output), (bad, res.output)
         assert "Traceback" not in res.output
 
 

@@ -16,7 +16,7 @@ from typing import Annotated, Any
 import typer
 from rich.console import Console
 
-from hpct.sweep.errors import SweepError
+from hpct.sweep.errors import SweepError, option, placed, whole_file
 
 OK, FAILED, BAD_INPUT, INTERRUPTED = 0, 1, 2, 130
 
@@ -24,8 +24,9 @@ _out = Console()
 _err = Console(stderr=True)
 
 
-def _bad(message: str) -> typer.Exit:
-    _err.print(f"error: {message}", markup=False, highlight=False, soft_wrap=True)
+def _bad(exc: SweepError, where: str) -> typer.Exit:
+    """One located line (``where`` when the error has no place of its own), exit 2."""
+    _err.print(str(exc.at(where)), markup=False, highlight=False, soft_wrap=True)
     return typer.Exit(BAD_INPUT)
 
 
@@ -111,29 +112,33 @@ def sweep(
         config: Path | None = target
         if target is not None and plan_mod.is_sweep_file(target):
             if file is not None:
-                raise SweepError("give the sweep file once (positionally or with --file)")
+                raise SweepError("give the sweep file once (positionally or with --file)",
+                                 option("--file"))
             config, file = None, target
         if config is None and file is None:
-            raise SweepError("give CONFIG, or a sweep file (positional or --file)")
+            raise SweepError("give CONFIG, or a sweep file (positional or --file)",
+                             "CONFIG:1:1")
         if timeout is not None and not 0 < timeout < float("inf"):
-            raise SweepError(f"--timeout must be a positive number of seconds, got {timeout}")
+            raise SweepError(f"must be a positive number of seconds, got {timeout}",
+                             option("--timeout"))
         if workers is not None and workers < 1:
-            raise SweepError(f"--workers must be >= 1, got {workers}")
+            raise SweepError(f"must be >= 1, got {workers}", option("--workers"))
         sw = plan_mod.build(config, sweep_file=file, grid=grid, random=random,
                             samples=samples, seeds=seeds, sets=set_, metrics=metric,
                             analysis=analysis)
         store_path = store or default_store(sw)
         n_workers = workers if workers is not None else (
             None if executor == "ray" and address else os.cpu_count() or 1)
-        ex = None if dry_run else make_executor(executor, n_workers, address=address,
-                                                timeout=timeout)
+        with placed(option("--executor")):
+            ex = None if dry_run else make_executor(executor, n_workers, address=address,
+                                                    timeout=timeout)
         if dry_run and not store_path.exists():
             todo = list(sw.runs)  # a dry run creates nothing
         else:
-            with Store(store_path, create=not dry_run) as st:
+            with placed(whole_file(store_path)), Store(store_path, create=not dry_run) as st:
                 todo = pending(sw, st)
     except SweepError as exc:
-        raise _bad(str(exc)) from None
+        raise _bad(exc, whole_file(target if target is not None else file)) from None
 
     n_seeds = len(sw.seeds)
     _err.print(
@@ -155,11 +160,14 @@ def sweep(
         report = _run_with_bar(sw, store_path, ex, fail_fast, quiet or not _err.is_terminal,
                                len(todo))
     except SweepError as exc:
-        raise _bad(str(exc)) from None
+        raise _bad(exc, whole_file(store_path)) from None
     except KeyboardInterrupt:
         _err.print("interrupted: finished runs are stored; run the same command to resume")
         raise typer.Exit(INTERRUPTED) from None
-    code = _show(store_path, sw.sweep_id, list(sw.metrics))
+    try:
+        code = _show(store_path, sw.sweep_id, list(sw.metrics))
+    except SweepError as exc:
+        raise _bad(exc, whole_file(store_path)) from None
     if report.stopped:
         _err.print("stopped by --fail-fast; run again to resume", highlight=False, soft_wrap=True)
     _err.print(f"ran {report.ran} ({report.ok} ok, {report.failed} failed), skipped "
@@ -254,9 +262,11 @@ def results(
 
     try:
         if export is not None:
-            summary.check_export(export)
+            with placed(option("--export")):
+                summary.check_export(export)
         if not plot and (out is not None or x is not None or y is not None):
-            raise SweepError("--out, --x and --y go with --plot METRIC")
+            flag = "--out" if out is not None else "--x" if x is not None else "--y"
+            raise SweepError("--out, --x and --y go with --plot METRIC", option(flag))
         with Store(store, create=False) as st:
             _, plan = st.plan(sweep_id)
             rows = st.runs([r[0] for r in plan["runs"]])
@@ -264,24 +274,39 @@ def results(
             summary.default_metrics(rows)
         if plot and plot not in metrics:
             metrics.append(plot)
-        summary.check_metrics(rows, metrics)
+        _check_metrics(rows, metrics, list(metric or []), plot, store)
         if plot:
-            summary.plot_axes(plan, x, y)
+            with placed(option("--x" if x is not None else "--plot")):
+                summary.plot_axes(plan, x, y)
         records = summary.summarise(plan, rows, metrics)
         _print_table(summary.render(plan, records, metrics))
         for point, seed, reason in summary.failures(plan, rows):
             _out.print(f"failed: {_point_label(point)} seed={seed}: {reason}", markup=False,
                        highlight=False, soft_wrap=True)
         if export is not None:
-            n = summary.export(plan, rows, export)
+            with placed(option("--export")):
+                n = summary.export(plan, rows, export)
             _err.print(f"wrote {n} runs to {export}", highlight=False, soft_wrap=True)
         if plot:
             target = out or store.with_name(f"{store.stem}-{plot.replace('.', '_')}.png")
-            what = summary.plot(plan, records, plot, target, x=x, y=y)
+            with placed(option("--plot")):
+                what = summary.plot(plan, records, plot, target, x=x, y=y)
             _err.print(f"wrote {target}: {what}", highlight=False, soft_wrap=True)
     except SweepError as exc:
-        raise _bad(str(exc)) from None
+        raise _bad(exc, whole_file(store)) from None
     raise typer.Exit(OK)
+
+
+def _check_metrics(rows: Any, metrics: list[str], given: list[str], plot: str | None,
+                   store: Path) -> None:
+    """:func:`summary.check_metrics`, each problem placed at the option that named it."""
+    from hpct.sweep import summary
+
+    for m in metrics:
+        where = option("--metric", given.index(m) + 1) if m in given else \
+            option("--plot") if m == plot else whole_file(store)
+        with placed(where):
+            summary.check_metrics(rows, [m])
 
 
 def register(app: typer.Typer) -> None:

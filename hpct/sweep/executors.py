@@ -32,7 +32,7 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
-from hpct.sweep.errors import SweepError
+from hpct.sweep.errors import SweepError, option
 
 Task = dict[str, Any]
 Outcome = dict[str, Any]
@@ -152,7 +152,7 @@ def die_hook(point: dict[str, Any]) -> str | None:
     if path.strip() in point and format_value(point[path.strip()]) == value.strip():
         name = os.environ.get(SIGNAL_ENV, "KILL").upper().removeprefix("SIG")
         if not hasattr(signal, f"SIG{name}"):
-            raise SweepError(f"{SIGNAL_ENV}={name}: unknown signal")
+            raise SweepError(f"{SIGNAL_ENV}={name}: unknown signal", f"{SIGNAL_ENV}:1:1")
         return name
     return None
 
@@ -230,7 +230,7 @@ class LocalExecutor:
 
     def __init__(self, workers: int = 1, *, timeout: float | None = None) -> None:
         if workers < 1:
-            raise SweepError(f"--workers must be >= 1, got {workers}")
+            raise SweepError(f"must be >= 1, got {workers}", option("--workers"))
         self.workers = workers
         self.timeout = timeout
         import multiprocessing
@@ -354,10 +354,10 @@ class RayExecutor:
             import ray  # noqa: F401
         except ImportError:
             raise SweepError(
-                "the ray executor needs Ray: install the extra, pip install 'hpct[ray]'"
-            ) from None
+                "the ray executor needs Ray: install the extra, pip install 'hpct[ray]'",
+                option("--executor")) from None
         if workers is not None and workers < 1:
-            raise SweepError(f"--workers must be >= 1, got {workers}")
+            raise SweepError(f"must be >= 1, got {workers}", option("--workers"))
         self.workers = workers
         self.address = address
         self.timeout = timeout
@@ -378,7 +378,8 @@ class RayExecutor:
             try:
                 ray.init(**kwargs)
             except Exception as exc:
-                raise SweepError(f"cannot start or reach Ray: {_first_line(exc)}") from None
+                raise SweepError(f"cannot start or reach Ray: {_first_line(exc)}",
+                                 option("--address" if self.address else "--executor")) from None
         try:
             limit = self.workers or max(1, int(ray.cluster_resources().get("CPU", 1)))
             remote = ray.remote(num_cpus=1, max_retries=0)(run_task)
@@ -432,15 +433,16 @@ def _probe(address: str, timeout: float = 5.0) -> None:
     try:
         socket.create_connection((host or "127.0.0.1", int(port)), timeout=timeout).close()
     except OSError as exc:
-        raise SweepError(f"no Ray cluster at {address}: {exc.strerror or exc}") from None
+        raise SweepError(f"no Ray cluster at {address}: {exc.strerror or exc}",
+                         option("--address")) from None
 
 
 def make_executor(kind: str, workers: int | None, *, address: str | None = None,
                   timeout: float | None = None) -> LocalExecutor | RayExecutor:
     if kind == "local":
         if address:
-            raise SweepError("--address is only for --executor ray")
+            raise SweepError("--address is only for --executor ray", option("--address"))
         return LocalExecutor(1 if workers is None else workers, timeout=timeout)
     if kind == "ray":
         return RayExecutor(workers, address=address, timeout=timeout)
-    raise SweepError(f"unknown executor {kind!r} (use local or ray)")
+    raise SweepError(f"unknown executor {kind!r} (use local or ray)", option("--executor"))

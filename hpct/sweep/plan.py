@@ -43,7 +43,7 @@ from hpct.sweep.axes import (
     parse_axis,
 )
 from hpct.sweep.axes import parse_values as _parse_values
-from hpct.sweep.errors import SweepError
+from hpct.sweep.errors import SweepError, from_problem, option, placed, whole_file
 
 FILE_KEYS = ("name", "description", "config", "set", "axes", "samples", "seeds", "metrics",
              "analysis")
@@ -186,29 +186,44 @@ class RunIds:
         return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
-def read_sweep_file(path: str | Path) -> dict[str, Any]:
+class SweepFile:
+    """A sweep file's data and the place of each of its entries (for located errors)."""
+
+    def __init__(self, doc: Any = None) -> None:
+        self.doc = doc
+        self.data: dict[str, Any] = doc.data if doc is not None else {}
+
+    def error(self, message: str, *loc: str | int) -> SweepError:
+        """``message`` placed at the entry ``loc`` (``FILE:LINE:COL: path: message``)."""
+        return from_problem(self.doc.problem(loc, message))
+
+    def place(self, *loc: str | int) -> str:
+        p = self.doc.problem(loc, "")
+        return f"{p.file}:{p.line}:{p.col}"
+
+
+def read_sweep_file(path: str | Path) -> SweepFile:
     p = Path(path)
     if not p.is_file():
-        raise SweepError(f"no sweep file {p}")
+        raise SweepError("no such sweep file", whole_file(p))
     from hpct.config.errors import ConfigError
     from hpct.config.loader import parse_yaml, read_text
 
     try:  # the config reader's safe, located YAML (tags, aliases, duplicates, bombs)
-        data = parse_yaml(read_text(p), str(p)).data
+        file = SweepFile(parse_yaml(read_text(p), str(p)))
     except ConfigError as exc:
-        raise SweepError(str(exc.problems[0])) from None
-    if not isinstance(data, dict):
-        raise SweepError(f"{p}: a sweep file is a mapping with config, axes, seeds, ...")
-    unknown = sorted(set(data) - set(FILE_KEYS))
-    if unknown:
-        import difflib
+        raise from_problem(exc.problems[0]) from None
+    if not isinstance(file.doc.data, dict):
+        raise SweepError("a sweep file is a mapping with config, axes, seeds, ...",
+                         whole_file(p))
+    for key in file.data:
+        if key not in FILE_KEYS:
+            import difflib
 
-        hints = [f"{k!r} (did you mean {close[0]!r}?)" if close else repr(k)
-                 for k in unknown
-                 if (close := difflib.get_close_matches(k, FILE_KEYS, n=1)) or True]
-        raise SweepError(f"{p}: unknown key(s) {', '.join(hints)}; known: "
-                         f"{', '.join(FILE_KEYS)}")
-    return data
+            close = difflib.get_close_matches(str(key), FILE_KEYS, n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise file.error(f"unknown key{hint}; known: {', '.join(FILE_KEYS)}", key)
+    return file
 
 
 def is_sweep_file(path: str | Path) -> bool:
@@ -223,41 +238,45 @@ def is_sweep_file(path: str | Path) -> bool:
     return isinstance(data, dict) and "levels" not in data and "plant" not in data
 
 
-def _file_axis(path: str, spec: Any, where: Path | None) -> Axis:
+def _file_axis(path: str, spec: Any, file: SweepFile) -> Axis:
     """``PATH: values`` or ``PATH: {values: ..., label: NAME}``."""
-    if isinstance(spec, dict):
-        unknown = sorted(set(spec) - {"values", "label"})
-        if unknown or "values" not in spec:
-            raise SweepError(f"{where}: axis {path}: expected {{values: ..., label: NAME}}")
-        axis = _parse_values(path, spec["values"])
-        return replace(axis, label=str(spec.get("label") or ""))
-    return _parse_values(path, spec)
+    with placed(lambda: file.place("axes", path)):
+        if isinstance(spec, dict):
+            unknown = sorted(set(spec) - {"values", "label"})
+            if unknown or "values" not in spec:
+                raise SweepError(f"axis {path}: expected {{values: ..., label: NAME}}")
+            axis = _parse_values(path, spec["values"])
+            return replace(axis, label=str(spec.get("label") or ""))
+        return _parse_values(path, spec)
 
 
-def _fixed_from_file(value: Any, where: Path) -> list[str]:
+def _fixed_from_file(file: SweepFile) -> list[tuple[str, str]]:
+    """The file's ``set`` entries, each with its place."""
+    value = file.data.get("set")
     if value is None:
         return []
     if isinstance(value, dict):
-        return [f"{k}={format_value(v)}" for k, v in value.items()]
+        return [(f"{k}={format_value(v)}", file.place("set", k)) for k, v in value.items()]
     if isinstance(value, list) and all(isinstance(v, str) for v in value):
-        return list(value)
-    raise SweepError(f"{where}: `set` is a list of PATH=VALUE or a mapping PATH: VALUE")
+        return [(v, file.place("set", i)) for i, v in enumerate(value)]
+    raise file.error("`set` is a list of PATH=VALUE or a mapping PATH: VALUE", "set")
 
 
-def _seeds_from_file(value: Any, where: Path) -> int | list[int] | None:
+def _seeds_from_file(file: SweepFile) -> int | list[int] | None:
+    value = file.data.get("seeds")
     if value is None:
         return None
     if isinstance(value, bool):
-        raise SweepError(f"{where}: `seeds` is a count or a list of integers")
+        raise file.error("`seeds` is a count or a list of integers", "seeds")
     if isinstance(value, int):
         return value
     if isinstance(value, list) and value and all(
         isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in value
     ):
         if len(set(value)) != len(value):
-            raise SweepError(f"{where}: `seeds` has duplicates")
+            raise file.error("`seeds` has duplicates", "seeds")
         return value
-    raise SweepError(f"{where}: `seeds` is a count or a list of non-negative integers")
+    raise file.error("`seeds` is a count or a list of non-negative integers", "seeds")
 
 
 def build(
@@ -280,73 +299,98 @@ def build(
     replace the file's, ``--set`` adds to the file's ``set``. ``analysis`` (linearise each
     run's config too, for ``analysis.*`` metrics) defaults to the file's.
     """
-    data: dict[str, Any] = {}
+    file = SweepFile()
     source: Path | None = None
     if sweep_file is not None:
-        source = packaged_file(sweep_file, "sweeps").resolve()
-        data = read_sweep_file(source)
+        shown = packaged_file(sweep_file, "sweeps")
+        file = read_sweep_file(shown)
+        source = shown.resolve()
+    data = file.data
     if config is None:
         if "config" not in data:
-            raise SweepError("no config: give CONFIG or a sweep file with `config:`")
+            raise SweepError("no config: give CONFIG or a sweep file with `config:`",
+                             whole_file(sweep_file) if sweep_file is not None else "CONFIG:1:1")
         assert source is not None
-        cfg = source.parent / str(data["config"])
-        if not cfg.exists() and "/" not in str(data["config"]):  # a packaged config's name
-            cfg = packaged_file(f"hpct:{data['config']}", "configs")
-        cfg = cfg.resolve()
+        with placed(lambda: file.place("config")):
+            cfg = source.parent / str(data["config"])
+            if not cfg.exists() and "/" not in str(data["config"]):  # a packaged config
+                cfg = packaged_file(f"hpct:{data['config']}", "configs")
+            if not cfg.is_file():
+                raise SweepError(f"config: no config file {cfg}")
     else:
-        cfg = packaged_file(config, "configs").resolve()
-    if not cfg.is_file():
-        raise SweepError(f"no config file {cfg}")
+        cfg = packaged_file(config, "configs")
+        if not cfg.is_file():
+            raise SweepError("no such config file", whole_file(cfg))
+    cfg = cfg.resolve()
     raw = _read_config(cfg)  # read once: every run of the sweep runs this text
     config_hash = hashlib.sha256(raw).hexdigest()
     config_text = _decode(raw, cfg)
 
-    fixed = tuple(_fixed_from_file(data.get("set"), source or cfg) + list(sets or []))
+    # every fixed override and axis with its place, for located errors
+    fixed_placed = _fixed_from_file(file) + [
+        (text, option("--set", i)) for i, text in enumerate(sets or [], 1)]
+    fixed = tuple(text for text, _ in fixed_placed)
+    places = {"fixed": [where for _, where in fixed_placed]}
     axes: dict[str, Axis] = {}
+    axis_places: dict[str, str] = {}
     file_axes = data.get("axes") or {}
     if not isinstance(file_axes, dict):
-        raise SweepError(f"{source}: `axes` is a mapping PATH: values")
+        raise file.error("`axes` is a mapping PATH: values", "axes")
     for path, spec in file_axes.items():
-        axes[str(path)] = _file_axis(str(path), spec, source)
-    for text in grid or []:
-        a = parse_axis(text)
-        axes[a.path] = a
-    for text in random or []:
-        a = parse_axis(text, random=True)
-        axes[a.path] = a
+        axes[str(path)] = _file_axis(str(path), spec, file)
+        axis_places[str(path)] = file.place("axes", path)
+    for flag, texts_ in (("--grid", grid), ("--random", random)):
+        for i, text in enumerate(texts_ or [], 1):
+            with placed(option(flag, i)):
+                a = parse_axis(text, random=flag == "--random")
+            axes[a.path] = a
+            axis_places[a.path] = option(flag, i)
     if not axes:
-        raise SweepError("nothing to sweep: give --grid/--random axes or a sweep file")
+        raise SweepError("nothing to sweep: give --grid/--random axes or a sweep file",
+                         whole_file(sweep_file) if sweep_file is not None else "--grid:1:1")
     if "seed" in axes:
-        raise SweepError("sweep seeds with --seeds (or `seeds:` in a sweep file), not an axis")
+        raise SweepError("sweep seeds with --seeds (or `seeds:` in a sweep file), not an axis",
+                         axis_places["seed"])
 
     if samples is None and "samples" in data:
         samples = data["samples"]
         if not isinstance(samples, int) or isinstance(samples, bool) or samples < 1:
-            raise SweepError(f"{source}: `samples` must be a whole number >= 1")
+            raise file.error("`samples` must be a whole number >= 1", "samples")
     if samples is not None and samples < 1:
-        raise SweepError(f"--samples must be >= 1, got {samples}")
+        raise SweepError(f"must be >= 1, got {samples}", option("--samples"))
+    samples_place = option("--samples") if "samples" not in data else file.place("samples")
+    seeds_place = option("--seeds") if seeds is not None or "seeds" not in data \
+        else file.place("seeds")
 
-    base_seed, resolved = _base_config(cfg, list(fixed), config_text)
-    seed_spec = seeds if seeds is not None else _seeds_from_file(data.get("seeds"), source or cfg)
+    base_seed, resolved = _base_config(cfg, list(fixed), places["fixed"], config_text)
+    seed_spec = seeds if seeds is not None else _seeds_from_file(file)
     n_seeds = len(seed_spec) if isinstance(seed_spec, list) else \
         1 if seed_spec is None else int(seed_spec)
-    check_size(list(axes.values()), samples, max(n_seeds, 1))
-    seed_list = list(seed_spec) if isinstance(seed_spec, list) \
-        else derive_seeds(base_seed, n_seeds)
-    check_seeds(seed_list)
+    largest = max(axes.values(), key=lambda a: len(a.values) if a.kind == "grid" else 0)
+    with placed(axis_places[largest.path]):
+        check_size(list(axes.values()), samples, max(n_seeds, 1))
+    with placed(seeds_place):
+        seed_list = list(seed_spec) if isinstance(seed_spec, list) \
+            else derive_seeds(base_seed, n_seeds)
+        check_seeds(seed_list)
 
+    metric_places = [option("--metric", i) for i in range(1, len(metrics or []) + 1)] \
+        if metrics else [file.place("metrics", i) for i in range(len(data.get("metrics") or []))]
     metric_list = list(metrics) if metrics else list(data.get("metrics") or [])
-    if not all(isinstance(m, str) and m for m in metric_list):
-        raise SweepError("metrics are dotted names, e.g. controllers.x.settling_time")
+    for m, where in zip(metric_list, metric_places, strict=True):
+        if not isinstance(m, str) or not m:
+            raise SweepError("metrics are dotted names, e.g. controllers.x.settling_time", where)
 
     if analysis is None:
         analysis = data.get("analysis", False)
         if not isinstance(analysis, bool):
-            raise SweepError(f"{source}: `analysis` is true or false")
-    check_metric_names(metric_list, resolved, analysis)
-    points = expand(list(axes.values()), samples, base_seed)
+            raise file.error("`analysis` is true or false", "analysis")
+    check_metric_names(metric_list, resolved, analysis, metric_places)
+    with placed(samples_place):
+        points = expand(list(axes.values()), samples, base_seed)
     if validate:
-        check_points(cfg, fixed, points, config_text, list(axes.values()))
+        check_points(cfg, fixed, points, config_text, list(axes.values()),
+                     places["fixed"], axis_places)
     runs: list[RunSpec] = []
     ids = RunIds(config_hash, fixed, analysis)
     grid_only = all(a.kind == "grid" for a in axes.values())
@@ -376,61 +420,67 @@ def packaged_file(target: str | Path, *kinds: Literal["configs", "sweeps"]) -> P
     try:
         return resolve(target, kinds)
     except ConfigError as exc:
-        raise SweepError(str(exc)) from None
+        raise from_problem(exc.problems[0]) from None
 
 
 def _read_config(cfg: Path) -> bytes:
     try:
         return cfg.read_bytes()
     except OSError as exc:
-        raise SweepError(f"cannot read {cfg}: {exc.strerror}") from None
+        raise SweepError(f"cannot read: {exc.strerror}", whole_file(cfg)) from None
 
 
 def _decode(raw: bytes, cfg: Path) -> str:
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:
-        raise SweepError(f"{cfg}: not UTF-8 text") from None
+        raise SweepError("not UTF-8 text", whole_file(cfg)) from None
     return text.replace("\r\n", "\n").replace("\r", "\n")  # as read_text() reads it
 
 
-def check_metric_names(metrics: list[str], resolved: Any, analysis: bool) -> None:
+def check_metric_names(metrics: list[str], resolved: Any, analysis: bool,
+                       places: list[str] | None = None) -> None:
     """Every metric must be one a run of the config reports (before the first run)."""
     from hpct.config.semantic import metric_problem
 
-    for m in metrics:
+    for i, m in enumerate(metrics):
+        where = places[i] if places else option("--metric", i + 1)
         if m == "wall_time":
             continue
         if m.split(".")[0] == "analysis":
             if not analysis:
-                raise SweepError(f"metric {m!r}: analysis.* metrics need --analysis")
+                raise SweepError(f"metric {m!r}: analysis.* metrics need --analysis", where)
             continue
         problem = metric_problem(m, resolved.controller_level, resolved.interface)
         if problem is not None:
-            raise SweepError(f"metric {m!r}: {problem}")
+            raise SweepError(f"metric {m!r}: {problem}", where)
 
 
-def _base_config(cfg: Path, fixed: list[str], text: str) -> tuple[int, Any]:
+def _base_config(cfg: Path, fixed: list[str], places: list[str], text: str) -> tuple[int, Any]:
     """The config's seed (after the fixed overrides) and its resolved form."""
-    experiment, resolved = _load_checked(cfg, fixed, "", text)
+    experiment, resolved = _load_checked(cfg, fixed, places, "", text)
     return int(experiment.seed or 0), resolved
 
 
-def _load_checked(cfg: Path, overrides: list[str], where: str,
+def _load_checked(cfg: Path, overrides: list[str], places: list[str], label: str,
                   text: str) -> tuple[Any, Any]:
-    """Validate config + overrides the way a run will (without running); SweepError if bad."""
-    try:
-        from hpct.config.loader import load_config
+    """Validate config + overrides the way a run will (without running); SweepError if bad,
+    placed at the override that caused it (``places[i]`` is where ``overrides[i]`` came
+    from) or at the config's own token."""
+    from hpct.config.errors import ConfigError
+    from hpct.config.loader import load_config
 
+    try:
         experiment, resolved = load_config(cfg, overrides, text=text)
-    except SweepError:
-        raise
-    except Exception as exc:
-        lines = [ln for ln in str(exc).strip().splitlines() if ln.strip()] or [type(exc).__name__]
-        lines[0] = re.sub(r"^--set:\d+:\d+: ", "", lines[0])
-        lines[0] = re.sub(r" \(from --set [^)]*\)$", "", lines[0])
-        more = f" (+{len(lines) - 1} more)" if len(lines) > 1 else ""
-        raise SweepError(f"{where}{lines[0]}{more}") from None
+    except ConfigError as exc:
+        first = exc.problems[0]
+        more = f" (+{len(exc.problems) - 1} more)" if len(exc.problems) > 1 else ""
+        if first.file == "--set" and 1 <= first.line <= len(places):
+            message = re.sub(r" \(from --set [^)]*\)$", "", first.message)
+            message = f"{first.path}: {message}" if first.path else message
+            raise SweepError(f"{label}{message}{more}", places[first.line - 1]) from None
+        located = from_problem(first)
+        raise SweepError(f"{label}{located.message}{more}", located.where) from None
     return experiment, resolved
 
 
@@ -438,17 +488,19 @@ FULL_CHECK = 64  # sweeps up to this many points have every point validated
 
 
 def check_points(cfg: Path, fixed: tuple[str, ...], points: list[Point], text: str,
-                 axes: list[Axis] | None = None) -> None:
+                 axes: list[Axis], fixed_places: list[str],
+                 axis_places: dict[str, str]) -> None:
     """Every point must give a valid config; the first bad one is reported.
 
     A larger sweep is not validated point by point (a million points would take hours):
     each axis's extreme values (first, last, smallest, largest) are, with the other axes at
     the first point's values. A point that still fails fails as its run does, stored."""
-    chosen = points if len(points) <= FULL_CHECK else _corners(points, axes or [])
+    chosen = points if len(points) <= FULL_CHECK else _corners(points, axes)
     for point in chosen:
         label = ", ".join(f"{k}={format_value(v)}" for k, v in point.items())
         overrides = [*fixed, *(f"{p}={format_value(v)}" for p, v in point.items())]
-        _load_checked(cfg, overrides, f"point {label}: ", text)
+        places = [*fixed_places, *(axis_places[p] for p in point)]
+        _load_checked(cfg, overrides, places, f"point {label}: ", text)
 
 
 def _number(value: Any) -> bool:

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from hpct.sweep.errors import SweepError
+from hpct.sweep.errors import SweepError, option, whole_file
 
 SCHEMA_VERSION = "1"
 
@@ -94,18 +94,20 @@ class Store:
         """``create``: open for a sweep (made if missing; an existing file must already be a
         sweep store). Otherwise read-only: nothing is created, converted or written."""
         self.path = Path(path)
+        self.where = whole_file(self.path)  # where its errors are placed
         if self.path.exists() and not self.path.is_file():
-            raise SweepError(f"{self.path} is not a file")
+            raise SweepError("not a file", self.where)
         if not create and not self.path.is_file():
-            raise SweepError(f"no sweep store at {self.path}")
+            raise SweepError("no sweep store here", self.where)
         if not create and self.path.stat().st_size == 0:
-            raise SweepError(f"{self.path} is empty, not a sweep store")
+            raise SweepError("empty, not a sweep store", self.where)
         fresh = not self.path.is_file() or self.path.stat().st_size == 0
         if create:
             try:
                 self.path.parent.mkdir(parents=True, exist_ok=True)
             except OSError as exc:
-                raise SweepError(f"cannot create {self.path.parent}: {exc.strerror}") from None
+                raise SweepError(f"cannot create {self.path.parent}: {exc.strerror}",
+                                 self.where) from None
         try:
             if create:
                 self.db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
@@ -116,7 +118,7 @@ class Store:
                 uri = f"{self.path.resolve().as_uri()}?mode=ro" + ("&immutable=1" if idle else "")
                 self.db = sqlite3.connect(uri, uri=True, timeout=30.0, isolation_level=None)
         except sqlite3.Error as exc:
-            raise SweepError(f"cannot open {self.path}: {exc}") from None
+            raise SweepError(f"cannot open: {exc}", self.where) from None
         try:
             if not fresh:
                 version = self._version()
@@ -134,21 +136,21 @@ class Store:
             raise
         except sqlite3.OperationalError as exc:
             self.db.close()
-            raise SweepError(f"cannot use {self.path}: {exc}") from None
+            raise SweepError(f"cannot use: {exc}", self.where) from None
         except sqlite3.DatabaseError as exc:
             self.db.close()
-            raise SweepError(f"{self.path} is not a sweep store ({exc})") from None
+            raise SweepError(f"not a sweep store ({exc})", self.where) from None
         if version != SCHEMA_VERSION:
             self.db.close()
-            raise SweepError(f"{self.path}: unsupported store schema {version}")
+            raise SweepError(f"unsupported store schema {version}", self.where)
 
     def _version(self) -> str | None:
         """The store's schema version; SweepError for an SQLite file that is not a store."""
         tables = {r[0] for r in self.db.execute(
             "SELECT name FROM sqlite_master WHERE type='table'").fetchall()}
         if not {"meta", "sweeps", "runs"} <= tables:
-            raise SweepError(f"{self.path} is an SQLite database but not a sweep store "
-                             f"(tables: {', '.join(sorted(tables)) or 'none'})")
+            raise SweepError("an SQLite database but not a sweep store "
+                             f"(tables: {', '.join(sorted(tables)) or 'none'})", self.where)
         row = self.db.execute("SELECT value FROM meta WHERE key='schema'").fetchone()
         return None if row is None else str(row[0])
 
@@ -172,7 +174,7 @@ class Store:
                 (sweep_id, now, now, dumps(plan)),
             )
         except sqlite3.Error as exc:
-            raise SweepError(f"cannot write to the store {self.path}: {exc}") from None
+            raise SweepError(f"cannot write to the store: {exc}", self.where) from None
 
     def plan(self, sweep_id: str | None = None) -> tuple[str, dict[str, Any]]:
         """The given sweep's plan, or the most recently started one."""
@@ -186,19 +188,19 @@ class Store:
                 (sweep_id, sweep_id),
             ).fetchall()
             if len(rows) > 1:
-                raise SweepError(f"{self.path}: sweep id {sweep_id!r} is ambiguous: "
-                                 f"{', '.join(r[0] for r in rows)}")
+                raise SweepError(f"sweep id {sweep_id!r} is ambiguous in {self.path}: "
+                                 f"{', '.join(r[0] for r in rows)}", option("--sweep"))
             row = rows[0] if rows else None
         if row is None:
             if sweep_id is None:
-                raise SweepError(f"{self.path}: no sweep recorded")
+                raise SweepError("no sweep recorded", self.where)
             known = [r[0] for r in self.db.execute("SELECT sweep_id FROM sweeps").fetchall()]
-            raise SweepError(f"{self.path}: no sweep {sweep_id!r} recorded (sweeps: "
-                             f"{', '.join(known) or 'none'})")
+            raise SweepError(f"no sweep {sweep_id!r} recorded in {self.path} (sweeps: "
+                             f"{', '.join(known) or 'none'})", option("--sweep"))
         try:
             return row[0], json.loads(row[1])
         except ValueError:
-            raise SweepError(f"{self.path}: the plan of sweep {row[0]} is damaged") from None
+            raise SweepError(f"the plan of sweep {row[0]} is damaged", self.where) from None
 
     def sweeps(self) -> list[tuple[str, float, float, dict[str, Any]]]:
         rows = self.db.execute(
@@ -235,7 +237,7 @@ class Store:
             self._record(run_id, sweep_id, point_index, seed_index, point, seed, status,
                          run_status, metrics, wall_time, error, detail, worker, started)
         except sqlite3.Error as exc:  # a full disk, a read-only file: say so, plainly
-            raise SweepError(f"cannot write to the store {self.path}: {exc}") from None
+            raise SweepError(f"cannot write to the store: {exc}", self.where) from None
 
     def _record(self, run_id: str, sweep_id: str, point_index: int, seed_index: int,
                 point: dict[str, Any], seed: int, status: str, run_status: str | None,
