@@ -41,6 +41,12 @@ def write_text(target: str | Path, text: str) -> None:
         tmp.write_text(text, encoding="utf-8")
 
 
+def write_bytes(target: str | Path, data: bytes) -> None:
+    """Write ``data`` atomically (the file is complete or not there)."""
+    with atomic_path(target) as tmp:
+        tmp.write_bytes(data)
+
+
 def check_writable(directory: Path) -> str | None:
     """Why files cannot be written in ``directory`` (made if missing), or None."""
     if directory.exists() and not directory.is_dir():

@@ -86,13 +86,31 @@ def run(
     gui: Annotated[bool, typer.Option("--gui", help="open the engine's window if it has one")]
     = False,
     video: Annotated[
-        Path | None, typer.Option("--video", help="write an animated GIF of the run")
+        Path | None, typer.Option("--video", help="write a video of the run: FILE.gif, or "
+                                  "FILE.mp4 (H.264, needs `pip install 'hpct[video]'`)")
     ] = None,
     fps: Annotated[float, typer.Option(help="frames per second of --video", min=1)] = 20.0,
+    video_size: Annotated[
+        str, typer.Option("--video-size", help="WIDTHxHEIGHT of --video's frames")
+    ] = "640x480",
+    video_speed: Annotated[
+        float, typer.Option("--video-speed", help="sim seconds per video second (1: real "
+                            "time)", min=0.01, max=100.0)
+    ] = 1.0,
+    report_dir: Annotated[
+        Path | None, typer.Option("--report", help="write DIR/report.html (one self-contained "
+                                  "page: diagram, metrics, claims, traces, video) and the "
+                                  "files it is made from")
+    ] = None,
+    report_video: Annotated[
+        bool, typer.Option("--report-video/--no-report-video",
+                           help="record a video for --report (when the plant can render)")
+    ] = True,
 ) -> None:
     """Run one experiment; exit 1 if it diverged or an `expect:` claim failed."""
     from hpct.experiment import load
 
+    given = str(config)
     try:
         config = resolve(config)
         experiment = load(config, overrides=set_ or [], seed=seed, gui=gui)
@@ -100,18 +118,34 @@ def run(
         raise report(exc) from None
     if out_dir is not None or plot:  # before the run: an unusable --out would lose it
         _prepare_outputs(out_dir, plot)
+    size = _video_size(video_size)
+    session = None
+    if report_dir is not None:
+        from hpct.viz.report import ReportSession
+
+        session = ReportSession.prepare(report_dir, experiment, config, set_ or [], seed,
+                                        video=video, record=report_video, error=bad_input,
+                                        given=given)
+        if video is None and session.video is not None:
+            video = session.video
     if video is not None:
         _check_target("--video", video)
         from hpct.backends.base import Plant
         from hpct.backends.registry import plant_class
+        from hpct.viz.video import VideoError, check_format
 
         if plant_class(experiment.resolved.spec).render is Plant.render:
             raise bad_input(f"--video:1:1: {experiment.resolved.spec.key} cannot render")
+        try:
+            check_format(video)
+        except VideoError as exc:
+            raise bad_input(f"--video:1:1: {exc}") from None
     recorder = None
     if video is not None:
-        from hpct.viz.video import GifRecorder
+        from hpct.viz.video import VideoRecorder, markers_of
 
-        recorder = GifRecorder(video, fps, experiment.resolved.control_dt)
+        recorder = VideoRecorder(video, fps, experiment.resolved.control_dt, size=size,
+                                 speed=video_speed, markers=markers_of(experiment.resolved))
     try:
         result = _run_with_progress(experiment, quiet=as_json, video=recorder)
     except PlantError as exc:  # the plant could not be built: placed at plant.params
@@ -130,6 +164,14 @@ def run(
         except OSError as exc:
             raise bad_input(f"--out:1:1: cannot write {exc.filename}: {exc.strerror}") \
                 from None
+    if session is not None:
+        try:
+            page = session.write(result)
+        except OSError as exc:
+            raise bad_input(f"--report:1:1: cannot write {exc.filename}: {exc.strerror}") \
+                from None
+        if not as_json:
+            err.print(f"wrote {page}", markup=False, highlight=False, soft_wrap=True)
     if as_json:
         sys.stdout.write(json.dumps(result.metrics, default=_json_default) + "\n")
     else:
@@ -137,6 +179,15 @@ def run(
     if result.status == "interrupted":
         raise typer.Exit(INTERRUPTED)
     raise typer.Exit(OK if result.passed else FAILED)
+
+
+def _video_size(text: str) -> tuple[int, int]:
+    from hpct.viz.video import parse_size
+
+    try:
+        return parse_size(text)
+    except ValueError as exc:
+        raise bad_input(f"--video-size:1:1: {exc}") from None
 
 
 def _run_with_progress(experiment: Any, quiet: bool, video: Any = None) -> Any:
@@ -481,6 +532,111 @@ def compare(
     for row in rows:
         table.add_row(*(_fmt(row[k]) for k in keys))
     Console(emoji=False, width=max(out.width, 160)).print(table)  # wide tables stay legible
+
+
+# ----------------------------------------------------------------------------- report, plot
+
+
+@app.command(name="report")
+def report_cmd(
+    directory: Annotated[Path, typer.Argument(help="a folder written by run --report or --out")],
+    config: Annotated[
+        Path | None, typer.Option(help="the run's config (needed for an --out folder)")
+    ] = None,
+    set_: SetOpt = None,
+    seed: Annotated[int | None, typer.Option(help="the run's seed (default: metrics.json's)")]
+    = None,
+) -> None:
+    """Make DIR/report.html again from DIR's metrics.json, trace.csv and run.json."""
+    from hpct.viz.report import remake
+
+    try:
+        page = remake(directory, config, set_ or [], seed)
+    except ConfigError as exc:
+        raise report(exc) from None
+    except FileNotFoundError as exc:
+        raise bad_input(f"{directory}:1:1: {exc.filename or exc}" if exc.filename
+                        else f"{directory}:1:1: {exc}") from None
+    except (OSError, ValueError, KeyError) as exc:
+        raise bad_input(f"{directory}:1:1: cannot make the report: {exc}") from None
+    out.print(f"wrote {page}", markup=False, highlight=False, soft_wrap=True)
+
+
+@app.command()
+def plot(
+    directory: Annotated[Path, typer.Argument(help="a folder written by run --out or --report")],
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="FILE.png, .svg or "
+                                                ".pdf (default DIR/plot.png)")] = None,
+    controllers: Annotated[
+        str | None, typer.Option(help="comma-separated controllers or levels (default all)")
+    ] = None,
+    signals: Annotated[
+        str, typer.Option(help="comma-separated: perception, reference, output")
+    ] = "perception,reference",
+    start: Annotated[float | None, typer.Option("--from", help="start time (s)")] = None,
+    stop: Annotated[float | None, typer.Option("--to", help="end time (s)")] = None,
+) -> None:
+    """Draw the traces of an existing run folder again, without re-running it."""
+    from hpct.viz.plots import SIGNALS, plot_folder
+
+    chosen = [s.strip() for s in signals.split(",") if s.strip()]
+    unknown = [s for s in chosen if s not in SIGNALS]
+    if unknown or not chosen:
+        raise bad_input(f"--signals:1:1: unknown signal(s) {', '.join(unknown) or '(none)'}; "
+                        f"choose from {', '.join(SIGNALS)}")
+    if start is not None and stop is not None and stop <= start:
+        raise bad_input(f"--to:1:1: the end ({stop:g} s) is after the start ({start:g} s)")
+    target = output or directory / "plot.png"
+    from hpct.viz.report import trace_file
+
+    if not trace_file(directory).is_file():
+        raise bad_input(f"{directory}:1:1: no trace.csv or trace.npz here (write one with "
+                        "run --out DIR or --report DIR)")
+    _check_target("-o", target)
+    names = None if controllers is None else [c.strip() for c in controllers.split(",")
+                                              if c.strip()]
+    try:
+        plot_folder(directory, target, names, chosen, (start, stop))
+    except ValueError as exc:
+        raise bad_input(f"--controllers:1:1: {exc}") from None
+    except OSError as exc:
+        raise bad_input(f"-o:1:1: cannot write {target}: {exc.strerror}") from None
+    out.print(f"wrote {target}", markup=False, highlight=False, soft_wrap=True)
+
+
+# ----------------------------------------------------------------------------- diagram
+
+
+@app.command()
+def diagram(
+    config: Annotated[Path, typer.Argument(help=CONFIG_HELP)],
+    output: Annotated[
+        Path, typer.Option("-o", "--output", help="FILE.svg, .png or .pdf (graphviz's dot); "
+                           ".dot or .gv: the DOT source (no dot needed)")
+    ],
+    set_: SetOpt = None,
+) -> None:
+    """Draw the hierarchy: controllers per level, linkages, drives, actuators."""
+    from hpct.config.loader import load_config
+    from hpct.viz import diagram as dg
+
+    suffix = output.suffix.lower()
+    if suffix not in (*dg.FORMATS, *dg.SOURCE_SUFFIXES):
+        raise bad_input(f"-o:1:1: unknown diagram format {suffix or '(none)'!r}; use "
+                        + ", ".join((*dg.FORMATS, *dg.SOURCE_SUFFIXES)))
+    try:
+        _, resolved = load_config(resolve(config), set_ or [])
+    except ConfigError as exc:
+        raise report(exc) from None
+    _check_target("-o", output)
+    try:
+        dg.write(resolved, output)
+    except dg.DiagramError as exc:
+        err.print(f"hpct diagram: {exc}", markup=False, highlight=False, soft_wrap=True)
+        raise typer.Exit(FAILED) from None
+    except OSError as exc:
+        raise bad_input(f"-o:1:1: cannot write {output}: {exc.strerror}") from None
+    out.print(f"wrote {output}", markup=False, highlight=False)
 
 
 def _register_plugins() -> None:

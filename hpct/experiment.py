@@ -238,7 +238,8 @@ class Experiment:
 
     def run(self, progress: Progress | None = None, video: Any = None) -> Result:
         """Simulate the whole duration. ``video``: an object with ``every`` (ticks),
-        ``add(frame)`` and ``close()`` (see :class:`hpct.viz.video.GifRecorder`)."""
+        ``add(frame)`` and ``close()``, optionally ``capture(plant, references)`` which renders
+        the frame itself (see :class:`hpct.viz.video.VideoRecorder`)."""
         r = self.resolved
         streams = Streams.from_seed(self.seed)
         started = wallclock.perf_counter()
@@ -295,7 +296,10 @@ class Experiment:
                 if progress is not None and k % report_every == 0:
                     progress(k * self.resolved.control_dt, duration)
                 if video is not None and k % video.every == 0:
-                    video.add(plant.render())
+                    if hasattr(video, "capture"):  # sized frames with reference markers
+                        video.capture(plant, hierarchy.references)
+                    else:
+                        video.add(plant.render())
         except PlantDiverged as exc:
             return "diverged", str(exc), k
         except KeyboardInterrupt:  # keep what was simulated: the run ends as a result

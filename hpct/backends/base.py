@@ -255,8 +255,11 @@ class Plant(ABC, Generic[P]):
         ``interface.metrics``; reported under ``plant`` with the task metrics."""
         return {}
 
-    def render(self) -> np.ndarray:
-        """An RGB frame (H, W, 3) uint8 of the current state."""
+    def render(self, size: tuple[int, int] | None = None,
+               markers: Mapping[str, float] | None = None) -> np.ndarray:
+        """An RGB frame (H, W, 3) uint8 of the current state, ``size`` = (width, height)
+        (None: the plant's own size). ``markers``: references by perceived signal; the
+        plant draws those that have a place in its world (a target position, a path)."""
         raise PlantError(f"{self.spec.key} cannot render")
 
     def close(self) -> None:

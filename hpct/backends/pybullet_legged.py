@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import contextlib
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any, Literal
 
 import numpy as np
@@ -991,14 +991,26 @@ class LeggedPlant(Plant[LeggedParams]):
                 out.append(self.kin.foot(q, leg)[axis])
         return np.array(out)
 
-    def render(self) -> np.ndarray:
+    def render(self, size: tuple[int, int] | None = None,
+               markers: Mapping[str, float] | None = None) -> np.ndarray:
+        """The camera follows the body: aimed at it from behind-left, turning with its
+        heading (smoothed, so a wobble does not shake the picture)."""
         import pybullet
 
         c = self.client
-        pos, _ = c.getBasePositionAndOrientation(self.robot)
-        view = c.computeViewMatrixFromYawPitchRoll(pos, 1.4, 45.0, -25.0, 0.0, 2)
-        proj = c.computeProjectionMatrixFOV(60.0, 4 / 3, 0.05, 20.0)
-        w, h, rgb, _, _ = c.getCameraImage(320, 240, view, proj,
+        pos, orn = c.getBasePositionAndOrientation(self.robot)
+        heading = math.degrees(c.getEulerFromQuaternion(orn)[2])
+        yaw = self.__dict__.get("_camera_yaw")  # drawing only: never read by the physics
+        if yaw is None or size is None:
+            yaw = heading
+        else:  # follow the heading with a lag of a few frames (shortest way round)
+            yaw += 0.2 * ((heading - yaw + 180.0) % 360.0 - 180.0)
+        self.__dict__["_camera_yaw"] = yaw
+        w, h = (320, 240) if size is None else size
+        cam_yaw = 45.0 if size is None else yaw - 45.0
+        view = c.computeViewMatrixFromYawPitchRoll(pos, 1.4, cam_yaw, -25.0, 0.0, 2)
+        proj = c.computeProjectionMatrixFOV(60.0, w / h, 0.05, 20.0)
+        w, h, rgb, _, _ = c.getCameraImage(w, h, view, proj,
                                            renderer=pybullet.ER_TINY_RENDERER)
         return np.asarray(rgb, dtype=np.uint8).reshape(h, w, 4)[:, :, :3].copy()
 

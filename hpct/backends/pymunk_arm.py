@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -442,8 +442,22 @@ class Arm(Plant[ArmParams]):
     def metrics(self) -> dict[str, Any]:
         return {"max_torque_fraction": self._peak_tau, "tip_travel": self._travel}
 
-    def render(self) -> np.ndarray:
+    def render(self, size: tuple[int, int] | None = None,
+               markers: Mapping[str, float] | None = None) -> np.ndarray:
+        """The links; with ``bucket.reach`` and ``bucket.lift`` markers, the commanded tip
+        as a red cross and the path commanded so far as a thin red line."""
         from hpct.backends.pymunk_world import draw_segments
+
+        marks = markers or {}
+        guides: list[tuple[tuple[float, float], tuple[float, float]]] = []
+        target: list[tuple[float, float]] = []
+        if "bucket.reach" in marks and "bucket.lift" in marks:
+            point = (float(marks["bucket.reach"]), float(marks["bucket.lift"]))
+            path = self.__dict__.setdefault("_commanded_path", [])  # drawing only
+            if not path or math.dist(path[-1], point) > 1e-3:
+                path.append(point)
+            guides = list(itertools.pairwise(path))
+            target = [point]
 
         points = [tuple(self.base)]
         points += [tuple(b.local_to_world((float(L) / 2.0, 0.0)))
@@ -452,7 +466,8 @@ class Arm(Plant[ArmParams]):
         reach = float(np.sum(self.lengths))
         bounds = (self.base[0] - 1.0, self.base[1] - reach - 0.5,
                   self.base[0] + reach + 0.5, self.base[1] + reach + 0.5)
-        return draw_segments(segments, bounds)
+        hw = (320, 320) if size is None else (size[1], size[0])
+        return draw_segments(segments, bounds, guides=guides, size=hw, marks=target)
 
 
 SPEC = PlantSpec(

@@ -20,7 +20,7 @@ ground pushes the left foot right and the right foot left), from the contact imp
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any, Literal
 
 import numpy as np
@@ -607,7 +607,10 @@ class Biped2D(Plant[BipedParams]):
             "max_abs_angle": self._max_angle,
         }
 
-    def render(self) -> np.ndarray:
+    def render(self, size: tuple[int, int] | None = None,
+               markers: Mapping[str, float] | None = None) -> np.ndarray:
+        """Body and legs over the ground, the view following the body (no markers: the
+        biped's references are heights and angles, not places)."""
         from hpct.backends.pymunk_world import draw_segments
 
         w, h = self.p.body_width / 2.0, self.p.body_height / 2.0
@@ -622,7 +625,11 @@ class Biped2D(Plant[BipedParams]):
         span = self.p.leg_length + self.p.body_height
         bounds = (x - span, GROUND_Y - 0.1, x + span, GROUND_Y + 2.0 * span - 0.1)
         ground = [((x - span, GROUND_Y), (x + span, GROUND_Y))]
-        return draw_segments(segments, bounds, guides=ground)
+        hw = (320, 320) if size is None else (size[1], size[0])
+        if size is not None:  # the ground across the whole frame of a wider picture
+            extra = span * max(1.0, size[0] / size[1])
+            ground = [((x - 2 * extra, GROUND_Y), (x + 2 * extra, GROUND_Y))]
+        return draw_segments(segments, bounds, guides=ground, size=hw)
 
     def close(self) -> None:
         self.space = None

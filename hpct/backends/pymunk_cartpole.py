@@ -15,7 +15,7 @@ positive when the bob is to the right of the cart (bob.x - cart.x = L sin angle)
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -253,39 +253,74 @@ class CartPole(Plant[CartPoleParams]):
             "max_joint_error": self._joint_error,
         }
 
-    def render(self) -> np.ndarray:
-        return _render(self._refresh(), self.params)
+    def render(self, size: tuple[int, int] | None = None,
+               markers: Mapping[str, float] | None = None) -> np.ndarray:
+        """Track, cart, rod and bob; the bob's (or the cart's) target as a red flag."""
+        hw = (240, 480) if size is None else (size[1], size[0])
+        return _render(self._refresh(), self.params, hw, markers or {})
 
     def close(self) -> None:
         self.space = None
 
 
-def _render(state: np.ndarray, p: CartPoleParams, size: tuple[int, int] = (240, 480)) -> np.ndarray:
-    """A plain raster of track, cart, rod and bob, centred on the cart."""
+def _render(state: np.ndarray, p: CartPoleParams, size: tuple[int, int] = (240, 480),
+            markers: Mapping[str, float] | None = None) -> np.ndarray:
+    """A plain raster of track, cart, rod and bob, centred on the cart; ``markers``'
+    ``bob.x`` / ``cart.x`` (the targets) as red / orange flags on the track."""
     h, w = size
     img = np.full((h, w, 3), 255, dtype=np.uint8)
-    scale = h / (2.6 * p.rod_length)
+    scale = min(h / (2.6 * p.rod_length), w / (5.2 * p.rod_length))
     ground = int(h * 0.75)
     cx = float(state[0])
 
     def px(x: float, y: float) -> tuple[float, float]:
         return w / 2 + (x - cx) * scale, ground - y * scale
 
-    yy, xx = np.mgrid[0:h, 0:w]
+    def paint(x0: float, x1: float, y0: float, y1: float, color: tuple[int, int, int],
+              inside: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> None:
+        """Colour the pixels of the box [x0, x1] x [y0, y1] where ``inside(xx, yy)``
+        holds (pixel grids of that box only: a frame costs its shapes, not its size)."""
+        c0, c1 = max(0, math.floor(x0)), min(w, math.ceil(x1) + 1)
+        r0, r1 = max(0, math.floor(y0)), min(h, math.ceil(y1) + 1)
+        if c0 >= c1 or r0 >= r1:
+            return
+        yy, xx = np.mgrid[r0:r1, c0:c1]
+        img[r0:r1, c0:c1][inside(xx, yy)] = color
+
     img[ground, :] = (120, 120, 120)
     for mark in range(math.floor(cx - w / (2 * scale)), math.ceil(cx + w / (2 * scale)) + 1):
         col = round(px(float(mark), 0.0)[0])
         if 0 <= col < w:  # a tick every metre shows the cart's motion
             img[ground : ground + 6, col] = (120, 120, 120)
+    marks = markers or {}
+    for signal, color in (("cart.x", (230, 140, 20)), ("bob.x", (220, 30, 30))):
+        if signal not in marks:
+            continue
+        mx, top = px(float(marks[signal]), 1.15 * p.rod_length)
+        fw, fh = 0.18 * scale, 0.05 * scale
+        # a dashed pole from the track with a pennant at its top
+        paint(mx - 2, mx + 2, top, ground, color,
+              lambda xx, yy, mx=mx, top=top: (np.abs(xx - mx) < 1.2) & (yy > top)
+              & (yy < ground) & ((yy // 6) % 2 == 0))
+        paint(mx, mx + fw, top, top + 2 * fh, color,
+              lambda xx, yy, mx=mx, top=top, fw=fw, fh=fh: (xx >= mx) & (xx - mx < fw)
+              & (np.abs(yy - top - fh) < fh * (1 - (xx - mx) / fw)))
     ux, uy = px(cx, 0.0)
-    cart = (np.abs(xx - ux) < 0.25 * scale) & (np.abs(yy - uy) < 0.08 * scale)
-    img[cart] = (60, 90, 160)
+    cw, ch = 0.25 * scale, 0.08 * scale
+    paint(ux - cw, ux + cw, uy - ch, uy + ch, (60, 90, 160),
+          lambda xx, yy: (np.abs(xx - ux) < cw) & (np.abs(yy - uy) < ch))
     bx, by = px(float(state[2]), float(state[4]))
-    t = np.clip(((xx - ux) * (bx - ux) + (yy - uy) * (by - uy))
-                / max((bx - ux) ** 2 + (by - uy) ** 2, 1e-9), 0, 1)
-    dist = np.hypot(xx - (ux + t * (bx - ux)), yy - (uy + t * (by - uy)))
-    img[dist < 2.0] = (40, 40, 40)
-    img[np.hypot(xx - bx, yy - by) < max(3.0, p.bob_radius * scale)] = (200, 50, 50)
+    norm = max((bx - ux) ** 2 + (by - uy) ** 2, 1e-9)
+
+    def rod(xx: np.ndarray, yy: np.ndarray) -> np.ndarray:
+        t = np.clip(((xx - ux) * (bx - ux) + (yy - uy) * (by - uy)) / norm, 0, 1)
+        return np.hypot(xx - (ux + t * (bx - ux)), yy - (uy + t * (by - uy))) < 2.0
+
+    paint(min(ux, bx) - 3, max(ux, bx) + 3, min(uy, by) - 3, max(uy, by) + 3, (40, 40, 40),
+          rod)
+    radius = max(3.0, p.bob_radius * scale)
+    paint(bx - radius - 1, bx + radius + 1, by - radius - 1, by + radius + 1, (200, 50, 50),
+          lambda xx, yy: np.hypot(xx - bx, yy - by) < radius)
     return img
 
 

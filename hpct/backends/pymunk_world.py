@@ -72,11 +72,13 @@ def draw_segments(
     *,
     guides: list[tuple[tuple[float, float], tuple[float, float]]] | None = None,
     size: tuple[int, int] = (320, 320),
+    marks: list[tuple[float, float]] | None = None,
 ) -> Any:
-    """An RGB uint8 frame (H, W, 3) of thick dark segments over thin red guide lines.
+    """An RGB uint8 frame (H, W, 3) of thick dark segments over thin red guide lines, with
+    ``marks`` (targets) as red crosses.
 
-    bounds = (x_min, y_min, x_max, y_max) in world metres; y points up in the world and
-    down in the image. Numpy only (no drawing library).
+    bounds = (x_min, y_min, x_max, y_max) in world metres, centred in the frame; y points
+    up in the world and down in the image. Numpy only (no drawing library).
     """
     import numpy as np
 
@@ -84,6 +86,8 @@ def draw_segments(
     frame = np.full((h, w, 3), 255, dtype=np.uint8)
     x0, y0, x1, y1 = bounds
     scale = min(w / (x1 - x0), h / (y1 - y0))
+    x0 -= (w / scale - (x1 - x0)) / 2  # centre the bounds in a frame of another aspect
+    y0 -= (h / scale - (y1 - y0)) / 2
 
     def pixels(a: tuple[float, float], b: tuple[float, float], radius: int) -> Any:
         count = int(max(abs(b[0] - a[0]), abs(b[1] - a[1])) * scale) + 2
@@ -103,4 +107,9 @@ def draw_segments(
         frame[pixels(a, b, 0)] = (220, 40, 40)
     for a, b in segments:
         frame[pixels(a, b, 2)] = (40, 40, 60)
+    arm = 8.0 / scale  # crosses 16 px wide whatever the scale
+    for x, y in marks or []:
+        for a, b in (((x - arm, y - arm), (x + arm, y + arm)),
+                     ((x - arm, y + arm), (x + arm, y - arm))):
+            frame[pixels(a, b, 1)] = (220, 30, 30)
     return frame

@@ -26,8 +26,15 @@ def _level_rows(names: Sequence[str], columns: int) -> int:
     return 1 if len(names) > PER_PANEL else -(-len(names) // columns)
 
 
-def plot_rollout(rollout: Any, path: str | Path, title: str = "") -> None:
-    """Perception (solid) and reference (dashed) per controller, one block per level.
+SIGNALS = ("perception", "reference", "output")
+_STYLE = {"perception": ("-", 1.3, 1.0), "reference": ("--", 1.0, 0.8),
+          "output": (":", 1.0, 0.8)}  # line style, width alone, width in a shared panel
+
+
+def plot_rollout(rollout: Any, path: str | Path, title: str = "",
+                 signals: Sequence[str] = ("perception", "reference")) -> None:
+    """Perception (solid) and reference (dashed) per controller, one block per level
+    (``signals`` may add the output, dotted).
 
     A level with up to eight controllers gets a panel per controller (its own units and
     scale); a larger bank, such as 3N joint-rate controllers, shares one panel.
@@ -47,8 +54,10 @@ def plot_rollout(rollout: Any, path: str | Path, title: str = "") -> None:
             for j, name in enumerate(names):
                 i = rollout.index(name)
                 color = colors[j % len(colors)]
-                ax.plot(rollout.time, rollout.perception[:, i], color=color, lw=1.0)
-                ax.plot(rollout.time, rollout.reference[:, i], color=color, lw=0.8, ls="--")
+                for sig in signals:
+                    ls, _, lw = _STYLE[sig]
+                    ax.plot(rollout.time, getattr(rollout, sig)[:, i], color=color, lw=lw,
+                            ls=ls)
             ax.set_title(f"level {level}: {len(names)} controllers", fontsize=9, loc="left")
             ax.grid(alpha=0.3)
             first = first or ax
@@ -57,8 +66,10 @@ def plot_rollout(rollout: Any, path: str | Path, title: str = "") -> None:
         for j, name in enumerate(names):
             ax = fig.add_subplot(grid[row + j // columns, j % columns], sharex=first)
             i = rollout.index(name)
-            ax.plot(rollout.time, rollout.perception[:, i], lw=1.3, label="perception")
-            ax.plot(rollout.time, rollout.reference[:, i], lw=1.0, ls="--", label="reference")
+            for sig in signals:
+                ls, lw, _ = _STYLE[sig]
+                ax.plot(rollout.time, getattr(rollout, sig)[:, i], lw=lw, ls=ls, label=sig,
+                        color=colors[SIGNALS.index(sig)])
             ax.set_title(f"{level} / {name}", fontsize=9, loc="left")
             ax.tick_params(labelsize=7)
             ax.grid(alpha=0.3)
@@ -68,7 +79,11 @@ def plot_rollout(rollout: Any, path: str | Path, title: str = "") -> None:
         first.legend(fontsize=7, loc="best")
     fig.supxlabel("time (s)", fontsize=9)
     if title:
-        fig.suptitle(f"{title}: perception (solid) and reference (dashed)", fontsize=11)
+        what = {"perception": "perception (solid)", "reference": "reference (dashed)",
+                "output": "output (dotted)"}
+        parts = [what[s] for s in signals]
+        shown = parts[0] if len(parts) == 1 else ", ".join(parts[:-1]) + " and " + parts[-1]
+        fig.suptitle(f"{title}: {shown}", fontsize=11)
     from hpct.atomic import atomic_path
 
     try:
@@ -103,3 +118,53 @@ def plot_root_locus(loci: Sequence[Any], path: str | Path, parameter: str) -> No
             fig.savefig(tmp, dpi=110)
     finally:
         plt.close(fig)
+
+
+def plot_folder(directory: Path, target: Path, names: Sequence[str] | None,
+                signals: Sequence[str], span: tuple[float | None, float | None]) -> None:
+    """``hpct plot``: the traces of a run folder again (chosen controllers or levels,
+    signals, a time range). Levels come from run.json's config when the folder has one."""
+    import json
+
+    from hpct.rollout import Rollout
+    from hpct.viz.report import read_trace, trace_file
+
+    cols = read_trace(trace_file(directory))
+    found = [c.removesuffix(".perception") for c in cols if c.endswith(".perception")]
+    levels: list[tuple[str, list[str]]] = [("controllers", found)]
+    info = directory / "run.json"
+    if info.exists():
+        from hpct.config.loader import load_config
+
+        run = json.loads(info.read_text(encoding="utf-8"))
+        _, resolved = load_config(run["config"], run["overrides"], text=run["config_text"])
+        levels = [(lv.name, [n for n in lv.names if n in found]) for lv in resolved.levels]
+    if names:
+        known = {n for _, ns in levels for n in ns} | {lv for lv, _ in levels}
+        missing = [n for n in names if n not in known]
+        if missing:
+            raise ValueError(f"unknown controller or level {', '.join(missing)}; known: "
+                             + ", ".join(n for _, ns in levels for n in ns))
+        levels = [(lv, ns if lv in names else [n for n in ns if n in names])
+                  for lv, ns in levels]
+    levels = [(lv, ns) for lv, ns in levels if ns]
+    t = cols["t"]
+    keep = np.ones(t.size, dtype=bool)
+    if span[0] is not None:
+        keep &= t >= span[0]
+    if span[1] is not None:
+        keep &= t <= span[1]
+    if not keep.any():
+        raise ValueError(f"no samples between {span[0]} and {span[1]} s")
+    chosen = [n for _, ns in levels for n in ns]
+
+    def block(kind: str) -> np.ndarray:
+        return np.column_stack([cols[f"{n}.{kind}"][keep] for n in chosen])
+
+    rollout = Rollout(t[keep], chosen, levels, block("perception"), block("reference"),
+                      block("output"), [], np.zeros((int(keep.sum()), 0)))
+    title = directory.name
+    metrics = directory / "metrics.json"
+    if metrics.exists():
+        title = json.loads(metrics.read_text(encoding="utf-8")).get("name", title)
+    plot_rollout(rollout, target, title=title, signals=signals)

@@ -1,0 +1,604 @@
+"""One self-contained HTML page per run (``hpct run --report DIR``, ``hpct report DIR``) or
+per sweep (``hpct results STORE --report``).
+
+Everything the page shows is inside the file: the diagram as inline SVG, the traces as
+JSON drawn by a few lines of inline JavaScript (interactive: hover for values, click a
+legend to hide a line), the video as a ``data:`` URI. Opening it needs no network.
+
+A report folder holds what the page is made from, so ``hpct report DIR`` can make it again
+and ``hpct plot DIR`` can draw from it: ``metrics.json``, ``trace.npz`` (the columns of
+``--out``'s trace.csv, in numpy's format: a CSV would cost a sizeable part of a short
+run), ``run.json`` (the
+config's text, the overrides and the seed: the command that reproduces the run),
+``diagram.svg`` and the video when there is one.
+"""
+
+from __future__ import annotations
+
+import base64
+import csv
+import datetime as _dt
+import html
+import json
+import shlex
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+REPORT_FILES = ("report.html", "run.json", "metrics.json", "trace.npz", "diagram.svg")
+VIDEO_NAMES = ("video.mp4", "video.gif")
+MAX_POINTS = 1500  # per trace in the page (a stride over the ticks)
+PER_PANEL = 8  # a level with more controllers shares one panel, as in plot.png
+
+
+def _esc(value: object) -> str:
+    return html.escape(str(value), quote=True)
+
+
+# ----------------------------------------------------------------------------- a run
+
+
+@dataclass
+class ReportSession:
+    """What ``run --report`` prepares before the run (the folder, the diagram started in
+    the background while the plant runs) and writes after it."""
+
+    directory: Path
+    resolved: Any
+    config_text: str
+    config_name: str
+    overrides: list[str]
+    seed: int
+    video: Path | None
+    diagram: Any = None  # the running dot process, or the reason there is no diagram
+    started: float = field(default=0.0)
+
+    @classmethod
+    def prepare(cls, directory: Path, experiment: Any, config: Path, overrides: list[str],
+                seed: int | None, *, video: Path | None, record: bool,
+                error: Callable[[str], Exception], given: str | None = None) -> ReportSession:
+        from hpct.atomic import check_writable
+        from hpct.backends.base import Plant
+        from hpct.backends.registry import plant_class
+        from hpct.viz import diagram as dg
+        from hpct.viz.video import mp4_available
+
+        problem = check_writable(directory)
+        if problem is not None:
+            raise error(f"--report:1:1: {problem}")
+        for name in (*REPORT_FILES, *VIDEO_NAMES):
+            target = directory / name
+            if target.is_dir():
+                raise error(f"--report:1:1: {target} is a directory; the report writes a "
+                            "file there")
+            target.unlink(missing_ok=True)
+        can_render = plant_class(experiment.resolved.spec).render is not Plant.render
+        if video is None and record and can_render:
+            video = directory / ("video.mp4" if mp4_available() else "video.gif")
+        text = config.read_text(encoding="utf-8")
+        session = cls(directory, experiment.resolved, text, given or str(config),
+                      list(overrides), experiment.seed, video)
+        try:  # dot draws while the plant runs
+            session.diagram = dg.start(dg.dot_source(experiment.resolved))
+        except (dg.DiagramError, OSError) as exc:
+            session.diagram = str(exc)
+        return session
+
+    def write(self, result: Any) -> Path:
+        """Write the folder's files and the page; returns the page's path."""
+        from hpct.atomic import write_bytes, write_text
+        from hpct.viz import diagram as dg
+
+        d = self.directory
+        d.mkdir(parents=True, exist_ok=True)
+        write_text(d / "metrics.json", json.dumps(result.metrics, indent=2,
+                                                  default=_json_default) + "\n")
+        write_trace(d / "trace.npz", result.rollout.columns())
+        write_text(d / "run.json", json.dumps(self.run_info(), indent=2) + "\n")
+        svg: str | None = None
+        note = ""
+        if isinstance(self.diagram, str):
+            note = self.diagram
+        elif self.diagram is not None:
+            try:
+                data = dg.finish(self.diagram)
+                write_bytes(d / "diagram.svg", data)
+                svg = data.decode()
+            except dg.DiagramError as exc:
+                note = str(exc)
+        page = d / "report.html"
+        video = self.video if self.video is not None and self.video.exists() else None
+        write_text(page, run_page(self.resolved, result.metrics, result.rollout.columns(),
+                                  self.run_info(), svg, note, video))
+        return page
+
+    def run_info(self) -> dict[str, Any]:
+        return {"config": self.config_name, "config_text": self.config_text,
+                "overrides": self.overrides, "seed": self.seed,
+                "command": reproduce_command(self.config_name, self.overrides, self.seed),
+                "video": None if self.video is None else str(self.video)}
+
+
+def reproduce_command(config: str, overrides: Sequence[str], seed: int) -> str:
+    parts = ["hpct", "run", config, "--seed", str(seed)]
+    for o in overrides:
+        parts += ["--set", o]
+    return shlex.join(parts)
+
+
+def _json_default(value: Any) -> Any:
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+def write_trace(path: Path, columns: dict[str, np.ndarray]) -> None:
+    """The trace as numpy's .npz (names kept in order): the same columns as trace.csv,
+    written in milliseconds where the CSV takes a sizeable part of a short run."""
+    from hpct.atomic import atomic_path
+
+    with atomic_path(path) as tmp, open(tmp, "wb") as fh:
+        np.savez(fh, names=np.array(list(columns)),
+                 data=np.column_stack([np.asarray(c, dtype=float) for c in columns.values()]))
+
+
+def trace_file(directory: Path) -> Path:
+    """The folder's trace: trace.npz (--report) or trace.csv (--out)."""
+    npz = directory / "trace.npz"
+    return npz if npz.exists() else directory / "trace.csv"
+
+
+def read_trace(path: Path) -> dict[str, np.ndarray]:
+    """The columns by name of a trace.csv (what :meth:`Rollout.to_csv` wrote) or a
+    trace.npz (:func:`write_trace`)."""
+    if path.suffix == ".npz":
+        with np.load(path) as z:
+            data, names = z["data"], [str(n) for n in z["names"]]
+        return {name: data[:, i] for i, name in enumerate(names)}
+    with open(path, newline="") as fh:
+        reader = csv.reader(fh)
+        header = next(reader)
+        rows = [[float(v) if v else np.nan for v in row] for row in reader]
+    data = np.array(rows, dtype=float).reshape(len(rows), len(header))
+    return {name: data[:, i] for i, name in enumerate(header)}
+
+
+def remake(directory: Path, config: Path | None = None, overrides: Sequence[str] = (),
+           seed: int | None = None) -> Path:
+    """``hpct report DIR``: the page again from a report or ``--out`` folder. Without a
+    run.json (an ``--out`` folder) the config must be given."""
+    from hpct.atomic import write_bytes, write_text
+    from hpct.config.loader import load_config
+    from hpct.viz import diagram as dg
+
+    metrics = json.loads((directory / "metrics.json").read_text(encoding="utf-8"))
+    info_path = directory / "run.json"
+    if config is not None:
+        from hpct.packaged import resolve
+
+        path = resolve(config)
+        info: dict[str, Any] = {"config": str(config),
+                                "config_text": path.read_text(encoding="utf-8"),
+                                "overrides": list(overrides),
+                                "seed": metrics.get("seed", 0) if seed is None else seed}
+        info["command"] = reproduce_command(str(config), info["overrides"], info["seed"])
+    elif info_path.exists():
+        info = json.loads(info_path.read_text(encoding="utf-8"))
+    else:
+        raise FileNotFoundError(f"{info_path} is missing (an --out folder): give the run's "
+                                "config with --config (and its --set overrides)")
+    _, resolved = load_config(info["config"], info["overrides"], text=info["config_text"])
+    columns = read_trace(trace_file(directory))
+    svg, note = None, ""
+    try:
+        data = dg.render(resolved)
+        write_bytes(directory / "diagram.svg", data)
+        svg = data.decode()
+    except (dg.DiagramError, OSError) as exc:
+        note = str(exc)
+    video = next((directory / n for n in VIDEO_NAMES if (directory / n).exists()), None)
+    if video is None and info.get("video") and Path(info["video"]).exists():
+        video = Path(info["video"])
+    if not info_path.exists():
+        write_text(info_path, json.dumps({**info, "video": None}, indent=2) + "\n")
+    page = directory / "report.html"
+    write_text(page, run_page(resolved, metrics, columns, info, svg, note, video))
+    return page
+
+
+def _traces(resolved: Any, columns: dict[str, np.ndarray]) -> dict[str, Any]:
+    """The page's trace data: time and, per level, each controller's perception and
+    reference (strided to at most MAX_POINTS), then the actuators."""
+    t = np.asarray(columns["t"])
+    stride = max(1, -(-t.size // MAX_POINTS))
+    pick = slice(None, None, stride)
+
+    def series(values: np.ndarray) -> list[float | None]:
+        v = np.asarray(values)[pick]
+        return [None if not np.isfinite(x) else round(float(x), 5) for x in v]
+
+    levels = []
+    for level in resolved.levels:
+        ctrls = []
+        for c in level.controllers:
+            if f"{c.name}.perception" not in columns:
+                continue
+            ctrls.append({"name": c.name,
+                          "perception": series(columns[f"{c.name}.perception"]),
+                          "reference": series(columns[f"{c.name}.reference"])})
+        levels.append({"name": level.name, "controllers": ctrls})
+    actuators = [{"name": a, "command": series(columns[a])}
+                 for a in resolved.interface.actuators if a in columns]
+    return {"t": [round(float(x), 5) for x in t[pick]], "levels": levels,
+            "actuators": actuators, "per_panel": PER_PANEL}
+
+
+def _video_tag(video: Path | None) -> str:
+    if video is None:
+        return "<p class=note>No video: the plant cannot render, or the run was made " \
+               "with --no-report-video.</p>"
+    data = base64.b64encode(video.read_bytes()).decode()
+    if video.suffix.lower() == ".gif":
+        return (f'<img id="video" class="video" alt="video of the run" '
+                f'src="data:image/gif;base64,{data}">')
+    return (f'<video id="video" class="video" controls muted loop playsinline preload="auto" '
+            f'src="data:video/mp4;base64,{data}"></video>')
+
+
+def _fmt(value: Any) -> str:
+    from hpct.viz import cell
+
+    if isinstance(value, bool):
+        return str(value).lower()
+    return cell(value, digits=4)
+
+
+def _metrics_tables(metrics: dict[str, Any]) -> str:
+    top = [("status", metrics.get("status")), ("sim time (s)", metrics.get("sim_time")),
+           ("physics steps", metrics.get("steps")), ("wall time (s)", metrics.get("wall_time")),
+           ("seed", metrics.get("seed"))]
+    if metrics.get("reason"):
+        top.append(("reason", metrics["reason"]))
+    rows = "".join(f"<tr><th>{_esc(k)}</th><td>{_esc(_fmt(v))}</td></tr>" for k, v in top)
+    plant = "".join(f"<tr><th>{_esc(k)}</th><td>{_esc(_fmt(v))}</td></tr>"
+                    for k, v in (metrics.get("plant") or {}).items()
+                    if not isinstance(v, list | dict))
+    ctrl_rows = "".join(
+        f"<tr><th>{_esc(name)}</th>" + "".join(
+            f"<td>{_esc(_fmt(c.get(k)))}</td>"
+            for k in ("rms_error", "max_abs_error", "final_error", "settling_time"))
+        + "</tr>" for name, c in (metrics.get("controllers") or {}).items())
+    return (f'<div class=cols><table class=kv><caption>run</caption>{rows}</table>'
+            f'<table class=kv><caption>plant</caption>{plant}</table></div>'
+            '<table class=grid id=controllers><caption>controllers</caption><tr><th>controller'
+            '</th><th>rms error</th><th>max |error|</th><th>final error</th><th>settling (s)'
+            f'</th></tr>{ctrl_rows}</table>')
+
+
+def _claims(metrics: dict[str, Any]) -> str:
+    items = metrics.get("expectations") or []
+    if not items:
+        return "<p class=note>The config makes no claims (no <code>expect:</code>).</p>"
+    passed = sum(bool(e["passed"]) for e in items)
+    rows = "".join(
+        f'<tr class="claim {"pass" if e["passed"] else "fail"}"><td class=mark>'
+        f'{"pass" if e["passed"] else "FAIL"}</td><td>{_esc(e["claim"])}</td>'
+        f'<td>{_esc(_fmt(e.get("value")))}</td></tr>' for e in items)
+    return (f'<p><b>{passed} of {len(items)}</b> claims hold.</p><table class=grid id=claims>'
+            f'<tr><th></th><th>claim</th><th>value</th></tr>{rows}</table>')
+
+
+def run_page(resolved: Any, metrics: dict[str, Any], columns: dict[str, np.ndarray],
+             info: dict[str, Any], svg: str | None, note: str, video: Path | None) -> str:
+    """The run's page as one HTML string."""
+    from hpct import __version__
+
+    model = resolved.model
+    description = " ".join(str(model.description or "").split())
+    if svg is not None:
+        start = svg.find("<svg")
+        diagram = f'<div id=diagram class=diagram>{svg[start:]}</div>'
+    else:
+        diagram = f'<p id=diagram class=note>No diagram: {_esc(note)}</p>'
+    status = metrics.get("status", "?")
+    passed = status == "ok" and all(e["passed"] for e in metrics.get("expectations") or [])
+    verdict = ('<span class="badge pass">passed</span>' if passed
+               else f'<span class="badge fail">{_esc("failed" if status == "ok" else status)}'
+               '</span>')
+    data = json.dumps(_traces(resolved, columns), separators=(",", ":")).replace("</", "<\\/")
+    when = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    body = f"""
+<header><h1>{_esc(model.name)} {verdict}</h1>
+<p class=desc>{_esc(description)}</p>
+<p class=meta>plant {_esc(resolved.spec.key)} · {len(resolved.levels)} levels ·
+{sum(len(lv.controllers) for lv in resolved.levels)} controllers · control every
+{resolved.control_dt:g} s · seed {_esc(metrics.get("seed"))}</p></header>
+<section><h2>Reproduce</h2><pre id=command>{_esc(info.get("command", ""))}</pre></section>
+<section><h2>Claims</h2>{_claims(metrics)}</section>
+<section><h2>Hierarchy</h2>{diagram}</section>
+<section><h2>Video</h2>{_video_tag(video)}</section>
+<section><h2>Traces</h2><p class=note>Perception (solid) and reference (dashed) of each
+controller; hover for values, click a legend entry to hide it.</p><div id=traces></div>
+</section>
+<section><h2>Metrics</h2>{_metrics_tables(metrics)}</section>
+<section><h2>Config</h2><details><summary>{_esc(info.get("config", ""))}</summary>
+<pre>{_esc(info.get("config_text", ""))}</pre></details></section>
+<footer>hpct {_esc(__version__)} · made {when}</footer>
+<script type="application/json" id=trace-data>{data}</script>
+"""
+    return _page(f"{model.name}: hpct report", body, PLOT_JS)
+
+
+CSS = """
+body{font:14px/1.45 system-ui,-apple-system,"Segoe UI",Helvetica,Arial,sans-serif;
+margin:0 auto;max-width:1200px;padding:0 18px 40px;color:#1d232b;background:#fff}
+h1{font-size:24px;margin:18px 0 4px}h2{font-size:17px;border-bottom:1px solid #dde3ea;
+padding-bottom:3px;margin-top:26px}.desc{max-width:900px}.meta,.note,footer{color:#5b6675}
+pre{background:#f5f7fa;padding:8px 10px;border-radius:4px;overflow-x:auto;font-size:12.5px}
+table{border-collapse:collapse;margin:6px 0 12px;font-size:13px}caption{text-align:left;
+font-weight:600;padding:2px 0}th,td{padding:3px 9px;border-bottom:1px solid #e6eaef;
+text-align:left}td{font-variant-numeric:tabular-nums}.cols{display:flex;gap:40px;
+flex-wrap:wrap}.badge{font-size:13px;padding:2px 8px;border-radius:10px;vertical-align:middle}
+.pass .mark,.badge.pass{color:#fff;background:#2e7d32}.fail .mark,.badge.fail{color:#fff;
+background:#c62828}.mark{font-weight:600;text-align:center;border-radius:3px}
+.diagram{overflow-x:auto;border:1px solid #e6eaef;padding:6px}.diagram svg{max-width:100%;
+height:auto}.video{max-width:100%;border:1px solid #e6eaef}.panel{display:inline-block;
+margin:2px 6px 8px 0;vertical-align:top}.panel svg{display:block}.lvl{margin:8px 0 2px;
+font-weight:600}.legend span{cursor:pointer;margin-right:10px;font-size:12px}
+.legend span.off{opacity:.35}
+"""
+
+PLOT_JS = r"""
+(function () {
+  "use strict";
+  var holder = document.getElementById("traces");
+  var src = document.getElementById("trace-data");
+  if (!holder || !src) { return; }
+  var D = JSON.parse(src.textContent);
+  var NS = "http://www.w3.org/2000/svg";
+  var COLORS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b",
+                "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"];
+  function el(name, attrs, parent) {
+    var e = document.createElementNS(NS, name);
+    for (var k in attrs) { e.setAttribute(k, attrs[k]); }
+    if (parent) { parent.appendChild(e); }
+    return e;
+  }
+  function fmt(v) {
+    if (v === null || v === undefined) { return "-"; }
+    var a = Math.abs(v);
+    return (a !== 0 && (a < 1e-3 || a >= 1e4)) ? v.toExponential(2)
+      : String(parseFloat(v.toPrecision(4)));
+  }
+  function ticks(lo, hi, n) {
+    var span = hi - lo, step = Math.pow(10, Math.floor(Math.log10(span / n)));
+    var err = n / span * step;
+    if (err <= 0.15) { step *= 10; } else if (err <= 0.35) { step *= 5; }
+    else if (err <= 0.75) { step *= 2; }
+    var out = [];
+    for (var v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) {
+      out.push(Math.abs(v) < step * 1e-9 ? 0 : v);
+    }
+    return out;
+  }
+  function panel(title, lines, wide) {
+    var W = wide ? 1100 : 360, H = wide ? 230 : 170, L = 52, R = 10, T = 22, B = 24;
+    var box = document.createElement("div");
+    box.className = "panel";
+    holder.appendChild(box);
+    var svg = el("svg", {width: W, height: H, viewBox: "0 0 " + W + " " + H,
+                         role: "img", "aria-label": title}, box);
+    var lo = Infinity, hi = -Infinity, t = D.t;
+    lines.forEach(function (ln) {
+      ln.data.forEach(function (v) {
+        if (v !== null) { if (v < lo) { lo = v; } if (v > hi) { hi = v; } }
+      });
+    });
+    if (!isFinite(lo)) { lo = -1; hi = 1; }
+    if (hi - lo < 1e-9) { lo -= 0.5; hi += 0.5; }
+    var pad = 0.06 * (hi - lo); lo -= pad; hi += pad;
+    var t0 = t[0], t1 = t[t.length - 1] > t0 ? t[t.length - 1] : t0 + 1;
+    function X(v) { return L + (v - t0) / (t1 - t0) * (W - L - R); }
+    function Y(v) { return T + (hi - v) / (hi - lo) * (H - T - B); }
+    el("text", {x: L, y: 14, "font-size": 12, "font-weight": 600}, svg).textContent = title;
+    ticks(lo, hi, 4).forEach(function (v) {
+      el("line", {x1: L, x2: W - R, y1: Y(v), y2: Y(v), stroke: "#e8ecf0"}, svg);
+      el("text", {x: L - 4, y: Y(v) + 4, "font-size": 10, "text-anchor": "end",
+                  fill: "#555"}, svg).textContent = fmt(v);
+    });
+    ticks(t0, t1, wide ? 10 : 5).forEach(function (v) {
+      el("line", {x1: X(v), x2: X(v), y1: T, y2: H - B, stroke: "#f0f2f5"}, svg);
+      el("text", {x: X(v), y: H - B + 13, "font-size": 10, "text-anchor": "middle",
+                  fill: "#555"}, svg).textContent = v.toFixed(t1 - t0 < 5 ? 1 : 0);
+    });
+    var paths = lines.map(function (ln) {
+      var d = "", pen = false;
+      for (var i = 0; i < t.length; i++) {
+        var v = ln.data[i];
+        if (v === null) { pen = false; continue; }
+        d += (pen ? "L" : "M") + X(t[i]).toFixed(1) + "," + Y(v).toFixed(1);
+        pen = true;
+      }
+      return el("path", {d: d, fill: "none", stroke: ln.color, "stroke-width": ln.width,
+                         "stroke-dasharray": ln.dash ? "5,3" : "none"}, svg);
+    });
+    var cursor = el("line", {y1: T, y2: H - B, stroke: "#888", visibility: "hidden"}, svg);
+    var readout = el("text", {x: W - R, y: 14, "font-size": 11, "text-anchor": "end",
+                              fill: "#333"}, svg);
+    var hit = el("rect", {x: L, y: T, width: W - L - R, height: H - T - B,
+                          fill: "transparent"}, svg);
+    hit.addEventListener("mousemove", function (ev) {
+      var r = svg.getBoundingClientRect();
+      var px = (ev.clientX - r.left) * W / r.width;
+      var tv = t0 + (px - L) / (W - L - R) * (t1 - t0);
+      var i = 0, a = 0, b = t.length - 1;
+      while (b - a > 1) { i = (a + b) >> 1; if (t[i] < tv) { a = i; } else { b = i; } }
+      i = (tv - t[a] < t[b] - tv) ? a : b;
+      cursor.setAttribute("x1", X(t[i])); cursor.setAttribute("x2", X(t[i]));
+      cursor.setAttribute("visibility", "visible");
+      readout.textContent = "t " + t[i].toFixed(2) + " s  " + lines.slice(0, 4).map(
+        function (ln) { return ln.label + " " + fmt(ln.data[i]); }).join("  ");
+    });
+    hit.addEventListener("mouseleave", function () {
+      cursor.setAttribute("visibility", "hidden"); readout.textContent = "";
+    });
+    var legend = document.createElement("div");
+    legend.className = "legend";
+    lines.forEach(function (ln, k) {
+      if (ln.nolegend) { return; }
+      var s = document.createElement("span");
+      s.style.color = ln.color;
+      s.textContent = (ln.dash ? "- - " : "— ") + ln.label;
+      s.addEventListener("click", function () {
+        var off = s.classList.toggle("off");
+        paths[k].setAttribute("visibility", off ? "hidden" : "visible");
+      });
+      legend.appendChild(s);
+    });
+    box.appendChild(legend);
+  }
+  D.levels.forEach(function (lv) {
+    var head = document.createElement("div");
+    head.className = "lvl";
+    head.textContent = "level " + lv.name;
+    holder.appendChild(head);
+    if (lv.controllers.length > D.per_panel) {
+      var lines = [];
+      lv.controllers.forEach(function (c, j) {
+        var col = COLORS[j % COLORS.length];
+        lines.push({label: c.name, data: c.perception, color: col, width: 1.1});
+        lines.push({label: c.name + " ref", data: c.reference, color: col, width: 0.8,
+                    dash: true, nolegend: true});
+      });
+      panel(lv.controllers.length + " controllers", lines, true);
+      return;
+    }
+    lv.controllers.forEach(function (c) {
+      panel(c.name, [
+        {label: "perception", data: c.perception, color: COLORS[0], width: 1.5},
+        {label: "reference", data: c.reference, color: COLORS[1], width: 1.2, dash: true}
+      ], false);
+    });
+  });
+  if (D.actuators.length) {
+    var head = document.createElement("div");
+    head.className = "lvl";
+    head.textContent = "actuators";
+    holder.appendChild(head);
+    panel("commands", D.actuators.map(function (a, j) {
+      return {label: a.name, data: a.command, color: COLORS[j % COLORS.length], width: 1.1};
+    }), true);
+  }
+})();
+"""
+
+
+def _page(title: str, body: str, script: str = "") -> str:
+    # the policy forbids every fetch: the page cannot reach the network even by mistake
+    policy = ("default-src 'none'; img-src data:; media-src data:; style-src 'unsafe-inline';"
+              " script-src 'unsafe-inline'")
+    js = f"<script>{script}</script>" if script else ""
+    return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+            f'<meta http-equiv="Content-Security-Policy" content="{policy}">'
+            f'<meta name="viewport" content="width=device-width, initial-scale=1">'
+            f"<title>{_esc(title)}</title><style>{CSS}</style></head>\n<body>{body}{js}"
+            "</body></html>\n")
+
+
+# ----------------------------------------------------------------------------- a sweep
+
+
+def _png_data(fig: Any) -> str:
+    import io
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    return base64.b64encode(buf.getvalue()).decode()
+
+
+def sweep_page(store: Path, plan: dict[str, Any], rows: list[Any], metrics: list[str]) -> str:
+    """A sweep's page: its summary table, a plot per metric, the best and worst runs."""
+    import tempfile
+
+    from hpct.sweep import summary
+    from hpct.sweep.axes import format_value
+
+    records = summary.summarise(plan, rows, metrics)
+    paths = [a["path"] for a in plan["axes"]]
+    head = "".join(f"<th>{_esc(summary.label(plan, p))}</th>" for p in paths)
+    head += "<th>ok</th>" + "".join(f"<th>{_esc(m)}</th>" for m in metrics)
+    body_rows = []
+    for rec in records:
+        cells = "".join(f"<td>{_esc(format_value(rec['point'][p]))}</td>"
+                        for p in paths)
+        bad = " class=fail" if rec["failed"] else ""
+        cells += f"<td{bad}>{rec['ok']}/{rec['runs']}</td>"
+        cells += "".join(f"<td>{_esc(rec['stats'][m].render())}</td>" for m in metrics)
+        body_rows.append(f"<tr>{cells}</tr>")
+    table = f"<table class=grid id=summary><tr>{head}</tr>{''.join(body_rows)}</table>"
+    plots = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for m in metrics:
+            if not paths or not any(r["stats"][m].n for r in records):
+                continue
+            target = Path(tmp) / "plot.png"
+            try:
+                what = summary.plot(plan, records, m, target)
+            except Exception as exc:  # a metric that cannot be drawn is said, not fatal
+                plots.append(f"<p class=note>{_esc(m)}: not drawn ({_esc(exc)})</p>")
+                continue
+            data = base64.b64encode(target.read_bytes()).decode()
+            plots.append(f'<figure><img alt="{_esc(m)}" src="data:image/png;base64,{data}">'
+                         f"<figcaption>{_esc(what)}</figcaption></figure>")
+    extremes = _extremes(plan, rows, metrics[0]) if metrics else ""
+    failures = "".join(f"<li>{_esc(_point(plan, point))} seed {seed}: {_esc(why)}</li>"
+                       for point, seed, why in summary.failures(plan, rows))
+    body = f"""
+<header><h1>sweep {_esc(plan.get("name", ""))}</h1>
+<p class=meta>{_esc(store)} · {len(records)} points × {len(plan.get("seeds", []))} seeds ·
+{len(rows)} runs stored</p></header>
+<section><h2>Summary (mean ± std over seeds)</h2>{table}</section>
+<section><h2>Metrics</h2>{"".join(plots) or "<p class=note>nothing to draw</p>"}</section>
+<section><h2>Best and worst runs</h2>{extremes}</section>
+<section><h2>Failed runs</h2>{f"<ul>{failures}</ul>" if failures else "<p>none</p>"}</section>
+"""
+    return _page(f"sweep {plan.get('name', '')}: hpct report", body)
+
+
+def _point(plan: dict[str, Any], point: dict[str, Any]) -> str:
+    from hpct.sweep import summary
+    from hpct.sweep.axes import format_value
+
+    return ", ".join(f"{summary.label(plan, p)}={format_value(v)}" for p, v in point.items())
+
+
+def _extremes(plan: dict[str, Any], rows: list[Any], metric: str) -> str:
+    from hpct.sweep import summary
+
+    scored = []
+    for r in rows:
+        if r.status != "ok" or r.metrics is None:
+            continue
+        try:
+            v = summary.lookup(r.metrics, metric)
+        except KeyError:
+            continue
+        if isinstance(v, int | float) and not isinstance(v, bool) and np.isfinite(v):
+            scored.append((float(v), r))
+    if not scored:
+        return f"<p class=note>no run has a number for {_esc(metric)}</p>"
+    scored.sort(key=lambda x: x[0])
+    lower_better = any(w in metric for w in ("error", "drift", "tilt", "time", "fell"))
+    best, worst = (scored[0], scored[-1]) if lower_better else (scored[-1], scored[0])
+    out = [f"<p>by <code>{_esc(metric)}</code> ({'lower' if lower_better else 'higher'} "
+           "is better)</p><table class=grid><tr><th></th><th>point</th><th>seed</th>"
+           f"<th>{_esc(metric)}</th><th>claims</th></tr>"]
+    for label, (v, r) in (("best", best), ("worst", worst)):
+        claims = r.metrics.get("expectations") or []
+        held = f"{sum(bool(e['passed']) for e in claims)}/{len(claims)}"
+        out.append(f"<tr><th>{label}</th><td>{_esc(_point(plan, r.point))}</td>"
+                   f"<td>{r.seed}</td><td>{_esc(_fmt(v))}</td><td>{held}</td></tr>")
+    return "".join(out) + "</table>"
