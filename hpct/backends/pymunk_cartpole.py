@@ -298,13 +298,18 @@ def _render(state: np.ndarray, p: CartPoleParams, size: tuple[int, int] = (240, 
             continue
         mx, top = px(float(marks[signal]), 1.15 * p.rod_length)
         fw, fh = 0.18 * scale, 0.05 * scale
-        # a dashed pole from the track with a pennant at its top
-        paint(mx - 2, mx + 2, top, ground, color,
-              lambda xx, yy, mx=mx, top=top: (np.abs(xx - mx) < 1.2) & (yy > top)
-              & (yy < ground) & ((yy // 6) % 2 == 0))
-        paint(mx, mx + fw, top, top + 2 * fh, color,
-              lambda xx, yy, mx=mx, top=top, fw=fw, fh=fh: (xx >= mx) & (xx - mx < fw)
-              & (np.abs(yy - top - fh) < fh * (1 - (xx - mx) / fw)))
+
+        def pole(xx: np.ndarray, yy: np.ndarray, mx: float = mx,
+                 top: float = top) -> np.ndarray:  # dashed, from the track up
+            return (np.abs(xx - mx) < 1.2) & (yy > top) & (yy < ground) & ((yy // 6) % 2 == 0)
+
+        def pennant(xx: np.ndarray, yy: np.ndarray, mx: float = mx, top: float = top,
+                    fw: float = fw, fh: float = fh) -> np.ndarray:
+            return (xx >= mx) & (xx - mx < fw) & (np.abs(yy - top - fh)
+                                                  < fh * (1 - (xx - mx) / fw))
+
+        paint(mx - 2, mx + 2, top, ground, color, pole)
+        paint(mx, mx + fw, top, top + 2 * fh, color, pennant)
     ux, uy = px(cx, 0.0)
     cw, ch = 0.25 * scale, 0.08 * scale
     paint(ux - cw, ux + cw, uy - ch, uy + ch, (60, 90, 160),

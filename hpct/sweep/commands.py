@@ -247,6 +247,10 @@ def results(
     sweep_id: Annotated[
         str | None, typer.Option("--sweep", help="which sweep of the store (default: latest)")
     ] = None,
+    report: Annotated[
+        bool, typer.Option("--report", help="write STORE-report.html: the table, a plot per "
+                           "metric, the best and worst runs (one self-contained page)")
+    ] = False,
 ) -> None:
     """Show a stored sweep's summary again; export its runs; plot a metric."""
     from hpct.sweep import summary
@@ -279,6 +283,13 @@ def results(
             target = out or store.with_name(f"{store.stem}-{plot.replace('.', '_')}.png")
             what = summary.plot(plan, records, plot, target, x=x, y=y)
             _err.print(f"wrote {target}: {what}", highlight=False, soft_wrap=True)
+        if report:
+            from hpct.atomic import write_text
+            from hpct.viz.report import sweep_page
+
+            page = store.with_name(f"{store.stem}-report.html")
+            write_text(page, sweep_page(store, plan, rows, metrics))
+            _err.print(f"wrote {page}", highlight=False, soft_wrap=True)
     except SweepError as exc:
         raise _bad(str(exc)) from None
     raise typer.Exit(OK)

@@ -334,21 +334,30 @@ controller; hover for values, click a legend entry to hide it.</p><div id=traces
 
 CSS = """
 body{font:14px/1.45 system-ui,-apple-system,"Segoe UI",Helvetica,Arial,sans-serif;
-margin:0 auto;max-width:1200px;padding:0 18px 40px;color:#1d232b;background:#fff}
-h1{font-size:24px;margin:18px 0 4px}h2{font-size:17px;border-bottom:1px solid #dde3ea;
-padding-bottom:3px;margin-top:26px}.desc{max-width:900px}.meta,.note,footer{color:#5b6675}
+  margin:0 auto;max-width:1200px;padding:0 18px 40px;color:#1d232b;background:#fff}
+h1{font-size:24px;margin:18px 0 4px}
+h2{font-size:17px;border-bottom:1px solid #dde3ea;padding-bottom:3px;margin-top:26px}
+.desc{max-width:900px}
+.meta,.note,footer{color:#5b6675}
 pre{background:#f5f7fa;padding:8px 10px;border-radius:4px;overflow-x:auto;font-size:12.5px}
-table{border-collapse:collapse;margin:6px 0 12px;font-size:13px}caption{text-align:left;
-font-weight:600;padding:2px 0}th,td{padding:3px 9px;border-bottom:1px solid #e6eaef;
-text-align:left}td{font-variant-numeric:tabular-nums}.cols{display:flex;gap:40px;
-flex-wrap:wrap}.badge{font-size:13px;padding:2px 8px;border-radius:10px;vertical-align:middle}
-.pass .mark,.badge.pass{color:#fff;background:#2e7d32}.fail .mark,.badge.fail{color:#fff;
-background:#c62828}.mark{font-weight:600;text-align:center;border-radius:3px}
-.diagram{overflow-x:auto;border:1px solid #e6eaef;padding:6px}.diagram svg{max-width:100%;
-height:auto}.video{max-width:100%;border:1px solid #e6eaef}.panel{display:inline-block;
-margin:2px 6px 8px 0;vertical-align:top}.panel svg{display:block}.lvl{margin:8px 0 2px;
-font-weight:600}.legend span{cursor:pointer;margin-right:10px;font-size:12px}
+table{border-collapse:collapse;margin:6px 0 12px;font-size:13px}
+caption{text-align:left;font-weight:600;padding:2px 0}
+th,td{padding:3px 9px;border-bottom:1px solid #e6eaef;text-align:left}
+td{font-variant-numeric:tabular-nums}
+.cols{display:flex;gap:40px;flex-wrap:wrap;align-items:flex-start}
+.badge{font-size:13px;padding:2px 8px;border-radius:10px;vertical-align:middle}
+.pass .mark,.badge.pass{color:#fff;background:#2e7d32}
+.fail .mark,.badge.fail{color:#fff;background:#c62828}
+.mark{font-weight:600;text-align:center;border-radius:3px}
+.diagram{overflow:auto;max-height:90vh;border:1px solid #e6eaef;padding:6px}
+.video{max-width:100%;border:1px solid #e6eaef}
+.panel{display:inline-block;margin:2px 6px 8px 0;vertical-align:top}
+.panel svg{display:block}
+.lvl{margin:8px 0 2px;font-weight:600}
+.legend span{cursor:pointer;margin-right:10px;font-size:12px}
 .legend span.off{opacity:.35}
+figure{margin:8px 0}
+figure img{max-width:560px;width:100%}
 """
 
 PLOT_JS = r"""
@@ -595,10 +604,16 @@ def _extremes(plan: dict[str, Any], rows: list[Any], metric: str) -> str:
     best, worst = (scored[0], scored[-1]) if lower_better else (scored[-1], scored[0])
     out = [f"<p>by <code>{_esc(metric)}</code> ({'lower' if lower_better else 'higher'} "
            "is better)</p><table class=grid><tr><th></th><th>point</th><th>seed</th>"
-           f"<th>{_esc(metric)}</th><th>claims</th></tr>"]
+           f"<th>{_esc(metric)}</th><th>claims</th><th>reproduce (with --report DIR to "
+           "see it)</th></tr>"]
+    from hpct.sweep.axes import format_value
+
     for label, (v, r) in (("best", best), ("worst", worst)):
         claims = r.metrics.get("expectations") or []
         held = f"{sum(bool(e['passed']) for e in claims)}/{len(claims)}"
+        sets = [*plan.get("set", []), *(f"{p}={format_value(x)}" for p, x in r.point.items())]
+        command = reproduce_command(str(plan.get("config", "CONFIG")), sets, r.seed)
         out.append(f"<tr><th>{label}</th><td>{_esc(_point(plan, r.point))}</td>"
-                   f"<td>{r.seed}</td><td>{_esc(_fmt(v))}</td><td>{held}</td></tr>")
+                   f"<td>{r.seed}</td><td>{_esc(_fmt(v))}</td><td>{held}</td>"
+                   f"<td><code>{_esc(command)}</code></td></tr>")
     return "".join(out) + "</table>"
