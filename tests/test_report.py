@@ -114,20 +114,14 @@ def test_diagram_without_dot_says_how_to_install_it(tmp_path: Path,
 REPORTS = {"pendulum": [], "quadruped": ["--set", "timing.duration=3", "--fps", "10"]}
 
 
-@pytest.fixture(scope="module")
-def reports(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
-    out = {}
-    for name, extra in REPORTS.items():
-        folder = tmp_path_factory.mktemp(f"report-{name}")
-        result = runner.invoke(app, ["run", name, "--report", str(folder), "--json", *extra])
-        assert result.exit_code == 0, result.output
-        out[name] = folder
-    return out
+def _make_report(name: str, folder: Path) -> Path:
+    result = runner.invoke(app, ["run", name, "--report", str(folder), "--json",
+                                 *REPORTS[name]])
+    assert result.exit_code == 0, result.output
+    return folder
 
 
-@pytest.mark.parametrize("name", list(REPORTS))
-def test_report_folder_and_page(reports: dict[str, Path], name: str) -> None:
-    folder = reports[name]
+def _check_folder(folder: Path, name: str) -> None:
     assert {p.name for p in folder.iterdir()} >= {"report.html", "run.json", "metrics.json",
                                                   "trace.npz"}
     info = json.loads((folder / "run.json").read_text())
@@ -157,10 +151,14 @@ def _browser() -> object:
 
 
 @pytest.mark.parametrize("name", list(REPORTS))
-def test_report_opens_in_chromium(reports: dict[str, Path], name: str) -> None:
+def test_report_opens_in_chromium(tmp_path: Path, name: str) -> None:
+    """One run's report (made once here: it is the slow part), its folder, then the page
+    in the browser."""
+    folder = _make_report(name, tmp_path / "report")
+    _check_folder(folder, name)
     sync_playwright = _browser()
-    page_file = reports[name] / "report.html"
-    metrics = json.loads((reports[name] / "metrics.json").read_text())
+    page_file = folder / "report.html"
+    metrics = json.loads((folder / "metrics.json").read_text())
     errors: list[str] = []
     requests: list[str] = []
     with sync_playwright() as pw:  # type: ignore[operator]

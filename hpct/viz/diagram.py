@@ -191,7 +191,7 @@ def _linkage_lines(resolved: Resolved, li: int, ids: list[list[str]],
     if rows:
         title += f"; J: rows from the plant's jacobian every {link.update_every} tick(s)"
     if switched:
-        title += f"; switched per leg by gait {resolved.levels[li - 2].name}'s stance"
+        title += f"; switched per leg by the stance outputs of level {resolved.levels[li - 2].name}"
     lines.append(_heatmap(node, upper, lower, matrix, rows, title))
     for i, cid in enumerate(ids[li - 1]):
         lines.append(f"  {cid} -> {node}:u{i}:n;")
