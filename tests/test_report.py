@@ -176,6 +176,11 @@ def test_report_opens_in_chromium(tmp_path: Path, name: str) -> None:
                                    timeout=20_000)
             ARTIFACTS.mkdir(parents=True, exist_ok=True)
             page.screenshot(path=str(ARTIFACTS / f"report-{name}.png"), full_page=True)
+            page.hover("#traces .panel svg rect")  # the hover readout of the first panel
+            readout = page.text_content("#traces .panel svg text.readout") or ""
+            page.click("#zoom")  # the diagram at full size, then fitted again
+            full = page.evaluate("!document.getElementById('diagram').classList"
+                                 ".contains('fit')")
             found = page.evaluate("""() => ({
                 diagram: document.querySelectorAll('#diagram svg g.node').length,
                 claims: [...document.querySelectorAll('#claims tr.claim')].map(
@@ -196,6 +201,7 @@ def test_report_opens_in_chromium(tmp_path: Path, name: str) -> None:
     assert found["video"] == "VIDEO" and found["width"] == 640  # decoded by the browser
     assert found["duration"] == pytest.approx(metrics["sim_time"], abs=0.2)  # real time
     assert found["panels"] > 0 and found["command"].startswith(f"hpct run {name}")
+    assert readout.startswith("t ") and "perception" in readout and full
 
 
 @needs_dot

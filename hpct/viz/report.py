@@ -300,7 +300,10 @@ def run_page(resolved: Any, metrics: dict[str, Any], columns: dict[str, np.ndarr
     description = " ".join(str(model.description or "").split())
     if svg is not None:
         start = svg.find("<svg")
-        diagram = f'<div id=diagram class=diagram>{svg[start:]}</div>'
+        diagram = ('<p class=note><button type=button id=zoom>actual size</button> '
+                   'the diagram fits the page; the button shows it at full size (scroll '
+                   f'to move around)</p><div id=diagram class="diagram fit">{svg[start:]}'
+                   '</div>')
     else:
         diagram = f'<p id=diagram class=note>No diagram: {_esc(note)}</p>'
     status = metrics.get("status", "?")
@@ -350,6 +353,7 @@ td{font-variant-numeric:tabular-nums}
 .fail .mark,.badge.fail{color:#fff;background:#c62828}
 .mark{font-weight:600;text-align:center;border-radius:3px}
 .diagram{overflow:auto;max-height:90vh;border:1px solid #e6eaef;padding:6px}
+.diagram.fit svg{max-width:100%;height:auto}
 .video{max-width:100%;border:1px solid #e6eaef}
 .panel{display:inline-block;margin:2px 6px 8px 0;vertical-align:top}
 .panel svg{display:block}
@@ -363,6 +367,13 @@ figure img{max-width:560px;width:100%}
 PLOT_JS = r"""
 (function () {
   "use strict";
+  var zoom = document.getElementById("zoom"), fig = document.getElementById("diagram");
+  if (zoom && fig) {
+    zoom.addEventListener("click", function () {
+      var fit = fig.classList.toggle("fit");
+      zoom.textContent = fit ? "actual size" : "fit to page";
+    });
+  }
   var holder = document.getElementById("traces");
   var src = document.getElementById("trace-data");
   if (!holder || !src) { return; }
@@ -435,7 +446,8 @@ PLOT_JS = r"""
                          "stroke-dasharray": ln.dash ? "5,3" : "none"}, svg);
     });
     var cursor = el("line", {y1: T, y2: H - B, stroke: "#888", visibility: "hidden"}, svg);
-    var readout = el("text", {x: W - R, y: 14, "font-size": 11, "text-anchor": "end",
+    var readout = el("text", {"class": "readout", x: W - R, y: 14, "font-size": 11,
+                              "text-anchor": "end",
                               fill: "#333"}, svg);
     var hit = el("rect", {x: L, y: T, width: W - L - R, height: H - T - B,
                           fill: "transparent"}, svg);
