@@ -547,7 +547,7 @@ def report_cmd(
     seed: Annotated[int | None, typer.Option(help="the run's seed (default: metrics.json's)")]
     = None,
 ) -> None:
-    """Make DIR/report.html again from DIR's metrics.json, trace.csv and run.json."""
+    """Make DIR/report.html again from DIR's metrics.json, trace and run.json."""
     from hpct.viz.report import remake
 
     try:
@@ -555,7 +555,8 @@ def report_cmd(
     except ConfigError as exc:
         raise report(exc) from None
     except FileNotFoundError as exc:
-        raise bad_input(f"{directory}:1:1: {exc.filename or exc}" if exc.filename
+        raise bad_input(f"{directory}:1:1: no {exc.filename} (a folder written by run --out "
+                        "or --report has it)" if exc.filename
                         else f"{directory}:1:1: {exc}") from None
     except (OSError, ValueError, KeyError) as exc:
         raise bad_input(f"{directory}:1:1: cannot make the report: {exc}") from None

@@ -202,6 +202,10 @@ def test_report_opens_in_chromium(tmp_path: Path, name: str) -> None:
     assert found["duration"] == pytest.approx(metrics["sim_time"], abs=0.2)  # real time
     assert found["panels"] > 0 and found["command"].startswith(f"hpct run {name}")
     assert readout.startswith("t ") and "perception" in readout and full
+    again = runner.invoke(app, ["report", str(folder)])  # from the folder alone
+    assert again.exit_code == 0, again.output
+    assert (folder / "report.html").read_text().count('class="claim pass"') == \
+        len(metrics["expectations"])
 
 
 @needs_dot
