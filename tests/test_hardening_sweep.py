@@ -242,3 +242,24 @@ def test_the_plan_records_the_code_version(tmp_path: Path) -> None:
     sw = build(CONFIG, grid=[f"{RHO}=2"])
     assert sw.plan()["hpct_version"] == hpct.__version__
     assert sw.plan()["config_text"] == CONFIG.read_text()
+
+
+def test_a_store_of_another_code_version_is_not_resumed(tmp_path: Path) -> None:
+    """Run ids hash the config, overrides, point and seed, not the code: resuming with
+    another hpct would have mixed two versions' numbers under the same ids."""
+    store = tmp_path / "v.sqlite"
+    args = (str(CONFIG), "--grid", f"{RHO}=2,4", "--set", "timing.duration=1", "--workers",
+            "1", "--store", str(store), "-q")
+    assert sweep_cli(*args).exit_code == 0
+    db = sqlite3.connect(store)
+    db.execute("UPDATE sweeps SET plan = json_set(plan, '$.hpct_version', '0.0.1')")
+    db.commit()
+    db.close()
+    before = store.read_bytes()
+    for extra in ((), ("--dry-run",)):
+        res = sweep_cli(*args, *extra)
+        assert res.exit_code == 2 and res.output.count("\n") == 1, res.output
+        assert res.output.startswith(f"{store}:1:1: its runs were computed by hpct 0.0.1 "
+                                     f"and this is hpct {hpct.__version__}"), res.output
+    assert store.read_bytes() == before
+    assert runner.invoke(app, ["results", str(store)]).exit_code == 0

@@ -202,6 +202,21 @@ class Store:
         except ValueError:
             raise SweepError(f"the plan of sweep {row[0]} is damaged", self.where) from None
 
+    def check_code_version(self, version: str) -> None:
+        """Refuse to add runs of this code version to a store whose runs another version
+        computed (a resumed sweep would mix their numbers under the same run ids)."""
+        try:
+            rows = self.db.execute(
+                "SELECT DISTINCT json_extract(plan, '$.hpct_version') FROM sweeps").fetchall()
+        except sqlite3.Error:
+            return  # a plan that is not JSON is reported where it is read
+        others = sorted({str(r[0]) for r in rows if r[0] is not None and r[0] != version})
+        if others:
+            raise SweepError(
+                f"its runs were computed by hpct {', '.join(others)} and this is hpct "
+                f"{version}, which may give other numbers: give a new --store (or remove "
+                "this one) to run the sweep again; `hpct results` still reads it", self.where)
+
     def sweeps(self) -> list[tuple[str, float, float, dict[str, Any]]]:
         rows = self.db.execute(
             "SELECT sweep_id, created, updated, plan FROM sweeps ORDER BY updated"
