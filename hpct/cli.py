@@ -627,7 +627,7 @@ def plot(
         raise bad_input(f"--signals:1:1: unknown signal(s) {', '.join(unknown) or '(none)'}; "
                         f"choose from {', '.join(SIGNALS)}")
     if start is not None and stop is not None and stop <= start:
-        raise bad_input(f"--to:1:1: the end ({stop:g} s) is after the start ({start:g} s)")
+        raise bad_input(f"--to:1:1: the end ({stop:g} s) must come after the start ({start:g} s)")
     target = output or directory / "plot.png"
     from hpct.viz.report import trace_file
 
