@@ -355,6 +355,26 @@ def test_terrain_and_solver_sizes_are_bounded(value: str, message: str) -> None:
     assert len(stderr.splitlines()) == 1 and re.search(message, stderr), stderr
 
 
+@pytest.mark.parametrize(("config", "key"), [("pendulum.yaml", "iterations"),
+                                           ("backhoe.yaml", "iterations"),
+                                           ("biped2d.yaml", "solver_iterations")])
+def test_pymunk_solver_iterations_are_bounded(config: str, key: str) -> None:
+    """10^9 solver iterations per step were accepted: the run hung (found by probing every
+    plant parameter at 1e12, 1e-12 and 10^9)."""
+    code, _, stderr = invoke(["validate", str(CONFIGS / config), "--set",
+                              f"plant.params.{key}=1000000000"])
+    assert code == 2 and len(stderr.splitlines()) == 1, stderr
+    assert re.search(rf"plant\.params\.{key}: .*less than or equal to 10000", stderr), stderr
+
+
+def test_a_cart_starting_off_its_track_is_refused() -> None:
+    """cart_x0: 1e12 was accepted and the run 'diverged' (found by the same probe)."""
+    code, _, stderr = invoke(["validate", str(CONFIGS / "pendulum.yaml"), "--set",
+                              "plant.params.cart_x0=1e12"])
+    assert code == 2 and len(stderr.splitlines()) == 1, stderr
+    assert re.search(r"plant\.params\.cart_x0: the cart starts off the track", stderr), stderr
+
+
 @pytest.mark.parametrize("locus", ["levels.velocity.defaults.kp=1:2:100000000",
                                    "levels.velocity.defaults.kp=.nan:2:10",
                                    "levels.velocity.defaults.kp=1:inf:10"])

@@ -92,7 +92,7 @@ class ArmParams(PlantParams):
         "two links' own inertias it resists relative motion far more than a viscous "
         "coefficient of that size (see docs/backhoe.md); stable at any value",
     )
-    iterations: int = Field(30, ge=1, description="pymunk solver iterations")
+    iterations: int = Field(30, ge=1, le=10_000, description="pymunk solver iterations")
     max_rate: float = Field(50.0, gt=0, description="|joint rate| beyond this is divergence")
 
     @model_validator(mode="after")

@@ -86,7 +86,7 @@ class BipedParams(PlantParams):
     force_filter: float = Field(
         0.01, ge=0, description="low-pass time constant of the contact force signals, s"
     )
-    solver_iterations: int = Field(40, ge=1, description="pymunk solver iterations")
+    solver_iterations: int = Field(40, ge=1, le=10_000, description="pymunk solver iterations")
     fell_height: float = Field(
         0.3, gt=0, description="body centre below this height (m) counts as a fall"
     )

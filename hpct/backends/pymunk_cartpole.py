@@ -19,7 +19,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, ValidationInfo, field_validator
 
 from hpct.backends.base import (
     Disturbance,
@@ -54,8 +54,17 @@ class CartPoleParams(PlantParams):
     initial_angle_deg: float = Field(0.0, description="initial pole angle from upright, deg")
     initial_rate_dps: float = Field(0.0, description="initial pole rate, deg/s")
     cart_x0: float = Field(0.0, description="initial cart position, m")
-    iterations: int = Field(30, ge=1, description="pymunk solver iterations")
+    iterations: int = Field(30, ge=1, le=10_000, description="pymunk solver iterations")
     max_speed: float = Field(1e3, gt=0, description="|velocity| beyond this counts as diverged")
+
+    @field_validator("cart_x0")
+    @classmethod
+    def _on_the_track(cls, x0: float, info: ValidationInfo) -> float:
+        half = info.data.get("track_length", 20.0) / 2
+        if abs(x0) >= half:
+            raise ValueError(f"the cart starts off the track: |cart_x0| must be under half "
+                             f"the track_length ({half:g} m)")
+        return x0
 
 
 def _interface(p: CartPoleParams) -> Interface:
