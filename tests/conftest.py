@@ -40,7 +40,7 @@ def console_script() -> list[str]:
     if script.exists():
         return [str(script)]
     found = shutil.which("hpct")
-    return [found] if found else [sys.executable, "-c", "from hpct.cli import app; app()"]
+    return [found] if found else [sys.executable, "-m", "hpct"]
 
 
 def shared_run(config: str | Path, overrides: Sequence[str] = (), seed: int | None = None

@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pandas as pd
@@ -195,3 +198,30 @@ def test_validate_show_prints_the_hierarchy() -> None:
     assert "linkage body -> joints (matrix)" in text
     assert "leg_l_hip.bias_rate" in text  # the splay controller's drives
     assert "feet.splay_force" in text
+
+
+def test_the_hpct_command_runs_numpy_with_one_blas_thread(tmp_path: Path) -> None:
+    """A multi-threaded BLAS made a 3x3 solve take milliseconds on a loaded machine; the
+    command sets the thread variables (where the user has not) before numpy is loaded."""
+    from importlib.metadata import entry_points
+
+    (script,) = [e for e in entry_points(group="console_scripts") if e.name == "hpct"]
+    assert script.value == "hpct.__main__:main"
+    probe = ("import atexit, os, sys\n"
+             "loaded = 'numpy' in sys.modules\n"
+             "atexit.register(lambda: print(loaded, 'numpy' in sys.modules, "
+             "[os.environ.get(k) for k in ('OMP_NUM_THREADS', 'OPENBLAS_NUM_THREADS', "
+             "'MKL_NUM_THREADS')]))\n"
+             "sys.argv = ['hpct', 'validate', sys.argv[1]]\n"
+             "from hpct.__main__ import main\n"
+             "main()\n")
+    config = str(Path(__file__).resolve().parent.parent / "configs" / "two_level.yaml")
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")}
+    res = subprocess.run([sys.executable, "-c", probe, config], capture_output=True,
+                         text=True, env=env, timeout=120)
+    assert res.stdout.splitlines()[-1] == "False True ['1', '1', '1']", res
+    env["OPENBLAS_NUM_THREADS"] = "2"  # the user's choice is kept
+    res = subprocess.run([sys.executable, "-c", probe, config], capture_output=True,
+                         text=True, env=env, timeout=120)
+    assert res.stdout.splitlines()[-1] == "False True ['1', '2', '1']", res

@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from hpct.sweep.errors import SweepError, option
+from hpct.threads import THREAD_VARS
 
 Task = dict[str, Any]
 Outcome = dict[str, Any]
@@ -42,7 +43,6 @@ OnDone = Callable[[Task, Outcome], bool]  # returns False to stop the sweep
 DIE_ENV = "HPCT_SWEEP_TEST_DIE"
 SIGNAL_ENV = "HPCT_SWEEP_TEST_SIGNAL"
 FAILED_RUN_STATUSES = ("diverged", "error")
-_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 # --------------------------------------------------------------------------- one run
@@ -203,8 +203,8 @@ def _die_with_parent() -> None:
 @contextlib.contextmanager
 def _single_threaded_env() -> Iterator[None]:
     """Children inherit the environment at start: cap numeric libraries at one thread."""
-    saved = {k: os.environ.get(k) for k in _THREAD_VARS}
-    for k in _THREAD_VARS:
+    saved = {k: os.environ.get(k) for k in THREAD_VARS}
+    for k in THREAD_VARS:
         os.environ.setdefault(k, "1")
     try:
         yield
