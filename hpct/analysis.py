@@ -9,6 +9,8 @@ state of the closed loop is ``[x, z, y_f]``; references do not affect its eigenv
 
 from __future__ import annotations
 
+import itertools
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -148,4 +150,184 @@ def analyse(config: str | Path, overrides: list[str], value: float | None = None
 
 def root_locus(config: str | Path, overrides: list[str], path: str,
                values: list[float]) -> list[Analysis]:
-    return [analyse(config, [*overrides, f"{path}={v!r}"], v) for v in values]
+    """:func:`analyse` at each value of ``path`` (from one batched eigenvalue call when the
+    closed loop is affine in it, see :func:`grid_matrices`)."""
+    family = grid_matrices(config, overrides, [(path, list(values))])
+    eig = sorted_eigenvalues(family.matrices)
+    return [Analysis([complex(z) for z in row], family.state, m, v)
+            for row, m, v in zip(eig, family.matrices, values, strict=True)]
+
+
+@dataclass
+class GridMatrices:
+    """Closed-loop matrices of every point of a grid (first axis slowest)."""
+
+    axes: list[tuple[str, list[float]]]
+    matrices: np.ndarray  # (points, n, n)
+    state: list[str]
+    multilinear: bool  # built from the grid's corners (else point by point)
+
+    def points(self) -> Iterator[dict[str, float]]:
+        paths = [p for p, _ in self.axes]
+        for combo in itertools.product(*(v for _, v in self.axes)):
+            yield dict(zip(paths, combo, strict=True))
+
+
+def grid_matrices(config: str | Path, overrides: list[str],
+                  axes: list[tuple[str, list[float]]], *, text: str | None = None
+                  ) -> GridMatrices:
+    """The closed-loop matrix at every point of the grid of ``axes`` (PATH, values).
+
+    The closed loop is multi-affine in the gains and linkage weights of a cascade (each
+    appears at most once along any chain of products), so the matrices at the grid's
+    2^k corners give every point by multilinear interpolation; this is checked at two
+    interior points, and where it does not hold (a plant parameter such as a mass, a
+    derivative filter time) every point is built from the config text, read once."""
+    if text is None:
+        from hpct.config.loader import read_text
+
+        text = read_text(Path(config))
+
+    def at(point: dict[str, float]) -> tuple[np.ndarray, list[str]]:
+        return closed_loop(load(config, [*overrides, *(f"{p}={v!r}" for p, v in point.items())],
+                                text=text))
+
+    paths = [p for p, _ in axes]
+    values = [np.asarray(v, dtype=float) for _, v in axes]
+    lo = [float(v.min()) for v in values]
+    hi = [float(v.max()) for v in values]
+    corners = list(itertools.product((0, 1), repeat=len(axes)))
+    spans_ok = all(h > low for low, h in zip(lo, hi, strict=True))
+    if spans_ok and len(corners) <= 2 ** MAX_MULTILINEAR_AXES:
+        at_corner = {c: at({p: (hi[i] if c[i] else lo[i]) for i, p in enumerate(paths)})
+                     for c in corners}
+        state = next(iter(at_corner.values()))[1]
+        _check_size(values, len(state))
+        ts = [(v - low) / (h - low) for v, low, h in zip(values, lo, hi, strict=True)]
+        stack = _interpolate({c: m for c, (m, _) in at_corner.items()}, ts)
+        if _holds_inside(stack, values, at, paths):
+            return GridMatrices(list(axes), stack, state, True)
+    count = int(np.prod([len(v) for v in values]))
+    if count > MAX_POINT_BY_POINT:
+        raise AnalysisError(
+            f"the closed loop is not multi-affine in {', '.join(paths)} (a plant parameter "
+            f"or a filter time), so each point is built on its own: at most "
+            f"{MAX_POINT_BY_POINT:,} points, got {count:,}")
+    points = list(itertools.product(*(v.tolist() for v in values)))
+    built = [at(dict(zip(paths, combo, strict=True))) for combo in points]
+    return GridMatrices(list(axes), np.stack([m for m, _ in built]), built[0][1], False)
+
+
+MAX_MULTILINEAR_AXES = 6  # 64 corners
+MAX_POINT_BY_POINT = 10_000  # points built one by one (a few ms each)
+MAX_GRID_BYTES = 2 * 1024**3  # the stack of closed-loop matrices
+
+
+def _check_size(values: list[np.ndarray], n: int) -> None:
+    from hpct.config.limits import size_text
+
+    count = int(np.prod([len(v) for v in values]))
+    size = count * n * n * 8
+    if size > MAX_GRID_BYTES:
+        raise AnalysisError(f"{count:,} points of a {n}x{n} closed loop need {size_text(size)} "
+                            f"(limit {size_text(MAX_GRID_BYTES)}): use fewer points")
+
+
+def _interpolate(corners: dict[tuple[int, ...], np.ndarray], ts: list[np.ndarray]
+                 ) -> np.ndarray:
+    """Sum over corners of the corner's matrix times its multilinear weight at each point."""
+    shape = tuple(len(t) for t in ts)
+    n = next(iter(corners.values())).shape[0]
+    stack = np.zeros((int(np.prod(shape)), n, n))
+    for c, m in corners.items():
+        w = np.ones(shape)
+        for i, t in enumerate(ts):
+            axis_w = t if c[i] else 1.0 - t
+            w = w * axis_w.reshape([-1 if j == i else 1 for j in range(len(ts))])
+        stack += w.reshape(-1, 1, 1) * m
+    return stack
+
+
+def _holds_inside(stack: np.ndarray, values: list[np.ndarray], at: Any,
+                  paths: list[str]) -> bool:
+    """The interpolated matrices equal the built ones at two interior grid points."""
+    shape = tuple(len(v) for v in values)
+    for frac in (1 / 3, 2 / 3):
+        index = tuple(min(len(v) - 1, int(frac * len(v))) for v in values)
+        built, _ = at({p: float(values[i][index[i]]) for i, p in enumerate(paths)})
+        got = stack[np.ravel_multi_index(index, shape)]
+        if not np.allclose(got, built, rtol=1e-9, atol=1e-9 * (1 + np.abs(built).max())):
+            return False
+    return True
+
+
+def sorted_eigenvalues(matrices: np.ndarray) -> np.ndarray:
+    """Eigenvalues of each matrix of a stack in one call, each row sorted by (real, imag)
+    as :func:`analyse` sorts them."""
+    eig = np.linalg.eigvals(matrices).astype(complex)
+    order = np.lexsort((eig.imag, eig.real), axis=-1)
+    return np.take_along_axis(eig, order, axis=-1)
+
+
+def dominant_time_constants(eig: np.ndarray) -> np.ndarray:
+    """Per row: 1/|Re| of the slowest eigenvalue, NaN where any is not stable."""
+    re = eig.real
+    stable = np.all(re < -1e-12, axis=-1)
+    with np.errstate(divide="ignore"):
+        tau = np.max(-1.0 / np.where(re < -1e-12, re, -np.inf), axis=-1)
+    return np.where(stable, tau, np.nan)
+
+
+@dataclass
+class GridAnalysis:
+    """Eigenvalues at every point of a grid, and what a reader asks of them first."""
+
+    family: GridMatrices
+    eigenvalues: np.ndarray  # (points, n), each row sorted
+
+    @property
+    def dominant_time_constants(self) -> np.ndarray:
+        return dominant_time_constants(self.eigenvalues)
+
+    def summary(self) -> dict[str, Any]:
+        """Points, how many are stable, and the fastest and slowest stable points."""
+        tau = self.dominant_time_constants
+        stable = ~np.isnan(tau)
+        out: dict[str, Any] = {
+            "axes": [{"path": p, "values": len(v)} for p, v in self.family.axes],
+            "points": len(tau), "stable": int(stable.sum()),
+            "multilinear": self.family.multilinear,
+        }
+        if stable.any():
+            points = self.family.axes
+            shape = tuple(len(v) for _, v in points)
+            for key, index in (("fastest", np.nanargmin(tau)), ("slowest_stable",
+                                                               np.nanargmax(tau))):
+                where = np.unravel_index(int(index), shape)
+                out[key] = {"dominant_time_constant": float(tau[index]),
+                            "point": {p: float(v[i]) for (p, v), i in zip(points, where,
+                                                                         strict=True)}}
+        return out
+
+    def write_csv(self, path: str | Path) -> None:
+        """One row per point: the axis values, stable, dominant time constant, eigenvalues."""
+        from hpct.atomic import atomic_path
+
+        n = self.eigenvalues.shape[1]
+        head = [p for p, _ in self.family.axes] + ["stable", "dominant_time_constant"]
+        head += [f"eig{i}_{part}" for i in range(n) for part in ("re", "im")]
+        tau = self.dominant_time_constants
+        grid = np.array(list(itertools.product(*(v for _, v in self.family.axes))), float)
+        parts = np.empty((len(tau), 2 * n))
+        parts[:, 0::2], parts[:, 1::2] = self.eigenvalues.real, self.eigenvalues.imag
+        table = np.column_stack([grid, ~np.isnan(tau), tau, parts])
+        with atomic_path(Path(path)) as tmp:
+            np.savetxt(tmp, table, delimiter=",", header=",".join(head), comments="",
+                       fmt="%.17g")
+
+
+def analyse_grid(config: str | Path, overrides: list[str],
+                 axes: list[tuple[str, list[float]]]) -> GridAnalysis:
+    """Eigenvalues of the closed loop at every point of the grid, in one batched call."""
+    family = grid_matrices(config, overrides, axes)
+    return GridAnalysis(family, sorted_eigenvalues(family.matrices))

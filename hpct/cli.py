@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import json
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -25,14 +26,19 @@ class _OneLineUsageErrors(typer.core.TyperGroup):
     """Command-line mistakes (an unknown option, a bad or missing value) as one located line,
     ``--option:1:1: message``, exit 2, like every other refusal; help is still help."""
 
-    def main(self, *args: Any, standalone_mode: bool = True, **kwargs: Any) -> Any:
+    def main(self, args: Sequence[str] | None = None, prog_name: str | None = None,
+             complete_var: str | None = None, standalone_mode: bool = True,
+             windows_expand_args: bool = True, **kwargs: Any) -> Any:
+        kwargs["windows_expand_args"] = windows_expand_args
         errors: Any = getattr(getattr(typer.core, "_click", None), "exceptions", None)
         if errors is None:  # pragma: no cover - a typer without its own click: click's
             import click.exceptions as errors
         if not standalone_mode:
-            return super().main(*args, standalone_mode=False, **kwargs)
+            return super().main(args=args, prog_name=prog_name, complete_var=complete_var,
+                                standalone_mode=False, **kwargs)
         try:
-            code = super().main(*args, standalone_mode=False, **kwargs)
+            code = super().main(args=args, prog_name=prog_name, complete_var=complete_var,
+                                standalone_mode=False, **kwargs)
         except errors.NoArgsIsHelpError as exc:
             exc.show()
             sys.exit(exc.exit_code)
@@ -471,12 +477,27 @@ def analyze(
         str | None, typer.Option(help="root locus: PATH=A:B:N varies PATH over N values")
     ] = None,
     plot: Annotated[Path | None, typer.Option(help="write the root-locus plot to FILE")] = None,
+    grid: Annotated[
+        list[str] | None,
+        typer.Option(help="PATH=A:B:N, repeatable: eigenvalues over the grid (cross product) "
+                     "in one batched call; prints how many points are stable and the fastest"),
+    ] = None,
+    csv: Annotated[
+        Path | None, typer.Option(help="--grid: write every point's eigenvalues to FILE.csv")
+    ] = None,
 ) -> None:
     """Closed-loop eigenvalues, damping ratios and dominant time constant (linear plants)."""
     from hpct.analysis import AnalysisError, analyse, root_locus
 
     try:
         config = resolve(config)
+        if grid:
+            if locus is not None:
+                raise bad_input("--grid:1:1: give --grid or --locus, not both")
+            _analyse_grid(config, set_ or [], grid, csv, as_json)
+            return
+        if csv is not None:
+            raise bad_input("--csv:1:1: --csv goes with --grid")
         if locus is None:
             result = analyse(config, set_ or [])
             if as_json:
@@ -499,25 +520,95 @@ def analyze(
         if as_json:
             sys.stdout.write(json.dumps([x.as_dict() for x in loci]) + "\n")
         else:
-            for x in loci:
-                out.print(f"{path} = {x.value:.4g}: " + ", ".join(_fmt_complex(z)
-                                                                  for z in x.eigenvalues))
+            sys.stdout.write("".join(  # plain lines: a thousand print in milliseconds
+                f"{path} = {x.value:.4g}: " + ", ".join(_fmt_complex(z) for z in x.eigenvalues)
+                + "\n" for x in loci))
+            sys.stdout.flush()
             if plot is not None:
                 out.print(f"wrote {plot}")
     except ConfigError as exc:
-        raise report(exc) from None
+        # the varied paths are applied after the --set overrides: place them at their option
+        axes = [("--grid", i) for i in range(1, len(grid or []) + 1)] or [("--locus", 1)]
+        raise report(_placed_after_sets(exc, len(set_ or []), axes)) from None
     except AnalysisError as exc:
         raise bad_input(f"{config}:1:1: {exc}") from None
+
+
+def _placed_after_sets(exc: ConfigError, sets: int, axes: list[tuple[str, int]]
+                       ) -> ConfigError:
+    """Problems of overrides appended after the ``sets`` --set ones, placed at the option
+    (``axes[k]``: its name and use) that made the k-th of them."""
+    import dataclasses
+
+    problems = []
+    for p in exc.problems:
+        k = p.line - sets - 1
+        if p.file == "--set" and 0 <= k < len(axes):
+            name, use = axes[k]
+            message = p.message.split(" (from --set ")[0]
+            p = dataclasses.replace(p, file=name, line=use, message=message)
+        problems.append(p)
+    return ConfigError(problems)
 
 
 MAX_LOCUS_POINTS = 10_000
 
 
-def _linspace(a: float, b: float, n: int) -> list[float]:
+MAX_GRID_POINTS = 10_000_000
+
+
+def _analyse_grid(config: Path, overrides: list[str], specs: list[str], csv: Path | None,
+                  as_json: bool) -> None:
+    from hpct.analysis import analyse_grid
+
+    axes: list[tuple[str, list[float]]] = []
+    for i, spec in enumerate(specs, 1):
+        path, _, span = spec.partition("=")
+        try:
+            a, b, n = span.split(":")
+            values = _linspace(float(a), float(b), int(n), MAX_GRID_POINTS, least=1)
+        except ValueError:
+            raise bad_input(f"--grid:{i}:1: expected PATH=A:B:N (A, B finite, N whole in 1 .. "
+                            f"{MAX_GRID_POINTS:,}), got {spec!r}") from None
+        axes.append((path.strip(), values))
+    count = 1
+    for _, values in axes:
+        count *= len(values)
+    if count > MAX_GRID_POINTS:
+        raise bad_input(f"--grid:1:1: the grid has {count:,} points; at most "
+                        f"{MAX_GRID_POINTS:,}")
+    if csv is not None:
+        _check_target("--csv", csv)
+    result = analyse_grid(config, overrides, axes)
+    summary = result.summary()
+    if csv is not None:
+        result.write_csv(csv)
+    if as_json:
+        sys.stdout.write(json.dumps(summary) + "\n")
+        return
+    how = "from the grid's corners (multi-affine)" if summary["multilinear"] \
+        else "point by point"
+    out.print(f"{summary['points']:,} points over {len(axes)} axes, built {how}; stable: "
+              f"{summary['stable']:,}", highlight=False, soft_wrap=True)
+    for key in ("fastest", "slowest_stable"):
+        if key in summary:
+            at = ", ".join(f"{p}={v:.6g}" for p, v in summary[key]["point"].items())
+            out.print(f"{key.replace('_', ' ')}: dominant time constant "
+                      f"{summary[key]['dominant_time_constant']:.6g} s at {at}",
+                      highlight=False, soft_wrap=True)
+    if csv is not None:
+        out.print(f"wrote {csv}", highlight=False)
+
+
+def _linspace(a: float, b: float, n: int, most: int | None = None,
+              least: int = 2) -> list[float]:
     import math
 
-    if n < 2 or n > MAX_LOCUS_POINTS or not (math.isfinite(a) and math.isfinite(b)):
+    if n < least or n > (most or MAX_LOCUS_POINTS) or not (math.isfinite(a) and
+                                                            math.isfinite(b)):
         raise ValueError
+    if n == 1:
+        return [a]
     return [a + (b - a) * i / (n - 1) for i in range(n)]
 
 

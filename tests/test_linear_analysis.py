@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import cmath
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -151,3 +152,79 @@ def test_printed_pitch_damping_does_not_hold() -> None:
     got = analyse(TWO_LEG, []).eigenvalues
     assert sum(abs(z + 2.0) < 1e-6 for z in got) == 2  # the height pair only
     assert any(abs(z - complex(-1, 3**0.5)) < 1e-9 for z in got)
+
+
+# --------------------------------------------------------------------------- batched analysis
+
+
+def _one_by_one(config: Path, point: dict[str, float]) -> list[complex]:
+    return analyse(config, [f"{p}={v!r}" for p, v in point.items()]).eigenvalues
+
+
+@pytest.mark.parametrize(("config", "axes"), [
+    (TWO_LEVEL, [(RHO, [0.5 + 0.37 * i for i in range(30)]),
+                 ("levels.position.controllers.x.kp", [0.1, 0.7, 1.3, 2.0])]),
+    (TWO_LEG, [(ALPHA, [-1.5 + 0.25 * i for i in range(12)]),
+               ("levels.body.controllers.height.kp", [0.5, 1.0, 3.0])]),
+])
+def test_a_grid_of_gains_is_built_from_its_corners_and_equals_each_point(
+        config: Path, axes: list[tuple[str, list[float]]]) -> None:
+    """Gains and linkage weights enter the closed loop multi-affinely: the grid's corners
+    give every point, checked here against a full analysis of each point."""
+    from hpct.analysis import analyse_grid
+
+    result = analyse_grid(config, [], axes)
+    assert result.family.multilinear
+    points = list(result.family.points())
+    assert len(points) == len(result.eigenvalues) == np.prod([len(v) for _, v in axes])
+    for i in range(0, len(points), 7):
+        expected = _one_by_one(config, points[i])
+        assert np.max(np.abs(np.array(expected) - result.eigenvalues[i])) < 1e-12
+
+
+def test_a_plant_parameter_grid_is_built_point_by_point() -> None:
+    """1/mass is not affine in mass: the corner model fails its interior check."""
+    from hpct.analysis import analyse_grid
+
+    result = analyse_grid(TWO_LEVEL, [], [("plant.params.mass", [0.5, 0.8, 1.0, 2.0, 3.0])])
+    assert not result.family.multilinear
+    for point, row in zip(result.family.points(), result.eigenvalues, strict=True):
+        assert np.max(np.abs(np.array(_one_by_one(TWO_LEVEL, point)) - row)) < 1e-12
+
+
+def test_root_locus_is_the_analysis_of_each_value() -> None:
+    values = [0.5 + 0.123 * i for i in range(60)]
+    for locus in root_locus(TWO_LEVEL, [], RHO, values):
+        assert locus.value is not None
+        expected = _one_by_one(TWO_LEVEL, {RHO: locus.value})
+        assert np.max(np.abs(np.array(expected) - np.array(locus.eigenvalues))) < 1e-12
+
+
+def test_analyze_grid_command(tmp_path: Path) -> None:
+    import json
+
+    from typer.testing import CliRunner
+
+    from hpct.cli import app
+
+    csv = tmp_path / "g.csv"
+    res = CliRunner().invoke(app, ["analyze", str(TWO_LEVEL), "--grid", f"{RHO}=0.5:10:200",
+                                   "--grid", "levels.position.controllers.x.kp=0.1:2:50",
+                                   "--csv", str(csv), "--json"])
+    assert res.exit_code == 0, res.output
+    summary = json.loads(res.stdout)
+    assert summary["points"] == 10_000 and summary["stable"] == 10_000
+    assert summary["multilinear"]
+    fastest = summary["fastest"]
+    tau = analyse(TWO_LEVEL, [f"{p}={v!r}" for p, v in fastest["point"].items()])
+    assert tau.dominant_time_constant == pytest.approx(fastest["dominant_time_constant"],
+                                                       rel=1e-12)
+    lines = csv.read_text().splitlines()
+    assert len(lines) == 10_001 and lines[0].startswith(f"{RHO},levels.position")
+    bad = CliRunner().invoke(app, ["analyze", str(TWO_LEVEL), "--grid", f"{RHO}=1:2:3",
+                                   "--grid", "levels.velocity.defaults.kpp=1:2:3"])
+    assert bad.exit_code == 2 and bad.stderr.startswith("--grid:2:1: levels.velocity"), \
+        bad.stderr
+    many = CliRunner().invoke(app, ["analyze", str(TWO_LEVEL), "--grid",
+                                    "plant.params.mass=0.5:2:20000"])
+    assert many.exit_code == 2 and "not multi-affine" in many.stderr, many.stderr
