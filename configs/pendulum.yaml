@@ -16,7 +16,7 @@ plant:
     rod_length: 1.0
     rod_mass: 0.0
     track_length: 20.0
-    max_force: 20.0
+    max_force: 60.0
     friction: 0.0
     initial_angle_deg: 0.0
 timing: {physics_dt: 0.001, control_dt: 0.004, duration: 24.0}
@@ -39,7 +39,7 @@ levels:                                   # top first
   - name: cart_velocity
     linkage: [[-1.0]]                     # the lean grows when the cart moves the other way
     controllers:
-      - {name: cart_vx, perceive: cart.vx, kp: 22.0, actuator: cart.force}
+      - {name: cart_vx, perceive: cart.vx, kp: 60.0, actuator: cart.force}
 references:
   bob_x: {steps: [[1.0, 1.0], [15.0, -1.0]]}
 disturbances:

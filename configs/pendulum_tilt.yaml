@@ -14,7 +14,7 @@ plant:
     rod_length: 1.0
     rod_mass: 0.0
     track_length: 20.0
-    max_force: 20.0
+    max_force: 60.0
     initial_angle_deg: 10.0
 timing: {physics_dt: 0.001, control_dt: 0.004, duration: 10.0}
 levels:                                   # top first
@@ -32,7 +32,7 @@ levels:                                   # top first
   - name: cart_velocity
     linkage: [[-1.0]]
     controllers:
-      - {name: cart_vx, perceive: cart.vx, kp: 22.0, actuator: cart.force}
+      - {name: cart_vx, perceive: cart.vx, kp: 60.0, actuator: cart.force}
 references:
   bob_x: 0.0
 expect:

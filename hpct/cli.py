@@ -270,9 +270,12 @@ def validate(
             out.print(f"{path}: ok ({resolved.spec.key}, {len(resolved.levels)} levels, "
                       f"{n} controllers)", markup=False, highlight=False, soft_wrap=True)
         if show:
+            from hpct.config.lint import warnings
             from hpct.viz.hierarchy import show as show_hierarchy
 
             show_hierarchy(resolved, out)
+            for line in warnings(path, resolved, set_ or []):
+                err.print(line, markup=False, highlight=False, soft_wrap=True)
     raise typer.Exit(BAD_INPUT if failed else OK)
 
 

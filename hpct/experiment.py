@@ -346,6 +346,8 @@ class Experiment:
                 value = None
             metrics["expectations"].append({"metric": e.metric, "claim": describe(e),
                                             "value": _plain(value), "passed": check(e, value)})
+        # every claim holds (and the run finished): what `hpct run` exits 0 on
+        metrics["passed"] = status == "ok" and all(e["passed"] for e in metrics["expectations"])
         return metrics
 
 

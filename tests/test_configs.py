@@ -45,6 +45,13 @@ CLAIMS: dict[str, list[Claim]] = {
     "pendulum_tilt": [OK, STANDS, ("controllers.bob_x.settling_time", "lt", 6.0, None),
                       ("plant.final_angle_deg", "gt", -0.5, None),
                       ("plant.final_angle_deg", "lt", 0.5, None)],
+    # issue 18: no swing-up from hanging down; the cart runs away but never hits an end
+    "pendulum_down": [OK, ("plant.fell", "eq", True, None),
+                      ("plant.hit_track_end", "eq", False, None),
+                      ("plant.min_angle_deg", "gt", 50.0, None),
+                      ("plant.final_angle_deg", "gt", 90.0, None),
+                      ("plant.cart_travel", "gt", 1000.0, None),
+                      ("controllers.bob_x.final_error", "gt", 1000.0, None)],
     # issue 4: rise within 2 s, height <= 5 mm RMS, pitch and roll within 1 deg (any legs)
     **{name: [OK, STANDS, ("controllers.height.settling_time", "lt", 2.0, None),
               ("plant.height_rms_error", "le", 0.005, None),
@@ -53,6 +60,14 @@ CLAIMS: dict[str, list[Claim]] = {
               ("controllers.pitch.max_abs_error", "le", DEG1, AFTER_RISE),
               ("controllers.roll.max_abs_error", "le", DEG1, AFTER_RISE)]
        for name in ("quadruped", "hexapod", "octopod")},
+    # issue 18: the IK baseline stands; a repeated linkage row leaves yaw uncorrected and
+    # turns it into roll (15 roll + 8 yaw = 0)
+    "quadruped_ik": [OK, STANDS],
+    "quadruped_repeated_row": [OK, STANDS,
+                               ("controllers.height.settling_time", "lt", 2.0, (0.0, 3.0)),
+                               ("controllers.yaw.final_error", "gt", 0.002, None),
+                               ("controllers.roll.final_error", "gt", 0.001, None),
+                               ("controllers.roll.final_error", "lt", 0.002, None)],
     # issue 4: +-4 cm rough ground, tilt within 3 deg, no fall
     "quadruped_rough": [OK, STANDS, ("plant.max_rel_tilt_deg", "le", 3.0, None),
                         ("controllers.pitch.max_abs_error", "le", 0.05236, AFTER_RISE),
@@ -91,6 +106,22 @@ CLAIMS: dict[str, list[Claim]] = {
               ("plant.equalise_max_error_deg", "le", 1.0, None),
               ("controllers.reach.final_error", "lt", 0.005, None)]
        for name in ("backhoe4", "arm6")},
+    # issue 18: the equaliser a3 - k a2 at k = 0.5 and 2 (k = 2 misses 1 cm / 1 deg:
+    # 14.5 mm, 1.32 deg); switched off, the arm folds while holding its start pose
+    "backhoe4_k_half": [OK, ("plant.path_max_deviation", "le", 0.01, None),
+                        ("plant.tilt_max_error_deg", "le", 1.0, None),
+                        ("plant.equalise_max_error_deg", "le", 1.0, None),
+                        ("controllers.reach.final_error", "lt", 0.005, None)],
+    "backhoe4_k2": [OK, ("plant.path_max_deviation", "le", 0.02, None),
+                    ("plant.tilt_max_error_deg", "le", 1.5, None),
+                    ("plant.equalise_max_error_deg", "le", 0.5, None),
+                    ("controllers.reach.final_error", "lt", 0.005, None)],
+    "backhoe4_no_equaliser": [OK, ("plant.path_max_deviation", "le", 0.05, (0.0, 1.5)),
+                              ("plant.equalise_max_error_deg", "le", 2.0, (0.0, 1.5)),
+                              ("plant.equalise_max_error_deg", "gt", 90.0, None),
+                              ("plant.tilt_max_error_deg", "gt", 90.0, None),
+                              ("plant.path_max_deviation", "gt", 1.0, None),
+                              ("plant.max_torque_fraction", "ge", 1.0, None)],
     # issue 6: stands 30 s, height, pitch and sway settle after steps, splay force <= 5 %
     # of the weight; 3 joints: consecutive joints within 2 deg
     "biped2d": [OK, STANDS,

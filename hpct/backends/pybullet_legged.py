@@ -165,6 +165,12 @@ class LeggedParams(PlantParams):
         "up", description="stairs: `up` from the ground to a landing, or `down` from a "
         "landing (the robot starts on it) to the ground",
     )
+    kinematic_errors: tuple[tuple[float, float], ...] = Field(
+        (), max_length=12, description="errors of the robot's own kinematic model: per leg, "
+        "(thigh, shin) as fractions, the model assuming (1 + e) x the real length; every "
+        "perception, jacobian and odometry computed from the joint angles uses the model "
+        "(body.height from the range sensor does not). Empty: the model is exact",
+    )
     fall_tilt_deg: float = Field(45.0, gt=0, description="tilt counted as a fall, degrees")
     drop_removed_legs: bool = Field(
         True, description="remove_leg: drop a loose copy of the leg (seen in videos)"
@@ -234,6 +240,11 @@ class LeggedParams(PlantParams):
             raise ValueError(f"rough_size / rough_cell gives a heightfield of {cells:.3g} "
                              f"cells (limit {MAX_HEIGHTFIELD_CELLS:,}): raise rough_cell or "
                              "lower rough_size")
+        if self.kinematic_errors and len(self.kinematic_errors) != self.legs:
+            raise ValueError(f"kinematic_errors needs one (thigh, shin) pair per leg "
+                             f"({self.legs}), got {len(self.kinematic_errors)}")
+        if any(e <= -1.0 for pair in self.kinematic_errors for e in pair):
+            raise ValueError("kinematic_errors must be above -1 (a length stays positive)")
         if self.contact_off >= self.contact_on:
             raise ValueError("contact_off must be below contact_on")
         for name in ("yaw_limits", "pitch_limits", "knee_limits"):
@@ -297,28 +308,33 @@ def describe(p: LeggedParams) -> Interface:
         metrics=("fell", "fell_time", "max_tilt_deg", "min_height", "final_height",
                  "legs_removed", *target_metrics(p)),
         task_metrics=TASK_METRICS,
-        records=("body.height", "body.pitch", "body.roll", "body.x", "body.y", "body.z",
-                 "body.heading")
+        records=("body.height", "body.pitch", "body.roll", "body.tilt", "body.x", "body.y",
+                 "body.z", "body.heading")
         + tuple(f"{j}.rate" for j in joints)
         + (contact_names(p.legs)[:p.legs] + foot_names(p.legs) if p.stance == "sensed"
            else ()),
     )
 
 
-TASK_METRICS = ("max_rel_tilt_deg", "height_rms_error", "max_height_error", *WALKING_METRICS,
+TASK_METRICS = ("max_rel_tilt_deg", "max_world_tilt_deg", "height_rms_error", "max_height_error",
+                *WALKING_METRICS,
                 *TERRAIN_METRICS)
 
 
 def task_metrics(trace: TaskTrace) -> dict[str, Any]:
     """Over the window: the largest tilt relative to the plane of the feet (the angle
-    between the body's z axis and the plane's normal, from pitch and roll), and the RMS and
+    between the body's z axis and the plane's normal, from pitch and roll, as the robot
+    perceives them), the largest world tilt (the simulator's truth), and the RMS and
     largest error of ``body.height`` against the height controller's reference (None
     without a controller perceiving exactly ``body.height``)."""
     pitch, roll = trace.signals["body.pitch"], trace.signals["body.roll"]
     rel = np.degrees(np.arccos(np.clip(np.cos(pitch) * np.cos(roll), -1.0, 1.0)))
     ref = trace.references.get("body.height")
     err = None if ref is None else trace.signals["body.height"] - ref
-    return {"max_rel_tilt_deg": maximum(rel), "height_rms_error": rms(err),
+    world = trace.signals.get("body.tilt")
+    return {"max_rel_tilt_deg": maximum(rel),
+            "max_world_tilt_deg": None if world is None else maximum(np.degrees(world)),
+            "height_rms_error": rms(err),
             "max_height_error": max_abs(err), **_walking(trace), **_terrain(trace)}
 
 
@@ -394,12 +410,18 @@ class Kinematics:
     where it is while in the support set and where it last was otherwise.
     """
 
-    def __init__(self, geom: LegGeometry, nominal: np.ndarray) -> None:
+    def __init__(self, geom: LegGeometry, nominal: np.ndarray,
+                 errors: Sequence[tuple[float, float]] = ()) -> None:
         self.geom = geom
         hips = geom.hips()
         self.hx, self.hy = hips[:, 0].tolist(), hips[:, 1].tolist()
         self.side = geom.side().tolist()
-        self.l1, self.l2 = geom.thigh_length, geom.shin_length
+        # the link lengths this model assumes, per leg (the real ones unless errors are given)
+        scale = list(errors) or [(0.0, 0.0)] * geom.legs
+        self.l1s = [geom.thigh_length * (1.0 + e1) if e1 else geom.thigh_length
+                    for e1, _ in scale]
+        self.l2s = [geom.shin_length * (1.0 + e2) if e2 else geom.shin_length
+                    for _, e2 in scale]
         self.radius = geom.foot_radius
         self.nominal = nominal
         self._cache: dict[tuple[int, ...], tuple[list[Any], float, float, float]] = {}
@@ -444,8 +466,8 @@ class Kinematics:
             pc = p - centre  # centred nominal footprint of the support legs
             # nominal offset of the support centroid from the centroid of all attached feet
             off = centre - self.nominal[list(self.legs)].mean(axis=0)
-            rows = [(3 * i, self.side[i], self.hx[i], self.hy[i], float(px), float(py))
-                    for i, (px, py) in zip(key, pc, strict=True)]
+            rows = [(3 * i, self.side[i], self.hx[i], self.hy[i], float(px), float(py),
+                     self.l1s[i], self.l2s[i]) for i, (px, py) in zip(key, pc, strict=True)]
             entry = (rows, 1.0 / len(key), float(off[0]), float(off[1]))
             self._cache[key] = entry
         return entry
@@ -454,15 +476,16 @@ class Kinematics:
         """Foot-sphere centre (x, y, z) of one leg in the body frame."""
         j = 3 * leg
         yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
-        r = self.side[leg] * (self.l1 * math.cos(pitch) + self.l2 * math.cos(a2))
+        l1, l2 = self.l1s[leg], self.l2s[leg]
+        r = self.side[leg] * (l1 * math.cos(pitch) + l2 * math.cos(a2))
         return (self.hx[leg] - r * math.sin(yaw), self.hy[leg] + r * math.cos(yaw),
-                self.l1 * math.sin(pitch) + self.l2 * math.sin(a2))
+                l1 * math.sin(pitch) + l2 * math.sin(a2))
 
     def foot_jacobian(self, q: Sequence[float], leg: int) -> np.ndarray:
         """d(foot x, y, z)/d(yaw, pitch, knee) of one leg, (3, 3), analytic."""
         j = 3 * leg
         yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
-        l1, l2, side = self.l1, self.l2, self.side[leg]
+        l1, l2, side = self.l1s[leg], self.l2s[leg], self.side[leg]
         reach = l1 * math.cos(pitch) + l2 * math.cos(a2)
         dr_dp = -(l1 * math.sin(pitch) + l2 * math.sin(a2))
         dr_dk = -l2 * math.sin(a2)
@@ -478,9 +501,9 @@ class Kinematics:
         return [self.foot(q, leg) for leg in self.legs]
 
     def pose(self, q: Sequence[float]) -> tuple[float, float, float, float, float, float]:
-        cos, sin, l1, l2 = math.cos, math.sin, self.l1, self.l2
+        cos, sin = math.cos, math.sin
         sx = sy = hxx = hxy = hyx = hyy = 0.0
-        for j, side, hx, hy, px, py in self._rows:
+        for j, side, hx, hy, px, py, l1, l2 in self._rows:
             yaw, a2 = q[j], q[j + 1] + q[j + 2]
             r = side * (l1 * cos(q[j + 1]) + l2 * cos(a2))
             x = hx - r * sin(yaw)
@@ -495,7 +518,7 @@ class Kinematics:
         xm, ym = sx * inv, sy * inv
         # plane z = a + b x + c y through the plane feet, least squares
         sx = sy = sz = sxx = sxy = sxz = syy = syz = 0.0
-        for j, side, hx, hy, _, _ in self._plane_rows:
+        for j, side, hx, hy, _, _, l1, l2 in self._plane_rows:
             held = None if self.footholds is None or j // 3 in self.support \
                 else self.footholds[j // 3]
             if held is not None:
@@ -570,7 +593,7 @@ class LeggedPlant(Plant[LeggedParams]):
         pitch0, knee0 = stance_for_height(self.geom, p.footprint_height)
         stance = np.tile([0.0, pitch0, knee0], (n, 1))
         self.nominal = feet(self.geom, stance)[:, :2].copy()
-        self.kin = Kinematics(self.geom, self.nominal)
+        self.kin = Kinematics(self.geom, self.nominal, p.kinematic_errors)
         self.jids = list(range(self.n_joints))
         # below this clearance of the body's lowest corner, ask Bullet about contacts
         self._contact_margin = 0.01 + {

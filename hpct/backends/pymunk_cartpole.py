@@ -64,7 +64,8 @@ def _interface(p: CartPoleParams) -> Interface:
         actuators=("cart.force",),
         disturbances={"impulse": _TARGETS, "velocity": _TARGETS, "force": _TARGETS},
         metrics=(
-            "fell", "max_angle_deg", "max_force", "cart_travel", "final_angle_deg",
+            "fell", "max_angle_deg", "min_angle_deg", "max_force", "cart_travel",
+            "final_angle_deg",
             "hit_track_end", "max_joint_error",
         ),
     )
@@ -116,6 +117,7 @@ class CartPole(Plant[CartPoleParams]):
         self._fresh = False
         self._fell = False
         self._max_angle = abs(p.initial_angle_deg)
+        self._min_angle = abs(p.initial_angle_deg)
         self._max_force = 0.0
         self._travel = 0.0
         self._hit_end = False
@@ -229,6 +231,8 @@ class CartPole(Plant[CartPoleParams]):
             self._fell = True
         if angle > self._max_angle:
             self._max_angle = angle
+        if angle < self._min_angle:
+            self._min_angle = angle
         force = abs(self._force)
         if force > self._max_force:
             self._max_force = force
@@ -246,6 +250,7 @@ class CartPole(Plant[CartPoleParams]):
         return {
             "fell": self._fell,
             "max_angle_deg": self._max_angle,
+            "min_angle_deg": self._min_angle,
             "max_force": self._max_force,
             "cart_travel": self._travel,
             "final_angle_deg": math.degrees(float(self._refresh()[6])),

@@ -123,3 +123,30 @@ class PartialJacobianLinkage:
 
 
 Linkage = StaticLinkage | JacobianLinkage | PartialJacobianLinkage
+
+
+def dependent_rows(matrix: np.ndarray, tol: float = 1e-9) -> list[tuple[int, ...]]:
+    """Sets of rows of a static linkage that are linearly dependent.
+
+    Pairs of non-zero rows that are multiples of each other come first (two upper
+    controllers acting on the same combination of lower ones); then, if the rank is still
+    short, the rows that take part in one remaining null-space combination. All-zero rows
+    are left out: such a controller drives something other than the linkage (a gait
+    parameter) or nothing.
+    """
+    m = np.asarray(matrix, dtype=float)
+    live = [i for i in range(m.shape[0]) if np.abs(m[i]).max(initial=0.0) > tol]
+    found: list[tuple[int, ...]] = []
+    unit = {i: m[i] / np.linalg.norm(m[i]) for i in live}
+    paired: set[int] = set()
+    for a_pos, a in enumerate(live):
+        for b in live[a_pos + 1:]:
+            if abs(abs(float(unit[a] @ unit[b])) - 1.0) < tol:
+                found.append((a, b))
+                paired.add(b)
+    rest = [i for i in live if i not in paired]
+    if rest and np.linalg.matrix_rank(m[rest], tol=tol * max(1.0, np.abs(m).max())) < len(rest):
+        _, _, vt = np.linalg.svd(m[rest].T)
+        coeffs = vt[-1]
+        found.append(tuple(i for i, c in zip(rest, coeffs, strict=True) if abs(c) > 1e-6))
+    return found

@@ -388,9 +388,24 @@ def check_metric_names(metrics: list[str], resolved: Any, analysis: bool) -> Non
             if not analysis:
                 raise SweepError(f"metric {m!r}: analysis.* metrics need --analysis")
             continue
+        if m.split(".")[0] == "expectations":
+            _check_expectation_metric(m, len(resolved.model.expect))
+            continue
         problem = metric_problem(m, resolved.controller_level, resolved.interface)
         if problem is not None:
             raise SweepError(f"metric {m!r}: {problem}")
+
+
+def _check_expectation_metric(metric: str, claims: int) -> None:
+    """``expectations.I.value`` (or ``.passed``): claim I (0-based) of the config's
+    ``expect:`` list, in the order written."""
+    parts = metric.split(".")
+    if len(parts) != 3 or not parts[1].isdigit() or parts[2] not in ("value", "passed"):
+        raise SweepError(f"metric {metric!r}: use expectations.I.value or "
+                         "expectations.I.passed (I: the claim's index in expect:, from 0)")
+    if int(parts[1]) >= claims:
+        raise SweepError(f"metric {metric!r}: the config states {claims} claims "
+                         f"(indices 0 to {claims - 1})")
 
 
 def _base_config(cfg: Path, fixed: list[str], text: str) -> tuple[int, Any]:
