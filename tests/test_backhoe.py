@@ -12,7 +12,7 @@ from pydantic import ValidationError
 
 from hpct.backends.pymunk_arm import Arm, ArmParams, forward, task_jacobian
 from hpct.baselines import backhoe as baseline
-from tests.conftest import shared_run
+from tests.conftest import CONFIGS, shared_run
 
 FROZEN = "levels.joint_rate.linkage.frozen=true"
 
@@ -198,3 +198,56 @@ def test_compare_rows_come_from_runs() -> None:
     assert all(r["status"] == "ok" for r in rows)
     # the baseline is a working controller, not a straw man: it tracks the traverse too
     assert rr_row["path dev mm"] < 10.0 and rr_row["reach final mm"] < 5.0
+
+
+# ----------------------------------------------------------------------------- issue 18
+
+
+@pytest.mark.parametrize("config,k", [("backhoe4.yaml", 1.0), ("backhoe4_k_half.yaml", 0.5),
+                                      ("backhoe4_k2.yaml", 2.0)])
+def test_equaliser_k_configs_start_matching(config: str, k: float) -> None:
+    """Each k config starts with the bucket where backhoe4's is, its equaliser satisfied."""
+    import hpct
+
+    exp = hpct.load(CONFIGS / config)
+    params = exp.resolved.params
+    q = np.radians(np.array(params.initial_deg))
+    reach, lift, tilt = forward(q, params.link_lengths(), params.base)
+    assert (reach, lift) == pytest.approx((2.3, 0.5), abs=1e-3)  # backhoe4: 2 decimals
+    assert np.degrees(tilt) == pytest.approx(-60.0, abs=0.02)
+    assert q[2] == pytest.approx(k * q[1], abs=1e-4)
+    spec = next(c for lv in exp.resolved.levels for c in lv.controllers
+                if c.name == "equalise23")
+    assert spec.perception == {"a3": 1.0, "a2": -k}
+
+
+@pytest.mark.slow
+def test_equalisers_at_k_half_and_2_track() -> None:
+    """k = 0.5 meets backhoe4's claims; k = 2 tracks, but misses 1 cm and 1 deg."""
+    half, two, one = (_plant(c) for c in ("backhoe4_k_half.yaml", "backhoe4_k2.yaml",
+                                          "backhoe4.yaml"))
+    print(f"\nk 0.5 / 1 / 2: path {half['path_max_deviation'] * 1e3:.1f} / "
+          f"{one['path_max_deviation'] * 1e3:.1f} / {two['path_max_deviation'] * 1e3:.1f} mm, "
+          f"tilt {half['tilt_max_error_deg']:.2f} / {one['tilt_max_error_deg']:.2f} / "
+          f"{two['tilt_max_error_deg']:.2f} deg")
+    assert half["path_max_deviation"] <= 0.01 and half["equalise_max_error_deg"] <= 1.0
+    assert two["path_max_deviation"] > 0.01 and two["tilt_max_error_deg"] > 1.0
+    assert two["equalise_max_error_deg"] <= 0.5
+
+
+def test_without_the_equaliser_the_arm_diverges() -> None:
+    """backhoe4_no_equaliser run past its 2.6 s: it diverges at 3.0 s, before the traverse."""
+    import hpct
+
+    path = CONFIGS / "backhoe4_no_equaliser.yaml"
+    stopped = hpct.load(path, overrides=["timing.duration=3.2", "expect=[]"]).run()
+    assert stopped.status == "diverged"
+    assert 2.9 < stopped.metrics["diverged_at"] < 3.1
+    assert "joint rate" in (stopped.reason or "")
+    # the equaliser off is the only difference from backhoe4
+    on, off = hpct.load(CONFIGS / "backhoe4.yaml"), hpct.load(path)
+    gains = {c.name: (c.kp, c.ki) for lv in off.resolved.levels for c in lv.controllers}
+    assert gains.pop("equalise23") == (0.0, 0.0)
+    assert gains == {c.name: (c.kp, c.ki) for lv in on.resolved.levels for c in lv.controllers
+                     if c.name != "equalise23"}
+    assert off.resolved.params == on.resolved.params

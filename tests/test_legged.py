@@ -27,7 +27,7 @@ from hpct.backends.pybullet_world import feet, stance_for_height
 from hpct.backends.registry import get_spec
 from hpct.control.legged_pattern import legged
 from hpct.control.patterns import ControllerInfo, PatternError, generate
-from tests.conftest import CONFIGS, shared_run
+from tests.conftest import CONFIGS, ROOT, shared_run
 
 DEG = math.pi / 180.0
 
@@ -299,3 +299,108 @@ def test_stairs_up_and_down_surfaces() -> None:
         assert plant.read(("body.z",))[0] > 0.2
     finally:
         plant.close()
+
+
+# ----------------------------------------------------------------------------- issue 18
+
+TWIST = "disturbances=[{kind: velocity, target: body.angular, at: 3.0, value: [0.0, 0.0, 3.0]}]"
+
+
+def test_kinematic_errors_scale_the_model_not_the_robot() -> None:
+    from hpct.backends.pybullet_legged import Kinematics, geometry
+
+    errors = ((0.1, -0.2), (0.0, 0.0), (-0.1, 0.05), (0.2, 0.2))
+    p = LeggedParams(kinematic_errors=errors)
+    geom = geometry(p)
+    assert geom == geometry(LeggedParams())  # the links built are the real ones
+    nominal = np.zeros((4, 2))
+    kin, exact = Kinematics(geom, nominal, errors), Kinematics(geom, nominal)
+    q = [0.1, -0.3, -1.2] * 4
+    for leg, (e1, e2) in enumerate(errors):
+        wrong = LeggedParams(thigh_length=0.16 * (1 + e1), shin_length=0.26 * (1 + e2))
+        want = feet(geometry(wrong), np.array([q[:3]] * 4))[leg]
+        assert kin.foot(q, leg) == pytest.approx(tuple(want), abs=1e-12)
+    assert kin.foot(q, 1) == exact.foot(q, 1)
+    assert kin.pose(q) != exact.pose(q)
+    with pytest.raises(ValidationError, match="one \\(thigh, shin\\) pair per leg"):
+        LeggedParams(kinematic_errors=((0.1, 0.1),))
+    with pytest.raises(ValidationError, match="above -1"):
+        LeggedParams(kinematic_errors=((-1.0, 0.0),) * 4)
+
+
+def test_zero_kinematic_errors_change_nothing() -> None:
+    import hpct
+
+    short = ["timing.duration=1.0"]
+    a = hpct.load(CONFIGS / "quadruped.yaml", overrides=short).run()
+    b = hpct.load(CONFIGS / "quadruped.yaml", overrides=[
+        *short, "plant.params.kinematic_errors=[[0, 0], [0, 0], [0, 0], [0, 0]]"]).run()
+    assert np.array_equal(a.rollout.perception, b.rollout.perception)
+
+
+@pytest.mark.slow
+def test_compare_legged_rows_come_from_runs(record_property) -> None:
+    """`hpct compare legged --quick`: every number is the run's; with every link 10 %
+    longer in the model the IK stance is 25 mm low and HPCT's is not; with mixed errors
+    both tilt about 5 deg (both perceive or place the body through the same model)."""
+    import json
+
+    from typer.testing import CliRunner
+
+    from hpct.baselines import legged as baseline
+    from hpct.baselines import markdown_table
+    from hpct.cli import app
+
+    cli = CliRunner().invoke(app, ["compare", "legged", "--quick", "--json"])
+    assert cli.exit_code == 0, cli.stdout
+    rows = {(r["model"], r["controller"]): r for r in json.loads(cli.stdout)}
+    print("\n" + markdown_table(list(rows.values())))
+    record_property("table", list(rows.values()))
+    assert set(rows) == {(m, c) for m in ("exact", "longer 10%", "mixed 10%")
+                         for c in ("HPCT rates", "IK angles")}
+    again = baseline.run("IK angles", baseline.Case("longer", 0.1))
+    assert again == rows[("longer 10%", "IK angles")]
+    assert not any(r["fell"] for r in rows.values())
+    ik, hpct_ = rows[("longer 10%", "IK angles")], rows[("longer 10%", "HPCT rates")]
+    assert ik["height rms mm"] > 20.0 and hpct_["height rms mm"] < 0.01
+    for name in ("HPCT rates", "IK angles"):
+        assert rows[("mixed 10%", name)]["world tilt deg"] > 4.0
+        assert rows[("exact", name)]["world tilt deg"] < 0.5
+
+
+def test_ik_references_of_the_exact_model_are_the_config_s() -> None:
+    import hpct
+    from hpct.baselines import legged as baseline
+
+    refs = baseline.ik_references(baseline.Case("longer", 0.0))
+    shipped = hpct.load(CONFIGS / "quadruped_ik.yaml").model.references
+    for name, value in refs.items():
+        assert shipped[name] == pytest.approx(value, abs=1e-12), name
+
+
+@pytest.mark.slow
+def test_repeated_row_against_the_shipped_linkage() -> None:
+    """quadruped.yaml under quadruped_repeated_row's twist turns back; the repeated row
+    leaves the twist and turns it into roll (15 roll + 8 yaw = 0)."""
+    shipped = _run("quadruped.yaml", [TWIST])["controllers"]
+    repeated = _run("quadruped_repeated_row.yaml")["controllers"]
+    assert shipped["yaw"]["final_error"] < 1e-4 and shipped["roll"]["final_error"] < 1e-5
+    ratio = repeated["roll"]["final_error"] / repeated["yaw"]["final_error"]
+    assert ratio == pytest.approx(8.0 / 15.0, rel=0.05)
+
+
+@pytest.mark.slow
+def test_legs_sweep_holds_the_claims_on_4_to_12_legs(tmp_path: Path) -> None:
+    from hpct.sweep.executors import LocalExecutor
+    from hpct.sweep.plan import build
+    from hpct.sweep.runner import run_sweep
+    from hpct.sweep.store import Store
+
+    store = tmp_path / "legs.sqlite"
+    report = run_sweep(build(sweep_file=ROOT / "sweeps" / "legs.yaml"), store, LocalExecutor(2))
+    with Store(store, create=False) as st:
+        rows = {r.point["plant.params.legs"]: r.metrics for r in st.runs()}
+    assert report.ok == 5 and sorted(rows) == [4, 6, 8, 10, 12]
+    for legs, m in rows.items():
+        failed = [e["claim"] for e in m["expectations"] if not e["passed"]]
+        assert m["passed"], (legs, failed)

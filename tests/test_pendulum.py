@@ -22,7 +22,7 @@ from hpct.backends.registry import get_spec, plant_class
 from hpct.baselines import markdown_table
 from hpct.baselines import pendulum as baseline
 from hpct.cli import app
-from tests.conftest import CONFIGS, shared_run
+from tests.conftest import CONFIGS, ROOT, shared_run
 
 PENDULUM = CONFIGS / "pendulum.yaml"
 TILT = CONFIGS / "pendulum_tilt.yaml"
@@ -290,3 +290,66 @@ def test_compare_table_numbers_come_from_runs(record_property) -> None:
                     beyond = 2.0 ** (e * (k + direction))
                     args = (beyond, 1.0) if param == "bob_mass" else (1.0, beyond)
                     assert not run(*args).survived, (name, param, beyond)
+
+
+# ----------------------------------------------------------------------------- issue 18
+
+PLANTS = ROOT / "sweeps" / "pendulum_plants.yaml"
+DOWN = CONFIGS / "pendulum_down.yaml"
+
+
+def _levels(path: object) -> list[dict]:
+    return [lv.model_dump() for lv in hpct.load(path).model.levels]  # type: ignore[arg-type]
+
+
+def test_pendulum_variants_share_the_gains() -> None:
+    """pendulum_tilt and pendulum_down say they use pendulum.yaml's controllers."""
+    nominal = hpct.load(PENDULUM).resolved.params
+    for other in (TILT, DOWN):
+        assert _levels(other) == _levels(PENDULUM), other.name
+        assert hpct.load(other).resolved.params.max_force == nominal.max_force
+
+
+@pytest.mark.slow
+def test_one_gain_set_holds_on_27_plants(tmp_path, record_property) -> None:
+    """sweeps/pendulum_plants.yaml as shipped: cart mass, bob mass and rod length each at
+    x0.5, x1 and x2; every claim of configs/pendulum.yaml holds on all 27 (issue 18)."""
+    from hpct.sweep.executors import LocalExecutor
+    from hpct.sweep.plan import build
+    from hpct.sweep.runner import run_sweep
+    from hpct.sweep.store import Store
+
+    store = tmp_path / "plants.sqlite"
+    sweep = build(sweep_file=PLANTS)
+    report = run_sweep(sweep, store, LocalExecutor(2))
+    with Store(store, create=False) as st:
+        rows = st.runs()
+    assert report.total == len(rows) == 27 and report.ok == 27
+    points = {tuple(r.point.values()) for r in rows}
+    assert points == {(c, b, r) for c in (0.5, 1.0, 2.0) for b in (0.05, 0.1, 0.2)
+                      for r in (0.5, 1.0, 2.0)}
+    failed = {tuple(r.point.values()): [e["claim"] for e in r.metrics["expectations"]
+                                        if not e["passed"]] for r in rows
+              if not r.metrics["passed"]}
+    worst_angle = max(r.metrics["plant"]["max_angle_deg"] for r in rows)
+    worst_settle = max(e["value"] for r in rows for e in r.metrics["expectations"]
+                       if e["metric"] == "controllers.bob_x.settling_time")
+    print(f"\n27 plants: {27 - len(failed)} pass; worst angle {worst_angle:.1f} deg, worst "
+          f"settling {worst_settle:.2f} s")
+    record_property("worst", [worst_angle, worst_settle])
+    assert not failed, failed
+    assert worst_angle < 35.0 and worst_settle <= 6.0  # the issue's bounds, for good measure
+    # the sweep's settling columns are the windowed claims of the config
+    claims = hpct.load(PENDULUM).model.expect
+    assert [claims[i].window for i in (4, 5, 6)] == [(0.0, 9.0), (9.0, 14.9), (14.0, None)]
+
+
+def test_hanging_pole_is_not_swung_up() -> None:
+    """pendulum_down's claims, and why: the cart runs away at the force limit."""
+    result = shared_run(DOWN)
+    plant = result.metrics["plant"]
+    print(f"\nhanging start: closest to upright {plant['min_angle_deg']:.1f} deg, cart travel "
+          f"{plant['cart_travel']:.0f} m")
+    assert result.passed, result.metrics["expectations"]
+    assert plant["max_force"] == hpct.load(DOWN).resolved.params.max_force
+    assert plant["cart_travel"] < hpct.load(DOWN).resolved.params.track_length / 2

@@ -391,3 +391,16 @@ def test_rho_sweep_file_settles_fastest_near_4(tmp_path: Path) -> None:
     rows = [(r["point"][RHO], r[key][1]) for r in table(store, [key]) if r[key][1] is not None]
     best = min(rows, key=lambda pv: pv[1])[0]
     assert 3.5 <= best <= 5.0
+
+
+def test_claims_as_sweep_metrics() -> None:
+    """`passed` (every claim held) and `expectations.I.value|passed` name a config's claims;
+    an index past the config's claims, or another key, stops the sweep before it runs."""
+    pendulum = ROOT / "configs" / "pendulum.yaml"
+    ok = ["passed", "expectations.4.value", "expectations.0.passed"]
+    assert build(pendulum, grid=["plant.params.bob_mass=0.1"], metrics=ok).metrics == tuple(ok)
+    for bad, message in (("expectations.8.value", "states 8 claims"),
+                         ("expectations.4.claim", "use expectations.I.value"),
+                         ("expectations.x.value", "use expectations.I.value")):
+        with pytest.raises(SweepError, match=message):
+            build(pendulum, grid=["plant.params.bob_mass=0.1"], metrics=[bad])

@@ -68,3 +68,43 @@ def test_every_config_names_the_schema() -> None:
         assert first == SCHEMA_LINE, f"{path.name} starts with {first!r}"
     assert (CONFIGS / SCHEMA_LINE.rsplit("=", 1)[1]).resolve() == \
         (ROOT / "schema" / "hpct.schema.json").resolve()
+
+
+# ----------------------------------------------------------------------------- issue 18
+
+
+def test_dependent_rows_are_found() -> None:
+    import numpy as np
+
+    from hpct.control.linkage import dependent_rows
+
+    eye = np.eye(3)
+    assert dependent_rows(eye) == []
+    assert dependent_rows(np.array([[1, 0, -1], [0, 1, 0], [-2, 0, 2]])) == [(0, 2)]
+    assert dependent_rows(np.array([[1, 1, 0], [0, 1, 1], [1, 2, 1]])) == [(0, 1, 2)]
+    assert dependent_rows(np.array([[1, 0], [0, 0], [0, 1]])) == []  # a zero row: no link
+    assert dependent_rows(np.array([[1, 0, 0], [0, 1, 0], [1, 1, 0], [0, 0, 1]])) \
+        == [(0, 1, 2)]
+
+
+def test_validate_show_warns_about_a_repeated_row() -> None:
+    """The warning names the two rows and the file line of the linkage; the config still
+    validates (exit 0)."""
+    path = CONFIGS / "quadruped_repeated_row.yaml"
+    line = next(i for i, text in enumerate(path.read_text().splitlines(), 1)
+                if text.strip() == "linkage:")
+    result = CliRunner().invoke(app, ["validate", "--show", str(path)])
+    assert result.exit_code == 0
+    warning = f"{path}:{line}:5: levels.joints.linkage: warning: rows roll and yaw of the " \
+              "linkage (body -> joints) are linearly dependent"
+    assert warning in result.stderr, result.stderr
+    plain = CliRunner().invoke(app, ["validate", str(path)])
+    assert plain.exit_code == 0 and "warning" not in plain.stderr
+
+
+def test_no_other_shipped_linkage_has_dependent_rows() -> None:
+    from hpct.config.lint import warnings
+    from hpct.config.loader import load_config
+
+    warned = [p.name for p in _configs() if warnings(p, load_config(p)[1])]
+    assert warned == ["quadruped_repeated_row.yaml"]
