@@ -55,3 +55,8 @@ metrics:
 expect:
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}
+  # with an exact model it stands, more slowly and less level than quadruped.yaml (1.55 s,
+  # 0.2 mm, 1e-4 deg): measured 2.66 s, 0.79 mm RMS and 0.52 deg from 2 s
+  - {metric: controllers.height.settling_time, lt: 3.0}
+  - {metric: plant.height_rms_error, le: 0.001}
+  - {metric: plant.max_world_tilt_deg, lt: 1.0}

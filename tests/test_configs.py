@@ -62,7 +62,9 @@ CLAIMS: dict[str, list[Claim]] = {
        for name in ("quadruped", "hexapod", "octopod")},
     # issue 18: the IK baseline stands; a repeated linkage row leaves yaw uncorrected and
     # turns it into roll (15 roll + 8 yaw = 0)
-    "quadruped_ik": [OK, STANDS],
+    "quadruped_ik": [OK, STANDS, ("controllers.height.settling_time", "lt", 3.0, None),
+                     ("plant.height_rms_error", "le", 0.001, None),
+                     ("plant.max_world_tilt_deg", "lt", 1.0, None)],
     "quadruped_repeated_row": [OK, STANDS,
                                ("controllers.height.settling_time", "lt", 2.0, (0.0, 3.0)),
                                ("controllers.yaw.final_error", "gt", 0.002, None),
