@@ -418,10 +418,8 @@ class Kinematics:
         self.side = geom.side().tolist()
         # the link lengths this model assumes, per leg (the real ones unless errors are given)
         scale = list(errors) or [(0.0, 0.0)] * geom.legs
-        self.l1s = [geom.thigh_length * (1.0 + e1) if e1 else geom.thigh_length
-                    for e1, _ in scale]
-        self.l2s = [geom.shin_length * (1.0 + e2) if e2 else geom.shin_length
-                    for _, e2 in scale]
+        self.l1s = [geom.thigh_length * (1.0 + e1) for e1, _ in scale]
+        self.l2s = [geom.shin_length * (1.0 + e2) for _, e2 in scale]
         self.radius = geom.foot_radius
         self.nominal = nominal
         self._cache: dict[tuple[int, ...], tuple[list[Any], float, float, float]] = {}

@@ -9,17 +9,20 @@ upper controllers fight over one direction and some other direction is not contr
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from hpct.config.errors import Problem
 
+if TYPE_CHECKING:
+    from hpct.config.semantic import Resolved
 
-def dependent_linkage_rows(resolved: Any) -> list[tuple[int, tuple[str, ...]]]:
+
+def dependent_linkage_rows(resolved: Resolved) -> list[tuple[int, tuple[str, ...]]]:
     """(level index, names of the rows) for every dependent set of rows of a static linkage
     (rows evaluated from a jacobian and gait-switched linkages are left out)."""
     from hpct.control.linkage import dependent_rows
 
-    found = []
+    found: list[tuple[int, tuple[str, ...]]] = []
     for index, level in enumerate(resolved.levels):
         if level.matrix is None or level.jacobian_rows:
             continue
@@ -30,7 +33,7 @@ def dependent_linkage_rows(resolved: Any) -> list[tuple[int, tuple[str, ...]]]:
     return found
 
 
-def warnings(path: str | Path, resolved: Any, overrides: list[str] | None = None) -> list[str]:
+def warnings(path: str | Path, resolved: Resolved, overrides: list[str] | None = None) -> list[str]:
     """One line per finding, ``FILE:LINE:COL: levels.NAME.linkage: warning: ...``."""
     found = dependent_linkage_rows(resolved)
     if not found:
