@@ -339,6 +339,8 @@ def test_one_gain_set_holds_on_27_plants(tmp_path, record_property) -> None:
     record_property("worst", [worst_angle, worst_settle])
     assert not failed, failed
     assert worst_angle < 35.0 and worst_settle <= 6.0  # the bounds, for good measure
+    shown = CliRunner().invoke(app, ["results", str(store)])
+    assert shown.exit_code == 0 and "claims held on 27 of 27 finished runs" in shown.stdout
     # the sweep's settling columns are the windowed claims of the config
     claims = hpct.load(PENDULUM).model.expect
     assert [claims[i].window for i in (4, 5, 6)] == [(0.0, 9.0), (9.0, 14.9), (14.0, None)]

@@ -221,11 +221,22 @@ def _show(store_path: Path, sweep_id: str | None, metrics: list[str]) -> int:
     summary.check_metrics(rows, metrics)
     records = summary.summarise(plan, rows, metrics)
     _print_table(summary.render(plan, records, metrics))
+    _claims_held(rows, metrics)
     fails = summary.failures(plan, rows)
     for point, seed, reason in fails:
         _out.print(f"failed: {_point_label(point)} seed={seed}: {reason}", markup=False,
                    highlight=False, soft_wrap=True)
     return FAILED if fails else OK
+
+
+def _claims_held(rows: list[Any], metrics: list[str]) -> None:
+    """With the metric ``passed`` (the config's own claims as the outcome): on how many
+    finished runs every claim held."""
+    if "passed" in metrics:
+        done = [r.metrics for r in rows if r.status == "ok" and r.metrics]
+        held = sum(bool(m.get("passed")) for m in done)
+        _out.print(f"claims held on {held} of {len(done)} finished runs", markup=False,
+                   highlight=False, soft_wrap=True)
 
 
 def results(
@@ -269,6 +280,7 @@ def results(
             summary.plot_axes(plan, x, y)
         records = summary.summarise(plan, rows, metrics)
         _print_table(summary.render(plan, records, metrics))
+        _claims_held(rows, metrics)
         for point, seed, reason in summary.failures(plan, rows):
             _out.print(f"failed: {_point_label(point)} seed={seed}: {reason}", markup=False,
                        highlight=False, soft_wrap=True)
