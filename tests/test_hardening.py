@@ -367,6 +367,20 @@ def test_pymunk_solver_iterations_are_bounded(config: str, key: str) -> None:
     assert re.search(rf"plant\.params\.{key}: .*less than or equal to 10000", stderr), stderr
 
 
+def test_json_output_stays_json_when_bullet_warns() -> None:
+    """A degenerate body (found by the probe) makes Bullet's URDF importer print warnings
+    from C to stdout, which broke `hpct run --json` for scripts reading it."""
+    import json
+
+    root = Path(__file__).resolve().parent.parent
+    res = subprocess.run([*console_script(), "run", "configs/quadruped.yaml", "--json",
+                          "--set", "timing.duration=0.05", "--set", "disturbances=[]",
+                          "--set", "plant.params.body_length=1e-12"],
+                         capture_output=True, text=True, cwd=root, timeout=120)
+    assert "b3Warning" in res.stderr, res.stderr[-500:]
+    assert json.loads(res.stdout)["name"] == "quadruped"
+
+
 def test_a_cart_starting_off_its_track_is_refused() -> None:
     """cart_x0: 1e12 was accepted and the run 'diverged' (found by the same probe)."""
     code, _, stderr = invoke(["validate", str(CONFIGS / "pendulum.yaml"), "--set",

@@ -234,8 +234,9 @@ def load_robot(client: Any, geom: LegGeometry, position: tuple[float, float, flo
         with os.fdopen(fd, "w") as fh:
             fh.write(text)
         orn = pybullet.getQuaternionFromEuler((0.0, 0.0, yaw))
-        return int(client.loadURDF(path, position, orn,
-                                   flags=pybullet.URDF_USE_INERTIA_FROM_FILE))
+        with stdout_to_stderr():  # the importer's warnings (e.g. a degenerate inertia)
+            return int(client.loadURDF(path, position, orn,
+                                       flags=pybullet.URDF_USE_INERTIA_FROM_FILE))
     finally:
         os.unlink(path)
 
