@@ -84,7 +84,7 @@ class LinearPlant(Plant[L]):
         self.A, self.B, self.C, self.names = self.matrices()
         self._signal_index = NameIndex(self.names, self.spec.key, "signal")
         self._cols = NameIndex(self.interface.actuators, self.spec.key, "actuator")
-        self.Ad, self.Bd = _discretise(self.A, self.B, physics_dt)
+        self._discrete: tuple[np.ndarray, np.ndarray] | None = None  # made at reset
         self.x = np.zeros(self.A.shape[0])
         self.u = np.zeros(self.B.shape[1])
         self.u_held = np.zeros(self.B.shape[1])
@@ -100,6 +100,9 @@ class LinearPlant(Plant[L]):
         return self.A, self.B, self.C, self.names
 
     def reset(self, seed: int) -> None:
+        if self._discrete is None:  # not at build: linear analysis needs only A, B, C
+            self._discrete = _discretise(self.A, self.B, self.physics_dt)
+        self.Ad, self.Bd = self._discrete
         self.time = 0.0
         self.x = self.initial_state()
         self.u[:] = 0.0
