@@ -48,7 +48,7 @@ class _OneLineUsageErrors(typer.core.TyperGroup):
         except errors.ClickException as exc:
             exc.show()
             sys.exit(exc.exit_code)
-        except errors.Abort:
+        except typer.Abort:
             sys.exit(INTERRUPTED)
         sys.exit(code if isinstance(code, int) else OK)
 

@@ -439,3 +439,17 @@ def test_usage_errors_of_the_installed_command_are_one_line() -> None:
         ok = subprocess.run([*console_script(), *args], capture_output=True, text=True,
                             cwd=root, timeout=60)
         assert ok.returncode == 0 and ok.stdout, (args, ok)
+
+
+def test_a_closed_pipe_is_no_traceback() -> None:
+    """`hpct validate --show ... | head -1` printed three chained tracebacks (rich's
+    broken-pipe exit met a handler naming an exception the vendored click lacks)."""
+    root = Path(__file__).resolve().parent.parent
+    proc = subprocess.Popen([*console_script(), "validate", "--show", "configs/quadruped.yaml"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=root)
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.readline()
+    proc.stdout.close()  # as `head -1` does
+    stderr = proc.stderr.read().decode()
+    proc.wait(timeout=60)
+    assert "Traceback" not in stderr, stderr

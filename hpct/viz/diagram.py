@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from hpct.config.semantic import ControllerSpec, LevelSpec, Resolved
+from hpct.viz.hierarchy import gains_text, reference_text
 
 MAX_ARROWS = 20  # a linkage with more non-zero entries is drawn as a heat-map
 FORMATS = {".svg": "svg", ".png": "png", ".pdf": "pdf"}  # rendered by dot
@@ -45,32 +46,13 @@ def _perception(c: ControllerSpec) -> str:
     return " ".join(parts)
 
 
-def _gains(c: ControllerSpec) -> str:
-    parts = [f"{k} {getattr(c, k):g}" for k in ("kp", "ki", "kd") if getattr(c, k)]
-    if c.low == -c.high:
-        if c.high < float("inf"):
-            parts.append(f"|out| ≤ {c.high:g}")
-    else:
-        parts.append(f"out in [{c.low:g}, {c.high:g}]")
-    return ", ".join(parts)
-
-
-def _reference(resolved: Resolved, name: str) -> str:
-    ref = resolved.references.get(name)
-    if ref is None:
-        return ""
-    if isinstance(ref, int | float):
-        return f"{ref:g}"
-    return type(ref).__name__.removesuffix("Ref").lower()
-
-
 def _box(resolved: Resolved, c: ControllerSpec, gait: bool) -> str:
     rows = [f"<B>{_esc(c.name)}</B>",
             f'<FONT POINT-SIZE="9">perceives {_esc(_perception(c))}</FONT>']
-    gains = "" if gait else _gains(c)
+    gains = "" if gait else gains_text(c, at_most="≤")
     if gains:
         rows.append(f'<FONT POINT-SIZE="9">{_esc(gains)}</FONT>')
-    ref = _reference(resolved, c.name)
+    ref = reference_text(resolved, c.name)
     if ref:
         rows.append(f'<FONT POINT-SIZE="9" COLOR="#1f4e99">reference: {_esc(ref)}</FONT>')
     return "<" + "<BR/>".join(rows) + ">"

@@ -22,17 +22,19 @@ def _perception(c: ControllerSpec) -> str:
     return " ".join(f"{w:+g} {s}" for s, w in c.perception.items())
 
 
-def _gains(c: ControllerSpec) -> str:
+def gains_text(c: ControllerSpec, at_most: str = "<=") -> str:
+    """``kp 20, ki 1, |out| <= 0.6``: a controller's non-zero gains and its output limits."""
     parts = [f"{k} {getattr(c, k):g}" for k in ("kp", "ki", "kd") if getattr(c, k)]
     if c.low == -c.high:
         if c.high < float("inf"):
-            parts.append(f"|out| <= {c.high:g}")
+            parts.append(f"|out| {at_most} {c.high:g}")
     else:
         parts.append(f"out in [{c.low:g}, {c.high:g}]")
     return ", ".join(parts)
 
 
-def _reference(resolved: Resolved, name: str) -> str:
+def reference_text(resolved: Resolved, name: str) -> str:
+    """A controller's own reference: its number, or the kind of signal (``steps``)."""
     ref = resolved.references.get(name)
     if ref is None:
         return ""
@@ -72,7 +74,7 @@ def show(resolved: Resolved, console: Console) -> None:
                 target = "\n".join(
                     f"{d.gain:+g} x {below[d.controller]}.{d.param}" if d.param != "linkage"
                     else f"{d.gain:+g} x linkage entry {d.entry}" for d in c.drives)
-            table.add_row(c.name, _perception(c), _gains(c), _reference(resolved, c.name),
+            table.add_row(c.name, _perception(c), gains_text(c), reference_text(resolved, c.name),
                           target)
         console.print(table)
     driven = {c.actuator for c in resolved.levels[-1].controllers}
