@@ -227,7 +227,16 @@ class Store:
 
     def finished_ok(self, run_ids: list[str]) -> set[str]:
         """Those of ``run_ids`` that already finished with status ok."""
-        return {r.run_id for r in self.runs(run_ids) if r.status == "ok"}
+        stored = self.db.execute("SELECT count(*) FROM runs").fetchone()[0]
+        if stored <= len(run_ids):  # scan the store's ok ids once (a big sweep resumed)
+            ok = {r[0] for r in self.db.execute("SELECT run_id FROM runs WHERE status = 'ok'")}
+            return ok.intersection(run_ids)
+        found: set[str] = set()
+        for chunk in _chunks(run_ids, 500):
+            marks = ",".join("?" * len(chunk))
+            found.update(r[0] for r in self.db.execute(
+                f"SELECT run_id FROM runs WHERE status = 'ok' AND run_id IN ({marks})", chunk))
+        return found
 
     def record(
         self,
