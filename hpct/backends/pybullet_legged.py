@@ -95,7 +95,24 @@ def _foot(name: str) -> tuple[int, int]:
 
 
 def contact_names(legs: int) -> tuple[str, ...]:
-    return tuple(f"leg{i}.{part}" for part in ("contact", "load") for i in range(legs))
+    """Per leg, in blocks: ``contact`` (0/1), ``load`` (N) and ``load_excess`` (N, see
+    :func:`load_excess`)."""
+    return tuple(f"leg{i}.{part}" for part in ("contact", "load", "load_excess")
+                 for i in range(legs))
+
+
+def load_excess(xy: np.ndarray, load: np.ndarray) -> np.ndarray:
+    """The part of each foot's load that a load varying linearly over the footprint does
+    not explain (N): the residual of the least-squares fit ``load ~ a + b x + c y`` over
+    these feet (x, y rows). It has no total, and no moment about any point: the loads
+    minus it have the same total and centre of pressure, shared as evenly as they can
+    be. The load the statics of a rigid body leave undetermined (a fourth foot or more
+    down); zero for three feet or fewer."""
+    if len(load) < 4:
+        return np.zeros(len(load))
+    a = np.column_stack([np.ones(len(load)), xy])
+    coef, *_ = np.linalg.lstsq(a, load, rcond=None)
+    return load - a @ coef
 
 
 def attached_names(legs: int) -> tuple[str, ...]:
@@ -191,6 +208,12 @@ class LeggedParams(PlantParams):
         "(and body.height with height_sensing: feet): through the feet that are down "
         "(three or more, else every attached foot), or through every attached foot where "
         "it is down or was last down (footholds: it does not jump when a foot lifts)",
+    )
+    foothold_settle: float | None = Field(
+        None, gt=0, le=10.0, description="plane: footholds: a foot that touches down moves "
+        "into the plane from where it was last down to where it now stands over this "
+        "long, s (so a landing higher or lower moves the plane over that time, not in "
+        "one tick); unset: at once",
     )
     height_sensing: Literal["ground", "feet"] = Field(
         "ground", description="body.height: above the ground directly below the body (a "
@@ -391,7 +414,9 @@ class Kinematics:
     so lifting a leg does not move the point the body is held over. A support set of fewer
     than three feet cannot define a plane: the plane then comes from every attached foot.
     With footholds (:meth:`use_footholds`) the plane comes from every attached foot, each
-    where it is while in the support set and where it last was otherwise.
+    where it is while in the support set and where it last was otherwise; with a settling
+    time (:meth:`use_footholds`), a foot that touches down moves from where it last was
+    to where it stands over that time.
     """
 
     def __init__(self, geom: LegGeometry, nominal: np.ndarray) -> None:
@@ -404,6 +429,10 @@ class Kinematics:
         self.nominal = nominal
         self._cache: dict[tuple[int, ...], tuple[list[Any], float, float, float]] = {}
         self.footholds: list[tuple[float, float, float] | None] | None = None
+        self.settle: float | None = None  # s a new foothold takes to count fully
+        self.share = [0.0] * geom.legs  # with settle: each foot's weight where it stands
+        self._down_at: list[float | None] = [None] * geom.legs  # when each foot touched
+        self._counted: list[tuple[float, float, float] | None] = [None] * geom.legs
         self.set_present(np.ones(geom.legs, dtype=bool))
 
     def set_present(self, present: np.ndarray) -> None:
@@ -421,20 +450,50 @@ class Kinematics:
         else:
             self._plane_rows = self._rows if len(key) >= 3 else self._entry(self.legs)[0]
 
-    def use_footholds(self) -> None:
+    def use_footholds(self, settle: float | None = None) -> None:
         """Fit the plane through every attached foot: those in the support set where they
         are, the others where they were last down (:meth:`hold_footholds`, each tick), or
         where they are if they have not been down yet. A foot that lifts then stays in
-        the plane where it was."""
+        the plane where it was. With ``settle`` (s), a foot that touches down counts at
+        ``f`` of the way from where it was last down to where it stands, ``f`` rising
+        from 0 to 1 over ``settle`` s (a foot that lifts before then is held where it
+        counted)."""
         self.footholds = [None] * self.geom.legs
+        self.settle = settle
+        self.share = [0.0] * self.geom.legs
+        self._down_at = [None] * self.geom.legs
+        self._counted = [None] * self.geom.legs
         self.set_support(self.support)
 
-    def hold_footholds(self, q: Sequence[float], down: Sequence[bool]) -> None:
-        """Remember where the feet that are down are now."""
-        if self.footholds is not None:
+    def hold_footholds(self, q: Sequence[float], down: Sequence[bool],
+                       now: float = 0.0) -> None:
+        """Remember where the feet that are down are now (with a settling time: each
+        foot's share of the plane where it stands, and where it counted once it lifts)."""
+        if self.footholds is None:
+            return
+        if self.settle is None:
             for leg in self.legs:
                 if down[leg]:
                     self.footholds[leg] = self.foot(q, leg)
+            return
+        for leg in self.legs:
+            held, since = self.footholds[leg], self._down_at[leg]
+            if down[leg]:
+                if since is None:
+                    self._down_at[leg] = since = now
+                share = 1.0 if held is None else min(1.0, (now - since) / self.settle)
+                x, y, z = self.foot(q, leg)
+                if share >= 1.0 or held is None:
+                    self.footholds[leg] = self._counted[leg] = (x, y, z)
+                else:  # where it counts this tick (and stays, if it lifts next)
+                    self._counted[leg] = (held[0] + share * (x - held[0]),
+                                          held[1] + share * (y - held[1]),
+                                          held[2] + share * (z - held[2]))
+                self.share[leg] = share
+            elif since is not None:  # lifted: held where it last counted
+                self._down_at[leg] = None
+                self.footholds[leg] = self._counted[leg]
+                self.share[leg] = 0.0
 
     def _entry(self, key: tuple[int, ...]) -> tuple[list[Any], float, float, float]:
         entry = self._cache.get(key)
@@ -495,16 +554,23 @@ class Kinematics:
         xm, ym = sx * inv, sy * inv
         # plane z = a + b x + c y through the plane feet, least squares
         sx = sy = sz = sxx = sxy = sxz = syy = syz = 0.0
+        settle = self.settle is not None
         for j, side, hx, hy, _, _ in self._plane_rows:
-            held = None if self.footholds is None or j // 3 in self.support \
+            held = None if self.footholds is None or (j // 3 in self.support
+                                                      and not settle) \
                 else self.footholds[j // 3]
-            if held is not None:
+            share = self.share[j // 3] if settle else 0.0
+            if held is not None and share <= 0.0:
                 x, y, z = held  # where this foot was last down
             else:
                 yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
                 r = side * (l1 * cos(pitch) + l2 * cos(a2))
                 x, y = hx - r * sin(yaw), hy + r * cos(yaw)
                 z = l1 * sin(pitch) + l2 * sin(a2)
+                if held is not None and share < 1.0:  # settling: part where it was
+                    x = held[0] + share * (x - held[0])
+                    y = held[1] + share * (y - held[1])
+                    z = held[2] + share * (z - held[2])
             sx += x
             sy += y
             sz += z
@@ -561,6 +627,8 @@ class LeggedPlant(Plant[LeggedParams]):
         self._height_from_feet = p.height_sensing == "feet"
         self._footholds = p.plane == "footholds"
         self._want_stepping = False
+        self._want_excess = False  # leg<i>.load_excess, computed only once asked for
+        self._excess_at = layout.index("leg0.load_excess")
         self._signal_index = NameIndex(layout, "pybullet:legged", "signal", self._asked_for)
         self._actuator_index = NameIndex([f"{j}.torque" for j in joint_names(n)],
                                          "pybullet:legged", "actuator", self._will_write)
@@ -637,7 +705,7 @@ class LeggedPlant(Plant[LeggedParams]):
         self.kin.set_present(self.present)
         self.kin.footholds = None
         if self._footholds:
-            self.kin.use_footholds()
+            self.kin.use_footholds(p.foothold_settle)
         self.dropped: list[int] = []
         self._last_pos: tuple[float, float, float, float] | None = None
         self._held_force: tuple[float, ...] | None = None
@@ -716,7 +784,7 @@ class LeggedPlant(Plant[LeggedParams]):
         if self._sense or self._want_stepping:
             self._sense_contacts()
         if self._footholds:
-            self.kin.hold_footholds(q, self.contact)
+            self.kin.hold_footholds(q, self.contact, self.time)
         pose = self.kin.pose(q)
         self._ground = ground = self.terrain.height_at(
             pos[0], pos[1], pos[2] - self._half[2] - 0.005)
@@ -792,8 +860,17 @@ class LeggedPlant(Plant[LeggedParams]):
             a = min(1.0, (self.time - last) / tau)
             self._ground_vel = [g + a * (x - g) for g, x in zip(self._ground_vel, raw,
                                                                  strict=True)]
+        n = self.params.legs
+        excess = [0.0] * n
+        if self._want_excess:
+            down = [leg for leg in kin.legs if self.contact[leg]]
+            if len(down) >= 4:
+                xy = np.array([[feet_xyz[3 * leg], feet_xyz[3 * leg + 1]] for leg in down])
+                part = load_excess(xy, np.array([self.load[leg] for leg in down]))
+                for leg, e in zip(down, part.tolist(), strict=True):
+                    excess[leg] = e
         return [*self._ground_vel, *feet_xyz, *(1.0 * c for c in self.contact), *self.load,
-                *(1.0 * a for a in self.present)]
+                *excess, *(1.0 * a for a in self.present)]
 
     def _asked_for(self, names: tuple[str, ...], index: np.ndarray) -> None:
         if not self._want_vel and {"body.vx", "body.vy", "body.vz"} & set(names):
@@ -801,6 +878,11 @@ class LeggedPlant(Plant[LeggedParams]):
             self._fresh = False
         if not self._want_stepping and bool((index >= self._n_base).any()):
             self._want_stepping = True  # feet, contacts and odometry likewise
+            self._fresh = False
+        n = self.params.legs
+        if not self._want_excess and bool(((index >= self._excess_at)
+                                           & (index < self._excess_at + n)).any()):
+            self._want_excess = True
             self._fresh = False
 
     def _will_write(self, names: tuple[str, ...], cols: np.ndarray) -> None:

@@ -19,7 +19,9 @@ swings the foot outward, yaw counter-clockwise from above). The intuition per ro
   in: knee -w on the left front and right rear legs, +w on the others);
 * surge (forward positive): swing the feet backward (left yaw +1, right yaw -1);
 * sway (leftward positive): draw the left feet in and push the right feet out (left knee
-  -1, right knee +1).
+  -1, right knee +1);
+* load (a controller perceiving ``leg<i>.load_excess``, one per leg): as height, on leg
+  i alone (to shed load, that leg is shortened).
 
 Options: ``knees`` (default true) adds the knee terms of the height and pitch rows;
 ``legs`` fixes the number of legs instead of inferring it from the lower controllers;
@@ -39,6 +41,7 @@ from hpct.control.patterns import ControllerInfo, PatternError
 
 ROWS = ("height", "pitch", "roll", "yaw", "surge", "sway")
 JOINT_RE = re.compile(r"(?:^|\.)leg(\d+)\.(yaw|pitch|knee)(?:\.|$)")
+LOAD_RE = re.compile(r"^leg(\d+)\.load_excess$")  # a per-leg load row
 
 
 def _main_signal(info: ControllerInfo) -> str:
@@ -96,7 +99,8 @@ def legged(upper: list[ControllerInfo], lower: list[ControllerInfo],
     unknown = set(options) - {"knees", "legs", "yaw_knees"}
     if unknown:
         raise PatternError(f"legged pattern: unknown options {sorted(unknown)}")
-    kinds = [_row_kind(u) for u in upper]
+    loads = [LOAD_RE.match(_main_signal(u)) for u in upper]
+    kinds = ["load" if m else _row_kind(u) for u, m in zip(upper, loads, strict=True)]
     cols = [_column(c) for c in lower]
     legs = int(options.get("legs", max(leg for leg, _ in cols) + 1))
     if legs % 2:
@@ -105,6 +109,11 @@ def legged(upper: list[ControllerInfo], lower: list[ControllerInfo],
     yaw_knees = float(options.get("yaw_knees", 0.0))
     out = np.zeros((len(upper), len(lower)))
     for i, kind in enumerate(kinds):
+        m = loads[i]
         for j, (leg, joint) in enumerate(cols):
-            out[i, j] = entry(kind, leg, joint, legs // 2, knees, yaw_knees)
+            if m is not None:  # as height, on its own leg only
+                out[i, j] = entry("height", leg, joint, legs // 2, knees) \
+                    if leg == int(m.group(1)) else 0.0
+            else:
+                out[i, j] = entry(kind, leg, joint, legs // 2, knees, yaw_knees)
     return out
