@@ -6,14 +6,17 @@ description: >
   perceives the direction of the nearest blob and how far it lies ahead (a direction
   sensor on the body, not the simulator's map) and sets the yaw_rate and vx commands: it
   turns toward the blob, walks to it, slower as it nears, and eats it on arrival; then
-  the next nearest is sensed. No planner, no map. See docs/navigation.md.
+  the next nearest is sensed. No planner, no map. The walking levels have the terrain
+  options of hexapod_walk_rough (the body held above the plane of its footholds, a
+  landing foot settling into it over 0.3 s). See docs/navigation.md.
 seed: 0
 plant:
   backend: pybullet
   model: legged
   params: {legs: 6, start_height: 0.18, stance: sensed, odometry_weights: load,
            food: {count: 8, area: 4.0},
-           terrain: rough, rough_amplitude: 0.04, rough_size: 8.0, plane: footholds}
+           terrain: rough, rough_amplitude: 0.04, rough_size: 8.0, plane: footholds,
+           foothold_settle: 0.3, height_sensing: feet}
 timing: {duration: 120.0}
 levels:                                   # top first
   - name: navigate
@@ -58,7 +61,10 @@ levels:                                   # top first
       # foot position while stepping, through the leg's jacobian
       - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 30.0}
   - name: joints
-    linkage: {pattern: legged, options: {knees: true}, jacobian_rows: "leg*.foot.*"}
+    # yaw_knees (as hexapod_turn): the yaw row also moves the front and rear feet along
+    # the radius a turn about the body centre needs
+    linkage: {pattern: legged, options: {knees: true, yaw_knees: 0.5},
+              jacobian_rows: "leg*.foot.*"}
     defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0}
     controllers:
       - {each: "leg*.yaw.rate", perceive: "{signal}", actuator: "{stem}.torque"}

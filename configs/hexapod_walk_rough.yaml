@@ -6,17 +6,19 @@ description: >
   square centred on the start: twice the 6 m of a 60 s walk. A supporting foot sensed
   off the ground reaches down for it (`seek`, and before walking `seek_standing`), a
   swinging foot comes down wherever it meets the ground (sensed contact) and one that
-  finds none within reach is stepped again (`search_depth`), and the body is held level with the plane of the
-  footholds (`plane: footholds`: each foot where it is down, or where it was last down,
-  so the plane does not jump as a foot lifts). Otherwise the hierarchy and gains are
-  those of `hexapod_walk` on flat ground. See docs/walking.md.
+  finds none within reach is stepped again (`search_depth`), and the body is held level
+  with, and at its height above, the plane of the footholds (`plane: footholds`: each
+  foot where it is down, or where it was last down, so the plane does not jump as a
+  foot lifts; `foothold_settle`: a foot that lands moves into the plane over 0.3 s, so
+  it does not jump as a foot lands either; `height_sensing: feet`). Otherwise the
+  hierarchy and gains are those of `hexapod_walk` on flat ground. See docs/walking.md.
 seed: 0
 plant:
   backend: pybullet
   model: legged
   params: {legs: 6, start_height: 0.18, stance: sensed,
            terrain: rough, rough_amplitude: 0.04, rough_cell: 0.15, rough_size: 14.0,
-           plane: footholds}
+           plane: footholds, foothold_settle: 0.3, height_sensing: feet}
 timing: {duration: 30.0}                  # 60 s runs in docs/walking.md
 levels:                                   # top first
   - name: command
@@ -67,4 +69,4 @@ expect:                                   # over the plant window [10 s, end)
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}
   - {metric: plant.mean_vx, ge: 0.075}                # 70 % of hexapod_walk's 0.107 (flat)
-  - {metric: plant.max_rel_tilt_deg, le: 5.0}         # seed 0; not every seed: docs/walking.md
+  - {metric: plant.max_rel_tilt_deg, le: 5.0}         # seeds 0-9, 60 s: docs/walking.md

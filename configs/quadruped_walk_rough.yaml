@@ -4,18 +4,21 @@ description: >
   The quadruped walks at the commanded 0.1 m/s with a trot over seeded rough ground
   (heights uniform in +-4 cm on a 15 cm grid; `--seed` draws another field), a 14 m
   square centred on the start: twice the 6 m of a 60 s walk. A supporting foot sensed
-  off the ground reaches down for it (`seek`), a swinging foot comes down wherever it
-  meets the ground (sensed contact), and the body is held level with the plane of the
-  footholds (`plane: footholds`: each foot where it is down, or where it was last down,
-  so the plane does not jump as a foot lifts). Otherwise the hierarchy and gains are
-  those of `quadruped_trot` on flat ground. See docs/walking.md.
+  off the ground reaches down for it (`seek`, and before walking `seek_standing`), a
+  swinging foot comes down wherever it meets the ground (sensed contact) and one that
+  finds none within reach is stepped again (`search_depth`), and the body is held level
+  with, and at its height above, the plane of the footholds (`plane: footholds`: each
+  foot where it is down, or where it was last down, so the plane does not jump as a
+  foot lifts; `foothold_settle`: a foot that lands moves into the plane over 0.2 s, so
+  it does not jump as a foot lands either; `height_sensing: feet`). Otherwise the
+  hierarchy and gains are those of `quadruped_trot` on flat ground. See docs/walking.md.
 seed: 0
 plant:
   backend: pybullet
   model: legged
   params: {legs: 4, start_height: 0.18, stance: sensed,
            terrain: rough, rough_amplitude: 0.04, rough_cell: 0.15, rough_size: 14.0,
-           plane: footholds}
+           plane: footholds, foothold_settle: 0.2, height_sensing: feet}
 timing: {duration: 30.0}                  # 60 s runs in docs/walking.md
 levels:                                   # top first
   - name: command
@@ -31,8 +34,13 @@ levels:                                   # top first
         vx: {stride_vx: 1.0}
         vy: {stride_vy: 1.0}
         yaw_rate: {stride_yaw_rate: 1.0}
+    # seek: a support foot off the ground reaches down for it; seek_standing: so does a
+    # foot left hanging as the robot stands up; search_depth: a foot that can reach no
+    # further down without ground is stepped again; recover: a diagonal lifts whole;
+    # timed_swing: a swing is not held mid-air while the cycle waits
     gait: {pattern: trot, period: 0.8, duty: 0.5, step_height: 0.05, start: 2.0,
-           seek: true}
+           seek: true, seek_standing: true, search_depth: 0.06, recover: true,
+           timed_swing: true}
   - name: body
     linkage: {pattern: matching}          # each step target to its foot controller
     defaults: {limit: 2.0}                # joint-rate demand, rad/s
@@ -61,4 +69,4 @@ expect:                                   # over the plant window [10 s, end)
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}
   - {metric: plant.mean_vx, ge: 0.07}                 # 70 % of quadruped_trot's 0.100 (flat)
-  - {metric: plant.max_rel_tilt_deg, le: 5.0}         # seed 0; not every seed: docs/walking.md
+  - {metric: plant.max_rel_tilt_deg, le: 5.0}         # seeds 0-9, 60 s: docs/walking.md

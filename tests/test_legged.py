@@ -124,6 +124,18 @@ def test_pattern_follows_names_not_order() -> None:
         legged([ControllerInfo("spin", {"body.spin": 1.0})], lower, {})
 
 
+def test_a_load_row_moves_its_own_leg_as_height_does() -> None:
+    """A controller perceiving leg<i>.load_excess drives leg i alone, with the height
+    row's entries (positive output lengthens the leg, to take more load)."""
+    upper, lower = _infos(6)
+    rows = [*upper, ControllerInfo("leg3_load_excess", {"leg3.load_excess": 1.0})]
+    m = legged(rows, lower, {})
+    np.testing.assert_array_equal(m[:6], legged(upper, lower, {}))
+    load, height = m[6], m[0]
+    np.testing.assert_array_equal(load[9:12], height[9:12])
+    assert not np.delete(load, range(9, 12)).any()
+
+
 @pytest.mark.parametrize("legs", [4, 6, 8])
 def test_pattern_moves_each_perception_its_own_way(legs: int) -> None:
     """d(perception)/d(joints) @ pattern.T at the stance: each body controller's output

@@ -11,7 +11,13 @@ import numpy as np
 import pytest
 
 import hpct
-from hpct.backends.pybullet_legged import Kinematics, LeggedParams, LeggedPlant, geometry
+from hpct.backends.pybullet_legged import (
+    Kinematics,
+    LeggedParams,
+    LeggedPlant,
+    geometry,
+    load_excess,
+)
 from hpct.backends.pybullet_world import feet, stance_for_height
 from hpct.experiment import Result, Streams
 from tests.conftest import shared_run
@@ -78,6 +84,57 @@ def test_footholds_keep_a_lifted_foot_in_the_plane_where_it_was() -> None:
     assert abs(plain.pose(lifted)[1] - before[1]) > math.radians(0.5)  # 0.84 deg
 
 
+def test_a_settling_foothold_moves_the_plane_over_the_settling_time() -> None:
+    """foothold_settle: a foot that touches down somewhere new (2-3 cm lower) moves the
+    plane from where it was last down to where it stands over the settling time, not in
+    one tick; lifted before then, it stays in the plane where it counted (no jump)."""
+    q = _stance_q()
+    low = list(q)
+    low[1] -= 0.1  # leg 0 lands 2-3 cm lower than where it was last down
+    lifted = list(low)
+    lifted[1] += 0.5
+    instant, kin = _kinematics(), _kinematics()
+    instant.use_footholds()
+    kin.use_footholds(settle=0.2)
+    for k in (instant, kin):
+        k.hold_footholds(q, [True] * 6, 0.0)
+    level, new = kin.pose(q)[1], None
+    instant.hold_footholds(low, [True] * 6, 1.0)
+    new = instant.pose(low)[1]
+    assert abs(new - level) > math.radians(0.5)  # the instant plane jumps by 0.84 deg
+    kin.hold_footholds(low, [False] + [True] * 5, 0.5)  # lifted, then down again at 1 s
+    pitches = []
+    for t in (1.0, 1.05, 1.1, 1.2, 1.3):
+        kin.hold_footholds(low, [True] * 6, t)
+        pitches.append(kin.pose(low)[1])
+    assert pitches[0] == pytest.approx(level, abs=1e-12)  # touching: where it was
+    assert pitches[2] == pytest.approx(0.5 * (level + new), abs=1e-4)  # half way at 0.1 s
+    assert pitches[3] == pytest.approx(new, abs=1e-12) == pitches[4]  # settled
+    # back where it was, lifted half settled: held where it last counted
+    kin.hold_footholds(low, [False] + [True] * 5, 1.4)
+    kin.hold_footholds(q, [True] * 6, 1.5)
+    kin.hold_footholds(q, [True] * 6, 1.6)
+    half = kin.pose(q)[1]
+    assert half == pytest.approx(0.5 * (level + new), abs=1e-4)
+    kin.hold_footholds(lifted, [False] + [True] * 5, 1.61)
+    kin.set_support((1, 2, 3, 4, 5))
+    assert kin.pose(lifted)[1] == pytest.approx(half, abs=1e-12)
+
+
+def test_load_excess_is_the_load_a_linear_spread_does_not_explain() -> None:
+    """No total and no moment: the loads minus it keep their total and centre of
+    pressure; on three feet it is zero."""
+    xy = np.array([[0.25, 0.27], [0.25, -0.27], [0.0, 0.27], [0.0, -0.27],
+                   [-0.25, 0.27], [-0.25, -0.27]])
+    load = np.array([40.0, 5.0, 5.0, 40.0, 40.0, 1.0])
+    e = load_excess(xy, load)
+    assert abs(e.sum()) < 1e-9 and np.abs(e @ xy).max() < 1e-9
+    assert e[2] < -20.0 and e[3] > 20.0  # the middle pair shares most unevenly
+    np.testing.assert_array_equal(load_excess(xy[:3], load[:3]), np.zeros(3))
+    even = np.full(6, 22.0) + 10.0 * xy[:, 0]  # a linear spread: nothing in excess
+    assert np.abs(load_excess(xy, even)).max() < 1e-9
+
+
 def _standing_plant(legs: int, seconds: float) -> tuple[LeggedPlant, hpct.Experiment]:
     exp = hpct.load("configs/quadruped.yaml",
                     overrides=[f"plant.params.legs={legs}", "plant.params.stance=sensed"])
@@ -114,6 +171,10 @@ def test_feet_contacts_and_loads_of_a_standing_robot() -> None:
         assert (contact == 1.0).all()
         weight = geometry(plant.params).total_mass() * 9.81
         assert load.sum() == pytest.approx(weight, rel=0.03)
+        # the load the statics leave open (six feet down): its own total and moment nil
+        excess = plant.read([f"leg{i}.load_excess" for i in range(n)])
+        np.testing.assert_allclose(excess, load_excess(foot[:, :2], load), atol=1e-9)
+        assert abs(excess.sum()) < 1e-6 and np.abs(excess @ foot[:, :2]).max() < 1e-6
         # standing still: the odometry reads no motion
         ground = plant.read(("body.ground_vx", "body.ground_vy", "body.ground_yaw_rate"))
         assert np.abs(ground).max() < 0.01
@@ -416,18 +477,33 @@ def test_hexapod_walks_up_and_down_five_eight_centimetre_steps(config: str) -> N
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured over seeds 0-9, 60 s: the hexapod "
-                   "stalls on seed 1 (mean_vx 0.003; 0.016 over [10, 20) s, tilt 6.3 deg); "
-                   "max_rel_tilt_deg exceeds 5 on every hexapod seed (5.7-7.8 deg) and "
-                   "8 of 10 quadruped seeds (seed 0: 5.93); see docs/walking.md")
+@pytest.mark.parametrize(("config", "seed"), [("hexapod_walk_rough.yaml", 1),
+                                              ("quadruped_walk_rough.yaml", 5)],
+                         ids=["hexapod_seed1", "quadruped_seed5"])
+def test_the_seeds_that_stalled_on_rough_ground_walk(config: str, seed: int) -> None:
+    """Issue 12's speed claim on every seed (met, docs/walking.md): the seeds that stalled
+    before session 5 (the hexapod's at 12 s, the session-3 quadruped's from the start)
+    walk at 70 % of the flat speed over [10, 20) s, without a fall."""
+    result = hpct.load(f"configs/{config}", overrides=["timing.duration=20"],
+                       seed=seed).run()
+    p = result.metrics["plant"]
+    assert p["fell"] is False
+    assert p["mean_vx"] >= 0.7 * FLAT_SPEED[config]
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="measured over seeds 0-9, 60 s: no fall and at "
+                   "least 70 % of the flat speed on 10 of 10 for both robots, but "
+                   "max_rel_tilt_deg exceeds 5 on hexapod seed 8 (5.42 deg, at 14.9 s) and "
+                   "quadruped seed 2 (5.04 deg); see docs/walking.md")
 @pytest.mark.parametrize(("config", "seed", "duration"),
-                         [("hexapod_walk_rough.yaml", 1, 20.0),
-                          ("quadruped_walk_rough.yaml", 0, 60.0)],
-                         ids=["hexapod_seed1", "quadruped_seed0"])
+                         [("hexapod_walk_rough.yaml", 8, 20.0),
+                          ("quadruped_walk_rough.yaml", 2, 60.0)],
+                         ids=["hexapod_seed8", "quadruped_seed2"])
 def test_rough_ground_claims_on_every_seed(config: str, seed: int, duration: float) -> None:
     """Issue 12 asks the claims of the shipped runs (seed 0, 30 s) on seeds 0-9 over 60 s:
-    these two seeds break them (docs/walking.md has all ten); the hexapod's stalls by
-    12 s, so 20 s show it."""
+    these two seeds break the tilt claim (docs/walking.md has all ten); the hexapod's
+    tilt peaks at 14.9 s, so 20 s show it."""
     result = hpct.load(f"configs/{config}", overrides=[f"timing.duration={duration}"],
                        seed=seed).run()
     p = result.metrics["plant"]
