@@ -32,7 +32,9 @@ class _OneLineUsageErrors(typer.core.TyperGroup):
         kwargs["windows_expand_args"] = windows_expand_args
         errors: Any = getattr(getattr(typer.core, "_click", None), "exceptions", None)
         if errors is None:  # pragma: no cover - a typer without its own click: click's
-            import click.exceptions as errors
+            import importlib
+
+            errors = importlib.import_module("click.exceptions")
         if not standalone_mode:
             return super().main(args=args, prog_name=prog_name, complete_var=complete_var,
                                 standalone_mode=False, **kwargs)
