@@ -54,6 +54,9 @@ class Interface:
     metrics: tuple[str, ...] = ()
     task_metrics: tuple[str, ...] = ()
     records: tuple[str, ...] = ()
+    # legged plants: () -> (kinematics, standing joint angles, joints per leg), what the
+    # ``kinematic`` linkage pattern is computed from (see hpct.control.kinematic_pattern)
+    stance: Callable[[], tuple[Any, list[float], int]] | None = None
 
     @property
     def readable(self) -> tuple[str, ...]:

@@ -30,6 +30,7 @@ Joint signals ``leg<i>.<yaw|pitch|knee>.angle`` and ``.rate``; actuators
 from __future__ import annotations
 
 import contextlib
+import functools
 import math
 from collections.abc import Mapping, Sequence
 from typing import Any, Literal
@@ -277,8 +278,19 @@ def target_metrics(p: LeggedParams) -> tuple[str, ...]:
     return tuple(dict.fromkeys(names))
 
 
-def describe(p: LeggedParams) -> Interface:
-    joints = joint_names(p.legs)
+def stance(p: LeggedParams) -> tuple[Kinematics, list[float], int]:
+    """The kinematics, the joint angles of the vertical-shin stance at
+    ``footprint_height`` (the nominal footprint) and the joints per leg."""
+    g = geometry(p)
+    pitch0, knee0 = stance_for_height(g, p.footprint_height)
+    angles = np.tile([0.0, pitch0, knee0], (p.legs, 1))
+    return Kinematics(g, feet(g, angles)[:, :2].copy()), angles.ravel().tolist(), 3
+
+
+def describe(p: LeggedParams, joints: tuple[str, ...] | None = None) -> Interface:
+    """The interface; ``joints`` (``leg<i>.<joint>``, leg by leg) default to the built-in
+    robot's."""
+    joints = joint_names(p.legs) if joints is None else joints
     per_joint = tuple(f"{j}.{part}" for j in joints for part in ("angle", "rate"))
     return Interface(
         signals=BODY + per_joint + EXTRA + GROUND + foot_names(p.legs)
@@ -302,6 +314,7 @@ def describe(p: LeggedParams) -> Interface:
         + tuple(f"{j}.rate" for j in joints)
         + (contact_names(p.legs)[:p.legs] + foot_names(p.legs) if p.stance == "sensed"
            else ()),
+        stance=functools.partial(stance, p),
     )
 
 
@@ -335,9 +348,12 @@ def _terrain(trace: TaskTrace) -> dict[str, Any]:
             if x is not None and p.terrain == "stairs" else None}
 
 
-def _walking(trace: TaskTrace) -> dict[str, Any]:
+def _walking(trace: TaskTrace, joints: tuple[str, ...] | None = None,
+             limits: np.ndarray | None = None, mass: float | None = None) -> dict[str, Any]:
     """The walking metrics (see :mod:`hpct.backends.legged_walking`); steps and
-    touchdown_error need sensed stance (``stance: sensed``), else they are None."""
+    touchdown_error need sensed stance (``stance: sensed``), else they are None.
+    ``joints``, their torque ``limits`` and the robot's ``mass`` default to the built-in
+    robot's."""
     p = trace.params
     assert isinstance(p, LeggedParams)
     sig = trace.signals
@@ -345,15 +361,19 @@ def _walking(trace: TaskTrace) -> dict[str, Any]:
         return dict.fromkeys(WALKING_METRICS)
     out: dict[str, Any] = walking_metrics(trace.time, sig["body.x"], sig["body.y"],
                                           sig["body.heading"], trace.control_dt)
-    joints = joint_names(p.legs)
+    if joints is None:
+        joints = joint_names(p.legs)
+        limits = np.tile(np.array(geometry(p).torque_limits), p.legs)
+        mass = geometry(p).total_mass()
+    assert limits is not None and mass is not None
     torques = np.stack([trace.commands[f"{j}.torque"] for j in joints
                         if f"{j}.torque" in trace.commands] or [np.zeros(len(trace))])
     rates = np.stack([sig[f"{j}.rate"] for j in joints if f"{j}.torque" in trace.commands]
                      or [np.zeros(len(trace))])
-    limit = np.tile(np.array(geometry(p).torque_limits), p.legs)[:len(torques), None]
+    limit = np.asarray(limits, dtype=float)[:len(torques), None]
     torques = np.clip(torques, -limit, limit)  # what the motors could deliver
     out["cost_of_transport"] = cost_of_transport(torques, rates, trace.control_dt,
-                                                 geometry(p).total_mass(), out["distance"])
+                                                 mass, out["distance"])
     out["turn_radius"] = turn_radius(sig["body.x"], sig["body.y"])
     out["centroid_drift"] = centroid_drift(sig["body.x"], sig["body.y"])
     if p.stance != "sensed" or len(trace) < 2:
@@ -541,17 +561,27 @@ class Kinematics:
 class LeggedPlant(Plant[LeggedParams]):
     """Rebuilt from scratch on every reset; one BulletClient per plant."""
 
+    _jpl = 3  # joints per leg
+
+    def _joint_names(self) -> tuple[str, ...]:
+        return joint_names(self.params.legs)
+
+    def _foot_leg(self, link: int) -> int | None:
+        """The leg whose foot is Bullet link ``link`` (None: not a foot)."""
+        return link // 3 if link % 3 == 2 else None
+
     def __init__(self, params: LeggedParams, physics_dt: float, *, gui: bool = False) -> None:
         super().__init__(params, physics_dt, gui=gui)
         p: LeggedParams = params
         self.geom = geometry(p)
         n = p.legs
-        self.n_joints = 3 * n
+        self.n_joints = self._jpl * n
         self.client: Any = None
         # layout of the full signal vector: BODY, angles, rates, EXTRA, then the stepping
         # signals (GROUND, feet, contacts, loads, attached), computed only once asked for
-        layout = (list(BODY) + [f"{j}.angle" for j in joint_names(n)]
-                  + [f"{j}.rate" for j in joint_names(n)] + list(EXTRA) + list(GROUND)
+        names = self._joint_names()
+        layout = (list(BODY) + [f"{j}.angle" for j in names]
+                  + [f"{j}.rate" for j in names] + list(EXTRA) + list(GROUND)
                   + list(foot_names(n)) + list(contact_names(n)) + list(attached_names(n)))
         self._n_stepping_end = len(layout)
         layout += list(target_signals(p))
@@ -562,7 +592,7 @@ class LeggedPlant(Plant[LeggedParams]):
         self._footholds = p.plane == "footholds"
         self._want_stepping = False
         self._signal_index = NameIndex(layout, "pybullet:legged", "signal", self._asked_for)
-        self._actuator_index = NameIndex([f"{j}.torque" for j in joint_names(n)],
+        self._actuator_index = NameIndex([f"{j}.torque" for j in names],
                                          "pybullet:legged", "actuator", self._will_write)
         self._in_order: set[tuple[str, ...]] = set()
         self._want_vel = False
@@ -583,7 +613,7 @@ class LeggedPlant(Plant[LeggedParams]):
 
     def reset(self, seed: int) -> None:
         from hpct.backends.pybullet_terrain import Terrain, TerrainSpec
-        from hpct.backends.pybullet_world import connect, load_robot, pybullet_module
+        from hpct.backends.pybullet_world import connect, pybullet_module
 
         pybullet = pybullet_module()
 
@@ -603,22 +633,7 @@ class LeggedPlant(Plant[LeggedParams]):
             stairs_direction=p.stairs_direction, stairs_landing=p.stairs_landing,
         )
         self.terrain = Terrain(c, spec, np.random.default_rng(seed))
-        pitch0, knee0 = stance_for_height(self.geom, p.start_height)
-        start = np.tile([0.0, pitch0, knee0], (p.legs, 1))
-        f = feet(self.geom, start)
-        cy, sy = math.cos(p.start_yaw), math.sin(p.start_yaw)
-        world_xy = np.stack([cy * f[:, 0] - sy * f[:, 1], sy * f[:, 0] + cy * f[:, 1]], 1)
-        ground = self.terrain.max_height_near(world_xy)
-        # hip height above the contact point of the feet, plus a hair of clearance
-        z0 = ground - float(f[:, 2].min()) + p.foot_radius + 0.002
-        self.robot = r = load_robot(c, self.geom, (0.0, 0.0, z0), p.start_yaw)
-        if c.getNumJoints(r) != self.n_joints:
-            raise PlantError("robot URDF has an unexpected number of joints")
-        for j in range(self.n_joints):
-            c.resetJointState(r, j, float(start.ravel()[j]), 0.0)
-            c.setJointMotorControl2(r, j, pybullet.VELOCITY_CONTROL, force=0.0)
-        for leg in range(p.legs):
-            c.changeDynamics(r, 3 * leg + 2, lateralFriction=p.foot_friction)
+        self._load_robot(c, pybullet)
         self._step = pybullet.stepSimulation
         self._motor = pybullet.setJointMotorControlArray
         self._states = pybullet.getJointStates
@@ -659,6 +674,28 @@ class LeggedPlant(Plant[LeggedParams]):
                                .reshape(-1, 2), p.landmark_radius)
         self._blob_bodies = self._draw_targets(c)
         self._has_targets = self._n_signals > self._n_stepping_end
+
+    def _load_robot(self, c: Any, pybullet: Any) -> None:
+        """Load the robot standing on the terrain at its start pose, motors off."""
+        from hpct.backends.pybullet_world import load_robot
+
+        p: LeggedParams = self.params
+        pitch0, knee0 = stance_for_height(self.geom, p.start_height)
+        start = np.tile([0.0, pitch0, knee0], (p.legs, 1))
+        f = feet(self.geom, start)
+        cy, sy = math.cos(p.start_yaw), math.sin(p.start_yaw)
+        world_xy = np.stack([cy * f[:, 0] - sy * f[:, 1], sy * f[:, 0] + cy * f[:, 1]], 1)
+        ground = self.terrain.max_height_near(world_xy)
+        # hip height above the contact point of the feet, plus a hair of clearance
+        z0 = ground - float(f[:, 2].min()) + p.foot_radius + 0.002
+        self.robot = r = load_robot(c, self.geom, (0.0, 0.0, z0), p.start_yaw)
+        if c.getNumJoints(r) != self.n_joints:
+            raise PlantError("robot URDF has an unexpected number of joints")
+        for j in range(self.n_joints):
+            c.resetJointState(r, j, float(start.ravel()[j]), 0.0)
+            c.setJointMotorControl2(r, j, pybullet.VELOCITY_CONTROL, force=0.0)
+        for leg in range(p.legs):
+            c.changeDynamics(r, 3 * leg + 2, lateralFriction=p.foot_friction)
 
     def _draw_targets(self, c: Any) -> list[int]:
         """Food as green spheres and landmarks as red poles: drawn, never touched."""
@@ -739,9 +776,9 @@ class LeggedPlant(Plant[LeggedParams]):
         set of the body perceptions when stance is sensed."""
         load = [0.0] * self.params.legs
         for pt in self._contacts(self.robot, physicsClientId=self._cid):
-            link = pt[3]
-            if link % 3 == 2:
-                load[link // 3] += pt[9]
+            leg = self._foot_leg(pt[3])
+            if leg is not None:
+                load[leg] += pt[9]
         p, now = self.params, self.time
         for i, f in enumerate(load):
             if f > p.contact_on:
@@ -759,7 +796,7 @@ class LeggedPlant(Plant[LeggedParams]):
     def _stepping_signals(self, q: list[float], rates: list[float]) -> list[float]:
         """GROUND odometry, foot positions, contacts, loads and attached, in layout
         order."""
-        kin = self.kin
+        kin, jpl = self.kin, self._jpl
         feet_xyz: list[float] = []
         sx = sy = svx = svy = sw = 0.0
         moving: list[tuple[float, float, float, float, float]] = []
@@ -770,7 +807,7 @@ class LeggedPlant(Plant[LeggedParams]):
             feet_xyz += (x, y, z)
             if leg in kin.support:
                 jac = kin.foot_jacobian(q, leg)
-                v = jac[:2] @ rates[3 * leg:3 * leg + 3]
+                v = jac[:2] @ rates[jpl * leg:jpl * leg + jpl]
                 k = self.load[leg] if by_load else 1.0
                 moving.append((x, y, float(v[0]), float(v[1]), k))
                 sx, sy, svx, svy = sx + k * x, sy + k * y, svx + k * v[0], svy + k * v[1]
@@ -947,8 +984,9 @@ class LeggedPlant(Plant[LeggedParams]):
         the distance from the body to the plane of the feet)."""
         if not self._fresh:
             self._refresh()
-        names = joint_names(self.params.legs)
+        names = self._joint_names()
         cols = [names.index(w) for w in wrt]
+        jpl = self._jpl
         q = self._list[6:6 + self.n_joints]
         out = np.zeros((len(perceptions), len(cols)))
         body = [(i, BODY.index(s)) for i, s in enumerate(perceptions) if s in BODY]
@@ -961,8 +999,8 @@ class LeggedPlant(Plant[LeggedParams]):
                 blocks[leg] = self.kin.foot_jacobian(q, leg)
             row = blocks[leg][axis]
             for jcol, j in enumerate(cols):
-                if j // 3 == leg:
-                    out[i, jcol] = row[j % 3]
+                if j // jpl == leg:
+                    out[i, jcol] = row[j % jpl]
         if body:
             rows = [r for _, r in body]
             at = [i for i, _ in body]

@@ -33,7 +33,8 @@ _ENTRIES: dict[str, dict[str, str]] = {
         "biped2d": "hpct.backends.pymunk_biped:SPEC",
         "cartpole": "hpct.backends.pymunk_cartpole:CARTPOLE",
     },
-    "pybullet": {"legged": "hpct.backends.pybullet_legged:SPEC"},
+    "pybullet": {"legged": "hpct.backends.pybullet_legged:SPEC",
+                 "urdf": "hpct.backends.pybullet_urdf:SPEC"},
 }
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_-]*")

@@ -6,6 +6,7 @@ Works from the plant's :class:`~hpct.backends.base.PlantSpec` only: no engine is
 from __future__ import annotations
 
 import fnmatch
+import os
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -106,7 +107,9 @@ def resolve(model: Experiment, source: str = "") -> Resolved:
         field_ = "model" if model.plant.backend in backends() else "backend"
         raise SemanticError([Issue(("plant", field_), str(exc))]) from None
     try:
-        params = spec.params.model_validate(model.plant.params)
+        params = spec.params.model_validate(
+            model.plant.params, context={"base_dir": os.path.dirname(os.path.abspath(source))
+                                         if source else None})
     except ValidationError as exc:
         out = []
         for err in exc.errors():
@@ -390,7 +393,7 @@ def _check_linkages(model: Experiment, levels: list[LevelSpec], interface: Inter
             static = [i for i in range(shape[0]) if i not in rows]
             try:
                 part = generate(link.pattern or "", [_info(upper)[i] for i in static],
-                                _info(lower), link.options)
+                                _info(lower), link.options, interface)
                 lower.matrix = np.zeros(shape)
                 lower.matrix[static] = part
             except (PatternError, ImportError) as exc:

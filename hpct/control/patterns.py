@@ -35,6 +35,11 @@ _PATTERNS: dict[str, tuple[str, str]] = {
         "hpct.control.legged_pattern:legged",
         "six body controllers over yaw/pitch/knee rate controllers of N legs (1/0/-1)",
     ),
+    "kinematic": (
+        "hpct.control.kinematic_pattern:kinematic",
+        "body controllers over the joint-rate controllers of any legged plant, from its "
+        "kinematics at the standing pose (sign or normalised value)",
+    ),
     "matching": (
         "hpct.control.patterns:matching",
         "1 where an upper and a lower controller perceive the same signal, else 0",
@@ -64,8 +69,13 @@ def names() -> dict[str, str]:
     return {name: summary for name, (_, summary) in sorted(_PATTERNS.items())}
 
 
+# patterns computed from the plant: called with the plant's interface as a fourth argument
+_FROM_PLANT = {"kinematic"}
+
+
 def generate(
-    name: str, upper: list[ControllerInfo], lower: list[ControllerInfo], options: dict[str, Any]
+    name: str, upper: list[ControllerInfo], lower: list[ControllerInfo], options: dict[str, Any],
+    interface: Any = None,
 ) -> np.ndarray:
     if name not in _PATTERNS:
         from hpct.backends.registry import did_you_mean
@@ -75,7 +85,10 @@ def generate(
         )
     module, _, attr = _PATTERNS[name][0].partition(":")
     fn: Generator = getattr(importlib.import_module(module), attr)
-    matrix = np.asarray(fn(upper, lower, dict(options)), dtype=float)
+    if name in _FROM_PLANT:
+        matrix = np.asarray(fn(upper, lower, dict(options), interface), dtype=float)  # type: ignore[call-arg]
+    else:
+        matrix = np.asarray(fn(upper, lower, dict(options)), dtype=float)
     if matrix.shape != (len(upper), len(lower)):
         raise PatternError(
             f"pattern {name!r} made a {matrix.shape} matrix, expected "

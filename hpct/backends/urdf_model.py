@@ -1,0 +1,343 @@
+"""A legged robot read from a URDF file, in numpy alone (no physics engine).
+
+:func:`load` parses the XML (``xml.etree``), finds the base (the link that is no joint's
+child) and the legs: each leg is the chain of joints from the base to a foot link (named,
+or found: of the leaf links below each first movable joint, the one with the most movable
+joints), with its movable (revolute or continuous) joints in order. Legs are numbered as
+for the built-in robot: by the x of their first joint at the zero pose, front first, and
+in each pair the left leg (y > 0) before the right one.
+
+:class:`Chain` is a leg's forward kinematics in the body frame: the foot link's origin
+(``foot_offset`` from it) as a function of the leg's joint angles, and its analytic
+jacobian (``axis x (foot - joint)`` per revolute joint). The body frame is the base link's
+frame turned by ``base_rpy`` (x forward, y left, z up).
+
+The shipped models (:data:`SHIPPED`) are found in the ``pybullet_data`` directory of the
+pybullet wheel, located without importing it.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib.util
+import math
+import os
+import xml.etree.ElementTree as ET
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+SHIPPED = {
+    "a1": "a1/a1.urdf",
+    "laikago": "laikago/laikago_toes.urdf",
+    "aliengo": "aliengo/aliengo.urdf",
+    "mini_cheetah": "mini_cheetah/mini_cheetah.urdf",
+}
+MOVABLE = ("revolute", "continuous")
+
+
+class UrdfError(ValueError):
+    """The URDF cannot be used: missing, malformed, or its legs do not fit."""
+
+
+def data_dir() -> str | None:
+    """The ``pybullet_data`` directory, found without importing pybullet."""
+    try:
+        found = importlib.util.find_spec("pybullet_data")
+    except (ImportError, ValueError):
+        return None
+    if found is None or not found.submodule_search_locations:
+        return None
+    return str(next(iter(found.submodule_search_locations)))
+
+
+def resolve(name: str, base_dir: str | None = None) -> str:
+    """The absolute path of ``name``: a shipped model's name, an absolute path, or a path
+    relative to ``base_dir`` (the config file's folder; the working directory without)."""
+    if name in SHIPPED:
+        root = data_dir()
+        if root is None:
+            raise UrdfError(f"model {name!r} comes with pybullet's pybullet_data, which is "
+                            "not installed")
+        return os.path.join(root, SHIPPED[name])
+    path = os.path.expanduser(name)
+    if not os.path.isabs(path):
+        path = os.path.join(base_dir or os.getcwd(), path)
+    return os.path.normpath(path)
+
+
+def _floats(text: str | None, n: int, default: Sequence[float], what: str) -> np.ndarray:
+    if text is None:
+        return np.array(default, dtype=float)
+    try:
+        vals = [float(v) for v in text.split()]
+    except ValueError:
+        raise UrdfError(f"{what}: {text!r} is not {n} numbers") from None
+    if len(vals) != n or not all(math.isfinite(v) for v in vals):
+        raise UrdfError(f"{what}: {text!r} is not {n} finite numbers")
+    return np.array(vals)
+
+
+def rpy_matrix(rpy: Sequence[float]) -> np.ndarray:
+    """URDF's fixed-axis roll, pitch, yaw: R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    r, p, y = rpy
+    cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
+                              math.cos(y), math.sin(y))
+    return np.array([
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ])
+
+
+def _axis_matrix(axis: np.ndarray, angle: float) -> np.ndarray:
+    x, y, z = axis
+    c, s = math.cos(angle), math.sin(angle)
+    t = 1.0 - c
+    return np.array([
+        [t * x * x + c, t * x * y - s * z, t * x * z + s * y],
+        [t * x * y + s * z, t * y * y + c, t * y * z - s * x],
+        [t * x * z - s * y, t * y * z + s * x, t * z * z + c],
+    ])
+
+
+@dataclass(frozen=True)
+class Joint:
+    name: str
+    kind: str
+    parent: str
+    child: str
+    rotation: np.ndarray  # origin rpy as a matrix
+    offset: np.ndarray  # origin xyz
+    axis: np.ndarray  # unit axis in the joint frame
+    lower: float | None
+    upper: float | None
+    effort: float | None
+
+    @property
+    def movable(self) -> bool:
+        return self.kind in MOVABLE
+
+
+class Chain:
+    """One leg: the fixed and movable joints from the base to the foot."""
+
+    def __init__(self, joints: Sequence[Joint], base: np.ndarray,
+                 foot_offset: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
+        self.joints = tuple(joints)
+        self.movable = tuple(j for j in joints if j.movable)
+        self.base = base
+        self.foot_offset = np.asarray(foot_offset, dtype=float)
+        self.n = len(self.movable)
+
+    def frames(self, q: Sequence[float]) -> tuple[list[tuple[np.ndarray, np.ndarray]],
+                                                  np.ndarray]:
+        """Each movable joint's (position, world axis) in the body frame, and the foot."""
+        rot, pos = self.base.copy(), np.zeros(3)
+        out: list[tuple[np.ndarray, np.ndarray]] = []
+        k = 0
+        for j in self.joints:
+            pos = pos + rot @ j.offset
+            rot = rot @ j.rotation
+            if j.movable:
+                out.append((pos, rot @ j.axis))
+                rot = rot @ _axis_matrix(j.axis, float(q[k]))
+                k += 1
+        return out, pos + rot @ self.foot_offset
+
+    def foot(self, q: Sequence[float]) -> np.ndarray:
+        return self.frames(q)[1]
+
+    def jacobian(self, q: Sequence[float]) -> np.ndarray:
+        """d(foot x, y, z)/d(joint angles), (3, n)."""
+        frames, foot = self.frames(q)
+        return np.stack([np.cross(axis, foot - at) for at, axis in frames], axis=1)
+
+
+@dataclass(frozen=True)
+class Leg:
+    foot: str  # foot link name
+    chain: Chain
+    radius: float  # the foot link's collision sphere (0 without)
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        return tuple(j.name for j in self.chain.movable)
+
+
+@dataclass(frozen=True)
+class Robot:
+    path: str
+    name: str
+    base: str
+    links: tuple[str, ...]
+    joints: Mapping[str, Joint]
+    legs: tuple[Leg, ...]
+    base_size: tuple[float, float, float] | None  # the base's collision box, if one
+    mass: float  # the sum of the links' inertial masses, kg
+
+
+def _parse(path: str) -> ET.Element:
+    if not os.path.isfile(path):
+        raise UrdfError(f"URDF file {path} not found")
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as exc:
+        raise UrdfError(f"URDF file {path} is not valid XML ({exc})") from None
+    except OSError as exc:
+        raise UrdfError(f"URDF file {path} cannot be read ({exc.strerror})") from None
+    if root.tag != "robot":
+        raise UrdfError(f"URDF file {path}: the root element is <{root.tag}>, not <robot>")
+    return root
+
+
+def _joint(el: ET.Element, path: str) -> Joint:
+    name = el.get("name") or "?"
+    what = f"{path}: joint {name!r}"
+    parent, child = el.find("parent"), el.find("child")
+    if parent is None or child is None or not parent.get("link") or not child.get("link"):
+        raise UrdfError(f"{what} needs <parent link=...> and <child link=...>")
+    origin, axis, limit = el.find("origin"), el.find("axis"), el.find("limit")
+    xyz = _floats(None if origin is None else origin.get("xyz"), 3, (0, 0, 0), what)
+    rpy = _floats(None if origin is None else origin.get("rpy"), 3, (0, 0, 0), what)
+    ax = _floats(None if axis is None else axis.get("xyz"), 3, (1, 0, 0), what)
+    norm = float(np.linalg.norm(ax))
+    kind = el.get("type") or "?"
+    if kind in MOVABLE and norm < 1e-12:
+        raise UrdfError(f"{what} has a zero axis")
+
+    def num(key: str) -> float | None:
+        text = None if limit is None else limit.get(key)
+        if text is None:
+            return None
+        try:
+            return float(text)
+        except ValueError:
+            raise UrdfError(f"{what}: limit {key}={text!r} is not a number") from None
+
+    lower, upper = (num("lower"), num("upper")) if kind == "revolute" else (None, None)
+    return Joint(name, kind, str(parent.get("link")), str(child.get("link")),
+                 rpy_matrix(rpy), xyz, ax / (norm or 1.0), lower, upper, num("effort"))
+
+
+def _radius(root: ET.Element, link: str) -> float:
+    best = 0.0
+    for el in root.findall("link"):
+        if el.get("name") == link:
+            for sphere in el.findall("collision/geometry/sphere"):
+                with contextlib.suppress(ValueError):
+                    best = max(best, float(sphere.get("radius") or 0.0))
+    return best
+
+
+def _box(root: ET.Element, link: str) -> tuple[float, float, float] | None:
+    for el in root.findall("link"):
+        if el.get("name") == link:
+            for box in el.findall("collision/geometry/box"):
+                vals = _floats(box.get("size"), 3, (0, 0, 0), f"link {link!r} box")
+                return (float(vals[0]), float(vals[1]), float(vals[2]))
+    return None
+
+
+_CACHE: dict[tuple[str, float, tuple[str, ...] | None, tuple[float, ...]], Robot] = {}
+
+
+def load(path: str, feet: Sequence[str] | None = None,
+         base_rpy: Sequence[float] = (0.0, 0.0, 0.0)) -> Robot:
+    """Parse ``path`` and find its legs (``feet`` names the foot links in leg order)."""
+    try:
+        stamp = os.path.getmtime(path)
+    except OSError:
+        stamp = -1.0
+    key = (path, stamp, None if feet is None else tuple(feet), tuple(base_rpy))
+    if key in _CACHE:
+        return _CACHE[key]
+    root = _parse(path)
+    links = tuple(str(el.get("name")) for el in root.findall("link"))
+    joints = {j.name: j for j in (_joint(el, path) for el in root.findall("joint"))}
+    if not links:
+        raise UrdfError(f"URDF file {path} has no <link>")
+    by_child = {j.child: j for j in joints.values()}
+    children: dict[str, list[Joint]] = {}
+    for j in joints.values():
+        children.setdefault(j.parent, []).append(j)
+    roots = [name for name in links if name not in by_child]
+    if len(roots) != 1:
+        raise UrdfError(f"URDF file {path}: expected one base link, found {roots}")
+    base = roots[0]
+
+    def chain_to(link: str) -> list[Joint]:
+        out: list[Joint] = []
+        while link in by_child:
+            j = by_child[link]
+            out.append(j)
+            link = j.parent
+            if len(out) > len(joints):
+                raise UrdfError(f"URDF file {path}: the joints form a loop")
+        return out[::-1]
+
+    if feet is None:
+        best: dict[str, tuple[int, int, str]] = {}  # first movable joint -> (n, order, leaf)
+        for order, link in enumerate(links):
+            if children.get(link) or link == base:
+                continue
+            chain = chain_to(link)
+            movable = [j for j in chain if j.movable]
+            if not movable:
+                continue
+            n = len(movable)
+            old = best.get(movable[0].name)
+            if old is None or n > old[0]:
+                best[movable[0].name] = (n, order, link)
+        foot_links = [leaf for _, _, leaf in best.values()]
+    else:
+        foot_links = list(feet)
+        for f in foot_links:
+            if f not in links:
+                from hpct.backends.registry import did_you_mean
+
+                raise UrdfError(f"URDF file {path} has no link {f!r}"
+                                f"{did_you_mean(f, list(links))}")
+    rot = rpy_matrix(base_rpy)
+    legs = []
+    for f in foot_links:
+        chain = Chain(chain_to(f), rot)
+        if chain.n < 2:
+            raise UrdfError(f"URDF file {path}: the leg to foot link {f!r} has "
+                            f"{chain.n} movable joint{'s' * (chain.n != 1)} "
+                            f"({', '.join(j.name for j in chain.movable) or 'none'}); a leg "
+                            "needs at least two")
+        legs.append(Leg(f, chain, _radius(root, f)))
+    if len(legs) < 3:
+        raise UrdfError(f"URDF file {path}: found {len(legs)} legs, at least three needed")
+    counts = {leg.chain.n for leg in legs}
+    if len(counts) != 1:
+        raise UrdfError(f"URDF file {path}: legs with different numbers of joints "
+                        f"({sorted(counts)})")
+    if feet is None:
+        legs = _numbered(legs)
+    mass = 0.0
+    for el in root.findall("link/inertial/mass"):
+        try:
+            mass += float(el.get("value") or 0.0)
+        except ValueError:
+            raise UrdfError(f"URDF file {path}: mass {el.get('value')!r} is not a "
+                            "number") from None
+    robot = Robot(path, root.get("name") or "", base, links, joints, tuple(legs),
+                  _box(root, base), mass)
+    _CACHE[key] = robot
+    return robot
+
+
+def _numbered(legs: list[Leg]) -> list[Leg]:
+    """Front pair first; in each pair, left (y > 0) before right."""
+    def hip(leg: Leg) -> np.ndarray:
+        return leg.chain.frames([0.0] * leg.chain.n)[0][0][0]
+
+    ordered = sorted(legs, key=lambda leg: -float(hip(leg)[0]))
+    out: list[Leg] = []
+    for k in range(0, len(ordered), 2):
+        pair = ordered[k:k + 2]
+        out += sorted(pair, key=lambda leg: -float(hip(leg)[1]))
+    return out
