@@ -181,6 +181,13 @@ CLAIMS: dict[str, list[Claim]] = {
     "quadruped_food": [OK, STANDS, ("plant.food_eaten", "ge", 3, None)],
     # issue 13: on +-4 cm rough ground the hexapod still eats at least 4 of 8 in 120 s
     "hexapod_food_rough": [OK, STANDS, ("plant.food_eaten", "ge", 4, None)],
+    # issue 15: each URDF model (pybullet:urdf) rises from its rest pose to its standing
+    # height and holds it within 5 mm RMS, pitch and roll within 1 deg, no fall
+    **{name: [OK, STANDS, ("controllers.height.settling_time", "lt", 2.5, None),
+              ("plant.height_rms_error", "le", 0.005, None),
+              ("controllers.pitch.max_abs_error", "le", DEG1, AFTER_RISE),
+              ("controllers.roll.max_abs_error", "le", DEG1, AFTER_RISE)]
+       for name in ("a1", "laikago", "aliengo", "mini_cheetah")},
 }
 # The one config whose full run is quick enough for `-m "not slow"`; CI runs them all.
 FAST = {"two_level"}

@@ -87,8 +87,9 @@ class UrdfParams(LeggedParams):
         None, description="foot links in leg order (default: the last link of each leg "
         "chain, legs front to back, left before right)",
     )
-    urdf: str = Field("a1", validate_default=True, description="URDF file (relative to the config's folder) or a "
-                      "model shipped with pybullet: a1, laikago, aliengo, mini_cheetah")
+    urdf: str = Field("a1", validate_default=True, description="URDF file (relative to "
+                      "the config's folder) or a model shipped with pybullet: a1, laikago, "
+                      "aliengo, mini_cheetah")
     base_rpy: tuple[float, float, float] | None = Field(
         None, description="roll, pitch, yaw turning the URDF's base frame into the body "
         "frame (x forward, y left, z up), rad (default: the preset's, else 0 0 0)",

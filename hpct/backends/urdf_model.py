@@ -159,7 +159,7 @@ class Chain:
 class Leg:
     foot: str  # foot link name
     chain: Chain
-    radius: float  # the foot link's collision sphere (0 without)
+    radius: float  # the foot link's collision sphere (0 without); its centre is the foot
 
     @property
     def joint_names(self) -> tuple[str, ...]:
@@ -221,14 +221,25 @@ def _joint(el: ET.Element, path: str) -> Joint:
                  rpy_matrix(rpy), xyz, ax / (norm or 1.0), lower, upper, num("effort"))
 
 
-def _radius(root: ET.Element, link: str) -> float:
-    best = 0.0
+def _sphere(root: ET.Element, link: str) -> tuple[float, np.ndarray]:
+    """Radius and centre of the largest collision sphere of ``link`` (0 and its origin if
+    none): the foot point is that centre."""
+    best, centre = 0.0, np.zeros(3)
     for el in root.findall("link"):
-        if el.get("name") == link:
-            for sphere in el.findall("collision/geometry/sphere"):
-                with contextlib.suppress(ValueError):
-                    best = max(best, float(sphere.get("radius") or 0.0))
-    return best
+        if el.get("name") != link:
+            continue
+        for col in el.findall("collision"):
+            sphere = col.find("geometry/sphere")
+            if sphere is None:
+                continue
+            with contextlib.suppress(ValueError):
+                radius = float(sphere.get("radius") or 0.0)
+                if radius > best:
+                    origin = col.find("origin")
+                    best = radius
+                    centre = _floats(None if origin is None else origin.get("xyz"), 3,
+                                     (0, 0, 0), f"link {link!r} collision origin")
+    return best, centre
 
 
 def _box(root: ET.Element, link: str) -> tuple[float, float, float] | None:
@@ -302,13 +313,14 @@ def load(path: str, feet: Sequence[str] | None = None,
     rot = rpy_matrix(base_rpy)
     legs = []
     for f in foot_links:
-        chain = Chain(chain_to(f), rot)
+        radius, centre = _sphere(root, f)
+        chain = Chain(chain_to(f), rot, centre)
         if chain.n < 2:
             raise UrdfError(f"URDF file {path}: the leg to foot link {f!r} has "
                             f"{chain.n} movable joint{'s' * (chain.n != 1)} "
                             f"({', '.join(j.name for j in chain.movable) or 'none'}); a leg "
                             "needs at least two")
-        legs.append(Leg(f, chain, _radius(root, f)))
+        legs.append(Leg(f, chain, radius))
     if len(legs) < 3:
         raise UrdfError(f"URDF file {path}: found {len(legs)} legs, at least three needed")
     counts = {leg.chain.n for leg in legs}

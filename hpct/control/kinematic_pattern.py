@@ -23,9 +23,9 @@ that row is 0 (a leg whose largest is a millionth of the row's takes no part), a
 ``values: sign`` (default) keeps the sign of the others, ``values: normalised`` their
 value over the row's largest, ``values: rates`` the rates themselves (with every row
 coordinated and threshold 0, an output of 1 then asks for that degree of freedom to change
-at 1 unit/s: the controller's gain is its bandwidth). On the built-in robot this reproduces the hand-written ``legged``
-pattern with ``knees: true`` exactly (``coordinated: []`` gives ``knees: false``; see
-tests/test_urdf.py).
+at 1 unit/s: the controller's gain is its bandwidth). On the built-in robot this
+reproduces the hand-written ``legged`` pattern with ``knees: true`` exactly
+(``coordinated: []`` gives ``knees: false``; see tests/test_urdf.py).
 
 Rows are recognised as in the ``legged`` pattern (``body.<height|pitch|roll|yaw|surge|
 sway>``), columns by the joint each lower controller's rate signal belongs to
