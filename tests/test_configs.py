@@ -188,6 +188,11 @@ CLAIMS: dict[str, list[Claim]] = {
               ("controllers.pitch.max_abs_error", "le", DEG1, AFTER_RISE),
               ("controllers.roll.max_abs_error", "le", DEG1, AFTER_RISE)]
        for name in ("a1", "laikago", "aliengo", "mini_cheetah")},
+    # issue 15: the A1 kicked (0.5 m/s every 3 s), on flat and on +-2 cm rough ground: no
+    # fall (10 of 10 seeds in docs/urdf.md)
+    **{name: [OK, STANDS, ("plant.max_rel_tilt_deg", "le", 4.0, None),
+              ("plant.height_rms_error", "le", 0.004, None)]
+       for name in ("a1_push", "a1_rough")},
 }
 # The one config whose full run is quick enough for `-m "not slow"`; CI runs them all.
 FAST = {"two_level"}
