@@ -29,7 +29,7 @@ from hpct.config.semantic import LevelSpec, Resolved
 from hpct.control.bank import ControllerBank, Gains
 from hpct.control.gait import GaitSequencer
 from hpct.control.hierarchy import PARAMS, EntryDrive, Hierarchy, Level, ParamDrive, RoleSwitch
-from hpct.control.legged_pattern import JOINT_RE
+from hpct.control.legged_pattern import LEG_RE
 from hpct.control.linkage import (
     JacobianLinkage,
     Linkage,
@@ -185,7 +185,7 @@ class Experiment:
             names = spec.names
             legs_of = []
             for c in specs[li + 2].controllers:
-                m = JOINT_RE.search(next(iter(c.perception)))
+                m = LEG_RE.search(next(iter(c.perception)))
                 legs_of.append(names.index(f"leg{m.group(1)}_stance") if m else -1)
             rows = specs[li + 2].jacobian_rows  # the foot rows; the others act in support
             support = np.array([i not in rows

@@ -239,8 +239,7 @@ class ChainKinematics(Kinematics):
 
     def foot(self, q: Sequence[float], leg: int) -> tuple[float, float, float]:
         k = self.jpl
-        x, y, z = self.chains[leg].foot(q[k * leg:k * leg + k])
-        return float(x), float(y), float(z)
+        return self.chains[leg].foot(q[k * leg:k * leg + k])
 
     def foot_jacobian(self, q: Sequence[float], leg: int) -> np.ndarray:
         k = self.jpl

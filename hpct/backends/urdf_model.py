@@ -91,17 +91,6 @@ def rpy_matrix(rpy: Sequence[float]) -> np.ndarray:
     ])
 
 
-def _axis_matrix(axis: np.ndarray, angle: float) -> np.ndarray:
-    x, y, z = axis
-    c, s = math.cos(angle), math.sin(angle)
-    t = 1.0 - c
-    return np.array([
-        [t * x * x + c, t * x * y - s * z, t * x * z + s * y],
-        [t * x * y + s * z, t * y * y + c, t * y * z - s * x],
-        [t * x * z - s * y, t * y * z + s * x, t * z * z + c],
-    ])
-
-
 @dataclass(frozen=True)
 class Joint:
     name: str
@@ -120,39 +109,88 @@ class Joint:
         return self.kind in MOVABLE
 
 
+Mat = tuple[float, float, float, float, float, float, float, float, float]
+Vec = tuple[float, float, float]
+
+
+def _mm(a: Mat, b: Mat) -> Mat:
+    return (a[0] * b[0] + a[1] * b[3] + a[2] * b[6], a[0] * b[1] + a[1] * b[4] + a[2] * b[7],
+            a[0] * b[2] + a[1] * b[5] + a[2] * b[8], a[3] * b[0] + a[4] * b[3] + a[5] * b[6],
+            a[3] * b[1] + a[4] * b[4] + a[5] * b[7], a[3] * b[2] + a[4] * b[5] + a[5] * b[8],
+            a[6] * b[0] + a[7] * b[3] + a[8] * b[6], a[6] * b[1] + a[7] * b[4] + a[8] * b[7],
+            a[6] * b[2] + a[7] * b[5] + a[8] * b[8])
+
+
+def _mv(a: Mat, v: Vec) -> Vec:
+    return (a[0] * v[0] + a[1] * v[1] + a[2] * v[2], a[3] * v[0] + a[4] * v[1] + a[5] * v[2],
+            a[6] * v[0] + a[7] * v[1] + a[8] * v[2])
+
+
+def _turn(axis: Vec, angle: float) -> Mat:
+    x, y, z = axis
+    c, s = math.cos(angle), math.sin(angle)
+    t = 1.0 - c
+    return (t * x * x + c, t * x * y - s * z, t * x * z + s * y,
+            t * x * y + s * z, t * y * y + c, t * y * z - s * x,
+            t * x * z - s * y, t * y * z + s * x, t * z * z + c)
+
+
+def _flat(m: np.ndarray) -> Mat:
+    return tuple(float(x) for x in np.asarray(m, dtype=float).ravel())  # type: ignore[return-value]
+
+
+def _vec(v: np.ndarray | Sequence[float]) -> Vec:
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
 class Chain:
-    """One leg: the fixed and movable joints from the base to the foot."""
+    """One leg: the fixed and movable joints from the base to the foot (plain floats: a
+    leg of three joints costs microseconds, not numpy's per-call overhead)."""
 
     def __init__(self, joints: Sequence[Joint], base: np.ndarray,
                  foot_offset: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
         self.joints = tuple(joints)
         self.movable = tuple(j for j in joints if j.movable)
         self.base = base
-        self.foot_offset = np.asarray(foot_offset, dtype=float)
+        self.foot_offset = _vec(foot_offset)
         self.n = len(self.movable)
+        # (offset, rotation, axis or None) per joint, fixed joints folded into the next
+        self._steps = [(_vec(j.offset),
+                        None if np.allclose(j.rotation, np.eye(3), atol=0) else
+                        _flat(j.rotation), _vec(j.axis) if j.movable else None)
+                       for j in self.joints]
+        self._base = _flat(base)
 
-    def frames(self, q: Sequence[float]) -> tuple[list[tuple[np.ndarray, np.ndarray]],
-                                                  np.ndarray]:
-        """Each movable joint's (position, world axis) in the body frame, and the foot."""
-        rot, pos = self.base.copy(), np.zeros(3)
-        out: list[tuple[np.ndarray, np.ndarray]] = []
+    def frames(self, q: Sequence[float]) -> tuple[list[tuple[Vec, Vec]], Vec]:
+        """Each movable joint's (position, axis) in the body frame, and the foot."""
+        rot, pos = self._base, (0.0, 0.0, 0.0)
+        out: list[tuple[Vec, Vec]] = []
         k = 0
-        for j in self.joints:
-            pos = pos + rot @ j.offset
-            rot = rot @ j.rotation
-            if j.movable:
-                out.append((pos, rot @ j.axis))
-                rot = rot @ _axis_matrix(j.axis, float(q[k]))
+        for offset, rotation, axis in self._steps:
+            d = _mv(rot, offset)
+            pos = (pos[0] + d[0], pos[1] + d[1], pos[2] + d[2])
+            if rotation is not None:
+                rot = _mm(rot, rotation)
+            if axis is not None:
+                out.append((pos, _mv(rot, axis)))
+                rot = _mm(rot, _turn(axis, float(q[k])))
                 k += 1
-        return out, pos + rot @ self.foot_offset
+        d = _mv(rot, self.foot_offset)
+        return out, (pos[0] + d[0], pos[1] + d[1], pos[2] + d[2])
 
-    def foot(self, q: Sequence[float]) -> np.ndarray:
+    def foot(self, q: Sequence[float]) -> Vec:
         return self.frames(q)[1]
 
     def jacobian(self, q: Sequence[float]) -> np.ndarray:
-        """d(foot x, y, z)/d(joint angles), (3, n)."""
-        frames, foot = self.frames(q)
-        return np.stack([np.cross(axis, foot - at) for at, axis in frames], axis=1)
+        """d(foot x, y, z)/d(joint angles), (3, n): axis x (foot - joint) per joint."""
+        frames, (fx, fy, fz) = self.frames(q)
+        out = np.empty((3, len(frames)))
+        for k, ((px, py, pz), (ax, ay, az)) in enumerate(frames):
+            rx, ry, rz = fx - px, fy - py, fz - pz
+            out[0, k] = ay * rz - az * ry
+            out[1, k] = az * rx - ax * rz
+            out[2, k] = ax * ry - ay * rx
+        return out
 
 
 @dataclass(frozen=True)

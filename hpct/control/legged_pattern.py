@@ -39,6 +39,7 @@ from hpct.control.patterns import ControllerInfo, PatternError
 
 ROWS = ("height", "pitch", "roll", "yaw", "surge", "sway")
 JOINT_RE = re.compile(r"(?:^|\.)leg(\d+)\.(yaw|pitch|knee)(?:\.|$)")
+LEG_RE = re.compile(r"(?:^|\.)leg(\d+)\.")  # any leg's signal (any robot's joint names)
 
 
 def _main_signal(info: ControllerInfo) -> str:
