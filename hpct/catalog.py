@@ -21,6 +21,7 @@ def catalog() -> dict[str, Any]:
             "params": {
                 name: {"default": getattr(params, name), "description": f.description or ""}
                 for name, f in spec.params.model_fields.items()
+                if name not in getattr(spec.params, "hidden_params", ())  # inherited, unused
             },
             "signals": list(iface.signals),
             "actuators": list(iface.actuators),

@@ -193,6 +193,8 @@ CLAIMS: dict[str, list[Claim]] = {
     **{name: [OK, STANDS, ("plant.max_rel_tilt_deg", "le", 4.0, None),
               ("plant.height_rms_error", "le", 0.004, None)]
        for name in ("a1_push", "a1_rough")},
+    # issue 15: the A1 walks at >= 0.1 m/s (10 s to the end), no fall
+    "a1_walk": [OK, STANDS, ("plant.mean_vx", "ge", 0.1, None)],
 }
 # The one config whose full run is quick enough for `-m "not slow"`; CI runs them all.
 FAST = {"two_level"}

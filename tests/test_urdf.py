@@ -146,6 +146,18 @@ def _config(tmp_path: Path, urdf: str, extra: str = "") -> Path:
     return path
 
 
+def _users_robot(folder: Path) -> Path:
+    """A config beside its own URDF (the built-in robot's, written out), in ``folder``."""
+    folder.mkdir()
+    (folder / "mine.urdf").write_text(robot_urdf(geometry(LeggedParams())))
+    cfg = _config(folder, "mine.urdf", "    roles: [yaw, pitch, knee]\n"
+                  "    stand: [0.0, -0.125, -1.446]\n    rest: [0.0, 0.125, -1.696]\n")
+    text = cfg.read_text().replace('"leg*.abduct.rate"', '"leg*.yaw.rate"').replace(
+        '"leg*.hip.rate"', '"leg*.pitch.rate"').replace("height: 0.27", "height: 0.30")
+    cfg.write_text(text)
+    return cfg
+
+
 def _broken(tmp_path: Path, kind: str) -> Path:
     if kind == "missing":
         return _config(tmp_path, "nothere.urdf")
@@ -185,14 +197,7 @@ def test_each_urdf_mistake_is_one_located_error(tmp_path: Path, kind: str) -> No
 def test_validate_is_engine_free_and_quick(tmp_path: Path) -> None:
     """Validating the URDF configs (and a user's URDF config in another folder) imports
     no physics engine (nor pybullet_data) and takes under 0.2 s per file."""
-    user = tmp_path / "elsewhere"
-    user.mkdir()
-    (user / "mine.urdf").write_text(robot_urdf(geometry(LeggedParams())))
-    cfg = _config(user, "mine.urdf", '    roles: [yaw, pitch, knee]\n'
-                  '    stand: [0.0, -0.125, -1.446]\n')
-    text = cfg.read_text().replace('"leg*.abduct.rate"', '"leg*.yaw.rate"').replace(
-        '"leg*.hip.rate"', '"leg*.pitch.rate"')
-    cfg.write_text(text)
+    cfg = _users_robot(tmp_path / "elsewhere")
     files = [str(CONFIGS / f"{m}.yaml") for m in MODELS] + [str(cfg)]
     script = (
         "import json, sys, time\n"
@@ -217,14 +222,8 @@ def test_validate_is_engine_free_and_quick(tmp_path: Path) -> None:
 def test_a_users_urdf_runs_from_any_directory(tmp_path: Path) -> None:
     """A config beside its own URDF runs from another working directory (the path is
     relative to the config): the built-in robot's URDF, loaded as a user's robot."""
-    user = tmp_path / "robot"
-    user.mkdir()
-    (user / "mine.urdf").write_text(robot_urdf(geometry(LeggedParams())))
-    cfg = _config(user, "mine.urdf", "    roles: [yaw, pitch, knee]\n"
-                  "    stand: [0.0, -0.125, -1.446]\n    rest: [0.0, 0.125, -1.696]\n")
-    text = cfg.read_text().replace('"leg*.abduct.rate"', '"leg*.yaw.rate"').replace(
-        '"leg*.hip.rate"', '"leg*.pitch.rate"').replace("height: 0.27", "height: 0.30")
-    text = text.replace("timing: {duration: 8.0}", "timing: {duration: 0.5}")
+    cfg = _users_robot(tmp_path / "robot")
+    text = cfg.read_text().replace("timing: {duration: 8.0}", "timing: {duration: 0.5}")
     text = text.split("expect:")[0] + "expect:\n  - {metric: status, eq: ok}\n"
     cfg.write_text(text)
     elsewhere = tmp_path / "cwd"

@@ -27,7 +27,7 @@ import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from pydantic import Field, ValidationInfo, field_validator, model_validator
@@ -82,6 +82,8 @@ def default_roles(n: int) -> tuple[str, ...]:
 class UrdfParams(LeggedParams):
     """The built-in robot's ground, sensing and navigation parameters, with the robot
     from a URDF (its geometry parameters do not apply and are refused)."""
+
+    hidden_params: ClassVar[tuple[str, ...]] = GEOMETRY  # not listed by `hpct list`
 
     feet: tuple[str, ...] | None = Field(
         None, description="foot links in leg order (default: the last link of each leg "
