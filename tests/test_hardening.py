@@ -355,6 +355,40 @@ def test_terrain_and_solver_sizes_are_bounded(value: str, message: str) -> None:
     assert len(stderr.splitlines()) == 1 and re.search(message, stderr), stderr
 
 
+@pytest.mark.parametrize(("config", "key"), [("pendulum.yaml", "iterations"),
+                                           ("backhoe.yaml", "iterations"),
+                                           ("biped2d.yaml", "solver_iterations")])
+def test_pymunk_solver_iterations_are_bounded(config: str, key: str) -> None:
+    """10^9 solver iterations per step were accepted: the run hung (found by probing every
+    plant parameter at 1e12, 1e-12 and 10^9)."""
+    code, _, stderr = invoke(["validate", str(CONFIGS / config), "--set",
+                              f"plant.params.{key}=1000000000"])
+    assert code == 2 and len(stderr.splitlines()) == 1, stderr
+    assert re.search(rf"plant\.params\.{key}: .*less than or equal to 10000", stderr), stderr
+
+
+def test_json_output_stays_json_when_bullet_warns() -> None:
+    """A degenerate body (found by the probe) makes Bullet's URDF importer print warnings
+    from C to stdout, which broke `hpct run --json` for scripts reading it."""
+    import json
+
+    root = Path(__file__).resolve().parent.parent
+    res = subprocess.run([*console_script(), "run", "configs/quadruped.yaml", "--json",
+                          "--set", "timing.duration=0.05", "--set", "disturbances=[]",
+                          "--set", "plant.params.body_length=1e-12"],
+                         capture_output=True, text=True, cwd=root, timeout=120)
+    assert "b3Warning" in res.stderr, res.stderr[-500:]
+    assert json.loads(res.stdout)["name"] == "quadruped"
+
+
+def test_a_cart_starting_off_its_track_is_refused() -> None:
+    """cart_x0: 1e12 was accepted and the run 'diverged' (found by the same probe)."""
+    code, _, stderr = invoke(["validate", str(CONFIGS / "pendulum.yaml"), "--set",
+                              "plant.params.cart_x0=1e12"])
+    assert code == 2 and len(stderr.splitlines()) == 1, stderr
+    assert re.search(r"plant\.params\.cart_x0: the cart starts off the track", stderr), stderr
+
+
 @pytest.mark.parametrize("locus", ["levels.velocity.defaults.kp=1:2:100000000",
                                    "levels.velocity.defaults.kp=.nan:2:10",
                                    "levels.velocity.defaults.kp=1:inf:10"])
@@ -405,3 +439,17 @@ def test_usage_errors_of_the_installed_command_are_one_line() -> None:
         ok = subprocess.run([*console_script(), *args], capture_output=True, text=True,
                             cwd=root, timeout=60)
         assert ok.returncode == 0 and ok.stdout, (args, ok)
+
+
+def test_a_closed_pipe_is_no_traceback() -> None:
+    """`hpct validate --show ... | head -1` printed three chained tracebacks (rich's
+    broken-pipe exit met a handler naming an exception the vendored click lacks)."""
+    root = Path(__file__).resolve().parent.parent
+    proc = subprocess.Popen([*console_script(), "validate", "--show", "configs/quadruped.yaml"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=root)
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.readline()
+    proc.stdout.close()  # as `head -1` does
+    stderr = proc.stderr.read().decode()
+    proc.wait(timeout=60)
+    assert "Traceback" not in stderr, stderr

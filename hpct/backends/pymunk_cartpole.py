@@ -19,7 +19,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, ValidationInfo, field_validator
 
 from hpct.backends.base import (
     Disturbance,
@@ -54,8 +54,17 @@ class CartPoleParams(PlantParams):
     initial_angle_deg: float = Field(0.0, description="initial pole angle from upright, deg")
     initial_rate_dps: float = Field(0.0, description="initial pole rate, deg/s")
     cart_x0: float = Field(0.0, description="initial cart position, m")
-    iterations: int = Field(30, ge=1, description="pymunk solver iterations")
+    iterations: int = Field(30, ge=1, le=10_000, description="pymunk solver iterations")
     max_speed: float = Field(1e3, gt=0, description="|velocity| beyond this counts as diverged")
+
+    @field_validator("cart_x0")
+    @classmethod
+    def _on_the_track(cls, x0: float, info: ValidationInfo) -> float:
+        half = info.data.get("track_length", 20.0) / 2
+        if abs(x0) >= half:
+            raise ValueError(f"the cart starts off the track: |cart_x0| must be under half "
+                             f"the track_length ({half:g} m)")
+        return x0
 
 
 def _interface(p: CartPoleParams) -> Interface:
@@ -64,7 +73,8 @@ def _interface(p: CartPoleParams) -> Interface:
         actuators=("cart.force",),
         disturbances={"impulse": _TARGETS, "velocity": _TARGETS, "force": _TARGETS},
         metrics=(
-            "fell", "max_angle_deg", "max_force", "cart_travel", "final_angle_deg",
+            "fell", "max_angle_deg", "min_angle_deg", "max_force", "cart_travel",
+            "final_angle_deg",
             "hit_track_end", "max_joint_error",
         ),
     )
@@ -116,6 +126,7 @@ class CartPole(Plant[CartPoleParams]):
         self._fresh = False
         self._fell = False
         self._max_angle = abs(p.initial_angle_deg)
+        self._min_angle = abs(p.initial_angle_deg)
         self._max_force = 0.0
         self._travel = 0.0
         self._hit_end = False
@@ -229,6 +240,8 @@ class CartPole(Plant[CartPoleParams]):
             self._fell = True
         if angle > self._max_angle:
             self._max_angle = angle
+        if angle < self._min_angle:
+            self._min_angle = angle
         force = abs(self._force)
         if force > self._max_force:
             self._max_force = force
@@ -246,6 +259,7 @@ class CartPole(Plant[CartPoleParams]):
         return {
             "fell": self._fell,
             "max_angle_deg": self._max_angle,
+            "min_angle_deg": self._min_angle,
             "max_force": self._max_force,
             "cart_travel": self._travel,
             "final_angle_deg": math.degrees(float(self._refresh()[6])),

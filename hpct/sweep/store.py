@@ -202,6 +202,21 @@ class Store:
         except ValueError:
             raise SweepError(f"the plan of sweep {row[0]} is damaged", self.where) from None
 
+    def check_code_version(self, version: str) -> None:
+        """Refuse to add runs of this code version to a store whose runs another version
+        computed (a resumed sweep would mix their numbers under the same run ids)."""
+        try:
+            rows = self.db.execute(
+                "SELECT DISTINCT json_extract(plan, '$.hpct_version') FROM sweeps").fetchall()
+        except sqlite3.Error:
+            return  # a plan that is not JSON is reported where it is read
+        others = sorted({str(r[0]) for r in rows if r[0] is not None and r[0] != version})
+        if others:
+            raise SweepError(
+                f"its runs were computed by hpct {', '.join(others)} and this is hpct "
+                f"{version}, which may give other numbers: give a new --store (or remove "
+                "this one) to run the sweep again; `hpct results` still reads it", self.where)
+
     def sweeps(self) -> list[tuple[str, float, float, dict[str, Any]]]:
         rows = self.db.execute(
             "SELECT sweep_id, created, updated, plan FROM sweeps ORDER BY updated"
@@ -212,7 +227,16 @@ class Store:
 
     def finished_ok(self, run_ids: list[str]) -> set[str]:
         """Those of ``run_ids`` that already finished with status ok."""
-        return {r.run_id for r in self.runs(run_ids) if r.status == "ok"}
+        stored = self.db.execute("SELECT count(*) FROM runs").fetchone()[0]
+        if stored <= len(run_ids):  # scan the store's ok ids once (a big sweep resumed)
+            ok = {r[0] for r in self.db.execute("SELECT run_id FROM runs WHERE status = 'ok'")}
+            return ok.intersection(run_ids)
+        found: set[str] = set()
+        for chunk in _chunks(run_ids, 500):
+            marks = ",".join("?" * len(chunk))
+            found.update(r[0] for r in self.db.execute(
+                f"SELECT run_id FROM runs WHERE status = 'ok' AND run_id IN ({marks})", chunk))
+        return found
 
     def record(
         self,
