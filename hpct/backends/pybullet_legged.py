@@ -295,7 +295,8 @@ def stance(p: LeggedParams) -> tuple[Kinematics, list[float], int]:
     g = geometry(p)
     pitch0, knee0 = stance_for_height(g, p.footprint_height)
     angles = np.tile([0.0, pitch0, knee0], (p.legs, 1))
-    return Kinematics(g, feet(g, angles)[:, :2].copy()), angles.ravel().tolist(), 3
+    kin = Kinematics(g, feet(g, angles)[:, :2].copy(), p.kinematic_errors)  # its own model
+    return kin, angles.ravel().tolist(), 3
 
 
 def describe(p: LeggedParams, joints: tuple[str, ...] | None = None) -> Interface:

@@ -67,7 +67,7 @@ GEOMETRY = ("legs", "body_length", "body_width", "body_thickness", "body_mass", 
             "thigh_length", "thigh_mass", "shin_length", "shin_mass", "foot_radius",
             "leg_span", "yaw_limits", "pitch_limits", "knee_limits", "yaw_torque",
             "pitch_torque", "knee_torque", "start_height", "footprint_height",
-            "drop_removed_legs")
+            "drop_removed_legs", "kinematic_errors")
 
 
 def _plain(v: Any) -> Any:
@@ -233,6 +233,7 @@ class ChainKinematics(Kinematics):
         self.jpl = chains[0].n
         self.geom = dataclasses.make_dataclass("Legs", [("legs", int)])(legs)  # type: ignore[assignment]
         self.hx, self.hy, self.side = [0.0] * legs, [0.0] * legs, [1.0] * legs
+        self.l1s = self.l2s = [0.0] * legs  # the built-in legs' link lengths: unused
         self.radius = radius
         self.nominal = nominal
         self._cache: dict[tuple[int, ...], tuple[list[Any], float, float, float]] = {}
