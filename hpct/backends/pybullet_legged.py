@@ -555,7 +555,17 @@ class Kinematics:
             sxz += x * z
             syy += y * y
             syz += y * z
-        inv_p = 1.0 / len(self._plane_rows)
+        return self._fit(xm, ym, hxx, hxy, hyx, hyy,
+                         (sx, sy, sz, sxx, sxy, sxz, syy, syz), len(self._plane_rows))
+
+    def _fit(self, xm: float, ym: float, hxx: float, hxy: float, hyx: float, hyy: float,
+             sums: tuple[float, ...], n: int
+             ) -> tuple[float, float, float, float, float, float]:
+        """The pose from the support feet's centroid (xm, ym) and their products with the
+        nominal footprint (hxx = sum x px, ...), and the plane feet's sums (x, y, z, xx,
+        xy, xz, yy, yz) over ``n`` feet."""
+        sx, sy, sz, sxx, sxy, sxz, syy, syz = sums
+        inv_p = 1.0 / n
         pxm, pym, pzm = sx * inv_p, sy * inv_p, sz * inv_p
         sxx -= sx * pxm
         sxy -= sx * pym
@@ -571,7 +581,7 @@ class Kinematics:
         roll = math.atan2(-c, 1.0)
         # heading: the rotation best fitting the nominal footprint onto the feet (Kabsch)
         psi = math.atan2(hyx - hxy, hxx + hyy)
-        cs, sn = cos(psi), sin(psi)
+        cs, sn = math.cos(psi), math.sin(psi)
         # body origin relative to the (support-corrected) centroid, in footprint axes
         surge = -(cs * xm + sn * ym - self._offx)
         sway = -(-sn * xm + cs * ym - self._offy)

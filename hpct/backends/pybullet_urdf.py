@@ -249,32 +249,25 @@ class ChainKinematics(Kinematics):
         return self.chains[leg].jacobian(q[k * leg:k * leg + k])
 
     def pose(self, q: Sequence[float]) -> tuple[float, float, float, float, float, float]:
-        """As :meth:`Kinematics.pose`, with feet from the chains."""
+        """As :meth:`Kinematics.pose`, with feet from the chains (plain floats)."""
         feet = {leg: self.foot(q, leg) for leg in self.legs}
-        support = np.array([feet[row[0] // 3] for row in self._rows])
-        nominal = np.array([(row[4], row[5]) for row in self._rows])
-        plane = []
+        sx = sy = hxx = hxy = hyx = hyy = 0.0
+        for row in self._rows:
+            x, y, _ = feet[row[0] // 3]
+            px, py = row[4], row[5]
+            sx, sy = sx + x, sy + y
+            hxx, hxy, hyx, hyy = hxx + x * px, hxy + x * py, hyx + y * px, hyy + y * py
+        sums = [0.0] * 8  # x, y, z, xx, xy, xz, yy, yz
         for row in self._plane_rows:
             leg = row[0] // 3
             held = None if self.footholds is None or leg in self.support \
                 else self.footholds[leg]
-            plane.append(held if held is not None else feet[leg])
-        pts = np.array(plane)
-        centre = pts.mean(axis=0)
-        d = pts - centre
-        cov = d[:, :2].T @ d[:, :2]
-        b, c = np.linalg.solve(cov, d[:, :2].T @ d[:, 2])
-        a = centre[2] - b * centre[0] - c * centre[1]
-        height = -a / math.sqrt(1.0 + b * b + c * c) + self.radius
-        pitch = math.atan2(b, math.sqrt(1.0 + c * c))
-        roll = math.atan2(-c, 1.0)
-        xm, ym = support[:, 0].mean(), support[:, 1].mean()
-        h = support[:, :2].T @ nominal  # [[sum x px, sum x py], [sum y px, sum y py]]
-        psi = math.atan2(h[1, 0] - h[0, 1], h[0, 0] + h[1, 1])
-        cs, sn = math.cos(psi), math.sin(psi)
-        surge = -(cs * xm + sn * ym - self._offx)
-        sway = -(-sn * xm + cs * ym - self._offy)
-        return float(height), pitch, roll, -psi, float(surge), float(sway)
+            x, y, z = held if held is not None else feet[leg]
+            for k, v in enumerate((x, y, z, x * x, x * y, x * z, y * y, y * z)):
+                sums[k] += v
+        inv = self.inv_n
+        return self._fit(sx * inv, sy * inv, hxx, hxy, hyx, hyy, tuple(sums),
+                         len(self._plane_rows))
 
 
 def kinematics(p: UrdfParams) -> tuple[ChainKinematics, list[float], int]:
