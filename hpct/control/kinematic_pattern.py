@@ -19,7 +19,7 @@ A row listed in ``coordinated`` (default ``[height, pitch]``) takes the coordina
 motion; any other row keeps only the joints whose direct derivative has the same sign as
 their coordinated rate (the joints that move the degree of freedom by themselves). In
 both, a joint whose rate is under ``threshold`` (default 0.6) of the largest of its leg in
-that row is 0 (a leg whose largest is a millionth of the row's takes no part), and
+that row is 0 (as is any under a millionth of the row's largest: rounding), and
 ``values: sign`` (default) keeps the sign of the others, ``values: normalised`` their
 value over the row's largest, ``values: rates`` the rates themselves (with every row
 coordinated and threshold 0, an output of 1 then asks for that degree of freedom to change
@@ -87,7 +87,7 @@ def matrix(coordinated: np.ndarray, direct: np.ndarray, jpl: int, rows: list[str
             continue
         blocks = np.abs(row).reshape(-1, jpl)
         leg_top = blocks.max(axis=1, keepdims=True)
-        keep = (leg_top > TINY * top) & (blocks >= threshold * leg_top)
+        keep = (leg_top > TINY * top) & (blocks >= threshold * leg_top) & (blocks > TINY * top)
         row = np.where(keep.ravel(), row, 0.0)
         out[k] = {"sign": np.sign(row), "normalised": row / top, "rates": row}[values]
     return out
