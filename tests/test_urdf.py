@@ -106,8 +106,6 @@ def test_kinematics_match_bullet(model: str) -> None:
     q = (np.asarray(plant._rest) + rng.uniform(-0.1, 0.1, plant.n_joints)).tolist()
     for j, angle in zip(plant.jids, q, strict=True):
         c.resetJointState(r, j, angle, 0.0)
-    base = c.getLinkState(r, 0, computeForwardKinematics=1)  # any link: we need the base
-    del base
     pos, orn = c.getBasePositionAndOrientation(r)
     # the base link frame (Bullet reports the inertial frame)
     inertial = c.getDynamicsInfo(r, -1)[3:5]
