@@ -238,6 +238,10 @@ class ChainKinematics(Kinematics):
         self.nominal = nominal
         self._cache: dict[tuple[int, ...], tuple[list[Any], float, float, float]] = {}
         self.footholds: list[tuple[float, float, float] | None] | None = None
+        self.settle: float | None = None  # as in Kinematics (foothold_settle)
+        self.share = [0.0] * legs
+        self._down_at: list[float | None] = [None] * legs
+        self._counted: list[tuple[float, float, float] | None] = [None] * legs
         self.set_present(np.ones(legs, dtype=bool))
 
     def foot(self, q: Sequence[float], leg: int) -> tuple[float, float, float]:
@@ -258,11 +262,15 @@ class ChainKinematics(Kinematics):
             sx, sy = sx + x, sy + y
             hxx, hxy, hyx, hyy = hxx + x * px, hxy + x * py, hyx + y * px, hyy + y * py
         sums = [0.0] * 8  # x, y, z, xx, xy, xz, yy, yz
+        settle = self.settle is not None
         for row in self._plane_rows:
             leg = row[0] // 3
-            held = None if self.footholds is None or leg in self.support \
+            held = None if self.footholds is None or (leg in self.support and not settle) \
                 else self.footholds[leg]
-            x, y, z = held if held is not None else feet[leg]
+            share = self.share[leg] if settle else 0.0
+            x, y, z = held if held is not None and share <= 0.0 else feet[leg]
+            if held is not None and 0.0 < share < 1.0:  # settling: part where it was
+                x, y, z = (h + share * (v - h) for h, v in zip(held, (x, y, z), strict=True))
             for k, v in enumerate((x, y, z, x * x, x * y, x * z, y * y, y * z)):
                 sums[k] += v
         inv = self.inv_n
