@@ -9,11 +9,13 @@ entries of the linkage under that level; levels are never skipped.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from hpct.control.bank import ControllerBank
+from hpct.control.fast import compile_tick, plain
 from hpct.control.linkage import Linkage
 
 PARAMS = ("bias", "bias_rate", "kp", "ki", "kd", "reference")
@@ -77,18 +79,31 @@ class Level:
 
 
 class Hierarchy:
-    def __init__(self, levels: list[Level], actuator_index: np.ndarray) -> None:
+    """``fast``: use the generated tick of :mod:`hpct.control.fast` when the hierarchy is
+    plain: it is built at the first tick after construction or ``reset``, from the gains
+    and linkages then, and replaces ``tick`` on the instance until ``reset``. Otherwise, or
+    with ``fast=False``, the general tick below runs (``tick_count`` counts its ticks: the
+    clock of the linkages it updates)."""
+
+    def __init__(self, levels: list[Level], actuator_index: np.ndarray,
+                 fast: bool = True) -> None:
         self.levels = levels
         self.actuator_index = actuator_index  # bottom-level positions, in actuator order
         n = levels[-1].span.stop
-        self.perceptions = np.zeros(n)
-        self.references = np.zeros(n)
-        self.outputs = np.zeros(n)
+        self._buffer = np.zeros(3 * n)  # one buffer, so a tick can write it in one call
+        self.perceptions = self._buffer[:n]
+        self.references = self._buffer[n:2 * n]
+        self.outputs = self._buffer[2 * n:]
         self.tick_count = 0
+        self.fast = fast
+        self._fast_tick: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None
+        self.fast_source: str | None = None  # the generated tick, when in use
 
     def reset(self) -> None:
         for level in self.levels:
             level.bank.reset()
+        self.__dict__.pop("tick", None)  # the generated tick, rebuilt at the next tick
+        self._fast_tick = self.fast_source = None
         self.tick_count = 0
 
     def linkage_matrix(self, index: int) -> np.ndarray:
@@ -111,6 +126,10 @@ class Hierarchy:
     def tick(self, signals: np.ndarray, own_references: np.ndarray) -> np.ndarray:
         """One control tick. ``signals``: the plant's base readings; ``own_references``:
         every controller's reference signal at this time. Returns actuator commands."""
+        if self.fast and self.tick_count == 0 and plain(self):
+            self._fast_tick, self.fast_source = compile_tick(self)
+            self.tick = self._fast_tick  # type: ignore[method-assign, assignment]
+            return self._fast_tick(signals, own_references)
         above = None
         tick = self.tick_count
         for index, level in enumerate(self.levels):

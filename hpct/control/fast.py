@@ -1,0 +1,329 @@
+"""A generated straight-line tick for plain hierarchies (the general tick's fast path).
+
+A hierarchy is *plain* when every level is a :class:`ControllerBank` under a static
+linkage (or none) with no driven parameters, driven linkage entries or role switches:
+then its whole tick is known at build time, and :func:`compile_tick` writes it out as
+Python source with the gains as literals and the zero terms left out. Small levels
+(at most ``SCALAR_MAX`` controllers) become statements on Python floats, which avoids
+numpy's per-call cost on 1-element arrays (a chain is a few float operations a level);
+wider levels become the bank's numpy calls with its flags resolved, into preallocated
+arrays. The tick writes the perceptions, references and outputs in one buffer write.
+
+The results are the general tick's, bit for bit: each float operation is the one
+:meth:`ControllerBank.update` does, in its order; a perception or reference that sums
+several products is the general tick's own matrix product (BLAS may group a sum
+differently from a loop); only terms that are exactly zero are skipped, so a non-finite
+value does not spread through a zero weight as it does through a matrix product.
+``tests/test_fast_tick.py`` checks this against the general tick on random hierarchies.
+The generated tick keeps the integral and filter state itself, not in the banks' arrays.
+"""
+
+from __future__ import annotations
+
+import struct
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from hpct.control.bank import ControllerBank
+from hpct.control.linkage import StaticLinkage
+
+if TYPE_CHECKING:
+    from hpct.control.hierarchy import Hierarchy
+
+SCALAR_MAX = 16  # levels up to this many controllers are computed on Python floats
+
+Tick = Callable[[np.ndarray, np.ndarray], np.ndarray]
+
+
+def plain(hierarchy: Hierarchy) -> bool:
+    """Whether the generated tick applies (else the general tick runs)."""
+    for index, level in enumerate(hierarchy.levels):
+        if type(level.bank) is not ControllerBank or level.drives or level.entry_drives \
+                or level.role_switch is not None or level.bank._bias_moving:
+            return False
+        if index > 0 and level.linkage is not None and type(level.linkage) is not StaticLinkage:
+            return False
+    return True
+
+
+def _lit(x: float) -> str:
+    x = float(x)
+    if np.isfinite(x):
+        return repr(x)
+    return "INF" if x > 0 else "-INF"
+
+
+def _terms(weights: np.ndarray, names: list[str]) -> str | None:
+    """``w0 * a + w1 * b`` over the non-zero weights (left to right), None if all zero."""
+    parts = []
+    for w, name in zip(weights.tolist(), names, strict=True):
+        if w != 0.0:
+            parts.append(name if w == 1.0 else f"{_lit(w)} * {name}")
+    return " + ".join(parts) if parts else None
+
+
+class _Source:
+    def __init__(self) -> None:
+        self.lines: list[str] = []
+        self.consts: dict[str, object] = {"np": np, "INF": np.inf}
+
+    def const(self, name: str, value: object) -> str:
+        self.consts[name] = value
+        return name
+
+    def emit(self, line: str) -> None:
+        self.lines.append(line)
+
+
+def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
+    """(tick, source) for a plain hierarchy, starting from zero state; ``tick`` writes
+    ``h``'s perceptions, references and outputs (views of one buffer) and returns the
+    actuator commands."""
+    src = _Source()
+    buf = src.const("buf", h._buffer)
+    assert h._buffer.dtype == np.float64 and h._buffer.flags.c_contiguous
+    n = h.levels[-1].span.stop
+    scalar = [lv.size <= SCALAR_MAX for lv in h.levels]
+    singles = [_single_rows(lv.perception) for lv in h.levels]
+    state: list[str] = []  # state variables (closure cells), zeroed by reset
+    body: list[str] = []
+    emit = body.append
+    if any(sc and one is not None for sc, one in zip(scalar, singles, strict=True)):
+        emit("s = signals.tolist()")
+    if any(scalar):
+        emit("w = own.tolist()")
+    written: list[tuple[int, str]] = []  # (buffer index, scalar name) written at the end
+    above_kind = None  # "list" (names) or "array" (the level above's output view)
+    above_names: list[str] = []
+    for li, level in enumerate(h.levels):
+        a, b = level.span.start, level.span.stop
+        linked = li > 0 and level.linkage is not None
+        matrix = level.linkage.matrix.copy() if linked else None  # type: ignore[union-attr]
+        one = singles[li]
+        y = src.const(f"Y{li}", h.perceptions[a:b])
+        if one is None:  # as the general tick: the level's own matrix product
+            emit(f"np.matmul({src.const(f'P{li}', level.perception.copy())}, signals, "
+                 f"out={y})")
+        elif not scalar[li]:  # one signal a row: picked (and weighted), as exact
+            emit(f"np.take(signals, {src.const(f'J{li}', np.array([j for _, j in one]))}, "
+                 f"out={y})")
+            if any(wt != 1.0 for wt, _ in one):
+                emit(f"np.multiply({y}, {src.const(f'WT{li}', np.array([wt for wt, _ in one]))}"
+                     f", out={y})")
+        if not scalar[li]:
+            if linked and above_kind == "list":
+                emit(f"up = np.array([{', '.join(above_names)}])")
+            elif linked:
+                emit(f"up = O{li - 1}")
+            _vector_update(src, emit, state, h, li, matrix)
+            above_kind = "array"
+            continue
+        if one is None:
+            emit(f"yl = {y}.tolist()")
+        sums = matrix is not None and bool((np.count_nonzero(matrix, axis=0) > 1).any())
+        if sums:  # a sum of several products: the general tick's matrix product, exactly
+            up = f"np.array([{', '.join(above_names)}])" if above_kind == "list" \
+                else f"O{li - 1}"
+            emit(f"lk = ({up} @ {src.const(f'L{li}', matrix)}).tolist()")
+        elif linked and above_kind == "array":
+            emit(f"ul = O{li - 1}.tolist()")
+            above_names = [f"ul[{i}]" for i in range(h.levels[li - 1].size)]
+        names: list[str] = []
+        for i in range(level.size):
+            k = a + i
+            if one is None:
+                emit(f"y{k} = yl[{i}]")
+            else:
+                wt, j = one[i]
+                emit(f"y{k} = " + (f"s[{j}]" if wt == 1.0 else f"{_lit(wt)} * s[{j}]"))
+                written.append((k, f"y{k}"))
+            if sums:
+                emit(f"r{k} = w[{k}] + lk[{i}]")
+            else:
+                link = _terms(matrix[:, i], above_names) if linked else None  # type: ignore[index]
+                emit(f"r{k} = w[{k}]" + (f" + {link}" if link else ""))
+            written.append((n + k, f"r{k}"))
+            _scalar_update(emit, state, level.bank, i, k)
+            written.append((2 * n + k, f"o{k}"))
+            names.append(f"o{k}")
+        above_names, above_kind = names, "list"
+    written.sort()
+    runs: list[list[tuple[int, str]]] = []  # contiguous stretches of the buffer
+    for index, name in written:
+        if runs and runs[-1][-1][0] == index - 1:
+            runs[-1].append((index, name))
+        else:
+            runs.append([(index, name)])
+    if runs:
+        src.const("MV", memoryview(h._buffer).cast("B"))  # type: ignore[arg-type]
+    for ri, run in enumerate(runs):  # struct writes the floats straight into the buffer
+        packer = src.const(f"S{ri}", struct.Struct(f"{len(run)}d"))
+        emit(f"{packer}.pack_into(MV, {8 * run[0][0]}, {', '.join(v for _, v in run)})")
+    if any(v.startswith("F") for v in state):
+        emit("started = True")
+    command = 2 * n + h.levels[-1].span.start + np.asarray(h.actuator_index, dtype=int)
+    emit(f"return {buf}[{src.const('CMD', command)}]")
+    if any(v.startswith("F") for v in state):
+        state.append("started")
+    cells = ", ".join(state)
+    lines = ["def factory():"]
+    lines += [f"    {v} = {_initial(v)}" for v in state]
+    lines.append("    def tick(signals, own):")
+    if state:
+        lines.append(f"        nonlocal {cells}")
+    lines += [f"        {line}" for line in body if line]
+    lines.append("    return tick")
+    source = "\n".join(lines) + "\n"
+    namespace = dict(src.consts)
+    exec(compile(source, "<hpct fast tick>", "exec"), namespace)
+    tick = namespace["factory"]()  # type: ignore[operator]
+    return tick, source
+
+
+def _initial(name: str) -> str:
+    """A state variable's initial value: ``started``, a scalar's 0.0 or a zeroed array."""
+    if name == "started":
+        return "False"
+    return f"np.zeros({name.split('_')[1]})" if "_" in name else "0.0"
+
+
+def _vector_update(src: _Source, emit: Callable[[str], None], state: list[str],
+                   h: Hierarchy, li: int, matrix: np.ndarray | None) -> None:
+    """Level ``li`` as numpy calls into preallocated arrays: the operations of
+    :meth:`ControllerBank.update`, in its order, with the level's flags resolved."""
+    level = h.levels[li]
+    bank, g = level.bank, level.bank.gains
+    a, b, m = level.span.start, level.span.stop, level.size
+    y = f"Y{li}"
+    r = src.const(f"R{li}", h.references[a:b])
+    o = src.const(f"O{li}", h.outputs[a:b])
+    e = src.const(f"E{li}", np.zeros(m))
+    u = src.const(f"U{li}", np.zeros(m))
+    dt = _lit(bank.dt)
+
+    def c(name: str, value: np.ndarray) -> str:
+        return src.const(f"{name}{li}", np.array(value, dtype=float))
+
+    if matrix is None:
+        emit(f"{r}[:] = own[{a}:{b}]")
+    else:
+        emit(f"np.add(own[{a}:{b}], up @ {c('L', matrix)}, out={r})")
+    if not (bank._has_bias or bank._has_ff or bank._has_d or bank._has_i or bank._limited):
+        emit(f"np.subtract({r}, {y}, out={e})")  # P controllers: u is the output
+        emit(f"np.multiply({c('KP', g.kp)}, {e}, out={o})")
+        return
+    emit(f"np.subtract({r}, {y}, out={e})")
+    emit(f"np.multiply({c('KP', g.kp)}, {e}, out={u})")
+    if bank._has_bias:
+        emit(f"np.add({u}, {c('BIAS', bank.bias)}, out={u})")
+    if bank._has_ff:
+        emit(f"np.add({u}, {c('FF', g.feedforward)} * {r}, out={u})")  # type: ignore[arg-type]
+    if bank._has_d:
+        f = f"F{li}_{m}"
+        state.append(f)
+        emit(f"if not started: {f}[:] = {y}")
+        emit(f"prev = {f}.copy()")
+        emit(f"{f} += {c('ALPHA', bank._alpha)} * ({y} - {f})")
+        emit(f"np.subtract({u}, {c('KD', g.kd)} * ({f} - prev) / {dt}, out={u})")
+    limited = bank._limited
+    if bank._has_i:
+        integral = f"I{li}_{m}"
+        state.append(integral)
+        emit(f"t = {integral} + {e} * {dt}")
+        if bank._i_capped:
+            emit(f"t = np.minimum(np.maximum(t, {c('NCAP', -bank._i_cap)}), "
+                 f"{c('CAP', bank._i_cap)})")
+        ki = c("KI", g.ki)
+        if limited:
+            low, high = c("LOW", g.low), c("HIGH", g.high)
+            emit(f"un = {u} + {ki} * t")
+            emit(f"np.minimum(np.maximum(un, {low}), {high}, out={o})")
+            emit(f"if ({o} != un).any():")
+            emit(f"    hold = ((un > {high}) & ({e} * {ki} > 0)) | "
+                 f"((un < {low}) & ({e} * {ki} < 0))")
+            emit(f"    t = np.where(hold, {integral}, t)")
+            emit(f"    np.minimum(np.maximum({u} + {ki} * t, {low}), {high}, out={o})")
+        else:
+            emit(f"np.add({u}, {ki} * t, out={o})")
+        emit(f"{integral} = t")
+    elif limited:
+        emit(f"np.minimum(np.maximum({u}, {c('LOW', g.low)}), {c('HIGH', g.high)}, out={o})")
+    else:
+        emit(f"{o}[:] = {u}")
+
+
+def _single_rows(perception: np.ndarray) -> list[tuple[float, int]] | None:
+    """(weight, signal) of each row if every row reads exactly one signal, else None."""
+    out = []
+    for row in perception:
+        nz = np.flatnonzero(row)
+        if nz.size != 1:
+            return None
+        out.append((float(row[nz[0]]), int(nz[0])))
+    return out
+
+
+def _scalar_update(emit: Callable[[str], None], state: list[str], bank: ControllerBank,
+                   i: int, k: int) -> None:
+    """Controller ``i`` of ``bank`` as float statements: ``r{k}``, ``y{k}`` in, ``o{k}``
+    out. Mirrors :meth:`ControllerBank.update` term by term (zero terms dropped)."""
+    gains = bank.gains
+    kp, ki, kd = float(gains.kp[i]), float(gains.ki[i]), float(gains.kd[i])
+    low, high = float(gains.low[i]), float(gains.high[i])
+    bias = float(bank.bias[i])
+    ff = 0.0 if gains.feedforward is None else float(gains.feedforward[i])
+    limited = bool(np.isfinite(low) or np.isfinite(high))
+    error = f"(r{k} - y{k})"
+    if bias == 0.0 and ff == 0.0 and kd == 0.0 and ki == 0.0 and not limited:  # P
+        emit(f"o{k} = " + ("0.0" if kp == 0.0 else error if kp == 1.0
+                           else f"{_lit(kp)} * {error}"))
+        return
+    emit(f"e = {error[1:-1]}")
+    emit("u = " + ("0.0" if kp == 0.0 else "e" if kp == 1.0 else f"{_lit(kp)} * e"))
+    if bias != 0.0:
+        emit(f"u += {_lit(bias)}")
+    if ff != 0.0:
+        emit(f"u += {_lit(ff)} * r{k}")
+    if kd != 0.0:
+        f = f"F{k}"
+        state.append(f)
+        emit(f"if not started: {f} = y{k}")
+        emit(f"prev = {f}")
+        emit(f"{f} += {_lit(bank._alpha[i])} * (y{k} - {f})")
+        emit(f"u -= {_lit(kd)} * ({f} - prev) / {_lit(bank.dt)}")
+
+    def clip(x: str, out: str) -> None:
+        emit(f"{out} = {x}")
+        if np.isfinite(low):  # maximum, then minimum, as numpy (a NaN stays NaN)
+            emit(f"if {out} < {_lit(low)}: {out} = {_lit(low)}")
+        if np.isfinite(high):
+            emit(f"if {out} > {_lit(high)}: {out} = {_lit(high)}")
+
+    if ki != 0.0:
+        integral = f"I{k}"
+        state.append(integral)
+        emit(f"t = {integral} + e * {_lit(bank.dt)}")
+        cap = float(bank._i_cap[i])
+        if np.isfinite(cap):
+            emit(f"if t < {_lit(-cap)}: t = {_lit(-cap)}")
+            emit(f"if t > {_lit(cap)}: t = {_lit(cap)}")
+        emit(f"un = u + {_lit(ki)} * t")
+        if limited:
+            clip("un", f"o{k}")
+            emit(f"if o{k} != un and ((un > {_lit(high)} and e * {_lit(ki)} > 0) or "
+                 f"(un < {_lit(low)} and e * {_lit(ki)} < 0)):")
+            emit(f"    t = {integral}")
+            emit(f"    o{k} = u + {_lit(ki)} * t")
+            if np.isfinite(low):
+                emit(f"    if o{k} < {_lit(low)}: o{k} = {_lit(low)}")
+            if np.isfinite(high):
+                emit(f"    if o{k} > {_lit(high)}: o{k} = {_lit(high)}")
+        else:
+            emit(f"o{k} = un")
+        emit(f"{integral} = t")
+    elif limited:
+        clip("u", f"o{k}")
+    else:
+        emit(f"o{k} = u")

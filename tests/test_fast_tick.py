@@ -1,0 +1,155 @@
+"""The generated tick (hpct.control.fast) against the general tick, on random hierarchies."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import hpct
+from hpct.control import fast
+from hpct.control.bank import ControllerBank, Gains
+from hpct.control.hierarchy import Hierarchy, Level, ParamDrive, RoleSwitch
+from hpct.control.linkage import StaticLinkage
+
+KINDS = ("P", "PI", "PID", "mixed")
+
+
+def _gains(rng: np.random.Generator, n: int, kind: str) -> Gains:
+    def pick(values: list[float], p_zero: float = 0.0) -> np.ndarray:
+        out = rng.choice(values, size=n)
+        return np.where(rng.random(n) < p_zero, 0.0, out)
+
+    kp = pick([0.5, 1.0, 2.0, 7.5], 0.1)
+    ki = pick([0.3, 1.0, 4.0], 0.2 if kind == "mixed" else 0.0) if kind != "P" else np.zeros(n)
+    kd = pick([0.05, 0.2], 0.3 if kind == "mixed" else 0.0) if kind in ("PID", "mixed") \
+        else np.zeros(n)
+    d_filter = pick([0.0, 0.01, 0.05])
+    limit = pick([0.5, 2.0, np.inf])
+    low = np.where(rng.random(n) < 0.3, -np.inf, -limit)
+    high = np.where(rng.random(n) < 0.3, np.inf, limit * rng.choice([0.5, 1.0], size=n))
+    i_limit = pick([0.2, 1.0, np.inf])
+    bias = pick([0.1, -0.3], 0.6)
+    ff = pick([0.5, 1.0], 0.6) if rng.random() < 0.5 else None
+    return Gains(kp, ki, kd, d_filter, low, high, i_limit, bias, ff)
+
+
+def random_hierarchy(seed: int, fast_path: bool = True) -> tuple[Hierarchy, int]:
+    """Levels of 1 to 24 controllers (scalar and vector levels both), P / PI / PID / mixed
+    gains with limits, i_limit, filters, bias and feedforward; perceptions of one signal
+    (weighted or not) and of several; sparse and dense linkages."""
+    rng = np.random.default_rng(seed)
+    n_levels = int(rng.integers(1, 6))
+    sizes = [int(rng.choice([1, 1, 2, 3, 6, 12, 20, 24])) for _ in range(n_levels)]
+    n_base = int(rng.integers(3, 30))
+    levels, start = [], 0
+    for li, n in enumerate(sizes):
+        perception = np.zeros((n, n_base))
+        for i in range(n):
+            if rng.random() < 0.6:
+                perception[i, rng.integers(n_base)] = rng.choice([1.0, -0.5, 2.0])
+            else:
+                mask = rng.random(n_base) < 0.4
+                perception[i, mask] = rng.normal(size=int(mask.sum()))
+        link = None
+        if li > 0:
+            matrix = rng.normal(size=(sizes[li - 1], n))
+            matrix[rng.random(matrix.shape) < rng.choice([0.0, 0.5, 0.9])] = 0.0
+            if rng.random() < 0.3:
+                matrix = np.where(matrix != 0, 1.0, 0.0)
+            link = StaticLinkage(matrix)
+        bank = ControllerBank(_gains(rng, n, str(rng.choice(KINDS))),
+                              float(rng.choice([0.001, 1 / 240, 0.01])))
+        levels.append(Level(f"l{li}", bank, perception, link, slice(start, start + n)))
+        start += n
+    order = rng.permutation(sizes[-1])
+    return Hierarchy(levels, order, fast=fast_path), n_base
+
+
+def run_both(a: Hierarchy, b: Hierarchy, n_base: int, ticks: int, seed: int,
+             scale: float = 3.0) -> float:
+    """Tick both with the same random signals and references; the largest difference
+    (relative above 1) in the commands and in every perception, reference and output."""
+    rng = np.random.default_rng(seed)
+    worst = 0.0
+    n = a.levels[-1].span.stop
+    refs = rng.normal(scale=scale, size=(ticks, n))
+    for k in range(ticks):
+        signals = rng.normal(scale=scale, size=n_base)
+        ca, cb = a.tick(signals, refs[k]), b.tick(signals, refs[k])
+        for x, y in ((ca, cb), (a.perceptions, b.perceptions), (a.references, b.references),
+                     (a.outputs, b.outputs)):
+            worst = max(worst, float(np.max(np.abs(x - y) / np.maximum(1.0, np.abs(y)))))
+    return worst
+
+
+@pytest.mark.parametrize("scalar_max", [0, 16, 1000])
+def test_fast_tick_equals_general_tick(monkeypatch: pytest.MonkeyPatch,
+                                       scalar_max: int) -> None:
+    """All-vector, mixed and all-scalar generated ticks, 40 random hierarchies each."""
+    monkeypatch.setattr(fast, "SCALAR_MAX", scalar_max)
+    for seed in range(40):
+        quick, n_base = random_hierarchy(seed)
+        general, _ = random_hierarchy(seed, fast_path=False)
+        assert run_both(quick, general, n_base, 150, seed) <= 1e-12, seed
+        assert quick.fast_source is not None and general.fast_source is None
+        quick.reset()  # reset: both start again from zero state, alike
+        general.reset()
+        assert run_both(quick, general, n_base, 60, seed + 100) <= 1e-12, seed
+
+
+def _chain(seed: int, fast_path: bool) -> Hierarchy:
+    rng = np.random.default_rng(seed)
+    levels = []
+    for li in range(8):
+        perception = np.zeros((1, 8))
+        perception[0, li] = 1.0
+        link = None if li == 0 else StaticLinkage(np.array([[rng.choice([1.0, 0.7])]]))
+        bank = ControllerBank(_gains(rng, 1, str(rng.choice(KINDS))), 0.001)
+        levels.append(Level(f"l{li}", bank, perception, link, slice(li, li + 1)))
+    return Hierarchy(levels, np.array([0]), fast=fast_path)
+
+
+def test_single_signal_chains_are_bit_for_bit() -> None:
+    """Chains whose perceptions and linkages have one entry each: no sum is regrouped."""
+    for seed in range(10):
+        assert run_both(_chain(seed, True), _chain(seed, False), 8, 300, seed) == 0.0
+
+
+def _with_drive(seed: int, fast_path: bool) -> tuple[Hierarchy, int]:
+    h, n_base = random_hierarchy(seed, fast_path)
+    below, above = h.levels[1], h.levels[0]
+    shape = (below.size, above.size)
+    below.drives["kp"] = ParamDrive(np.full(shape, 0.1), np.zeros(shape),
+                                    np.zeros(below.size, dtype=bool))
+    return h, n_base
+
+
+def test_drives_and_role_switches_fall_back_to_the_general_tick() -> None:
+    seeds = [s for s in range(60) if len(random_hierarchy(s)[0].levels) >= 3][:4]
+    for seed in seeds:
+        quick, n_base = _with_drive(seed, True)
+        general, _ = _with_drive(seed, False)
+        assert not fast.plain(quick)
+        assert run_both(quick, general, n_base, 50, seed) == 0.0
+        assert quick.fast_source is None
+        h, n_base = random_hierarchy(seed)
+        g, _ = random_hierarchy(seed, fast_path=False)
+        for x in (h, g):
+            lower = x.levels[2]
+            x.levels[2].role_switch = RoleSwitch(np.full(lower.size, -1),
+                                                 np.ones((x.levels[1].size, 1), dtype=bool))
+        assert not fast.plain(h)
+        assert run_both(h, g, n_base, 50, seed) == 0.0
+
+
+def test_shipped_linear_config_takes_the_fast_tick() -> None:
+    experiment = hpct.load(Path(__file__).parent.parent / "configs" / "two_level.yaml")
+    plant = experiment.build_plant()
+    plant.reset(0)
+    h = experiment.build_hierarchy(plant, np.random.default_rng(0))
+    assert fast.plain(h)
+    h.tick(np.zeros(len(experiment.base_signals)), np.zeros(h.levels[-1].span.stop))
+    assert h.fast_source is not None and "def tick" in h.fast_source
+    plant.close()
