@@ -1,0 +1,107 @@
+"""Every metric of shipped configs, from two checkouts, compared (issue 16: to 1e-9).
+
+Run (one simulation at a time):
+    python docs/scripts/compare_metrics.py run TREE OUT.json   # TREE: a checkout's root
+    python docs/scripts/compare_metrics.py diff BEFORE.json AFTER.json
+
+``run`` runs ``hpct run CONFIG --json`` with TREE's ``hpct`` package for every
+non-legged config at its own duration and for LEGGED at ``timing.duration=5``, and records
+whether the config's hierarchy takes the generated tick (``plain``, when TREE has it).
+``diff`` compares every numeric leaf but the wall-clock ones to 1e-9 (relative above 1).
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+LEGGED = ["quadruped", "quadruped_walk", "hexapod_walk", "octopod_walk", "quadruped_trot"]
+WALL = {"wall_time", "steps_per_s", "realtime_factor"}
+# import hpct from TREE (argv[1]), ahead of an editable install of another checkout
+LAUNCH = ("import sys\n"
+          "sys.meta_path = [f for f in sys.meta_path if 'editable' not in repr(f).lower()]\n"
+          "sys.path.insert(0, sys.argv.pop(1))\n")
+
+
+def configs() -> list[tuple[str, list[str]]]:
+    out = []
+    for path in sorted((ROOT / "configs").glob("*.yaml")):
+        name = path.stem
+        legged = name.startswith(("quadruped", "hexapod", "octopod"))
+        if legged and name not in LEGGED:
+            continue
+        out.append((name, ["--set", "timing.duration=5"] if legged else []))
+    return out
+
+
+def plain(tree: str, name: str) -> bool | None:
+    code = ("import hpct, numpy as np\n"
+            "try:\n    from hpct.control.fast import plain\nexcept ImportError:\n"
+            "    print('None'); raise SystemExit\n"
+            f"e = hpct.load({str(ROOT / 'configs' / name) + '.yaml'!r})\n"
+            "p = e.build_plant(); p.reset(0)\n"
+            "print(plain(e.build_hierarchy(p, np.random.default_rng(0)))); p.close()\n")
+    text = subprocess.run([sys.executable, "-c", LAUNCH + code, tree], capture_output=True,
+                          text=True, check=True).stdout.split()[-1]
+    return None if text == "None" else text == "True"
+
+
+def run(tree: str, out: str) -> None:
+    results = {}
+    main = LAUNCH + "sys.argv[0] = 'hpct'\nfrom hpct.__main__ import main\nmain()\n"
+    for name, extra in configs():
+        cmd = [sys.executable, "-c", main, tree, "run",
+               str(ROOT / "configs" / f"{name}.yaml"), "--json", *extra]
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        try:
+            results[name] = {"metrics": json.loads(proc.stdout), "plain": plain(tree, name)}
+        except json.JSONDecodeError:
+            results[name] = {"error": proc.stdout[-500:] + proc.stderr[-500:]}
+        print(name, results[name].get("plain"), flush=True)
+    Path(out).write_text(json.dumps(results, indent=1))
+
+
+def leaves(value: object, path: str = "") -> dict[str, object]:
+    if isinstance(value, dict):
+        out: dict[str, object] = {}
+        for k, v in value.items():
+            if k not in WALL:
+                out.update(leaves(v, f"{path}.{k}" if path else str(k)))
+        return out
+    if isinstance(value, list):
+        out = {}
+        for i, v in enumerate(value):
+            out.update(leaves(v, f"{path}[{i}]"))
+        return out
+    return {path: value}
+
+
+def diff(before: str, after: str) -> int:
+    a, b = json.loads(Path(before).read_text()), json.loads(Path(after).read_text())
+    bad = 0
+    for name in a:
+        la, lb = leaves(a[name].get("metrics", a[name])), leaves(b[name].get("metrics", b[name]))
+        worst = 0.0
+        for key in la.keys() | lb.keys():
+            x, y = la.get(key), lb.get(key)
+            if isinstance(x, float | int) and isinstance(y, float | int) \
+                    and not isinstance(x, bool):
+                worst = max(worst, abs(x - y) / max(1.0, abs(x)))
+            elif x != y:
+                worst = float("inf")
+                print(f"  {name}: {key}: {x!r} != {y!r}")
+        ok = worst <= 1e-9
+        bad += not ok
+        print(f"{name:32s} plain={b[name].get('plain')!s:5s} leaves={len(la):4d} "
+              f"max diff {worst:.1e} {'ok' if ok else 'DIFFERS'}")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    if sys.argv[1] == "run":
+        run(sys.argv[2], sys.argv[3])
+    else:
+        raise SystemExit(diff(sys.argv[2], sys.argv[3]))
