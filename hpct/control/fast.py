@@ -4,7 +4,7 @@ A hierarchy is *plain* when every level is a :class:`ControllerBank` under a sta
 linkage (or none) with no driven parameters, driven linkage entries or role switches:
 then its whole tick is known at build time, and :func:`compile_tick` writes it out as
 Python source with the gains as literals and the zero terms left out. Small levels
-(at most ``SCALAR_MAX`` controllers) become statements on Python floats, which avoids
+(see ``SCALAR_MAX``) become statements on Python floats, which avoids
 numpy's per-call cost on 1-element arrays (a chain is a few float operations a level);
 wider levels become the bank's numpy calls with its flags resolved, into preallocated
 arrays. The tick writes the perceptions, references and outputs in one buffer write.
@@ -32,7 +32,9 @@ from hpct.control.linkage import StaticLinkage
 if TYPE_CHECKING:
     from hpct.control.hierarchy import Hierarchy
 
-SCALAR_MAX = 16  # levels up to this many controllers are computed on Python floats
+SCALAR_MAX = 16  # levels up to this many controllers are computed on Python floats,
+# integrating or limited ones up to three times as many: their numpy form takes some 15
+# calls a tick (docs/performance.md, "Hierarchy tick", measures the break-even)
 
 Tick = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
@@ -85,7 +87,7 @@ def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
     buf = src.const("buf", h._buffer)
     assert h._buffer.dtype == np.float64 and h._buffer.flags.c_contiguous
     n = h.levels[-1].span.stop
-    scalar = [lv.size <= SCALAR_MAX for lv in h.levels]
+    scalar = [_scalar(lv.size, lv.bank) for lv in h.levels]
     singles = [_single_rows(lv.perception) for lv in h.levels]
     state: list[str] = []  # state variables (closure cells), zeroed by reset
     body: list[str] = []
@@ -252,6 +254,12 @@ def _vector_update(src: _Source, emit: Callable[[str], None], state: list[str],
         emit(f"np.minimum(np.maximum({u}, {c('LOW', g.low)}), {c('HIGH', g.high)}, out={o})")
     else:
         emit(f"{o}[:] = {u}")
+
+
+def _scalar(size: int, bank: ControllerBank) -> bool:
+    """Whether a level of ``size`` controllers is computed on floats."""
+    costly = bank._has_i or bank._limited or bank._has_d
+    return size <= (3 * SCALAR_MAX if costly else SCALAR_MAX)
 
 
 def _single_rows(perception: np.ndarray) -> list[tuple[float, int]] | None:
