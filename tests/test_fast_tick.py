@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +12,7 @@ import hpct
 from hpct.control import fast
 from hpct.control.bank import ControllerBank, Gains
 from hpct.control.hierarchy import Hierarchy, Level, ParamDrive, RoleSwitch
-from hpct.control.linkage import StaticLinkage
+from hpct.control.linkage import JacobianLinkage, Noise, NoiseSpec, StaticLinkage
 
 KINDS = ("P", "PI", "PID", "mixed")
 
@@ -35,10 +36,24 @@ def _gains(rng: np.random.Generator, n: int, kind: str) -> Gains:
     return Gains(kp, ki, kd, d_filter, low, high, i_limit, bias, ff)
 
 
+def _jacobian(shape: tuple[int, int]) -> Callable[[object, object], np.ndarray]:
+    """A plant's jacobian stand-in: a new matrix at each evaluation, the same sequence for
+    every hierarchy built from one seed."""
+    calls = [0]
+    grid = np.arange(shape[0] * shape[1], dtype=float).reshape(shape)
+
+    def jacobian(base: object, joints: object) -> np.ndarray:
+        calls[0] += 1
+        return np.sin(0.7 * grid + 0.3 * calls[0])
+
+    return jacobian
+
+
 def random_hierarchy(seed: int, fast_path: bool = True) -> tuple[Hierarchy, int]:
     """Levels of 1 to 24 controllers (scalar and vector levels both), P / PI / PID / mixed
     gains with limits, i_limit, filters, bias and feedforward; perceptions of one signal
-    (weighted or not) and of several; sparse and dense linkages."""
+    (weighted or not) and of several; sparse and dense static linkages, and jacobian ones
+    (re-evaluated, some with resampled noise)."""
     rng = np.random.default_rng(seed)
     n_levels = int(rng.integers(1, 6))
     sizes = [int(rng.choice([1, 1, 2, 3, 6, 12, 20, 24])) for _ in range(n_levels)]
@@ -52,8 +67,16 @@ def random_hierarchy(seed: int, fast_path: bool = True) -> tuple[Hierarchy, int]
             else:
                 mask = rng.random(n_base) < 0.4
                 perception[i, mask] = rng.normal(size=int(mask.sum()))
-        link = None
-        if li > 0:
+        link: StaticLinkage | JacobianLinkage | None = None
+        if li > 0 and rng.random() < 0.3:  # re-evaluated every tick or every third
+            shape = (sizes[li - 1], n)
+            noise = Noise(NoiseSpec(scale=0.2, resample=True), shape, rng) \
+                if rng.random() < 0.5 else None
+            link = JacobianLinkage(_jacobian(shape), [f"b{i}" for i in range(shape[0])],
+                                   np.eye(shape[0]), [f"j{i}" for i in range(n)],
+                                   int(rng.choice([1, 3])), str(rng.choice(["none", "rows"])),
+                                   noise=noise)
+        elif li > 0:
             matrix = rng.normal(size=(sizes[li - 1], n))
             matrix[rng.random(matrix.shape) < rng.choice([0.0, 0.5, 0.9])] = 0.0
             if rng.random() < 0.3:

@@ -1,9 +1,11 @@
 """A generated straight-line tick for plain hierarchies (the general tick's fast path).
 
-A hierarchy is *plain* when every level is a :class:`ControllerBank` under a static
-linkage (or none) with no driven parameters, driven linkage entries or role switches:
-then its whole tick is known at build time, and :func:`compile_tick` writes it out as
-Python source with the gains as literals and the zero terms left out. Small levels
+A hierarchy is *plain* when every level is a :class:`ControllerBank` with no driven
+parameters, driven linkage entries or role switches (gait levels and drives keep the
+general tick): then its whole tick is known at build time, and :func:`compile_tick` writes
+it out as Python source with the gains and static linkages as constants and the zero terms
+left out; any other linkage (jacobian) is updated and read each tick as the general tick
+does. Small levels
 (see ``SCALAR_MAX``) become statements on Python floats, which avoids
 numpy's per-call cost on 1-element arrays (a chain is a few float operations a level);
 wider levels become the bank's numpy calls with its flags resolved, into preallocated
@@ -41,13 +43,9 @@ Tick = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 def plain(hierarchy: Hierarchy) -> bool:
     """Whether the generated tick applies (else the general tick runs)."""
-    for index, level in enumerate(hierarchy.levels):
-        if type(level.bank) is not ControllerBank or level.drives or level.entry_drives \
-                or level.role_switch is not None or level.bank._bias_moving:
-            return False
-        if index > 0 and level.linkage is not None and type(level.linkage) is not StaticLinkage:
-            return False
-    return True
+    return all(type(level.bank) is ControllerBank and not level.drives
+               and not level.entry_drives and level.role_switch is None
+               and not level.bank._bias_moving for level in hierarchy.levels)
 
 
 def _lit(x: float) -> str:
@@ -102,7 +100,16 @@ def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
     for li, level in enumerate(h.levels):
         a, b = level.span.start, level.span.stop
         linked = li > 0 and level.linkage is not None
+        dynamic = linked and type(level.linkage) is not StaticLinkage
         matrix = level.linkage.matrix.copy() if linked else None  # type: ignore[union-attr]
+        link_expr = None  # the linkage matrix as the code names it
+        if dynamic:  # re-evaluated (or not) by the linkage itself, as in the general tick
+            emit(f"{src.const(f'LK{li}', level.linkage)}.update(ticks)")
+            link_expr = f"LK{li}.matrix"
+            if "ticks" not in state:
+                state.append("ticks")
+        elif linked:
+            link_expr = src.const(f"L{li}", matrix)
         one = singles[li]
         y = src.const(f"Y{li}", h.perceptions[a:b])
         if one is None:  # as the general tick: the level's own matrix product
@@ -119,16 +126,17 @@ def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
                 emit(f"up = np.array([{', '.join(above_names)}])")
             elif linked:
                 emit(f"up = O{li - 1}")
-            _vector_update(src, emit, state, h, li, matrix)
+            _vector_update(src, emit, state, h, li, link_expr)
             above_kind = "array"
             continue
         if one is None:
             emit(f"yl = {y}.tolist()")
-        sums = matrix is not None and bool((np.count_nonzero(matrix, axis=0) > 1).any())
+        sums = dynamic or (matrix is not None
+                           and bool((np.count_nonzero(matrix, axis=0) > 1).any()))
         if sums:  # a sum of several products: the general tick's matrix product, exactly
             up = f"np.array([{', '.join(above_names)}])" if above_kind == "list" \
                 else f"O{li - 1}"
-            emit(f"lk = ({up} @ {src.const(f'L{li}', matrix)}).tolist()")
+            emit(f"lk = ({up} @ {link_expr}).tolist()")
         elif linked and above_kind == "array":
             emit(f"ul = O{li - 1}.tolist()")
             above_names = [f"ul[{i}]" for i in range(h.levels[li - 1].size)]
@@ -165,6 +173,8 @@ def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
         emit(f"{packer}.pack_into(MV, {8 * run[0][0]}, {', '.join(v for _, v in run)})")
     if any(v.startswith("F") for v in state):
         emit("started = True")
+    if "ticks" in state:
+        emit("ticks += 1")
     command = 2 * n + h.levels[-1].span.start + np.asarray(h.actuator_index, dtype=int)
     emit(f"return {buf}[{src.const('CMD', command)}]")
     if any(v.startswith("F") for v in state):
@@ -188,11 +198,13 @@ def _initial(name: str) -> str:
     """A state variable's initial value: ``started``, a scalar's 0.0 or a zeroed array."""
     if name == "started":
         return "False"
+    if name == "ticks":
+        return "0"
     return f"np.zeros({name.split('_')[1]})" if "_" in name else "0.0"
 
 
 def _vector_update(src: _Source, emit: Callable[[str], None], state: list[str],
-                   h: Hierarchy, li: int, matrix: np.ndarray | None) -> None:
+                   h: Hierarchy, li: int, link: str | None) -> None:
     """Level ``li`` as numpy calls into preallocated arrays: the operations of
     :meth:`ControllerBank.update`, in its order, with the level's flags resolved."""
     level = h.levels[li]
@@ -208,10 +220,10 @@ def _vector_update(src: _Source, emit: Callable[[str], None], state: list[str],
     def c(name: str, value: np.ndarray) -> str:
         return src.const(f"{name}{li}", np.array(value, dtype=float))
 
-    if matrix is None:
+    if link is None:
         emit(f"{r}[:] = own[{a}:{b}]")
     else:
-        emit(f"np.add(own[{a}:{b}], up @ {c('L', matrix)}, out={r})")
+        emit(f"np.add(own[{a}:{b}], up @ {link}, out={r})")
     if not (bank._has_bias or bank._has_ff or bank._has_d or bank._has_i or bank._limited):
         emit(f"np.subtract({r}, {y}, out={e})")  # P controllers: u is the output
         emit(f"np.multiply({c('KP', g.kp)}, {e}, out={o})")
