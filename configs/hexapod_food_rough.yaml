@@ -16,7 +16,7 @@ plant:
   params: {legs: 6, start_height: 0.18, stance: sensed, odometry_weights: load,
            food: {count: 8, area: 4.0},
            terrain: rough, rough_amplitude: 0.04, rough_size: 8.0, plane: footholds,
-           foothold_settle: 0.3, height_sensing: feet}
+           foothold_blend: 0.3, height_sensing: feet}
 timing: {duration: 120.0}
 levels:                                   # top first
   - name: navigate

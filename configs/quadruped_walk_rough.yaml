@@ -9,7 +9,7 @@ description: >
   finds none within reach is stepped again (`search_depth`), and the body is held level
   with, and at its height above, the plane of the footholds (`plane: footholds`: each
   foot where it is down, or where it was last down, so the plane does not jump as a
-  foot lifts; `foothold_settle`: a foot that lands moves into the plane over 0.2 s, so
+  foot lifts; `foothold_blend`: a foot that lands moves into the plane over 0.2 s, so
   it does not jump as a foot lands either; `height_sensing: feet`). Otherwise the
   hierarchy and gains are those of `quadruped_trot` on flat ground. See docs/walking.md.
 seed: 0
@@ -18,7 +18,7 @@ plant:
   model: legged
   params: {legs: 4, start_height: 0.18, stance: sensed,
            terrain: rough, rough_amplitude: 0.04, rough_cell: 0.15, rough_size: 14.0,
-           plane: footholds, foothold_settle: 0.2, height_sensing: feet}
+           plane: footholds, foothold_blend: 0.2, height_sensing: feet}
 timing: {duration: 30.0}                  # 60 s runs in docs/walking.md
 levels:                                   # top first
   - name: command

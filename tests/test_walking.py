@@ -85,7 +85,7 @@ def test_footholds_keep_a_lifted_foot_in_the_plane_where_it_was() -> None:
 
 
 def test_a_settling_foothold_moves_the_plane_over_the_settling_time() -> None:
-    """foothold_settle: a foot that touches down somewhere new (2-3 cm lower) moves the
+    """foothold_blend: a foot that touches down somewhere new (2-3 cm lower) moves the
     plane from where it was last down to where it stands over the settling time, not in
     one tick; lifted before then, it stays in the plane where it counted (no jump)."""
     q = _stance_q()

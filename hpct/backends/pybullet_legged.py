@@ -216,7 +216,7 @@ class LeggedParams(PlantParams):
         "(three or more, else every attached foot), or through every attached foot where "
         "it is down or was last down (footholds: it does not jump when a foot lifts)",
     )
-    foothold_settle: float | None = Field(
+    foothold_blend: float | None = Field(
         None, gt=0, le=10.0, description="plane: footholds: a foot that touches down moves "
         "into the plane from where it was last down to where it now stands over this "
         "long, s (so a landing higher or lower moves the plane over that time, not in "
@@ -752,7 +752,7 @@ class LeggedPlant(Plant[LeggedParams]):
         self.kin.set_present(self.present)
         self.kin.footholds = None
         if self._footholds:
-            self.kin.use_footholds(p.foothold_settle)
+            self.kin.use_footholds(p.foothold_blend)
         self.dropped: list[int] = []
         self._last_pos: tuple[float, float, float, float] | None = None
         self._held_force: tuple[float, ...] | None = None

@@ -238,7 +238,7 @@ class ChainKinematics(Kinematics):
         self.nominal = nominal
         self._cache: dict[tuple[int, ...], tuple[list[Any], float, float, float]] = {}
         self.footholds: list[tuple[float, float, float] | None] | None = None
-        self.settle: float | None = None  # as in Kinematics (foothold_settle)
+        self.settle: float | None = None  # as in Kinematics (foothold_blend)
         self.share = [0.0] * legs
         self._down_at: list[float | None] = [None] * legs
         self._counted: list[tuple[float, float, float] | None] = [None] * legs
