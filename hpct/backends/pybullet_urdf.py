@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -231,7 +231,7 @@ class ChainKinematics(Kinematics):
         legs = len(chains)
         self.chains = list(chains)
         self.jpl = chains[0].n
-        self.geom = dataclasses.make_dataclass("Legs", [("legs", int)])(legs)  # type: ignore[assignment]
+        self.geom = dataclasses.make_dataclass("Legs", [("legs", int)])(legs)
         self.hx, self.hy, self.side = [0.0] * legs, [0.0] * legs, [1.0] * legs
         self.l1s = self.l2s = [0.0] * legs  # the built-in legs' link lengths: unused
         self.radius = radius
@@ -322,7 +322,8 @@ class UrdfPlant(LeggedPlant):
         self._rest = params.pose("rest") * len(robot.legs)
         self._radius = self.kin.radius
         size = robot.base_size
-        self._half = (0.0, 0.0, 0.0) if size is None else tuple(0.5 * s for s in size)
+        self._half = (0.0, 0.0, 0.0) if size is None else \
+            (0.5 * size[0], 0.5 * size[1], 0.5 * size[2])
         self._contact_margin = math.inf if size is None else self._contact_margin
 
     def _joint_names(self) -> tuple[str, ...]:
@@ -366,11 +367,10 @@ class UrdfPlant(LeggedPlant):
         for link in self._foot_links:
             c.changeDynamics(r, link, lateralFriction=p.foot_friction)
         rot = rpy_matrix(p.rotation())
+        self._body_matrix: Callable[[Any], tuple[Any, ...]] | None = None
         if not np.allclose(rot, np.eye(3)):
             raw, back = pybullet.getMatrixFromQuaternion, rot.T
             self._body_matrix = lambda q: tuple((np.reshape(raw(q), (3, 3)) @ back).ravel())
-        else:
-            self._body_matrix = None
 
     def reset(self, seed: int) -> None:
         super().reset(seed)

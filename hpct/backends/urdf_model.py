@@ -79,7 +79,7 @@ def _floats(text: str | None, n: int, default: Sequence[float], what: str) -> np
     return np.array(vals)
 
 
-def rpy_matrix(rpy: Sequence[float]) -> np.ndarray:
+def rpy_matrix(rpy: np.ndarray | Sequence[float]) -> np.ndarray:
     """URDF's fixed-axis roll, pitch, yaw: R = Rz(yaw) Ry(pitch) Rx(roll)."""
     r, p, y = rpy
     cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
@@ -148,7 +148,7 @@ class Chain:
     leg of three joints costs microseconds, not numpy's per-call overhead)."""
 
     def __init__(self, joints: Sequence[Joint], base: np.ndarray,
-                 foot_offset: Sequence[float] = (0.0, 0.0, 0.0)) -> None:
+                 foot_offset: np.ndarray | Sequence[float] = (0.0, 0.0, 0.0)) -> None:
         self.joints = tuple(joints)
         self.movable = tuple(j for j in joints if j.movable)
         self.base = base
@@ -331,8 +331,8 @@ def load(path: str, feet: Sequence[str] | None = None,
         for order, link in enumerate(links):
             if children.get(link) or link == base:
                 continue
-            chain = chain_to(link)
-            movable = [j for j in chain if j.movable]
+            joints_to = chain_to(link)
+            movable = [j for j in joints_to if j.movable]
             if not movable:
                 continue
             n = len(movable)
@@ -382,7 +382,7 @@ def load(path: str, feet: Sequence[str] | None = None,
 
 def _numbered(legs: list[Leg]) -> list[Leg]:
     """Front pair first; in each pair, left (y > 0) before right."""
-    def hip(leg: Leg) -> np.ndarray:
+    def hip(leg: Leg) -> Vec:
         return leg.chain.frames([0.0] * leg.chain.n)[0][0][0]
 
     ordered = sorted(legs, key=lambda leg: -float(hip(leg)[0]))

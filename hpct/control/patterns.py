@@ -86,7 +86,8 @@ def generate(
     module, _, attr = _PATTERNS[name][0].partition(":")
     fn: Generator = getattr(importlib.import_module(module), attr)
     if name in _FROM_PLANT:
-        matrix = np.asarray(fn(upper, lower, dict(options), interface), dtype=float)  # type: ignore[call-arg]
+        raw = fn(upper, lower, dict(options), interface)  # type: ignore[call-arg]
+        matrix = np.asarray(raw, dtype=float)
     else:
         matrix = np.asarray(fn(upper, lower, dict(options)), dtype=float)
     if matrix.shape != (len(upper), len(lower)):
