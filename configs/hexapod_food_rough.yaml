@@ -8,7 +8,8 @@ description: >
   turns toward the blob, walks to it, slower as it nears, and eats it on arrival; then
   the next nearest is sensed. No planner, no map. The walking levels have the terrain
   options of hexapod_walk_rough (the body held above the plane of its footholds, a
-  landing foot settling into it over 0.3 s). See docs/navigation.md.
+  landing foot settling into it over 0.3 s). A support foot drawn in under its hip is
+  stepped out again (stance_inward). See docs/navigation.md.
 seed: 0
 plant:
   backend: pybullet
@@ -47,7 +48,11 @@ levels:                                   # top first
            turn: rotate, timed_swing: true, seek: true,
            # feet left hanging at the start reach down first; a foot that can reach no
            # further down without ground is stepped again; groups lift whole
-           seek_standing: true, search_depth: 0.06, recover: true}
+           seek_standing: true, search_depth: 0.06, recover: true,
+           # a support foot drawn in toward the centre line (under its hip, its shoulder
+           # at its limit, anchoring the body against the turn) is stepped out again
+           # once where a step now lands lies 5 cm further out
+           stance_inward: 0.05}
   - name: body
     linkage: {pattern: matching}          # each step target to its foot controller
     defaults: {limit: 2.0}                # joint-rate demand, rad/s

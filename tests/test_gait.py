@@ -615,3 +615,26 @@ def test_a_timed_swing_goes_on_while_the_cycle_waits(timed: bool) -> None:
     for _ in range(2):
         gait.update(np.zeros(3), _perceptions(home, contact))
     assert gait.state[0] == STANCE and gait.state[1] == SWING
+
+
+@pytest.mark.parametrize("inward", [None, 0.05])
+def test_a_support_foot_drawn_in_under_its_hip_is_stepped_out(inward: float | None) -> None:
+    """stance_inward: a support foot drawn in toward the centre line (8 cm here) is stepped
+    again, out to where a lift now lands, while enough other feet hold the body; one
+    drawn in less than the band stays, and without the option every support foot stays."""
+    gait = GaitSequencer(_settings(legs=6, stance_inward=inward), DT)
+    home, contact = _home(6), np.ones(6)
+    gait.update(np.zeros(3), _perceptions(home, contact))  # the first leg of the wave lifts
+    lifted = set(np.flatnonzero(gait.state == SWING))
+    a, b = (int(i) for i in np.flatnonzero(gait.state == STANCE)[:2])
+    feet = home.copy()
+    feet[a, 1] -= np.sign(feet[a, 1]) * 0.08  # drawn in toward the centre line
+    feet[b, 1] -= np.sign(feet[b, 1]) * 0.03  # less than the band
+    gait.update(np.zeros(3), _perceptions(feet, contact))
+    assert gait.state[b] == STANCE
+    if inward is None:
+        assert gait.state[a] == STANCE and gait.outward == 0
+    else:
+        assert gait.state[a] == SWING and gait.outward == 1
+        np.testing.assert_allclose(gait.land[a], home[a])  # zero stride: lands at home
+    assert set(np.flatnonzero(gait.state == SWING)) - {a} == lifted

@@ -116,13 +116,10 @@ def test_hexapod_eats_its_first_blob_within_20_s() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured over seeds 0-9 (120 s): at least 4 eaten "
-                   "without a fall on 8 of 10; seed 7 turns over at 37.0 s after eating 2 "
-                   "and seed 2 eats 1 (it turns slowly on rough ground); see "
-                   "docs/navigation.md")
 def test_hexapod_eats_four_on_rough_ground_on_every_seed() -> None:
-    """Issue 13, acceptance 3: at least 4 of 8 in 120 s on every seed; seed 7 is one that
-    breaks it (the shipped config's claim is seed 0's)."""
+    """Issue 13, acceptance 3: at least 4 of 8 in 120 s on every seed (met with
+    stance_inward, seeds 0-9 in docs/navigation.md); seed 7 turned over at 37.0 s and
+    ate 2 without it."""
     result = hpct.load(CONFIGS / "hexapod_food_rough.yaml", seed=7,
                        overrides=["expect=[]"]).run()
     plant = result.metrics["plant"]

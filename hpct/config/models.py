@@ -313,6 +313,13 @@ class Gait(Strict):
         "is stepped again, to its home (none: it keeps reaching down, and the cycle may "
         "wait for it)",
     )
+    stance_inward: float | None = Field(
+        None, gt=0, le=1.0, description="a support foot drawn in toward the body's centre "
+        "line (under its hip) is stepped again, to where a lift now would land, once that "
+        "landing lies this far (m) further out from the centre line than the foot and "
+        "more than min_support feet support the body; one foot at a time (none: it stays "
+        "until its step falls due)",
+    )
     rehome: float | None = Field(
         None, ge=0, le=1, description="with leg_loss regroup: once regrouped, move the "
         "remaining legs' homes this fraction of the way to centring them under the body, "

@@ -263,7 +263,7 @@ def _gait_level(level: Level, loc: Loc, interface: Interface, readable: set[str]
                             g.recover, g.timed_swing, g.seek_standing, g.search_depth,
                             tuple(travel_orders(g.pattern, legs, g.duty).items())
                             if g.pattern in TRAVEL_ORDERED and g.order == "travel" else None,
-                            rehome=g.rehome)
+                            rehome=g.rehome, stance_inward=g.stance_inward)
     ctrls = []
     lead = g.turn == "rotate"
     shift = g.shift > 0.0 or g.rehome is not None

@@ -322,6 +322,7 @@ class GaitSettings:
     # orders by direction of travel (a TRAVEL key each; see travel_orders); none: fixed
     travel_offsets: tuple[tuple[str, tuple[float, ...]], ...] | None = None
     rehome: float | None = None  # after a regroup: homes moved this far under the body
+    stance_inward: float | None = None  # m: a support foot drawn in this far steps again
 
 
 def _smoothstep(x: np.ndarray) -> np.ndarray:
@@ -401,6 +402,7 @@ class GaitSequencer:
         self.unloaded = np.zeros(n)  # s a support foot has been sensed off the ground
         self.reseats = 0
         self.searches = 0  # feet stepped again after finding no ground (search_depth)
+        self.outward = 0  # support feet stepped out again (stance_inward)
         self.reseating = np.zeros(n, dtype=bool)  # lowered again, not late: no waiting
         s = self.settings
         self._offsets = np.asarray(s.offsets, dtype=float)
@@ -505,6 +507,8 @@ class GaitSequencer:
                 self._search(i, feet[i])
         if s.reseat_after is not None:
             self._reseat(feet, contact)
+        if s.stance_inward is not None:
+            self._step_out(feet, contact, stride)
         for i in range(n):
             if self.state[i] == SWING:
                 per_leg[i, :3] = self._arc(i)
@@ -613,6 +617,12 @@ class GaitSequencer:
         if self.settings.turn == "rotate":
             self._start_swing(i, foot, self._turned(stride)[i])
             return
+        self._start_swing(i, foot, self._landing(i, stride))
+
+    def _landing(self, i: int, stride: np.ndarray) -> np.ndarray:
+        """Where leg i lands for ``turn="linear"``: its home plus half a stride of its
+        home point's ground velocity, at most ``reach`` from home."""
+        assert self.home is not None
         hx, hy, hz = self.home[i]
         half = 0.5 * self.settings.period
         vx = stride[0] - stride[2] * hy  # ground velocity of this foot's home point
@@ -621,7 +631,7 @@ class GaitSequencer:
         step = math.hypot(dx, dy)
         if step > self.settings.reach:  # a foot is sent no further than it can reach
             dx, dy = dx * self.settings.reach / step, dy * self.settings.reach / step
-        self._start_swing(i, foot, np.array([hx + dx, hy + dy, hz]))
+        return np.array([hx + dx, hy + dy, hz])
 
     def _turned(self, stride: np.ndarray) -> np.ndarray:
         """Landing points of every leg for ``turn="rotate"``: each home turned by half the
@@ -706,6 +716,26 @@ class GaitSequencer:
         assert self.home is not None
         self._start_swing(i, foot, self.home[i].copy())
         self.searches += 1
+
+    def _step_out(self, feet: np.ndarray, contact: np.ndarray, stride: np.ndarray) -> None:
+        """A support foot drawn in toward the body's centre line (under its hip, where the
+        shoulder runs out of range and the foot anchors the body) is stepped again, to
+        where a lift now would land, once that landing lies ``stance_inward`` further out
+        from the centre line than the foot and ``min_support`` other feet support the
+        body and bear load; one foot at a time, and the cycle goes on meanwhile."""
+        assert self.home is not None and self.settings.stance_inward is not None
+        support = (self.state == STANCE) & contact & self.present
+        if int(np.count_nonzero(support)) <= self.min_support:
+            return
+        land = (self._turned(stride) if self.settings.turn == "rotate"
+                else np.array([self._landing(i, stride) for i in range(self.legs)]))
+        out = np.abs(land[:, 1]) - np.abs(feet[:, 1])
+        for i in np.flatnonzero(support & (out > self.settings.stance_inward)):
+            done = bool(self.done[i])
+            self._start_swing(int(i), feet[i], land[i])
+            self.done[i] = done  # its own step, when due, is still to come
+            self.outward += 1
+            return
 
     def _touch(self, i: int) -> None:
         self.state[i] = STANCE
