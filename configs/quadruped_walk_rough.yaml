@@ -11,7 +11,8 @@ description: >
   foot where it is down, or where it was last down, so the plane does not jump as a
   foot lifts; `foothold_settle`: a foot that lands moves into the plane over 0.2 s, so
   it does not jump as a foot lands either; `height_sensing: feet`). Otherwise the
-  hierarchy and gains are those of `quadruped_trot` on flat ground. See docs/walking.md.
+  hierarchy and gains are those of `quadruped_trot` on flat ground, but for stiffer pitch
+  and roll (kp 18, against 15). See docs/walking.md.
 seed: 0
 plant:
   backend: pybullet
@@ -46,8 +47,10 @@ levels:                                   # top first
     defaults: {limit: 2.0}                # joint-rate demand, rad/s
     controllers:
       - {name: height, perceive: body.height, kp: 20.0, limit: 0.6, settle_band: 0.005}
-      - {name: pitch, perceive: body.pitch, kp: 15.0}
-      - {name: roll, perceive: body.roll, kp: 15.0}
+      # pitch and roll stiffer than on flat ground (15): the body drops less onto a
+      # diagonal that lifts before the feet that landed carry their share (docs/walking.md)
+      - {name: pitch, perceive: body.pitch, kp: 18.0}
+      - {name: roll, perceive: body.roll, kp: 18.0}
       - {name: yaw, perceive: body.yaw, kp: 8.0}
       - {name: surge, perceive: body.surge, kp: 20.0}
       - {name: sway, perceive: body.sway, kp: 20.0}

@@ -492,18 +492,15 @@ def test_the_seeds_that_stalled_on_rough_ground_walk(config: str, seed: int) -> 
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured over seeds 0-9, 60 s: no fall and at "
-                   "least 70 % of the flat speed on 10 of 10 for both robots, but "
-                   "max_rel_tilt_deg exceeds 5 on hexapod seed 8 (5.42 deg, at 14.9 s) and "
-                   "quadruped seed 2 (5.04 deg); see docs/walking.md")
 @pytest.mark.parametrize(("config", "seed", "duration"),
                          [("hexapod_walk_rough.yaml", 8, 20.0),
                           ("quadruped_walk_rough.yaml", 2, 60.0)],
                          ids=["hexapod_seed8", "quadruped_seed2"])
 def test_rough_ground_claims_on_every_seed(config: str, seed: int, duration: float) -> None:
-    """Issue 12 asks the claims of the shipped runs (seed 0, 30 s) on seeds 0-9 over 60 s:
-    these two seeds break the tilt claim (docs/walking.md has all ten); the hexapod's
-    tilt peaks at 14.9 s, so 20 s show it."""
+    """Issue 12 asks the claims of the shipped runs (seed 0, 30 s) on seeds 0-9 over 60 s
+    (met, docs/walking.md has all ten): the two seeds that broke the tilt claim with
+    pitch and roll kp 15 (hexapod seed 8, 5.42 deg, peaking at 14.9 s, so 20 s show it;
+    quadruped seed 2, 5.04 deg)."""
     result = hpct.load(f"configs/{config}", overrides=[f"timing.duration={duration}"],
                        seed=seed).run()
     p = result.metrics["plant"]
