@@ -50,7 +50,10 @@ the ground before walking begins (for ``reseat_after``, if set) reach straight d
 it, so that the robot stands on every foot when the first leg lifts; ``search_depth``
 steps a descending or seeking foot again, to its home, once it stays that far above
 where it is sent (it can go no further and has found no ground), instead of holding the
-cycle for it.
+cycle for it. ``stance_inward`` (off by default) steps a support foot again, out to where
+a lift now would land, once that landing lies that far further from the body's centre
+line than the foot (a foot drawn in under its hip, its shoulder at its limit, anchors
+the body against a turn) and more than ``min_support`` feet support the body.
 
 Options for terrain (both off by default): ``swing: clear`` sends the foot up to
 ``step_height`` above the higher of lift-off and landing before it moves forward and down
