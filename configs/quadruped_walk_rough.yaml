@@ -71,5 +71,5 @@ metrics:
 expect:                                   # over the plant window [10 s, end)
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}
-  - {metric: plant.mean_vx, ge: 0.07}                 # 70 % of quadruped_trot's 0.100 (flat)
+  - {metric: plant.mean_vx, ge: 0.072}                # 70 % of this config's 0.102 on flat ground
   - {metric: plant.max_rel_tilt_deg, le: 5.0}         # seeds 0-9, 60 s: docs/walking.md

@@ -178,7 +178,7 @@ CLAIMS: dict[str, list[Claim]] = {
     # (hexapod_walk 0.107, quadruped_trot 0.100 m/s), tilt to the feet within 5 deg
     **{name: [OK, STANDS, ("plant.mean_vx", "ge", vx, None),
               ("plant.max_rel_tilt_deg", "le", 5.0, None)]
-       for name, vx in (("hexapod_walk_rough", 0.075), ("quadruped_walk_rough", 0.07))},
+       for name, vx in (("hexapod_walk_rough", 0.079), ("quadruped_walk_rough", 0.072))},
     # issue 12: five 4 cm risers up and down: the body centre passes all five and gains
     # (loses) at least 90 % of their 0.2 m
     "hexapod_stairs_up": [OK, STANDS, ("plant.stairs_cleared", "eq", 5, None),

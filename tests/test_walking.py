@@ -426,14 +426,16 @@ def test_hexapod_turns_in_place_at_the_goal_rate() -> None:
 
 # issue 12: rough ground and stairs. The shipped 30 s runs (seed 0) are shared with
 # test_configs; the 60 s numbers over seeds 0-9 are in docs/walking.md.
-FLAT_SPEED = {"hexapod_walk_rough.yaml": 0.107, "quadruped_walk_rough.yaml": 0.100}
+# the rough configs' own mean_vx with terrain: flat (60 s), the stricter of the two flat
+# references (hexapod_walk and quadruped_trot at the same command walk 0.107 and 0.100)
+FLAT_SPEED = {"hexapod_walk_rough.yaml": 0.113, "quadruped_walk_rough.yaml": 0.102}
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("config", sorted(FLAT_SPEED))
 def test_walks_on_rough_ground_at_seventy_percent_of_its_flat_speed(config: str) -> None:
     """+-4 cm ground: no fall, and at least 70 % of mean_vx on flat ground at the same
-    command (the shipped hexapod_walk and quadruped_trot, 60 s)."""
+    command (the rough configs themselves on flat ground, 60 s)."""
     p = _shipped(config)["plant"]
     assert p["fell"] is False
     assert p["mean_vx"] >= 0.7 * FLAT_SPEED[config]
