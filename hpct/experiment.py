@@ -11,6 +11,7 @@ run the plant's task metrics are computed from the recording over the config's
 
 from __future__ import annotations
 
+import math
 import time as wallclock
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -273,6 +274,9 @@ class Experiment:
         n_base, record = len(self.base_signals), self._record_index
         next_event = 0
         report_every = max(1, ticks // 200)
+        block, state = rollout.controller_block, hierarchy.buffer
+        if block is not None and block.shape[1] != state.shape[0]:
+            block = None  # laid out otherwise: row by row below
         k = 0
         try:
             for k in range(ticks):
@@ -281,7 +285,9 @@ class Experiment:
                     next_event += 1
                 values = plant.read(names)
                 signals = values[:n_base]
-                if not np.isfinite(signals).all():
+                # a finite sum means every reading is finite (a NaN or inf makes it NaN or
+                # inf); only a non-finite sum, or an overflowing one, needs the full check
+                if not math.isfinite(sum(signals.tolist())) and not np.isfinite(signals).all():
                     raise PlantDiverged("non-finite perception")
                 rollout.recorded[k] = values[record]
                 command = hierarchy.tick(signals, own[k])
@@ -289,9 +295,12 @@ class Experiment:
                 for _ in range(substeps):
                     plant.step()
                 plant.after_tick()
-                rollout.perception[k] = hierarchy.perceptions
-                rollout.reference[k] = hierarchy.references
-                rollout.output[k] = hierarchy.outputs
+                if block is not None:  # perceptions, references and outputs at once
+                    block[k] = state
+                else:
+                    rollout.perception[k] = hierarchy.perceptions
+                    rollout.reference[k] = hierarchy.references
+                    rollout.output[k] = hierarchy.outputs
                 rollout.command[k] = command
                 if progress is not None and k % report_every == 0:
                     progress(k * self.resolved.control_dt, duration)

@@ -25,6 +25,9 @@ class Rollout:
     command: np.ndarray  # (n, n_actuators)
     records: list[str] = field(default_factory=list)  # plant signals read every tick
     recorded: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))  # (n, n_records)
+    # (n, 3 n_controllers): perception, reference and output side by side, when allocated
+    # so (they are views of it): a tick's row is then written in one call
+    controller_block: np.ndarray | None = None
 
     @classmethod
     def allocate(cls, ticks: int, dt: float, levels: list[tuple[str, list[str]]],
@@ -32,15 +35,18 @@ class Rollout:
         names = [c for _, cs in levels for c in cs]
         n = len(names)
         records = list(records or [])
-        return cls(np.arange(ticks) * dt, names, levels, np.full((ticks, n), np.nan),
-                   np.full((ticks, n), np.nan), np.full((ticks, n), np.nan), list(actuators),
+        block = np.full((ticks, 3 * n), np.nan)
+        return cls(np.arange(ticks) * dt, names, levels, block[:, :n], block[:, n:2 * n],
+                   block[:, 2 * n:], list(actuators),
                    np.full((ticks, len(actuators)), np.nan), records,
-                   np.full((ticks, len(records)), np.nan))
+                   np.full((ticks, len(records)), np.nan), block)
 
     def truncate(self, ticks: int) -> None:
         """Keep the first ``ticks`` rows (a diverged run)."""
         for name in _SERIES:
             setattr(self, name, getattr(self, name)[:ticks])
+        if self.controller_block is not None:
+            self.controller_block = self.controller_block[:ticks]
 
     def index(self, controller: str) -> int:
         return self.controllers.index(controller)

@@ -91,6 +91,7 @@ class Hierarchy:
         self.actuator_index = actuator_index  # bottom-level positions, in actuator order
         n = levels[-1].span.stop
         self._buffer = np.zeros(3 * n)  # one buffer, so a tick can write it in one call
+        self.buffer = self._buffer  # perceptions, references, outputs, in that order
         self.perceptions = self._buffer[:n]
         self.references = self._buffer[n:2 * n]
         self.outputs = self._buffer[2 * n:]
