@@ -6,7 +6,8 @@ controllers, in this one process. The hand loop is what one would write without 
 read six signals, four lines of P control (with the bob_x output cap), write the force,
 step, ``after_tick``. It reproduces the hpct run's bob trajectory to the last bit, which
 this script checks, so both sides do the same work. Runs are interleaved and the best of
-``--repeat`` is kept for each side (the machine may be shared). Goal: ratio >= 0.5.
+``--repeat`` is kept for each side (the machine may be shared). Goal: ratio >= 0.8
+(issue 16; issue 3 asked 0.5). Numbers: docs/performance.md.
 
     python benchmarks/bench_pendulum.py [--repeat 5]
 """
@@ -100,7 +101,7 @@ def main() -> None:
     print(f"cart-pole, {steps} physics steps per run, best of {args.repeat}")
     print(f"hpct run:   {hpct_rate:10.0f} steps/s  ({best_hpct:.3f} s)")
     print(f"hand loop:  {hand_rate:10.0f} steps/s  ({best_hand:.3f} s)")
-    print(f"ratio: {hpct_rate / hand_rate:.2f}  (goal >= 0.5)")
+    print(f"ratio: {hpct_rate / hand_rate:.2f}  (goal >= 0.8)")
 
 
 if __name__ == "__main__":
