@@ -143,9 +143,8 @@ def analyse(config: str | Path, overrides: list[str], value: float | None = None
             text: str | None = None) -> Analysis:
     experiment = load(config, overrides, text=text)
     matrix, state = closed_loop(experiment)
-    eig = np.linalg.eigvals(matrix)
-    order = np.lexsort((eig.imag, eig.real))
-    return Analysis([complex(z) for z in eig[order]], state, matrix, value)
+    eig = sorted_eigenvalues(matrix[None])[0]
+    return Analysis([complex(z) for z in eig], state, matrix, value)
 
 
 def root_locus(config: str | Path, overrides: list[str], path: str,
@@ -168,9 +167,14 @@ class GridMatrices:
     multilinear: bool  # built from the grid's corners (else point by point)
 
     def points(self) -> Iterator[dict[str, float]]:
-        paths = [p for p, _ in self.axes]
-        for combo in itertools.product(*(v for _, v in self.axes)):
-            yield dict(zip(paths, combo, strict=True))
+        return _grid_points(self.axes)
+
+
+def _grid_points(axes: list[tuple[str, list[float]]]) -> Iterator[dict[str, float]]:
+    """Every point of the grid, first axis slowest (the order of the matrices)."""
+    paths = [p for p, _ in axes]
+    for combo in itertools.product(*(v for _, v in axes)):
+        yield dict(zip(paths, combo, strict=True))
 
 
 def grid_matrices(config: str | Path, overrides: list[str],
@@ -185,7 +189,9 @@ def grid_matrices(config: str | Path, overrides: list[str],
     derivative filter time) every point is built from the config text, read once."""
     if text is None:
         from hpct.config.loader import read_text
+        from hpct.packaged import resolve
 
+        config = resolve(config)  # a packaged config's name, as load() takes it
         text = read_text(Path(config))
 
     def at(point: dict[str, float]) -> tuple[np.ndarray, list[str]]:
@@ -213,8 +219,8 @@ def grid_matrices(config: str | Path, overrides: list[str],
             f"the closed loop is not multi-affine in {', '.join(paths)} (a plant parameter "
             f"or a filter time), so each point is built on its own: at most "
             f"{MAX_POINT_BY_POINT:,} points, got {count:,}")
-    points = list(itertools.product(*(v.tolist() for v in values)))
-    built = [at(dict(zip(paths, combo, strict=True))) for combo in points]
+    built = [at(point) for point in _grid_points([(p, v.tolist()) for p, v in
+                                                  zip(paths, values, strict=True)])]
     return GridMatrices(list(axes), np.stack([m for m, _ in built]), built[0][1], False)
 
 
@@ -317,7 +323,7 @@ class GridAnalysis:
         head = [p for p, _ in self.family.axes] + ["stable", "dominant_time_constant"]
         head += [f"eig{i}_{part}" for i in range(n) for part in ("re", "im")]
         tau = self.dominant_time_constants
-        grid = np.array(list(itertools.product(*(v for _, v in self.family.axes))), float)
+        grid = np.array([list(p.values()) for p in self.family.points()], float)
         parts = np.empty((len(tau), 2 * n))
         parts[:, 0::2], parts[:, 1::2] = self.eigenvalues.real, self.eigenvalues.imag
         table = np.column_stack([grid, ~np.isnan(tau), tau, parts])

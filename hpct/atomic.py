@@ -47,6 +47,30 @@ def write_bytes(target: str | Path, data: bytes) -> None:
         tmp.write_bytes(data)
 
 
+def json_default(value: object) -> object:
+    """``json.dumps(default=...)`` for numpy scalars in metrics."""
+    import numpy as np
+
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+def clear_outputs(directory: Path, names: tuple[str, ...], writer: str) -> str | None:
+    """Why ``directory`` cannot take the files ``names`` (not writable, or a folder where a
+    file goes), or None once the old files of those names are removed, so none is left
+    from a previous run beside the new ones. ``writer`` names who writes them."""
+    problem = check_writable(directory)
+    if problem is not None:
+        return problem
+    for name in names:
+        target = directory / name
+        if target.is_dir():
+            return f"{target} is a directory; the {writer} writes a file there"
+        target.unlink(missing_ok=True)
+    return None
+
+
 def check_writable(directory: Path) -> str | None:
     """Why files cannot be written in ``directory`` (made if missing), or None."""
     if directory.exists() and not directory.is_dir():

@@ -18,6 +18,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from hpct import __version__
+from hpct.atomic import json_default
 from hpct.backends.base import PlantError
 from hpct.config.errors import ConfigError
 
@@ -172,18 +173,16 @@ def run(
     if report_dir is not None:
         from hpct.viz.report import ReportSession
 
-        session = ReportSession.prepare(report_dir, experiment, config, set_ or [], seed,
+        session = ReportSession.prepare(report_dir, experiment, config, set_ or [],
                                         video=video, record=report_video, error=bad_input,
                                         given=given)
         if video is None and session.video is not None:
             video = session.video
     if video is not None:
         _check_target("--video", video)
-        from hpct.backends.base import Plant
-        from hpct.backends.registry import plant_class
-        from hpct.viz.video import VideoError, check_format
+        from hpct.viz.video import VideoError, can_render, check_format
 
-        if plant_class(experiment.resolved.spec).render is Plant.render:
+        if not can_render(experiment.resolved.spec):
             raise bad_input(f"--video:1:1: {experiment.resolved.spec.key} cannot render")
         try:
             check_format(video)
@@ -222,7 +221,7 @@ def run(
         if not as_json:
             err.print(f"wrote {page}", markup=False, highlight=False, soft_wrap=True)
     if as_json:
-        sys.stdout.write(json.dumps(result.metrics, default=_json_default) + "\n")
+        sys.stdout.write(json.dumps(result.metrics, default=json_default) + "\n")
     else:
         _print_summary(result)
     if result.status == "interrupted":
@@ -257,19 +256,16 @@ OUTPUTS = ("metrics.json", "trace.csv", "plot.png")  # what `run --out DIR` writ
 def _prepare_outputs(out_dir: Path | None, plot: bool) -> None:
     """Refuse an --out that cannot be written (a file in its place, no permission), and
     remove the files this run will write from a reused one, so none is left from before."""
-    from hpct.atomic import check_writable
+    from hpct.atomic import check_writable, clear_outputs
 
-    directory = out_dir or Path(".")
-    problem = check_writable(directory)
-    if problem is not None:
-        raise bad_input(f"{'--out' if out_dir is not None else '--plot'}:1:1: {problem}")
     if out_dir is None:
+        problem = check_writable(Path("."))
+        if problem is not None:
+            raise bad_input(f"--plot:1:1: {problem}")
         return
-    for name in OUTPUTS:
-        target = out_dir / name
-        if target.is_dir():
-            raise bad_input(f"--out:1:1: {target} is a directory; the run writes a file there")
-        target.unlink(missing_ok=True)
+    problem = clear_outputs(out_dir, OUTPUTS, "run")
+    if problem is not None:
+        raise bad_input(f"--out:1:1: {problem}")
 
 
 def _check_target(option: str, target: Path) -> None:
@@ -288,20 +284,12 @@ def _write_outputs(result: Any, directory: Path, trace: bool, plot: bool) -> Non
     directory.mkdir(parents=True, exist_ok=True)
     if trace:
         write_text(directory / "metrics.json",
-                   json.dumps(result.metrics, indent=2, default=_json_default) + "\n")
+                   json.dumps(result.metrics, indent=2, default=json_default) + "\n")
         result.rollout.to_csv(directory / "trace.csv")
     if plot:
         from hpct.viz.plots import plot_rollout
 
         plot_rollout(result.rollout, directory / "plot.png", title=result.metrics["name"])
-
-
-def _json_default(value: Any) -> Any:
-    import numpy as np
-
-    if isinstance(value, np.generic):
-        return value.item()
-    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
 
 
 def _fmt(value: Any) -> str:
@@ -657,7 +645,7 @@ def compare(
     module = load_topic(topic)
     rows = module.compare(quick=quick)
     if as_json:
-        sys.stdout.write(json.dumps(rows, default=_json_default) + "\n")
+        sys.stdout.write(json.dumps(rows, default=json_default) + "\n")
         return
     if markdown:
         sys.stdout.write(markdown_table(rows) + "\n")

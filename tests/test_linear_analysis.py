@@ -228,3 +228,10 @@ def test_analyze_grid_command(tmp_path: Path) -> None:
     many = CliRunner().invoke(app, ["analyze", str(TWO_LEVEL), "--grid",
                                     "plant.params.mass=0.5:2:20000"])
     assert many.exit_code == 2 and "not multi-affine" in many.stderr, many.stderr
+
+
+def test_root_locus_takes_a_packaged_config_name() -> None:
+    """The batched locus read the file itself and lost `load`'s packaged-name lookup."""
+    by_name = root_locus("two_level", [], RHO, [1.0, 4.0])
+    by_path = root_locus(TWO_LEVEL, [], RHO, [1.0, 4.0])
+    assert [x.eigenvalues for x in by_name] == [x.eigenvalues for x in by_path]

@@ -69,12 +69,12 @@ def tidy(v: float) -> float:
 def format_value(value: Any) -> str:
     """Render a value so that the core's ``--set`` (YAML) parser reads it back unchanged."""
     if isinstance(value, str | int | float | bool) or value is None:
-        return _format_scalar(type(value).__name__, value)  # values repeat across points
+        return _format_scalar(value)  # values repeat across points
     return _dump(value)
 
 
-@functools.lru_cache(maxsize=65536)
-def _format_scalar(_kind: str, value: Any) -> str:
+@functools.lru_cache(maxsize=65536, typed=True)  # typed: 1, 1.0 and True apart
+def _format_scalar(value: Any) -> str:
     return _dump(value)
 
 

@@ -16,6 +16,7 @@ from typing import Annotated, Any
 import typer
 from rich.console import Console
 
+from hpct import __version__
 from hpct.sweep.errors import SweepError, option, placed, whole_file
 
 OK, FAILED, BAD_INPUT, INTERRUPTED = 0, 1, 2, 130
@@ -136,6 +137,7 @@ def sweep(
             todo = list(sw.runs)  # a dry run creates nothing
         else:
             with placed(whole_file(store_path)), Store(store_path, create=not dry_run) as st:
+                st.check_code_version(__version__)
                 todo = pending(sw, st)
     except SweepError as exc:
         raise _bad(exc, whole_file(target if target is not None else file)) from None

@@ -81,11 +81,6 @@ class Sweep:
     analysis: bool = False
     config_text: str = ""  # the config as read when the sweep was built: what every run runs
 
-    @staticmethod
-    def plan_version() -> str:
-        """The code version the plan records (a store refuses runs of another)."""
-        return _version()
-
     def plan(self) -> dict[str, Any]:
         """JSON-able description stored with the sweep (what ``hpct results`` reads)."""
         return {

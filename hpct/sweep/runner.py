@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from hpct import __version__
 from hpct.sweep.executors import LocalExecutor, RayExecutor, Task, die_hook
 from hpct.sweep.plan import RunSpec, Sweep
 from hpct.sweep.store import Store
@@ -34,9 +35,7 @@ def default_store(sweep: Sweep, root: str | Path = "runs") -> Path:
 
 
 def pending(sweep: Sweep, store: Store) -> list[RunSpec]:
-    """Runs of the sweep with no ok row in the store (missing or failed), in plan order;
-    SweepError if the store's runs were computed by another version of hpct."""
-    store.check_code_version(sweep.plan_version())
+    """Runs of the sweep with no ok row in the store (missing or failed), in plan order."""
     done = store.finished_ok([r.run_id for r in sweep.runs])
     return [r for r in sweep.runs if r.run_id not in done]
 
@@ -45,7 +44,7 @@ def run_sweep(sweep: Sweep, store_path: str | Path, executor: LocalExecutor | Ra
               *, fail_fast: bool = False, listener: Listener | None = None) -> Report:
     """Record the plan, then run every pending run; each result is committed on arrival."""
     with Store(store_path) as store:
-        store.check_code_version(sweep.plan_version())
+        store.check_code_version(__version__)  # before the plan is saved into it
         store.save_plan(sweep.sweep_id, sweep.plan())
         todo = pending(sweep, store)
         report = Report(total=len(sweep.runs), skipped=len(sweep.runs) - len(todo))

@@ -58,25 +58,16 @@ class ReportSession:
 
     @classmethod
     def prepare(cls, directory: Path, experiment: Any, config: Path, overrides: list[str],
-                seed: int | None, *, video: Path | None, record: bool,
+                *, video: Path | None, record: bool,
                 error: Callable[[str], Exception], given: str | None = None) -> ReportSession:
-        from hpct.atomic import check_writable
-        from hpct.backends.base import Plant
-        from hpct.backends.registry import plant_class
+        from hpct.atomic import clear_outputs
         from hpct.viz import diagram as dg
-        from hpct.viz.video import mp4_available
+        from hpct.viz.video import can_render, mp4_available
 
-        problem = check_writable(directory)
+        problem = clear_outputs(directory, (*REPORT_FILES, *VIDEO_NAMES), "report")
         if problem is not None:
             raise error(f"--report:1:1: {problem}")
-        for name in (*REPORT_FILES, *VIDEO_NAMES):
-            target = directory / name
-            if target.is_dir():
-                raise error(f"--report:1:1: {target} is a directory; the report writes a "
-                            "file there")
-            target.unlink(missing_ok=True)
-        can_render = plant_class(experiment.resolved.spec).render is not Plant.render
-        if video is None and record and can_render:
+        if video is None and record and can_render(experiment.resolved.spec):
             video = directory / ("video.mp4" if mp4_available() else "video.gif")
         text = config.read_text(encoding="utf-8")
         session = cls(directory, experiment.resolved, text, given or str(config),
@@ -89,15 +80,16 @@ class ReportSession:
 
     def write(self, result: Any) -> Path:
         """Write the folder's files and the page; returns the page's path."""
-        from hpct.atomic import write_bytes, write_text
+        from hpct.atomic import json_default, write_bytes, write_text
         from hpct.viz import diagram as dg
 
         d = self.directory
         d.mkdir(parents=True, exist_ok=True)
+        columns, info = result.rollout.columns(), self.run_info()
         write_text(d / "metrics.json", json.dumps(result.metrics, indent=2,
-                                                  default=_json_default) + "\n")
-        write_trace(d / "trace.npz", result.rollout.columns())
-        write_text(d / "run.json", json.dumps(self.run_info(), indent=2) + "\n")
+                                                  default=json_default) + "\n")
+        write_trace(d / "trace.npz", columns)
+        write_text(d / "run.json", json.dumps(info, indent=2) + "\n")
         svg: str | None = None
         note = ""
         if isinstance(self.diagram, str):
@@ -111,8 +103,8 @@ class ReportSession:
                 note = str(exc)
         page = d / "report.html"
         video = self.video if self.video is not None and self.video.exists() else None
-        write_text(page, run_page(self.resolved, result.metrics, result.rollout.columns(),
-                                  self.run_info(), svg, note, video))
+        write_text(page, run_page(self.resolved, result.metrics, columns, info, svg, note,
+                                  video))
         return page
 
     def run_info(self) -> dict[str, Any]:
@@ -127,12 +119,6 @@ def reproduce_command(config: str, overrides: Sequence[str], seed: int) -> str:
     for o in overrides:
         parts += ["--set", o]
     return shlex.join(parts)
-
-
-def _json_default(value: Any) -> Any:
-    if isinstance(value, np.generic):
-        return value.item()
-    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
 
 
 def write_trace(path: Path, columns: dict[str, np.ndarray]) -> None:

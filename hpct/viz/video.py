@@ -43,6 +43,14 @@ def check_format(path: str | Path) -> None:
         raise VideoError(MP4_HINT)
 
 
+def can_render(spec: Any) -> bool:
+    """Whether the plant of ``spec`` (a PlantSpec) draws frames (overrides ``render``)."""
+    from hpct.backends.base import Plant
+    from hpct.backends.registry import plant_class
+
+    return plant_class(spec).render is not Plant.render
+
+
 def mp4_available() -> bool:
     import importlib.util
 
