@@ -280,7 +280,7 @@ def breakdown() -> None:
     step = hpct_step(h)
     step()
     signals, refs = np.linspace(0.1, 0.9, 4), np.zeros(4)
-    packer, view = struct.Struct("12d"), memoryview(h._buffer).cast("B")
+    packer, view = struct.Struct("12d"), memoryview(h.buffer).cast("B")
     index = np.array([8])
     x = 0.5
 
@@ -293,7 +293,7 @@ def breakdown() -> None:
                                                                 refs.tolist()),
         "writing the 12 values (one struct.pack_into)": lambda: packer.pack_into(
             view, 0, x, x, x, x, x, x, x, x, x, x, x, x),
-        "the command array (buffer[index])": lambda: h._buffer[index],
+        "the command array (buffer[index])": lambda: h.buffer[index],
     }
     steps = {"loop": lambda: None, "tick": step, **parts}
     best = side_by_side(steps, dict.fromkeys(steps, 20000))

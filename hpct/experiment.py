@@ -274,9 +274,8 @@ class Experiment:
         n_base, record = len(self.base_signals), self._record_index
         next_event = 0
         report_every = max(1, ticks // 200)
-        block, state = rollout.controller_block, hierarchy.buffer
-        if block is not None and block.shape[1] != state.shape[0]:
-            block = None  # laid out otherwise: row by row below
+        block, state = rollout.controller_block, hierarchy.buffer  # the same layout
+        assert block is not None and block.shape[1] == state.shape[0]
         k = 0
         try:
             for k in range(ticks):
@@ -295,12 +294,7 @@ class Experiment:
                 for _ in range(substeps):
                     plant.step()
                 plant.after_tick()
-                if block is not None:  # perceptions, references and outputs at once
-                    block[k] = state
-                else:
-                    rollout.perception[k] = hierarchy.perceptions
-                    rollout.reference[k] = hierarchy.references
-                    rollout.output[k] = hierarchy.outputs
+                block[k] = state  # perceptions, references and outputs at once
                 rollout.command[k] = command
                 if progress is not None and k % report_every == 0:
                     progress(k * self.resolved.control_dt, duration)

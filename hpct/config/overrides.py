@@ -58,10 +58,9 @@ def locate(data: Any, segments: list[str]) -> tuple[Loc, Any, str | int]:
         if i + width >= len(segments):
             return tuple(loc), cur, key
         if isinstance(cur, dict) and key not in cur:
-            import difflib
+            from hpct.backends.registry import did_you_mean
 
-            close = difflib.get_close_matches(str(key), [str(k) for k in cur], n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            hint = did_you_mean(str(key), [str(k) for k in cur])
             raise KeyError(f"no key {key!r} under {'.'.join(map(str, loc)) or 'the top level'}"
                            f"{hint}")
         loc.append(key)

@@ -66,15 +66,11 @@ def _terms(weights: np.ndarray, names: list[str]) -> str | None:
 
 class _Source:
     def __init__(self) -> None:
-        self.lines: list[str] = []
         self.consts: dict[str, object] = {"np": np, "INF": np.inf}
 
     def const(self, name: str, value: object) -> str:
         self.consts[name] = value
         return name
-
-    def emit(self, line: str) -> None:
-        self.lines.append(line)
 
 
 def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
@@ -82,8 +78,8 @@ def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
     ``h``'s perceptions, references and outputs (views of one buffer) and returns the
     actuator commands."""
     src = _Source()
-    buf = src.const("buf", h._buffer)
-    assert h._buffer.dtype == np.float64 and h._buffer.flags.c_contiguous
+    buf = src.const("buf", h.buffer)
+    assert h.buffer.dtype == np.float64 and h.buffer.flags.c_contiguous
     n = h.levels[-1].span.stop
     scalar = [_scalar(lv.size, lv.bank) for lv in h.levels]
     singles = [_single_rows(lv.perception) for lv in h.levels]
@@ -167,7 +163,7 @@ def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
         else:
             runs.append([(index, name)])
     if runs:
-        src.const("MV", memoryview(h._buffer).cast("B"))  # type: ignore[arg-type]
+        src.const("MV", memoryview(h.buffer).cast("B"))  # type: ignore[arg-type]
     for ri, run in enumerate(runs):  # struct writes the floats straight into the buffer
         packer = src.const(f"S{ri}", struct.Struct(f"{len(run)}d"))
         emit(f"{packer}.pack_into(MV, {8 * run[0][0]}, {', '.join(v for _, v in run)})")

@@ -733,12 +733,13 @@ class GaitSequencer:
         land = (self._turned(stride) if self.settings.turn == "rotate"
                 else np.array([self._landing(i, stride) for i in range(self.legs)]))
         out = np.abs(land[:, 1]) - np.abs(feet[:, 1])
-        for i in np.flatnonzero(support & (out > self.settings.stance_inward)):
+        drawn_in = np.flatnonzero(support & (out > self.settings.stance_inward))
+        if drawn_in.size:  # one foot at a time: the first
+            i = int(drawn_in[0])
             done = bool(self.done[i])
-            self._start_swing(int(i), feet[i], land[i])
+            self._start_swing(i, feet[i], land[i])
             self.done[i] = done  # its own step, when due, is still to come
             self.outward += 1
-            return
 
     def _touch(self, i: int) -> None:
         self.state[i] = STANCE

@@ -9,7 +9,6 @@ entries of the linkage under that level; levels are never skipped.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -90,21 +89,20 @@ class Hierarchy:
         self.levels = levels
         self.actuator_index = actuator_index  # bottom-level positions, in actuator order
         n = levels[-1].span.stop
-        self._buffer = np.zeros(3 * n)  # one buffer, so a tick can write it in one call
-        self.buffer = self._buffer  # perceptions, references, outputs, in that order
-        self.perceptions = self._buffer[:n]
-        self.references = self._buffer[n:2 * n]
-        self.outputs = self._buffer[2 * n:]
+        # perceptions, references, outputs in that order: one buffer, written in one call
+        self.buffer = np.zeros(3 * n)
+        self.perceptions = self.buffer[:n]
+        self.references = self.buffer[n:2 * n]
+        self.outputs = self.buffer[2 * n:]
         self.tick_count = 0
         self.fast = fast
-        self._fast_tick: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None
         self.fast_source: str | None = None  # the generated tick, when in use
 
     def reset(self) -> None:
         for level in self.levels:
             level.bank.reset()
         self.__dict__.pop("tick", None)  # the generated tick, rebuilt at the next tick
-        self._fast_tick = self.fast_source = None
+        self.fast_source = None
         self.tick_count = 0
 
     def linkage_matrix(self, index: int) -> np.ndarray:
@@ -128,9 +126,9 @@ class Hierarchy:
         """One control tick. ``signals``: the plant's base readings; ``own_references``:
         every controller's reference signal at this time. Returns actuator commands."""
         if self.fast and self.tick_count == 0 and plain(self):
-            self._fast_tick, self.fast_source = compile_tick(self)
-            self.tick = self._fast_tick  # type: ignore[method-assign, assignment]
-            return self._fast_tick(signals, own_references)
+            fast_tick, self.fast_source = compile_tick(self)
+            self.tick = fast_tick  # type: ignore[method-assign, assignment]
+            return fast_tick(signals, own_references)
         above = None
         tick = self.tick_count
         for index, level in enumerate(self.levels):
