@@ -358,12 +358,15 @@ TASK_METRICS = ("max_rel_tilt_deg", "max_world_tilt_deg", "height_rms_error", "m
                 *TERRAIN_METRICS)
 
 
-def task_metrics(trace: TaskTrace) -> dict[str, Any]:
+def task_metrics(trace: TaskTrace, joints: tuple[str, ...] | None = None,
+                 limits: np.ndarray | None = None, mass: float | None = None
+                 ) -> dict[str, Any]:
     """Over the window: the largest tilt relative to the plane of the feet (the angle
     between the body's z axis and the plane's normal, from pitch and roll, as the robot
     perceives them), the largest world tilt (the simulator's truth), and the RMS and
     largest error of ``body.height`` against the height controller's reference (None
-    without a controller perceiving exactly ``body.height``)."""
+    without a controller perceiving exactly ``body.height``); the walking metrics with
+    ``joints``, ``limits`` and ``mass`` as :func:`_walking` takes them."""
     pitch, roll = trace.signals["body.pitch"], trace.signals["body.roll"]
     rel = np.degrees(np.arccos(np.clip(np.cos(pitch) * np.cos(roll), -1.0, 1.0)))
     ref = trace.references.get("body.height")
@@ -372,7 +375,8 @@ def task_metrics(trace: TaskTrace) -> dict[str, Any]:
     return {"max_rel_tilt_deg": maximum(rel),
             "max_world_tilt_deg": None if world is None else maximum(np.degrees(world)),
             "height_rms_error": rms(err),
-            "max_height_error": max_abs(err), **_walking(trace), **_terrain(trace)}
+            "max_height_error": max_abs(err), **_walking(trace, joints, limits, mass),
+            **_terrain(trace)}
 
 
 def _terrain(trace: TaskTrace) -> dict[str, Any]:

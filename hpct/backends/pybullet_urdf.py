@@ -37,7 +37,6 @@ from hpct.backends.pybullet_legged import (
     Kinematics,
     LeggedParams,
     LeggedPlant,
-    _walking,
 )
 from hpct.backends.pybullet_legged import describe as legged_describe
 from hpct.backends.pybullet_legged import task_metrics as legged_task_metrics
@@ -301,11 +300,9 @@ def task_metrics(trace: TaskTrace) -> dict[str, Any]:
     """As the built-in robot's, with this robot's joints, torque limits and mass."""
     p = trace.params
     assert isinstance(p, UrdfParams)
-    out = legged_task_metrics(trace)
     robot = p.robot()
-    walk = _walking(trace, joint_list(p, robot), torque_limits(p, robot), robot.mass)
-    out["cost_of_transport"] = walk["cost_of_transport"]
-    return out
+    return legged_task_metrics(trace, joint_list(p, robot), torque_limits(p, robot),
+                               robot.mass)
 
 
 class UrdfPlant(LeggedPlant):
