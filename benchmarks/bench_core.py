@@ -9,7 +9,7 @@ mean µs per tick over a round. A pct tick sets its perception variables from th
 calls every node top-down and collects the bottom outputs; an hpct tick is
 ``Hierarchy.tick(signals, references)`` (its fast path; "general" is ``fast=False``).
 The goals of issue 16 are checked at the end: one that is not reached prints as XFAIL
-with the measured ratio (a strict expected failure: reaching it prints XPASS).
+with the measured ratio, one that is reached as PASS.
 """
 
 from __future__ import annotations
@@ -130,10 +130,9 @@ def pct_network(perceptions: list[np.ndarray], linkages: list[np.ndarray],
 
 
 def pct_of(case: str) -> tuple[list, list, list]:
-    if case.startswith("chain") or case == "A":
-        levels = 4 if case == "A" else int(case.split()[1])
-        p, links, g = chain_spec(levels)
-        return pct_network([p[i:i + 1] for i in range(levels)], links, g)
+    if case == "A":
+        p, links, g = chain_spec(4)
+        return pct_network([p[i:i + 1] for i in range(4)], links, g)
     top = 6 if case == "B" else int(case.split()[0])
     perception, linkage = wide_spec(top)
     lower = np.eye(2 * top, 4 * top, 2 * top)
@@ -177,11 +176,6 @@ def pct_step(net: tuple[list, list, list]) -> Callable[[], object]:
         return [node.output for node in bottom]
 
     return step
-
-
-def per_tick_us(step: Callable[[], object], ticks: int, rounds: int = ROUNDS) -> float:
-    step()
-    return min(_time(step, ticks) for _ in range(rounds))
 
 
 def side_by_side(steps: dict[str, Callable[[], object]], ticks: dict[str, int]) -> dict:

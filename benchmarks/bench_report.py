@@ -3,7 +3,7 @@
 
 Both are timed as the user waits for them (process start to exit, the import of hpct
 included); runs are interleaved and the best of ``--repeat`` is kept for each (the machine
-may be shared). The report writes metrics.json, trace.csv, run.json, diagram.svg (graphviz's
+may be shared). The report writes metrics.json, trace.npz, run.json, diagram.svg (graphviz's
 dot, started before the run so it draws while the plant runs) and report.html.
 Goal: the report adds at most 20 % to the run's wall time.
 

@@ -498,13 +498,7 @@ def analyze(
             else:
                 _print_analysis(result)
             return
-        path, _, span = locus.partition("=")
-        try:
-            a, b, n = span.split(":")
-            values = _linspace(float(a), float(b), int(n))
-        except ValueError:
-            raise bad_input(f"--locus:1:1: expected PATH=A:B:N (A, B finite, N whole in 2 .. "
-                            f"{MAX_LOCUS_POINTS:,}), got {locus!r}") from None
+        path, values = _span_arg(locus, "--locus:1:1", least=2, most=MAX_LOCUS_POINTS)
         loci = root_locus(config, set_ or [], path, values)
         if plot is not None:
             from hpct.viz.plots import plot_root_locus
@@ -556,13 +550,7 @@ def _analyse_grid(config: Path, overrides: list[str], specs: list[str], csv: Pat
 
     axes: list[tuple[str, list[float]]] = []
     for i, spec in enumerate(specs, 1):
-        path, _, span = spec.partition("=")
-        try:
-            a, b, n = span.split(":")
-            values = _linspace(float(a), float(b), int(n), MAX_GRID_POINTS, least=1)
-        except ValueError:
-            raise bad_input(f"--grid:{i}:1: expected PATH=A:B:N (A, B finite, N whole in 1 .. "
-                            f"{MAX_GRID_POINTS:,}), got {spec!r}") from None
+        path, values = _span_arg(spec, f"--grid:{i}:1", least=1, most=MAX_GRID_POINTS)
         axes.append((path.strip(), values))
     count = 1
     for _, values in axes:
@@ -593,12 +581,22 @@ def _analyse_grid(config: Path, overrides: list[str], specs: list[str], csv: Pat
         out.print(f"wrote {csv}", highlight=False)
 
 
-def _linspace(a: float, b: float, n: int, most: int | None = None,
+def _span_arg(text: str, where: str, least: int, most: int) -> tuple[str, list[float]]:
+    """``PATH=A:B:N`` as (PATH, N values from A to B); a located bad_input otherwise."""
+    path, _, span = text.partition("=")
+    try:
+        a, b, n = span.split(":")
+        return path, _linspace(float(a), float(b), int(n), most, least)
+    except ValueError:
+        raise bad_input(f"{where}: expected PATH=A:B:N (A, B finite, N whole in {least} .. "
+                        f"{most:,}), got {text!r}") from None
+
+
+def _linspace(a: float, b: float, n: int, most: int = MAX_LOCUS_POINTS,
               least: int = 2) -> list[float]:
     import math
 
-    if n < least or n > (most or MAX_LOCUS_POINTS) or not (math.isfinite(a) and
-                                                            math.isfinite(b)):
+    if n < least or n > most or not (math.isfinite(a) and math.isfinite(b)):
         raise ValueError
     if n == 1:
         return [a]
