@@ -665,6 +665,14 @@ class LeggedPlant(Plant[LeggedParams]):
 
     _jpl = 3  # joints per leg
 
+    def _kinematics(self) -> Kinematics:
+        """The robot's own kinematic model, fitted over the nominal footprint."""
+        return stance(self.params)[0]
+
+    def _torque_limits(self) -> np.ndarray:
+        """Each joint's torque limit, N m, in joint order."""
+        return np.tile(np.array(self.geom.torque_limits), self.params.legs)
+
     def _joint_names(self) -> tuple[str, ...]:
         return joint_names(self.params.legs)
 
@@ -700,11 +708,9 @@ class LeggedPlant(Plant[LeggedParams]):
                                          "pybullet:legged", "actuator", self._will_write)
         self._in_order: set[tuple[str, ...]] = set()
         self._want_vel = False
-        self.torque_limit = np.tile(np.array(self.geom.torque_limits), n)
-        pitch0, knee0 = stance_for_height(self.geom, p.footprint_height)
-        stance = np.tile([0.0, pitch0, knee0], (n, 1))
-        self.nominal = feet(self.geom, stance)[:, :2].copy()
-        self.kin = Kinematics(self.geom, self.nominal, p.kinematic_errors)
+        self.torque_limit = self._torque_limits()
+        self.kin = self._kinematics()
+        self.nominal = self.kin.nominal
         self.jids = list(range(self.n_joints))
         # below this clearance of the body's lowest corner, ask Bullet about contacts
         self._contact_margin = 0.01 + {

@@ -313,15 +313,19 @@ class UrdfPlant(LeggedPlant):
         self._names = joint_list(params, robot)
         self._jpl = robot.legs[0].chain.n
         super().__init__(params, physics_dt, gui=gui)
-        self.torque_limit = torque_limits(params, robot)
-        self.kin, self._stand, _ = kinematics(params)
-        self.nominal = self.kin.nominal
         self._rest = params.pose("rest") * len(robot.legs)
-        self._radius = self.kin.radius
         size = robot.base_size
         self._half = (0.0, 0.0, 0.0) if size is None else \
             (0.5 * size[0], 0.5 * size[1], 0.5 * size[2])
         self._contact_margin = math.inf if size is None else self._contact_margin
+
+    def _kinematics(self) -> Kinematics:
+        assert isinstance(self.params, UrdfParams)
+        return kinematics(self.params)[0]
+
+    def _torque_limits(self) -> np.ndarray:
+        assert isinstance(self.params, UrdfParams)
+        return torque_limits(self.params, self.params.robot())
 
     def _joint_names(self) -> tuple[str, ...]:
         return self._names
@@ -337,7 +341,7 @@ class UrdfPlant(LeggedPlant):
         world_xy = np.stack([cy * feet[:, 0] - sy * feet[:, 1],
                              sy * feet[:, 0] + cy * feet[:, 1]], 1)
         ground = self.terrain.max_height_near(world_xy)
-        z0 = ground - float(feet[:, 2].min()) + self._radius + 0.002
+        z0 = ground - float(feet[:, 2].min()) + self.kin.radius + 0.002
         turn = rpy_matrix((0.0, 0.0, p.start_yaw)) @ rpy_matrix(p.rotation())
         orn = _quaternion(turn)
         from hpct.backends.pybullet_world import stdout_to_stderr
