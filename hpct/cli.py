@@ -158,12 +158,14 @@ def run(
     ] = True,
 ) -> None:
     """Run one experiment; exit 1 if it diverged or an `expect:` claim failed."""
+    from hpct.config.loader import read_text
     from hpct.experiment import load
 
     given = str(config)
     try:
         config = resolve(config)
-        experiment = load(config, overrides=set_ or [], seed=seed, gui=gui)
+        text = read_text(config)  # read once: what runs is what a report records
+        experiment = load(config, overrides=set_ or [], seed=seed, gui=gui, text=text)
     except ConfigError as exc:
         raise report(exc) from None
     if out_dir is not None or plot:  # before the run: an unusable --out would lose it
@@ -173,7 +175,7 @@ def run(
     if report_dir is not None:
         from hpct.viz.report import ReportSession
 
-        session = ReportSession.prepare(report_dir, experiment, config, set_ or [],
+        session = ReportSession.prepare(report_dir, experiment, text, set_ or [],
                                         video=video, record=report_video, error=bad_input,
                                         given=given)
         if video is None and session.video is not None:

@@ -19,6 +19,7 @@ pybullet wheel, located without importing it.
 from __future__ import annotations
 
 import contextlib
+import functools
 import importlib.util
 import math
 import os
@@ -41,6 +42,7 @@ class UrdfError(ValueError):
     """The URDF cannot be used: missing, malformed, or its legs do not fit."""
 
 
+@functools.cache  # asked for by every preset lookup; the installed package does not move
 def data_dir() -> str | None:
     """The ``pybullet_data`` directory, found without importing pybullet."""
     try:

@@ -57,9 +57,9 @@ class ReportSession:
     started: float = field(default=0.0)
 
     @classmethod
-    def prepare(cls, directory: Path, experiment: Any, config: Path, overrides: list[str],
+    def prepare(cls, directory: Path, experiment: Any, config_text: str, overrides: list[str],
                 *, video: Path | None, record: bool,
-                error: Callable[[str], Exception], given: str | None = None) -> ReportSession:
+                error: Callable[[str], Exception], given: str) -> ReportSession:
         from hpct.atomic import clear_outputs
         from hpct.viz import diagram as dg
         from hpct.viz.video import can_render, mp4_available
@@ -69,8 +69,7 @@ class ReportSession:
             raise error(f"--report:1:1: {problem}")
         if video is None and record and can_render(experiment.resolved.spec):
             video = directory / ("video.mp4" if mp4_available() else "video.gif")
-        text = config.read_text(encoding="utf-8")
-        session = cls(directory, experiment.resolved, text, given or str(config),
+        session = cls(directory, experiment.resolved, config_text, given,
                       list(overrides), experiment.seed, video)
         try:  # dot draws while the plant runs
             session.diagram = dg.start(dg.dot_source(experiment.resolved))
