@@ -13,14 +13,12 @@ from typing import Annotated, Any
 
 import typer
 import typer.core
-from rich.console import Console
-from rich.markup import escape
-from rich.table import Table
 
 from hpct import __version__
 from hpct.atomic import json_default
 from hpct.backends.base import PlantError
 from hpct.config.errors import ConfigError
+from hpct.console import LazyConsole, escape
 
 
 class _OneLineUsageErrors(typer.core.TyperGroup):
@@ -75,8 +73,8 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
     help="Hierarchical Perceptual Control Theory experiments: run, validate, analyse.",
 )
-out = Console(emoji=False)
-err = Console(stderr=True, emoji=False)
+out = LazyConsole(emoji=False)
+err = LazyConsole(stderr=True, emoji=False)
 
 OK, FAILED, BAD_INPUT, INTERRUPTED = 0, 1, 2, 130
 
@@ -307,6 +305,8 @@ def _print_summary(result: Any) -> None:
         head += f" at t = {m[m['status'] + '_at']:.3f} s ({escape(str(m['reason']))})"
     out.print(f"{head}  sim {m['sim_time']:.2f} s, {m['steps']} steps, "
               f"wall {m['wall_time']:.2f} s")
+    from rich.table import Table
+
     table = Table("controller", "rms error", "max |error|", "final error", "settling s")
     shown = list(m["controllers"].items())
     for name, c in shown[:24]:
@@ -612,6 +612,8 @@ def _fmt_complex(z: complex) -> str:
 
 
 def _print_analysis(result: Any) -> None:
+    from rich.table import Table
+
     table = Table("eigenvalue", "damping ratio", "time constant s")
     for z, zeta, tau in zip(result.eigenvalues, result.damping, result.time_constants,
                             strict=True):
@@ -650,6 +652,9 @@ def compare(
     if markdown:
         sys.stdout.write(markdown_table(rows) + "\n")
         return
+    from rich.console import Console
+    from rich.table import Table
+
     table = Table(title=module.TITLE)
     keys = list(rows[0]) if rows else []
     for key in keys:

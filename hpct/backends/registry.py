@@ -37,6 +37,9 @@ _ENTRIES: dict[str, dict[str, str]] = {
                  "urdf": "hpct.backends.pybullet_urdf:SPEC"},
 }
 
+_BUILTIN_MODULES = frozenset(ref.partition(":")[0] for entries in _ENTRIES.values()
+                             for ref in entries.values())
+
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_-]*")
 _FACTORY = re.compile(r"[A-Za-z_][\w.]*:[A-Za-z_][\w.]*")
 
@@ -114,6 +117,9 @@ def register(spec: PlantSpec[Any], *, replace: bool = False) -> PlantSpec[Any]:
     key = (spec.backend, spec.model)
     if spec.model in _ENTRIES.get(spec.backend, {}):
         raise InvalidPlant(f"{spec.key} is a built-in plant")
+    if spec.factory.partition(":")[0] in _BUILTIN_MODULES:
+        raise InvalidPlant(f"{spec.key}: factory {spec.factory!r} is a built-in plant's module "
+                           "(subclass its class in a module of your own)")
     old = _registered.get(key)
     if old is not None and old is not spec and not replace:
         raise InvalidPlant(f"{spec.key} is already registered (factory {old.factory})")
@@ -214,15 +220,24 @@ def plant_class(spec: PlantSpec[Any]) -> type[Plant[Any]]:
 
 
 def spec_for(cls: type[Plant[Any]]) -> PlantSpec[Any]:
-    """The one registered spec whose ``factory`` names ``cls``."""
+    """The one registered spec whose ``factory`` names ``cls``. A built-in class is found
+    among the built-in specs of its own module, without loading the others or reading the
+    installed packages' entry points (which cannot name a built-in class: see
+    :func:`register`)."""
     global _by_factory
-    if _by_factory is None:
-        table: dict[str, list[PlantSpec[Any]]] = {}
-        for spec in all_specs():
-            table.setdefault(spec.factory, []).append(spec)
-        _by_factory = table
     factory = f"{cls.__module__}:{cls.__qualname__}"
-    found = _by_factory.get(factory, [])
+    if cls.__module__ in _BUILTIN_MODULES:
+        found = [get_spec(backend, model) for backend, entries in _ENTRIES.items()
+                 for model, ref in entries.items()
+                 if ref.partition(":")[0] == cls.__module__]
+        found = [spec for spec in found if spec.factory == factory]
+    else:
+        if _by_factory is None:
+            table: dict[str, list[PlantSpec[Any]]] = {}
+            for spec in all_specs():
+                table.setdefault(spec.factory, []).append(spec)
+            _by_factory = table
+        found = _by_factory.get(factory, [])
     if len(found) != 1:
         why = ("no registered plant spec" if not found
                else f"{len(found)} plant specs ({', '.join(s.key for s in found)})")

@@ -14,15 +14,15 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
-from rich.console import Console
 
 from hpct import __version__
+from hpct.console import LazyConsole
 from hpct.sweep.errors import SweepError, option, placed, whole_file
 
 OK, FAILED, BAD_INPUT, INTERRUPTED = 0, 1, 2, 130
 
-_out = Console()
-_err = Console(stderr=True)
+_out = LazyConsole()
+_err = LazyConsole(stderr=True)
 
 
 def _bad(exc: SweepError, where: str) -> typer.Exit:
@@ -33,6 +33,8 @@ def _bad(exc: SweepError, where: str) -> typer.Exit:
 
 def _print_table(table: Any) -> None:
     """Full width when piped (logs, files); the terminal's width otherwise."""
+    from rich.console import Console
+
     (_out if _out.is_terminal else Console(width=240)).print(table)
 
 
