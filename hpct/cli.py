@@ -245,7 +245,7 @@ def _run_with_progress(experiment: Any, quiet: bool, video: Any = None) -> Any:
 
     with Progress(TextColumn(f"[bold]{experiment.name}"), BarColumn(),
                   TextColumn("{task.completed:.1f}/{task.total:.1f} s sim"),
-                  TimeRemainingColumn(), console=err, transient=True) as bar:
+                  TimeRemainingColumn(), console=err.console, transient=True) as bar:
         task = bar.add_task("run", total=experiment.model.timing.duration)
         return experiment.run(lambda t, _: bar.update(task, completed=t), video=video)
 
@@ -363,7 +363,7 @@ def validate(
             from hpct.config.lint import warnings
             from hpct.viz.hierarchy import show as show_hierarchy
 
-            show_hierarchy(resolved, out)
+            show_hierarchy(resolved, out.console)
             for line in warnings(path, resolved, set_ or []):
                 err.print(line, markup=False, highlight=False, soft_wrap=True)
     raise typer.Exit(BAD_INPUT if failed else OK)

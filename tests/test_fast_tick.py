@@ -149,7 +149,7 @@ def _with_drive(seed: int, fast_path: bool) -> tuple[Hierarchy, int]:
     return h, n_base
 
 
-def test_drives_and_role_switches_fall_back_to_the_general_tick() -> None:
+def test_drives_fall_back_to_the_general_tick() -> None:
     seeds = [s for s in range(60) if len(random_hierarchy(s)[0].levels) >= 3][:4]
     for seed in seeds:
         quick, n_base = _with_drive(seed, True)
@@ -157,14 +157,44 @@ def test_drives_and_role_switches_fall_back_to_the_general_tick() -> None:
         assert not fast.plain(quick)
         assert run_both(quick, general, n_base, 50, seed) == 0.0
         assert quick.fast_source is None
-        h, n_base = random_hierarchy(seed)
-        g, _ = random_hierarchy(seed, fast_path=False)
-        for x in (h, g):
-            lower = x.levels[2]
-            x.levels[2].role_switch = RoleSwitch(np.full(lower.size, -1),
-                                                 np.ones((x.levels[1].size, 1), dtype=bool))
-        assert not fast.plain(h)
-        assert run_both(h, g, n_base, 50, seed) == 0.0
+
+
+class _Sequencer(ControllerBank):
+    """A bank the generated tick does not write out (as a gait sequencer): it is called."""
+
+    def update(self, r: np.ndarray, y: np.ndarray, **kwargs: object) -> np.ndarray:
+        return np.tanh(super().update(r, y)) + 0.1 * r
+
+
+def _switched(seed: int, fast_path: bool, opaque: bool) -> tuple[Hierarchy, int]:
+    """A random hierarchy whose third level's linkage a role switch rewrites from the
+    first level's outputs (each column scaled by one of them, or by 1), and whose second
+    level is optionally a bank the tick calls."""
+    h, n_base = random_hierarchy(seed, fast_path)
+    rng = np.random.default_rng(seed + 7)
+    top, middle, lower = h.levels[0], h.levels[1], h.levels[2]
+    lower.role_switch = RoleSwitch(rng.integers(-1, top.size, size=lower.size),
+                                   rng.random((middle.size, 1)) < 0.5)
+    if opaque:
+        bank = _Sequencer(middle.bank.gains, middle.bank.dt)
+        middle.bank = bank
+    return h, n_base
+
+
+@pytest.mark.parametrize("scalar_max", [0, 16])
+@pytest.mark.parametrize("opaque", [False, True])
+def test_role_switches_and_called_banks_take_the_fast_tick(
+        monkeypatch: pytest.MonkeyPatch, scalar_max: int, opaque: bool) -> None:
+    """A gait's linkage rewrite and a sequencer level, as the general tick computes them."""
+    monkeypatch.setattr(fast, "SCALAR_MAX", scalar_max)
+    seeds = [s for s in range(80) if len(random_hierarchy(s)[0].levels) >= 3][:8]
+    for seed in seeds:
+        quick, n_base = _switched(seed, True, opaque)
+        general, _ = _switched(seed, False, opaque)
+        assert fast.plain(quick)
+        assert run_both(quick, general, n_base, 80, seed) <= 1e-12, seed
+        assert quick.fast_source is not None and "RS2.apply" in quick.fast_source
+        assert ("B1.update" in quick.fast_source) == opaque
 
 
 def test_shipped_linear_config_takes_the_fast_tick() -> None:

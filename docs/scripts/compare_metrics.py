@@ -2,10 +2,12 @@
 
 Run (one simulation at a time):
     python docs/scripts/compare_metrics.py run TREE OUT.json   # TREE: a checkout's root
+    python docs/scripts/compare_metrics.py run TREE OUT.json --all-legged
     python docs/scripts/compare_metrics.py diff BEFORE.json AFTER.json
 
 ``run`` runs ``hpct run CONFIG --json`` with TREE's ``hpct`` package for every
-non-legged config at its own duration and for LEGGED at ``timing.duration=5``, and records
+non-legged config at its own duration and for LEGGED (with ``--all-legged``: every legged
+config) at ``timing.duration=5``, and records
 whether the config's hierarchy takes the generated tick (``plain``, when TREE has it).
 ``diff`` compares every numeric leaf but the wall-clock ones to 1e-9 (relative above 1).
 """
@@ -26,12 +28,12 @@ LAUNCH = ("import sys\n"
           "sys.path.insert(0, sys.argv.pop(1))\n")
 
 
-def configs() -> list[tuple[str, list[str]]]:
+def configs(all_legged: bool = False) -> list[tuple[str, list[str]]]:
     out = []
     for path in sorted((ROOT / "configs").glob("*.yaml")):
         name = path.stem
         legged = name.startswith(("quadruped", "hexapod", "octopod"))
-        if legged and name not in LEGGED:
+        if legged and name not in LEGGED and not all_legged:
             continue
         out.append((name, ["--set", "timing.duration=5"] if legged else []))
     return out
@@ -49,10 +51,10 @@ def plain(tree: str, name: str) -> bool | None:
     return None if text == "None" else text == "True"
 
 
-def run(tree: str, out: str) -> None:
+def run(tree: str, out: str, all_legged: bool = False) -> None:
     results = {}
     main = LAUNCH + "sys.argv[0] = 'hpct'\nfrom hpct.__main__ import main\nmain()\n"
-    for name, extra in configs():
+    for name, extra in configs(all_legged):
         cmd = [sys.executable, "-c", main, tree, "run",
                str(ROOT / "configs" / f"{name}.yaml"), "--json", *extra]
         proc = subprocess.run(cmd, capture_output=True, text=True)
@@ -102,6 +104,6 @@ def diff(before: str, after: str) -> int:
 
 if __name__ == "__main__":
     if sys.argv[1] == "run":
-        run(sys.argv[2], sys.argv[3])
+        run(sys.argv[2], sys.argv[3], "--all-legged" in sys.argv[4:])
     else:
         raise SystemExit(diff(sys.argv[2], sys.argv[3]))

@@ -1,11 +1,12 @@
 """A generated straight-line tick for plain hierarchies (the general tick's fast path).
 
-A hierarchy is *plain* when every level is a :class:`ControllerBank` with no driven
-parameters, driven linkage entries or role switches (gait levels and drives keep the
-general tick): then its whole tick is known at build time, and :func:`compile_tick` writes
-it out as Python source with the gains and static linkages as constants and the zero terms
-left out; any other linkage (jacobian) is updated and read each tick as the general tick
-does. Small levels
+A hierarchy is *plain* when no level has driven parameters or driven linkage entries
+(those keep the general tick): then its whole tick is known at build time, and
+:func:`compile_tick` writes it out as Python source with the gains and static linkages as
+constants and the zero terms left out; any other linkage (jacobian) is updated and read
+each tick as the general tick does, a gait's role switch rewrites its linkage as there,
+and a level whose bank is not a :class:`ControllerBank` (a gait sequencer) is called
+through its ``update(r, y)``. Small levels
 (see ``SCALAR_MAX``) become statements on Python floats, which avoids
 numpy's per-call cost on 1-element arrays (a chain is a few float operations a level);
 wider levels become the bank's numpy calls with its flags resolved, into preallocated
@@ -42,10 +43,17 @@ Tick = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 
 def plain(hierarchy: Hierarchy) -> bool:
-    """Whether the generated tick applies (else the general tick runs)."""
-    return all(type(level.bank) is ControllerBank and not level.drives
-               and not level.entry_drives and level.role_switch is None
-               and not level.bank._bias_moving for level in hierarchy.levels)
+    """Whether the generated tick applies (else the general tick runs): no level has
+    driven parameters or driven linkage entries. A level whose bank is not a
+    :class:`ControllerBank` (a gait sequencer) is called as the general tick calls it."""
+    return all(not level.drives and not level.entry_drives
+               and not (type(level.bank) is ControllerBank and level.bank._bias_moving)
+               for level in hierarchy.levels)
+
+
+def _opaque(bank: object) -> bool:
+    """A bank the generated tick calls (``update(r, y)``) rather than writes out."""
+    return type(bank) is not ControllerBank
 
 
 def _lit(x: float) -> str:
@@ -81,7 +89,7 @@ def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
     buf = src.const("buf", h.buffer)
     assert h.buffer.dtype == np.float64 and h.buffer.flags.c_contiguous
     n = h.levels[-1].span.stop
-    scalar = [_scalar(lv.size, lv.bank) for lv in h.levels]
+    scalar = [not _opaque(lv.bank) and _scalar(lv.size, lv.bank) for lv in h.levels]
     singles = [_single_rows(lv.perception) for lv in h.levels]
     state: list[str] = []  # state variables (closure cells), zeroed by reset
     body: list[str] = []
@@ -93,19 +101,26 @@ def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
     written: list[tuple[int, str]] = []  # (buffer index, scalar name) written at the end
     above_kind = None  # "list" (names) or "array" (the level above's output view)
     above_names: list[str] = []
+    outputs_of: list[str] = []  # each level's outputs as an array expression
     for li, level in enumerate(h.levels):
         a, b = level.span.start, level.span.stop
         linked = li > 0 and level.linkage is not None
-        dynamic = linked and type(level.linkage) is not StaticLinkage
+        switched = linked and level.role_switch is not None
+        dynamic = linked and (switched or type(level.linkage) is not StaticLinkage)
         matrix = level.linkage.matrix.copy() if linked else None  # type: ignore[union-attr]
         link_expr = None  # the linkage matrix as the code names it
-        if dynamic:  # re-evaluated (or not) by the linkage itself, as in the general tick
+        if dynamic and type(level.linkage) is not StaticLinkage:
+            # re-evaluated (or not) by the linkage itself, as in the general tick
             emit(f"{src.const(f'LK{li}', level.linkage)}.update(ticks)")
             link_expr = f"LK{li}.matrix"
             if "ticks" not in state:
                 state.append("ticks")
         elif linked:
             link_expr = src.const(f"L{li}", matrix)
+        if switched:  # a gait's rewrite, from the outputs two levels up, as the general tick
+            emit(f"lm = {src.const(f'RS{li}', level.role_switch)}.apply({link_expr}, "
+                 f"{outputs_of[li - 2]})")
+            link_expr = "lm"
         one = singles[li]
         y = src.const(f"Y{li}", h.perceptions[a:b])
         if one is None:  # as the general tick: the level's own matrix product
@@ -122,8 +137,12 @@ def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
                 emit(f"up = np.array([{', '.join(above_names)}])")
             elif linked:
                 emit(f"up = O{li - 1}")
-            _vector_update(src, emit, state, h, li, link_expr)
+            if _opaque(level.bank):
+                _opaque_update(src, emit, h, li, link_expr)
+            else:
+                _vector_update(src, emit, state, h, li, link_expr)
             above_kind = "array"
+            outputs_of.append(f"O{li}")
             continue
         if one is None:
             emit(f"yl = {y}.tolist()")
@@ -155,6 +174,7 @@ def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
             written.append((2 * n + k, f"o{k}"))
             names.append(f"o{k}")
         above_names, above_kind = names, "list"
+        outputs_of.append(f"np.array([{', '.join(names)}])")
     written.sort()
     runs: list[list[tuple[int, str]]] = []  # contiguous stretches of the buffer
     for index, name in written:
@@ -197,6 +217,21 @@ def _initial(name: str) -> str:
     if name == "ticks":
         return "0"
     return f"np.zeros({name.split('_')[1]})" if "_" in name else "0.0"
+
+
+def _opaque_update(src: _Source, emit: Callable[[str], None], h: Hierarchy, li: int,
+                   link: str | None) -> None:
+    """Level ``li``'s references as the general tick computes them, then its bank's own
+    ``update``, into the level's outputs."""
+    level = h.levels[li]
+    a, b = level.span.start, level.span.stop
+    r = src.const(f"R{li}", h.references[a:b])
+    o = src.const(f"O{li}", h.outputs[a:b])
+    if link is None:
+        emit(f"{r}[:] = own[{a}:{b}]")
+    else:
+        emit(f"np.add(own[{a}:{b}], up @ {link}, out={r})")
+    emit(f"{o}[:] = {src.const(f'B{li}', level.bank)}.update({r}, Y{li})")
 
 
 def _vector_update(src: _Source, emit: Callable[[str], None], state: list[str],

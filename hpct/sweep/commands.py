@@ -204,7 +204,7 @@ def _run_with_bar(sw: Any, store_path: Path, ex: Any, fail_fast: bool, quiet: bo
     failed = 0
     with Progress(TextColumn(f"[bold]{sw.name}"), BarColumn(), MofNCompleteColumn(),
                   TextColumn("[red]{task.fields[failed]} failed"), TimeElapsedColumn(),
-                  TextColumn("ETA"), TimeRemainingColumn(), console=_err) as bar:
+                  TextColumn("ETA"), TimeRemainingColumn(), console=_err.console) as bar:
         task = bar.add_task("sweep", total=todo, failed=0)
 
         def listener(event: str, spec: Any, outcome: dict[str, Any] | None) -> None:
