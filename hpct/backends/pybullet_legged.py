@@ -1108,16 +1108,25 @@ class LeggedPlant(Plant[LeggedParams]):
         the distance from the body to the plane of the feet)."""
         if not self._fresh:
             self._refresh()
-        plan = self._jacobian_plan(tuple(perceptions), tuple(wrt))
-        cols, legs, blocks, rows, picks, body = plan
+        names = self._joint_names()
+        cols = [names.index(w) for w in wrt]
+        jpl = self._jpl
         q = self._list[6:6 + self.n_joints]
         out = np.zeros((len(perceptions), len(cols)))
-        if legs:  # each leg's analytic block, copied into its rows and joint columns
-            for b, leg in enumerate(legs):
-                blocks[b] = self.kin.foot_jacobian(q, leg)
-            out[rows] = blocks[picks]
+        body = [(i, BODY.index(s)) for i, s in enumerate(perceptions) if s in BODY]
+        blocks: dict[int, np.ndarray] = {}
+        for i, s in enumerate(perceptions):
+            if s in BODY:
+                continue
+            leg, axis = _foot(s)
+            if leg not in blocks:
+                blocks[leg] = self.kin.foot_jacobian(q, leg)
+            row = blocks[leg][axis]
+            for jcol, j in enumerate(cols):
+                if j // jpl == leg:
+                    out[i, jcol] = row[j % jpl]
         if body:
-            body_rows = [r for _, r in body]
+            rows = [r for _, r in body]
             at = [i for i, _ in body]
             h = 1e-5
             for jcol, j in enumerate(cols):
@@ -1125,42 +1134,8 @@ class LeggedPlant(Plant[LeggedParams]):
                 plus[j] += h
                 minus[j] -= h
                 dp = np.subtract(self.kin.pose(plus), self.kin.pose(minus))
-                out[at, jcol] = dp[body_rows] / (2 * h)
+                out[at, jcol] = dp[rows] / (2 * h)
         return out
-
-    def _jacobian_plan(self, perceptions: tuple[str, ...], wrt: tuple[str, ...]
-                       ) -> tuple[list[int], list[int], np.ndarray,
-                                  tuple[np.ndarray, np.ndarray],
-                                  tuple[np.ndarray, np.ndarray, np.ndarray],
-                                  list[tuple[int, int]]]:
-        """Where :meth:`jacobian` puts what, worked out once per (perceptions, wrt): the
-        joint columns, the legs whose blocks it needs, a buffer for those blocks, the
-        (row, column) entries of ``out`` they fill and the (block, axis, joint) each
-        comes from, and the body perceptions' (row, pose index)."""
-        cache = self.__dict__.setdefault("_jacobian_plans", {})
-        plan = cache.get((perceptions, wrt))
-        if plan is not None:
-            return plan
-        names = self._joint_names()
-        cols = [names.index(w) for w in wrt]
-        jpl = self._jpl
-        body = [(i, BODY.index(s)) for i, s in enumerate(perceptions) if s in BODY]
-        legs: list[int] = []
-        entries: list[tuple[int, int, int, int, int]] = []  # out row, out col, block, axis, joint
-        for i, s in enumerate(perceptions):
-            if s in BODY:
-                continue
-            leg, axis = _foot(s)
-            if leg not in legs:
-                legs.append(leg)
-            for jcol, j in enumerate(cols):
-                if j // jpl == leg:
-                    entries.append((i, jcol, legs.index(leg), axis, j % jpl))
-        index = np.array(entries, dtype=int).reshape(-1, 5).T
-        plan = (cols, legs, np.zeros((len(legs), 3, jpl)), (index[0], index[1]),
-                (index[2], index[3], index[4]), body)
-        cache[(perceptions, wrt)] = plan
-        return plan
 
     def kinematics_at(self, perceptions: Sequence[str], offset: np.ndarray) -> np.ndarray:
         """The body pose of :class:`Kinematics` (``body.height`` as its kinematic proxy) and
