@@ -11,7 +11,7 @@ import pytest
 import hpct
 from hpct.control import fast
 from hpct.control.bank import ControllerBank, Gains
-from hpct.control.hierarchy import Hierarchy, Level, ParamDrive, RoleSwitch
+from hpct.control.hierarchy import EntryDrive, Hierarchy, Level, ParamDrive, RoleSwitch
 from hpct.control.linkage import JacobianLinkage, Noise, NoiseSpec, StaticLinkage
 
 KINDS = ("P", "PI", "PID", "mixed")
@@ -141,19 +141,36 @@ def test_single_signal_chains_are_bit_for_bit() -> None:
 
 
 def _with_drive(seed: int, fast_path: bool) -> tuple[Hierarchy, int]:
+    """The second level's parameters driven by the first's outputs: added to, and (for
+    some controllers) set."""
     h, n_base = random_hierarchy(seed, fast_path)
     below, above = h.levels[1], h.levels[0]
     shape = (below.size, above.size)
-    below.drives["kp"] = ParamDrive(np.full(shape, 0.1), np.zeros(shape),
-                                    np.zeros(below.size, dtype=bool))
+    rng = np.random.default_rng(seed + 3)
+    for name in ("bias_rate", "kp", "reference", "bias", "ki")[seed % 3:seed % 3 + 3]:
+        mask = rng.random(below.size) < 0.3
+        below.drives[name] = ParamDrive(rng.normal(scale=0.1, size=shape),
+                                        rng.normal(scale=0.1, size=shape) * mask[:, None],
+                                        mask)
     return h, n_base
 
 
-def test_drives_fall_back_to_the_general_tick() -> None:
+def _with_entry_drive(seed: int, fast_path: bool) -> tuple[Hierarchy, int]:
+    h, n_base = random_hierarchy(seed, fast_path)
+    h.levels[2].entry_drives.append(EntryDrive(0, 0, 0, 0.5, "add"))
+    return h, n_base
+
+
+def test_driven_parameters_take_the_fast_tick_and_entry_drives_the_general_one() -> None:
     seeds = [s for s in range(60) if len(random_hierarchy(s)[0].levels) >= 3][:4]
     for seed in seeds:
         quick, n_base = _with_drive(seed, True)
         general, _ = _with_drive(seed, False)
+        assert fast.plain(quick)
+        assert run_both(quick, general, n_base, 50, seed) == 0.0
+        assert quick.fast_source is not None and "DRIVEN(LV1" in quick.fast_source
+        quick, n_base = _with_entry_drive(seed, True)
+        general, _ = _with_entry_drive(seed, False)
         assert not fast.plain(quick)
         assert run_both(quick, general, n_base, 50, seed) == 0.0
         assert quick.fast_source is None

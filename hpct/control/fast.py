@@ -1,12 +1,13 @@
 """A generated straight-line tick for plain hierarchies (the general tick's fast path).
 
-A hierarchy is *plain* when no level has driven parameters or driven linkage entries
-(those keep the general tick): then its whole tick is known at build time, and
+A hierarchy is *plain* when no level has driven linkage entries (those keep the general
+tick): then its whole tick is known at build time, and
 :func:`compile_tick` writes it out as Python source with the gains and static linkages as
 constants and the zero terms left out; any other linkage (jacobian) is updated and read
 each tick as the general tick does, a gait's role switch rewrites its linkage as there,
-and a level whose bank is not a :class:`ControllerBank` (a gait sequencer) is called
-through its ``update(r, y)``. Small levels
+and a level whose bank is not a :class:`ControllerBank` (a gait sequencer), or whose
+parameters a level above drives, is called as there (its bank's ``update(r, y)``, or the
+hierarchy's driven update). Small levels
 (see ``SCALAR_MAX``) become statements on Python floats, which avoids
 numpy's per-call cost on 1-element arrays (a chain is a few float operations a level);
 wider levels become the bank's numpy calls with its flags resolved, into preallocated
@@ -33,7 +34,7 @@ from hpct.control.bank import ControllerBank
 from hpct.control.linkage import StaticLinkage
 
 if TYPE_CHECKING:
-    from hpct.control.hierarchy import Hierarchy
+    from hpct.control.hierarchy import Hierarchy, Level
 
 SCALAR_MAX = 16  # levels up to this many controllers are computed on Python floats,
 # integrating or limited ones up to three times as many: their numpy form takes some 15
@@ -44,16 +45,16 @@ Tick = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 def plain(hierarchy: Hierarchy) -> bool:
     """Whether the generated tick applies (else the general tick runs): no level has
-    driven parameters or driven linkage entries. A level whose bank is not a
-    :class:`ControllerBank` (a gait sequencer) is called as the general tick calls it."""
-    return all(not level.drives and not level.entry_drives
-               and not (type(level.bank) is ControllerBank and level.bank._bias_moving)
-               for level in hierarchy.levels)
+    driven linkage entries. A level that is not a fixed :class:`ControllerBank` (a gait
+    sequencer, driven parameters, a moving bias) is called as the general tick calls it."""
+    return all(not level.entry_drives for level in hierarchy.levels)
 
 
-def _opaque(bank: object) -> bool:
-    """A bank the generated tick calls (``update(r, y)``) rather than writes out."""
-    return type(bank) is not ControllerBank
+def _opaque(level: Level) -> bool:
+    """A level the generated tick calls (its bank's ``update``, or the hierarchy's driven
+    update) rather than writes out."""
+    bank = level.bank
+    return type(bank) is not ControllerBank or bool(level.drives) or bank._bias_moving
 
 
 def _lit(x: float) -> str:
@@ -89,7 +90,7 @@ def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
     buf = src.const("buf", h.buffer)
     assert h.buffer.dtype == np.float64 and h.buffer.flags.c_contiguous
     n = h.levels[-1].span.stop
-    scalar = [not _opaque(lv.bank) and _scalar(lv.size, lv.bank) for lv in h.levels]
+    scalar = [not _opaque(lv) and _scalar(lv.size, lv.bank) for lv in h.levels]
     singles = [_single_rows(lv.perception) for lv in h.levels]
     state: list[str] = []  # state variables (closure cells), zeroed by reset
     body: list[str] = []
@@ -133,11 +134,11 @@ def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
                 emit(f"np.multiply({y}, {src.const(f'WT{li}', np.array([wt for wt, _ in one]))}"
                      f", out={y})")
         if not scalar[li]:
-            if linked and above_kind == "list":
+            if (linked or level.drives) and li > 0 and above_kind == "list":
                 emit(f"up = np.array([{', '.join(above_names)}])")
-            elif linked:
+            elif (linked or level.drives) and li > 0:
                 emit(f"up = O{li - 1}")
-            if _opaque(level.bank):
+            if _opaque(level):
                 _opaque_update(src, emit, h, li, link_expr)
             else:
                 _vector_update(src, emit, state, h, li, link_expr)
@@ -231,7 +232,11 @@ def _opaque_update(src: _Source, emit: Callable[[str], None], h: Hierarchy, li: 
         emit(f"{r}[:] = own[{a}:{b}]")
     else:
         emit(f"np.add(own[{a}:{b}], up @ {link}, out={r})")
-    emit(f"{o}[:] = {src.const(f'B{li}', level.bank)}.update({r}, Y{li})")
+    if level.drives and li > 0:  # the general tick's driven update, references included
+        emit(f"{o}[:], {r}[:] = {src.const('DRIVEN', h._driven_update)}("
+             f"{src.const(f'LV{li}', level)}, {r}.copy(), Y{li}, up)")
+    else:
+        emit(f"{o}[:] = {src.const(f'B{li}', level.bank)}.update({r}, Y{li})")
 
 
 def _vector_update(src: _Source, emit: Callable[[str], None], state: list[str],
