@@ -156,24 +156,30 @@ def _with_drive(seed: int, fast_path: bool) -> tuple[Hierarchy, int]:
 
 
 def _with_entry_drive(seed: int, fast_path: bool) -> tuple[Hierarchy, int]:
+    """Linkage entries under the third level driven from the first level, one added to and
+    one set (with a role switch on the same linkage for odd seeds)."""
     h, n_base = random_hierarchy(seed, fast_path)
-    h.levels[2].entry_drives.append(EntryDrive(0, 0, 0, 0.5, "add"))
+    top, middle, lower = h.levels[0], h.levels[1], h.levels[2]
+    h.levels[2].entry_drives += [EntryDrive(0, 0, 0, 0.5, "add"),
+                                 EntryDrive(middle.size - 1, lower.size - 1, top.size - 1,
+                                            -1.5, "set")]
+    if seed % 2:
+        lower.role_switch = RoleSwitch(np.full(lower.size, top.size - 1),
+                                       np.ones((middle.size, 1), dtype=bool))
     return h, n_base
 
 
-def test_driven_parameters_take_the_fast_tick_and_entry_drives_the_general_one() -> None:
+def test_driven_parameters_and_linkage_entries_take_the_fast_tick() -> None:
     seeds = [s for s in range(60) if len(random_hierarchy(s)[0].levels) >= 3][:4]
     for seed in seeds:
         quick, n_base = _with_drive(seed, True)
         general, _ = _with_drive(seed, False)
-        assert fast.plain(quick)
         assert run_both(quick, general, n_base, 50, seed) == 0.0
         assert quick.fast_source is not None and "DRIVEN(LV1" in quick.fast_source
         quick, n_base = _with_entry_drive(seed, True)
         general, _ = _with_entry_drive(seed, False)
-        assert not fast.plain(quick)
         assert run_both(quick, general, n_base, 50, seed) == 0.0
-        assert quick.fast_source is None
+        assert quick.fast_source is not None and "tu[" in quick.fast_source
 
 
 class _Sequencer(ControllerBank):
@@ -208,7 +214,6 @@ def test_role_switches_and_called_banks_take_the_fast_tick(
     for seed in seeds:
         quick, n_base = _switched(seed, True, opaque)
         general, _ = _switched(seed, False, opaque)
-        assert fast.plain(quick)
         assert run_both(quick, general, n_base, 80, seed) <= 1e-12, seed
         assert quick.fast_source is not None and "RS2.apply" in quick.fast_source
         assert ("B1.update" in quick.fast_source) == opaque
@@ -219,7 +224,6 @@ def test_shipped_linear_config_takes_the_fast_tick() -> None:
     plant = experiment.build_plant()
     plant.reset(0)
     h = experiment.build_hierarchy(plant, np.random.default_rng(0))
-    assert fast.plain(h)
     h.tick(np.zeros(len(experiment.base_signals)), np.zeros(h.levels[-1].span.stop))
     assert h.fast_source is not None and "def tick" in h.fast_source
     plant.close()

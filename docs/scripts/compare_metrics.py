@@ -7,8 +7,7 @@ Run (one simulation at a time):
 
 ``run`` runs ``hpct run CONFIG --json`` with TREE's ``hpct`` package for every
 non-legged config at its own duration and for LEGGED (with ``--all-legged``: every legged
-config) at ``timing.duration=5``, and records
-whether the config's hierarchy takes the generated tick (``plain``, when TREE has it).
+config) at ``timing.duration=5``.
 ``diff`` compares every numeric leaf but the wall-clock ones to 1e-9 (relative above 1).
 """
 
@@ -39,18 +38,6 @@ def configs(all_legged: bool = False) -> list[tuple[str, list[str]]]:
     return out
 
 
-def plain(tree: str, name: str) -> bool | None:
-    code = ("import hpct, numpy as np\n"
-            "try:\n    from hpct.control.fast import plain\nexcept ImportError:\n"
-            "    print('None'); raise SystemExit\n"
-            f"e = hpct.load({str(ROOT / 'configs' / name) + '.yaml'!r})\n"
-            "p = e.build_plant(); p.reset(0)\n"
-            "print(plain(e.build_hierarchy(p, np.random.default_rng(0)))); p.close()\n")
-    text = subprocess.run([sys.executable, "-c", LAUNCH + code, tree], capture_output=True,
-                          text=True, check=True).stdout.split()[-1]
-    return None if text == "None" else text == "True"
-
-
 def run(tree: str, out: str, all_legged: bool = False) -> None:
     results = {}
     main = LAUNCH + "sys.argv[0] = 'hpct'\nfrom hpct.__main__ import main\nmain()\n"
@@ -59,10 +46,10 @@ def run(tree: str, out: str, all_legged: bool = False) -> None:
                str(ROOT / "configs" / f"{name}.yaml"), "--json", *extra]
         proc = subprocess.run(cmd, capture_output=True, text=True)
         try:
-            results[name] = {"metrics": json.loads(proc.stdout), "plain": plain(tree, name)}
+            results[name] = {"metrics": json.loads(proc.stdout)}
         except json.JSONDecodeError:
             results[name] = {"error": proc.stdout[-500:] + proc.stderr[-500:]}
-        print(name, results[name].get("plain"), flush=True)
+        print(name, "ok" if "metrics" in results[name] else "error", flush=True)
     Path(out).write_text(json.dumps(results, indent=1))
 
 
@@ -97,7 +84,7 @@ def diff(before: str, after: str) -> int:
                 print(f"  {name}: {key}: {x!r} != {y!r}")
         ok = worst <= 1e-9
         bad += not ok
-        print(f"{name:32s} plain={b[name].get('plain')!s:5s} leaves={len(la):4d} "
+        print(f"{name:32s} leaves={len(la):4d} "
               f"max diff {worst:.1e} {'ok' if ok else 'DIFFERS'}")
     return 1 if bad else 0
 

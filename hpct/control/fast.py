@@ -1,13 +1,13 @@
-"""A generated straight-line tick for plain hierarchies (the general tick's fast path).
+"""A generated straight-line tick (the general tick's fast path).
 
-A hierarchy is *plain* when no level has driven linkage entries (those keep the general
-tick): then its whole tick is known at build time, and
-:func:`compile_tick` writes it out as Python source with the gains and static linkages as
-constants and the zero terms left out; any other linkage (jacobian) is updated and read
-each tick as the general tick does, a gait's role switch rewrites its linkage as there,
-and a level whose bank is not a :class:`ControllerBank` (a gait sequencer), or whose
-parameters a level above drives, is called as there (its bank's ``update(r, y)``, or the
-hierarchy's driven update). Small levels
+At the first tick of a hierarchy (after construction or ``reset``) :func:`compile_tick`
+writes the whole tick out as Python source, with the gains and static linkages as
+constants and the zero terms left out. What can change from tick to tick is computed as
+the general tick computes it: a jacobian linkage is updated and read each tick, a gait's
+role switch and driven linkage entries rewrite the linkage on a copy, and a level whose
+bank is not a fixed :class:`ControllerBank` (a gait sequencer, parameters a level above
+drives, a moving bias) is called through its bank's ``update(r, y)`` or the hierarchy's
+driven update. Small levels
 (see ``SCALAR_MAX``) become statements on Python floats, which avoids
 numpy's per-call cost on 1-element arrays (a chain is a few float operations a level);
 wider levels become the bank's numpy calls with its flags resolved, into preallocated
@@ -41,13 +41,6 @@ SCALAR_MAX = 16  # levels up to this many controllers are computed on Python flo
 # calls a tick (docs/performance.md, "Hierarchy tick", measures the break-even)
 
 Tick = Callable[[np.ndarray, np.ndarray], np.ndarray]
-
-
-def plain(hierarchy: Hierarchy) -> bool:
-    """Whether the generated tick applies (else the general tick runs): no level has
-    driven linkage entries. A level that is not a fixed :class:`ControllerBank` (a gait
-    sequencer, driven parameters, a moving bias) is called as the general tick calls it."""
-    return all(not level.entry_drives for level in hierarchy.levels)
 
 
 def _opaque(level: Level) -> bool:
@@ -107,7 +100,9 @@ def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
         a, b = level.span.start, level.span.stop
         linked = li > 0 and level.linkage is not None
         switched = linked and level.role_switch is not None
-        dynamic = linked and (switched or type(level.linkage) is not StaticLinkage)
+        entries = linked and bool(level.entry_drives)
+        dynamic = linked and (switched or entries
+                              or type(level.linkage) is not StaticLinkage)
         matrix = level.linkage.matrix.copy() if linked else None  # type: ignore[union-attr]
         link_expr = None  # the linkage matrix as the code names it
         if dynamic and type(level.linkage) is not StaticLinkage:
@@ -121,6 +116,15 @@ def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
         if switched:  # a gait's rewrite, from the outputs two levels up, as the general tick
             emit(f"lm = {src.const(f'RS{li}', level.role_switch)}.apply({link_expr}, "
                  f"{outputs_of[li - 2]})")
+            link_expr = "lm"
+        if entries:  # driven entries on a copy, as Hierarchy.linkage_matrix does
+            emit(f"lm = {link_expr}.copy()")
+            emit(f"tu = {outputs_of[li - 2]}")
+            for d in level.entry_drives:  # a "set" entry starts from zero
+                if d.mode == "set":
+                    emit(f"lm[{d.upper}, {d.lower}] = 0.0")
+            for d in level.entry_drives:
+                emit(f"lm[{d.upper}, {d.lower}] += {_lit(d.gain)} * tu[{d.source}]")
             link_expr = "lm"
         one = singles[li]
         y = src.const(f"Y{li}", h.perceptions[a:b])

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hpct.control.bank import ControllerBank
-from hpct.control.fast import compile_tick, plain
+from hpct.control.fast import compile_tick
 from hpct.control.linkage import Linkage
 
 PARAMS = ("bias", "bias_rate", "kp", "ki", "kd", "reference")
@@ -78,11 +78,10 @@ class Level:
 
 
 class Hierarchy:
-    """``fast``: use the generated tick of :mod:`hpct.control.fast` when the hierarchy is
-    plain: it is built at the first tick after construction or ``reset``, from the gains
-    and linkages then, and replaces ``tick`` on the instance until ``reset``. Otherwise, or
-    with ``fast=False``, the general tick below runs (``tick_count`` counts its ticks: the
-    clock of the linkages it updates)."""
+    """``fast``: use the generated tick of :mod:`hpct.control.fast`: it is built at the
+    first tick after construction or ``reset``, from the gains and linkages then, and
+    replaces ``tick`` on the instance until ``reset``. With ``fast=False`` the general tick
+    below runs (``tick_count`` counts its ticks: the clock of the linkages it updates)."""
 
     def __init__(self, levels: list[Level], actuator_index: np.ndarray,
                  fast: bool = True) -> None:
@@ -125,7 +124,7 @@ class Hierarchy:
     def tick(self, signals: np.ndarray, own_references: np.ndarray) -> np.ndarray:
         """One control tick. ``signals``: the plant's base readings; ``own_references``:
         every controller's reference signal at this time. Returns actuator commands."""
-        if self.fast and self.tick_count == 0 and plain(self):
+        if self.fast and self.tick_count == 0:
             fast_tick, self.fast_source = compile_tick(self)
             self.tick = fast_tick  # type: ignore[method-assign, assignment]
             return fast_tick(signals, own_references)
