@@ -276,6 +276,9 @@ class Experiment:
         report_every = max(1, ticks // 200)
         block, state = rollout.controller_block, hierarchy.buffer  # the same layout
         assert block is not None and block.shape[1] == state.shape[0]
+        # each tick's readings are kept whole (one row copy); the recorded columns are
+        # taken from them once, after the loop
+        readings = np.full((ticks, len(names)), np.nan)
         k = 0
         try:
             for k in range(ticks):
@@ -288,7 +291,7 @@ class Experiment:
                 # inf); only a non-finite sum, or an overflowing one, needs the full check
                 if not math.isfinite(sum(signals.tolist())) and not np.isfinite(signals).all():
                     raise PlantDiverged("non-finite perception")
-                rollout.recorded[k] = values[record]
+                readings[k] = values
                 command = hierarchy.tick(signals, own[k])
                 plant.write(actuators, command)
                 for _ in range(substeps):
@@ -311,6 +314,7 @@ class Experiment:
             text = " ".join(str(exc).split()) or "(no message)"
             return "error", f"{type(exc).__name__}: {text}", k
         finally:
+            rollout.recorded[:] = readings[:, record]
             if video is not None:
                 video.close()
         if progress is not None:

@@ -32,6 +32,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import math
+import struct
 from collections.abc import Mapping, Sequence
 from typing import Any, Literal
 
@@ -584,6 +585,8 @@ class Kinematics:
 
     def pose(self, q: Sequence[float]) -> tuple[float, float, float, float, float, float]:
         cos, sin = math.cos, math.sin
+        if self._plane_rows is self._rows and self.footholds is None:
+            return self._pose_support(q)
         sx = sy = hxx = hxy = hyx = hyy = 0.0
         for j, side, hx, hy, px, py, l1, l2 in self._rows:
             yaw, a2 = q[j], q[j + 1] + q[j + 2]
@@ -627,6 +630,35 @@ class Kinematics:
             syz += y * z
         return self._fit(xm, ym, hxx, hxy, hyx, hyy,
                          (sx, sy, sz, sxx, sxy, sxz, syy, syz), len(self._plane_rows))
+
+    def _pose_support(self, q: Sequence[float]
+                      ) -> tuple[float, float, float, float, float, float]:
+        """:meth:`pose` when the plane is fitted through the support feet themselves (no
+        footholds): one pass computes each foot once and every sum (the same operations
+        in the same order as the two passes, so the same floats)."""
+        cos, sin = math.cos, math.sin
+        sx = sy = sz = sxx = sxy = sxz = syy = syz = hxx = hxy = hyx = hyy = 0.0
+        for j, side, hx, hy, px, py, l1, l2 in self._rows:
+            yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
+            r = side * (l1 * cos(pitch) + l2 * cos(a2))
+            x = hx - r * sin(yaw)
+            y = hy + r * cos(yaw)
+            z = l1 * sin(pitch) + l2 * sin(a2)
+            sx += x
+            sy += y
+            sz += z
+            hxx += x * px
+            hxy += x * py
+            hyx += y * px
+            hyy += y * py
+            sxx += x * x
+            sxy += x * y
+            sxz += x * z
+            syy += y * y
+            syz += y * z
+        inv = self.inv_n
+        return self._fit(sx * inv, sy * inv, hxx, hxy, hyx, hyy,
+                         (sx, sy, sz, sxx, sxy, sxz, syy, syz), len(self._rows))
 
     def _fit(self, xm: float, ym: float, hxx: float, hxy: float, hyx: float, hyy: float,
              sums: tuple[float, ...], n: int
@@ -697,6 +729,16 @@ class LeggedPlant(Plant[LeggedParams]):
         layout += list(target_signals(p))
         self._n_signals = len(layout)
         self._n_base = len(BODY) + 2 * self.n_joints + len(EXTRA)
+        # the refreshed values go into the signal vector's bytes in one call each
+        self._pack_base = struct.Struct(f"{self._n_base}d").pack_into
+        self._pack_stepping = struct.Struct(
+            f"{self._n_stepping_end - self._n_base}d").pack_into
+        self._read_names: object = None  # the last names read and written, and their
+        self._read_rows = np.zeros(0, dtype=int)  # index (read and write get the same
+        self._write_names: object = None  # tuple every tick: one identity test)
+        # the written columns, their low and high torque limits, all joints in order
+        self._write: tuple[np.ndarray, np.ndarray, np.ndarray, bool] = (
+            np.zeros(0, dtype=int), np.zeros(0), np.zeros(0), False)
         self._sense = p.stance == "sensed"
         self._height_from_feet = p.height_sensing == "feet"
         self._footholds = p.plane == "footholds"
@@ -854,9 +896,8 @@ class LeggedPlant(Plant[LeggedParams]):
 
     def _refresh(self) -> None:
         cid, r = self._cid, self.robot
-        js = self._states(r, self.jids, physicsClientId=cid)
-        q = [s[0] for s in js]
-        rates = [s[1] for s in js]
+        q, rates, _, _ = zip(*self._states(r, self.jids, physicsClientId=cid),
+                               strict=True)
         pos, orn = self._base(r, physicsClientId=cid)
         lin = self._vel(r, physicsClientId=cid)[0] if self._want_vel else (0.0, 0.0, 0.0)
         self._rot = rot = self._matrix(orn)
@@ -872,13 +913,13 @@ class LeggedPlant(Plant[LeggedParams]):
                   math.acos(max(-1.0, min(1.0, rot[8]))), *pos,
                   math.atan2(rot[3], rot[0]), *lin]
         self._list = values
-        self._values[:self._n_base] = values
+        self._pack_base(self._values, 0, *values)  # type: ignore[arg-type]  # a buffer
         if self._want_stepping:
-            self._values[self._n_base:self._n_stepping_end] = self._stepping_signals(q, rates)
+            self._pack_stepping(self._values, 8 * self._n_base,  # type: ignore[arg-type]
+                                *self._stepping_signals(q, rates))
         if self._has_targets:
             self._values[self._n_stepping_end:] = self.targets.signals(
                 pos[0], pos[1], values[len(BODY) + 2 * self.n_joints + 4])
-        self._q = q
         self._fresh = True
 
     def _sense_contacts(self) -> None:
@@ -903,7 +944,7 @@ class LeggedPlant(Plant[LeggedParams]):
             if support != self.kin.support:
                 self.kin.set_support(support)
 
-    def _stepping_signals(self, q: list[float], rates: list[float]) -> list[float]:
+    def _stepping_signals(self, q: Sequence[float], rates: Sequence[float]) -> list[float]:
         """GROUND odometry, foot positions, contacts, loads and attached, in layout
         order."""
         kin, jpl = self.kin, self._jpl
@@ -969,18 +1010,28 @@ class LeggedPlant(Plant[LeggedParams]):
             self._in_order.add(names)  # all joints in order: clip in place
 
     def read(self, names: Sequence[str]) -> np.ndarray:
-        rows = self._signal_index(names)
+        if names is self._read_names:
+            rows = self._read_rows
+        else:
+            rows = self._signal_index(names)
+            if type(names) is tuple:  # immutable: the next call may reuse the index
+                self._read_names, self._read_rows = names, rows
         if not self._fresh:
             self._refresh()
         return self._values[rows]
 
     def write(self, names: Sequence[str], values: np.ndarray) -> None:
-        cols = self._actuator_index(names)
-        if tuple(names) in self._in_order:
-            np.clip(values, -self.torque_limit, self.torque_limit, out=self.torque)
-        else:
+        if names is not self._write_names:
+            cols = self._actuator_index(names)
             lim = self.torque_limit[cols]
-            self.torque[cols] = np.clip(values, -lim, lim)
+            self._write = (cols, -lim, lim, tuple(names) in self._in_order)
+            self._write_names = names if type(names) is tuple else None
+        cols, low, high, ordered = self._write
+        # np.clip's floats (max, then min) without its wrapper's cost
+        if ordered:
+            np.minimum(np.maximum(values, low, out=self.torque), high, out=self.torque)
+        else:
+            self.torque[cols] = np.minimum(np.maximum(values, low), high)
         if self._all_present:
             self._torque_list = self.torque.tolist()
         else:
@@ -1059,7 +1110,8 @@ class LeggedPlant(Plant[LeggedParams]):
             self._refresh()
         v = self._list
         k = 6 + 2 * self.n_joints
-        if not math.isfinite(math.fsum(v)):
+        # a finite sum means every value is finite (as the run loop checks its readings)
+        if not math.isfinite(sum(v)) and not all(map(math.isfinite, v)):
             raise PlantDiverged("non-finite legged state")
         t, x, y, z = self.time, v[k + 1], v[k + 2], v[k + 3]
         last, self._last_pos = self._last_pos, (t, x, y, z)
