@@ -5,9 +5,13 @@ height): the run executes the whole hierarchy (six body controllers, 3N joint-ra
 controllers, the plant's perceptions, torque writes and metrics) every 1/240 s; the bare
 loop calls only ``stepSimulation`` on the robot standing on its feet (see
 :func:`bare_loop`). Runs are interleaved and the best of ``--repeat`` is kept
-for each side (the machine may be shared). Goal: ratio >= 0.70.
+for each side (the machine may be shared). A run's time is all of ``Experiment.run``:
+building the world, the loop and the final metrics. Each leg count then gets one
+instrumented run split part by part (:func:`breakdown`). Issue 16's goals (ratio >= 0.70
+at 4 legs, >= 0.80 at 8) are checked at the end: one reached prints as PASS, one not
+reached as XFAIL with the measured ratio (the goal stays).
 
-    python benchmarks/bench_legged.py [--seconds 5] [--repeat 3] [--legs 4 6 8]
+    python benchmarks/bench_legged.py [--seconds 10] [--repeat 3] [--legs 4 8 12]
 """
 
 from __future__ import annotations
@@ -18,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "quadruped.yaml"
+GOALS = {4: 0.70, 8: 0.80}  # legs: hpct run / bare loop, issue 16 (12 legs: measured)
 
 
 def overrides(legs: int, seconds: float) -> list[str]:
@@ -77,17 +82,26 @@ def bare_loop(legs: int, steps: int, segment: int = 24) -> float:
 
 
 def breakdown(legs: int, seconds: float) -> dict[str, float]:
-    """Microseconds per physics step in one instrumented run: Bullet's stepSimulation, the
-    plant's Python (perceptions, torque writes, metrics) and everything else (hierarchy,
-    loop, rollout, build and final metrics). The timers add a little to the total."""
+    """Microseconds per physics step in one instrumented run (the timers add a little):
+
+    * ``physics``: Bullet's stepSimulation;
+    * ``plant``: the plant's own Python and its other Bullet calls (reading the joint and
+      base states, the pose, torque writes, ``after_tick``'s checks and metrics);
+    * ``hierarchy``: ``Hierarchy.tick`` (the control core, :mod:`hpct.control`);
+    * ``loop``: the rest of the run loop (the finiteness check, the rollout's rows);
+    * ``setup``: everything of ``Experiment.run`` outside the loop (building the world and
+      the hierarchy, closing, the final metrics), spread over the steps.
+    """
     import hpct.backends.pybullet_legged as legged
+    import hpct.experiment as experiment
     from hpct.experiment import load
 
     clock = time.perf_counter
-    spent = {"physics": 0.0, "plant": 0.0}
-    cls = legged.LeggedPlant
+    spent = {"physics": 0.0, "plant": 0.0, "hierarchy": 0.0, "loop": 0.0}
+    cls, exp_cls = legged.LeggedPlant, experiment.Experiment
     saved = {name: getattr(cls, name) for name in ("reset", "read", "write", "step",
                                                     "after_tick")}
+    saved_exp = {name: getattr(exp_cls, name) for name in ("build_hierarchy", "_loop")}
 
     def reset(self: legged.LeggedPlant, seed: int) -> None:
         saved["reset"](self, seed)
@@ -108,10 +122,35 @@ def breakdown(legs: int, seconds: float) -> dict[str, float]:
             return out
         return call
 
+    def build_hierarchy(self: Any, *args: object) -> Any:
+        hierarchy = saved_exp["build_hierarchy"](self, *args)
+        inner = [hierarchy.tick]
+
+        def tick(*tick_args: object) -> Any:
+            start = clock()
+            out = inner[0](*tick_args)
+            spent["hierarchy"] += clock() - start
+            now = hierarchy.__dict__.get("tick")
+            if now is not tick:  # the first tick put the generated tick in its place
+                inner[0] = now
+                hierarchy.tick = tick
+            return out
+
+        hierarchy.tick = tick
+        return hierarchy
+
+    def loop(self: Any, *args: object) -> Any:
+        start = clock()
+        out = saved_exp["_loop"](self, *args)
+        spent["loop"] += clock() - start
+        return out
+
     try:
         cls.reset = reset  # type: ignore[method-assign]
         for name in ("read", "write", "step", "after_tick"):
             setattr(cls, name, wrap(name))
+        exp_cls.build_hierarchy = build_hierarchy  # type: ignore[method-assign]
+        exp_cls._loop = loop  # type: ignore[method-assign]
         exp = load(CONFIG, overrides(legs, seconds))
         start = clock()
         steps = int(exp.run().metrics["steps"])
@@ -119,19 +158,25 @@ def breakdown(legs: int, seconds: float) -> dict[str, float]:
     finally:
         for name, fn in saved.items():
             setattr(cls, name, fn)
-    plant = spent["plant"] - spent["physics"]
-    return {"physics": spent["physics"] / steps * 1e6, "plant": plant / steps * 1e6,
-            "rest": (total - spent["plant"]) / steps * 1e6, "total": total / steps * 1e6}
+        for name, fn in saved_exp.items():
+            setattr(exp_cls, name, fn)
+    us = 1e6 / steps
+    return {"physics": spent["physics"] * us,
+            "plant": (spent["plant"] - spent["physics"]) * us,
+            "hierarchy": spent["hierarchy"] * us,
+            "loop": (spent["loop"] - spent["plant"] - spent["hierarchy"]) * us,
+            "setup": (total - spent["loop"]) * us, "total": total * us}
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=10.0, help="simulated seconds per run")
     ap.add_argument("--repeat", type=int, default=3, help="interleaved repeats, best kept")
-    ap.add_argument("--legs", type=int, nargs="+", default=[4, 6, 8])
+    ap.add_argument("--legs", type=int, nargs="+", default=[4, 8, 12])
     args = ap.parse_args()
     print(f"{'legs':>4} {'hpct run steps/s':>17} {'bare steps/s':>13} {'ratio':>6}  stood"
-          "   per step (us): physics  plant  rest  total")
+          "   per step (us): physics  plant  hierarchy  loop  setup  total")
+    ratios = {}
     for legs in args.legs:
         run_best, bare_best, steps, stood = float("inf"), float("inf"), 0, True
         for _ in range(args.repeat):
@@ -140,11 +185,17 @@ def main() -> None:
             stood = stood and ok
             bare_best = min(bare_best, bare_loop(legs, steps))
         run_rate, bare_rate = steps / run_best, steps / bare_best
+        ratios[legs] = run_rate / bare_rate
         split = breakdown(legs, args.seconds)
-        print(f"{legs:>4} {run_rate:>17.0f} {bare_rate:>13.0f} {run_rate / bare_rate:>6.2f}"
+        print(f"{legs:>4} {run_rate:>17.0f} {bare_rate:>13.0f} {ratios[legs]:>6.2f}"
               f"  {stood!s:5}  {split['physics']:>21.1f} {split['plant']:>6.1f}"
-              f" {split['rest']:>5.1f} {split['total']:>6.1f}")
-    print("goal: ratio >= 0.70")
+              f" {split['hierarchy']:>10.1f} {split['loop']:>5.1f} {split['setup']:>6.1f}"
+              f" {split['total']:>6.1f}")
+    print("issue 16 goals (hpct run / bare loop):")
+    for legs, goal in GOALS.items():
+        if legs in ratios:
+            status = "PASS" if ratios[legs] >= goal else "XFAIL"
+            print(f"  {status}  {legs} legs: >= {goal:.2f}  (measured {ratios[legs]:.2f})")
 
 
 if __name__ == "__main__":

@@ -736,6 +736,8 @@ class LeggedPlant(Plant[LeggedParams]):
         self._read_names: object = None  # the last names read and written, and their
         self._read_rows = np.zeros(0, dtype=int)  # index (read and write get the same
         self._write_names: object = None  # tuple every tick: one identity test)
+        self._jacobian_plans: dict[tuple[tuple[str, ...], tuple[str, ...]], Any] = {}
+        self._blocks: dict[int, np.ndarray] = {}  # foot jacobians at the refreshed angles
         # the written columns, their low and high torque limits, all joints in order
         self._write: tuple[np.ndarray, np.ndarray, np.ndarray, bool] = (
             np.zeros(0, dtype=int), np.zeros(0), np.zeros(0), False)
@@ -896,6 +898,7 @@ class LeggedPlant(Plant[LeggedParams]):
 
     def _refresh(self) -> None:
         cid, r = self._cid, self.robot
+        self._blocks = {}
         q, rates, _, _ = zip(*self._states(r, self.jids, physicsClientId=cid),
                                strict=True)
         pos, orn = self._base(r, physicsClientId=cid)
@@ -957,7 +960,7 @@ class LeggedPlant(Plant[LeggedParams]):
             x, y, z = kin.foot(q, leg)
             feet_xyz += (x, y, z)
             if leg in kin.support:
-                jac = kin.foot_jacobian(q, leg)
+                jac = self._foot_block(q, leg)
                 v = jac[:2] @ rates[jpl * leg:jpl * leg + jpl]
                 k = self.load[leg] if by_load else 1.0
                 moving.append((x, y, float(v[0]), float(v[1]), k))
@@ -989,8 +992,8 @@ class LeggedPlant(Plant[LeggedParams]):
                 part = load_excess(xy, np.array([self.load[leg] for leg in down]))
                 for leg, e in zip(down, part.tolist(), strict=True):
                     excess[leg] = e
-        return [*self._ground_vel, *feet_xyz, *(1.0 * c for c in self.contact), *self.load,
-                *excess, *(1.0 * a for a in self.present)]
+        return [*self._ground_vel, *feet_xyz, *map(float, self.contact), *self.load,
+                *excess, *map(float, self.present.tolist())]
 
     def _asked_for(self, names: tuple[str, ...], index: np.ndarray) -> None:
         if not self._want_vel and {"body.vx", "body.vy", "body.vz"} & set(names):
@@ -1160,23 +1163,15 @@ class LeggedPlant(Plant[LeggedParams]):
         the distance from the body to the plane of the feet)."""
         if not self._fresh:
             self._refresh()
-        names = self._joint_names()
-        cols = [names.index(w) for w in wrt]
-        jpl = self._jpl
+        key = (tuple(perceptions), tuple(wrt))
+        plan = self._jacobian_plans.get(key)
+        if plan is None:
+            plan = self._jacobian_plans[key] = self._jacobian_plan(*key)
+        cols, feet_plan, body = plan
         q = self._list[6:6 + self.n_joints]
         out = np.zeros((len(perceptions), len(cols)))
-        body = [(i, BODY.index(s)) for i, s in enumerate(perceptions) if s in BODY]
-        blocks: dict[int, np.ndarray] = {}
-        for i, s in enumerate(perceptions):
-            if s in BODY:
-                continue
-            leg, axis = _foot(s)
-            if leg not in blocks:
-                blocks[leg] = self.kin.foot_jacobian(q, leg)
-            row = blocks[leg][axis]
-            for jcol, j in enumerate(cols):
-                if j // jpl == leg:
-                    out[i, jcol] = row[j % jpl]
+        for leg, out_index, block_index in feet_plan:
+            out[out_index] = self._foot_block(q, leg)[block_index]
         if body:
             rows = [r for _, r in body]
             at = [i for i, _ in body]
@@ -1188,6 +1183,40 @@ class LeggedPlant(Plant[LeggedParams]):
                 dp = np.subtract(self.kin.pose(plus), self.kin.pose(minus))
                 out[at, jcol] = dp[rows] / (2 * h)
         return out
+
+    def _jacobian_plan(self, perceptions: tuple[str, ...], wrt: tuple[str, ...]
+                       ) -> tuple[list[int], list[tuple[int, Any, Any]],
+                                  list[tuple[int, int]]]:
+        """Where :meth:`jacobian`'s entries come from, for these names: the joint columns;
+        per leg, the (rows, columns) of the output its foot block fills and the (axes,
+        joints) of the block they take; the body perceptions (output row, pose index)."""
+        names = self._joint_names()
+        cols = [names.index(w) for w in wrt]
+        jpl = self._jpl
+        body = [(i, BODY.index(s)) for i, s in enumerate(perceptions) if s in BODY]
+        by_leg: dict[int, list[tuple[int, int]]] = {}
+        for i, s in enumerate(perceptions):
+            if s not in BODY:
+                leg, axis = _foot(s)
+                by_leg.setdefault(leg, []).append((i, axis))
+        feet_plan = []
+        for leg, entries in by_leg.items():
+            jcols = [jcol for jcol, j in enumerate(cols) if j // jpl == leg]
+            if not jcols:
+                continue
+            rows = np.array([i for i, _ in entries])[:, None]
+            axes = np.array([a for _, a in entries])[:, None]
+            within = np.array([cols[jcol] % jpl for jcol in jcols])[None, :]
+            feet_plan.append((leg, (rows, np.array(jcols)[None, :]), (axes, within)))
+        return cols, feet_plan, body
+
+    def _foot_block(self, q: Sequence[float], leg: int) -> np.ndarray:
+        """The leg's foot jacobian at the refreshed joint angles ``q`` (computed once per
+        refresh: odometry and :meth:`jacobian` share it)."""
+        block = self._blocks.get(leg)
+        if block is None:
+            block = self._blocks[leg] = self.kin.foot_jacobian(q, leg)
+        return block
 
     def kinematics_at(self, perceptions: Sequence[str], offset: np.ndarray) -> np.ndarray:
         """The body pose of :class:`Kinematics` (``body.height`` as its kinematic proxy) and
