@@ -327,6 +327,8 @@ class Experiment:
         bands = [c.settle_band for lv in r.levels for c in lv.controllers]
         perceive = {c.name: c.perception for lv in r.levels for c in lv.controllers}
         trace = task_trace(rollout, perceive, r.params, r.control_dt)
+        plant_window = r.model.metrics.plant_window
+        plant_task = task_metrics(r.spec, trace, plant_window)
         metrics: dict[str, Any] = {
             "name": r.model.name,
             "status": status,
@@ -335,8 +337,7 @@ class Experiment:
             "wall_time": float(wall),
             "seed": self.seed,
             "controllers": all_controller_metrics(rollout, own, bands),
-            "plant": {**plant_metrics,
-                      **task_metrics(r.spec, trace, r.model.metrics.plant_window)},
+            "plant": {**plant_metrics, **plant_task},
             "expectations": [],
         }
         if status != "ok":
@@ -349,7 +350,9 @@ class Experiment:
                 if e.window not in windowed:
                     windowed[e.window] = {
                         "controllers": all_controller_metrics(rollout, own, bands, e.window),
-                        "plant": task_metrics(r.spec, trace, e.window)}
+                        # the plant window's task metrics are those computed above
+                        "plant": plant_task if e.window == plant_window
+                        else task_metrics(r.spec, trace, e.window)}
                 source = windowed[e.window]
             try:
                 value = lookup(source, e.metric)

@@ -82,12 +82,46 @@ def controller_metrics(t: np.ndarray, y: np.ndarray, r: np.ndarray, own: np.ndar
 
 def all_controller_metrics(rollout: Rollout, own: np.ndarray, bands: list[float | None],
                            window: Window | None = None) -> dict[str, Any]:
+    """:func:`controller_metrics` of every controller, the error statistics of all of
+    them in a few array calls (each controller's errors are a contiguous row, reduced as
+    its own array would be: the same floats)."""
     t = rollout.time
     mask = window_mask(t, window)
+    tm = t[mask]
+    names = rollout.controllers
+    if tm.size == 0:
+        return {name: controller_metrics(tm, tm, tm, tm, None) for name in names}
+    y, ref, mine = rollout.perception[mask], rollout.reference[mask], own[mask]
+    err = np.ascontiguousarray((ref - y).T)  # (controllers, ticks)
+    rms_error = np.sqrt(np.mean(err**2, axis=1)).tolist()
+    max_abs_error = np.max(np.abs(err), axis=1).tolist()
+    final_error = np.abs(err[:, -1]).tolist()
+    final_perception = y[-1].tolist()
+    # the controllers whose own reference moves (the others have no change segments)
+    scale = np.fmax(1.0, np.max(np.abs(mine), axis=0))
+    moves = (np.abs(np.diff(mine, axis=0)) > 1e-12 * scale).any(axis=0).tolist() \
+        if tm.size >= 2 else [False] * len(names)
     out = {}
-    for i, name in enumerate(rollout.controllers):
-        out[name] = controller_metrics(t[mask], rollout.perception[mask, i],
-                                       rollout.reference[mask, i], own[mask, i], bands[i])
+    for i, name in enumerate(names):
+        band = bands[i]
+        segments = _change_segments(np.ascontiguousarray(mine[:, i])) if moves[i] else []
+        times: list[float | None] = []
+        for k, (_, last, size) in enumerate(segments):
+            stop = segments[k + 1][0] if k + 1 < len(segments) else tm.size
+            width = band if band is not None else DEFAULT_BAND * size
+            times.append(_settle(tm, err[i], last, stop, width))
+        if not segments and band is not None:
+            times.append(_settle(tm, err[i], 0, tm.size, band))
+        out[name] = {
+            "rms_error": rms_error[i],
+            "max_abs_error": max_abs_error[i],
+            "final_error": final_error[i],
+            "settling_time": times[-1] if times else None,
+            "settling_times": times,
+            "settling_time_max": (None if not times or any(x is None for x in times)
+                                  else float(max(x for x in times if x is not None))),
+            "final_perception": final_perception[i],
+        }
     return out
 
 
