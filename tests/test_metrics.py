@@ -498,3 +498,26 @@ def test_biped_run_metrics_by_hand(tmp_path: Path) -> None:
     assert _claim(result, "plant.splay_force_rms", "over [1.5, 2.0)") == pytest.approx(
         math.sqrt(np.mean(splay[late] ** 2)), rel=1e-12)
     assert plant["splay_force_peak"] >= plant["splay_force_max"]  # whole run vs window
+
+
+def test_all_controller_metrics_are_each_controller_s_own() -> None:
+    """The batched error statistics give exactly the floats of controller_metrics on each
+    controller's own series (steps and ramps of the own reference, bands or none,
+    windows), and an empty window gives None for every controller."""
+    rng = np.random.default_rng(7)
+    for ticks, n in [(1, 3), (2, 1), (400, 5), (1201, 18)]:
+        ro = Rollout.allocate(ticks, DT, [("a", [f"c{i}" for i in range(n)])], ["u"])
+        ro.perception[:] = rng.normal(size=(ticks, n))
+        ro.reference[:] = rng.normal(size=(ticks, n))
+        own = np.repeat(rng.normal(size=(1, n)), ticks, axis=0)
+        if ticks > 10:
+            own[ticks // 3:, 0] += 1.0  # a step
+            own[:, n - 1] += np.linspace(0.0, 1.0, ticks)  # a ramp
+        bands = [None if i % 2 else 0.5 for i in range(n)]
+        for window in [None, (0.5, None), (0.5, 2.0), (100.0, None)]:
+            got = all_controller_metrics(ro, own, bands, window)
+            m = window_mask(ro.time, window)
+            for i, name in enumerate(ro.controllers):
+                assert got[name] == controller_metrics(
+                    ro.time[m], ro.perception[m, i], ro.reference[m, i], own[m, i],
+                    bands[i]), (ticks, window, name)

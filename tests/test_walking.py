@@ -52,6 +52,57 @@ def test_foot_jacobian_matches_central_differences() -> None:
         np.testing.assert_allclose(analytic, numeric, atol=1e-7)
 
 
+def test_one_pass_pose_is_the_two_pass_pose() -> None:
+    """With the plane through the support feet (no footholds) the pose takes one pass
+    over the feet: the same floats as the general two passes (plane rows a copy)."""
+    rng = np.random.default_rng(5)
+    for legs, support in [(4, (0, 1, 2, 3)), (6, (0, 2, 3, 5)), (12, tuple(range(12)))]:
+        kin = _kinematics(legs)
+        kin.set_support(support)
+        for _ in range(20):
+            q = list(np.array(_stance_q(legs)) + rng.uniform(-0.5, 0.5, 3 * legs))
+            fast = kin.pose(q)
+            kin._plane_rows = list(kin._rows)  # not the same object: the general passes
+            assert kin.pose(q) == fast
+            kin.set_support(support)
+
+
+def test_plant_jacobian_entries_are_the_foot_blocks() -> None:
+    """jacobian() (planned once per names) copies each foot row's entries from its leg's
+    analytic block, zero for other legs' joints, for any order of names; torques written
+    in any actuator order are clipped to each joint's own limit."""
+    plant = LeggedPlant(LeggedParams(legs=4), 1 / 240)
+    plant.reset(0)
+    try:
+        for _ in range(30):
+            plant.step()
+        names = plant._joint_names()
+        q = list(plant.read([f"{n}.angle" for n in names]))
+        rng = np.random.default_rng(2)
+        feet_names = [f"leg{i}.foot.{a}" for i in range(4) for a in "xyz"]
+        for _ in range(3):
+            rows = list(rng.permutation(feet_names)[:7])
+            wrt = list(rng.permutation(names)[:9])
+            for _ in range(2):  # the second call takes the stored plan
+                got = plant.jacobian(rows, wrt)
+                want = np.zeros((len(rows), len(wrt)))
+                for i, s in enumerate(rows):
+                    leg, axis = int(s[3]), "xyz".index(s[-1])
+                    for c, w in enumerate(wrt):
+                        j = names.index(w)
+                        if j // 3 == leg:
+                            want[i, c] = plant.kin.foot_jacobian(q, leg)[axis, j % 3]
+                np.testing.assert_array_equal(got, want)
+        actuators = tuple(f"{n}.torque" for n in reversed(names))
+        command = rng.uniform(-80.0, 80.0, len(actuators))
+        for _ in range(2):
+            plant.write(actuators, command)
+            limit = plant.torque_limit[::-1]
+            np.testing.assert_array_equal(plant.torque[::-1], np.clip(command, -limit, limit))
+    finally:
+        plant.close()
+
+
 def test_lifting_a_foot_leaves_the_body_perceptions_where_they_were() -> None:
     """Surge and sway are measured from the estimated centroid of all feet, so a support
     set that drops a leg in its nominal place perceives the same pose."""
