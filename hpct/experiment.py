@@ -276,6 +276,9 @@ class Experiment:
         report_every = max(1, ticks // 200)
         block, state = rollout.controller_block, hierarchy.buffer  # the same layout
         assert block is not None and block.shape[1] == state.shape[0]
+        # each tick's readings are kept whole (one row copy); the recorded columns are
+        # taken from them once, after the loop
+        readings = np.full((ticks, len(names)), np.nan)
         k = 0
         try:
             for k in range(ticks):
@@ -288,7 +291,7 @@ class Experiment:
                 # inf); only a non-finite sum, or an overflowing one, needs the full check
                 if not math.isfinite(sum(signals.tolist())) and not np.isfinite(signals).all():
                     raise PlantDiverged("non-finite perception")
-                rollout.recorded[k] = values[record]
+                readings[k] = values
                 command = hierarchy.tick(signals, own[k])
                 plant.write(actuators, command)
                 for _ in range(substeps):
@@ -311,6 +314,7 @@ class Experiment:
             text = " ".join(str(exc).split()) or "(no message)"
             return "error", f"{type(exc).__name__}: {text}", k
         finally:
+            rollout.recorded[:] = readings[:, record]
             if video is not None:
                 video.close()
         if progress is not None:
@@ -323,6 +327,8 @@ class Experiment:
         bands = [c.settle_band for lv in r.levels for c in lv.controllers]
         perceive = {c.name: c.perception for lv in r.levels for c in lv.controllers}
         trace = task_trace(rollout, perceive, r.params, r.control_dt)
+        plant_window = r.model.metrics.plant_window
+        plant_task = task_metrics(r.spec, trace, plant_window)
         metrics: dict[str, Any] = {
             "name": r.model.name,
             "status": status,
@@ -331,8 +337,7 @@ class Experiment:
             "wall_time": float(wall),
             "seed": self.seed,
             "controllers": all_controller_metrics(rollout, own, bands),
-            "plant": {**plant_metrics,
-                      **task_metrics(r.spec, trace, r.model.metrics.plant_window)},
+            "plant": {**plant_metrics, **plant_task},
             "expectations": [],
         }
         if status != "ok":
@@ -345,7 +350,9 @@ class Experiment:
                 if e.window not in windowed:
                     windowed[e.window] = {
                         "controllers": all_controller_metrics(rollout, own, bands, e.window),
-                        "plant": task_metrics(r.spec, trace, e.window)}
+                        # the plant window's task metrics are those computed above
+                        "plant": plant_task if e.window == plant_window
+                        else task_metrics(r.spec, trace, e.window)}
                 source = windowed[e.window]
             try:
                 value = lookup(source, e.metric)

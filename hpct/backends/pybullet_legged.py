@@ -32,6 +32,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import math
+import struct
 from collections.abc import Mapping, Sequence
 from typing import Any, Literal
 
@@ -584,6 +585,8 @@ class Kinematics:
 
     def pose(self, q: Sequence[float]) -> tuple[float, float, float, float, float, float]:
         cos, sin = math.cos, math.sin
+        if self._plane_rows is self._rows and self.footholds is None:
+            return self._pose_support(q)
         sx = sy = hxx = hxy = hyx = hyy = 0.0
         for j, side, hx, hy, px, py, l1, l2 in self._rows:
             yaw, a2 = q[j], q[j + 1] + q[j + 2]
@@ -627,6 +630,35 @@ class Kinematics:
             syz += y * z
         return self._fit(xm, ym, hxx, hxy, hyx, hyy,
                          (sx, sy, sz, sxx, sxy, sxz, syy, syz), len(self._plane_rows))
+
+    def _pose_support(self, q: Sequence[float]
+                      ) -> tuple[float, float, float, float, float, float]:
+        """:meth:`pose` when the plane is fitted through the support feet themselves (no
+        footholds): one pass computes each foot once and every sum (the same operations
+        in the same order as the two passes, so the same floats)."""
+        cos, sin = math.cos, math.sin
+        sx = sy = sz = sxx = sxy = sxz = syy = syz = hxx = hxy = hyx = hyy = 0.0
+        for j, side, hx, hy, px, py, l1, l2 in self._rows:
+            yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
+            r = side * (l1 * cos(pitch) + l2 * cos(a2))
+            x = hx - r * sin(yaw)
+            y = hy + r * cos(yaw)
+            z = l1 * sin(pitch) + l2 * sin(a2)
+            sx += x
+            sy += y
+            sz += z
+            hxx += x * px
+            hxy += x * py
+            hyx += y * px
+            hyy += y * py
+            sxx += x * x
+            sxy += x * y
+            sxz += x * z
+            syy += y * y
+            syz += y * z
+        inv = self.inv_n
+        return self._fit(sx * inv, sy * inv, hxx, hxy, hyx, hyy,
+                         (sx, sy, sz, sxx, sxy, sxz, syy, syz), len(self._rows))
 
     def _fit(self, xm: float, ym: float, hxx: float, hxy: float, hyx: float, hyy: float,
              sums: tuple[float, ...], n: int
@@ -697,6 +729,18 @@ class LeggedPlant(Plant[LeggedParams]):
         layout += list(target_signals(p))
         self._n_signals = len(layout)
         self._n_base = len(BODY) + 2 * self.n_joints + len(EXTRA)
+        # the refreshed values go into the signal vector's bytes in one call each
+        self._pack_base = struct.Struct(f"{self._n_base}d").pack_into
+        self._pack_stepping = struct.Struct(
+            f"{self._n_stepping_end - self._n_base}d").pack_into
+        self._read_names: object = None  # the last names read and written, and their
+        self._read_rows = np.zeros(0, dtype=int)  # index (read and write get the same
+        self._write_names: object = None  # tuple every tick: one identity test)
+        self._jacobian_plans: dict[tuple[tuple[str, ...], tuple[str, ...]], Any] = {}
+        self._blocks: dict[int, np.ndarray] = {}  # foot jacobians at the refreshed angles
+        # the written columns, their low and high torque limits, all joints in order
+        self._write: tuple[np.ndarray, np.ndarray, np.ndarray, bool] = (
+            np.zeros(0, dtype=int), np.zeros(0), np.zeros(0), False)
         self._sense = p.stance == "sensed"
         self._height_from_feet = p.height_sensing == "feet"
         self._footholds = p.plane == "footholds"
@@ -854,9 +898,9 @@ class LeggedPlant(Plant[LeggedParams]):
 
     def _refresh(self) -> None:
         cid, r = self._cid, self.robot
-        js = self._states(r, self.jids, physicsClientId=cid)
-        q = [s[0] for s in js]
-        rates = [s[1] for s in js]
+        self._blocks = {}
+        q, rates, _, _ = zip(*self._states(r, self.jids, physicsClientId=cid),
+                               strict=True)
         pos, orn = self._base(r, physicsClientId=cid)
         lin = self._vel(r, physicsClientId=cid)[0] if self._want_vel else (0.0, 0.0, 0.0)
         self._rot = rot = self._matrix(orn)
@@ -872,13 +916,13 @@ class LeggedPlant(Plant[LeggedParams]):
                   math.acos(max(-1.0, min(1.0, rot[8]))), *pos,
                   math.atan2(rot[3], rot[0]), *lin]
         self._list = values
-        self._values[:self._n_base] = values
+        self._pack_base(self._values, 0, *values)  # type: ignore[arg-type]  # a buffer
         if self._want_stepping:
-            self._values[self._n_base:self._n_stepping_end] = self._stepping_signals(q, rates)
+            self._pack_stepping(self._values, 8 * self._n_base,  # type: ignore[arg-type]
+                                *self._stepping_signals(q, rates))
         if self._has_targets:
             self._values[self._n_stepping_end:] = self.targets.signals(
                 pos[0], pos[1], values[len(BODY) + 2 * self.n_joints + 4])
-        self._q = q
         self._fresh = True
 
     def _sense_contacts(self) -> None:
@@ -903,7 +947,7 @@ class LeggedPlant(Plant[LeggedParams]):
             if support != self.kin.support:
                 self.kin.set_support(support)
 
-    def _stepping_signals(self, q: list[float], rates: list[float]) -> list[float]:
+    def _stepping_signals(self, q: Sequence[float], rates: Sequence[float]) -> list[float]:
         """GROUND odometry, foot positions, contacts, loads and attached, in layout
         order."""
         kin, jpl = self.kin, self._jpl
@@ -916,7 +960,7 @@ class LeggedPlant(Plant[LeggedParams]):
             x, y, z = kin.foot(q, leg)
             feet_xyz += (x, y, z)
             if leg in kin.support:
-                jac = kin.foot_jacobian(q, leg)
+                jac = self._foot_block(q, leg)
                 v = jac[:2] @ rates[jpl * leg:jpl * leg + jpl]
                 k = self.load[leg] if by_load else 1.0
                 moving.append((x, y, float(v[0]), float(v[1]), k))
@@ -948,8 +992,8 @@ class LeggedPlant(Plant[LeggedParams]):
                 part = load_excess(xy, np.array([self.load[leg] for leg in down]))
                 for leg, e in zip(down, part.tolist(), strict=True):
                     excess[leg] = e
-        return [*self._ground_vel, *feet_xyz, *(1.0 * c for c in self.contact), *self.load,
-                *excess, *(1.0 * a for a in self.present)]
+        return [*self._ground_vel, *feet_xyz, *map(float, self.contact), *self.load,
+                *excess, *map(float, self.present.tolist())]
 
     def _asked_for(self, names: tuple[str, ...], index: np.ndarray) -> None:
         if not self._want_vel and {"body.vx", "body.vy", "body.vz"} & set(names):
@@ -969,18 +1013,28 @@ class LeggedPlant(Plant[LeggedParams]):
             self._in_order.add(names)  # all joints in order: clip in place
 
     def read(self, names: Sequence[str]) -> np.ndarray:
-        rows = self._signal_index(names)
+        if names is self._read_names:
+            rows = self._read_rows
+        else:
+            rows = self._signal_index(names)
+            if type(names) is tuple:  # immutable: the next call may reuse the index
+                self._read_names, self._read_rows = names, rows
         if not self._fresh:
             self._refresh()
         return self._values[rows]
 
     def write(self, names: Sequence[str], values: np.ndarray) -> None:
-        cols = self._actuator_index(names)
-        if tuple(names) in self._in_order:
-            np.clip(values, -self.torque_limit, self.torque_limit, out=self.torque)
-        else:
+        if names is not self._write_names:
+            cols = self._actuator_index(names)
             lim = self.torque_limit[cols]
-            self.torque[cols] = np.clip(values, -lim, lim)
+            self._write = (cols, -lim, lim, tuple(names) in self._in_order)
+            self._write_names = names if type(names) is tuple else None
+        cols, low, high, ordered = self._write
+        # np.clip's floats (max, then min) without its wrapper's cost
+        if ordered:
+            np.minimum(np.maximum(values, low, out=self.torque), high, out=self.torque)
+        else:
+            self.torque[cols] = np.minimum(np.maximum(values, low), high)
         if self._all_present:
             self._torque_list = self.torque.tolist()
         else:
@@ -1059,7 +1113,8 @@ class LeggedPlant(Plant[LeggedParams]):
             self._refresh()
         v = self._list
         k = 6 + 2 * self.n_joints
-        if not math.isfinite(math.fsum(v)):
+        # a finite sum means every value is finite (as the run loop checks its readings)
+        if not math.isfinite(sum(v)) and not all(map(math.isfinite, v)):
             raise PlantDiverged("non-finite legged state")
         t, x, y, z = self.time, v[k + 1], v[k + 2], v[k + 3]
         last, self._last_pos = self._last_pos, (t, x, y, z)
@@ -1108,23 +1163,15 @@ class LeggedPlant(Plant[LeggedParams]):
         the distance from the body to the plane of the feet)."""
         if not self._fresh:
             self._refresh()
-        names = self._joint_names()
-        cols = [names.index(w) for w in wrt]
-        jpl = self._jpl
+        key = (tuple(perceptions), tuple(wrt))
+        plan = self._jacobian_plans.get(key)
+        if plan is None:
+            plan = self._jacobian_plans[key] = self._jacobian_plan(*key)
+        cols, feet_plan, body = plan
         q = self._list[6:6 + self.n_joints]
         out = np.zeros((len(perceptions), len(cols)))
-        body = [(i, BODY.index(s)) for i, s in enumerate(perceptions) if s in BODY]
-        blocks: dict[int, np.ndarray] = {}
-        for i, s in enumerate(perceptions):
-            if s in BODY:
-                continue
-            leg, axis = _foot(s)
-            if leg not in blocks:
-                blocks[leg] = self.kin.foot_jacobian(q, leg)
-            row = blocks[leg][axis]
-            for jcol, j in enumerate(cols):
-                if j // jpl == leg:
-                    out[i, jcol] = row[j % jpl]
+        for leg, out_index, block_index in feet_plan:
+            out[out_index] = self._foot_block(q, leg)[block_index]
         if body:
             rows = [r for _, r in body]
             at = [i for i, _ in body]
@@ -1136,6 +1183,40 @@ class LeggedPlant(Plant[LeggedParams]):
                 dp = np.subtract(self.kin.pose(plus), self.kin.pose(minus))
                 out[at, jcol] = dp[rows] / (2 * h)
         return out
+
+    def _jacobian_plan(self, perceptions: tuple[str, ...], wrt: tuple[str, ...]
+                       ) -> tuple[list[int], list[tuple[int, Any, Any]],
+                                  list[tuple[int, int]]]:
+        """Where :meth:`jacobian`'s entries come from, for these names: the joint columns;
+        per leg, the (rows, columns) of the output its foot block fills and the (axes,
+        joints) of the block they take; the body perceptions (output row, pose index)."""
+        names = self._joint_names()
+        cols = [names.index(w) for w in wrt]
+        jpl = self._jpl
+        body = [(i, BODY.index(s)) for i, s in enumerate(perceptions) if s in BODY]
+        by_leg: dict[int, list[tuple[int, int]]] = {}
+        for i, s in enumerate(perceptions):
+            if s not in BODY:
+                leg, axis = _foot(s)
+                by_leg.setdefault(leg, []).append((i, axis))
+        feet_plan = []
+        for leg, entries in by_leg.items():
+            jcols = [jcol for jcol, j in enumerate(cols) if j // jpl == leg]
+            if not jcols:
+                continue
+            rows = np.array([i for i, _ in entries])[:, None]
+            axes = np.array([a for _, a in entries])[:, None]
+            within = np.array([cols[jcol] % jpl for jcol in jcols])[None, :]
+            feet_plan.append((leg, (rows, np.array(jcols)[None, :]), (axes, within)))
+        return cols, feet_plan, body
+
+    def _foot_block(self, q: Sequence[float], leg: int) -> np.ndarray:
+        """The leg's foot jacobian at the refreshed joint angles ``q`` (computed once per
+        refresh: odometry and :meth:`jacobian` share it)."""
+        block = self._blocks.get(leg)
+        if block is None:
+            block = self._blocks[leg] = self.kin.foot_jacobian(q, leg)
+        return block
 
     def kinematics_at(self, perceptions: Sequence[str], offset: np.ndarray) -> np.ndarray:
         """The body pose of :class:`Kinematics` (``body.height`` as its kinematic proxy) and
