@@ -300,6 +300,66 @@ def breakdown() -> None:
     print(f"  {'the rest (16 float operations, locals)':<48} {rest:6.2f}")
 
 
+SHIPPED = ["quadruped", "quadruped_walk", "quadruped_trot", "hexapod_walk", "hexapod_food",
+           "octopod_walk", "biped2d"]
+
+
+def shipped(seconds: float = 2.0, rounds: int = 3) -> None:
+    """The hierarchy tick of shipped configs in their own closed loop: each config is run
+    for ``seconds`` with the generated tick and with the general tick (alternating, min of
+    ``rounds``), without its disturbances, timing only ``Hierarchy.tick``; both runs must
+    give the same commands."""
+    import hpct.experiment as experiment
+
+    print(f"shipped configs: µs per hierarchy tick in a {seconds:g} s run "
+          "(min of rounds; general = fast=False)")
+    print(f"{'config':<16} {'controllers':>11} {'hpct':>8} {'general':>8} {'general / hpct':>15}")
+    build = experiment.Experiment.build_hierarchy
+    for name in SHIPPED:
+        best = {True: float("inf"), False: float("inf")}
+        commands: dict[bool, np.ndarray] = {}
+        size = 0
+        for _ in range(rounds):
+            for fast in (True, False):
+                spent = [0.0, 0]
+
+                def timed(self: experiment.Experiment, *args: object,
+                          fast: bool = fast, spent: list = spent) -> Hierarchy:
+                    h = build(self, *args)
+                    h.fast = fast
+                    inner = [h.tick]
+
+                    def tick(*tick_args: object) -> object:
+                        start = time.perf_counter()
+                        out = inner[0](*tick_args)
+                        spent[0] += time.perf_counter() - start
+                        spent[1] += 1
+                        now = h.__dict__.get("tick")
+                        if now is not tick:  # the first tick put the generated one in place
+                            inner[0] = now
+                            h.tick = tick  # type: ignore[method-assign]
+                        return out
+
+                    h.tick = tick  # type: ignore[method-assign]
+                    return h
+
+                experiment.Experiment.build_hierarchy = timed  # type: ignore[method-assign]
+                try:
+                    exp = experiment.load(ROOT / "configs" / f"{name}.yaml",
+                                          [f"timing.duration={seconds}",
+                                           "disturbances=[]"])
+                    result = exp.run()
+                finally:
+                    experiment.Experiment.build_hierarchy = build  # type: ignore[method-assign]
+                commands[fast] = result.rollout.command
+                size = result.rollout.controller_block.shape[1] // 3
+                best[fast] = min(best[fast], 1e6 * spent[0] / max(1, spent[1]))
+        if not np.array_equal(commands[True], commands[False]):
+            raise AssertionError(f"{name}: the generated tick's commands differ")
+        print(f"{name:<16} {size:>11} {best[True]:8.1f} {best[False]:8.1f} "
+              f"{best[False] / best[True]:14.2f}x")
+
+
 def goals(ratios: dict[str, float]) -> None:
     if not ratios:
         return
@@ -315,6 +375,7 @@ def main() -> None:
     ratios = compare()
     breakdown()
     sizes()
+    shipped()
     rate, steps = linear_run_steps_per_s()
     print(f"linear plant run (two_level.yaml, {steps} steps): {rate:10.0f} steps/s")
     goals(ratios)

@@ -6,7 +6,10 @@ controllers, the plant's perceptions, torque writes and metrics) every 1/240 s; 
 loop calls only ``stepSimulation`` on the robot standing on its feet (see
 :func:`bare_loop`). Runs are interleaved and the best of ``--repeat`` is kept
 for each side (the machine may be shared). A run's time is all of ``Experiment.run``:
-building the world, the loop and the final metrics. Each leg count then gets one
+building the world, the loop and the final metrics. The "I/O ceiling" column is the
+ratio of a loop that also makes, without Python around them, the Bullet calls every plant
+of the robot needs each step (read the joints and the base, write the torques): no Python
+plant can beat it. Each leg count then gets one
 instrumented run split part by part (:func:`breakdown`). Issue 16's goals (ratio >= 0.70
 at 4 legs, >= 0.80 at 8) are checked at the end: one reached prints as PASS, one not
 reached as XFAIL with the measured ratio (the goal stays).
@@ -41,8 +44,13 @@ def hpct_run(legs: int, seconds: float) -> tuple[float, int, bool]:
     return wall, int(result.metrics["steps"]), not result.metrics["plant"]["fell"]
 
 
-def bare_loop(legs: int, steps: int, segment: int = 24) -> float:
+def bare_loop(legs: int, steps: int, segment: int = 24, io: bool = False) -> float:
     """Wall seconds of ``steps`` bare stepSimulation calls on the same standing world.
+
+    With ``io`` each step also makes the Bullet calls any plant of this robot needs, with
+    no Python around them: one ``getJointStates`` of every joint, the base pose, and one
+    torque write of every joint (zero torques). That loop is the ceiling of the ratio for
+    any Python plant that reads and writes the robot every step.
 
     The robot is settled onto its feet by pybullet's position motors, which are then
     switched off (as the plant does); without torques it would sag, so the timed steps run
@@ -68,13 +76,23 @@ def bare_loop(legs: int, steps: int, segment: int = 24) -> float:
     pybullet.setJointMotorControlArray(robot, joints, pybullet.VELOCITY_CONTROL,
                                        forces=[0.0] * len(joints), physicsClientId=cid)
     saved = pybullet.saveState(physicsClientId=cid)
+    states, base = pybullet.getJointStates, pybullet.getBasePositionAndOrientation
+    motor, torque, zeros = pybullet.setJointMotorControlArray, pybullet.TORQUE_CONTROL, [
+        0.0] * len(joints)
     wall, done = 0.0, 0
     while done < steps:
         pybullet.restoreState(saved, physicsClientId=cid)
         n = min(segment, steps - done)
         start = time.perf_counter()
-        for _ in range(n):
-            step(physicsClientId=cid)
+        if io:
+            for _ in range(n):
+                states(robot, joints, physicsClientId=cid)
+                base(robot, physicsClientId=cid)
+                motor(robot, joints, torque, forces=zeros, physicsClientId=cid)
+                step(physicsClientId=cid)
+        else:
+            for _ in range(n):
+                step(physicsClientId=cid)
         wall += time.perf_counter() - start
         done += n
     plant.close()
@@ -174,20 +192,24 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3, help="interleaved repeats, best kept")
     ap.add_argument("--legs", type=int, nargs="+", default=[4, 8, 12])
     args = ap.parse_args()
-    print(f"{'legs':>4} {'hpct run steps/s':>17} {'bare steps/s':>13} {'ratio':>6}  stood"
+    print(f"{'legs':>4} {'hpct run steps/s':>17} {'bare steps/s':>13} {'ratio':>6}"
+          f" {'I/O ceiling':>11}  stood"
           "   per step (us): physics  plant  hierarchy  loop  setup  total")
     ratios = {}
     for legs in args.legs:
-        run_best, bare_best, steps, stood = float("inf"), float("inf"), 0, True
+        run_best = bare_best = io_best = float("inf")
+        steps, stood = 0, True
         for _ in range(args.repeat):
             wall, steps, ok = hpct_run(legs, args.seconds)
             run_best = min(run_best, wall)
             stood = stood and ok
             bare_best = min(bare_best, bare_loop(legs, steps))
+            io_best = min(io_best, bare_loop(legs, steps, io=True))
         run_rate, bare_rate = steps / run_best, steps / bare_best
         ratios[legs] = run_rate / bare_rate
         split = breakdown(legs, args.seconds)
         print(f"{legs:>4} {run_rate:>17.0f} {bare_rate:>13.0f} {ratios[legs]:>6.2f}"
+              f" {bare_best / io_best:>11.2f}"
               f"  {stood!s:5}  {split['physics']:>21.1f} {split['plant']:>6.1f}"
               f" {split['hierarchy']:>10.1f} {split['loop']:>5.1f} {split['setup']:>6.1f}"
               f" {split['total']:>6.1f}")
