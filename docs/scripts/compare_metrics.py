@@ -7,7 +7,7 @@ Run (one simulation at a time):
 
 ``run`` runs ``hpct run CONFIG --json`` with TREE's ``hpct`` package for every
 non-legged config at its own duration and for LEGGED (with ``--all-legged``: every legged
-config) at ``timing.duration=5``.
+config) at ``timing.duration=5`` (LATE: longer, past their disturbances).
 ``diff`` compares every numeric leaf but the wall-clock ones to 1e-9 (relative above 1).
 """
 
@@ -20,6 +20,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 LEGGED = ["quadruped", "quadruped_walk", "hexapod_walk", "octopod_walk", "quadruped_trot"]
+LATE = {"hexapod_walk_leg_loss": 12, "quadruped_leg_loss_push": 8}  # s: past their events
 WALL = {"wall_time", "steps_per_s", "realtime_factor"}
 # import hpct from TREE (argv[1]), ahead of an editable install of another checkout
 LAUNCH = ("import sys\n"
@@ -34,7 +35,8 @@ def configs(all_legged: bool = False) -> list[tuple[str, list[str]]]:
         legged = name.startswith(("quadruped", "hexapod", "octopod"))
         if legged and name not in LEGGED and not all_legged:
             continue
-        out.append((name, ["--set", "timing.duration=5"] if legged else []))
+        seconds = LATE.get(name, 5)
+        out.append((name, ["--set", f"timing.duration={seconds}"] if legged else []))
     return out
 
 
