@@ -441,7 +441,7 @@ def list_(
 def _list_packaged(as_json: bool) -> None:
     from hpct import packaged
 
-    kinds: tuple[packaged.Kind, ...] = ("configs", "sweeps")
+    kinds: tuple[packaged.Kind, ...] = ("configs", "sweeps", "tunes")
     data = {kind: [{"name": name, "description": packaged.summary(path), "path": str(path)}
                    for name in packaged.names(kind) if (path := packaged.find(name, kind))]
             for kind in kinds}
@@ -766,13 +766,18 @@ def diagram(
 
 
 def _register_plugins() -> None:
-    """Commands that live with their subsystem (``hpct sweep``, ``hpct results``)."""
+    """Commands that live with their subsystem (``hpct sweep``, ``hpct results``,
+    ``hpct tune``)."""
     import importlib.util
 
     if importlib.util.find_spec("hpct.sweep.commands") is not None:
         from hpct.sweep.commands import register
 
         register(app)
+    if importlib.util.find_spec("hpct.tune.commands") is not None:
+        from hpct.tune.commands import register as register_tune
+
+        register_tune(app)
 
 
 _register_plugins()

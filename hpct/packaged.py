@@ -17,7 +17,7 @@ from typing import Literal
 
 from hpct.config.errors import ConfigError, Problem
 
-Kind = Literal["configs", "sweeps"]
+Kind = Literal["configs", "sweeps", "tunes"]
 PREFIX = "hpct:"
 _HERE = Path(__file__).parent
 _SUFFIXES = (".yaml", ".yml")

@@ -8,6 +8,7 @@ Exit codes of ``hpct sweep``: 0 every run of the sweep finished ok; 1 some run f
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import sys
 from pathlib import Path
@@ -273,10 +274,22 @@ def results(
                            "metric, the best and worst runs (one self-contained page)")
     ] = False,
 ) -> None:
-    """Show a stored sweep's summary again; export its runs; plot a metric."""
+    """Show a stored sweep's summary again; export its runs; plot a metric. For a study
+    (`hpct tune`): its best trials; --plot history | importance | all."""
     from hpct.sweep import summary
     from hpct.sweep.store import Store
 
+    if importlib.util.find_spec("hpct.tune.commands") is not None:
+        from hpct.tune import commands as tune_commands
+
+        if tune_commands.is_tune_store(store):
+            given = [f for f, v in (("--metric", metric), ("--export", export), ("--x", x),
+                                    ("--y", y), ("--sweep", sweep_id)) if v] + \
+                (["--report"] if report else [])
+            if given:
+                raise _bad(SweepError("not for a study (hpct tune): use --plot history | "
+                                      "importance | all", option(given[0])), "")
+            tune_commands.results(store, plot, out)
     try:
         if export is not None:
             with placed(option("--export")):

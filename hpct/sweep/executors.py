@@ -246,11 +246,14 @@ class LocalExecutor:
         child.close()
         return _Worker(proc, parent, name=f"{socket.gethostname()}:{proc.pid}")
 
-    def run(self, tasks: list[Task], on_start: OnStart, on_done: OnDone) -> bool:
-        """Run every task; returns False if ``on_done`` asked to stop early."""
+    def run(self, tasks: list[Task] | deque[Task], on_start: OnStart, on_done: OnDone) -> bool:
+        """Run every task; returns False if ``on_done`` asked to stop early. Given a deque,
+        the pool works from it directly: ``on_done`` may append tasks to it (or remove
+        tasks not yet started), which is how ``hpct tune`` feeds trial after trial to one
+        pool."""
         from multiprocessing.connection import wait
 
-        pending = deque(tasks)
+        pending = tasks if isinstance(tasks, deque) else deque(tasks)
         idle: list[_Worker] = []
         busy: list[_Worker] = []
         alive: list[_Worker] = []
@@ -362,7 +365,8 @@ class RayExecutor:
         self.address = address
         self.timeout = timeout
 
-    def run(self, tasks: list[Task], on_start: OnStart, on_done: OnDone) -> bool:
+    def run(self, tasks: list[Task] | deque[Task], on_start: OnStart, on_done: OnDone) -> bool:
+        """As :meth:`LocalExecutor.run` (a deque is worked from directly)."""
         import ray
 
         started_here = not ray.is_initialized()
@@ -383,7 +387,7 @@ class RayExecutor:
         try:
             limit = self.workers or max(1, int(ray.cluster_resources().get("CPU", 1)))
             remote = ray.remote(num_cpus=1, max_retries=0)(run_task)
-            pending = deque(tasks)
+            pending = tasks if isinstance(tasks, deque) else deque(tasks)
             inflight: dict[Any, tuple[Task, float]] = {}
             go_on = True
             while go_on and (pending or inflight):

@@ -412,7 +412,7 @@ def build(
     )
 
 
-def packaged_file(target: str | Path, *kinds: Literal["configs", "sweeps"]) -> Path:
+def packaged_file(target: str | Path, *kinds: Literal["configs", "sweeps", "tunes"]) -> Path:
     """``target`` if it is a file, else the packaged file it names (see hpct.packaged)."""
     from hpct.config.errors import ConfigError
     from hpct.packaged import resolve

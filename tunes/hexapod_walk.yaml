@@ -1,0 +1,31 @@
+# configs/hexapod_walk.yaml asked for 0.4 m/s (four times its own command): the gait's
+# period, duty factor and step height and the walking controllers' gains searched for the
+# highest worst-case forward speed over 3 seeds, a fall in any run making a trial
+# infeasible (the config's own claims are about 0.1 m/s, so they are not constraints here).
+# Trial 0 is the config's own values. Run from the repository root (resumable; the store
+# is runs/tunes/hexapod_walk.sqlite):
+#   hpct tune tunes/hexapod_walk.yaml --write-best hexapod_walk_tuned.yaml
+#   hpct results runs/tunes/hexapod_walk.sqlite --plot all
+name: hexapod_walk
+description: >
+  The hexapod's gait (period, duty, step height) and walking gains tuned for the highest
+  worst-case mean_vx over 3 seeds at a 0.4 m/s command, no fall allowed.
+config: ../configs/hexapod_walk.yaml
+set:
+  references.vx: {steps: [[2.0, 0.4]]}
+params:
+  levels.gait.gait.period: 0.5:1.2                              # s, 0.8
+  levels.gait.gait.duty: 0.5:0.7                                # 0.5 (tripod: >= 0.5)
+  levels.gait.gait.step_height: 0.03:0.08                       # m, 0.05
+  levels.command.defaults.ki: 0.5:4:log                         # stride per speed error, 1.0
+  levels.body.controllers.surge.kp: 10:40:log                   # 20
+  levels.body.controllers.surge.ki: 5:60:log                    # 20
+  levels.body.controllers.height.kp: 10:40:log                  # 20
+maximize: plant.mean_vx                   # m/s over the plant window [10 s, end)
+aggregate: worst                          # the slowest of the 3 seeds
+seeds: 3
+trials: 24
+sampler: tpe
+sampler_seed: 0
+claims: false                             # only falls (and failed runs) are infeasible
+baseline: true
