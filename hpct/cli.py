@@ -399,7 +399,7 @@ def list_(
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="machine-readable")] = False,
     configs: Annotated[
-        bool, typer.Option("--configs", help="the packaged configs and sweeps instead")
+        bool, typer.Option("--configs", help="the packaged configs, sweeps and tune files instead")
     ] = False,
 ) -> None:
     """Plants with their parameters, signals, actuators and kinematics; linkage patterns."""

@@ -1,10 +1,10 @@
-"""The configs and sweep files shipped with hpct, found by name.
+"""The configs, sweep files and tune files shipped with hpct, found by name.
 
-They are package data: ``hpct/configs``, ``hpct/sweeps`` and ``hpct/schema`` (in a checkout,
-symlinks to the top-level folders of the same names, which stay the single source). A name
-is a file's stem, optionally prefixed ``hpct:`` (``quadruped``, ``hpct:quadruped``); a path
-to an existing file always wins over a packaged file of the same name, and ``hpct:`` asks
-for the packaged file only.
+They are package data: ``hpct/configs``, ``hpct/sweeps``, ``hpct/tunes`` and ``hpct/schema``
+(in a checkout, symlinks to the top-level folders of the same names, which stay the single
+source). A name is a file's stem, optionally prefixed ``hpct:`` (``quadruped``,
+``hpct:quadruped``); a path to an existing file always wins over a packaged file of the
+same name, and ``hpct:`` asks for the packaged file only.
 """
 
 from __future__ import annotations

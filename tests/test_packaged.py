@@ -28,10 +28,10 @@ from tests.conftest import ROOT
 
 runner = CliRunner()
 SHIPPED = {kind: sorted(p.name for p in (ROOT / kind).glob("*.yaml"))
-           for kind in ("configs", "sweeps")}
+           for kind in ("configs", "sweeps", "tunes")}
 
 
-@pytest.mark.parametrize("kind", ["configs", "sweeps"])
+@pytest.mark.parametrize("kind", ["configs", "sweeps", "tunes"])
 def test_every_shipped_file_resolves_by_name(kind: packaged.Kind) -> None:
     assert SHIPPED[kind], kind
     assert packaged.names(kind) == [n.removesuffix(".yaml") for n in SHIPPED[kind]]
@@ -47,7 +47,7 @@ def test_package_data_covers_every_shipped_file() -> None:
     data = tomllib.loads((ROOT / "pyproject.toml").read_text())
     patterns = data["tool"]["setuptools"]["package-data"]["hpct"]
     shipped = {p.resolve() for pattern in patterns for p in (ROOT / "hpct").glob(pattern)}
-    for kind in ("configs", "sweeps", "schema"):
+    for kind in ("configs", "sweeps", "tunes", "schema"):
         link = ROOT / "hpct" / kind
         assert link.is_symlink() and link.resolve() == (ROOT / kind).resolve(), kind
         files = {p.resolve() for p in (ROOT / kind).iterdir() if p.is_file()}
@@ -115,7 +115,7 @@ def test_cli_takes_names(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Non
 
 def test_list_configs_names_and_describes_them() -> None:
     data = json.loads(runner.invoke(app, ["list", "--configs", "--json"]).stdout)
-    for kind in ("configs", "sweeps"):
+    for kind in ("configs", "sweeps", "tunes"):
         assert [e["name"] for e in data[kind]] == packaged.names(kind)
         assert all(e["description"].endswith(".") and "\n" not in e["description"]
                    for e in data[kind]), data[kind]
@@ -144,14 +144,14 @@ def test_sweeps_resolve_by_name_and_name_their_config(tmp_path: Path,
 
 
 @pytest.mark.slow
-def test_the_wheel_carries_the_configs_sweeps_and_schema(tmp_path: Path) -> None:
+def test_the_wheel_carries_the_configs_sweeps_tunes_and_schema(tmp_path: Path) -> None:
     """Build the wheel (from a copy of the sources, so the checkout stays clean)."""
     source = tmp_path / "src"
     source.mkdir()
     for name in ("pyproject.toml", "README.md"):
         shutil.copy(ROOT / name, source / name)
     ignore = shutil.ignore_patterns("__pycache__", "*.pyc")
-    for name in ("hpct", "configs", "sweeps", "schema"):
+    for name in ("hpct", "configs", "sweeps", "tunes", "schema"):
         shutil.copytree(ROOT / name, source / name, symlinks=True, ignore=ignore)
     subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w",
                     str(tmp_path / "dist"), str(source)], check=True, capture_output=True,
@@ -161,4 +161,4 @@ def test_the_wheel_carries_the_configs_sweeps_and_schema(tmp_path: Path) -> None
     for kind, files in SHIPPED.items():
         assert {f"hpct/{kind}/{f}" for f in files} <= names, kind
     assert "hpct/schema/hpct.schema.json" in names and "hpct/py.typed" in names
-    assert not any(n.startswith(("configs/", "sweeps/", "schema/")) for n in names)
+    assert not any(n.startswith(("configs/", "sweeps/", "tunes/", "schema/")) for n in names)

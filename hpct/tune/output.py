@@ -138,14 +138,15 @@ def _node(root: Any, loc: list[Any]) -> Any:
 
 
 def plot_history(definition: dict[str, Any], trials: list[Any], target: Path) -> str:
-    """Objective against trial: feasible trials as dots, infeasible as crosses at the axis
-    edge, the best so far as a line."""
+    """Objective against trial: feasible trials as dots, trials stopped because they could
+    not win as rings (their value so far, a bound), infeasible ones as crosses at the
+    axis edge, the best so far as a line."""
     from hpct.viz.plots import _pyplot
 
     plt = _pyplot()
     direction = definition["objective"]["direction"]
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
-    xs, ys, bx, by, ix = [], [], [], [], []
+    xs, ys, sx, sy, bx, by, ix = [], [], [], [], [], [], []
     best: float | None = None
     for t in trials:
         a = t.user_attrs
@@ -156,14 +157,17 @@ def plot_history(definition: dict[str, Any], trials: list[Any], target: Path) ->
             if best is None or (v < best if direction == "minimize" else v > best):
                 best = v
         elif a.get("feasible") and v is not None:  # stopped: cannot beat the best
-            xs.append(t.number)
-            ys.append(v)
+            sx.append(t.number)
+            sy.append(v)
         else:
             ix.append(t.number)
         if best is not None:
             bx.append(t.number)
             by.append(best)
     ax.plot(xs, ys, "o", ms=3.5, color="tab:blue", label="feasible trial")
+    if sx:
+        ax.plot(sx, sy, "o", ms=3.5, mfc="none", color="tab:gray",
+                label="stopped: cannot beat the best (value so far)")
     if by:
         ax.step(bx, by, where="post", color="tab:green", label="best so far")
     if ix:

@@ -133,6 +133,11 @@ class Best:
 def make_sampler(tune: Tune, optuna: Any) -> Any:
     seed = tune.sampler_seed
     if tune.sampler == "cmaes":
+        try:
+            import cmaes  # noqa: F401
+        except ImportError:
+            raise SweepError("the cmaes sampler needs the cmaes package: pip install "
+                             "'hpct[tune]'", "--sampler:1:1") from None
         return optuna.samplers.CmaEsSampler(seed=seed, warn_independent_sampling=False)
     if tune.sampler == "random":
         return optuna.samplers.RandomSampler(seed=seed)
