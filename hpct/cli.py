@@ -399,7 +399,7 @@ def list_(
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="machine-readable")] = False,
     configs: Annotated[
-        bool, typer.Option("--configs", help="the packaged configs and sweeps instead")
+        bool, typer.Option("--configs", help="the packaged configs, sweeps and tune files instead")
     ] = False,
 ) -> None:
     """Plants with their parameters, signals, actuators and kinematics; linkage patterns."""
@@ -441,7 +441,7 @@ def list_(
 def _list_packaged(as_json: bool) -> None:
     from hpct import packaged
 
-    kinds: tuple[packaged.Kind, ...] = ("configs", "sweeps")
+    kinds: tuple[packaged.Kind, ...] = ("configs", "sweeps", "tunes")
     data = {kind: [{"name": name, "description": packaged.summary(path), "path": str(path)}
                    for name in packaged.names(kind) if (path := packaged.find(name, kind))]
             for kind in kinds}
@@ -771,13 +771,18 @@ def diagram(
 
 
 def _register_plugins() -> None:
-    """Commands that live with their subsystem (``hpct sweep``, ``hpct results``)."""
+    """Commands that live with their subsystem (``hpct sweep``, ``hpct results``,
+    ``hpct tune``)."""
     import importlib.util
 
     if importlib.util.find_spec("hpct.sweep.commands") is not None:
         from hpct.sweep.commands import register
 
         register(app)
+    if importlib.util.find_spec("hpct.tune.commands") is not None:
+        from hpct.tune.commands import register as register_tune
+
+        register_tune(app)
 
 
 _register_plugins()
