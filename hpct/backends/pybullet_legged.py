@@ -32,7 +32,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Hashable, Mapping, Sequence
 from typing import Any, Literal
 
 import numpy as np
@@ -121,6 +121,9 @@ def attached_names(legs: int) -> tuple[str, ...]:
     return tuple(f"leg{i}.attached" for i in range(legs))
 
 
+# a reused world needs the body this far above the ground at the start (Bullet's contact
+# breaking threshold is 0.02 m)
+START_CLEARANCE = 0.05
 MAX_HEIGHTFIELD_CELLS = 1_000_000  # rough terrain: (rough_size / rough_cell + 1)^2
 
 
@@ -660,8 +663,27 @@ class Kinematics:
 # --------------------------------------------------------------------------- plant
 
 
+def _restore(c: Any, state: int, robot: int) -> None:
+    """Return a used world to the state saved right after its build. ``restoreState``
+    sets positions and velocities but keeps the run's contact pairs, whose stale points
+    ``getContactPoints`` would report before the first step (a fresh world has none):
+    so the robot is first moved out of reach of everything and a collision pass drops
+    every pair of it, then the state is restored again."""
+    c.restoreState(state)
+    c.resetBasePositionAndOrientation(robot, (0.0, 0.0, 1e6), (0.0, 0.0, 0.0, 1.0))
+    c.performCollisionDetection()
+    c.restoreState(state)
+
+
+# --------------------------------------------------------------------------- plant
+
+
+# --------------------------------------------------------------------------- plant
+
+
 class LeggedPlant(Plant[LeggedParams]):
-    """Rebuilt from scratch on every reset; one BulletClient per plant."""
+    """One BulletClient per plant, built on reset or taken over, restored, from an
+    earlier plant with the same parameters (:mod:`hpct.backends.world_cache`)."""
 
     _jpl = 3  # joints per leg
 
@@ -686,7 +708,7 @@ class LeggedPlant(Plant[LeggedParams]):
         self.geom = geometry(p)
         n = p.legs
         self.n_joints = self._jpl * n
-        self.client: Any = None
+        self._client: Any = None
         # layout of the full signal vector: BODY, angles, rates, EXTRA, then the stepping
         # signals (GROUND, feet, contacts, loads, attached), computed only once asked for
         names = self._joint_names()
@@ -721,29 +743,62 @@ class LeggedPlant(Plant[LeggedParams]):
 
     # ------------------------------------------------------------------ world
 
+    # what the world build sets on the plant, kept with a reused world (see _world_key)
+    _built: tuple[str, ...] = ("terrain", "robot", "_blob_bodies")
+
+    def _world_key(self, seed: int) -> Hashable | None:
+        """Everything the built world depends on, the key it is reused under (see
+        :mod:`hpct.backends.world_cache`); None: build it afresh and never reuse it."""
+        from hpct.backends.world_cache import enabled
+
+        p: LeggedParams = self.params
+        if self.gui or not enabled() or not self._restorable():
+            return None
+        return (type(self).__module__, type(self).__qualname__, p.model_dump_json(),
+                self.physics_dt, seed if p.food is not None else None)  # blobs: seeded
+
+    def _restorable(self) -> bool:
+        """Whether a restored world runs bit for bit as a fresh one (see :func:`_restore`):
+        measured so on flat ground, with only the foot spheres near it at the start. Not
+        on a heightfield or on stairs: there a world restored after a run that touched the
+        terrain differs from a fresh one in the last bits from the first touchdown (Bullet
+        keeps more than the saved state: the order the broadphase finds contacts in among
+        several static bodies, it seems), so those are built afresh every run."""
+        p: LeggedParams = self.params
+        return p.terrain == "flat" and p.start_height - 0.5 * p.body_thickness > START_CLEARANCE
+
     def reset(self, seed: int) -> None:
-        from hpct.backends.pybullet_terrain import Terrain, TerrainSpec
+        """A world in its initial state: the one an earlier plant with the same key left
+        (restored to the state saved right after it was built, bit for bit the same run),
+        else a fresh build."""
         from hpct.backends.pybullet_world import connect, pybullet_module
+        from hpct.backends.world_cache import WORLDS, World
 
         pybullet = pybullet_module()
 
         self.close()
         p: LeggedParams = self.params
         self.time = 0.0
-        self.client = c = connect(self.gui)
+        self.targets = Targets(p.food, np.zeros((0, 2)) if p.food is None
+                               else scatter(p.food, seed), np.array(p.landmarks, dtype=float)
+                               .reshape(-1, 2), p.landmark_radius)
+        key = self._world_key(seed)
+        world = None if key is None else WORLDS.take(key)
+        if world is not None:
+            c = world.client
+            self.__dict__.update(world.built)
+            self._client = c
+            _restore(c, world.state, self.robot)
+        else:
+            self._client = c = connect(self.gui)
+            self._build_world(c, pybullet, seed)
+            if key is not None:
+                world = World(key, c, c.saveState(),
+                              {name: getattr(self, name) for name in self._built},
+                              lambda: c.disconnect())  # naming c.disconnect disconnects
+        self._world = world
+        self._world_changed = False  # set by whatever restoring the state cannot undo
         self._cid = c._client
-        c.setGravity(0, 0, -9.81)
-        c.setPhysicsEngineParameter(fixedTimeStep=self.physics_dt,
-                                    numSolverIterations=p.solver_iterations)
-        spec = TerrainSpec(
-            kind=p.terrain, friction=p.ground_friction, rough_amplitude=p.rough_amplitude,
-            rough_cell=p.rough_cell, rough_size=p.rough_size, stairs_start=p.stairs_start,
-            stairs_riser=p.stairs_riser, stairs_tread=p.stairs_tread,
-            stairs_count=p.stairs_count, stairs_width=p.stairs_width,
-            stairs_direction=p.stairs_direction, stairs_landing=p.stairs_landing,
-        )
-        self.terrain = Terrain(c, spec, np.random.default_rng(seed))
-        self._load_robot(c, pybullet)
         self._step = pybullet.stepSimulation
         self._motor = pybullet.setJointMotorControlArray
         self._states = pybullet.getJointStates
@@ -779,11 +834,27 @@ class LeggedPlant(Plant[LeggedParams]):
         self._fell_time: float | None = None
         self._max_tilt = 0.0
         self._min_h = math.inf
-        self.targets = Targets(p.food, np.zeros((0, 2)) if p.food is None
-                               else scatter(p.food, seed), np.array(p.landmarks, dtype=float)
-                               .reshape(-1, 2), p.landmark_radius)
-        self._blob_bodies = self._draw_targets(c)
         self._has_targets = self._n_signals > self._n_stepping_end
+
+    def _build_world(self, c: Any, pybullet: Any, seed: int) -> None:
+        """Engine settings, the terrain, the robot at its start pose and the targets; sets
+        the attributes named in ``_built``."""
+        from hpct.backends.pybullet_terrain import Terrain, TerrainSpec
+
+        p: LeggedParams = self.params
+        c.setGravity(0, 0, -9.81)
+        c.setPhysicsEngineParameter(fixedTimeStep=self.physics_dt,
+                                    numSolverIterations=p.solver_iterations)
+        spec = TerrainSpec(
+            kind=p.terrain, friction=p.ground_friction, rough_amplitude=p.rough_amplitude,
+            rough_cell=p.rough_cell, rough_size=p.rough_size, stairs_start=p.stairs_start,
+            stairs_riser=p.stairs_riser, stairs_tread=p.stairs_tread,
+            stairs_count=p.stairs_count, stairs_width=p.stairs_width,
+            stairs_direction=p.stairs_direction, stairs_landing=p.stairs_landing,
+        )
+        self.terrain = Terrain(c, spec, np.random.default_rng(seed))
+        self._load_robot(c, pybullet)
+        self._blob_bodies = self._draw_targets(c)
 
     def _load_robot(self, c: Any, pybullet: Any) -> None:
         """Load the robot standing on the terrain at its start pose, motors off."""
@@ -825,13 +896,32 @@ class LeggedPlant(Plant[LeggedParams]):
         return blobs
 
     def close(self) -> None:
-        if getattr(self, "client", None) is not None:
+        """Hand a world the run left restorable to the cache for the next plant with the
+        same key; disconnect any other."""
+        from hpct.backends.world_cache import WORLDS
+
+        world, self.__dict__["_world"] = self.__dict__.get("_world"), None
+        if world is not None and not self.__dict__.get("_world_changed", True):
+            self._client = None
+            WORLDS.give(world)
+        self._disconnect()
+
+    def _disconnect(self) -> None:
+        client, self.__dict__["_client"] = self.__dict__.get("_client"), None
+        if client is not None:
             with contextlib.suppress(Exception):  # already disconnected
-                self.client.disconnect()
-            self.client = None
+                client.disconnect()
+
+    @property
+    def client(self) -> Any:
+        """The plant's BulletClient. Whoever takes it may change the world in ways that
+        restoring its saved state does not undo, so a world handed out here is not
+        reused (the plant's own code uses ``_client``)."""
+        self._world_changed = True
+        return self._client
 
     def __del__(self) -> None:
-        self.close()
+        self._disconnect()  # never the cache: not from the garbage collector
 
     # ------------------------------------------------------------------ stepping
 
@@ -989,7 +1079,7 @@ class LeggedPlant(Plant[LeggedParams]):
     # ------------------------------------------------------------------ events
 
     def disturb(self, event: Disturbance) -> None:
-        c, r = self.client, self.robot
+        c, r = self._client, self.robot  # velocities and poses: restored with the state
         value = np.asarray(event.value, dtype=float).ravel()
         vec = tuple(float(x) for x in value[:3]) if value.size else (0.0, 0.0, 0.0)
         kind, target = event.kind, event.target
@@ -1036,10 +1126,11 @@ class LeggedPlant(Plant[LeggedParams]):
             raise PlantError("remove_leg: at least three legs must stay attached")
         self.present[leg] = False
         self._all_present = False
+        self._world_changed = True  # dynamics, filters, a new body: not restorable
         self.kin.set_present(self.present)
         self._mask[3 * leg:3 * leg + 3] = 0.0
         self._torque_list = (self.torque * self._mask).tolist()
-        c, r = self.client, self.robot
+        c, r = self._client, self.robot
         if self.params.drop_removed_legs:
             from hpct.backends.pybullet_world import drop_leg_copy
 
@@ -1086,6 +1177,7 @@ class LeggedPlant(Plant[LeggedParams]):
         if self._has_targets:
             for i in self.targets.update(t, x, y):
                 self.client.removeBody(self._blob_bodies[i])
+                self._world_changed = True  # a body gone: not restorable
                 self._fresh = False  # sense the next blob from here on
 
     def metrics(self) -> dict[str, Any]:
@@ -1159,7 +1251,7 @@ class LeggedPlant(Plant[LeggedParams]):
         heading (smoothed, so a wobble does not shake the picture)."""
         import pybullet
 
-        c = self.client
+        c = self._client  # drawing changes nothing restoring the state would not undo
         pos, orn = c.getBasePositionAndOrientation(self.robot)
         heading = math.degrees(c.getEulerFromQuaternion(orn)[2])
         yaw = self.__dict__.get("_camera_yaw")  # drawing only: never read by the physics

@@ -319,6 +319,12 @@ class UrdfPlant(LeggedPlant):
             (0.5 * size[0], 0.5 * size[1], 0.5 * size[2])
         self._contact_margin = math.inf if size is None else self._contact_margin
 
+    def _restorable(self) -> bool:
+        """Never: a URDF robot's links other than the feet (boxes, meshes) may rest near
+        the ground at the start, where a contact manifold with several points left from
+        the run before would change the solver's order (see the built-in robot's)."""
+        return False
+
     def _kinematics(self) -> Kinematics:
         assert isinstance(self.params, UrdfParams)
         return kinematics(self.params)[0]
