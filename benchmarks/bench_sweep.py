@@ -1,28 +1,44 @@
-"""Speed-up of a CPU-bound sweep with 2 local workers over 1 (goal >= 1.8x).
+"""Sweep throughput: scaling over workers, and runs per second of a legged sweep.
 
-Runs the same sweep (the two-level point mass over 16 values of rho, 40 s simulated each)
-into fresh stores with 1 and with 2 workers and prints both wall times (worker start-up
-included) and their ratio. It also prints the CPU time the workers used and the cores
-that amounts to (CPU / wall): on a machine shared with other jobs, fewer than 2 cores for
-the 2-worker sweep means the speed-up was limited by the competition, not the pool.
+Two parts (both by default):
 
-Usage: python benchmarks/bench_sweep.py [RUNS] [REPEATS]  (best of REPEATS, default 1)
+``--scaling``: the same CPU-bound sweep (the two-level point mass over 16 values of
+``kp``, 40 s simulated each) into fresh stores with 1 and with 2 local workers; both wall
+times (worker start-up included), their ratio (goal >= 1.8x), and the CPU the workers used
+as cores (CPU / wall: fewer than 2 for the 2-worker sweep means the machine's other jobs
+limited it, not the pool).
+
+``--reuse``: issue 16's acceptance 5, 200 runs of ``configs/quadruped.yaml`` at 2 s each
+(20 values of the height controller's kp x 10 height references) on 2 workers, in
+alternating rounds of ``fresh`` (``HPCT_WORLD_REUSE=0``: every run builds its world) and
+``reuse`` (a worker restores the world the previous run left), and with ``--base DIR``
+also ``base``: the same sweep run by the hpct source tree in DIR (e.g. a checkout of the
+commit before, ``git archive COMMIT | tar -x -C DIR``). Each round is one fresh process
+(interpreter and worker start-up included in its wall time); it prints runs per second
+(best of the rounds) and a digest of every run's metrics (wall times left out): equal
+digests are identical results.
+
+Usage: python benchmarks/bench_sweep.py [--scaling] [--reuse] [--runs N] [--rounds K]
+                                        [--workers W] [--base DIR]
 """
 
 from __future__ import annotations
 
+import argparse
+import hashlib
+import json
 import os
 import resource
+import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
-from hpct.sweep.executors import LocalExecutor
-from hpct.sweep.plan import build
-from hpct.sweep.runner import run_sweep
-
-CONFIG = Path(__file__).resolve().parent.parent / "configs" / "two_level.yaml"
+ROOT = Path(__file__).resolve().parent.parent
+TWO_LEVEL = ROOT / "configs" / "two_level.yaml"
+QUADRUPED = ROOT / "configs" / "quadruped.yaml"
 
 
 def _children_cpu() -> float:
@@ -30,9 +46,16 @@ def _children_cpu() -> float:
     return r.ru_utime + r.ru_stime
 
 
+# --------------------------------------------------------------------------- scaling
+
+
 def timed(workers: int, runs: int, store: Path) -> tuple[float, float]:
-    """(wall s, worker CPU s) of one full sweep into a fresh store."""
-    sweep = build(CONFIG, grid=[f"levels.velocity.defaults.kp=linspace(2, 10, {runs})"],
+    """(wall s, worker CPU s) of one full two-level sweep into a fresh store."""
+    from hpct.sweep.executors import LocalExecutor
+    from hpct.sweep.plan import build
+    from hpct.sweep.runner import run_sweep
+
+    sweep = build(TWO_LEVEL, grid=[f"levels.velocity.defaults.kp=linspace(2, 10, {runs})"],
                   sets=["timing.duration=40"])
     cpu0 = _children_cpu()
     t0 = time.perf_counter()
@@ -42,9 +65,7 @@ def timed(workers: int, runs: int, store: Path) -> tuple[float, float]:
     return wall, _children_cpu() - cpu0
 
 
-def main() -> None:
-    runs = int(sys.argv[1]) if len(sys.argv) > 1 else 16
-    repeats = int(sys.argv[2]) if len(sys.argv) > 2 else 1
+def scaling(runs: int, repeats: int) -> None:
     print(f"CPU-bound sweep: {runs} runs of configs/two_level.yaml (40 s simulated each); "
           f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} before")
     best: dict[int, tuple[float, float]] = {}
@@ -61,6 +82,104 @@ def main() -> None:
     ratio = best[1][0] / best[2][0]
     print(f"speed-up : {ratio:.2f}x  (goal >= 1.8x: {'met' if ratio >= 1.8 else 'NOT met'}); "
           f"load average {os.getloadavg()[0]:.2f} after")
+
+
+# --------------------------------------------------------------------------- reuse
+
+
+def legged_sweep(runs: int, workers: int) -> dict[str, Any]:
+    """One legged sweep in this process (the child of a round): wall, runs/s, digest."""
+    t_start = time.perf_counter()
+    from hpct.sweep.executors import LocalExecutor
+    from hpct.sweep.plan import build
+    from hpct.sweep.runner import run_sweep
+    from hpct.sweep.store import Store
+
+    refs = max(1, runs // 20)
+    kps = runs // refs
+    sweep = build(QUADRUPED, grid=[
+        f"levels.body.controllers.height.kp=linspace(16, 24, {kps})",
+        f"references.height=linspace(0.27, 0.31, {refs})"], sets=["timing.duration=2"])
+    with tempfile.TemporaryDirectory() as tmp:
+        store_path = Path(tmp) / "bench.sqlite"
+        t0 = time.perf_counter()
+        report = run_sweep(sweep, store_path, LocalExecutor(workers))
+        wall = time.perf_counter() - t0
+        with Store(store_path, create=False) as store:
+            rows = store.runs()
+    lines = []
+    for row in rows:
+        metrics = dict(row.metrics or {})
+        metrics.pop("wall_time", None)
+        lines.append(json.dumps([row.point, row.seed, row.status, metrics], sort_keys=True))
+    digest = hashlib.sha256("\n".join(sorted(lines)).encode()).hexdigest()[:16]
+    import hpct
+
+    return {"runs": len(sweep.runs), "ok": report.ok, "wall": wall,
+            "process": time.perf_counter() - t_start, "digest": digest,
+            "hpct": str(Path(hpct.__file__).parent.parent)}
+
+
+def reuse(runs: int, rounds: int, workers: int, base: Path | None) -> None:
+    modes = (["base"] if base is not None else []) + ["fresh", "reuse"]
+    print(f"legged sweep: {runs} runs of configs/quadruped.yaml (2 s simulated each) on "
+          f"{workers} workers, {rounds} alternating rounds of {', '.join(modes)}; "
+          f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} before")
+    best: dict[str, dict[str, Any]] = {}
+    digests: dict[str, set[str]] = {m: set() for m in modes}
+    for rnd in range(rounds):
+        for mode in modes:
+            env = dict(os.environ, HPCT_WORLD_REUSE="0" if mode != "reuse" else "1")
+            env.pop("PYTHONPATH", None)
+            if mode == "base":
+                env["PYTHONPATH"] = str(base)
+            with tempfile.NamedTemporaryFile(suffix=".json") as out:
+                subprocess.run([sys.executable, __file__, "--child", out.name, "--runs",
+                                str(runs), "--workers", str(workers)], env=env, check=True,
+                               cwd=str(base if mode == "base" else ROOT))
+                result = json.loads(Path(out.name).read_text())
+            assert result["ok"] == result["runs"], f"{mode}: runs failed"
+            digests[mode].add(str(result["digest"]))
+            print(f"  round {rnd + 1} {mode:5s}: {result['wall']:6.2f} s "
+                  f"({result['runs'] / result['wall']:5.2f} runs/s), digest {result['digest']}, "
+                  f"hpct from {result['hpct']}",
+                  flush=True)
+            if mode not in best or result["wall"] < best[mode]["wall"]:
+                best[mode] = result
+    print("best of the rounds:")
+    for mode in modes:
+        r = best[mode]
+        print(f"  {mode:5s}: {r['wall']:6.2f} s wall, {r['runs'] / r['wall']:5.2f} runs/s "
+              f"(the whole process {r['process']:.2f} s)")
+    ref = "base" if base is not None else "fresh"
+    ratio = best[ref]["wall"] / best["reuse"]["wall"]
+    same = len(set().union(*digests.values())) == 1
+    print(f"reuse / {ref}: {ratio:.2f}x runs per second (goal >= 1.5x: "
+          f"{'met' if ratio >= 1.5 else 'NOT met'}); results "
+          f"{'identical' if same else 'DIFFERENT'} across modes and rounds; "
+          f"load average {os.getloadavg()[0]:.2f} after")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--scaling", action="store_true", help="only the 1-vs-2-worker part")
+    ap.add_argument("--reuse", action="store_true", help="only the legged runs/s part")
+    ap.add_argument("--runs", type=int, default=None, help="runs (16 scaling, 200 reuse)")
+    ap.add_argument("--rounds", type=int, default=1, help="rounds / repeats (best of)")
+    ap.add_argument("--workers", type=int, default=2, help="reuse: workers")
+    ap.add_argument("--base", type=Path, default=None, help="reuse: also this hpct tree")
+    ap.add_argument("--child", default=None, help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.child:
+        result = legged_sweep(args.runs, args.workers)
+        Path(args.child).write_text(json.dumps(result))
+        return
+    both = not (args.scaling or args.reuse)
+    if args.scaling or both:
+        scaling(args.runs or 16, args.rounds)
+    if args.reuse or both:
+        reuse(args.runs or 200, args.rounds, args.workers,
+              None if args.base is None else args.base.resolve())
 
 
 if __name__ == "__main__":

@@ -417,3 +417,25 @@ def test_claims_as_sweep_metrics() -> None:
                          ("expectations.x.value", "use expectations.I.value")):
         with pytest.raises(SweepError, match=message):
             build(pendulum, grid=["plant.params.bob_mass=0.1"], metrics=[bad])
+
+
+def test_a_pool_worker_is_sent_the_config_text_once() -> None:
+    """The config text goes to each worker with its first task only (issue 16: it was
+    copied into every task); the worker keeps it for the tasks that follow."""
+    from hpct.sweep.executors import _Worker
+
+    class Pipe:
+        def __init__(self) -> None:
+            self.sent: list[dict] = []
+
+        def send(self, task: dict) -> None:
+            self.sent.append(task)
+
+    pipe = Pipe()
+    worker = _Worker(proc=None, conn=pipe)
+    task = {"run_id": "a", "text": "name: x", "text_id": "h1", "overrides": []}
+    worker.send(task)
+    worker.send({**task, "run_id": "b"})
+    worker.send({**task, "run_id": "c", "text": "name: y", "text_id": "h2"})
+    assert ["text" in t for t in pipe.sent] == [True, False, True]
+    assert task["text"] == "name: x"  # the sweep's own task is left whole

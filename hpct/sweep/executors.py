@@ -1,12 +1,14 @@
 """Run sweep tasks: a supervised pool of spawned processes, or Ray.
 
-A task is a plain dict ``{run_id, config, text, overrides, seed, die, analysis}``; a worker
-runs ``hpct.load(config, overrides=overrides, seed=seed, text=text).run()`` (and, with
-``analysis``, the linear analysis of the same config): ``text`` is the config as read when
-the sweep started, so the file may change or vanish meanwhile without changing a run; it
-returns an outcome dict
+A task is a plain dict ``{run_id, config, text, text_id, overrides, seed, die, analysis}``;
+a worker runs ``hpct.load(config, overrides=overrides, seed=seed, text=text).run()`` (and,
+with ``analysis``, the linear analysis of the same config): ``text`` is the config as read
+when the sweep started, so the file may change or vanish meanwhile without changing a run;
+``text_id`` names that text (its hash), so the local pool sends it to each worker once, not
+with every task. A run returns an outcome dict
 ``{run_id, status, run_status, metrics, wall_time, error, detail, worker}``. The parent
-process owns the store; workers never touch it.
+process owns the store; workers never touch it. A worker that finishes a run is given its
+next task before the parent records the outcome, so it never waits on the store.
 
 The local pool does not use ``concurrent.futures``: there, one dead worker breaks the whole
 pool. Here each worker is a spawned process with its own pipe, given one task at a time;
@@ -165,6 +167,7 @@ def _worker_main(conn: Any) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides on Ctrl-C
     _die_with_parent()
     _quiet_stdout()
+    texts: dict[str, str] = {}  # text_id -> config text, as first sent
     while True:
         try:
             task = conn.recv()
@@ -172,6 +175,12 @@ def _worker_main(conn: Any) -> None:
             return
         if task is None:
             return
+        key = task.get("text_id")
+        if key is not None:
+            if "text" in task:
+                texts = {key: task["text"]}  # one sweep's text at a time
+            else:
+                task = {**task, "text": texts[key]}
         outcome = run_task(task)
         try:
             conn.send(outcome)
@@ -223,6 +232,16 @@ class _Worker:
     task: Task | None = None
     started: float = 0.0
     name: str = field(default="")
+    text_id: str | None = None  # the config text this worker holds
+
+    def send(self, task: Task) -> None:
+        """Send a task, without its config text if the worker already holds it."""
+        key = task.get("text_id")
+        if key is not None and key == self.text_id:
+            task = {k: v for k, v in task.items() if k != "text"}
+        self.conn.send(task)
+        if key is not None and "text" in task:
+            self.text_id = key
 
 
 class LocalExecutor:
@@ -251,19 +270,20 @@ class LocalExecutor:
         from multiprocessing.connection import wait
 
         pending = deque(tasks)
+        finished: list[tuple[Task, Outcome]] = []  # collected; recorded after refilling
         idle: list[_Worker] = []
         busy: list[_Worker] = []
         alive: list[_Worker] = []
         go_on = True
         try:
-            while go_on and (pending or busy):
+            while go_on and (pending or busy or finished):
                 while pending and (idle or len(alive) < self.workers):
                     w = idle.pop() if idle else self._spawn()
                     if w not in alive:
                         alive.append(w)
                     task = pending.popleft()
                     try:
-                        w.conn.send(task)
+                        w.send(task)
                     except (BrokenPipeError, OSError):
                         self._discard(w, alive)
                         pending.appendleft(task)
@@ -271,21 +291,26 @@ class LocalExecutor:
                     w.task, w.started = task, time.time()
                     busy.append(w)
                     on_start(task)
+                for done, outcome in finished:  # the freed workers have their next task
+                    if not on_done(done, outcome):
+                        go_on = False
+                finished.clear()
+                if not go_on or not busy:
+                    continue
                 waitables = [w.conn for w in busy] + [w.proc.sentinel for w in busy]
                 ready = set(wait(waitables, timeout=self._wait_timeout(busy)))
                 for w in list(busy):
-                    outcome = self._collect(w, ready)
-                    if outcome is None:
+                    result = self._collect(w, ready)
+                    if result is None:
                         continue
-                    done, w.task = w.task, None
+                    held, w.task = w.task, None
                     busy.remove(w)
-                    if w.proc.is_alive() and outcome["run_status"] not in ("died", "timeout"):
+                    if w.proc.is_alive() and result["run_status"] not in ("died", "timeout"):
                         idle.append(w)
                     else:
                         self._discard(w, alive)
-                    assert done is not None
-                    if not on_done(done, outcome):
-                        go_on = False
+                    assert held is not None
+                    finished.append((held, result))
         finally:
             for w in alive:
                 if w.task is not None or not go_on:

@@ -52,7 +52,7 @@ def run_sweep(sweep: Sweep, store_path: str | Path, executor: LocalExecutor | Ra
         started: dict[str, float] = {}
         tasks: list[Task] = [
             {"run_id": r.run_id, "config": str(sweep.config), "text": sweep.config_text,
-             "overrides": list(r.overrides),
+             "text_id": sweep.config_hash, "overrides": list(r.overrides),
              "seed": r.seed, "die": die_hook(r.point), "analysis": sweep.analysis}
             for r in todo
         ]
