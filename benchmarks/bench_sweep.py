@@ -39,6 +39,7 @@ from typing import Any
 ROOT = Path(__file__).resolve().parent.parent
 TWO_LEVEL = ROOT / "configs" / "two_level.yaml"
 QUADRUPED = ROOT / "configs" / "quadruped.yaml"
+GOAL = 1.5  # issue 16, acceptance 5: legged sweep runs per second against a28e8bf's
 
 
 def _children_cpu() -> float:
@@ -102,12 +103,15 @@ def legged_sweep(runs: int, workers: int) -> dict[str, Any]:
         f"references.height=linspace(0.27, 0.31, {refs})"], sets=["timing.duration=2"])
     with tempfile.TemporaryDirectory() as tmp:
         store_path = Path(tmp) / "bench.sqlite"
+        cpu0 = _children_cpu()
         t0 = time.perf_counter()
         report = run_sweep(sweep, store_path, LocalExecutor(workers))
         wall = time.perf_counter() - t0
+        cpu = _children_cpu() - cpu0  # the workers' (joined when the sweep ends)
         with Store(store_path, create=False) as store:
             rows = store.runs()
     lines = []
+    in_runs = sum(row.wall_time or 0.0 for row in rows)
     for row in rows:
         metrics = dict(row.metrics or {})
         metrics.pop("wall_time", None)
@@ -115,7 +119,7 @@ def legged_sweep(runs: int, workers: int) -> dict[str, Any]:
     digest = hashlib.sha256("\n".join(sorted(lines)).encode()).hexdigest()[:16]
     import hpct
 
-    return {"runs": len(sweep.runs), "ok": report.ok, "wall": wall,
+    return {"runs": len(sweep.runs), "ok": report.ok, "wall": wall, "in_runs": in_runs, "cpu": cpu,
             "process": time.perf_counter() - t_start, "digest": digest,
             "hpct": str(Path(hpct.__file__).parent.parent)}
 
@@ -127,12 +131,11 @@ def reuse(runs: int, rounds: int, workers: int, base: Path | None) -> None:
           f"{os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.2f} before")
     best: dict[str, dict[str, Any]] = {}
     digests: dict[str, set[str]] = {m: set() for m in modes}
+    runs_of: dict[str, list[dict[str, Any]]] = {m: [] for m in modes}
     for rnd in range(rounds):
         for mode in modes:
             env = dict(os.environ, HPCT_WORLD_REUSE="0" if mode != "reuse" else "1")
-            env.pop("PYTHONPATH", None)
-            if mode == "base":
-                env["PYTHONPATH"] = str(base)
+            env["PYTHONPATH"] = str(base if mode == "base" else ROOT)  # not the installed
             with tempfile.NamedTemporaryFile(suffix=".json") as out:
                 subprocess.run([sys.executable, __file__, "--child", out.name, "--runs",
                                 str(runs), "--workers", str(workers)], env=env, check=True,
@@ -140,24 +143,41 @@ def reuse(runs: int, rounds: int, workers: int, base: Path | None) -> None:
                 result = json.loads(Path(out.name).read_text())
             assert result["ok"] == result["runs"], f"{mode}: runs failed"
             digests[mode].add(str(result["digest"]))
+            runs_of[mode].append(result)
+            per_run, cpu = (1e3 * result[k] / result["runs"] for k in ("in_runs", "cpu"))
             print(f"  round {rnd + 1} {mode:5s}: {result['wall']:6.2f} s "
-                  f"({result['runs'] / result['wall']:5.2f} runs/s), digest {result['digest']}, "
-                  f"hpct from {result['hpct']}",
-                  flush=True)
+                  f"({result['runs'] / result['wall']:5.2f} runs/s; a run {per_run:5.1f} ms "
+                  f"in a worker, workers' CPU {cpu:5.1f} ms a run), digest "
+                  f"{result['digest']}, hpct from {result['hpct']}", flush=True)
             if mode not in best or result["wall"] < best[mode]["wall"]:
                 best[mode] = result
     print("best of the rounds:")
     for mode in modes:
         r = best[mode]
+        low = min(1e3 * x["cpu"] / x["runs"] for x in runs_of[mode])
         print(f"  {mode:5s}: {r['wall']:6.2f} s wall, {r['runs'] / r['wall']:5.2f} runs/s "
-              f"(the whole process {r['process']:.2f} s)")
+              f"(the whole process {r['process']:.2f} s); workers' CPU {low:5.1f} ms a run "
+              "(least of the rounds)")
     ref = "base" if base is not None else "fresh"
     ratio = best[ref]["wall"] / best["reuse"]["wall"]
     same = len(set().union(*digests.values())) == 1
-    print(f"reuse / {ref}: {ratio:.2f}x runs per second (goal >= 1.5x: "
-          f"{'met' if ratio >= 1.5 else 'NOT met'}); results "
+    by_round = [x["wall"] / y["wall"] for x, y in zip(runs_of[ref], runs_of["reuse"], strict=True)]
+    print(f"reuse / {ref}: {ratio:.2f}x runs per second (round by round: "
+          f"{', '.join(f'{x:.2f}' for x in by_round)}); results "
           f"{'identical' if same else 'DIFFERENT'} across modes and rounds; "
           f"load average {os.getloadavg()[0]:.2f} after")
+    if not same:
+        print("FAIL: the runs' metrics differ between modes or rounds")
+        raise SystemExit(1)
+    if "fresh" in best and ref != "fresh":
+        print(f"reuse / fresh: {best['fresh']['wall'] / best['reuse']['wall']:.2f}x "
+              "(the world build's share)")
+    if base is None:
+        return
+    # issue 16, acceptance 5: kept at 1.5x; XFAIL (strict: PASS is news) if not reached
+    print("issue 16 goal (runs per second of the sweep against today's):")
+    print(f"  {'PASS' if ratio >= GOAL else 'XFAIL'}  reuse / {ref} >= {GOAL}x "
+          f"(measured {ratio:.2f}x)")
 
 
 def main() -> None:

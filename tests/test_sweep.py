@@ -439,3 +439,27 @@ def test_a_pool_worker_is_sent_the_config_text_once() -> None:
     worker.send({**task, "run_id": "c", "text": "name: y", "text_id": "h2"})
     assert ["text" in t for t in pipe.sent] == [True, False, True]
     assert task["text"] == "name: x"  # the sweep's own task is left whole
+
+
+def test_a_pool_worker_gets_its_next_task_before_the_outcome_is_recorded(
+        tmp_path: Path) -> None:
+    """One worker, three runs: the second starts before the first is recorded (the worker
+    never waits on the store); but a failed run, which may stop the sweep, is recorded
+    before anything else starts, so fail_fast starts nothing after it."""
+    events: list[tuple[str, str]] = []
+
+    def listen(kind: str, spec: Any, outcome: Any) -> None:
+        events.append((kind, spec.run_id))
+
+    sw = small("2,4,6")
+    rep = run_sweep(sw, tmp_path / "order.sqlite", LocalExecutor(1), listener=listen)
+    a, b, c = (r.run_id for r in sw.runs)
+    assert rep.ok == 3
+    assert events == [("start", a), ("start", b), ("done", a), ("start", c), ("done", b),
+                      ("done", c)]
+    events.clear()
+    sw = small("-20,2")
+    rep = run_sweep(sw, tmp_path / "ff.sqlite", LocalExecutor(1), fail_fast=True,
+                    listener=listen)
+    assert rep.stopped and rep.failed == 1
+    assert events == [("start", sw.runs[0].run_id), ("done", sw.runs[0].run_id)]

@@ -675,12 +675,6 @@ def _restore(c: Any, state: int, robot: int) -> None:
     c.restoreState(state)
 
 
-# --------------------------------------------------------------------------- plant
-
-
-# --------------------------------------------------------------------------- plant
-
-
 class LeggedPlant(Plant[LeggedParams]):
     """One BulletClient per plant, built on reset or taken over, restored, from an
     earlier plant with the same parameters (:mod:`hpct.backends.world_cache`)."""
@@ -1176,7 +1170,7 @@ class LeggedPlant(Plant[LeggedParams]):
             self._min_h = height
         if self._has_targets:
             for i in self.targets.update(t, x, y):
-                self.client.removeBody(self._blob_bodies[i])
+                self._client.removeBody(self._blob_bodies[i])
                 self._world_changed = True  # a body gone: not restorable
                 self._fresh = False  # sense the next blob from here on
 

@@ -19,7 +19,7 @@ Rules that keep a reused world from leaking anything between runs:
   world is closed when the process exits.
 
 ``HPCT_WORLD_REUSE=0`` (or ``false``/``no``/``off``) turns reuse off: every reset builds
-a fresh world, as before (``benchmarks/bench_sweep.py --quadruped`` compares the two).
+a fresh world, as before (``benchmarks/bench_sweep.py --reuse`` compares the two).
 """
 
 from __future__ import annotations

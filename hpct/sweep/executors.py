@@ -277,6 +277,10 @@ class LocalExecutor:
         go_on = True
         try:
             while go_on and (pending or busy or finished):
+                if any(o["status"] != "ok" for _, o in finished):  # may stop the sweep:
+                    go_on = _record(finished, on_done)  # recorded before anything starts
+                    if not go_on:
+                        break
                 while pending and (idle or len(alive) < self.workers):
                     w = idle.pop() if idle else self._spawn()
                     if w not in alive:
@@ -291,10 +295,7 @@ class LocalExecutor:
                     w.task, w.started = task, time.time()
                     busy.append(w)
                     on_start(task)
-                for done, outcome in finished:  # the freed workers have their next task
-                    if not on_done(done, outcome):
-                        go_on = False
-                finished.clear()
+                go_on = _record(finished, on_done)  # the freed workers have their next task
                 if not go_on or not busy:
                     continue
                 waitables = [w.conn for w in busy] + [w.proc.sentinel for w in busy]
@@ -361,6 +362,16 @@ class LocalExecutor:
         w.conn.close()
         if w in alive:
             alive.remove(w)
+
+
+def _record(finished: list[tuple[Task, Outcome]], on_done: OnDone) -> bool:
+    """Hand each collected outcome to ``on_done`` (and forget it); False if one asked to
+    stop."""
+    go_on = True
+    for task, outcome in finished:
+        go_on = on_done(task, outcome) and go_on
+    finished.clear()
+    return go_on
 
 
 # --------------------------------------------------------------------------- ray
