@@ -13,10 +13,12 @@ limited it, not the pool).
 alternating rounds of ``fresh`` (``HPCT_WORLD_REUSE=0``: every run builds its world) and
 ``reuse`` (a worker restores the world the previous run left), and with ``--base DIR``
 also ``base``: the same sweep run by the hpct source tree in DIR (e.g. a checkout of the
-commit before, ``git archive COMMIT | tar -x -C DIR``). Each round is one fresh process
-(interpreter and worker start-up included in its wall time); it prints runs per second
-(best of the rounds) and a digest of every run's metrics (wall times left out): equal
-digests are identical results.
+commit before, ``git archive COMMIT | tar -x -C DIR``). Each mode of a round is a fresh
+process; its wall time is ``run_sweep``'s (the workers' start-up included). It prints runs
+per second (best of the rounds), each round's ratio, the workers' CPU per run, and a digest
+of every run's metrics (wall times left out): equal digests are identical results. With
+``--base`` the goal (>= 1.5x base's runs per second) is checked: XFAIL while it is not
+reached (see ``XFAIL``); it exits 1 if the digests differ or the check is FAIL or XPASS.
 
 Usage: python benchmarks/bench_sweep.py [--scaling] [--reuse] [--runs N] [--rounds K]
                                         [--workers W] [--base DIR]
@@ -40,6 +42,10 @@ ROOT = Path(__file__).resolve().parent.parent
 TWO_LEVEL = ROOT / "configs" / "two_level.yaml"
 QUADRUPED = ROOT / "configs" / "quadruped.yaml"
 GOAL = 1.5  # issue 16, acceptance 5: legged sweep runs per second against a28e8bf's
+# strict xfail: the goal is not reached (docs/performance.md, "World reuse and the legged
+# sweep"); a PASS while this is set is reported as XPASS and exits 1: then remove it
+XFAIL = ("measured 1.42x (min of 5 rounds, session 7): the world build was a quarter of "
+         "a run's CPU; the rest is the run itself (Bullet, the plant's Python per tick)")
 
 
 def _children_cpu() -> float:
@@ -174,10 +180,13 @@ def reuse(runs: int, rounds: int, workers: int, base: Path | None) -> None:
               "(the world build's share)")
     if base is None:
         return
-    # issue 16, acceptance 5: kept at 1.5x; XFAIL (strict: PASS is news) if not reached
-    print("issue 16 goal (runs per second of the sweep against today's):")
-    print(f"  {'PASS' if ratio >= GOAL else 'XFAIL'}  reuse / {ref} >= {GOAL}x "
-          f"(measured {ratio:.2f}x)")
+    print("issue 16 goal (runs per second of the sweep against a28e8bf's):")
+    met = ratio >= GOAL
+    status = ("XPASS" if met else "XFAIL") if XFAIL else ("PASS" if met else "FAIL")
+    print(f"  {status}  reuse / {ref} >= {GOAL}x (measured {ratio:.2f}x)"
+          + (f"; xfail: {XFAIL}" if XFAIL else ""))
+    if status in ("XPASS", "FAIL"):  # strict: a reached goal drops its xfail
+        raise SystemExit(1)
 
 
 def main() -> None:

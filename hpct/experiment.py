@@ -251,6 +251,7 @@ class Experiment:
         own = self.reference_table(rollout.time)
         schedule = self.disturbance_schedule(streams.disturbance)
         plant = self.build_plant()
+        plant.scheduled = frozenset(event.kind for _, event in schedule)
         status, reason, done = "ok", None, 0
         try:
             plant.reset(streams.plant)

@@ -132,3 +132,19 @@ def test_the_cache_is_bounded_and_closes_what_it_drops() -> None:
     assert closed == ["a", "c"]
     cache.clear()
     assert sorted(closed) == ["a", "c", "c"] and len(cache) == 0
+
+
+def test_a_run_that_drops_a_leg_copy_builds_its_own_world(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """A leg's loose copy is a body added mid-run; on a restored world the run parted from
+    the fresh one at the removal (docs/scripts/check_world_reuse.py found it). So a run
+    with remove_leg scheduled takes no idle world (and leaves none): equal to fresh."""
+    config, a = "quadruped_leg_loss.yaml", ("timing.duration=3.2",)  # the leg goes at 3 s
+    monkeypatch.setenv(world_cache.ENV, "0")
+    fresh = _run(config, *a)
+    monkeypatch.delenv(world_cache.ENV)
+    _run(config, "timing.duration=1.0", KICK)  # no leg lost: its world is kept
+    assert len(WORLDS) == 1
+    again = _run(config, *a)
+    assert WORLDS.hits == 0 and len(WORLDS) == 1 and again[0]["plant"]["legs_removed"] == 1
+    _assert_same(fresh, again)

@@ -216,6 +216,9 @@ class Plant(ABC, Generic[P]):
         self.gui = gui
         self.interface = self.spec.describe(params)
         self.time = 0.0
+        # the kinds of disturbance the coming run delivers, set before reset by whoever
+        # schedules them (an Experiment): a plant may build for them (a fresh world)
+        self.scheduled: frozenset[str] = frozenset()
 
     @abstractmethod
     def reset(self, seed: int) -> None:

@@ -748,6 +748,11 @@ class LeggedPlant(Plant[LeggedParams]):
         p: LeggedParams = self.params
         if self.gui or not enabled() or not self._restorable():
             return None
+        if p.drop_removed_legs and "remove_leg" in self.scheduled:
+            # the leg's loose copy is a body added mid-run: in a restored world it meets
+            # the ground in another order than in a fresh one (measured: the runs part
+            # from that tick), so such a run builds its own world
+            return None
         return (type(self).__module__, type(self).__qualname__, p.model_dump_json(),
                 self.physics_dt, seed if p.food is not None else None)  # blobs: seeded
 
