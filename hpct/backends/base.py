@@ -200,8 +200,9 @@ class Plant(ABC, Generic[P]):
 
     ``spec`` is the registered :class:`PlantSpec` whose ``factory`` names this class (found
     on construction; a class serves one spec). Subclasses build their world in
-    :meth:`reset` (rebuild, never restore) and keep actuator commands applied on every
-    :meth:`step` until the next :meth:`write`.
+    :meth:`reset` (or restore one built before, only where the run is then bit for bit a
+    fresh build's: :mod:`hpct.backends.world_cache`) and keep actuator commands applied on
+    every :meth:`step` until the next :meth:`write`.
     """
 
     def __init__(self, params: P, physics_dt: float, *, gui: bool = False) -> None:
@@ -222,7 +223,8 @@ class Plant(ABC, Generic[P]):
 
     @abstractmethod
     def reset(self, seed: int) -> None:
-        """Build the world from scratch; ``seed`` drives any randomness of the plant."""
+        """The world in its initial state (built from scratch, or restored exactly);
+        ``seed`` drives any randomness of the plant."""
 
     @abstractmethod
     def step(self) -> None:
