@@ -200,8 +200,9 @@ class Plant(ABC, Generic[P]):
 
     ``spec`` is the registered :class:`PlantSpec` whose ``factory`` names this class (found
     on construction; a class serves one spec). Subclasses build their world in
-    :meth:`reset` (rebuild, never restore) and keep actuator commands applied on every
-    :meth:`step` until the next :meth:`write`.
+    :meth:`reset` (or restore one built before, only where the run is then bit for bit a
+    fresh build's: :mod:`hpct.backends.world_cache`) and keep actuator commands applied on
+    every :meth:`step` until the next :meth:`write`.
     """
 
     def __init__(self, params: P, physics_dt: float, *, gui: bool = False) -> None:
@@ -216,10 +217,14 @@ class Plant(ABC, Generic[P]):
         self.gui = gui
         self.interface = self.spec.describe(params)
         self.time = 0.0
+        # the kinds of disturbance the coming run delivers, set before reset by whoever
+        # schedules them (an Experiment): a plant may build for them (a fresh world)
+        self.scheduled: frozenset[str] = frozenset()
 
     @abstractmethod
     def reset(self, seed: int) -> None:
-        """Build the world from scratch; ``seed`` drives any randomness of the plant."""
+        """The world in its initial state (built from scratch, or restored exactly);
+        ``seed`` drives any randomness of the plant."""
 
     @abstractmethod
     def step(self) -> None:

@@ -1,12 +1,14 @@
 """Run sweep tasks: a supervised pool of spawned processes, or Ray.
 
-A task is a plain dict ``{run_id, config, text, overrides, seed, die, analysis}``; a worker
-runs ``hpct.load(config, overrides=overrides, seed=seed, text=text).run()`` (and, with
-``analysis``, the linear analysis of the same config): ``text`` is the config as read when
-the sweep started, so the file may change or vanish meanwhile without changing a run; it
-returns an outcome dict
+A task is a plain dict ``{run_id, config, text, text_id, overrides, seed, die, analysis}``;
+a worker runs ``hpct.load(config, overrides=overrides, seed=seed, text=text).run()`` (and,
+with ``analysis``, the linear analysis of the same config): ``text`` is the config as read
+when the sweep started, so the file may change or vanish meanwhile without changing a run;
+``text_id`` names that text (its hash), so the local pool sends it to each worker once, not
+with every task. A run returns an outcome dict
 ``{run_id, status, run_status, metrics, wall_time, error, detail, worker}``. The parent
-process owns the store; workers never touch it.
+process owns the store; workers never touch it. A worker that finishes a run is given its
+next task before the parent records the outcome, so it never waits on the store.
 
 The local pool does not use ``concurrent.futures``: there, one dead worker breaks the whole
 pool. Here each worker is a spawned process with its own pipe, given one task at a time;
@@ -165,6 +167,7 @@ def _worker_main(conn: Any) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides on Ctrl-C
     _die_with_parent()
     _quiet_stdout()
+    texts: dict[str, str] = {}  # text_id -> config text, as first sent
     while True:
         try:
             task = conn.recv()
@@ -172,6 +175,12 @@ def _worker_main(conn: Any) -> None:
             return
         if task is None:
             return
+        key = task.get("text_id")
+        if key is not None:
+            if "text" in task:
+                texts = {key: task["text"]}  # one sweep's text at a time
+            else:
+                task = {**task, "text": texts[key]}
         outcome = run_task(task)
         try:
             conn.send(outcome)
@@ -223,6 +232,16 @@ class _Worker:
     task: Task | None = None
     started: float = 0.0
     name: str = field(default="")
+    text_id: str | None = None  # the config text this worker holds
+
+    def send(self, task: Task) -> None:
+        """Send a task, without its config text if the worker already holds it."""
+        key = task.get("text_id")
+        if key is not None and key == self.text_id:
+            task = {k: v for k, v in task.items() if k != "text"}
+        self.conn.send(task)
+        if key is not None and "text" in task:
+            self.text_id = key
 
 
 class LocalExecutor:
@@ -250,45 +269,45 @@ class LocalExecutor:
         """Run every task; returns False if ``on_done`` asked to stop early. Given a deque,
         the pool works from it directly: ``on_done`` may append tasks to it (or remove
         tasks not yet started), which is how ``hpct tune`` feeds trial after trial to one
-        pool."""
+        pool. A fixed list's freed workers get their next task before the outcomes are
+        recorded (failed ones aside); a deque's outcomes are recorded first, since
+        ``on_done`` may take back the task that would go next (a trial stopped early)."""
         from multiprocessing.connection import wait
 
-        pending = tasks if isinstance(tasks, deque) else deque(tasks)
+        fed = isinstance(tasks, deque)
+        pending = tasks if fed else deque(tasks)
+        finished: list[tuple[Task, Outcome]] = []  # collected; recorded after refilling
         idle: list[_Worker] = []
         busy: list[_Worker] = []
         alive: list[_Worker] = []
         go_on = True
         try:
-            while go_on and (pending or busy):
-                while pending and (idle or len(alive) < self.workers):
-                    w = idle.pop() if idle else self._spawn()
-                    if w not in alive:
-                        alive.append(w)
-                    task = pending.popleft()
-                    try:
-                        w.conn.send(task)
-                    except (BrokenPipeError, OSError):
-                        self._discard(w, alive)
-                        pending.appendleft(task)
-                        continue
-                    w.task, w.started = task, time.time()
-                    busy.append(w)
-                    on_start(task)
+            while go_on and (pending or busy or finished):
+                if fed or any(o["status"] != "ok" for _, o in finished):  # may stop it:
+                    go_on = _record(finished, on_done)  # recorded before anything starts
+                    if not go_on:
+                        break
+                self._dispatch(pending, idle, busy, alive, on_start)
+                if finished:
+                    go_on = _record(finished, on_done)  # the freed workers have their next task
+                    if go_on:  # on_done may have queued more (hpct tune): start them too
+                        self._dispatch(pending, idle, busy, alive, on_start)
+                if not go_on or not busy:
+                    continue
                 waitables = [w.conn for w in busy] + [w.proc.sentinel for w in busy]
                 ready = set(wait(waitables, timeout=self._wait_timeout(busy)))
                 for w in list(busy):
-                    outcome = self._collect(w, ready)
-                    if outcome is None:
+                    result = self._collect(w, ready)
+                    if result is None:
                         continue
-                    done, w.task = w.task, None
+                    held, w.task = w.task, None
                     busy.remove(w)
-                    if w.proc.is_alive() and outcome["run_status"] not in ("died", "timeout"):
+                    if w.proc.is_alive() and result["run_status"] not in ("died", "timeout"):
                         idle.append(w)
                     else:
                         self._discard(w, alive)
-                    assert done is not None
-                    if not on_done(done, outcome):
-                        go_on = False
+                    assert held is not None
+                    finished.append((held, result))
         finally:
             for w in alive:
                 if w.task is not None or not go_on:
@@ -303,6 +322,24 @@ class LocalExecutor:
                     w.proc.join()
                 w.conn.close()
         return go_on
+
+    def _dispatch(self, pending: deque[Task], idle: list[_Worker], busy: list[_Worker],
+                  alive: list[_Worker], on_start: OnStart) -> None:
+        """Hand pending tasks to idle workers, spawning up to ``workers`` of them."""
+        while pending and (idle or len(alive) < self.workers):
+            w = idle.pop() if idle else self._spawn()
+            if w not in alive:
+                alive.append(w)
+            task = pending.popleft()
+            try:
+                w.send(task)
+            except (BrokenPipeError, OSError):
+                self._discard(w, alive)
+                pending.appendleft(task)
+                continue
+            w.task, w.started = task, time.time()
+            busy.append(w)
+            on_start(task)
 
     def _wait_timeout(self, busy: list[_Worker]) -> float:
         if not self.timeout or not busy:
@@ -339,6 +376,16 @@ class LocalExecutor:
         w.conn.close()
         if w in alive:
             alive.remove(w)
+
+
+def _record(finished: list[tuple[Task, Outcome]], on_done: OnDone) -> bool:
+    """Hand each collected outcome to ``on_done`` (and forget it); False if one asked to
+    stop."""
+    go_on = True
+    for task, outcome in finished:
+        go_on = on_done(task, outcome) and go_on
+    finished.clear()
+    return go_on
 
 
 # --------------------------------------------------------------------------- ray
