@@ -42,10 +42,10 @@ ROOT = Path(__file__).resolve().parent.parent
 TWO_LEVEL = ROOT / "configs" / "two_level.yaml"
 QUADRUPED = ROOT / "configs" / "quadruped.yaml"
 GOAL = 1.5  # issue 16, acceptance 5: legged sweep runs per second against a28e8bf's
-# strict xfail: the goal is not reached (docs/performance.md, "World reuse and the legged
-# sweep"); a PASS while this is set is reported as XPASS and exits 1: then remove it
-XFAIL = ("measured 1.42x (min of 5 rounds, session 7): the world build was a quarter of "
-         "a run's CPU; the rest is the run itself (Bullet, the plant's Python per tick)")
+# a strict xfail's reason while the goal is not reached (a PASS while one is set is
+# reported as XPASS and exits 1); met since the merge of world reuse with the plant's
+# per-tick work (docs/performance.md, "World reuse and the legged sweep")
+XFAIL: str | None = None
 
 
 def _children_cpu() -> float:
