@@ -274,8 +274,8 @@ class LocalExecutor:
         ``on_done`` may take back the task that would go next (a trial stopped early)."""
         from multiprocessing.connection import wait
 
-        fed = isinstance(tasks, deque)
-        pending = tasks if fed else deque(tasks)
+        pending = tasks if isinstance(tasks, deque) else deque(tasks)
+        fed = pending is tasks
         finished: list[tuple[Task, Outcome]] = []  # collected; recorded after refilling
         idle: list[_Worker] = []
         busy: list[_Worker] = []
