@@ -198,6 +198,9 @@ class SweepFile:
         return from_problem(self.doc.problem(loc, message))
 
     def place(self, *loc: str | int) -> str:
+        """``FILE:LINE:COL`` of the entry ``loc``; empty without a file."""
+        if self.doc is None:
+            return ""
         p = self.doc.problem(loc, "")
         return f"{p.file}:{p.line}:{p.col}"
 

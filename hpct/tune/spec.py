@@ -37,14 +37,15 @@ from pydantic import BaseModel, ConfigDict, ValidationError, field_validator
 
 from hpct.sweep.axes import check_seeds, derive_seeds, format_value
 from hpct.sweep.errors import SweepError, from_problem, option, placed, whole_file
-from hpct.sweep.plan import _decode as decode_config
 from hpct.sweep.plan import (
+    SweepFile,
     _fixed_from_file,
     _load_checked,
     _read_config,
     check_metric_names,
     packaged_file,
 )
+from hpct.sweep.plan import _decode as decode_config
 
 Point = dict[str, Any]
 SAMPLERS = ("tpe", "cmaes", "random")
@@ -326,22 +327,13 @@ def _points_of_sweep(path: Path, cfg: Path) -> tuple[list[Point], list[str]]:
 # --------------------------------------------------------------------------- tune files
 
 
-class TuneFile:
-    """A tune file's data and the place of each of its entries."""
+class TuneFile(SweepFile):
+    """A tune file's data and the place of each of its entries (a sweep file's located
+    errors, plus its validated model)."""
 
     def __init__(self, doc: Any = None) -> None:
-        self.doc = doc
-        self.data: dict[str, Any] = doc.data if doc is not None else {}
+        super().__init__(doc)
         self.model = TuneFileModel()
-
-    def error(self, message: str, *loc: str | int) -> SweepError:
-        return from_problem(self.doc.problem(loc, message))
-
-    def place(self, *loc: str | int) -> str:
-        if self.doc is None:  # no tune file: nothing comes from one
-            return ""
-        p = self.doc.problem(loc, "")
-        return f"{p.file}:{p.line}:{p.col}"
 
 
 def read_tune_file(path: str | Path) -> TuneFile:
@@ -532,7 +524,7 @@ def build(
         objective = parse_objective(direction, text, agg_text)
 
     # fixed overrides and variants
-    fixed_placed = _fixed_from_file(file) if file.doc is not None else []  # type: ignore[arg-type]
+    fixed_placed = _fixed_from_file(file) if file.doc is not None else []
     variant_placed: list[tuple[Point, str]] = []
     over_texts: list[str] = []
     if over:
