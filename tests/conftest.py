@@ -20,6 +20,14 @@ _RUNS: dict[tuple[str, tuple[str, ...], int], Any] = {}
 _SHARED: Path | None = None  # under xdist: a folder the session's workers share
 
 
+@pytest.hookimpl(tryfirst=True)
+def pytest_configure(config: pytest.Config) -> None:
+    """pytest's closing summary line is printed at every quietness a user may add:
+    ``-q`` on top of the ``-q`` in ``addopts`` would otherwise drop it (CI reads it)."""
+    if config.option.verbose < -1:
+        config.option.verbose = -1
+
+
 @pytest.fixture(scope="session", autouse=True)
 def _shared_runs_folder(tmp_path_factory: pytest.TempPathFactory) -> None:
     """Each xdist worker's base temp is a child of the session's: its parent is shared

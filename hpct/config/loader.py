@@ -18,7 +18,7 @@ from pydantic import BaseModel, ValidationError
 from pydantic_core import ErrorDetails
 
 from hpct.config.errors import ConfigError, Issue, Loc, Problem, SemanticError
-from hpct.config.models import Experiment
+from hpct.config.models import ExperimentConfig
 from hpct.config.overrides import OverrideError, apply_overrides
 
 Mark = tuple[int, int]
@@ -241,7 +241,7 @@ def _data_loc(loc: Loc, missing: bool) -> Loc:
 
 def _model_at(loc: Loc) -> type[BaseModel] | None:
     """The pydantic model whose fields apply at ``loc`` (for 'did you mean')."""
-    current: Any = Experiment
+    current: Any = ExperimentConfig
     for elem in loc:
         current = _step(current, elem)
         if current is None:
@@ -375,7 +375,7 @@ def read_document(path: str | Path, overrides: list[str] | None = None, *,
 
 
 def load_config(path: str | Path, overrides: list[str] | None = None, *,
-                text: str | None = None) -> tuple[Experiment, Any]:
+                text: str | None = None) -> tuple[ExperimentConfig, Any]:
     """Validate a file fully (or ``text``, reported as ``path``); returns the model and its
     resolved form.
 
@@ -392,12 +392,12 @@ def load_config(path: str | Path, overrides: list[str] | None = None, *,
 
 
 def _load(path: str | Path, overrides: list[str] | None, fast: bool,
-          text: str | None = None) -> tuple[Experiment, Any]:
+          text: str | None = None) -> tuple[ExperimentConfig, Any]:
     from hpct.config.semantic import resolve
 
     doc = read_document(path, overrides, fast=fast, text=text)
     try:
-        model = Experiment.model_validate(doc.data)
+        model = ExperimentConfig.model_validate(doc.data)
     except ValidationError as exc:
         raise ConfigError(problems_from_validation(exc, doc)) from None
     try:

@@ -79,7 +79,7 @@ class Timing(Strict):
 Perception = str | dict[str, float]
 
 
-class Gains(Strict):
+class GainsConfig(Strict):
     """PID settings; a level's ``defaults`` and each controller use the same fields."""
 
     kp: float | None = Field(None, description="proportional gain")
@@ -109,7 +109,7 @@ class Gains(Strict):
         return v
 
 
-class Drive(Strict):
+class DriveConfig(Strict):
     """Route a controller's output to a parameter of the level below instead of through
     the linkage: ``target`` is ``CONTROLLER.PARAM`` of the level below (PARAM one of
     bias, bias_rate, kp, ki, kd, reference) or ``linkage.UPPER.LOWER`` of the level below's
@@ -122,7 +122,7 @@ class Drive(Strict):
     )
 
 
-class Controller(Gains):
+class Controller(GainsConfig):
     name: str | None = Field(None, description="unique within the experiment")
     perceive: Perception | None = Field(
         None, description="a signal, a kinematic function, or {signal: weight, ...}"
@@ -135,7 +135,7 @@ class Controller(Gains):
         "may be used in name, perceive and actuator",
     )
     actuator: str | None = Field(None, description="bottom level: the plant input it drives")
-    drives: list[Drive] = Field(
+    drives: list[DriveConfig] = Field(
         default_factory=list, description="outputs routed to lower-level parameters"
     )
 
@@ -156,7 +156,7 @@ class Controller(Gains):
         return self
 
 
-class Noise(Strict):
+class NoiseConfig(Strict):
     """Seeded perturbation of a linkage's entries."""
 
     replace: int | None = Field(
@@ -192,7 +192,7 @@ class Linkage(Strict):
         "matches this glob (e.g. 'leg*.foot.*') take their rows from the plant's jacobian "
         "instead, re-evaluated every update_every ticks",
     )
-    noise: Noise | None = None
+    noise: NoiseConfig | None = None
 
     @model_validator(mode="before")
     @classmethod
@@ -348,9 +348,10 @@ class Gait(Strict):
         return self
 
 
-class Level(Strict):
+class LevelConfig(Strict):
     name: Name = Field(description="unique level name")
-    defaults: Gains = Field(default_factory=Gains, description="gains its controllers inherit")
+    defaults: GainsConfig = Field(default_factory=GainsConfig,
+                                  description="gains its controllers inherit")
     controllers: list[Controller] = Field(
         default_factory=list, description="at least one, unless the level is a `gait`"
     )
@@ -360,7 +361,7 @@ class Level(Strict):
     )
 
     @model_validator(mode="after")
-    def _has_controllers(self) -> Level:
+    def _has_controllers(self) -> LevelConfig:
         if self.gait is None and not self.controllers:
             raise ValueError("a level needs at least one controller")
         if self.gait is not None and self.controllers:
@@ -556,13 +557,13 @@ class MetricsConfig(Strict):
 # --------------------------------------------------------------------------- experiment
 
 
-class Experiment(Strict):
+class ExperimentConfig(Strict):
     name: Name
     description: str = ""
     seed: int = Field(0, ge=0, le=MAX_SEED, description="0 .. 2^63-1")
     plant: PlantConfig
     timing: Timing
-    levels: list[Level] = Field(min_length=1, description="top level first")
+    levels: list[LevelConfig] = Field(min_length=1, description="top level first")
     actuators: dict[str, str] = Field(
         default_factory=dict, description="plant input -> bottom-level controller"
     )

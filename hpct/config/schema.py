@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import json
 
-from hpct.config.models import Experiment
+from hpct.config.models import ExperimentConfig
 
 SCHEMA_PATH = "schema/hpct.schema.json"
 
 
 def schema() -> dict[str, object]:
-    data = Experiment.model_json_schema()
+    data = ExperimentConfig.model_json_schema()
     data["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     data["title"] = "hpct experiment"
     return data

@@ -17,7 +17,14 @@ from hpct.backends.base import Interface, PlantParams, PlantSpec
 from hpct.backends.registry import UnknownPlant, backends, did_you_mean, get_spec
 from hpct.config import limits
 from hpct.config.errors import Issue, Loc, SemanticError
-from hpct.config.models import Controller, Experiment, Gains, Level, Linkage, Reference
+from hpct.config.models import (
+    Controller,
+    ExperimentConfig,
+    GainsConfig,
+    LevelConfig,
+    Linkage,
+    Reference,
+)
 from hpct.control.gait import (
     TRAVEL_ORDERED,
     GaitSettings,
@@ -83,7 +90,7 @@ class LevelSpec:
 class Resolved:
     """An experiment with every name checked and every default filled in."""
 
-    model: Experiment
+    model: ExperimentConfig
     spec: PlantSpec
     params: PlantParams
     interface: Interface
@@ -99,7 +106,7 @@ class Resolved:
         return round(self.control_dt / self.physics_dt)
 
 
-def resolve(model: Experiment, source: str = "") -> Resolved:
+def resolve(model: ExperimentConfig, source: str = "") -> Resolved:
     issues: list[Issue] = []
     try:
         spec = get_spec(model.plant.backend, model.plant.model)
@@ -154,7 +161,7 @@ def resolve(model: Experiment, source: str = "") -> Resolved:
                     dict(model.references), source, level_of)
 
 
-def _check_size(model: Experiment, levels: list[LevelSpec], interface: Interface,
+def _check_size(model: ExperimentConfig, levels: list[LevelSpec], interface: Interface,
                 physics_dt: float, control_dt: float, issues: list[Issue]) -> None:
     """Physics steps, control ticks and the rollout's bytes, before any is allocated."""
     duration = model.timing.duration
@@ -199,12 +206,12 @@ def _fill(template: str, values: dict[str, str]) -> str:
     return template
 
 
-def _gain(ctrl: Controller, defaults: Gains, name: str) -> Any:
+def _gain(ctrl: Controller, defaults: GainsConfig, name: str) -> Any:
     value = getattr(ctrl, name)
     return getattr(defaults, name) if value is None else value
 
 
-def _resolve_levels(model: Experiment, interface: Interface,
+def _resolve_levels(model: ExperimentConfig, interface: Interface,
                     issues: list[Issue]) -> list[LevelSpec]:
     readable = set(interface.readable)
     seen_levels: set[str] = set()
@@ -238,7 +245,7 @@ def _resolve_levels(model: Experiment, interface: Interface,
     return levels
 
 
-def _gait_level(level: Level, loc: Loc, interface: Interface, readable: set[str],
+def _gait_level(level: LevelConfig, loc: Loc, interface: Interface, readable: set[str],
                 issues: list[Issue]) -> tuple[GaitSettings | None, list[ControllerSpec]]:
     """The generated channels of a gait level and its settings."""
     g = level.gait
@@ -282,7 +289,7 @@ def _gait_level(level: Level, loc: Loc, interface: Interface, readable: set[str]
     return settings, ctrls
 
 
-def _controller(ctrl: Controller, values: dict[str, str], level: Level, loc: Loc,
+def _controller(ctrl: Controller, values: dict[str, str], level: LevelConfig, loc: Loc,
                 readable: set[str], issues: list[Issue]) -> ControllerSpec:
     d = level.defaults
     name = _fill(ctrl.name or "{id}", values)
@@ -320,7 +327,7 @@ def _controller(ctrl: Controller, values: dict[str, str], level: Level, loc: Loc
     )
 
 
-def _check_actuators(model: Experiment, levels: list[LevelSpec], interface: Interface,
+def _check_actuators(model: ExperimentConfig, levels: list[LevelSpec], interface: Interface,
                      issues: list[Issue]) -> None:
     bottom = levels[-1]
     by_name = {c.name: c for c in bottom.controllers}
@@ -363,7 +370,7 @@ def _info(level: LevelSpec) -> list[ControllerInfo]:
     return [ControllerInfo(c.name, dict(c.perception)) for c in level.controllers]
 
 
-def _check_linkages(model: Experiment, levels: list[LevelSpec], interface: Interface,
+def _check_linkages(model: ExperimentConfig, levels: list[LevelSpec], interface: Interface,
                     issues: list[Issue]) -> None:
     if levels[0].linkage is not None:
         issues.append(Issue(("levels", 0, "linkage"), "the top level has no level above it: "
@@ -472,7 +479,7 @@ def _check_jacobian(upper: LevelSpec, lower: LevelSpec, interface: Interface, lo
 # ----------------------------------------------------------------- drives
 
 
-def _check_drives(model: Experiment, levels: list[LevelSpec], issues: list[Issue]) -> None:
+def _check_drives(model: ExperimentConfig, levels: list[LevelSpec], issues: list[Issue]) -> None:
     for li, level in enumerate(levels):
         raw_level = model.levels[li]
         if level.gait is not None:
@@ -527,7 +534,7 @@ def _drive_target(target: str, below: LevelSpec, under: LevelSpec | None, loc: L
 # ----------------------------------------------------------------- disturbances and claims
 
 
-def _check_disturbances(model: Experiment, interface: Interface, issues: list[Issue]) -> None:
+def _check_disturbances(model: ExperimentConfig, interface: Interface, issues: list[Issue]) -> None:
     kinds = interface.disturbances
     for i, d in enumerate(model.disturbances):
         loc: Loc = ("disturbances", i)
@@ -568,7 +575,7 @@ def _check_disturbances(model: Experiment, interface: Interface, issues: list[Is
                                 f"({model.timing.duration} s)"))
 
 
-def _check_leg_removals(model: Experiment, interface: Interface, issues: list[Issue]) -> None:
+def _check_leg_removals(model: ExperimentConfig, interface: Interface, issues: list[Issue]) -> None:
     """remove_leg events, in time order, must leave the legs the legged plant keeps
     (MIN_LEGS_ATTACHED) attached."""
     legs = interface.disturbances.get("remove_leg", {})
@@ -590,7 +597,7 @@ def _check_leg_removals(model: Experiment, interface: Interface, issues: list[Is
             return
 
 
-def _check_expectations(model: Experiment, level_of: dict[str, int], interface: Interface,
+def _check_expectations(model: ExperimentConfig, level_of: dict[str, int], interface: Interface,
                         issues: list[Issue]) -> None:
     for i, e in enumerate(model.expect):
         loc: Loc = ("expect", i, "metric")
