@@ -6,6 +6,7 @@ failed mid-run (``status: error``);
 from __future__ import annotations
 
 import json
+import math
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -678,12 +679,15 @@ def report_cmd(
     = None,
 ) -> None:
     """Make DIR/report.html again from DIR's metrics.json, trace and run.json."""
+    from hpct.viz.folder import LocatedError
     from hpct.viz.report import remake
 
     try:
         page = remake(directory, config, set_ or [], seed)
     except ConfigError as exc:
         raise report(exc) from None
+    except LocatedError as exc:
+        raise bad_input(str(exc)) from None
     except FileNotFoundError as exc:
         raise bad_input(f"{directory}:1:1: no {exc.filename} (a folder written by run --out "
                         "or --report has it)" if exc.filename
@@ -691,6 +695,9 @@ def report_cmd(
     except (OSError, ValueError, KeyError) as exc:
         raise bad_input(f"{directory}:1:1: cannot make the report: {exc}") from None
     out.print(f"wrote {page}", markup=False, highlight=False, soft_wrap=True)
+
+
+PLOT_SUFFIXES = (".png", ".svg", ".pdf")
 
 
 @app.command()
@@ -715,12 +722,18 @@ def plot(
     if unknown or not chosen:
         raise bad_input(f"--signals:1:1: unknown signal(s) {', '.join(unknown) or '(none)'}; "
                         f"choose from {', '.join(SIGNALS)}")
+    for option, value in (("--from", start), ("--to", stop)):
+        if value is not None and not math.isfinite(value):
+            raise bad_input(f"{option}:1:1: must be a finite time in seconds, got {value}")
     if start is not None and stop is not None and stop <= start:
         raise bad_input(f"--to:1:1: the end ({stop:g} s) must come after the start ({start:g} s)")
     target = output or directory / "plot.png"
-    from hpct.viz.report import trace_file
+    if target.suffix.lower() not in PLOT_SUFFIXES:
+        raise bad_input(f"-o:1:1: unknown plot format {target.suffix or '(none)'!r}; use "
+                        + ", ".join(PLOT_SUFFIXES))
+    from hpct.viz.folder import LocatedError, trace_path
 
-    if not trace_file(directory).is_file():
+    if trace_path(directory) is None:
         raise bad_input(f"{directory}:1:1: no trace.csv or trace.npz here (write one with "
                         "run --out DIR or --report DIR)")
     _check_target("-o", target)
@@ -728,8 +741,10 @@ def plot(
                                               if c.strip()]
     try:
         plot_folder(directory, target, names, chosen, (start, stop))
-    except ValueError as exc:
-        raise bad_input(f"--controllers:1:1: {exc}") from None
+    except ConfigError as exc:
+        raise report(exc) from None
+    except LocatedError as exc:
+        raise bad_input(str(exc)) from None
     except OSError as exc:
         raise bad_input(f"-o:1:1: cannot write {target}: {exc.strerror}") from None
     out.print(f"wrote {target}", markup=False, highlight=False, soft_wrap=True)

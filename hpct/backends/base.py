@@ -15,13 +15,25 @@ from dataclasses import dataclass, field
 from typing import Any, Generic, TypeVar
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, field_validator
+
+MAX_MAGNITUDE = 1e100  # a plant parameter's number: beyond it, squares and products overflow
 
 
 class PlantParams(BaseModel):
-    """Base of every plant's parameter model: unknown keys are errors, numbers finite."""
+    """Base of every plant's parameter model: unknown keys are errors, numbers finite and
+    at most :data:`MAX_MAGNITUDE` in size (1e300 would overflow the engines' arithmetic)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    @field_validator("*", mode="after")
+    @classmethod
+    def _not_huge(cls, value: Any) -> Any:
+        for x in value if isinstance(value, list | tuple) else (value,):
+            if isinstance(x, float) and abs(x) > MAX_MAGNITUDE:
+                raise ValueError(f"{x:g} is beyond the {MAX_MAGNITUDE:g} a plant parameter "
+                                 "may have")
+        return value
 
 
 P = TypeVar("P", bound=PlantParams)

@@ -18,13 +18,15 @@ class Problem:
 
     def __str__(self) -> str:
         """One line, whatever the message quotes (line breaks are shown as \\n)."""
-        where = f"{_one_line(self.file)}:{self.line}:{self.col}"
-        message = _one_line(self.message)
-        return f"{where}: {_one_line(self.path)}: {message}" if self.path \
+        where = f"{_one_line(self.file, 300)}:{self.line}:{self.col}"
+        message = _one_line(self.message, 1000)
+        return f"{where}: {_one_line(self.path, 120)}: {message}" if self.path \
             else f"{where}: {message}"
 
 
-def _one_line(text: str) -> str:
+def _one_line(text: str, most: int) -> str:
+    """``text`` on one line, cut to ``most`` characters (a huge key stays a short line)."""
+    text = text if len(text) <= most else text[:most - 3] + "..."
     return text.replace("\r", "\\r").replace("\n", "\\n")
 
 

@@ -90,12 +90,40 @@ def parse_yaml(text: str, file: str, *, fast: bool = False) -> Document:
 
 
 MAX_DEPTH = 100  # nesting of mappings and lists; real configs nest fewer than 10 deep
+MAX_BYTES = 16 << 20  # a config file; shipped ones have a few kB
+_NODE_EVENTS = (yaml.ScalarEvent, yaml.SequenceStartEvent, yaml.MappingStartEvent,
+                yaml.AliasEvent)
+
+
+def _count_nodes(text: str, file: str) -> None:
+    """Refuse a text of more than MAX_NODES values before it is composed (composing a
+    huge list takes long; the parser's events are counted, and only up to the limit)."""
+    loader = (_FAST_LOADER or yaml.SafeLoader)(text)
+    try:
+        count = 0
+        while loader.check_event():
+            event = loader.get_event()
+            if isinstance(event, _NODE_EVENTS):
+                count += 1
+                if count > MAX_NODES:
+                    mark = event.start_mark
+                    line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
+                    raise ConfigError([Problem(
+                        file, line, col, "",
+                        f"YAML: more than {MAX_NODES} values (a config has a few "
+                        "hundred)")])
+    except yaml.YAMLError:
+        return  # the parse proper reports it, located
+    finally:
+        loader.dispose()
 
 
 def _parse(loader_class: Any, text: str, file: str) -> Document:
     doc = Document(file=file, data=None)
     loader = None
     try:
+        if len(text) > MAX_NODES // 2:  # shorter texts cannot hold MAX_NODES nodes
+            _count_nodes(text, file)
         loader = loader_class(text)  # the reader refuses control characters here
         node = loader.get_single_node()
         if node is None:
@@ -344,7 +372,12 @@ def read_text(path: str | Path) -> str:
     """A config file's text (ConfigError if it cannot be read or is not UTF-8)."""
     file = str(path)
     try:
-        return Path(path).read_text(encoding="utf-8")
+        with open(path, "rb") as fh:
+            data = fh.read(MAX_BYTES + 1)
+        if len(data) > MAX_BYTES:
+            raise ConfigError([Problem(file, 1, 1, "", f"more than {MAX_BYTES:,} bytes: not "
+                                       "a config file")])
+        return data.decode("utf-8").replace("\r\n", "\n").replace("\r", "\n")  # as read_text
     except OSError as exc:
         raise ConfigError([Problem(file, 1, 1, "", f"cannot read: {exc.strerror}")]) from None
     except UnicodeDecodeError as exc:

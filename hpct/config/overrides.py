@@ -18,11 +18,22 @@ class OverrideError(ValueError):
         super().__init__(f"--set {path}: {message}")
 
 
+MAX_SEGMENTS = 100  # a config nests fewer than 10 deep (and the reader stops at 100)
+
+
+def shorten(text: str, most: int = 60) -> str:
+    """``text``, cut to ``most`` characters (with an ellipsis) for a one-line message."""
+    return text if len(text) <= most else text[:most - 3] + "..."
+
+
 def parse_override(text: str, index: int = 1) -> tuple[list[str], Any]:
     path, sep, raw = text.partition("=")
     path = path.strip()
     if not sep or not path:
-        raise OverrideError(index, text, "expected PATH=VALUE")
+        raise OverrideError(index, shorten(text), "expected PATH=VALUE")
+    if path.count(".") >= MAX_SEGMENTS:
+        raise OverrideError(index, shorten(path), f"a path of {path.count('.') + 1} "
+                            f"segments; a config nests at most {MAX_SEGMENTS} deep")
     if not raw.strip():
         return path.split("."), ""
     from hpct.config.errors import ConfigError
@@ -45,10 +56,10 @@ def locate(data: Any, segments: list[str]) -> tuple[Loc, Any, str | int]:
     i = 0
     while True:
         remaining = segments[i:]
-        if isinstance(cur, dict):
-            width = next(
-                (w for w in range(len(remaining), 0, -1) if ".".join(remaining[:w]) in cur), 1
-            )
+        if isinstance(cur, dict):  # the longest key here that the path spells
+            dots = max((k.count(".") for k in cur if isinstance(k, str)), default=0)
+            width = next((w for w in range(min(len(remaining), dots + 1), 0, -1)
+                          if ".".join(remaining[:w]) in cur), 1)
             key: str | int = ".".join(remaining[:width])
         elif isinstance(cur, list):
             key = _list_index(cur, remaining[0])
@@ -61,8 +72,8 @@ def locate(data: Any, segments: list[str]) -> tuple[Loc, Any, str | int]:
             from hpct.backends.registry import did_you_mean
 
             hint = did_you_mean(str(key), [str(k) for k in cur])
-            raise KeyError(f"no key {key!r} under {'.'.join(map(str, loc)) or 'the top level'}"
-                           f"{hint}")
+            raise KeyError(f"no key {shorten(str(key))!r} under "
+                           f"{shorten('.'.join(map(str, loc))) or 'the top level'}{hint}")
         loc.append(key)
         cur = cur[key]
         i += width
@@ -89,7 +100,8 @@ def apply_overrides(data: Any, overrides: list[str]) -> dict[Loc, tuple[int, str
         try:
             parent_loc, parent, key = locate(data, segments)
         except KeyError as exc:
-            raise OverrideError(index, ".".join(segments), str(exc.args[0])) from None
+            raise OverrideError(index, shorten(".".join(segments)),
+                                str(exc.args[0])) from None
         if isinstance(parent, list):
             assert isinstance(key, int)
             parent[key] = value

@@ -9,10 +9,16 @@ cells carry the entries; ``drives:`` as dashed arrows, the actuators at the bott
 
 from __future__ import annotations
 
+import contextlib
 import html
+import os
 import shutil
+import signal
 import subprocess
+import tempfile
+from dataclasses import dataclass
 from pathlib import Path
+from typing import IO
 
 import numpy as np
 
@@ -234,29 +240,68 @@ def dot_command() -> str:
     return path
 
 
-def start(source: str, fmt: str = "svg") -> subprocess.Popen[bytes]:
+DOT_TIMEOUT = 60.0  # seconds dot may take, from the start of finish()
+DOT_OUTPUT_LIMIT = 256 << 20  # bytes dot may write
+
+
+@dataclass
+class DotJob:
+    """A ``dot`` started by :func:`start`: it reads its input from a file and writes to
+    files (no pipe to block on), in its own process group (killed whole on a timeout)."""
+
+    proc: subprocess.Popen[bytes]
+    out: IO[bytes]
+    err: IO[bytes]
+
+
+def _limit_output() -> None:  # in the child, before exec: dot's files stay bounded
+    import resource
+
+    resource.setrlimit(resource.RLIMIT_FSIZE, (DOT_OUTPUT_LIMIT, DOT_OUTPUT_LIMIT))
+
+
+def start(source: str, fmt: str = "svg") -> DotJob:
     """Start ``dot`` on ``source`` in the background (collect with :func:`finish`)."""
-    proc = subprocess.Popen([dot_command(), f"-T{fmt}"], stdin=subprocess.PIPE,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    assert proc.stdin is not None
-    proc.stdin.write(source.encode())
-    proc.stdin.close()
-    return proc
+    command = dot_command()
+    with tempfile.TemporaryFile() as src:
+        src.write(source.encode())
+        src.seek(0)
+        out, err = tempfile.TemporaryFile(), tempfile.TemporaryFile()  # noqa: SIM115
+        proc = subprocess.Popen([command, f"-T{fmt}"], stdin=src, stdout=out, stderr=err,
+                                start_new_session=True, preexec_fn=_limit_output)
+    return DotJob(proc, out, err)
 
 
-def finish(proc: subprocess.Popen[bytes], timeout: float = 60.0) -> bytes:
-    """The output of a :func:`start`-ed ``dot`` (DiagramError if it failed)."""
-    assert proc.stdout is not None and proc.stderr is not None
-    try:
-        data = proc.stdout.read()
-        problem = proc.stderr.read().decode(errors="replace").strip()
-        code = proc.wait(timeout)
-    except subprocess.TimeoutExpired:
+def _kill(proc: subprocess.Popen[bytes]) -> None:
+    with contextlib.suppress(OSError):
+        os.killpg(proc.pid, signal.SIGKILL)
+    with contextlib.suppress(OSError):
         proc.kill()
-        raise DiagramError(f"dot took longer than {timeout:g} s") from None
-    if code != 0:
-        raise DiagramError(f"dot failed ({code}): {problem}")
-    return data
+    proc.wait()
+
+
+def finish(job: DotJob, timeout: float | None = None) -> bytes:
+    """The output of a :func:`start`-ed ``dot`` (DiagramError if it failed or took longer
+    than ``timeout`` seconds, :data:`DOT_TIMEOUT` by default: it is killed then)."""
+    limit = DOT_TIMEOUT if timeout is None else timeout
+    try:
+        code = job.proc.wait(limit)
+    except subprocess.TimeoutExpired:
+        _kill(job.proc)
+        raise DiagramError(f"dot took longer than {limit:g} s and was stopped") from None
+    except BaseException:
+        _kill(job.proc)
+        raise
+    finally:
+        with contextlib.suppress(OSError):  # a child it left behind
+            os.killpg(job.proc.pid, signal.SIGKILL)
+    with job.out, job.err:
+        job.err.seek(0)
+        problem = job.err.read(2000).decode(errors="replace").strip()
+        if code != 0:
+            raise DiagramError(f"dot failed ({code}): {' '.join(problem.split())}")
+        job.out.seek(0)
+        return job.out.read(DOT_OUTPUT_LIMIT)
 
 
 def render(resolved: Resolved, fmt: str = "svg") -> bytes:

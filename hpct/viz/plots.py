@@ -123,31 +123,34 @@ def plot_root_locus(loci: Sequence[Any], path: str | Path, parameter: str) -> No
 def plot_folder(directory: Path, target: Path, names: Sequence[str] | None,
                 signals: Sequence[str], span: tuple[float | None, float | None]) -> None:
     """``hpct plot``: the traces of a run folder again (chosen controllers or levels,
-    signals, a time range). Levels come from run.json's config when the folder has one."""
-    import json
-
+    signals, a time range). Levels come from run.json's config when the folder has one.
+    Only the folder's own files are read (:mod:`hpct.viz.folder`); a problem is a
+    :class:`~hpct.viz.folder.LocatedError` placed at the option or the file."""
     from hpct.rollout import Rollout
-    from hpct.viz.report import read_trace, trace_file
+    from hpct.viz import folder
 
-    cols = read_trace(trace_file(directory))
+    cols = folder.read_trace(directory)
+    trace = folder.trace_path(directory) or directory
     found = [c.removesuffix(".perception") for c in cols if c.endswith(".perception")]
     levels: list[tuple[str, list[str]]] = [("controllers", found)]
-    info = directory / "run.json"
-    if info.exists():
-        from hpct.config.loader import load_config
-
-        run = json.loads(info.read_text(encoding="utf-8"))
-        _, resolved = load_config(run["config"], run["overrides"], text=run["config_text"])
+    info = folder.read_run_info(directory)
+    metrics = folder.read_metrics(directory)
+    if info is not None:
+        resolved = folder.load_run_config(directory, info, given=False)
+        folder.check_fits(directory, resolved, metrics, cols, f"{directory / 'run.json'}:1:1")
         levels = [(lv.name, [n for n in lv.names if n in found]) for lv in resolved.levels]
     if names:
         known = {n for _, ns in levels for n in ns} | {lv for lv, _ in levels}
         missing = [n for n in names if n not in known]
         if missing:
-            raise ValueError(f"unknown controller or level {', '.join(missing)}; known: "
-                             + ", ".join(n for _, ns in levels for n in ns))
+            raise folder.LocatedError(
+                f"--controllers:1:1: unknown controller or level {', '.join(missing)}; "
+                "known: " + ", ".join(n for _, ns in levels for n in ns))
         levels = [(lv, ns if lv in names else [n for n in ns if n in names])
                   for lv, ns in levels]
     levels = [(lv, ns) for lv, ns in levels if ns]
+    if not levels:
+        raise folder.FolderError(trace, "has no controller's perception to draw")
     t = cols["t"]
     keep = np.ones(t.size, dtype=bool)
     if span[0] is not None:
@@ -155,16 +158,20 @@ def plot_folder(directory: Path, target: Path, names: Sequence[str] | None,
     if span[1] is not None:
         keep &= t <= span[1]
     if not keep.any():
-        raise ValueError(f"no samples between {span[0]} and {span[1]} s")
+        option = "--from" if span[0] is not None else "--to"
+        raise folder.LocatedError(f"{option}:1:1: no samples between {span[0]} and "
+                                  f"{span[1]} s (the trace runs from {np.nanmin(t):g} to "
+                                  f"{np.nanmax(t):g} s)")
     chosen = [n for _, ns in levels for n in ns]
 
     def block(kind: str) -> np.ndarray:
-        return np.column_stack([cols[f"{n}.{kind}"][keep] for n in chosen])
+        missing = [n for n in chosen if f"{n}.{kind}" not in cols]
+        if missing and kind in signals:
+            raise folder.FolderError(trace, f"has no column {missing[0]}.{kind}")
+        return np.column_stack([cols[f"{n}.{kind}"][keep] if f"{n}.{kind}" in cols
+                                else np.full(int(keep.sum()), np.nan) for n in chosen])
 
     rollout = Rollout(t[keep], chosen, levels, block("perception"), block("reference"),
                       block("output"), [], np.zeros((int(keep.sum()), 0)))
-    title = directory.name
-    metrics = directory / "metrics.json"
-    if metrics.exists():
-        title = json.loads(metrics.read_text(encoding="utf-8")).get("name", title)
+    title = str((metrics or {}).get("name") or directory.name)
     plot_rollout(rollout, target, title=title, signals=signals)

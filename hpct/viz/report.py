@@ -16,7 +16,6 @@ config's text, the overrides and the seed: the command that reproduces the run),
 from __future__ import annotations
 
 import base64
-import csv
 import datetime as _dt
 import html
 import json
@@ -132,35 +131,35 @@ def write_trace(path: Path, columns: dict[str, np.ndarray]) -> None:
 
 def trace_file(directory: Path) -> Path:
     """The folder's trace: trace.npz (--report) or trace.csv (--out)."""
-    npz = directory / "trace.npz"
-    return npz if npz.exists() else directory / "trace.csv"
+    from hpct.viz.folder import trace_path
+
+    return trace_path(directory) or directory / "trace.csv"
 
 
 def read_trace(path: Path) -> dict[str, np.ndarray]:
-    """The columns by name of a trace.csv (what :meth:`Rollout.to_csv` wrote) or a
-    trace.npz (:func:`write_trace`)."""
-    if path.suffix == ".npz":
-        with np.load(path) as z:
-            data, names = z["data"], [str(n) for n in z["names"]]
-        return {name: data[:, i] for i, name in enumerate(names)}
-    with open(path, newline="") as fh:
-        reader = csv.reader(fh)
-        header = next(reader)
-        rows = [[float(v) if v else np.nan for v in row] for row in reader]
-    data = np.array(rows, dtype=float).reshape(len(rows), len(header))
-    return {name: data[:, i] for i, name in enumerate(header)}
+    """The columns by name of the trace in ``path``'s folder (see :mod:`hpct.viz.folder`:
+    read by its fixed name, size-limited)."""
+    from hpct.viz.folder import read_trace as read
+
+    return read(path.parent)
 
 
 def remake(directory: Path, config: Path | None = None, overrides: Sequence[str] = (),
            seed: int | None = None) -> Path:
     """``hpct report DIR``: the page again from a report or ``--out`` folder. Without a
-    run.json (an ``--out`` folder) the config must be given."""
+    run.json (an ``--out`` folder) the config must be given. Only the folder's own files
+    are read (:mod:`hpct.viz.folder`)."""
     from hpct.atomic import write_bytes, write_text
-    from hpct.config.loader import load_config
     from hpct.viz import diagram as dg
+    from hpct.viz import folder
 
-    metrics = json.loads((directory / "metrics.json").read_text(encoding="utf-8"))
+    if not directory.is_dir():
+        raise FileNotFoundError(2, "not a folder", str(directory))
+    metrics = folder.read_metrics(directory)
+    if metrics is None:
+        raise FileNotFoundError(2, "missing", str(directory / "metrics.json"))
     info_path = directory / "run.json"
+    recorded = folder.read_run_info(directory) if config is None else None
     if config is not None:
         from hpct.packaged import resolve
 
@@ -170,13 +169,15 @@ def remake(directory: Path, config: Path | None = None, overrides: Sequence[str]
                                 "overrides": list(overrides),
                                 "seed": metrics.get("seed", 0) if seed is None else seed}
         info["command"] = reproduce_command(str(config), info["overrides"], info["seed"])
-    elif info_path.exists():
-        info = json.loads(info_path.read_text(encoding="utf-8"))
+    elif recorded is not None:
+        info = recorded
     else:
         raise FileNotFoundError(f"{info_path} is missing (an --out folder): give the run's "
                                 "config with --config (and its --set overrides)")
-    _, resolved = load_config(info["config"], info["overrides"], text=info["config_text"])
-    columns = read_trace(trace_file(directory))
+    resolved = folder.load_run_config(directory, info, given=config is not None)
+    columns = folder.read_trace(directory)
+    folder.check_fits(directory, resolved, metrics, columns,
+                      "--config:1:1" if config is not None else f"{info_path}:1:1")
     svg, note = None, ""
     try:
         data = dg.render(resolved)
@@ -184,9 +185,7 @@ def remake(directory: Path, config: Path | None = None, overrides: Sequence[str]
         svg = data.decode()
     except (dg.DiagramError, OSError) as exc:
         note = str(exc)
-    video = next((directory / n for n in VIDEO_NAMES if (directory / n).exists()), None)
-    if video is None and info.get("video") and Path(info["video"]).exists():
-        video = Path(info["video"])
+    video = folder.find_video(directory)
     if not info_path.exists():
         write_text(info_path, json.dumps({**info, "video": None}, indent=2) + "\n")
     page = directory / "report.html"
@@ -209,7 +208,7 @@ def _traces(resolved: Any, columns: dict[str, np.ndarray]) -> dict[str, Any]:
     for level in resolved.levels:
         ctrls = []
         for c in level.controllers:
-            if f"{c.name}.perception" not in columns:
+            if f"{c.name}.perception" not in columns or f"{c.name}.reference" not in columns:
                 continue
             ctrls.append({"name": c.name,
                           "perception": series(columns[f"{c.name}.perception"]),
@@ -225,7 +224,15 @@ def _video_tag(video: Path | None) -> str:
     if video is None:
         return "<p class=note>No video: the plant cannot render, or the run was made " \
                "with --no-report-video.</p>"
-    data = base64.b64encode(video.read_bytes()).decode()
+    from hpct.viz.folder import VIDEO_LIMIT, FolderError, read_bytes
+
+    try:
+        raw = read_bytes(video, VIDEO_LIMIT)
+    except FolderError as exc:
+        return f"<p class=note>No video: {_esc(exc)}</p>"
+    if raw is None:
+        return "<p class=note>No video: the file is gone.</p>"
+    data = base64.b64encode(raw).decode()
     if video.suffix.lower() == ".gif":
         return (f'<img id="video" class="video" alt="video of the run" '
                 f'src="data:image/gif;base64,{data}">')
