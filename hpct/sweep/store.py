@@ -87,13 +87,88 @@ def dumps(obj: Any) -> str:
     return json.dumps(obj, default=_json_default, separators=(",", ":"))
 
 
+def read_only_uri(path: Path) -> str:
+    """An SQLite URI that opens ``path`` without writing anything beside or in it: with no
+    -wal file (no writer) the file is read as it is (immutable: no -shm, no -wal made);
+    else shared with the writer, read-only."""
+    idle = not Path(f"{path}-wal").exists()
+    return f"{path.resolve().as_uri()}?mode=ro" + ("&immutable=1" if idle else "")
+
+
+OPTUNA_TABLES = frozenset({"studies", "trials", "trial_params", "trial_values",
+                           "study_directions", "study_user_attributes",
+                           "trial_user_attributes", "version_info"})
+STORE_TABLES = frozenset({"meta", "sweeps", "runs"})
+
+
+def store_kind(path: Path) -> str | None:
+    """``"tune"`` (a study: Optuna's tables beside the run store's), ``"sweep"``, or None
+    (not a store, or not readable), found by reading only."""
+    if not path.is_file() or path.stat().st_size == 0:
+        return None
+    try:
+        db = sqlite3.connect(read_only_uri(path), uri=True)
+        try:
+            return _kind(db)
+        finally:
+            db.close()
+    except sqlite3.Error:
+        return None
+
+
+def _kind(db: sqlite3.Connection) -> str | None:
+    names = {r[0] for r in db.execute("SELECT name FROM sqlite_master WHERE type='table'")}
+    if not names >= STORE_TABLES:
+        return None
+    if names >= OPTUNA_TABLES:
+        return "tune"
+    if names & OPTUNA_TABLES:
+        return None  # some of Optuna's tables but not all: not a store hpct made
+    kinds = {r[0] for r in db.execute("SELECT json_extract(plan, '$.kind') FROM sweeps "
+                                      "WHERE json_valid(plan)")}
+    if not kinds:
+        return None  # nothing stored yet
+    return "tune" if "tune" in kinds else "sweep"
+
+
+KIND_NAMES = {"sweep": "a sweep's runs (hpct sweep)", "tune": "a study (hpct tune)"}
+
+
+def _guarded(method: Any) -> Any:
+    """A read of the store: SQLite's damage (corrupt pages, a locked or vanished file) and
+    damaged JSON become one located SweepError."""
+    import functools
+
+    @functools.wraps(method)
+    def read(self: Store, *args: Any, **kwargs: Any) -> Any:
+        try:
+            return method(self, *args, **kwargs)
+        except sqlite3.Error as exc:
+            raise SweepError(f"damaged or unreadable store: {exc}", self.where) from None
+        except (ValueError, TypeError) as exc:
+            if isinstance(exc, SweepError):
+                raise
+            raise SweepError(f"damaged store: {exc}", self.where) from None
+    return read
+
+
+_OK = ("status = 'ok' AND (metrics IS NULL OR CASE WHEN json_valid(metrics) THEN "
+       "json_type(metrics) = 'object' ELSE 0 END)")  # a run whose metrics are damaged: again
+
+
 class Store:
     """A sweep database; use as a context manager or call :meth:`close`."""
 
-    def __init__(self, path: str | Path, *, create: bool = True) -> None:
+    def __init__(self, path: str | Path, *, create: bool = True, kind: str = "sweep",
+                 exclusive: bool = False) -> None:
         """``create``: open for a sweep (made if missing; an existing file must already be a
-        sweep store). Otherwise read-only: nothing is created, converted or written."""
+        sweep store). Otherwise read-only: nothing is created, converted or written.
+        ``kind``: what the writer stores (``sweep`` or ``tune``); a store holding the other
+        kind is refused: one store holds one kind. ``exclusive``: refuse a store another
+        process holds exclusively (one ``hpct tune`` per store)."""
         self.path = Path(path)
+        self.kind = kind
+        self._lock: int | None = None
         self.where = whole_file(self.path)  # where its errors are placed
         if self.path.exists() and not self.path.is_file():
             raise SweepError("not a file", self.where)
@@ -112,11 +187,8 @@ class Store:
             if create:
                 self.db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
             else:
-                # no -wal file: no sweep is writing, so read the file as it is (immutable:
-                # SQLite then creates no -shm/-wal beside it); else share the writer's
-                idle = not Path(f"{self.path}-wal").exists()
-                uri = f"{self.path.resolve().as_uri()}?mode=ro" + ("&immutable=1" if idle else "")
-                self.db = sqlite3.connect(uri, uri=True, timeout=30.0, isolation_level=None)
+                self.db = sqlite3.connect(read_only_uri(self.path), uri=True, timeout=30.0,
+                                          isolation_level=None)
         except sqlite3.Error as exc:
             raise SweepError(f"cannot open: {exc}", self.where) from None
         try:
@@ -143,6 +215,34 @@ class Store:
         if version != SCHEMA_VERSION:
             self.db.close()
             raise SweepError(f"unsupported store schema {version}", self.where)
+        if create:
+            self._claim(kind, exclusive)
+
+    def _claim(self, kind: str, exclusive: bool) -> None:
+        """Refuse a store of the other kind, or (``exclusive``) one another writer holds."""
+        try:
+            found = _kind(self.db)
+        except sqlite3.Error as exc:
+            self.db.close()
+            raise SweepError(f"damaged, not readable as a store ({exc})", self.where) from None
+        if found is not None and found != kind:
+            self.db.close()
+            raise SweepError(f"this store holds {KIND_NAMES[found]}; one store holds one "
+                             f"kind: give the {'study' if kind == 'tune' else kind} its own "
+                             "--store", self.where)
+        if exclusive:
+            import fcntl
+            import os
+
+            fd = os.open(self.path, os.O_RDONLY | os.O_CLOEXEC)
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                os.close(fd)
+                self.db.close()
+                raise SweepError("another hpct tune is writing this store; wait for it to "
+                                 "end (or give another --store)", self.where) from None
+            self._lock = fd
 
     def _version(self) -> str | None:
         """The store's schema version; SweepError for an SQLite file that is not a store."""
@@ -150,7 +250,12 @@ class Store:
             "SELECT name FROM sqlite_master WHERE type='table'").fetchall()}
         if not {"meta", "sweeps", "runs"} <= tables:
             raise SweepError("an SQLite database but not a sweep store "
-                             f"(tables: {', '.join(sorted(tables)) or 'none'})", self.where)
+                             f"(tables: {', '.join(sorted(tables))[:300] or 'none'})",
+                             self.where)
+        if tables & OPTUNA_TABLES and not tables >= OPTUNA_TABLES:
+            raise SweepError("a damaged study store: Optuna's tables "
+                             f"{', '.join(sorted(OPTUNA_TABLES - tables))} are missing",
+                             self.where)
         row = self.db.execute("SELECT value FROM meta WHERE key='schema'").fetchone()
         return None if row is None else str(row[0])
 
@@ -162,6 +267,11 @@ class Store:
 
     def close(self) -> None:
         self.db.close()
+        if self._lock is not None:
+            import os
+
+            os.close(self._lock)  # releases the lock
+            self._lock = None
 
     # ------------------------------------------------------------------ sweeps
 
@@ -176,6 +286,7 @@ class Store:
         except sqlite3.Error as exc:
             raise SweepError(f"cannot write to the store: {exc}", self.where) from None
 
+    @_guarded
     def plan(self, sweep_id: str | None = None) -> tuple[str, dict[str, Any]]:
         """The given sweep's plan, or the most recently started one."""
         if sweep_id is None:
@@ -198,9 +309,16 @@ class Store:
             raise SweepError(f"no sweep {sweep_id!r} recorded in {self.path} (sweeps: "
                              f"{', '.join(known) or 'none'})", option("--sweep"))
         try:
-            return row[0], json.loads(row[1])
+            found = json.loads(row[1])
         except ValueError:
             raise SweepError(f"the plan of sweep {row[0]} is damaged", self.where) from None
+        if isinstance(found, dict) and found.get("kind") == "tune" and self.kind != "tune":
+            raise SweepError(f"{row[0]} is a study's (hpct tune), not a sweep", self.where)
+        lists = ("runs", "axes") if self.kind == "tune" else ("runs", "axes", "points", "seeds")
+        if not isinstance(found, dict) or not all(isinstance(found.get(k), list)
+                                                  for k in lists):
+            raise SweepError(f"the plan of sweep {row[0]} is damaged", self.where)
+        return row[0], found
 
     def check_code_version(self, version: str) -> None:
         """Refuse to add runs of this code version to a store whose runs another version
@@ -217,6 +335,7 @@ class Store:
                 f"{version}, which may give other numbers: give a new --store (or remove "
                 "this one) to run the sweep again; `hpct results` still reads it", self.where)
 
+    @_guarded
     def sweeps(self) -> list[tuple[str, float, float, dict[str, Any]]]:
         rows = self.db.execute(
             "SELECT sweep_id, created, updated, plan FROM sweeps ORDER BY updated"
@@ -225,17 +344,18 @@ class Store:
 
     # ------------------------------------------------------------------ runs
 
+    @_guarded
     def finished_ok(self, run_ids: list[str]) -> set[str]:
         """Those of ``run_ids`` that already finished with status ok."""
         stored = self.db.execute("SELECT count(*) FROM runs").fetchone()[0]
         if stored <= len(run_ids):  # scan the store's ok ids once (a big sweep resumed)
-            ok = {r[0] for r in self.db.execute("SELECT run_id FROM runs WHERE status = 'ok'")}
+            ok = {r[0] for r in self.db.execute(f"SELECT run_id FROM runs WHERE {_OK}")}
             return ok.intersection(run_ids)
         found: set[str] = set()
         for chunk in _chunks(run_ids, 500):
             marks = ",".join("?" * len(chunk))
             found.update(r[0] for r in self.db.execute(
-                f"SELECT run_id FROM runs WHERE status = 'ok' AND run_id IN ({marks})", chunk))
+                f"SELECT run_id FROM runs WHERE {_OK} AND run_id IN ({marks})", chunk))
         return found
 
     def record(
@@ -286,6 +406,7 @@ class Store:
             ),
         )
 
+    @_guarded
     def runs(self, run_ids: list[str] | None = None) -> list[RunRow]:
         """Stored runs (all, or those of ``run_ids`` that exist), in storage order."""
         cols = (
@@ -301,16 +422,34 @@ class Store:
                 rows += self.db.execute(
                     f"SELECT {cols} FROM runs WHERE run_id IN ({marks})", chunk
                 ).fetchall()
-        return [_row(r) for r in rows]
+        return [_row(r, self.where) for r in rows]
 
 
-def _row(r: tuple[Any, ...]) -> RunRow:
+def _row(r: tuple[Any, ...], where: str) -> RunRow:
+    """A stored run; one whose metrics are damaged (not a JSON object) is a failed run,
+    which a resumed sweep runs again."""
+    try:
+        point = json.loads(r[4])
+        if not isinstance(point, dict) or not isinstance(r[5], int):
+            raise ValueError("not a point")
+    except (ValueError, TypeError):
+        raise SweepError(f"run {r[0]}: its stored point is damaged", where) from None
+    status, run_status, error = r[6], r[7], r[10]
+    try:
+        metrics = None if r[8] is None else json.loads(r[8])
+        if metrics is not None and not isinstance(metrics, dict):
+            raise ValueError("not an object")
+    except (ValueError, TypeError):
+        metrics, status, run_status, error = None, "failed", "damaged", \
+            "its stored metrics are damaged"
     return RunRow(
-        run_id=r[0], sweep_id=r[1], point_index=r[2], seed_index=r[3],
-        point=json.loads(r[4]), seed=r[5], status=r[6], run_status=r[7],
-        metrics=None if r[8] is None else json.loads(r[8]), wall_time=r[9], error=r[10],
+        run_id=str(r[0]), sweep_id=str(r[1]), point_index=r[2], seed_index=r[3],
+        point=point, seed=r[5], status=str(status), run_status=run_status,
+        metrics=metrics, wall_time=r[9], error=error,
         detail=r[11], worker=r[12], started=r[13], finished=r[14], attempts=r[15],
     )
+
+
 
 
 def _chunks(items: list[str], size: int) -> Iterator[list[str]]:

@@ -185,26 +185,9 @@ def tune(
 
 def _load(store_path: Path, name: str | None) -> tuple[Any, dict[str, Any]]:
     """The study (the named one, or the store's only/latest) and its definition."""
-    from hpct.tune.study import ATTR_DEFINITION, import_optuna
+    from hpct.tune.storage import load_study
 
-    optuna = import_optuna()
-    if not store_path.is_file():
-        raise SweepError("no study store here", whole_file(store_path))
-    storage = optuna.storages.RDBStorage(f"sqlite:///{store_path.resolve()}")
-    summaries = optuna.get_all_study_summaries(storage, include_best_trial=False)
-    if not summaries:
-        raise SweepError("no study recorded", whole_file(store_path))
-    chosen = next((s for s in summaries if s.study_name == name), None) if name else \
-        summaries[-1]
-    if chosen is None:
-        raise SweepError(f"no study {name!r} (studies: "
-                         f"{', '.join(s.study_name for s in summaries)})", option("--sweep"))
-    study = optuna.load_study(study_name=chosen.study_name, storage=storage)
-    definition = study.user_attrs.get(ATTR_DEFINITION)
-    if definition is None:
-        raise SweepError(f"study {chosen.study_name!r} was not made by hpct tune",
-                         whole_file(store_path))
-    return study, definition
+    return load_study(store_path, name)
 
 
 def _show(store_path: Path, name: str | None, top: int, write_best: Path | None,
@@ -249,7 +232,7 @@ def _write_best(store_path: Path, study: Any, definition: dict[str, Any], best: 
     from hpct.sweep.store import Store
     from hpct.tune import output
 
-    with Store(store_path, create=False) as st:
+    with Store(store_path, create=False, kind="tune") as st:
         _, plan = st.plan(f"tune-{_study_hash(definition)}")
     text = plan["config_text"]
     obj = definition["objective"]
@@ -284,22 +267,10 @@ def _study_hash(definition: dict[str, Any]) -> str:
 
 
 def is_tune_store(path: Path) -> bool:
-    """An SQLite file with Optuna's tables next to the run store's."""
-    import sqlite3
+    """A study's store: Optuna's tables next to the run store's (read only to tell)."""
+    from hpct.sweep.store import store_kind
 
-    if not path.is_file():
-        return False
-    try:
-        uri = f"{path.resolve().as_uri()}?mode=ro"
-        db = sqlite3.connect(uri, uri=True)
-        try:
-            names = {r[0] for r in db.execute(
-                "SELECT name FROM sqlite_master WHERE type='table'").fetchall()}
-        finally:
-            db.close()
-    except sqlite3.Error:
-        return False
-    return {"studies", "trials", "runs"} <= names
+    return store_kind(path) == "tune"
 
 
 def results(store: Path, plot: str | None, out: Path | None, top: int = 10) -> None:

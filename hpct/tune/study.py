@@ -45,6 +45,7 @@ from hpct.sweep.executors import LocalExecutor, RayExecutor, Task
 from hpct.sweep.plan import RunIds
 from hpct.sweep.store import Store
 from hpct.tune.spec import Point, Tune
+from hpct.tune.storage import DEFINITION_KEYS, definition, plan
 
 ATTR_STUDY = "hpct_study"  # the study's identity hash (a resumed store must match it)
 ATTR_DEFINITION = "hpct_definition"
@@ -130,8 +131,15 @@ class Best:
     params: dict[str, Any]
 
 
-def make_sampler(tune: Tune, optuna: Any) -> Any:
+def make_sampler(tune: Tune, optuna: Any, resumed: int = 0) -> Any:
+    """The study's sampler; resumed after ``resumed`` trials, its seed is drawn from the
+    sampler seed and that count: the study goes on with new parameters, not the first
+    trials' again."""
     seed = tune.sampler_seed
+    if seed is not None and resumed:
+        import numpy as np
+
+        seed = int(np.random.SeedSequence([seed, resumed]).generate_state(1)[0])
     if tune.sampler == "cmaes":
         try:
             import cmaes  # noqa: F401
@@ -178,6 +186,8 @@ def open_study(tune: Tune, store_path: Path, *, create: bool = True) -> Any:
     study = optuna.create_study(study_name=tune.name, storage=storage, load_if_exists=True,
                                 direction=tune.objective.direction,
                                 sampler=make_sampler(tune, optuna))
+    if study.trials:
+        study.sampler = make_sampler(tune, optuna, resumed=len(study.trials))
     stored = study.user_attrs.get(ATTR_STUDY)
     if stored is None:
         if study.trials:
@@ -185,6 +195,10 @@ def open_study(tune: Tune, store_path: Path, *, create: bool = True) -> Any:
                              whole_file(store_path))
         study.set_user_attr(ATTR_STUDY, tune.study_id())
         study.set_user_attr(ATTR_DEFINITION, definition(tune))
+    elif not isinstance(study.user_attrs.get(ATTR_DEFINITION), dict) or any(
+            k not in study.user_attrs[ATTR_DEFINITION] for k in DEFINITION_KEYS):
+        raise SweepError(f"this store's study {tune.name!r} is damaged (its definition)",
+                         whole_file(store_path))
     elif stored != tune.study_id():
         old = study.user_attrs.get(ATTR_DEFINITION, {}).get("identity", {})
         new = tune.identity()
@@ -193,31 +207,6 @@ def open_study(tune: Tune, store_path: Path, *, create: bool = True) -> Any:
                          f"{', '.join(changed)}: give a new --store (or remove this one) to "
                          "start a new study", whole_file(store_path))
     return study
-
-
-def definition(tune: Tune) -> dict[str, Any]:
-    """What ``hpct results`` shows of a study (stored with it)."""
-    return {
-        "name": tune.name, "config": str(tune.config), "source":
-        None if tune.source is None else str(tune.source), "hpct_version": __version__,
-        "identity": tune.identity(), "over": list(tune.over_text),
-        "params": [[p.path, p.spec()] for p in tune.params],
-        "objective": {"direction": tune.objective.direction, "metric": tune.objective.text,
-                      "aggregate": tune.objective.aggregate_text},
-        "variants": len(tune.variants), "seeds": list(tune.seeds), "sampler": tune.sampler,
-        "sampler_seed": tune.sampler_seed, "claims": tune.claims,
-    }
-
-
-def plan(tune: Tune) -> dict[str, Any]:
-    """The sweep-store plan row of a study (``kind: tune``)."""
-    return {
-        "kind": "tune", "name": tune.name, "config": str(tune.config),
-        "config_hash": tune.config_hash, "config_text": tune.config_text,
-        "hpct_version": __version__, "set": list(tune.fixed),
-        "metrics": list(tune.objective.metrics), "runs": [], "axes": [],
-        "study": tune.name,
-    }
 
 
 def finished_trials(study: Any) -> list[Any]:
@@ -260,7 +249,7 @@ class Driver:
         self.t0 = time.time()
 
     def run(self) -> StudyReport:
-        with Store(self.store_path) as store:
+        with Store(self.store_path, kind="tune", exclusive=True) as store:
             self.store = store
             store.check_code_version(__version__)
             store.save_plan(self.sweep_id, plan(self.tune))
@@ -496,4 +485,8 @@ class Driver:
 
 def run_study(tune: Tune, store_path: Path, executor: LocalExecutor | RayExecutor,
               workers: int, listener: Listener | None = None) -> StudyReport:
-    return Driver(tune, store_path, executor, workers, listener).run()
+    """Run (or resume) the study; a store that cannot be used is a located SweepError."""
+    from hpct.tune.storage import store_errors
+
+    with store_errors(store_path):
+        return Driver(tune, store_path, executor, workers, listener).run()
