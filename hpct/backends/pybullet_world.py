@@ -208,7 +208,9 @@ def stdout_to_stderr() -> Iterator[None]:
 
 def pybullet_module() -> ModuleType:
     """pybullet, imported quietly (its import prints a build banner to stdout)."""
-    with stdout_to_stderr():
+    from hpct.backends.quiet import quiet_engine
+
+    with quiet_engine():
         import pybullet
     return pybullet
 
@@ -219,7 +221,9 @@ def connect(gui: bool) -> Any:
     from pybullet_utils import bullet_client
 
     mode = pybullet.GUI if gui and os.environ.get("DISPLAY") else pybullet.DIRECT
-    with stdout_to_stderr():
+    from hpct.backends.quiet import quiet_engine
+
+    with quiet_engine():  # its argv[0]= banner
         return bullet_client.BulletClient(connection_mode=mode)
 
 
