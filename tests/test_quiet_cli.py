@@ -29,7 +29,7 @@ def _hpct(args: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
     ["run", "quadruped", *SHORT, "--json"],
     ["run", "quadruped", *SHORT],
     ["run", "a1", *SHORT],
-    ["sweep", "quadruped", *SHORT, "--seeds", "2", "--workers", "2", "--store",
+    ["sweep", "quadruped", *SHORT, "--grid", "levels.body.controllers.height.kp=1,2", "--workers", "2", "--store",
      "s.sqlite"],
     ["tune", str(CONFIGS / "quadruped.yaml"), *SHORT, "--param",
      "levels.body.controllers.height.kp=1:2", "--minimize", "plant.max_tilt_deg",
