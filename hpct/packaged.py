@@ -65,7 +65,7 @@ def resolve(target: str | Path, kinds: Sequence[Kind] = ("configs",)) -> Path:
     text = str(target)
     if not text.startswith(PREFIX) and Path(text).exists():
         return Path(text)
-    if _is_name(text):
+    if is_name(text):
         for kind in kinds:
             found = find(text.removeprefix(PREFIX), kind)
             if found is not None:
@@ -86,7 +86,7 @@ def resolve_all(targets: Sequence[str | Path], kinds: Sequence[Kind] = ("configs
     paths: list[Path] = []
     for target in targets:
         text = str(target)
-        if _is_name(text) and _GLOB.search(text) and not Path(text).exists():
+        if is_name(text) and _GLOB.search(text) and not Path(text).exists():
             pattern = _stem(text.removeprefix(PREFIX))
             matched = [p for kind in kinds for n in names(kind)
                        if fnmatch.fnmatchcase(n, pattern) and (p := find(n, kind))]
@@ -105,7 +105,7 @@ def _stem(name: str) -> str:
     return name
 
 
-def _is_name(text: str) -> bool:
+def is_name(text: str) -> bool:
     """``hpct:X``, or a bare word without a directory part."""
     return text.startswith(PREFIX) or ("/" not in text and "\\" not in text and bool(text))
 

@@ -33,9 +33,12 @@ class Document:
     marks: dict[Loc, Mark] = field(default_factory=dict)
     key_marks: dict[Loc, Mark] = field(default_factory=dict)
     overridden: dict[Loc, tuple[int, str]] = field(default_factory=dict)
+    files: dict[Loc, str] = field(default_factory=dict)  # values from a base (extends)
+    bases: dict[str, str] = field(default_factory=dict)  # base file -> the file extending it
 
     def problem(self, loc: Loc, message: str) -> Problem:
-        """Place a message at the deepest known position along ``loc``."""
+        """Place a message at the deepest known position along ``loc`` (in the file that
+        wrote the value there)."""
         path = render_path(self.data, loc)
         for n in range(len(loc), -1, -1):
             prefix = loc[:n]
@@ -44,13 +47,24 @@ class Document:
                 return Problem("--set", index, 1, path, f"{message} (from --set {text})")
         for n in range(len(loc), -1, -1):
             prefix = loc[:n]
-            if prefix in self.key_marks and n == len(loc):
-                line, col = self.key_marks[prefix]
-                return Problem(self.file, line, col, path, message)
-            if prefix in self.marks:
-                line, col = self.marks[prefix]
-                return Problem(self.file, line, col, path, message)
+            mark = self.key_marks.get(prefix) if n == len(loc) else None
+            mark = mark or self.marks.get(prefix)
+            if mark is not None:
+                file = self.files.get(prefix, self.file)
+                return Problem(file, *mark, path, message + self._inherited(file))
         return Problem(self.file, 1, 1, path, message)
+
+    def _inherited(self, file: str) -> str:
+        children: list[str] = []
+        while file in self.bases and len(children) < len(self.bases):
+            file = self.bases[file]
+            children.append(file)
+        return inherited(children)
+
+
+def inherited(children: list[str]) -> str:
+    """' (inherited by b.yaml <- a.yaml)': the files that extend a base, nearest first."""
+    return f" (inherited by {' <- '.join(children)})" if children else ""
 
 
 MAX_NODES = 200_000  # values after alias expansion; real configs have a few thousand
@@ -362,6 +376,10 @@ def read_document(path: str | Path, overrides: list[str] | None = None, *,
     doc = parse_yaml(text, file, fast=fast)
     if not isinstance(doc.data, dict):
         raise ConfigError([Problem(file, 1, 1, "", "the top level must be a mapping")])
+    if "extends" in doc.data or "remove" in doc.data:
+        from hpct.config.extends import extend
+
+        doc = extend(doc, fast=fast)
     if overrides:
         try:
             doc.overridden = apply_overrides(doc.data, overrides)
@@ -381,6 +399,14 @@ def load_config(path: str | Path, overrides: list[str] | None = None, *,
 
     Raises :class:`ConfigError` listing every problem found.
     """
+    model, resolved, _ = load_checked(path, overrides, text=text)
+    return model, resolved
+
+
+def load_checked(path: str | Path, overrides: list[str] | None = None, *,
+                 text: str | None = None) -> tuple[ExperimentConfig, Any, Document]:
+    """:func:`load_config`, and the document that was validated (bases merged, overrides
+    applied)."""
     if text is None:
         text = read_text(path)
     try:
@@ -392,7 +418,7 @@ def load_config(path: str | Path, overrides: list[str] | None = None, *,
 
 
 def _load(path: str | Path, overrides: list[str] | None, fast: bool,
-          text: str | None = None) -> tuple[ExperimentConfig, Any]:
+          text: str | None = None) -> tuple[ExperimentConfig, Any, Document]:
     from hpct.config.semantic import resolve
 
     doc = read_document(path, overrides, fast=fast, text=text)
@@ -404,8 +430,8 @@ def _load(path: str | Path, overrides: list[str] | None, fast: bool,
         resolved = resolve(model, source=str(path))
     except SemanticError as exc:
         raise ConfigError([doc.problem(i.loc, i.message) for i in exc.issues]) from None
-    return model, resolved
+    return model, resolved, doc
 
 
-__all__ = ["ConfigError", "Document", "Issue", "load_config", "non_finite", "parse_yaml",
-           "read_document", "read_text"]
+__all__ = ["ConfigError", "Document", "Issue", "inherited", "load_checked", "load_config",
+           "non_finite", "parse_yaml", "read_document", "read_text"]
