@@ -1,43 +1,18 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
+extends: backhoe4.yaml
 name: backhoe4_k2
 description: >
   backhoe4.yaml with the general equaliser a3 - k a2 = 0 at k = 2 instead of 1: the
   third joint's exterior angle is held at 2 times the second's. The start pose has the
   bucket where backhoe4's has it ((2.3, 0.5), -60 deg) with a3 = 2 a2, so the equaliser
   starts satisfied. Same gains and traverse. See docs/backhoe.md.
-seed: 0
 plant:
-  backend: pymunk
-  model: arm
   params:
-    n: 4
-    lengths: [2.5, 1.2, 1.2, 0.7]                   # m
-    masses: [50.0, 24.0, 24.0, 20.0]                # kg
-    base: [0.0, 1.5]
-    torque_limits: [10000.0, 3300.0, 1300.0, 200.0]  # N m, about 3 x the worst gravity torque
     initial_deg: [10.402, -65.728, -131.456, 126.782]  # bucket at (2.3, 0.5), -60 deg, a3 = 2 a2
-timing: {physics_dt: 0.001, control_dt: 0.001, duration: 15.0}
 levels:
   - name: bucket
     controllers:
-      - {name: reach, perceive: bucket.reach, kp: 12.0, ki: 36.0}
-      - {name: lift, perceive: bucket.lift, kp: 18.0, ki: 54.0}
-      - {name: tilt, perceive: bucket.tilt, kp: 30.0, ki: 90.0}
-      - {name: equalise23, perceive: {a3: 1.0, a2: -2.0}, kp: 60.0, ki: 180.0}
-  - name: joint_rate
-    linkage: {kind: jacobian, update_every: 1, normalize: rows}
-    controllers:                                    # output: effort (fraction of the limit)
-      - {name: boom, perceive: joint1.rate, actuator: joint1.effort, kp: 0.5, ki: 1.0}
-      - {name: dipper1, perceive: joint2.rate, actuator: joint2.effort, kp: 4.0, ki: 8.0}
-      - {name: dipper2, perceive: joint3.rate, actuator: joint3.effort, kp: 1.0, ki: 2.0}
-      - {name: bucket_joint, perceive: joint4.rate, actuator: joint4.effort, kp: 4.0, ki: 8.0}
-references:
-  reach: {move: {start: 3.0, from: 2.3, to: 4.3, speed: 0.25, ease: 1.5}}  # as in backhoe.yaml
-  lift: 0.5
-  tilt: -1.0471976                                  # -60 deg
-  equalise23: 0.0
-metrics:
-  plant_window: [3.0, null]   # path, tilt and equaliser metrics against their references
+      - {name: equalise23, perceive: {a3: 1.0, a2: -2.0}}
 expect:
   - {metric: status, eq: ok}
   # measured 14.5 mm, 1.32 deg, 0.41 deg: the k = 1 arm's 1 cm and 1 deg are not met

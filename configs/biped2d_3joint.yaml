@@ -1,4 +1,5 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
+extends: biped2d.yaml
 name: biped2d_3joint
 description: >
   The planar biped with redundant legs: three joints per leg (hip, knee, ankle; 3 kg per
@@ -9,30 +10,18 @@ description: >
   a shorter script of steps (height 2 s, pitch 5 s, sway 8 s) and a 5 N s push at 11 s.
   The light three-link legs have a fast internal mode, hence the 0.25 ms control step;
   see docs/biped.md.
-seed: 0
 plant:
-  backend: pymunk
-  model: biped2d
-  params:
-    joints_per_leg: 3
-    leg_mass: 3.0
-    stance_width: 0.5
-    initial_height: 0.65
-timing: {physics_dt: 0.00025, control_dt: 0.00025, duration: 30.0}
+  params: {joints_per_leg: 3, leg_mass: 3.0}
+timing: {physics_dt: 0.00025, control_dt: 0.00025}
 levels:
   - name: body
     controllers:
-      - {name: height, perceive: body.height, kp: 8.0, settle_band: 0.0025}
-      - {name: pitch, perceive: body.pitch, kp: 4.0, kd: 1.0, d_filter: 0.01,
-         settle_band: 0.005}
-      - {name: sway, perceive: body.sway, kp: 4.0, kd: 1.0, d_filter: 0.01,
-         settle_band: 0.0015}
+      - {name: pitch, kd: 1.0, d_filter: 0.01}
+      - {name: sway, kd: 1.0, d_filter: 0.01}
       - {name: eq_l, perceive: {leg_l.ankle.angle: 1.0, leg_l.knee.angle: -1.0}, kp: 3.0}
       - {name: eq_r, perceive: {leg_r.ankle.angle: 1.0, leg_r.knee.angle: -1.0}, kp: 3.0}
       # splay: as in biped2d.yaml; the gains are the feet-distance gradient in the joints
       - name: splay
-        perceive: feet.splay_force
-        kp: 1.0
         drives:
           - {target: leg_l_hip.bias_rate, gain: 0.57}
           - {target: leg_l_knee.bias_rate, gain: -0.45}
@@ -56,21 +45,18 @@ levels:
                leg_r_hip: -1, leg_r_knee: 0.3, leg_r_ankle: 0.3}
         eq_l: {leg_l_hip: -0.5, leg_l_knee: -1, leg_l_ankle: 1}
         eq_r: {leg_r_hip: -0.5, leg_r_knee: -1, leg_r_ankle: 1}
-    # PI rate loops; knee and ankle need gains near the hip's (the leg-length difference
-    # that tilts the body is theirs), which the fast internal leg mode allows only at a
-    # 0.25 ms step (docs/biped.md)
-    defaults: {limit: 150.0}
+    # PI rate loops (kp 40 and the torque limit as in biped2d.yaml); knee and ankle need
+    # gains near the hip's (the leg-length difference that tilts the body is theirs),
+    # which the fast internal leg mode allows only at a 0.25 ms step (docs/biped.md)
     controllers:
-      - {each: "leg*.hip.rate", perceive: "{signal}", actuator: "{stem}.torque",
-         kp: 40.0, ki: 160.0}
-      - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque",
-         kp: 40.0, ki: 160.0}
+      - {each: "leg*.hip.rate", perceive: "{signal}", actuator: "{stem}.torque", ki: 160.0}
+      - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque", ki: 160.0}
       - {each: "leg*.ankle.rate", perceive: "{signal}", actuator: "{stem}.torque",
          kp: 30.0, ki: 120.0}
 references:
-  height: {steps: [[2.0, 0.70]], initial: 0.65}
-  pitch: {steps: [[5.0, 0.1]], initial: 0.0}
-  sway: {steps: [[8.0, 0.03]], initial: 0.0}
+  height: {steps: [[2.0, 0.70]]}
+  pitch: {steps: [[5.0, 0.1]]}
+  sway: {steps: [[8.0, 0.03]]}
 disturbances:
   - {kind: impulse, target: body, at: 11.0, value: [5.0, 0.0]}   # N s, sideways
 metrics:

@@ -1,4 +1,5 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
+extends: pendulum.yaml
 name: pendulum_down
 description: >
   No swing-up: the controllers of pendulum.yaml (same gains) with the pole started hanging
@@ -7,42 +8,12 @@ description: >
   above the cart; hanging, the lean loop feeds back the wrong way and the cart runs away at
   the force limit, dragging the pole, which never balances. The track is 10 km long, so its
   end stops play no part. See docs/pendulum.md.
-seed: 0
 plant:
-  backend: pymunk
-  model: cartpole
-  params:
-    cart_mass: 1.0
-    bob_mass: 0.1
-    rod_length: 1.0
-    rod_mass: 0.0
-    track_length: 10000.0
-    max_force: 60.0
-    friction: 0.0
-    initial_angle_deg: 180.0
-timing: {physics_dt: 0.001, control_dt: 0.004, duration: 10.0}
-levels:                                   # top first
-  - name: bob_position
-    controllers:
-      # output: bob velocity reference (m/s), capped so a long move cannot demand a lean
-      # the pole cannot hold; settle_band 0.02 m = 2 % of a 1 m step
-      - {name: bob_x, perceive: bob.x, kp: 0.6, limit: 0.6, settle_band: 0.02}
-  - name: bob_velocity
-    linkage: identity
-    controllers:
-      # output: lean reference (m); the bob accelerates at about g * lean / rod_length
-      - {name: bob_vx, perceive: bob.vx, kp: 0.45}
-  - name: lean
-    linkage: identity
-    controllers:
-      # output: -(cart velocity reference) (m/s), see the linkage below
-      - {name: lean, perceive: {bob.x: 1, cart.x: -1}, kp: 6.0}
-  - name: cart_velocity
-    linkage: [[-1.0]]                     # the lean grows when the cart moves the other way
-    controllers:
-      - {name: cart_vx, perceive: cart.vx, kp: 60.0, actuator: cart.force}
+  params: {track_length: 10000.0, initial_angle_deg: 180.0}
+timing: {duration: 10.0}
 references:
   bob_x: {steps: [[1.0, 1.0]]}
+disturbances: []
 expect:
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: true}

@@ -240,22 +240,41 @@ class _Merge:
 
     def merge_list(self, old: list[Any], at: Loc, new: list[Any], cat: Loc,
                    loc: Loc) -> list[Any]:
+        """The base's items in order, each merged with the child's item of its name; a new
+        name follows the child's item before it (or goes last, if it leads the child's)."""
         self.mark(self.child, cat, loc)
-        by_name = {item["name"]: i for i, item in enumerate(new)}
-        out: list[Any] = []
-        used: set[str] = set()
+        by_name: dict[str, int] = {}
         for i, item in enumerate(old):
-            if (*at, i) in self.removed:
-                continue
             name = item.get("name") if isinstance(item, dict) else None
-            here = (*loc, len(out))
-            if isinstance(name, str) and name in by_name and name not in used:
-                used.add(name)
-                j = by_name[name]
-                out.append(self.merge(item, (*at, i), new[j], (*cat, j), here))
+            if isinstance(name, str) and (*at, i) not in self.removed:
+                by_name.setdefault(name, i)
+        match = {j: by_name[x["name"]] for j, x in enumerate(new) if x["name"] in by_name}
+        of_base = {i: j for j, i in match.items()}
+
+        Pair = tuple[int | None, int | None]  # (base index, child index)
+
+        def run(j: int) -> list[Pair]:
+            """The child's new items from ``j`` up to its next matched one."""
+            out: list[Pair] = []
+            while j < len(new) and j not in match:
+                out.append((None, j))
+                j += 1
+            return out
+
+        order: list[Pair] = []
+        for i in range(len(old)):
+            if (*at, i) not in self.removed:
+                order.append((i, of_base.get(i)))
+                order += run(of_base[i] + 1) if i in of_base else []
+        order += run(0)
+        items: list[Any] = []
+        for b, c in order:
+            here = (*loc, len(items))
+            if b is not None and c is not None:
+                items.append(self.merge(old[b], (*at, b), new[c], (*cat, c), here))
+            elif b is not None:
+                items.append(self.copy(self.base, (*at, b), old[b], here))
             else:
-                out.append(self.copy(self.base, (*at, i), item, here))
-        for j, item in enumerate(new):
-            if item["name"] not in used:
-                out.append(self.copy(self.child, (*cat, j), item, (*loc, len(out))))
-        return out
+                assert c is not None
+                items.append(self.copy(self.child, (*cat, c), new[c], here))
+        return items
