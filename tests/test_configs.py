@@ -15,7 +15,6 @@ from typing import Any
 
 import numpy as np
 import pytest
-import yaml
 
 import hpct
 from tests.conftest import CONFIGS, shared_run
@@ -236,8 +235,11 @@ PATHS = sorted(CONFIGS.glob("*.yaml"))
 
 
 def _claims(path: Path) -> list[Claim]:
-    """A config's `expect:` block as (metric, op, bound, window), one per comparison."""
-    expect = yaml.safe_load(path.read_text()).get("expect") or []
+    """A config's `expect:` block (its own or its base's) as (metric, op, bound, window),
+    one per comparison."""
+    from hpct.config.loader import read_document
+
+    expect = read_document(path).data.get("expect") or []
     out: list[Claim] = []
     for e in expect:
         window = None if e.get("window") is None else tuple(
