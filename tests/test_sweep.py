@@ -291,7 +291,7 @@ def test_ray_executor_matches_local(tmp_path: Path, monkeypatch: pytest.MonkeyPa
 
 
 def _app() -> Any:
-    from hpct.cli import app  # registers `sweep` and `results` from hpct.sweep.commands
+    from hpct.cli import app
 
     return app
 

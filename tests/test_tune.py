@@ -173,7 +173,7 @@ def test_written_config_reproduces_the_trials_runs(studied: dict[str, Any]) -> N
     assert "best: trial" in res.stdout and "--set levels.lean.controllers.lean.kp=" in res.stdout
     assert (tmp / "a-history.png").stat().st_size > 5000
     assert (tmp / "a-importance.png").stat().st_size > 5000
-    from hpct.tune.commands import _show
+    from hpct.cli.tune import _show
 
     assert _show(store, None, 5, target) == 0
     text = target.read_text()

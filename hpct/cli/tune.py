@@ -210,7 +210,7 @@ def _load(store_path: Path, name: str | None) -> tuple[Any, dict[str, Any]]:
 def _show(store_path: Path, name: str | None, top: int, write_best: Path | None,
           tn: Any = None) -> int:
     """The best-trials table, the best as a --set line (and a written config)."""
-    from hpct.sweep.commands import _print_table
+    from hpct.cli.sweep import _print_table
     from hpct.tune import output
     from hpct.tune.study import best_trial, finished_trials
 
@@ -330,8 +330,3 @@ def results(store: Path, plot: str | None, out: Path | None, top: int = 10) -> N
     except SweepError as exc:
         raise _bad(exc, whole_file(store)) from None
     raise typer.Exit(code)
-
-
-def register(app: typer.Typer) -> None:
-    app.command(name="tune")(tune)
-

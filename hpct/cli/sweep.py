@@ -281,8 +281,8 @@ def results(
     from hpct.sweep import summary
     from hpct.sweep.store import Store
 
-    if importlib.util.find_spec("hpct.tune.commands") is not None:
-        from hpct.tune import commands as tune_commands
+    if importlib.util.find_spec("hpct.cli.tune") is not None:
+        from hpct.cli import tune as tune_commands
 
         if tune_commands.is_tune_store(store):
             given = [f for f, v in (("--metric", metric), ("--export", export), ("--x", x),
@@ -347,9 +347,3 @@ def _check_metrics(rows: Any, metrics: list[str], given: list[str], plot: str | 
             option("--plot") if m == plot else whole_file(store)
         with placed(where):
             summary.check_metrics(rows, [m])
-
-
-def register(app: typer.Typer) -> None:
-    """Add ``sweep`` and ``results`` to the hpct app."""
-    app.command(name="sweep")(sweep)
-    app.command(name="results")(results)

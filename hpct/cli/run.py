@@ -1,0 +1,217 @@
+"""``hpct run``: one experiment, its summary, and the files --out, --plot, --video and
+--report write."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from hpct.atomic import json_default
+from hpct.backends.base import PlantError
+from hpct.cli.common import (
+    CONFIG_HELP,
+    FAILED,
+    INTERRUPTED,
+    OK,
+    SetOpt,
+    bad_input,
+    check_target,
+    err,
+    fmt,
+    out,
+    report,
+    resolve,
+)
+from hpct.config.errors import ConfigError
+from hpct.console import escape
+
+
+def run(
+    config: Annotated[Path, typer.Argument(help=CONFIG_HELP)],
+    set_: SetOpt = None,
+    seed: Annotated[int | None, typer.Option(help="override the config's seed")] = None,
+    out_dir: Annotated[
+        Path | None, typer.Option("--out", help="write metrics.json, trace.csv, plot.png here")
+    ] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="print only the metrics JSON")] = False,
+    plot: Annotated[bool, typer.Option("--plot", help="write the plot (to --out or cwd)")] = False,
+    gui: Annotated[bool, typer.Option("--gui", help="open the engine's window if it has one")]
+    = False,
+    video: Annotated[
+        Path | None, typer.Option("--video", help="write a video of the run: FILE.gif, or "
+                                  "FILE.mp4 (H.264, needs `pip install 'hpct[video]'`)")
+    ] = None,
+    fps: Annotated[float, typer.Option(help="frames per second of --video", min=1)] = 20.0,
+    video_size: Annotated[
+        str, typer.Option("--video-size", help="WIDTHxHEIGHT of --video's frames")
+    ] = "640x480",
+    video_speed: Annotated[
+        float, typer.Option("--video-speed", help="sim seconds per video second (1: real "
+                            "time)", min=0.01, max=100.0)
+    ] = 1.0,
+    report_dir: Annotated[
+        Path | None, typer.Option("--report", help="write DIR/report.html (one self-contained "
+                                  "page: diagram, metrics, claims, traces, video) and the "
+                                  "files it is made from")
+    ] = None,
+    report_video: Annotated[
+        bool, typer.Option("--report-video/--no-report-video",
+                           help="record a video for --report (when the plant can render)")
+    ] = True,
+) -> None:
+    """Run one experiment; exit 1 if it diverged or an `expect:` claim failed."""
+    from hpct.config.loader import read_text
+    from hpct.experiment import load
+
+    given = str(config)
+    try:
+        config = resolve(config)
+        text = read_text(config)  # read once: what runs is what a report records
+        experiment = load(config, overrides=set_ or [], seed=seed, gui=gui, text=text)
+    except ConfigError as exc:
+        raise report(exc) from None
+    if out_dir is not None or plot:  # before the run: an unusable --out would lose it
+        _prepare_outputs(out_dir, plot)
+    size = _video_size(video_size)
+    session = None
+    if report_dir is not None:
+        from hpct.viz.report import ReportSession
+
+        session = ReportSession.prepare(report_dir, experiment, text, set_ or [],
+                                        video=video, record=report_video, error=bad_input,
+                                        given=given)
+        if video is None and session.video is not None:
+            video = session.video
+    if video is not None:
+        check_target("--video", video)
+        from hpct.viz.video import VideoError, can_render, check_format
+
+        if not can_render(experiment.resolved.spec):
+            raise bad_input(f"--video:1:1: {experiment.resolved.spec.key} cannot render")
+        try:
+            check_format(video)
+        except VideoError as exc:
+            raise bad_input(f"--video:1:1: {exc}") from None
+    recorder = None
+    if video is not None:
+        from hpct.viz.video import VideoRecorder, markers_of
+
+        recorder = VideoRecorder(video, fps, experiment.resolved.control_dt, size=size,
+                                 speed=video_speed, markers=markers_of(experiment.resolved))
+    try:
+        result = _run_with_progress(experiment, quiet=as_json, video=recorder)
+    except PlantError as exc:  # the plant could not be built: placed at plant.params
+        from hpct.config.loader import read_document
+
+        where = read_document(config, set_ or []).problem(("plant", "params"), str(exc))
+        raise bad_input(str(where)) from None
+    if out_dir is not None or plot:
+        try:
+            _write_outputs(result, out_dir or Path("."), trace=out_dir is not None,
+                           plot=plot or out_dir is not None)
+        except KeyboardInterrupt:  # a second Ctrl-C: what is written is whole, the rest not
+            err.print("interrupted while writing the outputs: the files written are "
+                      "complete, the others were not written", markup=False)
+            raise typer.Exit(INTERRUPTED) from None
+        except OSError as exc:
+            raise bad_input(f"--out:1:1: cannot write {exc.filename}: {exc.strerror}") \
+                from None
+    if session is not None:
+        try:
+            page = session.write(result)
+        except OSError as exc:
+            raise bad_input(f"--report:1:1: cannot write {exc.filename}: {exc.strerror}") \
+                from None
+        if not as_json:
+            err.print(f"wrote {page}", markup=False, highlight=False, soft_wrap=True)
+    if as_json:
+        sys.stdout.write(json.dumps(result.metrics, default=json_default) + "\n")
+    else:
+        _print_summary(result)
+    if result.status == "interrupted":
+        raise typer.Exit(INTERRUPTED)
+    raise typer.Exit(OK if result.passed else FAILED)
+
+
+def _video_size(text: str) -> tuple[int, int]:
+    from hpct.viz.video import parse_size
+
+    try:
+        return parse_size(text)
+    except ValueError as exc:
+        raise bad_input(f"--video-size:1:1: {exc}") from None
+
+
+def _run_with_progress(experiment: Any, quiet: bool, video: Any = None) -> Any:
+    if quiet or not err.is_terminal:
+        return experiment.run(video=video)
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    with Progress(TextColumn(f"[bold]{experiment.name}"), BarColumn(),
+                  TextColumn("{task.completed:.1f}/{task.total:.1f} s sim"),
+                  TimeRemainingColumn(), console=err.console, transient=True) as bar:
+        task = bar.add_task("run", total=experiment.model.timing.duration)
+        return experiment.run(lambda t, _: bar.update(task, completed=t), video=video)
+
+
+OUTPUTS = ("metrics.json", "trace.csv", "plot.png")  # what `run --out DIR` writes
+
+
+def _prepare_outputs(out_dir: Path | None, plot: bool) -> None:
+    """Refuse an --out that cannot be written (a file in its place, no permission), and
+    remove the files this run will write from a reused one, so none is left from before."""
+    from hpct.atomic import check_writable, clear_outputs
+
+    if out_dir is None:
+        problem = check_writable(Path("."))
+        if problem is not None:
+            raise bad_input(f"--plot:1:1: {problem}")
+        return
+    problem = clear_outputs(out_dir, OUTPUTS, "run")
+    if problem is not None:
+        raise bad_input(f"--out:1:1: {problem}")
+
+
+def _write_outputs(result: Any, directory: Path, trace: bool, plot: bool) -> None:
+    from hpct.atomic import write_text
+
+    directory.mkdir(parents=True, exist_ok=True)
+    if trace:
+        write_text(directory / "metrics.json",
+                   json.dumps(result.metrics, indent=2, default=json_default) + "\n")
+        result.rollout.to_csv(directory / "trace.csv")
+    if plot:
+        from hpct.viz.plots import plot_rollout
+
+        plot_rollout(result.rollout, directory / "plot.png", title=result.metrics["name"])
+
+
+def _print_summary(result: Any) -> None:
+    m = result.metrics
+    head = f"[bold]{m['name']}[/]: {m['status']}"
+    if m["status"] != "ok":
+        head += f" at t = {m[m['status'] + '_at']:.3f} s ({escape(str(m['reason']))})"
+    out.print(f"{head}  sim {m['sim_time']:.2f} s, {m['steps']} steps, "
+              f"wall {m['wall_time']:.2f} s")
+    from rich.table import Table
+
+    table = Table("controller", "rms error", "max |error|", "final error", "settling s")
+    shown = list(m["controllers"].items())
+    for name, c in shown[:24]:
+        table.add_row(name, fmt(c["rms_error"]), fmt(c["max_abs_error"]),
+                      fmt(c["final_error"]), fmt(c["settling_time"]))
+    if len(shown) > 24:
+        table.add_row(f"... {len(shown) - 24} more", "", "", "", "")
+    out.print(table)
+    if m["plant"]:
+        out.print("plant: " + ", ".join(f"{k} = {fmt(v)}" for k, v in m["plant"].items()),
+                  markup=False)
+    for e in m["expectations"]:
+        mark = "[green]pass[/]" if e["passed"] else "[red]FAIL[/]"
+        out.print(f"  {mark}  {escape(e['claim'])}  (value {escape(fmt(e['value']))})")
+
+
