@@ -29,17 +29,19 @@ SETTINGS = settings(deadline=None, derandomize=not os.environ.get("HPCT_FUZZ_RAN
 
 
 def loads_or_refuses(text: str, overrides: list[str] | None = None) -> None:
-    """Valid, or a ConfigError whose every problem names the file (or --set) and a line."""
+    """Valid, or a ConfigError whose every problem names the file (or --set, or a base it
+    extends) and a line in it."""
     try:
         load_config(FILE, overrides, text=text)
     except ConfigError as exc:
         assert exc.problems
-        lines = text.count("\n") + 1
         for p in exc.problems:
-            assert p.file in (FILE, "--set", "--seed"), p
+            assert p.file in (FILE, "--set", "--seed") or Path(p.file).is_file(), p
             assert p.line >= 1 and p.col >= 1, p
-            if p.file == FILE:
-                assert p.line <= lines + 1, (p, lines)
+            if p.file != FILE and Path(p.file).is_file():
+                text = Path(p.file).read_text(errors="replace")
+            if p.file not in ("--set", "--seed"):
+                assert p.line <= text.count("\n") + 2, p
             assert "\n" not in str(p), p
 
 
@@ -47,13 +49,15 @@ SCALARS = st.one_of(
     st.none(), st.booleans(), st.integers(min_value=-(2**70), max_value=2**70),
     st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=12),
     st.sampled_from(["linear", "point_mass", "identity", "jacobian", "steps", "kp", "mass.x",
-                     "pybullet", "legged", "pymunk", "pendulum", "remove_leg", "leg0"]),
+                     "pybullet", "legged", "pymunk", "pendulum", "remove_leg", "leg0",
+                     "two_level", "hpct:backhoe", "backhoe4.yaml", "configs/pendulum.yaml"]),
 )
 KEYS = st.sampled_from(["name", "seed", "plant", "backend", "model", "params", "timing",
                         "duration", "physics_dt", "control_dt", "levels", "controllers",
                         "perceive", "kp", "ki", "kd", "limit", "linkage", "references",
                         "steps", "disturbances", "kind", "target", "at", "value", "expect",
-                        "metric", "gait", "period", "duty", "pattern", "mass"]) | st.text(
+                        "metric", "gait", "period", "duty", "pattern", "mass", "extends",
+                        "remove"]) | st.text(
                             max_size=6)
 DOCS = st.recursive(SCALARS, lambda inner: st.lists(inner, max_size=4)
                     | st.dictionaries(KEYS, inner, max_size=5), max_leaves=25)

@@ -15,7 +15,18 @@ import typer
 import typer.core
 
 from hpct import __version__
-from hpct.cli import analyze, compare, diagram, listing, report, run, sweep, tune, validate
+from hpct.cli import (
+    analyze,
+    compare,
+    config,
+    diagram,
+    listing,
+    report,
+    run,
+    sweep,
+    tune,
+    validate,
+)
 from hpct.cli.common import BAD_INPUT, INTERRUPTED, OK, err, out
 
 
@@ -91,6 +102,7 @@ def main(
 # One line per command, in the order `hpct --help` lists them.
 app.command()(run.run)
 app.command()(validate.validate)
+app.command(name="config")(config.config)
 app.command()(listing.schema)
 app.command(name="list")(listing.list_)
 app.command()(analyze.analyze)

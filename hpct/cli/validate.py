@@ -19,11 +19,12 @@ def validate(
     set_: SetOpt = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="print problems only")] = False,
     show: Annotated[
-        bool, typer.Option("--show", help="print each hierarchy: perceptions, linkages, outputs")
+        bool, typer.Option("--show", help="print each resolved config (as `hpct config`) and "
+                           "its hierarchy: perceptions, linkages, outputs")
     ] = False,
 ) -> None:
     """Check configs against the schema and the plants' interfaces (no engine imported)."""
-    from hpct.config.loader import load_config
+    from hpct.config.loader import load_checked
     from hpct.packaged import resolve_all
 
     try:
@@ -33,7 +34,7 @@ def validate(
     failed = False
     for path in paths:
         try:
-            _, resolved = load_config(path, set_ or [])
+            _, resolved, doc = load_checked(path, set_ or [])
         except ConfigError as exc:
             failed = True
             for problem in exc.problems:
@@ -44,9 +45,12 @@ def validate(
             out.print(f"{path}: ok ({resolved.spec.key}, {len(resolved.levels)} levels, "
                       f"{n} controllers)", markup=False, highlight=False, soft_wrap=True)
         if show:
+            from hpct.config.extends import dump_yaml
             from hpct.config.lint import warnings
             from hpct.viz.hierarchy import show as show_hierarchy
 
+            out.print(dump_yaml(doc.data).rstrip("\n"), markup=False, highlight=False,
+                      soft_wrap=True)
             show_hierarchy(resolved, out.console)
             for line in warnings(path, resolved, set_ or []):
                 err.print(line, markup=False, highlight=False, soft_wrap=True)

@@ -78,7 +78,7 @@ def dump_yaml(data: Any) -> str:
     Dumper.add_representer(dict, collection)
     Dumper.add_representer(list, collection)
     Dumper.add_representer(str, text)
-    return str(yaml.dump(data, Dumper=Dumper, sort_keys=False, allow_unicode=True, width=92))
+    return str(yaml.dump(data, Dumper=Dumper, sort_keys=False, allow_unicode=True, width=84))
 
 
 def _size(value: Any) -> int:
@@ -126,7 +126,7 @@ def _find(doc: Document, target: Any, chain: Chain) -> str:
             what = "this file extends itself" if n == len(chain) - 1 else \
                 "extends cycle: " + " -> ".join([*shown[n:], shown[n]])
             raise _error(doc, ("extends",), what)
-    if len(chain) >= MAX_EXTENDS:
+    if len(chain) > MAX_EXTENDS:
         raise _error(doc, ("extends",), f"more than {MAX_EXTENDS} bases in a chain")
     return found
 
