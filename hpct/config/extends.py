@@ -2,9 +2,10 @@
 
 The base (a path relative to the file, or a packaged config's name: ``quadruped``,
 ``hpct:quadruped``) is read first, recursively; the file's keys are merged over it:
-mappings key by key, lists whose items all carry a ``name`` item by item (an unknown name
-is appended), any other value replaced whole. ``remove: [PATH, ...]`` (``--set`` paths:
-dots, list items by name or index) deletes inherited keys or list items before the merge.
+mappings key by key, lists whose items all carry a ``name`` item by item (in the base's
+order; a new name follows the child's item before it, or goes last), any other value
+replaced whole. ``remove: [PATH, ...]`` (``--set`` paths: dots, list items by name or
+index) deletes inherited keys or list items before the merge.
 
 Every value keeps the file and position that wrote it, so a problem with an inherited
 value is reported in the base's file (with the files that extend it), one with an
@@ -107,17 +108,21 @@ def _find(doc: Document, target: Any, chain: Chain) -> str:
         raise _error(doc, ("extends",), "a config's name or a path (relative to "
                      f"this file) is expected, got {target!r}")
     found: str | None = None
-    if not target.startswith(packaged.PREFIX):
-        local = os.path.normpath(os.path.join(os.path.dirname(doc.file), target))
-        found = local if Path(local).is_file() else None
-    if found is None and packaged.is_name(target):
-        named = packaged.find(target.removeprefix(packaged.PREFIX))
-        found = str(named) if named is not None else None
+    try:
+        if not target.startswith(packaged.PREFIX):
+            local = os.path.normpath(os.path.join(os.path.dirname(doc.file), target))
+            found = local if Path(local).is_file() else None
+        if found is None and packaged.is_name(target):
+            named = packaged.find(target.removeprefix(packaged.PREFIX))
+            found = str(named) if named is not None else None
+    except (OSError, ValueError):  # a name no file can have (a NUL, too long)
+        found = None
     if found is None:
         from hpct.backends.registry import did_you_mean
 
         stem = Path(target.removeprefix(packaged.PREFIX)).name.removesuffix(".yaml")
-        raise _error(doc, ("extends",), f"no file {target!r} next to this one and "
+        what = repr(target) if len(target) < 60 else repr(target[:57]) + "..."
+        raise _error(doc, ("extends",), f"no file {what} next to this one and "
                      f"no packaged config of that name{did_you_mean(stem, packaged.names())}")
     real = Path(found).resolve()
     shown = [file for file, _ in chain]
