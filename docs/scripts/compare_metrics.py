@@ -74,6 +74,9 @@ def diff(before: str, after: str) -> int:
     a, b = json.loads(Path(before).read_text()), json.loads(Path(after).read_text())
     bad = 0
     for name in a:
+        if name not in b:  # e.g. BEFORE made with --all-legged, AFTER without
+            print(f"{name:32s} not run in {after}")
+            continue
         la, lb = leaves(a[name].get("metrics", a[name])), leaves(b[name].get("metrics", b[name]))
         worst = 0.0
         for key in la.keys() | lb.keys():
