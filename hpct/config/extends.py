@@ -60,7 +60,7 @@ def dump_yaml(data: Any) -> str:
 
     def short(value: Any) -> bool:
         text = yaml.safe_dump(value, default_flow_style=True, width=10**6).strip()
-        return len(text) <= 84 and text.count("{") <= 2
+        return len(text) <= 90 and text.count("{") <= 2
 
     class Dumper(yaml.SafeDumper):
         def increase_indent(self, flow: bool = False, indentless: bool = False) -> None:
