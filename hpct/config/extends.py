@@ -60,7 +60,7 @@ def dump_yaml(data: Any) -> str:
 
     def short(value: Any) -> bool:
         text = yaml.safe_dump(value, default_flow_style=True, width=10**6).strip()
-        return len(text) <= 90 and text.count("{") <= 2
+        return len(text) <= 86 and text.count("{") <= 2
 
     class Dumper(yaml.SafeDumper):
         def increase_indent(self, flow: bool = False, indentless: bool = False) -> None:
@@ -79,7 +79,7 @@ def dump_yaml(data: Any) -> str:
     Dumper.add_representer(dict, collection)
     Dumper.add_representer(list, collection)
     Dumper.add_representer(str, text)
-    return str(yaml.dump(data, Dumper=Dumper, sort_keys=False, allow_unicode=True, width=84))
+    return str(yaml.dump(data, Dumper=Dumper, sort_keys=False, allow_unicode=True, width=96))
 
 
 def _size(value: Any) -> int:
