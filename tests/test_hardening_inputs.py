@@ -87,8 +87,8 @@ def _nested_mappings(n: int) -> str:
 
 @pytest.mark.parametrize("make", [_plain_list, _flow_list, _nested_mappings])
 def test_a_huge_document_is_refused_before_it_is_built(make: object, tmp_path: Path) -> None:
-    """300k values: refused at the value past the limit, not blamed on aliases, and in far
-    less time than building them (31 s before)."""
+    """300k values: refused at the value past the limit (20,000 written values), not blamed
+    on aliases, and in far less time than building them (31 s before)."""
     from hpct.config.errors import ConfigError
     from hpct.config.loader import load_config
 
@@ -100,7 +100,7 @@ def test_a_huge_document_is_refused_before_it_is_built(make: object, tmp_path: P
         load_config(path)
     took = time.monotonic() - start
     (problem,) = info.value.problems
-    assert "more than 200000 values" in problem.message and "alias" not in problem.message
+    assert "more than 20000 values" in problem.message and "alias" not in problem.message
     assert problem.line > 1 and took < 15, (problem, took)
 
 

@@ -17,10 +17,12 @@ from typing import Annotated, Any
 import typer
 
 from hpct import __version__
+from hpct.cli.common import check_target
 from hpct.console import LazyConsole
 from hpct.sweep.errors import SweepError, option, placed, whole_file
 
 OK, FAILED, BAD_INPUT, INTERRUPTED = 0, 1, 2, 130
+EXECUTORS = ("local", "ray")
 
 _out = LazyConsole()
 _err = LazyConsole(stderr=True)
@@ -133,6 +135,9 @@ def sweep(
         store_path = store or default_store(sw)
         n_workers = workers if workers is not None else (
             None if executor == "ray" and address else os.cpu_count() or 1)
+        if executor not in EXECUTORS:  # a dry run too: the command would fail without
+            raise SweepError(f"unknown executor {executor!r} (use {', '.join(EXECUTORS)})",
+                             option("--executor"))
         with placed(option("--executor")):
             ex = None if dry_run else make_executor(executor, n_workers, address=address,
                                                     timeout=timeout)
@@ -296,6 +301,12 @@ def results(
         if export is not None:
             with placed(option("--export")):
                 summary.check_export(export)
+            check_target("--export", export)  # before anything is read: say it first
+        if plot:
+            check_target("--plot" if out is None else "--out",
+                         out or store.with_name(f"{store.stem}-{plot.replace('.', '_')}.png"))
+        if report:
+            check_target("--report", store.with_name(f"{store.stem}-report.html"))
         if not plot and (out is not None or x is not None or y is not None):
             flag = "--out" if out is not None else "--x" if x is not None else "--y"
             raise SweepError("--out, --x and --y go with --plot METRIC", option(flag))
@@ -334,6 +345,9 @@ def results(
             _err.print(f"wrote {page}", highlight=False, soft_wrap=True)
     except SweepError as exc:
         raise _bad(exc, whole_file(store)) from None
+    except OSError as exc:  # the place went away or filled up while writing
+        raise _bad(SweepError(f"cannot write {exc.filename}: {exc.strerror or exc}",
+                              whole_file(store)), "") from None
     raise typer.Exit(OK)
 
 

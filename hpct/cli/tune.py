@@ -13,6 +13,7 @@ from typing import Annotated, Any
 import typer
 from rich.console import Console
 
+from hpct.cli.common import check_target
 from hpct.sweep.errors import SweepError, option, placed, whole_file
 
 OK, FAILED, BAD_INPUT, INTERRUPTED = 0, 1, 2, 130
@@ -134,6 +135,8 @@ def tune(
             raise SweepError(f"must be >= 1, got {top}", option("--top"))
         if write_best is not None and write_best.suffix not in (".yaml", ".yml"):
             raise SweepError("a config file ends in .yaml", option("--write-best"))
+        if write_best is not None:  # before the study, not after it
+            check_target("--write-best", write_best)
         tn = spec_mod.build(config, tune_file=tune_file, params=param, minimize=minimize,
                             maximize=maximize, aggregate=aggregate, over=over, sets=set_,
                             seeds=seeds, trials=trials, sampler=sampler,
@@ -203,8 +206,8 @@ def _show(store_path: Path, name: str | None, top: int, write_best: Path | None,
     best = best_trial(definition["objective"]["direction"], trials)
     if best is None:
         _out.print(f"no feasible trial among {len(trials)}", highlight=False)
-        if write_best is not None:
-            raise SweepError("no feasible trial to write", option("--write-best"))
+        if write_best is not None:  # the study ran: a result (exit 1), not bad input
+            _say(f"{write_best} not written: no feasible trial")
         return FAILED
     obj = definition["objective"]
     shown = _relative(Path(definition["config"]))

@@ -105,13 +105,15 @@ def parse_yaml(text: str, file: str, *, fast: bool = False) -> Document:
 
 MAX_DEPTH = 100  # nesting of mappings and lists; real configs nest fewer than 10 deep
 MAX_BYTES = 16 << 20  # a config file; shipped ones have a few kB
+MAX_WRITTEN = 20_000  # values written out (before aliases); shipped configs have < 400
 _NODE_EVENTS = (yaml.ScalarEvent, yaml.SequenceStartEvent, yaml.MappingStartEvent,
                 yaml.AliasEvent)
 
 
 def _count_nodes(text: str, file: str) -> None:
-    """Refuse a text of more than MAX_NODES values before it is composed (composing a
-    huge list takes long; the parser's events are counted, and only up to the limit)."""
+    """Refuse a text of more than MAX_WRITTEN values before it is composed (composing and
+    placing the problems of a huge list takes long; the parser's events are counted, only
+    up to the limit)."""
     loader = (_FAST_LOADER or yaml.SafeLoader)(text)
     try:
         count = 0
@@ -119,12 +121,12 @@ def _count_nodes(text: str, file: str) -> None:
             event = loader.get_event()
             if isinstance(event, _NODE_EVENTS):
                 count += 1
-                if count > MAX_NODES:
+                if count > MAX_WRITTEN:
                     mark = event.start_mark
                     line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
                     raise ConfigError([Problem(
                         file, line, col, "",
-                        f"YAML: more than {MAX_NODES} values (a config has a few "
+                        f"YAML: more than {MAX_WRITTEN} values (a config has a few "
                         "hundred)")])
     except yaml.YAMLError:
         return  # the parse proper reports it, located
@@ -136,7 +138,7 @@ def _parse(loader_class: Any, text: str, file: str) -> Document:
     doc = Document(file=file, data=None)
     loader = None
     try:
-        if len(text) > MAX_NODES // 2:  # shorter texts cannot hold MAX_NODES nodes
+        if len(text) > MAX_WRITTEN // 2:  # a shorter text cannot hold more values
             _count_nodes(text, file)
         loader = loader_class(text)  # the reader refuses control characters here
         node = loader.get_single_node()

@@ -31,9 +31,9 @@ import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from hpct.sweep.axes import check_seeds, derive_seeds, format_value
 from hpct.sweep.errors import SweepError, from_problem, option, placed, whole_file
@@ -77,7 +77,7 @@ class TuneFileModel(BaseModel):
     seeds: int | list[int] | None = None
     trials: int | None = None
     sampler: Literal["tpe", "cmaes", "random"] | None = None
-    sampler_seed: int | None = None
+    sampler_seed: Annotated[int, Field(ge=0, le=2**32 - 1)] | None = None
     claims: bool | None = None
     early_stop: bool | None = None
     baseline: bool | None = None
@@ -605,6 +605,8 @@ def build(
     if chosen_sampler not in SAMPLERS:
         raise SweepError(f"unknown sampler {chosen_sampler!r} (use {', '.join(SAMPLERS)})",
                          option("--sampler"))
+    if sampler_seed is not None and not 0 <= sampler_seed < 2**32:
+        raise SweepError(f"must be 0 .. 2^32-1, got {sampler_seed}", option("--sampler-seed"))
     name = m.name or (source.stem if source else cfg.stem)
     return Tune(
         name=name, config=cfg, config_hash=config_hash, config_text=config_text, fixed=fixed,
