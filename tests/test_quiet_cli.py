@@ -67,3 +67,38 @@ def test_the_test_suite_imports_pybullet_quietly() -> None:
                        timeout=120)
     assert r.returncode == 0, r.stderr
     assert r.stdout == "" and not BANNER.search(r.stderr), r.stderr
+
+
+# ----------------------------------------------------------------------------- item 20
+
+from typer.testing import CliRunner  # noqa: E402
+
+from hpct.cli import app  # noqa: E402
+
+runner = CliRunner()
+
+
+@pytest.mark.parametrize(("first", "second", "left"), [
+    ("--out", "--report", {"trace.csv", "plot.png"}),
+    ("--report", "--out", {"report.html", "trace.npz", "run.json", "diagram.svg"}),
+])
+def test_a_folder_holds_one_runs_files(tmp_path: Path, first: str, second: str,
+                                       left: set[str]) -> None:
+    d = tmp_path / "d"
+    base = ["run", "two_level", "--set", "timing.duration=0.2", "--json"]
+    extra = ["--no-report-video"]
+    for flag in (first, second):
+        r = runner.invoke(app, [*base, flag, str(d), *(extra if flag == "--report" else [])])
+        assert r.exit_code in (0, 1), r.output
+    assert not left & {p.name for p in d.iterdir()}, sorted(p.name for p in d.iterdir())
+
+
+def test_plant_metrics_print_as_an_aligned_table() -> None:
+    r = runner.invoke(app, ["run", "quadruped", "--set", "timing.duration=0.05"])
+    assert r.exit_code in (0, 1), r.output
+    assert " = " not in "".join(ln for ln in r.stdout.splitlines() if "max_" in ln)
+    rows = [ln for ln in r.stdout.splitlines() if (re.match(r"^\S+\s{2,}\S", ln)
+            and "legs_removed" in ln) or "mean_vx" in ln]
+    assert rows and all(len(ln) <= 100 for ln in r.stdout.splitlines()), r.stdout
+    names = r.stdout[r.stdout.index("plant"):]
+    assert "fell" in names and "mean_vx" in names

@@ -171,7 +171,10 @@ def _prepare_outputs(out_dir: Path | None, plot: bool) -> None:
         if problem is not None:
             raise bad_input(f"--plot:1:1: {problem}")
         return
-    problem = clear_outputs(out_dir, OUTPUTS, "run")
+    from hpct.viz.report import REPORT_FILES, VIDEO_NAMES
+
+    # a folder holds one run's files: a former --report's go too
+    problem = clear_outputs(out_dir, (*OUTPUTS, *REPORT_FILES, *VIDEO_NAMES), "run")
     if problem is not None:
         raise bad_input(f"--out:1:1: {problem}")
 
@@ -188,6 +191,29 @@ def _write_outputs(result: Any, directory: Path, trace: bool, plot: bool) -> Non
         from hpct.viz.plots import plot_rollout
 
         plot_rollout(result.rollout, directory / "plot.png", title=result.metrics["name"])
+
+
+def _print_plant(plant: dict[str, Any]) -> None:
+    """The plant's metrics as an aligned table: name and value, in as many column pairs
+    as the terminal holds."""
+    from rich.table import Table
+
+    pairs = [(str(k), fmt(v)) for k, v in plant.items()]
+    width = max(len(k) + len(v) for k, v in pairs) + 7
+    columns = max(1, min(3, (out.width or 80) // width, len(pairs)))
+    rows = -(-len(pairs) // columns)
+    table = Table(title="plant", title_justify="left", show_header=False, box=None,
+                  padding=(0, 2, 0, 0))
+    for _ in range(columns):
+        table.add_column(style="bold")
+        table.add_column(justify="right")
+    for r in range(rows):
+        cells: list[str] = []
+        for c in range(columns):
+            i = c * rows + r
+            cells += list(pairs[i]) if i < len(pairs) else ["", ""]
+        table.add_row(*cells)
+    out.print(table)
 
 
 def _print_summary(result: Any) -> None:
@@ -208,8 +234,7 @@ def _print_summary(result: Any) -> None:
         table.add_row(f"... {len(shown) - 24} more", "", "", "", "")
     out.print(table)
     if m["plant"]:
-        out.print("plant: " + ", ".join(f"{k} = {fmt(v)}" for k, v in m["plant"].items()),
-                  markup=False)
+        _print_plant(m["plant"])
     for e in m["expectations"]:
         mark = "[green]pass[/]" if e["passed"] else "[red]FAIL[/]"
         out.print(f"  {mark}  {escape(e['claim'])}  (value {escape(fmt(e['value']))})")

@@ -29,6 +29,7 @@ import numpy as np
 
 REPORT_FILES = ("report.html", "run.json", "metrics.json", "trace.npz", "diagram.svg")
 VIDEO_NAMES = ("video.mp4", "video.gif")
+OUT_FILES = ("trace.csv", "plot.png")  # what `run --out` writes beside metrics.json
 MAX_POINTS = 1500  # per trace in the page (a stride over the ticks)
 PER_PANEL = 8  # a level with more controllers shares one panel, as in plot.png
 
@@ -63,7 +64,9 @@ class ReportSession:
         from hpct.viz import diagram as dg
         from hpct.viz.video import can_render, mp4_available
 
-        problem = clear_outputs(directory, (*REPORT_FILES, *VIDEO_NAMES), "report")
+        # a folder holds one run's files: a former --out's trace.csv and plot.png go too
+        problem = clear_outputs(directory, (*REPORT_FILES, *VIDEO_NAMES, *OUT_FILES),
+                                "report")
         if problem is not None:
             raise error(f"--report:1:1: {problem}")
         if video is None and record and can_render(experiment.resolved.spec):
