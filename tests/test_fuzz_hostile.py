@@ -50,7 +50,9 @@ _OPENED: list[str] | None = None  # while recording: every path the process open
 
 def _audit(event: str, args: tuple[Any, ...]) -> None:
     if _OPENED is not None and event == "open" and isinstance(args[0], str | bytes | Path):
-        _OPENED.append(os.fsdecode(args[0]))
+        flags = args[2] if len(args) > 2 and isinstance(args[2], int) else 0
+        if not flags & os.O_NOFOLLOW:  # an open that cannot follow a link reads no target
+            _OPENED.append(os.fsdecode(args[0]))
 
 
 sys.addaudithook(_audit)
