@@ -195,7 +195,16 @@ def _load(store_path: Path, name: str | None) -> tuple[Any, dict[str, Any]]:
 
 def _show(store_path: Path, name: str | None, top: int, write_best: Path | None,
           tn: Any = None) -> int:
-    """The best-trials table, the best as a --set line (and a written config)."""
+    """The best-trials table, the best as a --set line (and a written config); a damaged
+    store is a located SweepError."""
+    from hpct.tune.storage import store_errors
+
+    with store_errors(store_path):
+        return _show_study(store_path, name, top, write_best, tn)
+
+
+def _show_study(store_path: Path, name: str | None, top: int, write_best: Path | None,
+                tn: Any = None) -> int:
     from hpct.cli.sweep import _print_table
     from hpct.tune import output
     from hpct.tune.study import best_trial, finished_trials
@@ -279,28 +288,31 @@ def is_tune_store(path: Path) -> bool:
 def results(store: Path, plot: str | None, out: Path | None, top: int = 10) -> None:
     """``hpct results STORE`` of a study: the table and best; ``--plot history |
     importance | all`` writes the plots."""
+    from hpct.tune.storage import store_errors
+
     try:
-        code = _show(store, None, top, None)
-        if plot is not None:
-            from hpct.tune import output
+        with store_errors(store):
+            code = _show(store, None, top, None)
+            if plot is not None:
+                from hpct.tune import output
 
-            kinds = {"history": ["history"], "importance": ["importance"],
-                     "all": ["history", "importance"], "objective": ["history"]}
-            if plot not in kinds:
-                raise SweepError(f"a study's plots are history (objective against trial), "
-                                 f"importance, or all; got {plot!r}", option("--plot"))
-            study, definition = _load(store, None)
-            from hpct.tune.study import finished_trials
+                kinds = {"history": ["history"], "importance": ["importance"],
+                         "all": ["history", "importance"], "objective": ["history"]}
+                if plot not in kinds:
+                    raise SweepError(f"a study's plots are history (objective against trial), "
+                                     f"importance, or all; got {plot!r}", option("--plot"))
+                study, definition = _load(store, None)
+                from hpct.tune.study import finished_trials
 
-            for kind in kinds[plot]:
-                target = out if out is not None and len(kinds[plot]) == 1 else \
-                    store.with_name(f"{store.stem}-{kind}.png")
-                with placed(option("--plot")):
-                    if kind == "history":
-                        what = output.plot_history(definition, finished_trials(study), target)
-                    else:
-                        what = output.plot_importance(definition, study, target)
-                _say(f"wrote {target}: {what}")
+                for kind in kinds[plot]:
+                    target = out if out is not None and len(kinds[plot]) == 1 else \
+                        store.with_name(f"{store.stem}-{kind}.png")
+                    with placed(option("--plot")):
+                        if kind == "history":
+                            what = output.plot_history(definition, finished_trials(study), target)
+                        else:
+                            what = output.plot_importance(definition, study, target)
+                    _say(f"wrote {target}: {what}")
     except SweepError as exc:
         raise _bad(exc, whole_file(store)) from None
     raise typer.Exit(code)
