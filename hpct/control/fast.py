@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import struct
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -75,141 +76,206 @@ class _Source:
         return name
 
 
-def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
-    """(tick, source) for a plain hierarchy, starting from zero state; ``tick`` writes
-    ``h``'s perceptions, references and outputs (views of one buffer) and returns the
-    actuator commands."""
-    src = _Source()
-    buf = src.const("buf", h.buffer)
-    assert h.buffer.dtype == np.float64 and h.buffer.flags.c_contiguous
-    n = h.levels[-1].span.stop
-    scalar = [not _opaque(lv) and _scalar(lv.size, lv.bank) for lv in h.levels]
-    singles = [_single_rows(lv.perception) for lv in h.levels]
-    state: list[str] = []  # state variables (closure cells), zeroed by reset
-    body: list[str] = []
-    emit = body.append
-    if any(sc and one is not None for sc, one in zip(scalar, singles, strict=True)):
-        emit("s = signals.tolist()")
-    if any(scalar):
-        emit("w = own.tolist()")
-    written: list[tuple[int, str]] = []  # (buffer index, scalar name) written at the end
-    above_kind = None  # "list" (names) or "array" (the level above's output view)
-    above_names: list[str] = []
-    outputs_of: list[str] = []  # each level's outputs as an array expression
-    for li, level in enumerate(h.levels):
-        a, b = level.span.start, level.span.stop
+class _TickWriter:
+    """Writes the tick's body level by level: the state variables it keeps (closure
+    cells, zeroed by ``reset``), the statements, and the buffer slots written at the end."""
+
+    def __init__(self, h: Hierarchy) -> None:
+        assert h.buffer.dtype == np.float64 and h.buffer.flags.c_contiguous
+        self.h = h
+        self.src = _Source()
+        self.buf = self.src.const("buf", h.buffer)
+        self.n = h.levels[-1].span.stop
+        self.scalar = [not _opaque(lv) and _scalar(lv.size, lv.bank) for lv in h.levels]
+        self.singles = [_single_rows(lv.perception) for lv in h.levels]
+        self.state: list[str] = []  # state variables (closure cells), zeroed by reset
+        self.body: list[str] = []
+        self.emit = self.body.append
+        self.written: list[tuple[int, str]] = []  # (buffer index, scalar name) at the end
+        self.above_kind: str | None = None  # "list" (names) or "array" (the output view)
+        self.above_names: list[str] = []
+        self.outputs_of: list[str] = []  # each level's outputs as an array expression
+
+    def prelude(self) -> None:
+        """The plant's signals and the own references as Python floats, if any level reads
+        them that way."""
+        if any(sc and one is not None for sc, one in zip(self.scalar, self.singles,
+                                                         strict=True)):
+            self.emit("s = signals.tolist()")
+        if any(self.scalar):
+            self.emit("w = own.tolist()")
+
+    def level(self, li: int) -> None:
+        """Level ``li``: its linkage as used this tick, its perceptions, then its update
+        (numpy calls, or float statements for a scalar level)."""
+        link_expr, dynamic, matrix = self._linkage(li)
+        self._perceive(li)
+        if not self.scalar[li]:
+            self._vector_level(li, link_expr)
+        else:
+            self._scalar_level(li, link_expr, dynamic, matrix)
+
+    def _linkage(self, li: int) -> tuple[str | None, bool, np.ndarray | None]:
+        """(the linkage matrix as the code names it, whether it changes from tick to
+        tick, its static matrix) for level ``li``; emits its update and rewrites."""
+        level = self.h.levels[li]
         linked = li > 0 and level.linkage is not None
         switched = linked and level.role_switch is not None
         entries = linked and bool(level.entry_drives)
         dynamic = linked and (switched or entries
                               or type(level.linkage) is not StaticLinkage)
         matrix = level.linkage.matrix.copy() if linked else None  # type: ignore[union-attr]
-        link_expr = None  # the linkage matrix as the code names it
+        link_expr = None
         if dynamic and type(level.linkage) is not StaticLinkage:
             # re-evaluated (or not) by the linkage itself, as in the general tick
-            emit(f"{src.const(f'LK{li}', level.linkage)}.update(ticks)")
+            self.emit(f"{self.src.const(f'LK{li}', level.linkage)}.update(ticks)")
             link_expr = f"LK{li}.matrix"
-            if "ticks" not in state:
-                state.append("ticks")
+            if "ticks" not in self.state:
+                self.state.append("ticks")
         elif linked:
-            link_expr = src.const(f"L{li}", matrix)
+            link_expr = self.src.const(f"L{li}", matrix)
         if switched:  # a gait's rewrite, from the outputs two levels up, as the general tick
-            emit(f"lm = {src.const(f'RS{li}', level.role_switch)}.apply({link_expr}, "
-                 f"{outputs_of[li - 2]})")
+            self.emit(f"lm = {self.src.const(f'RS{li}', level.role_switch)}.apply("
+                      f"{link_expr}, {self.outputs_of[li - 2]})")
             link_expr = "lm"
-        if entries:  # driven entries on a copy, as Hierarchy.linkage_matrix does
-            emit(f"lm = {link_expr}.copy()")
-            emit(f"tu = {outputs_of[li - 2]}")
-            for d in level.entry_drives:  # a "set" entry starts from zero
-                if d.mode == "set":
-                    emit(f"lm[{d.upper}, {d.lower}] = 0.0")
-            for d in level.entry_drives:
-                emit(f"lm[{d.upper}, {d.lower}] += {_lit(d.gain)} * tu[{d.source}]")
+        if entries:
+            self._entry_drives(li, link_expr)
             link_expr = "lm"
-        one = singles[li]
-        y = src.const(f"Y{li}", h.perceptions[a:b])
+        return link_expr, dynamic, matrix
+
+    def _entry_drives(self, li: int, link_expr: str | None) -> None:
+        """Driven entries on a copy ``lm``, as :meth:`Hierarchy.linkage_matrix` does."""
+        drives = self.h.levels[li].entry_drives
+        self.emit(f"lm = {link_expr}.copy()")
+        self.emit(f"tu = {self.outputs_of[li - 2]}")
+        for d in drives:  # a "set" entry starts from zero
+            if d.mode == "set":
+                self.emit(f"lm[{d.upper}, {d.lower}] = 0.0")
+        for d in drives:
+            self.emit(f"lm[{d.upper}, {d.lower}] += {_lit(d.gain)} * tu[{d.source}]")
+
+    def _perceive(self, li: int) -> None:
+        """Level ``li``'s perceptions into its view of the buffer, unless a scalar level
+        reads single signals itself."""
+        level, one = self.h.levels[li], self.singles[li]
+        a, b = level.span.start, level.span.stop
+        y = self.src.const(f"Y{li}", self.h.perceptions[a:b])
         if one is None:  # as the general tick: the level's own matrix product
-            emit(f"np.matmul({src.const(f'P{li}', level.perception.copy())}, signals, "
-                 f"out={y})")
-        elif not scalar[li]:  # one signal a row: picked (and weighted), as exact
-            emit(f"np.take(signals, {src.const(f'J{li}', np.array([j for _, j in one]))}, "
-                 f"out={y})")
+            self.emit(f"np.matmul({self.src.const(f'P{li}', level.perception.copy())}, "
+                      f"signals, out={y})")
+        elif not self.scalar[li]:  # one signal a row: picked (and weighted), as exact
+            rows = self.src.const(f"J{li}", np.array([j for _, j in one]))
+            self.emit(f"np.take(signals, {rows}, out={y})")
             if any(wt != 1.0 for wt, _ in one):
-                emit(f"np.multiply({y}, {src.const(f'WT{li}', np.array([wt for wt, _ in one]))}"
-                     f", out={y})")
-        if not scalar[li]:
-            if (linked or level.drives) and li > 0 and above_kind == "list":
-                emit(f"up = np.array([{', '.join(above_names)}])")
-            elif (linked or level.drives) and li > 0:
-                emit(f"up = O{li - 1}")
-            if _opaque(level):
-                _opaque_update(src, emit, h, li, link_expr)
-            else:
-                _vector_update(src, emit, state, h, li, link_expr)
-            above_kind = "array"
-            outputs_of.append(f"O{li}")
-            continue
+                weights = self.src.const(f"WT{li}", np.array([wt for wt, _ in one]))
+                self.emit(f"np.multiply({y}, {weights}, out={y})")
+
+    def _vector_level(self, li: int, link_expr: str | None) -> None:
+        """A level as numpy calls: the outputs of the level above as ``up``, then its
+        bank's update (called, or written out)."""
+        level = self.h.levels[li]
+        linked = li > 0 and level.linkage is not None
+        if (linked or level.drives) and li > 0 and self.above_kind == "list":
+            self.emit(f"up = np.array([{', '.join(self.above_names)}])")
+        elif (linked or level.drives) and li > 0:
+            self.emit(f"up = O{li - 1}")
+        if _opaque(level):
+            _opaque_update(self.src, self.emit, self.h, li, link_expr)
+        else:
+            _vector_update(self.src, self.emit, self.state, self.h, li, link_expr)
+        self.above_kind = "array"
+        self.outputs_of.append(f"O{li}")
+
+    def _scalar_level(self, li: int, link_expr: str | None, dynamic: bool,
+                      matrix: np.ndarray | None) -> None:
+        """A level as float statements: each controller's perception, reference and
+        output (``y{k}``, ``r{k}``, ``o{k}``), written to the buffer at the end."""
+        level, one = self.h.levels[li], self.singles[li]
+        linked = li > 0 and level.linkage is not None
         if one is None:
-            emit(f"yl = {y}.tolist()")
+            self.emit(f"yl = Y{li}.tolist()")
         sums = dynamic or (matrix is not None
                            and bool((np.count_nonzero(matrix, axis=0) > 1).any()))
         if sums:  # a sum of several products: the general tick's matrix product, exactly
-            up = f"np.array([{', '.join(above_names)}])" if above_kind == "list" \
+            up = f"np.array([{', '.join(self.above_names)}])" if self.above_kind == "list" \
                 else f"O{li - 1}"
-            emit(f"lk = ({up} @ {link_expr}).tolist()")
-        elif linked and above_kind == "array":
-            emit(f"ul = O{li - 1}.tolist()")
-            above_names = [f"ul[{i}]" for i in range(h.levels[li - 1].size)]
+            self.emit(f"lk = ({up} @ {link_expr}).tolist()")
+        elif linked and self.above_kind == "array":
+            self.emit(f"ul = O{li - 1}.tolist()")
+            self.above_names = [f"ul[{i}]" for i in range(self.h.levels[li - 1].size)]
         names: list[str] = []
         for i in range(level.size):
-            k = a + i
-            if one is None:
-                emit(f"y{k} = yl[{i}]")
-            else:
-                wt, j = one[i]
-                emit(f"y{k} = " + (f"s[{j}]" if wt == 1.0 else f"{_lit(wt)} * s[{j}]"))
-                written.append((k, f"y{k}"))
+            k = level.span.start + i
+            self._scalar_perception(one, i, k)
             if sums:
-                emit(f"r{k} = w[{k}] + lk[{i}]")
+                self.emit(f"r{k} = w[{k}] + lk[{i}]")
             else:
-                link = _terms(matrix[:, i], above_names) if linked else None  # type: ignore[index]
-                emit(f"r{k} = w[{k}]" + (f" + {link}" if link else ""))
-            written.append((n + k, f"r{k}"))
-            _scalar_update(emit, state, level.bank, i, k)
-            written.append((2 * n + k, f"o{k}"))
+                link = _terms(matrix[:, i], self.above_names) if linked else None  # type: ignore[index]
+                self.emit(f"r{k} = w[{k}]" + (f" + {link}" if link else ""))
+            self.written.append((self.n + k, f"r{k}"))
+            _scalar_update(self.emit, self.state, level.bank, i, k)
+            self.written.append((2 * self.n + k, f"o{k}"))
             names.append(f"o{k}")
-        above_names, above_kind = names, "list"
-        outputs_of.append(f"np.array([{', '.join(names)}])")
-    written.sort()
-    runs: list[list[tuple[int, str]]] = []  # contiguous stretches of the buffer
-    for index, name in written:
-        if runs and runs[-1][-1][0] == index - 1:
-            runs[-1].append((index, name))
-        else:
-            runs.append([(index, name)])
-    if runs:
-        src.const("MV", memoryview(h.buffer).cast("B"))  # type: ignore[arg-type]
-    for ri, run in enumerate(runs):  # struct writes the floats straight into the buffer
-        packer = src.const(f"S{ri}", struct.Struct(f"{len(run)}d"))
-        emit(f"{packer}.pack_into(MV, {8 * run[0][0]}, {', '.join(v for _, v in run)})")
-    if any(v.startswith("F") for v in state):
-        emit("started = True")
-    if "ticks" in state:
-        emit("ticks += 1")
-    command = 2 * n + h.levels[-1].span.start + np.asarray(h.actuator_index, dtype=int)
-    emit(f"return {buf}[{src.const('CMD', command)}]")
-    if any(v.startswith("F") for v in state):
-        state.append("started")
-    cells = ", ".join(state)
-    lines = ["def factory():"]
-    lines += [f"    {v} = {_initial(v)}" for v in state]
-    lines.append("    def tick(signals, own):")
-    if state:
-        lines.append(f"        nonlocal {cells}")
-    lines += [f"        {line}" for line in body if line]
-    lines.append("    return tick")
-    source = "\n".join(lines) + "\n"
-    namespace = dict(src.consts)
+        self.above_names, self.above_kind = names, "list"
+        self.outputs_of.append(f"np.array([{', '.join(names)}])")
+
+    def _scalar_perception(self, one: list[tuple[float, int]] | None, i: int, k: int) -> None:
+        if one is None:
+            self.emit(f"y{k} = yl[{i}]")
+            return
+        wt, j = one[i]
+        self.emit(f"y{k} = " + (f"s[{j}]" if wt == 1.0 else f"{_lit(wt)} * s[{j}]"))
+        self.written.append((k, f"y{k}"))
+
+    def finish(self) -> None:
+        """The floats written to the buffer (one struct write per contiguous stretch), the
+        state's bookkeeping, and the actuator commands returned."""
+        runs: list[list[tuple[int, str]]] = []  # contiguous stretches of the buffer
+        for index, name in sorted(self.written):
+            if runs and runs[-1][-1][0] == index - 1:
+                runs[-1].append((index, name))
+            else:
+                runs.append([(index, name)])
+        if runs:
+            self.src.const("MV", memoryview(self.h.buffer).cast("B"))  # type: ignore[arg-type]
+        for ri, run in enumerate(runs):  # struct writes the floats straight into the buffer
+            packer = self.src.const(f"S{ri}", struct.Struct(f"{len(run)}d"))
+            self.emit(f"{packer}.pack_into(MV, {8 * run[0][0]}, "
+                      f"{', '.join(v for _, v in run)})")
+        if any(v.startswith("F") for v in self.state):
+            self.emit("started = True")
+        if "ticks" in self.state:
+            self.emit("ticks += 1")
+        h = self.h
+        command = 2 * self.n + h.levels[-1].span.start + np.asarray(h.actuator_index, dtype=int)
+        self.emit(f"return {self.buf}[{self.src.const('CMD', command)}]")
+        if any(v.startswith("F") for v in self.state):
+            self.state.append("started")
+
+    def source(self) -> str:
+        """The factory that holds the state as closure cells and returns the tick."""
+        cells = ", ".join(self.state)
+        lines = ["def factory():"]
+        lines += [f"    {v} = {_initial(v)}" for v in self.state]
+        lines.append("    def tick(signals, own):")
+        if self.state:
+            lines.append(f"        nonlocal {cells}")
+        lines += [f"        {line}" for line in self.body if line]
+        lines.append("    return tick")
+        return "\n".join(lines) + "\n"
+
+
+def compile_tick(h: Hierarchy) -> tuple[Tick, str]:
+    """(tick, source) for a plain hierarchy, starting from zero state; ``tick`` writes
+    ``h``'s perceptions, references and outputs (views of one buffer) and returns the
+    actuator commands."""
+    writer = _TickWriter(h)
+    writer.prelude()
+    for li in range(len(h.levels)):
+        writer.level(li)
+    writer.finish()
+    source = writer.source()
+    namespace = dict(writer.src.consts)
     exec(compile(source, "<hpct fast tick>", "exec"), namespace)
     tick = namespace["factory"]()  # type: ignore[operator]
     return tick, source
@@ -250,62 +316,88 @@ def _vector_update(src: _Source, emit: Callable[[str], None], state: list[str],
     level = h.levels[li]
     bank, g = level.bank, level.bank.gains
     a, b, m = level.span.start, level.span.stop, level.size
-    y = f"Y{li}"
-    r = src.const(f"R{li}", h.references[a:b])
-    o = src.const(f"O{li}", h.outputs[a:b])
-    e = src.const(f"E{li}", np.zeros(m))
-    u = src.const(f"U{li}", np.zeros(m))
-    dt = _lit(bank.dt)
-
-    def c(name: str, value: np.ndarray) -> str:
-        return src.const(f"{name}{li}", np.array(value, dtype=float))
-
+    v = _Vector(src, emit, li, f"Y{li}", src.const(f"R{li}", h.references[a:b]),
+                src.const(f"O{li}", h.outputs[a:b]), src.const(f"E{li}", np.zeros(m)),
+                src.const(f"U{li}", np.zeros(m)))
     if link is None:
-        emit(f"{r}[:] = own[{a}:{b}]")
+        emit(f"{v.r}[:] = own[{a}:{b}]")
     else:
-        emit(f"np.add(own[{a}:{b}], up @ {link}, out={r})")
+        emit(f"np.add(own[{a}:{b}], up @ {link}, out={v.r})")
     if not (bank._has_bias or bank._has_ff or bank._has_d or bank._has_i or bank._limited):
-        emit(f"np.subtract({r}, {y}, out={e})")  # P controllers: u is the output
-        emit(f"np.multiply({c('KP', g.kp)}, {e}, out={o})")
+        emit(f"np.subtract({v.r}, {v.y}, out={v.e})")  # P controllers: u is the output
+        emit(f"np.multiply({v.c('KP', g.kp)}, {v.e}, out={v.o})")
         return
-    emit(f"np.subtract({r}, {y}, out={e})")
-    emit(f"np.multiply({c('KP', g.kp)}, {e}, out={u})")
-    if bank._has_bias:
-        emit(f"np.add({u}, {c('BIAS', bank.bias)}, out={u})")
-    if bank._has_ff:
-        emit(f"np.add({u}, {c('FF', g.feedforward)} * {r}, out={u})")  # type: ignore[arg-type]
-    if bank._has_d:
-        f = f"F{li}_{m}"
-        state.append(f)
-        emit(f"if not started: {f}[:] = {y}")
-        emit(f"prev = {f}.copy()")
-        emit(f"{f} += {c('ALPHA', bank._alpha)} * ({y} - {f})")
-        emit(f"np.subtract({u}, {c('KD', g.kd)} * ({f} - prev) / {dt}, out={u})")
-    limited = bank._limited
+    emit(f"np.subtract({v.r}, {v.y}, out={v.e})")
+    emit(f"np.multiply({v.c('KP', g.kp)}, {v.e}, out={v.u})")
+    _vector_terms(v, state, bank, m)
     if bank._has_i:
-        integral = f"I{li}_{m}"
-        state.append(integral)
-        emit(f"t = {integral} + {e} * {dt}")
-        if bank._i_capped:
-            emit(f"t = np.minimum(np.maximum(t, {c('NCAP', -bank._i_cap)}), "
-                 f"{c('CAP', bank._i_cap)})")
-        ki = c("KI", g.ki)
-        if limited:
-            low, high = c("LOW", g.low), c("HIGH", g.high)
-            emit(f"un = {u} + {ki} * t")
-            emit(f"np.minimum(np.maximum(un, {low}), {high}, out={o})")
-            emit(f"if ({o} != un).any():")
-            emit(f"    hold = ((un > {high}) & ({e} * {ki} > 0)) | "
-                 f"((un < {low}) & ({e} * {ki} < 0))")
-            emit(f"    t = np.where(hold, {integral}, t)")
-            emit(f"    np.minimum(np.maximum({u} + {ki} * t, {low}), {high}, out={o})")
-        else:
-            emit(f"np.add({u}, {ki} * t, out={o})")
-        emit(f"{integral} = t")
-    elif limited:
-        emit(f"np.minimum(np.maximum({u}, {c('LOW', g.low)}), {c('HIGH', g.high)}, out={o})")
+        _vector_integral(v, state, bank, m)
+    elif bank._limited:
+        emit(f"np.minimum(np.maximum({v.u}, {v.c('LOW', g.low)}), {v.c('HIGH', g.high)}, "
+             f"out={v.o})")
     else:
-        emit(f"{o}[:] = {u}")
+        emit(f"{v.o}[:] = {v.u}")
+
+
+@dataclass
+class _Vector:
+    """The names a vector level's statements use: its perception, reference, output,
+    error and pre-integral output arrays."""
+
+    src: _Source
+    emit: Callable[[str], None]
+    li: int
+    y: str
+    r: str
+    o: str
+    e: str
+    u: str
+
+    def c(self, name: str, value: np.ndarray) -> str:
+        """A constant array of the level, named ``name<li>``."""
+        return self.src.const(f"{name}{self.li}", np.array(value, dtype=float))
+
+
+def _vector_terms(v: _Vector, state: list[str], bank: ControllerBank, m: int) -> None:
+    """The bias, feed-forward and derivative terms added to ``u``."""
+    g, emit = bank.gains, v.emit
+    if bank._has_bias:
+        emit(f"np.add({v.u}, {v.c('BIAS', bank.bias)}, out={v.u})")
+    if bank._has_ff:
+        emit(f"np.add({v.u}, {v.c('FF', g.feedforward)} * {v.r}, out={v.u})")  # type: ignore[arg-type]
+    if bank._has_d:
+        f = f"F{v.li}_{m}"
+        state.append(f)
+        emit(f"if not started: {f}[:] = {v.y}")
+        emit(f"prev = {f}.copy()")
+        emit(f"{f} += {v.c('ALPHA', bank._alpha)} * ({v.y} - {f})")
+        emit(f"np.subtract({v.u}, {v.c('KD', g.kd)} * ({f} - prev) / {_lit(bank.dt)}, "
+             f"out={v.u})")
+
+
+def _vector_integral(v: _Vector, state: list[str], bank: ControllerBank, m: int) -> None:
+    """The integral term (capped, held while a limited output pushes past its limit) and
+    the output."""
+    g, emit = bank.gains, v.emit
+    integral = f"I{v.li}_{m}"
+    state.append(integral)
+    emit(f"t = {integral} + {v.e} * {_lit(bank.dt)}")
+    if bank._i_capped:
+        emit(f"t = np.minimum(np.maximum(t, {v.c('NCAP', -bank._i_cap)}), "
+             f"{v.c('CAP', bank._i_cap)})")
+    ki = v.c("KI", g.ki)
+    if bank._limited:
+        low, high = v.c("LOW", g.low), v.c("HIGH", g.high)
+        emit(f"un = {v.u} + {ki} * t")
+        emit(f"np.minimum(np.maximum(un, {low}), {high}, out={v.o})")
+        emit(f"if ({v.o} != un).any():")
+        emit(f"    hold = ((un > {high}) & ({v.e} * {ki} > 0)) | "
+             f"((un < {low}) & ({v.e} * {ki} < 0))")
+        emit(f"    t = np.where(hold, {integral}, t)")
+        emit(f"    np.minimum(np.maximum({v.u} + {ki} * t, {low}), {high}, out={v.o})")
+    else:
+        emit(f"np.add({v.u}, {ki} * t, out={v.o})")
+    emit(f"{integral} = t")
 
 
 def _scalar(size: int, bank: ControllerBank) -> bool:
@@ -353,37 +445,46 @@ def _scalar_update(emit: Callable[[str], None], state: list[str], bank: Controll
         emit(f"prev = {f}")
         emit(f"{f} += {_lit(bank._alpha[i])} * (y{k} - {f})")
         emit(f"u -= {_lit(kd)} * ({f} - prev) / {_lit(bank.dt)}")
-
-    def clip(x: str, out: str) -> None:
-        emit(f"{out} = {x}")
-        if np.isfinite(low):  # maximum, then minimum, as numpy (a NaN stays NaN)
-            emit(f"if {out} < {_lit(low)}: {out} = {_lit(low)}")
-        if np.isfinite(high):
-            emit(f"if {out} > {_lit(high)}: {out} = {_lit(high)}")
-
     if ki != 0.0:
-        integral = f"I{k}"
-        state.append(integral)
-        emit(f"t = {integral} + e * {_lit(bank.dt)}")
-        cap = float(bank._i_cap[i])
-        if np.isfinite(cap):
-            emit(f"if t < {_lit(-cap)}: t = {_lit(-cap)}")
-            emit(f"if t > {_lit(cap)}: t = {_lit(cap)}")
-        emit(f"un = u + {_lit(ki)} * t")
-        if limited:
-            clip("un", f"o{k}")
-            emit(f"if o{k} != un and ((un > {_lit(high)} and e * {_lit(ki)} > 0) or "
-                 f"(un < {_lit(low)} and e * {_lit(ki)} < 0)):")
-            emit(f"    t = {integral}")
-            emit(f"    o{k} = u + {_lit(ki)} * t")
-            if np.isfinite(low):
-                emit(f"    if o{k} < {_lit(low)}: o{k} = {_lit(low)}")
-            if np.isfinite(high):
-                emit(f"    if o{k} > {_lit(high)}: o{k} = {_lit(high)}")
-        else:
-            emit(f"o{k} = un")
-        emit(f"{integral} = t")
+        _scalar_integral(emit, state, bank, i, k)
     elif limited:
-        clip("u", f"o{k}")
+        _clip(emit, "u", f"o{k}", low, high)
     else:
         emit(f"o{k} = u")
+
+
+def _clip(emit: Callable[[str], None], x: str, out: str, low: float, high: float,
+          indent: str = "") -> None:
+    """``out = x`` within [low, high]: maximum, then minimum, as numpy (a NaN stays NaN)."""
+    if x != out:
+        emit(f"{indent}{out} = {x}")
+    if np.isfinite(low):
+        emit(f"{indent}if {out} < {_lit(low)}: {out} = {_lit(low)}")
+    if np.isfinite(high):
+        emit(f"{indent}if {out} > {_lit(high)}: {out} = {_lit(high)}")
+
+
+def _scalar_integral(emit: Callable[[str], None], state: list[str], bank: ControllerBank,
+                     i: int, k: int) -> None:
+    """Controller ``i``'s integral (capped, held while a limited output pushes past its
+    limit) and its output ``o{k}``."""
+    gains = bank.gains
+    ki, low, high = float(gains.ki[i]), float(gains.low[i]), float(gains.high[i])
+    integral = f"I{k}"
+    state.append(integral)
+    emit(f"t = {integral} + e * {_lit(bank.dt)}")
+    cap = float(bank._i_cap[i])
+    if np.isfinite(cap):
+        emit(f"if t < {_lit(-cap)}: t = {_lit(-cap)}")
+        emit(f"if t > {_lit(cap)}: t = {_lit(cap)}")
+    emit(f"un = u + {_lit(ki)} * t")
+    if np.isfinite(low) or np.isfinite(high):
+        _clip(emit, "un", f"o{k}", low, high)
+        emit(f"if o{k} != un and ((un > {_lit(high)} and e * {_lit(ki)} > 0) or "
+             f"(un < {_lit(low)} and e * {_lit(ki)} < 0)):")
+        emit(f"    t = {integral}")
+        emit(f"    o{k} = u + {_lit(ki)} * t")
+        _clip(emit, f"o{k}", f"o{k}", low, high, indent="    ")
+    else:
+        emit(f"o{k} = un")
+    emit(f"{integral} = t")
