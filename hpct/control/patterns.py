@@ -14,6 +14,8 @@ from typing import Any
 
 import numpy as np
 
+from hpct.suggest import did_you_mean
+
 
 @dataclass(frozen=True)
 class ControllerInfo:
@@ -78,8 +80,6 @@ def generate(
     interface: Any = None,
 ) -> np.ndarray:
     if name not in _PATTERNS:
-        from hpct.backends.registry import did_you_mean
-
         raise PatternError(
             f"unknown linkage pattern {name!r}{did_you_mean(name, list(_PATTERNS))}"
         )
