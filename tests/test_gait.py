@@ -37,7 +37,7 @@ def _settings(legs: int = 4, pattern: str = "wave", **kw: float) -> GaitSettings
     args = dict(offsets=tuple(o), period=1.0, duty=0.75, step_height=0.05,
                 min_support=default_min_support(o), start=0.0)
     args.update(kw)
-    return GaitSettings(**args)  # type: ignore[arg-type]
+    return GaitSettings.of(**args)
 
 
 def _perceptions(feet: np.ndarray, contact: np.ndarray) -> np.ndarray:
@@ -184,7 +184,7 @@ def test_feet_are_sent_no_further_than_reach_and_turn_about_the_centre() -> None
 
 def _turning(home: np.ndarray, stride: list[float], **kw: float) -> GaitSequencer:
     settings = _settings(**kw)
-    gait = GaitSequencer(GaitSettings(**{**settings.__dict__, "turn": "rotate"}), DT)
+    gait = GaitSequencer(settings.replace(turn="rotate"), DT)
     lead = np.array([0.0])  # the heading_lead channel perceives body.yaw (unused)
     gait.update(np.array(stride), np.concatenate([_perceptions(home, np.ones(4)), lead]))
     return gait
@@ -215,7 +215,7 @@ def test_rotate_turns_the_homes_about_the_footprint_centre_and_leads_the_heading
     np.testing.assert_allclose(gait.land[2, :2], expect)
     # 2 rad/s wants 0.5 rad (0.19 m for a foot 0.39 m out): all scaled to a 0.1 m reach
     gait = _turning(home, [0.0, 0.0, 2.0], reach=0.1)
-    land = gait._turned(np.array([0.0, 0.0, 2.0]))
+    land = gait._landings(np.array([0.0, 0.0, 2.0]))
     moved = np.hypot(*(land - home)[:, :2].T)
     assert moved.max() == pytest.approx(0.1)
     scaled = np.arctan2(*(land[2, :2] - centre)[::-1]) - np.arctan2(*(home[2, :2] - centre)[::-1])
@@ -250,7 +250,7 @@ def _shifting(**kw: float) -> GaitSettings:
     args = dict(offsets=SIDES, period=1.0, duty=0.85, step_height=0.05, min_support=3,
                 shift=0.5, shift_lead=0.2)
     args.update(kw)
-    return GaitSettings(**args)  # type: ignore[arg-type]
+    return GaitSettings.of(**args)
 
 
 def test_shift_channels_follow_the_leg_channels_and_perceive_the_body() -> None:
@@ -473,9 +473,15 @@ def test_regroup_finds_the_fewest_stable_groups_for_the_legs_that_remain() -> No
     assert regroup(_home(4), [1, 2, 3]) is None  # three legs cannot step at all
 
 
+def _cycle(o: list[float], **kw: object) -> GaitSettings:
+    """Settings of a 0.8 s cycle at duty 0.5 over offsets ``o`` (three legs down)."""
+    return GaitSettings.of(offsets=tuple(o), period=0.8, duty=0.5, step_height=0.05,
+                           min_support=3, **kw)
+
+
 def _regrouping(legs: int = 6) -> GaitSequencer:
     o = offsets("tripod", legs)
-    return GaitSequencer(GaitSettings(tuple(o), 0.8, 0.5, 0.05, 3, regroup=True), DT)
+    return GaitSequencer(_cycle(o, regroup=True), DT)
 
 
 def _with_attached(feet: np.ndarray, contact: np.ndarray, attached: np.ndarray) -> np.ndarray:
@@ -526,8 +532,7 @@ def _lose_leg0(gait: GaitSequencer, ticks: int = 400, extra: int = 0) -> np.ndar
 
 def test_rehome_moves_the_homes_part_way_under_the_body_and_holds_it_over_them() -> None:
     o = offsets("tripod", 6)
-    gait = GaitSequencer(GaitSettings(tuple(o), 0.8, 0.5, 0.05, 3, regroup=True,
-                                      rehome=0.4), DT)
+    gait = GaitSequencer(_cycle(o, regroup=True, rehome=0.4), DT)
     names = channel_names(6, shift=True, attached=True)
     assert gait.size == len(names) and names[3 + 4 * 6:3 + 4 * 6 + 2] == [
         "surge_shift", "sway_shift"]
@@ -573,7 +578,7 @@ def test_without_rehome_the_homes_stay_and_no_shift_channels_appear() -> None:
 
 def test_a_recovering_gait_lifts_a_group_whole_or_not_at_all() -> None:
     o = offsets("tripod", 6)
-    gait = GaitSequencer(GaitSettings(tuple(o), 0.8, 0.5, 0.05, 3, recover=True), DT)
+    gait = GaitSequencer(_cycle(o, recover=True), DT)
     home, contact = _home(6), np.ones(6)
     contact[5] = 0.0  # a foot of the other group hangs (a kick lifted it)
     gait.update(np.zeros(3), _perceptions(home, contact))
@@ -585,7 +590,7 @@ def test_a_recovering_gait_lifts_a_group_whole_or_not_at_all() -> None:
     gait.update(np.zeros(3), _perceptions(home, contact))
     gait.update(np.zeros(3), _perceptions(home, contact))
     assert (gait.state[[0, 3, 4]] == SWING).all()
-    plain = GaitSequencer(GaitSettings(tuple(o), 0.8, 0.5, 0.05, 3), DT)
+    plain = GaitSequencer(_cycle(o), DT)
     contact[5] = 0.0
     plain.update(np.zeros(3), _perceptions(home, contact))
     assert plain.state[0] == SWING and plain.state[4] == STANCE  # half lifted, waiting

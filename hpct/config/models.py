@@ -21,16 +21,12 @@ from pydantic import (
     model_validator,
 )
 
+from hpct.config.gait import Gait
 from hpct.config.limits import MAX_SEED
+from hpct.config.strict import Strict
 
 NAME = r"^[A-Za-z_][A-Za-z0-9_]*$"
 Name = Annotated[str, Field(pattern=NAME)]
-
-
-class Strict(BaseModel):
-    """Unknown keys are errors; every number is finite (NaN and inf are refused)."""
-
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 def _ordered(window: tuple[float, float | None]) -> tuple[float, float | None]:
@@ -229,122 +225,6 @@ class Linkage(Strict):
             widths = {len(row) for row in self.matrix}
             if len(widths) > 1:
                 raise ValueError(f"matrix rows have different lengths {sorted(widths)}")
-        return self
-
-
-class Gait(Strict):
-    """A stepping sequencer level (see :mod:`hpct.control.gait`): its controllers are
-    generated (stride_vx, stride_vy, stride_yaw_rate, and per leg leg<i>_step_x|y|z and
-    leg<i>_stance), and its stance outputs switch each leg between the body rows and the
-    foot rows of the linkage two levels down."""
-
-    pattern: Literal["wave", "crawl", "ripple", "tripod", "trot"] | None = Field(
-        None, description="a named gait; or give `offsets`"
-    )
-    offsets: list[float] | None = Field(
-        None, description="phase offset of each leg, fractions of a cycle in [0, 1)"
-    )
-    period: float = Field(gt=0, description="step cycle, s")
-    duty: float = Field(gt=0, lt=1, description="fraction of the cycle a leg supports")
-    step_height: float = Field(0.05, ge=0, description="height of the swing arc, m")
-    min_support: int | None = Field(
-        None, ge=0, description="other legs that must bear load before one lifts "
-        "(default: 3, or all but the largest group that steps together when fewer)",
-    )
-    start: float = Field(0.0, ge=0, description="time stepping begins, s")
-    touchdown_after: float = Field(
-        0.6, ge=0, le=1, description="fraction of the swing after which a sensed contact "
-        "ends it early",
-    )
-    descend_speed: float = Field(
-        0.3, gt=0, description="a late foot keeps descending at this speed, m/s"
-    )
-    reach: float = Field(
-        0.1, gt=0, description="a foot is sent at most this far from its home position, m"
-    )
-    turn: Literal["linear", "rotate"] = Field(
-        "linear", description="where turned feet are sent: `linear`, each foot along its "
-        "home point's ground velocity; `rotate`, the homes rotated about the footprint "
-        "centre (the instantaneous centre of rotation when also moving), swung round it",
-    )
-    swing: Literal["arc", "clear"] = Field(
-        "arc", description="swing path: `arc` (a sine arc step_height over the straight "
-        "line from lift-off to landing) or `clear` (up to step_height above the higher of "
-        "lift-off and landing before moving forward, down only over the landing point: "
-        "clears a riser)",
-    )
-    seek: bool = Field(
-        False, description="a supporting foot sensed off the ground reaches down for it "
-        "(at descend_speed) instead of hanging",
-    )
-    shift: float = Field(
-        0.0, ge=0, le=1, description="before a leg lifts, send the body this fraction of "
-        "the way to the centroid of the other legs' feet (adds the channels surge_shift "
-        "and sway_shift, which set the body surge and sway references; 0: off)",
-    )
-    reseat_after: float | None = Field(
-        None, gt=0, description="a support foot sensed off the ground this long (s) is "
-        "lowered again by its foot controllers until it touches down (none: never)",
-    )
-    shift_lead: float = Field(
-        0.1, ge=0, le=0.5, description="fraction of a cycle over which the body shift "
-        "rises before a lift (and falls after the swing)",
-    )
-    recover: bool = Field(
-        False, description="legs that share a phase offset lift together or not at all, "
-        "and while the cycle waits for support, feet that lost the ground are lowered",
-    )
-    leg_loss: Literal["none", "regroup"] = Field(
-        "none", description="regroup: perceive leg<i>.attached and, when a leg is lost, "
-        "step the legs that remain in groups that keep a stable support",
-    )
-    timed_swing: bool = Field(
-        False, description="a swing lasts its swing time from lift-off, on its own clock, "
-        "instead of following the central phase (which holds while a leg waits for support)",
-    )
-    seek_standing: bool = Field(
-        False, description="before walking begins, a foot sensed off the ground (for "
-        "reseat_after, if set) reaches straight down for it at descend_speed, so the robot "
-        "stands on every foot when the first leg lifts",
-    )
-    search_depth: float | None = Field(
-        None, gt=0, le=1.0, description="a descending or seeking foot that stays this far "
-        "(m) above where it is sent down (it can go no further) without sensing the ground "
-        "is stepped again, to its home (none: it keeps reaching down, and the cycle may "
-        "wait for it)",
-    )
-    stance_inward: float | None = Field(
-        None, gt=0, le=1.0, description="a support foot drawn in toward the body's centre "
-        "line (under its hip) is stepped again, to where a lift now would land, once that "
-        "landing lies this far (m) further out from the centre line than the foot and "
-        "more than min_support feet support the body; one foot at a time (none: it stays "
-        "until its step falls due)",
-    )
-    rehome: float | None = Field(
-        None, ge=0, le=1, description="with leg_loss regroup: once regrouped, move the "
-        "remaining legs' homes this fraction of the way to centring them under the body, "
-        "and hold the body over the new homes' centre, the rest of the way from the "
-        "centroid of the remaining feet to where it stood on all its legs (adds the "
-        "channels surge_shift and sway_shift, which set the body surge and sway "
-        "references); none: homes unchanged, the body over the centroid",
-    )
-    order: Literal["travel", "fixed"] = Field(
-        "travel", description="for the back-to-front gaits (wave, crawl, ripple): `travel` "
-        "steps from the trailing legs to the leading ones whichever way the stride goes "
-        "(mirrored front to back walking backwards; the wave and crawl step each pair "
-        "across the body walking sideways); `fixed` keeps the forward order",
-    )
-
-    @model_validator(mode="after")
-    def _one_source(self) -> Gait:
-        if (self.pattern is None) == (self.offsets is None):
-            raise ValueError("a gait needs exactly one of `pattern` or `offsets`")
-        if self.rehome is not None and self.leg_loss != "regroup":
-            raise ValueError("rehome moves the homes after a regroup: it needs "
-                             "leg_loss: regroup")
-        for o in self.offsets or []:
-            if not 0.0 <= o < 1.0:
-                raise ValueError(f"phase offsets are fractions of a cycle in [0, 1), got {o}")
         return self
 
 

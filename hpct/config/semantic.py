@@ -17,6 +17,7 @@ from hpct.backends.base import Interface, PlantParams, PlantSpec
 from hpct.backends.registry import UnknownPlant, backends, did_you_mean, get_spec
 from hpct.config import limits
 from hpct.config.errors import Issue, Loc, SemanticError
+from hpct.config.gait import settings as gait_settings
 from hpct.config.models import (
     Controller,
     ExperimentConfig,
@@ -26,11 +27,10 @@ from hpct.config.models import (
     Reference,
 )
 from hpct.control.gait import (
-    TRAVEL_ORDERED,
     GaitSettings,
+    UnknownGaitPattern,
     channel_names,
     channel_perceptions,
-    travel_orders,
 )
 from hpct.control.gait import default_min_support as gait_min_support
 from hpct.control.gait import offsets as gait_offsets
@@ -256,8 +256,12 @@ def _gait_level(level: LevelConfig, loc: Loc, interface: Interface, readable: se
         issues.append(Issue(gloc, "a gait level needs a legged plant with foot contact "
                             "signals leg<i>.contact"))
         return None, []
-    offsets = list(g.offsets) if g.offsets is not None else gait_offsets(g.pattern or "", legs,
-                                                                              g.duty)
+    try:
+        offsets = list(g.offsets) if g.offsets is not None \
+            else gait_offsets(g.pattern or "", legs, g.duty)
+    except UnknownGaitPattern as exc:
+        issues.append(Issue((*gloc, "pattern"), str(exc)))
+        return None, []
     if len(offsets) != legs:
         issues.append(Issue((*gloc, "offsets"), f"{len(offsets)} phase offsets for a plant "
                             f"with {legs} legs"))
@@ -266,14 +270,12 @@ def _gait_level(level: LevelConfig, loc: Loc, interface: Interface, readable: se
     if min_support > legs - 1:
         issues.append(Issue((*gloc, "min_support"), f"min_support {min_support} leaves no leg "
                             f"free to step ({legs} legs)"))
-    regroup = g.leg_loss == "regroup"
-    settings = GaitSettings(tuple(offsets), g.period, g.duty, g.step_height, min_support,
-                            g.start, g.touchdown_after, g.descend_speed, g.reach, g.turn,
-                            g.swing, g.seek, g.shift, g.shift_lead, g.reseat_after, regroup,
-                            g.recover, g.timed_swing, g.seek_standing, g.search_depth,
-                            tuple(travel_orders(g.pattern, legs, g.duty).items())
-                            if g.pattern in TRAVEL_ORDERED and g.order == "travel" else None,
-                            rehome=g.rehome, stance_inward=g.stance_inward)
+    try:
+        settings = gait_settings(g, offsets, min_support, legs)
+    except UnknownGaitPattern as exc:
+        issues.append(Issue((*gloc, "pattern"), str(exc)))
+        return None, []
+    regroup = settings.recovery.regroup
     ctrls = []
     lead = g.turn == "rotate"
     shift = g.shift > 0.0 or g.rehome is not None

@@ -118,8 +118,8 @@ def dot_source(resolved: Resolved) -> str:
         title = f"level {lv.name}" + (" (top)" if li == 0 else "")
         if lv.gait is not None:
             g = lv.gait
-            title += (f": gait, period {g.period:g} s, duty {g.duty:g}, "
-                      f"step height {g.step_height:g} m")
+            title += (f": gait, period {g.cycle.period:g} s, duty {g.cycle.duty:g}, "
+                      f"step height {g.step.step_height:g} m")
         lines += [f"  subgraph cluster_{li} {{",
                   f"    label=<{_esc(title)}>; labeljust=l; style=\"rounded,dashed\"; "
                   'color="#9aa7b8"; fontsize=10;',

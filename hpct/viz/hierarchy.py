@@ -53,16 +53,18 @@ def show(resolved: Resolved, console: Console) -> None:
             _linkage(resolved, index, console)
         if level.gait is not None:
             g = level.gait
-            console.print(f"level {level.name}: gait, period {g.period:g} s, duty {g.duty:g}, "
-                          f"step height {g.step_height:g} m, reach {g.reach:g} m, lifts "
-                          f"with >= {g.min_support} others down, from {g.start:g} s; phase "
-                          f"offsets {', '.join(f'{o:g}' for o in g.offsets)}"
+            cyc, step, rec = g.cycle, g.step, g.recovery
+            console.print(f"level {level.name}: gait, period {cyc.period:g} s, duty "
+                          f"{cyc.duty:g}, step height {step.step_height:g} m, reach "
+                          f"{step.reach:g} m, lifts with >= {cyc.min_support} others down, "
+                          f"from {cyc.start:g} s; phase offsets "
+                          f"{', '.join(f'{o:g}' for o in cyc.offsets)}"
                           + ("; turned feet rotated about the footprint centre, heading lead"
-                             if g.turn == "rotate" else "")
-                          + ("; groups lift whole" if g.recover else "")
-                          + ("; regroups when a leg is lost" if g.regroup else "")
-                          + (f"; then rehomes {g.rehome:g} of the way under the body"
-                             if g.rehome is not None else ""),
+                             if step.turn == "rotate" else "")
+                          + ("; groups lift whole" if rec.recover else "")
+                          + ("; regroups when a leg is lost" if rec.regroup else "")
+                          + (f"; then rehomes {rec.rehome:g} of the way under the body"
+                             if rec.rehome is not None else ""),
                           markup=False)
         table = Table("controller", "perceives", "gains", "reference", "output to",
                       title=f"level {level.name}" + (" (top)" if index == 0 else ""),
