@@ -23,11 +23,10 @@ class Gait(Strict):
     foot rows of the linkage two levels down."""
 
     pattern: str | None = Field(
-        None, description="a named gait (built in: wave, one leg at a time back to front, "
-        "left side then right; ripple, a back-to-front wave on each side, the sides half "
-        "a cycle apart; tripod, or trot on four legs, alternate legs in two groups half a "
-        "cycle apart; crawl, the wave's order with a side's steps back to back, 1 - duty "
-        "apart; or one registered with hpct.control.gait.register); or give `offsets`",
+        None, description="a named gait (built in: "
+        + "; ".join(f"{name}, {p.summary}" for name, p in patterns.BUILTIN.items())
+        + "; or one registered with hpct.control.gait.register or an hpct.gait_patterns "
+        "entry point); or give `offsets`",
     )
     offsets: list[float] | None = Field(
         None, description="phase offset of each leg (leg 2k left, 2k+1 right of pair k, "

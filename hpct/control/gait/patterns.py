@@ -45,8 +45,10 @@ class GaitPattern:
     orders: Orders | None = None
 
 
+# the built-in patterns' offsets (what each does: its summary in BUILTIN below)
+
+
 def _wave(legs: int, duty: float) -> list[float]:
-    """One leg at a time, back to front, left side then right."""
     pairs = legs // 2
     out = [0.0] * legs
     for k in range(pairs):
@@ -56,9 +58,6 @@ def _wave(legs: int, duty: float) -> list[float]:
 
 
 def _crawl(legs: int, duty: float) -> list[float]:
-    """The wave's order, but the steps on a side follow each other back to back
-    (``1 - duty`` apart), the other side half a cycle later, so that the body has the rest
-    of each half cycle on all feet to move across."""
     pairs = legs // 2
     out = [0.0] * legs
     for k in range(pairs):
@@ -68,7 +67,6 @@ def _crawl(legs: int, duty: float) -> list[float]:
 
 
 def _ripple(legs: int, duty: float) -> list[float]:
-    """A back-to-front wave on each side, the sides half a cycle apart."""
     pairs = legs // 2
     out = [0.0] * legs
     for k in range(pairs):
@@ -78,8 +76,6 @@ def _ripple(legs: int, duty: float) -> list[float]:
 
 
 def _alternate(legs: int, duty: float) -> list[float]:
-    """Alternate legs in two groups half a cycle apart (a tripod on six legs, a trot on
-    four)."""
     out = [0.0] * legs
     for k in range(legs // 2):
         out[2 * k], out[2 * k + 1] = (0.0, 0.5) if k % 2 == 0 else (0.5, 0.0)
@@ -131,13 +127,15 @@ def _across(name: str) -> Orders:
 
 _BUILTIN_OFFSETS: dict[str, Offsets] = {"wave": _wave, "crawl": _crawl, "ripple": _ripple}
 BUILTIN: dict[str, GaitPattern] = {
-    "wave": GaitPattern(_wave, "one leg at a time, back to front", _across("wave")),
-    "crawl": GaitPattern(_crawl, "the wave's order, a side's steps back to back",
+    "wave": GaitPattern(_wave, "one leg at a time, back to front, left side then right",
+                        _across("wave")),
+    "crawl": GaitPattern(_crawl, "the wave's order with a side's steps back to back, "
+                         "1 - duty apart, the other side half a cycle later",
                          _across("crawl")),
-    "ripple": GaitPattern(_ripple, "a back-to-front wave on each side, half a cycle apart",
-                          back_to_front(_ripple)),
-    "tripod": GaitPattern(_alternate, "alternate legs in two groups, half a cycle apart"),
-    "trot": GaitPattern(_alternate, "the tripod's two groups on four legs (diagonals)"),
+    "ripple": GaitPattern(_ripple, "a back-to-front wave on each side, the sides half a "
+                          "cycle apart", back_to_front(_ripple)),
+    "tripod": GaitPattern(_alternate, "alternate legs in two groups half a cycle apart"),
+    "trot": GaitPattern(_alternate, "the tripod's two groups on four legs (the diagonals)"),
 }
 _registered: dict[str, GaitPattern] = {}
 _broken: dict[str, str] = {}  # entry point -> why it was not registered
