@@ -11,8 +11,15 @@ modules, one concept each:
 * :mod:`~hpct.control.gait.swing`: where a lifted foot lands and how it swings there;
 * :mod:`~hpct.control.gait.sequencer`: the sequencer, its tick cut into named phases.
 
-What each gait option does is written once, in :class:`hpct.config.gait.Gait`.
+What each gait option does is written once, in :class:`hpct.config.gait.Gait`. The
+sequencer is imported when first named, so that validating a config (which needs the
+patterns, channels and settings) does not load it.
 """
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
 
 from hpct.control.gait.channels import (
     LEAD,
@@ -37,14 +44,6 @@ from hpct.control.gait.patterns import (
     travel_orders,
     unregister,
 )
-from hpct.control.gait.sequencer import (
-    DESCEND,
-    SEEK,
-    STANCE,
-    SWING,
-    TRAVEL_BAND,
-    GaitSequencer,
-)
 from hpct.control.gait.settings import (
     BodySettings,
     CycleSettings,
@@ -61,6 +60,25 @@ from hpct.control.gait.support import (
     support_margin,
     support_offsets,
 )
+
+if TYPE_CHECKING:
+    from hpct.control.gait.sequencer import (
+        DESCEND,
+        SEEK,
+        STANCE,
+        SWING,
+        TRAVEL_BAND,
+        GaitSequencer,
+    )
+
+_LAZY = ("DESCEND", "SEEK", "STANCE", "SWING", "TRAVEL_BAND", "GaitSequencer")
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        return getattr(importlib.import_module("hpct.control.gait.sequencer"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "DESCEND", "LEAD", "LEAD_SIGNAL", "SEEK", "SHIFT", "SHIFT_SIGNALS", "STANCE", "STEP_AXES",
