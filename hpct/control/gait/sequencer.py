@@ -290,10 +290,7 @@ class GaitSequencer:
         self.done = (local < 1.0 - self.duty) & (local > 1.5 * self.dt / self.period)
 
     def _seek_standing(self, feet: np.ndarray, contact: np.ndarray) -> None:
-        """Before walking: a foot sensed off the ground for ``reseat_after`` (or at once)
-        reaches straight down for it at ``descend_speed`` until it senses it, so that the
-        robot stands on every foot (and its foothold plane is the ground's) when the first
-        leg lifts."""
+        """``seek_standing``: feet off the ground (for ``reseat_after``, or at once) seek it."""
         for i in self._lost_for(contact, self.settings.footing.reseat_after or 0.0):
             self.state[i] = SEEK
             self.land[i] = feet[i]
@@ -303,9 +300,7 @@ class GaitSequencer:
         self.depth[self.state == SEEK] += self.settings.step.descend_speed * self.dt
 
     def _relower(self, feet: np.ndarray, contact: np.ndarray, mates: list[int]) -> None:
-        """A recovering gait that waits for support lowers every other supporting foot
-        that has lost the ground (from where it is, at ``descend_speed``) until it is
-        sensed down again."""
+        """``recover``, waiting for support: the other support feet off the ground descend."""
         for j in np.flatnonzero((self.state == STANCE) & self.present & ~contact):
             if j not in mates:
                 self.state[j] = DESCEND
@@ -346,10 +341,8 @@ class GaitSequencer:
             self._rehome(legs)
 
     def _rehome(self, legs: list[int]) -> None:
-        """Move the remaining legs' homes by -f c (c: their centroid in the body frame, f:
-        ``rehome``) and hold the body over their new centre: surge and sway references
-        -(1 - f) c, the body's offset from the centroid of the feet once they stand at
-        their homes."""
+        """``rehome``: homes moved by -f c (c: the remaining legs' centroid, body frame), the
+        body held at -(1 - f) c."""
         assert self.home is not None and self.settings.recovery.rehome is not None
         centre = self.home[legs, :2].mean(axis=0)
         self.home[legs, :2] -= self.settings.recovery.rehome * centre
@@ -389,9 +382,7 @@ class GaitSequencer:
         self.done[i] = True
 
     def _reseat(self, feet: np.ndarray, contact: np.ndarray) -> None:
-        """A support foot that has lost the ground for ``reseat_after`` is lowered from
-        where it is, like a late foot, until it is sensed down again; the cycle does not
-        wait for it, and it may lift from there when its step is due."""
+        """``reseat_after``: support feet off the ground that long descend (not waited for)."""
         assert self.settings.footing.reseat_after is not None
         for i in self._lost_for(contact, self.settings.footing.reseat_after):
             self.state[i] = DESCEND
@@ -410,20 +401,13 @@ class GaitSequencer:
         return out
 
     def _search(self, i: int, foot: np.ndarray) -> None:
-        """A foot sent down for the ground that stays ``search_depth`` above where it is
-        sent (it can go no further: a hollow deeper than the leg reaches, or the foot is
-        caught) is stepped again, to its home, where the leg reaches furthest down; the
-        cycle goes on meanwhile."""
+        """``search_depth``: leg i, sent down and finding no ground, is stepped to its home."""
         assert self.home is not None
         self._start_swing(i, foot, self.home[i].copy())
         self.searches += 1
 
     def _step_out(self, feet: np.ndarray, contact: np.ndarray, stride: np.ndarray) -> None:
-        """A support foot drawn in toward the body's centre line (under its hip, where the
-        shoulder runs out of range and the foot anchors the body) is stepped again, to
-        where a lift now would land, once that landing lies ``stance_inward`` further out
-        from the centre line than the foot and ``min_support`` other feet support the
-        body and bear load; one foot at a time, and the cycle goes on meanwhile."""
+        """``stance_inward``: the first drawn-in support foot is stepped out again."""
         assert self.home is not None and self.settings.footing.stance_inward is not None
         support = (self.state == STANCE) & contact & self.present
         if int(np.count_nonzero(support)) <= self.min_support:
