@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import hpct
+from hpct.config.errors import ConfigError
 from hpct.control import gait
 from hpct.control.gait import patterns
 from tests.conftest import console_script
@@ -80,3 +81,27 @@ def test_a_mistyped_pattern_is_one_located_line() -> None:
     assert len(lines) == 1 and "Traceback" not in out.stderr
     assert lines[0].startswith("--set:1:1: levels.gait.gait.pattern: unknown gait pattern "
                                "'tripd' (did you mean 'tripod'?); known: wave, crawl, ")
+
+
+def test_a_pattern_that_fails_for_the_plant_is_one_located_line() -> None:
+    """A registered pattern with no answer for six legs (here: it gives four offsets, or
+    raises) is reported at the gait's pattern, not as a traceback. (The levels below it
+    then report the channels they miss, as they do for a wrong count of ``offsets``.)"""
+    def four(legs: int, duty: float) -> list[float]:
+        return [0.0, 0.25, 0.5, 0.75]
+
+    def broken(legs: int, duty: float) -> list[float]:
+        raise ValueError("quadrupeds only")
+
+    for name, fn, message in (("four_only", four, "gave 4 offsets for 6 legs"),
+                              ("broken", broken, "failed for 6 legs: ValueError: "
+                               "quadrupeds only")):
+        gait.register(name, fn)
+        try:
+            with pytest.raises(ConfigError) as err:
+                hpct.load("configs/hexapod_walk.yaml",
+                          overrides=[f"levels.gait.gait.pattern={name}"])
+            first = str(err.value).splitlines()[0]
+            assert first.startswith("--set:1:1: levels.gait.gait.pattern: ") and message in first
+        finally:
+            gait.unregister(name)

@@ -203,7 +203,12 @@ def get(name: str) -> GaitPattern:
 
 def offsets(pattern: str, legs: int, duty: float = 0.75) -> list[float]:
     """Phase offsets of the named gait for ``legs`` legs."""
-    out = [float(o) for o in get(pattern).offsets(legs, duty)]
+    found = get(pattern)
+    try:
+        out = [float(o) for o in found.offsets(legs, duty)]
+    except Exception as exc:  # a plugin's bug is reported, located, not a traceback
+        raise UnknownGaitPattern(f"gait pattern {pattern!r} failed for {legs} legs: "
+                                 f"{type(exc).__name__}: {exc}") from None
     if len(out) != legs:
         raise UnknownGaitPattern(f"gait pattern {pattern!r} gave {len(out)} offsets for "
                                  f"{legs} legs")
@@ -216,7 +221,11 @@ def travel_orders(pattern: str, legs: int, duty: float) -> dict[str, tuple[float
     orders = get(pattern).orders
     if orders is None:
         return {}
-    out = {d: tuple(float(o) for o in order) for d, order in orders(legs, duty).items()}
+    try:
+        out = {d: tuple(float(o) for o in order) for d, order in orders(legs, duty).items()}
+    except Exception as exc:
+        raise UnknownGaitPattern(f"gait pattern {pattern!r}: its orders failed for {legs} "
+                                 f"legs: {type(exc).__name__}: {exc}") from None
     unknown = sorted(set(out) - set(TRAVEL))
     if unknown or "forward" not in out:
         raise UnknownGaitPattern(f"gait pattern {pattern!r}: orders need 'forward' and may "
