@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -21,8 +21,10 @@ from hpct.backends.base import (
     Window,
     window_mask,
 )
-from hpct.config.models import Expectation
 from hpct.rollout import Rollout
+
+if TYPE_CHECKING:
+    from hpct.config.models import Expectation
 
 DEFAULT_BAND = 0.02  # fraction of each reference change
 
@@ -51,14 +53,33 @@ def _settle(t: np.ndarray, err: np.ndarray, start: int, stop: int, band: float) 
     return float(t[last + 1] - t[start])
 
 
+def _controller_entry(rms_error: float | None, max_abs_error: float | None,
+                      final_error: float | None, times: list[float | None],
+                      final_perception: float | None) -> dict[str, Any]:
+    """One controller's metrics, by key: the only place a controller metric is named
+    (:data:`CONTROLLER_KEYS`, which ``expect:`` accepts, is read from it)."""
+    return {
+        "rms_error": rms_error,
+        "max_abs_error": max_abs_error,
+        "final_error": final_error,
+        "settling_time": times[-1] if times else None,
+        "settling_times": times,
+        "settling_time_max": (None if not times or any(x is None for x in times)
+                              else float(max(x for x in times if x is not None))),
+        "final_perception": final_perception,
+    }
+
+
+# the keys of every controller's metrics (``controllers.NAME.KEY``), in order
+CONTROLLER_KEYS: tuple[str, ...] = tuple(_controller_entry(None, None, None, [], None))
+
+
 def controller_metrics(t: np.ndarray, y: np.ndarray, r: np.ndarray, own: np.ndarray,
                        band: float | None) -> dict[str, Any]:
     """Error statistics and settling times; changes are those of the controller's own
     reference signal ``own`` (the top level's references, or a lower level's own)."""
     if t.size == 0:
-        return {"rms_error": None, "max_abs_error": None, "final_error": None,
-                "settling_time": None, "settling_times": [], "settling_time_max": None,
-                "final_perception": None}
+        return _controller_entry(None, None, None, [], None)
     err = r - y
     segments = _change_segments(own)
     times: list[float | None] = []
@@ -68,16 +89,8 @@ def controller_metrics(t: np.ndarray, y: np.ndarray, r: np.ndarray, own: np.ndar
         times.append(_settle(t, err, last, stop, width))
     if not segments and band is not None:
         times.append(_settle(t, err, 0, t.size, band))
-    return {
-        "rms_error": float(np.sqrt(np.mean(err**2))),
-        "max_abs_error": float(np.max(np.abs(err))),
-        "final_error": float(abs(err[-1])),
-        "settling_time": times[-1] if times else None,
-        "settling_times": times,
-        "settling_time_max": (None if not times or any(x is None for x in times)
-                              else float(max(x for x in times if x is not None))),
-        "final_perception": float(y[-1]),
-    }
+    return _controller_entry(float(np.sqrt(np.mean(err**2))), float(np.max(np.abs(err))),
+                             float(abs(err[-1])), times, float(y[-1]))
 
 
 def all_controller_metrics(rollout: Rollout, own: np.ndarray, bands: list[float | None],
@@ -112,16 +125,8 @@ def all_controller_metrics(rollout: Rollout, own: np.ndarray, bands: list[float 
             times.append(_settle(tm, err[i], last, stop, width))
         if not segments and band is not None:
             times.append(_settle(tm, err[i], 0, tm.size, band))
-        out[name] = {
-            "rms_error": rms_error[i],
-            "max_abs_error": max_abs_error[i],
-            "final_error": final_error[i],
-            "settling_time": times[-1] if times else None,
-            "settling_times": times,
-            "settling_time_max": (None if not times or any(x is None for x in times)
-                                  else float(max(x for x in times if x is not None))),
-            "final_perception": final_perception[i],
-        }
+        out[name] = _controller_entry(rms_error[i], max_abs_error[i], final_error[i], times,
+                                      final_perception[i])
     return out
 
 

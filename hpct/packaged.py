@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Literal
 
 from hpct.config.errors import ConfigError, Problem
+from hpct.suggest import did_you_mean
 
 Kind = Literal["configs", "sweeps", "tunes"]
 PREFIX = "hpct:"
@@ -111,8 +112,6 @@ def _is_name(text: str) -> bool:
 
 
 def _unknown(text: str, kinds: Sequence[Kind]) -> ConfigError:
-    from hpct.backends.registry import did_you_mean
-
     known = [n for kind in kinds for n in names(kind)]
     what = " or ".join(k[:-1] for k in kinds)
     message = (f"no such file, and no packaged {what} of that name"

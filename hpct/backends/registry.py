@@ -10,7 +10,6 @@ up, so a bad one fails at ``hpct validate`` with a message, not at its first run
 
 from __future__ import annotations
 
-import difflib
 import importlib
 import importlib.metadata
 import importlib.util
@@ -19,6 +18,7 @@ import sys
 from typing import Any
 
 from hpct.backends.base import Plant, PlantParams, PlantSpec
+from hpct.suggest import did_you_mean  # also importable from here, as before
 
 ENTRY_POINT_GROUP = "hpct.plants"
 
@@ -65,12 +65,6 @@ def _load(ref: str) -> object:
     for part in attr.split("."):
         obj = getattr(obj, part)
     return obj
-
-
-def did_you_mean(word: str, choices: list[str] | tuple[str, ...]) -> str:
-    """' (did you mean 'x'?)' for the closest choice, or '' if none is close."""
-    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
-    return f" (did you mean {close[0]!r}?)" if close else ""
 
 
 # ------------------------------------------------------------------ checking and registering

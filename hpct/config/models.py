@@ -22,6 +22,9 @@ from pydantic import (
 )
 
 from hpct.config.limits import MAX_SEED
+from hpct.control.drivable import DRIVABLE
+from hpct.suggest import did_you_mean
+from hpct.timestep import substeps
 
 NAME = r"^[A-Za-z_][A-Za-z0-9_]*$"
 Name = Annotated[str, Field(pattern=NAME)]
@@ -65,12 +68,7 @@ class Timing(Strict):
     def _whole_multiple(cls, control_dt: float | None, info: ValidationInfo) -> float | None:
         physics_dt = info.data.get("physics_dt")
         if physics_dt is not None and control_dt is not None:
-            ratio = control_dt / physics_dt
-            if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
-                raise ValueError(
-                    f"control_dt ({control_dt}) must be a whole multiple of "
-                    f"physics_dt ({physics_dt}); ratio is {ratio:.6g}"
-                )
+            substeps(control_dt, physics_dt)
         return control_dt
 
 
@@ -111,11 +109,12 @@ class GainsConfig(Strict):
 
 class DriveConfig(Strict):
     """Route a controller's output to a parameter of the level below instead of through
-    the linkage: ``target`` is ``CONTROLLER.PARAM`` of the level below (PARAM one of
-    bias, bias_rate, kp, ki, kd, reference) or ``linkage.UPPER.LOWER`` of the level below's
-    own linkage (the matrix between the level below and the one under it)."""
+    the linkage: ``target`` is ``CONTROLLER.PARAM`` of the level below or
+    ``linkage.UPPER.LOWER`` of the level below's own linkage (the matrix between the level
+    below and the one under it)."""
 
-    target: str = Field(description="CONTROLLER.PARAM or linkage.UPPER.LOWER")
+    target: str = Field(description=f"CONTROLLER.PARAM (PARAM one of {', '.join(DRIVABLE)}) "
+                        "or linkage.UPPER.LOWER")
     gain: float = Field(1.0, description="multiplies the output")
     mode: Literal["add", "set"] = Field(
         "add", description="add to the configured value, or replace it"
@@ -200,10 +199,7 @@ class Linkage(Strict):
         if v == "identity" or v == "jacobian":
             return {"kind": v}
         if isinstance(v, str):
-            import difflib
-
-            close = difflib.get_close_matches(v, ["identity", "jacobian"], n=1, cutoff=0.6)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            hint = did_you_mean(v, ["identity", "jacobian"])
             raise ValueError(f"unknown linkage {v!r}{hint}; a linkage is identity, jacobian, "
                              "a matrix (rows per upper controller) or a mapping with one of "
                              "kind, matrix, pattern, jacobian")

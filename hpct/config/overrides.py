@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 from hpct.config.errors import Loc
+from hpct.suggest import did_you_mean
 
 
 class OverrideError(ValueError):
@@ -58,8 +59,6 @@ def locate(data: Any, segments: list[str]) -> tuple[Loc, Any, str | int]:
         if i + width >= len(segments):
             return tuple(loc), cur, key
         if isinstance(cur, dict) and key not in cur:
-            from hpct.backends.registry import did_you_mean
-
             hint = did_you_mean(str(key), [str(k) for k in cur])
             raise KeyError(f"no key {key!r} under {'.'.join(map(str, loc)) or 'the top level'}"
                            f"{hint}")

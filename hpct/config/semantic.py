@@ -14,7 +14,7 @@ import numpy as np
 from pydantic import ValidationError
 
 from hpct.backends.base import Interface, PlantParams, PlantSpec
-from hpct.backends.registry import UnknownPlant, backends, did_you_mean, get_spec
+from hpct.backends.registry import UnknownPlant, backends, get_spec
 from hpct.config import limits
 from hpct.config.errors import Issue, Loc, SemanticError
 from hpct.config.models import (
@@ -25,6 +25,7 @@ from hpct.config.models import (
     Linkage,
     Reference,
 )
+from hpct.control.drivable import DRIVABLE
 from hpct.control.gait import (
     TRAVEL_ORDERED,
     GaitSettings,
@@ -35,12 +36,12 @@ from hpct.control.gait import (
 from hpct.control.gait import default_min_support as gait_min_support
 from hpct.control.gait import offsets as gait_offsets
 from hpct.control.patterns import ControllerInfo, PatternError, generate
+from hpct.metrics import CONTROLLER_KEYS
+from hpct.suggest import did_you_mean
+from hpct.timestep import substeps
 
-CONTROLLER_KEYS = ("rms_error", "max_abs_error", "final_error", "settling_time",
-                   "settling_times", "settling_time_max", "final_perception")
 TOP_KEYS = ("status", "sim_time", "steps", "wall_time", "seed", "diverged_at", "interrupted_at",
             "reason", "passed")
-DRIVABLE = ("bias", "bias_rate", "kp", "ki", "kd", "reference")
 
 
 @dataclass
@@ -103,7 +104,7 @@ class Resolved:
 
     @property
     def substeps(self) -> int:
-        return round(self.control_dt / self.physics_dt)
+        return substeps(self.control_dt, self.physics_dt)
 
 
 def resolve(model: ExperimentConfig, source: str = "") -> Resolved:
@@ -134,11 +135,10 @@ def resolve(model: ExperimentConfig, source: str = "") -> Resolved:
 
     physics_dt = model.timing.physics_dt or spec.default_physics_dt or 0.001
     control_dt = model.timing.control_dt or physics_dt
-    ratio = control_dt / physics_dt
-    if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
-        issues.append(Issue(("timing", "control_dt"),
-                            f"control_dt ({control_dt}) must be a whole multiple of "
-                            f"physics_dt ({physics_dt})"))
+    try:
+        substeps(control_dt, physics_dt)
+    except ValueError as exc:
+        issues.append(Issue(("timing", "control_dt"), str(exc)))
     if model.timing.duration < control_dt:
         issues.append(Issue(("timing", "duration"), "duration is shorter than one control tick"))
 

@@ -14,10 +14,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hpct.control.bank import ControllerBank
+from hpct.control.drivable import DRIVABLE
 from hpct.control.fast import compile_tick
 from hpct.control.linkage import Linkage
 
-PARAMS = ("bias", "bias_rate", "kp", "ki", "kd", "reference")
+PARAMS = DRIVABLE  # the name hpct.experiment imports
 
 
 @dataclass
