@@ -1,299 +1,53 @@
-"""Planar biped on pymunk: a rigid body on two legs of 2 or 3 revolute joints each.
-
-Geometry (y up, x to the right). The body is a box; the hips sit on its bottom edge at
-``x = -hip_spacing/2`` (leg ``l``) and ``+hip_spacing/2`` (leg ``r``). Each leg is a chain
-of segments (thigh, shank, and with 3 joints a foot segment) ending in a round foot that
-rests on flat ground with friction. Joints are ``hip``, ``knee`` and optionally ``ankle``.
-
-Joint angle convention, the same for both legs (mirror symmetric): ``hip`` positive swings
-the thigh outward from straight down; ``knee`` and ``ankle`` positive flex the chain back
-inward (the knee points outward of the hip-foot line). A positive joint torque drives its
-angle up. Body perceptions come from the joint angles alone (forward kinematics in the
-body frame): ``body.height`` is the distance of the body centre above the line through the
-feet's ground contacts, ``body.pitch`` the body's anticlockwise tilt against that line and
-``body.sway`` the body centre's offset from the feet's midpoint along it (positive right).
-``feet.splay_force`` is the horizontal force the legs exert pushing the feet apart,
-``(f_l - f_r)/2`` with ``f`` the ground's horizontal force on each foot (positive when the
-ground pushes the left foot right and the right foot left), from the contact impulses.
+"""The planar biped on pymunk: the body, its legs and round feet as pymunk bodies, shapes
+and joints, stepped with the joint torques. Geometry, sign conventions, the signals and
+the kinematics (no engine) are in :mod:`hpct.backends.biped_model`.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
-from pydantic import Field, model_validator
 
 from hpct.backends.base import (
     Disturbance,
-    Interface,
     NameIndex,
     Plant,
     PlantDiverged,
     PlantError,
-    PlantParams,
     PlantSpec,
-    TaskTrace,
-    max_abs,
-    maximum,
-    rms,
+)
+from hpct.backends.biped_model import (
+    BODY_KINEMATICS,
+    GROUND_Y,
+    LEGS,
+    SIDE,
+    TASK_METRICS,
+    BipedParams,
+    body_pose,
+    describe,
+    foot_centres,
+    initial_angles,
+    joint_names,
+    joint_signs,
+    pose_jacobian,
+    task_metrics,
 )
 
-LEGS = ("l", "r")
-SIDE = {"l": -1.0, "r": 1.0}
-JOINT_NAMES = ("hip", "knee", "ankle")
-BODY_KINEMATICS = ("body.height", "body.pitch", "body.sway")
-GROUND_Y = 0.0
-
-
-class BipedParams(PlantParams):
-    body_width: float = Field(0.4, gt=0, description="body box width, m")
-    body_height: float = Field(0.1, gt=0, description="body box height, m")
-    body_mass: float = Field(10.0, gt=0, description="body mass, kg")
-    hip_spacing: float = Field(
-        0.3, gt=0, description="distance between the hips on the body's bottom edge, m"
-    )
-    joints_per_leg: Literal[2, 3] = Field(2, description="hip, knee (and ankle)")
-    leg_length: float = Field(0.8, gt=0, description="total leg length (sum of segments), m")
-    segment_lengths: tuple[float, ...] | None = Field(
-        None, description="segment lengths hip->foot, m (default: leg_length split equally)"
-    )
-    leg_mass: float = Field(2.0, gt=0, description="mass of one leg, split by length, kg")
-    segment_masses: tuple[float, ...] | None = Field(
-        None, description="segment masses hip->foot, kg (default: leg_mass split by length)"
-    )
-    foot_radius: float = Field(0.03, gt=0, description="radius of the round foot, m")
-    friction: float = Field(1.0, ge=0, description="foot friction (ground friction is 1)")
-    stance_width: float = Field(0.5, gt=0, description="distance between the feet, m")
-    initial_height: float = Field(0.65, gt=0, description="initial body-centre height, m")
-    initial_pitch: float = Field(0.0, description="initial body pitch, rad")
-    initial_sway: float = Field(0.0, description="initial body sway relative to the feet, m")
-    hip_limits: tuple[float, float] = Field((-1.0, 1.8), description="hip angle range, rad")
-    knee_limits: tuple[float, float] = Field((-0.2, 2.8), description="knee angle range, rad")
-    ankle_limits: tuple[float, float] = Field(
-        (-0.2, 2.8), description="ankle angle range, rad"
-    )
-    max_torque: float = Field(150.0, gt=0, description="actuator torque saturation, N m")
-    joint_damping: float = Field(
-        0.0, ge=0, description="viscous joint friction (gearbox drag), N m s/rad; solved "
-        "implicitly by the engine, so it damps fast leg modes at any time step"
-    )
-    lock_joints: bool = Field(
-        False, description="weld every joint at its initial angle (passive-stance checks)"
-    )
-    force_filter: float = Field(
-        0.01, ge=0, description="low-pass time constant of the contact force signals, s"
-    )
-    solver_iterations: int = Field(40, ge=1, le=10_000, description="pymunk solver iterations")
-    fell_height: float = Field(
-        0.3, gt=0, description="body centre below this height (m) counts as a fall"
-    )
-    fell_angle: float = Field(
-        0.8, gt=0, description="|body world angle| above this (rad) counts as a fall"
-    )
-
-    @model_validator(mode="after")
-    def _lengths(self) -> BipedParams:
-        n = self.joints_per_leg
-        for name, values in (("segment_lengths", self.segment_lengths),
-                             ("segment_masses", self.segment_masses)):
-            if values is not None:
-                if len(values) != n:
-                    raise ValueError(f"{name} needs {n} entries (joints_per_leg), "
-                                     f"got {len(values)}")
-                if min(values) <= 0:
-                    raise ValueError(f"{name} must be positive")
-        for name in ("hip_limits", "knee_limits", "ankle_limits"):
-            lo, hi = getattr(self, name)
-            if lo >= hi:
-                raise ValueError(f"{name} needs low < high, got [{lo}, {hi}]")
-        if self.hip_spacing > self.body_width:
-            raise ValueError("hip_spacing must not exceed body_width")
-        return self
-
-    # derived geometry -----------------------------------------------------------
-    def lengths(self) -> tuple[float, ...]:
-        if self.segment_lengths is not None:
-            return tuple(self.segment_lengths)
-        n = self.joints_per_leg
-        return (self.leg_length / n,) * n
-
-    def masses(self) -> tuple[float, ...]:
-        if self.segment_masses is not None:
-            return tuple(self.segment_masses)
-        lengths = self.lengths()
-        total = sum(lengths)
-        return tuple(self.leg_mass * seg / total for seg in lengths)
-
-    def total_mass(self) -> float:
-        return self.body_mass + 2.0 * sum(self.masses())
-
-
-def joint_names(params: BipedParams) -> tuple[str, ...]:
-    """Joint stems in order: leg_l.hip, leg_l.knee, ..., leg_r.*."""
-    joints = JOINT_NAMES[: params.joints_per_leg]
-    return tuple(f"leg_{leg}.{j}" for leg in LEGS for j in joints)
-
-
-def describe(params: BipedParams) -> Interface:
-    stems = joint_names(params)
-    angles = tuple(f"{s}.angle" for s in stems)
-    rates = tuple(f"{s}.rate" for s in stems)
-    torques = tuple(f"{s}.torque" for s in stems)
-    feet = tuple(f"leg_{leg}.foot.{q}" for leg in LEGS for q in ("fx", "fy", "contact"))
-    signals = (
-        *BODY_KINEMATICS,
-        "body.height_rate", "body.pitch_rate", "body.sway_rate",
-        "body.x", "body.y", "body.angle", "body.vx", "body.vy", "body.omega",
-        *angles, *rates, *torques, *feet,
-        "feet.splay_force", "feet.normal_force",
-    )
-    metrics = ("fell", "fell_time", "fell_reason", "weight", "splay_force_peak",
-               "equalise_peak_error_deg", "min_height", "max_abs_angle")
-    return Interface(
-        signals=signals,
-        actuators=torques,
-        kinematics=BODY_KINEMATICS + angles,
-        joints=angles,
-        joint_rates=rates,
-        disturbances={"impulse": {"body": 2}, "velocity": {"body": 2}, "force": {"body": 2}},
-        metrics=metrics,
-        task_metrics=TASK_METRICS,
-        records=("feet.splay_force",
-                 *(f"{stem}.angle" for pair in equalised_pairs(params) for stem in pair)),
-    )
-
-
-# ------------------------------------------------------------------ task metrics (numpy)
-
-TASK_METRICS = ("splay_force_max", "splay_force_rms", "equalise_max_error_deg")
-
-
-def equalised_pairs(params: BipedParams) -> list[tuple[str, str]]:
-    """(joint k-1, joint k) stems for the extra joints (k >= 3) of each leg: the pairs
-    whose angles the paper holds equal."""
-    stems = joint_names(params)
-    n = params.joints_per_leg
-    return [(stems[k * n + i - 1], stems[k * n + i]) for k in range(len(LEGS))
-            for i in range(2, n)]
-
-
-def task_metrics(trace: TaskTrace) -> dict[str, Any]:
-    """Over the window: |feet.splay_force| as a fraction of the robot's weight (largest
-    and RMS), and the largest |angle_k - angle_(k-1)| over the extra joints, in degrees
-    (None with two joints per leg)."""
-    p = trace.params
-    assert isinstance(p, BipedParams)
-    splay = np.abs(trace.signals["feet.splay_force"]) / (p.total_mass() * 9.81)
-    s = trace.signals
-    peaks = [x for a, b in equalised_pairs(p)
-             if (x := max_abs(np.degrees(s[f"{b}.angle"] - s[f"{a}.angle"]))) is not None]
-    return {"splay_force_max": maximum(splay), "splay_force_rms": rms(splay),
-            "equalise_max_error_deg": max(peaks) if peaks else None}
-
-
-# ------------------------------------------------------------------ kinematics (no engine)
-
-
-def joint_signs(params: BipedParams) -> np.ndarray:
-    """Physical (anticlockwise, child minus parent) angle per unit of each joint signal."""
-    n = params.joints_per_leg
-    signs = []
-    for leg in LEGS:
-        s = SIDE[leg]
-        signs += [s] + [-s] * (n - 1)
-    return np.array(signs)
-
-
-def foot_centres(params: BipedParams, q: Sequence[float] | np.ndarray) -> list[tuple[float, float]]:
-    """Foot centres (x, y) in the body frame for joint signals ``q`` (both legs)."""
-    n = params.joints_per_leg
-    lengths = params.lengths()
-    signs = joint_signs(params)
-    out = []
-    for k, leg in enumerate(LEGS):
-        x = SIDE[leg] * params.hip_spacing / 2.0
-        y = -params.body_height / 2.0
-        phi = 0.0
-        for i in range(n):
-            j = k * n + i
-            phi += signs[j] * q[j]
-            x += lengths[i] * math.sin(phi)
-            y -= lengths[i] * math.cos(phi)
-        out.append((x, y))
-    return out
-
-
-def body_pose(params: BipedParams, q: Sequence[float] | np.ndarray) -> tuple[float, float, float]:
-    """(height, pitch, sway) of the body relative to the feet, from joint signals."""
-    (xl, yl), (xr, yr) = foot_centres(params, q)
-    dx, dy = xr - xl, yr - yl
-    norm = math.hypot(dx, dy)
-    ux, uy = dx / norm, dy / norm
-    nx, ny = -uy, ux
-    mx, my = (xl + xr) / 2.0, (yl + yr) / 2.0
-    height = -(mx * nx + my * ny) + params.foot_radius
-    sway = -(mx * ux + my * uy)
-    pitch = -math.atan2(uy, ux)
-    return height, pitch, sway
-
-
-def pose_jacobian(params: BipedParams, q: Sequence[float] | np.ndarray,
-                  eps: float = 1e-6) -> np.ndarray:
-    """d(height, pitch, sway)/d(joint signals), shape (3, n_joints), central differences."""
-    at = np.asarray(q, dtype=float)
-    jac = np.empty((3, at.size))
-    for j in range(at.size):
-        qp, qm = at.copy(), at.copy()
-        qp[j] += eps
-        qm[j] -= eps
-        jac[:, j] = (np.array(body_pose(params, qp)) - np.array(body_pose(params, qm))) / (
-            2 * eps
-        )
-    return jac
-
-
-def initial_angles(params: BipedParams) -> np.ndarray:
-    """Joint signals placing the feet on flat ground at ``stance_width`` for the initial
-    height, pitch and sway; with 3 joints the knee and ankle start equal."""
-    n = params.joints_per_leg
-    th, sway, h = params.initial_pitch, params.initial_sway, params.initial_height
-    c, s = math.cos(th), math.sin(th)
-    q = np.zeros(2 * n)
-    for k, leg in enumerate(LEGS):
-        # foot centre in the world relative to the body centre, then into the body frame
-        wx = SIDE[leg] * params.stance_width / 2.0 - sway
-        wy = -(h - params.foot_radius)
-        target = np.array([c * wx + s * wy, -s * wx + c * wy])
-        ab = np.array([0.8, 1.4])
-
-        def foot(ab: np.ndarray, k: int = k) -> np.ndarray:
-            qq = np.zeros(2 * n)
-            qq[k * n] = ab[0]
-            qq[k * n + 1 : k * n + n] = ab[1]
-            return np.array(foot_centres(params, qq)[k])
-
-        for _ in range(100):
-            err = foot(ab) - target
-            if np.max(np.abs(err)) < 1e-12:
-                break
-            jac = np.empty((2, 2))
-            for i in range(2):
-                d = np.zeros(2)
-                d[i] = 1e-7
-                jac[:, i] = (foot(ab + d) - foot(ab - d)) / 2e-7
-            ab = ab - np.linalg.lstsq(jac, err, rcond=None)[0]
-        if np.max(np.abs(foot(ab) - target)) > 1e-6:
-            raise PlantError(
-                f"initial posture unreachable: leg {leg} cannot put its foot at stance "
-                f"{params.stance_width} m for height {h} m"
-            )
-        q[k * n] = ab[0]
-        q[k * n + 1 : k * n + n] = ab[1]
-    return q
-
+__all__ = [
+    "SPEC",
+    "TASK_METRICS",
+    "Biped2D",
+    "BipedParams",
+    "body_pose",
+    "describe",
+    "foot_centres",
+    "initial_angles",
+    "pose_jacobian",
+    "task_metrics",
+]
 
 # ------------------------------------------------------------------ the plant
 
@@ -303,7 +57,7 @@ GROUND_TYPE = 14
 
 
 class Biped2D(Plant[BipedParams]):
-    """The planar biped; see the module docstring for conventions."""
+    """The planar biped; conventions in :mod:`hpct.backends.biped_model`."""
 
     def __init__(self, params: BipedParams, physics_dt: float, *, gui: bool = False) -> None:
         super().__init__(params, physics_dt, gui=gui)
@@ -322,27 +76,37 @@ class Biped2D(Plant[BipedParams]):
         from hpct.backends.pymunk_world import new_space, pymunk
 
         pm = pymunk()
-        p = self.p
         self.time = 0.0
         self._steps = 0
-        space = new_space(iterations=p.solver_iterations)
+        space = new_space(iterations=self.p.solver_iterations)
         self.space = space
         group = pm.ShapeFilter(group=1)
+        self._add_ground(pm, space)
+        q0 = initial_angles(self.p)
+        self.torso = self._add_torso(pm, space, group, q0)
+        self.parents: list[Any] = []
+        self.children: list[Any] = []
+        self.segments: dict[str, list[Any]] = {}
+        for k, leg in enumerate(LEGS):
+            self.segments[leg] = self._add_leg(pm, space, group, k, leg, q0)
+        self._watch_contacts(space)
+        self._clear_run_state()
 
+    def _add_ground(self, pm: Any, space: Any) -> None:
         ground = pm.Segment(space.static_body, (-100.0, GROUND_Y), (100.0, GROUND_Y), 0.0)
         ground.friction = 1.0
         ground.elasticity = 0.0
         ground.collision_type = GROUND_TYPE
         space.add(ground)
 
-        q0 = initial_angles(p)
+    def _add_torso(self, pm: Any, space: Any, group: Any, q0: np.ndarray) -> Any:
+        """The body, placed so that the lower foot touches the ground, feet centred on x = 0."""
+        p = self.p
         th = p.initial_pitch
         c, s = math.cos(th), math.sin(th)
-        # place the body so that the lower foot touches the ground, feet centred on x = 0
         feet = foot_centres(p, q0)
         body_y = GROUND_Y + p.foot_radius - min(s * fx + c * fy for fx, fy in feet)
         body_x = -sum(c * fx - s * fy for fx, fy in feet) / 2.0
-
         w, h = p.body_width, p.body_height
         torso = pm.Body(p.body_mass, pm.moment_for_box(p.body_mass, (w, h)))
         torso.position = (body_x, body_y)
@@ -352,65 +116,75 @@ class Biped2D(Plant[BipedParams]):
         box.friction = 0.8
         box.collision_type = LIMB_TYPE
         space.add(torso, box)
-        self.torso = torso
+        return torso
 
-        lengths, masses = p.lengths(), p.masses()
+    def _add_leg(self, pm: Any, space: Any, group: Any, k: int, leg: str,
+                 q0: np.ndarray) -> list[Any]:
+        """Leg ``k``'s segments from the hip down, jointed to their parents, and its foot."""
+        p = self.p
+        lengths = p.lengths()
+        parent = self.torso
+        anchor = (SIDE[leg] * p.hip_spacing / 2.0, -p.body_height / 2.0)  # in parent's frame
+        phi = p.initial_pitch
+        segs = []
+        for i in range(p.joints_per_leg):
+            j = k * p.joints_per_leg + i
+            phi += self.signs[j] * q0[j]
+            seg = self._add_segment(pm, space, group, parent, anchor, phi, i, j)
+            self.parents.append(parent)
+            self.children.append(seg)
+            segs.append(seg)
+            parent = seg
+            anchor = (0, -lengths[i] / 2)
+        foot = pm.Circle(parent, p.foot_radius, (0, -lengths[-1] / 2))
+        foot.filter = group
+        foot.friction = p.friction
+        foot.elasticity = 0.0
+        foot.collision_type = FOOT_TYPES[leg]
+        space.add(foot)
+        return segs
+
+    def _add_segment(self, pm: Any, space: Any, group: Any, parent: Any,
+                     anchor: tuple[float, float], phi: float, i: int, j: int) -> Any:
+        """Segment ``i`` of a leg (joint ``j``) at world angle ``phi``, hanging from
+        ``anchor`` on ``parent``: its body and shape, pivot, limits and damping."""
+        p = self.p
         n = p.joints_per_leg
-        self.parents: list[Any] = []
-        self.children: list[Any] = []
-        self.segments: dict[str, list[Any]] = {}
-        for k, leg in enumerate(LEGS):
-            parent = torso
-            anchor = (SIDE[leg] * p.hip_spacing / 2.0, -h / 2.0)  # in parent's frame
-            phi = th
-            segs = []
-            for i in range(n):
-                j = k * n + i
-                phi += self.signs[j] * q0[j]
-                length, mass = lengths[i], masses[i]
-                seg = pm.Body(mass, pm.moment_for_segment(mass, (0, length / 2),
-                                                          (0, -length / 2), 0.0))
-                joint_world = parent.local_to_world(anchor)
-                direction = (math.sin(phi), -math.cos(phi))
-                seg.position = (joint_world[0] + direction[0] * length / 2,
-                                joint_world[1] + direction[1] * length / 2)
-                seg.angle = phi
-                # the limb's own shape stops short of the foot, which alone meets the ground
-                inner = length / 2 - (p.foot_radius if i == n - 1 else 0.0)
-                shape = pm.Segment(seg, (0, length / 2), (0, -inner), 0.02)
-                shape.filter = group
-                shape.friction = 0.8
-                shape.collision_type = LIMB_TYPE
-                space.add(seg, shape)
-                pivot = pm.PivotJoint(parent, seg, anchor, (0, length / 2))
-                pivot.collide_bodies = False
-                lo, hi = (p.hip_limits, p.knee_limits, p.ankle_limits)[i]
-                sg = self.signs[j]
-                lim_lo, lim_hi = (lo, hi) if sg > 0 else (-hi, -lo)
-                if p.lock_joints:
-                    rel = seg.angle - parent.angle
-                    lim_lo = lim_hi = rel
-                limit = pm.RotaryLimitJoint(parent, seg, lim_lo, lim_hi)
-                limit.collide_bodies = False
-                space.add(pivot, limit)
-                if p.joint_damping > 0:
-                    drag = pm.DampedRotarySpring(parent, seg, 0.0, 0.0, p.joint_damping)
-                    drag.collide_bodies = False
-                    space.add(drag)
-                self.parents.append(parent)
-                self.children.append(seg)
-                segs.append(seg)
-                parent = seg
-                anchor = (0, -length / 2)
-            foot = pm.Circle(parent, p.foot_radius, (0, -lengths[-1] / 2))
-            foot.filter = group
-            foot.friction = p.friction
-            foot.elasticity = 0.0
-            foot.collision_type = FOOT_TYPES[leg]
-            space.add(foot)
-            self.segments[leg] = segs
+        length, mass = p.lengths()[i], p.masses()[i]
+        seg = pm.Body(mass, pm.moment_for_segment(mass, (0, length / 2),
+                                                  (0, -length / 2), 0.0))
+        joint_world = parent.local_to_world(anchor)
+        direction = (math.sin(phi), -math.cos(phi))
+        seg.position = (joint_world[0] + direction[0] * length / 2,
+                        joint_world[1] + direction[1] * length / 2)
+        seg.angle = phi
+        # the limb's own shape stops short of the foot, which alone meets the ground
+        inner = length / 2 - (p.foot_radius if i == n - 1 else 0.0)
+        shape = pm.Segment(seg, (0, length / 2), (0, -inner), 0.02)
+        shape.filter = group
+        shape.friction = 0.8
+        shape.collision_type = LIMB_TYPE
+        space.add(seg, shape)
+        pivot = pm.PivotJoint(parent, seg, anchor, (0, length / 2))
+        pivot.collide_bodies = False
+        lo, hi = (p.hip_limits, p.knee_limits, p.ankle_limits)[i]
+        sg = self.signs[j]
+        lim_lo, lim_hi = (lo, hi) if sg > 0 else (-hi, -lo)
+        if p.lock_joints:
+            rel = seg.angle - parent.angle
+            lim_lo = lim_hi = rel
+        limit = pm.RotaryLimitJoint(parent, seg, lim_lo, lim_hi)
+        limit.collide_bodies = False
+        space.add(pivot, limit)
+        if p.joint_damping > 0:
+            drag = pm.DampedRotarySpring(parent, seg, 0.0, 0.0, p.joint_damping)
+            drag.collide_bodies = False
+            space.add(drag)
+        return seg
 
-        # contact bookkeeping: impulses of the current step, low-passed forces
+    def _watch_contacts(self, space: Any) -> None:
+        """Contact bookkeeping: the feet's impulses of the current step (low-passed into
+        forces by :meth:`step`) and whether a limb other than a foot touches the ground."""
         self._impulse = {leg: [0.0, 0.0] for leg in LEGS}
         self._contact = {leg: 0.0 for leg in LEGS}
         self._force = {leg: np.zeros(2) for leg in LEGS}
@@ -430,12 +204,13 @@ class Biped2D(Plant[BipedParams]):
             space.on_collision(FOOT_TYPES[leg], GROUND_TYPE, post_solve=foot_post, data=leg)
         space.on_collision(LIMB_TYPE, GROUND_TYPE, begin=limb_begin)
 
+    def _clear_run_state(self) -> None:
+        """Commands, the read cache and the run's metrics, as at the start of a run."""
         self.torque = np.zeros(self.n_joints)
         self.applied = np.zeros(self.n_joints)
         self.held_force = (0.0, 0.0)
         self._cached_step = -1
         self._values = np.zeros(len(self.interface.signals))
-        # metrics
         self.fell = False
         self.fell_time: float | None = None
         self.fell_reason: str | None = None

@@ -277,70 +277,92 @@ class CartPole(Plant[CartPoleParams]):
         self.space = None
 
 
+class _Canvas:
+    """A white raster of ``size`` centred on the cart at ``cx``: metres to pixels, and
+    shapes painted in."""
+
+    def __init__(self, size: tuple[int, int], p: CartPoleParams, cx: float) -> None:
+        self.h, self.w = size
+        self.img = np.full((self.h, self.w, 3), 255, dtype=np.uint8)
+        self.scale = min(self.h / (2.6 * p.rod_length), self.w / (5.2 * p.rod_length))
+        self.ground = int(self.h * 0.75)
+        self.cx = cx
+
+    def px(self, x: float, y: float) -> tuple[float, float]:
+        return self.w / 2 + (x - self.cx) * self.scale, self.ground - y * self.scale
+
+    def paint(self, x0: float, x1: float, y0: float, y1: float, color: tuple[int, int, int],
+              inside: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> None:
+        """Colour the pixels of the box [x0, x1] x [y0, y1] where ``inside(xx, yy)``
+        holds (pixel grids of that box only: a frame costs its shapes, not its size)."""
+        c0, c1 = max(0, math.floor(x0)), min(self.w, math.ceil(x1) + 1)
+        r0, r1 = max(0, math.floor(y0)), min(self.h, math.ceil(y1) + 1)
+        if c0 >= c1 or r0 >= r1:
+            return
+        yy, xx = np.mgrid[r0:r1, c0:c1]
+        self.img[r0:r1, c0:c1][inside(xx, yy)] = color
+
+
 def _render(state: np.ndarray, p: CartPoleParams, size: tuple[int, int] = (240, 480),
             markers: Mapping[str, float] | None = None) -> np.ndarray:
     """A plain raster of track, cart, rod and bob, centred on the cart; ``markers``'
     ``bob.x`` / ``cart.x`` (the targets) as red / orange flags on the track."""
-    h, w = size
-    img = np.full((h, w, 3), 255, dtype=np.uint8)
-    scale = min(h / (2.6 * p.rod_length), w / (5.2 * p.rod_length))
-    ground = int(h * 0.75)
-    cx = float(state[0])
-
-    def px(x: float, y: float) -> tuple[float, float]:
-        return w / 2 + (x - cx) * scale, ground - y * scale
-
-    def paint(x0: float, x1: float, y0: float, y1: float, color: tuple[int, int, int],
-              inside: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> None:
-        """Colour the pixels of the box [x0, x1] x [y0, y1] where ``inside(xx, yy)``
-        holds (pixel grids of that box only: a frame costs its shapes, not its size)."""
-        c0, c1 = max(0, math.floor(x0)), min(w, math.ceil(x1) + 1)
-        r0, r1 = max(0, math.floor(y0)), min(h, math.ceil(y1) + 1)
-        if c0 >= c1 or r0 >= r1:
-            return
-        yy, xx = np.mgrid[r0:r1, c0:c1]
-        img[r0:r1, c0:c1][inside(xx, yy)] = color
-
-    img[ground, :] = (120, 120, 120)
-    for mark in range(math.floor(cx - w / (2 * scale)), math.ceil(cx + w / (2 * scale)) + 1):
-        col = round(px(float(mark), 0.0)[0])
-        if 0 <= col < w:  # a tick every metre shows the cart's motion
-            img[ground : ground + 6, col] = (120, 120, 120)
+    canvas = _Canvas(size, p, float(state[0]))
+    _draw_track(canvas)
     marks = markers or {}
     for signal, color in (("cart.x", (230, 140, 20)), ("bob.x", (220, 30, 30))):
-        if signal not in marks:
-            continue
-        mx, top = px(float(marks[signal]), 1.15 * p.rod_length)
-        fw, fh = 0.18 * scale, 0.05 * scale
+        if signal in marks:
+            _draw_flag(canvas, float(marks[signal]), 1.15 * p.rod_length, color)
+    _draw_cart_and_pole(canvas, state, p)
+    return canvas.img
 
-        def pole(xx: np.ndarray, yy: np.ndarray, mx: float = mx,
-                 top: float = top) -> np.ndarray:  # dashed, from the track up
-            return (np.abs(xx - mx) < 1.2) & (yy > top) & (yy < ground) & ((yy // 6) % 2 == 0)
 
-        def pennant(xx: np.ndarray, yy: np.ndarray, mx: float = mx, top: float = top,
-                    fw: float = fw, fh: float = fh) -> np.ndarray:
-            return (xx >= mx) & (xx - mx < fw) & (np.abs(yy - top - fh)
-                                                  < fh * (1 - (xx - mx) / fw))
+def _draw_track(canvas: _Canvas) -> None:
+    """The track, with a tick every metre (which shows the cart's motion)."""
+    img, w, ground, scale, cx = canvas.img, canvas.w, canvas.ground, canvas.scale, canvas.cx
+    img[ground, :] = (120, 120, 120)
+    for mark in range(math.floor(cx - w / (2 * scale)), math.ceil(cx + w / (2 * scale)) + 1):
+        col = round(canvas.px(float(mark), 0.0)[0])
+        if 0 <= col < w:
+            img[ground : ground + 6, col] = (120, 120, 120)
 
-        paint(mx - 2, mx + 2, top, ground, color, pole)
-        paint(mx, mx + fw, top, top + 2 * fh, color, pennant)
-    ux, uy = px(cx, 0.0)
-    cw, ch = 0.25 * scale, 0.08 * scale
-    paint(ux - cw, ux + cw, uy - ch, uy + ch, (60, 90, 160),
-          lambda xx, yy: (np.abs(xx - ux) < cw) & (np.abs(yy - uy) < ch))
-    bx, by = px(float(state[2]), float(state[4]))
+
+def _draw_flag(canvas: _Canvas, x: float, height: float, color: tuple[int, int, int]) -> None:
+    """A target at track position ``x``: a dashed pole from the track up to ``height``
+    and a pennant at its top."""
+    ground = canvas.ground
+    mx, top = canvas.px(x, height)
+    fw, fh = 0.18 * canvas.scale, 0.05 * canvas.scale
+
+    def pole(xx: np.ndarray, yy: np.ndarray) -> np.ndarray:  # dashed, from the track up
+        return (np.abs(xx - mx) < 1.2) & (yy > top) & (yy < ground) & ((yy // 6) % 2 == 0)
+
+    def pennant(xx: np.ndarray, yy: np.ndarray) -> np.ndarray:
+        return (xx >= mx) & (xx - mx < fw) & (np.abs(yy - top - fh)
+                                              < fh * (1 - (xx - mx) / fw))
+
+    canvas.paint(mx - 2, mx + 2, top, ground, color, pole)
+    canvas.paint(mx, mx + fw, top, top + 2 * fh, color, pennant)
+
+
+def _draw_cart_and_pole(canvas: _Canvas, state: np.ndarray, p: CartPoleParams) -> None:
+    """The cart on the track, the rod from it to the bob, and the bob."""
+    ux, uy = canvas.px(canvas.cx, 0.0)
+    cw, ch = 0.25 * canvas.scale, 0.08 * canvas.scale
+    canvas.paint(ux - cw, ux + cw, uy - ch, uy + ch, (60, 90, 160),
+                 lambda xx, yy: (np.abs(xx - ux) < cw) & (np.abs(yy - uy) < ch))
+    bx, by = canvas.px(float(state[2]), float(state[4]))
     norm = max((bx - ux) ** 2 + (by - uy) ** 2, 1e-9)
 
     def rod(xx: np.ndarray, yy: np.ndarray) -> np.ndarray:
         t = np.clip(((xx - ux) * (bx - ux) + (yy - uy) * (by - uy)) / norm, 0, 1)
         return np.hypot(xx - (ux + t * (bx - ux)), yy - (uy + t * (by - uy))) < 2.0
 
-    paint(min(ux, bx) - 3, max(ux, bx) + 3, min(uy, by) - 3, max(uy, by) + 3, (40, 40, 40),
-          rod)
-    radius = max(3.0, p.bob_radius * scale)
-    paint(bx - radius - 1, bx + radius + 1, by - radius - 1, by + radius + 1, (200, 50, 50),
-          lambda xx, yy: np.hypot(xx - bx, yy - by) < radius)
-    return img
+    canvas.paint(min(ux, bx) - 3, max(ux, bx) + 3, min(uy, by) - 3, max(uy, by) + 3,
+                 (40, 40, 40), rod)
+    radius = max(3.0, p.bob_radius * canvas.scale)
+    canvas.paint(bx - radius - 1, bx + radius + 1, by - radius - 1, by + radius + 1,
+                 (200, 50, 50), lambda xx, yy: np.hypot(xx - bx, yy - by) < radius)
 
 
 CARTPOLE = PlantSpec(
