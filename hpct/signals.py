@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hpct.config.models import Move, MoveRef, Reference, SineRef, Steps, Waypoints
+from hpct.config.references import Move, MoveRef, Reference, SineRef, Steps, Waypoints
 
 
 def evaluate(ref: Reference, t: np.ndarray) -> np.ndarray:

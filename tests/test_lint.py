@@ -22,7 +22,6 @@ MAX_FUNCTION_LINES = 60
 LONG_MODULES = {
     "hpct/backends/pybullet_legged.py",  # legged helper (hpct/backends/legged/)
     "hpct/cli.py",  # cli helper (hpct/cli/)
-    "hpct/config/models.py",  # 573: the gait helper's Gait model (115 lines) leaves it
     "hpct/control/gait.py",  # gait helper (hpct/control/gait/)
     "hpct/sweep/plan.py",  # cli helper
     "hpct/tune/spec.py",  # cli helper
