@@ -52,10 +52,10 @@ LAYERS = {
 ALLOWED = {
     # control must not import backends: did_you_mean moves to hpct.suggest (gait helper)
     ("hpct.control.patterns", "hpct.backends.registry"),
-    # the sweep / tune / viz triangle: the command layer calls each (cli helper)
-    ("hpct.sweep.commands", "hpct.tune.commands"),
-    ("hpct.sweep.commands", "hpct.viz.report"),
-    ("hpct.tune.commands", "hpct.sweep.commands"),
+    # the sweep / tune / viz triangle, now inside the command layer: the cli helper
+    # breaks the cycle between its two modules and the last two upward imports
+    ("hpct.cli.tune", "hpct.cli.sweep"),
+    ("hpct.sweep.__main__", "hpct.cli.sweep"),
     ("hpct.tune.output", "hpct.viz.plots"),
     # --set values are read by loader.parse_yaml, and loader applies the overrides: the YAML
     # reader moves to a module of its own (extends helper, who owns loader.py, or the lead)
