@@ -23,7 +23,7 @@ def test_did_you_mean_names_the_closest_or_nothing() -> None:
 
 def test_substeps_are_whole_multiples_only() -> None:
     assert substeps(0.01, 0.001) == 10
-    assert substeps(0.003, 0.001) == 3  # 2.9999999999999996 in floats
+    assert substeps(0.3, 0.1) == 3  # 2.9999999999999996 in floats
     with pytest.raises(ValueError, match=r"whole multiple of physics_dt \(0\.001\); ratio is 2\.5"):
         substeps(0.0025, 0.001)
     with pytest.raises(ValueError, match=r"ratio is 0\.5"):
