@@ -55,3 +55,16 @@ def test_expect_refuses_a_key_no_run_reports() -> None:
     (problem,) = info.value.problems
     assert problem.message.startswith("controllers have no metric 'rms_err' "
                                       "(did you mean 'rms_error'?); keys: rms_error, ")
+
+
+def test_expect_accepts_every_top_level_key_a_run_reports() -> None:
+    """The top-level keys (hpct.config.claims.TOP_KEYS) are written by hpct.experiment, a
+    layer above the config: this ties them one way, every scalar a run reports (but its
+    ``name``) is accepted; ``diverged_at``, ``interrupted_at`` and ``reason`` appear only
+    in runs that end early."""
+    from hpct.config.claims import TOP_KEYS
+
+    metrics = hpct.load(CONFIG, ["timing.duration=0.2"]).run().metrics
+    scalars = {k for k, v in metrics.items() if not isinstance(v, dict | list)} - {"name"}
+    assert scalars <= set(TOP_KEYS), scalars - set(TOP_KEYS)
+    assert {"status", "sim_time", "steps", "seed", "passed"} <= scalars
