@@ -11,6 +11,8 @@ from hpct.config.models import ExperimentConfig
 from hpct.metrics import CONTROLLER_KEYS
 from hpct.suggest import did_you_mean
 
+# the scalars hpct.experiment writes at the top of a run's metrics (a layer above this
+# one; tests/test_metric_keys.py checks every one a run reports is here)
 TOP_KEYS = ("status", "sim_time", "steps", "wall_time", "seed", "diverged_at", "interrupted_at",
             "reason", "passed")
 
