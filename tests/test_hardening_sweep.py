@@ -15,6 +15,7 @@ from typer.testing import CliRunner
 import hpct
 from hpct.cli import app
 from hpct.sweep import plan as plan_mod
+from hpct.sweep import source as source_mod
 from hpct.sweep.errors import SweepError
 from hpct.sweep.executors import LocalExecutor
 from hpct.sweep.plan import build
@@ -136,13 +137,13 @@ def test_a_huge_range_is_refused_before_it_is_expanded() -> None:
 
 def test_a_large_grid_is_not_validated_point_by_point(monkeypatch: pytest.MonkeyPatch) -> None:
     calls = []
-    real = plan_mod._load_checked
+    real = source_mod.load_checked
 
     def counting(*args: Any, **kwargs: Any) -> Any:
         calls.append(args)
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(plan_mod, "_load_checked", counting)
+    monkeypatch.setattr(source_mod, "load_checked", counting)
     sw = build(CONFIG, grid=[f"{RHO}=linspace(1,10,10)",
                              "levels.position.controllers.x.kp=linspace(0.5,2,10)"])
     assert len(sw.runs) == 100

@@ -107,14 +107,16 @@ def sweep(
     """Run a parameter sweep; resumable (finished runs are kept and skipped)."""
     from hpct.sweep import plan as plan_mod
     from hpct.sweep.executors import make_executor
+    from hpct.sweep.files import is_sweep_file
     from hpct.sweep.runner import default_store, pending
+    from hpct.sweep.source import packaged_file
     from hpct.sweep.store import Store
 
     try:
         if target is not None:
-            target = plan_mod.packaged_file(target, "sweeps", "configs")
+            target = packaged_file(target, "sweeps", "configs")
         config: Path | None = target
-        if target is not None and plan_mod.is_sweep_file(target):
+        if target is not None and is_sweep_file(target):
             if file is not None:
                 raise SweepError("give the sweep file once (positionally or with --file)",
                                  option("--file"))

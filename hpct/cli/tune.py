@@ -110,8 +110,8 @@ def tune(
 ) -> None:
     """Search a config's parameters (Optuna: TPE, CMA-ES) for the best worst case over
     variants and seeds; every run is a stored, reproducible run; resumable."""
-    from hpct.sweep import plan as plan_mod
     from hpct.sweep.executors import make_executor
+    from hpct.sweep.source import packaged_file
     from hpct.tune import spec as spec_mod
     from hpct.tune import study as study_mod
 
@@ -119,7 +119,7 @@ def tune(
         study_mod.import_optuna()
         if target is None:
             raise SweepError("give a tune file or CONFIG", "CONFIG:1:1")
-        target = plan_mod.packaged_file(target, "tunes", "configs")
+        target = packaged_file(target, "tunes", "configs")
         config: Path | None = target
         tune_file: Path | None = None
         if spec_mod.is_tune_file(target):

@@ -153,58 +153,67 @@ def parse_values(path: str, spec: Any, *, kind: str = "any") -> Axis:
     if isinstance(spec, list | tuple):
         if random:
             raise SweepError(f"random axis {path}: expected e.g. uniform(a, b), got a list")
-        if not spec:
-            raise SweepError(f"axis {path} has no values")
-        _too_many(len(spec), f"axis {path}")
-        bad = non_finite(list(spec))
-        if bad:
-            raise SweepError(f"axis {path}: value {bad[0][1]} is not finite")
-        return Axis(path, format_value(list(spec)), "grid", tuple(spec))
+        return _listed(path, format_value(list(spec)), tuple(spec), counted=True)
     if not isinstance(spec, str):
         spec = format_value(spec)
     text = spec.strip()
     m = _CALL.match(text)
     if m:
-        func, inner = m.group(1), m.group(2)
-        if func in RANDOM_FUNCS:
-            if kind == "grid":
-                raise SweepError(f"{path}={text} is a distribution: use --random, not --grid")
-            lo, hi = _numbers(inner, func, 2)
-            if func in ("uniform", "loguniform", "randint") and not lo < hi:
-                raise SweepError(f"{func}(a, b) needs a < b: {path}={text}")
-            if func == "loguniform" and lo <= 0:
-                raise SweepError(f"loguniform needs positive bounds: {path}={text}")
-            if func == "normal" and hi <= 0:
-                raise SweepError(f"normal(mean, std) needs std > 0: {path}={text}")
-            return Axis(path, text, "random", dist=func, args=(lo, hi))
-        if random:
-            raise SweepError(
-                f"random axis {path}: unknown distribution {func!r} "
-                f"(use {', '.join(RANDOM_FUNCS)})"
-            )
-        if func == "range":
-            a, b, step = _numbers(inner, func, 3)
-            return Axis(path, text, "grid", _range(a, b, step, text))
-        if func == "linspace":
-            a, b, n = _numbers(inner, func, 3)
-            return Axis(path, text, "grid", _linspace(a, b, n, text))
-        raise SweepError(
-            f"axis {path}: unknown function {func!r} "
-            f"(grid: {', '.join(GRID_FUNCS)}; random: {', '.join(RANDOM_FUNCS)})"
-        )
+        return _called(path, text, m.group(1), m.group(2), kind)
     if random:
         raise SweepError(f"random axis {path}: expected e.g. uniform(a, b), got {text!r}")
     if text.startswith("["):
         loaded = _scalar(text)
         if isinstance(loaded, list):
             return parse_values(path, loaded, kind=kind)
-    values = tuple(_scalar(part) for part in _split_top(text))
+    return _listed(path, text, tuple(_scalar(part) for part in _split_top(text)))
+
+
+def _listed(path: str, text: str, values: tuple[Any, ...], counted: bool = False) -> Axis:
+    """A grid axis of the values written out (``1,2,3``, or a list: ``counted`` against the
+    sweep's size before its values are checked)."""
     if not values or values == ("",):
         raise SweepError(f"axis {path} has no values")
+    if counted:
+        _too_many(len(values), f"axis {path}")
     bad = non_finite(list(values))
     if bad:
         raise SweepError(f"axis {path}: value {bad[0][1]} is not finite")
     return Axis(path, text, "grid", values)
+
+
+def _called(path: str, text: str, func: str, inner: str, kind: str) -> Axis:
+    """``func(inner)``: a distribution (random axis) or range/linspace (grid axis)."""
+    if func in RANDOM_FUNCS:
+        if kind == "grid":
+            raise SweepError(f"{path}={text} is a distribution: use --random, not --grid")
+        return _distribution(path, text, func, inner)
+    if kind == "random":
+        raise SweepError(
+            f"random axis {path}: unknown distribution {func!r} "
+            f"(use {', '.join(RANDOM_FUNCS)})"
+        )
+    if func == "range":
+        a, b, step = _numbers(inner, func, 3)
+        return Axis(path, text, "grid", _range(a, b, step, text))
+    if func == "linspace":
+        a, b, n = _numbers(inner, func, 3)
+        return Axis(path, text, "grid", _linspace(a, b, n, text))
+    raise SweepError(
+        f"axis {path}: unknown function {func!r} "
+        f"(grid: {', '.join(GRID_FUNCS)}; random: {', '.join(RANDOM_FUNCS)})"
+    )
+
+
+def _distribution(path: str, text: str, func: str, inner: str) -> Axis:
+    lo, hi = _numbers(inner, func, 2)
+    if func in ("uniform", "loguniform", "randint") and not lo < hi:
+        raise SweepError(f"{func}(a, b) needs a < b: {path}={text}")
+    if func == "loguniform" and lo <= 0:
+        raise SweepError(f"loguniform needs positive bounds: {path}={text}")
+    if func == "normal" and hi <= 0:
+        raise SweepError(f"normal(mean, std) needs std > 0: {path}={text}")
+    return Axis(path, text, "random", dist=func, args=(lo, hi))
 
 
 def _split_top(text: str) -> list[str]:
