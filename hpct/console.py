@@ -34,3 +34,12 @@ def escape(text: str) -> str:
     from rich.markup import escape as rich_escape
 
     return rich_escape(text)
+
+
+def cell(value: object, digits: int = 3) -> str:
+    """A value for a table: '-' when missing, floats to ``digits`` significant digits."""
+    if value is None:
+        return "-"
+    if isinstance(value, float):
+        return f"{value:.{digits}g}"
+    return str(value)

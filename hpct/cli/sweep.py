@@ -329,7 +329,7 @@ def results(
             _err.print(f"wrote {target}: {what}", highlight=False, soft_wrap=True)
         if report:
             from hpct.atomic import write_text
-            from hpct.viz.report import sweep_page
+            from hpct.sweep.page import sweep_page
 
             page = store.with_name(f"{store.stem}-report.html")
             write_text(page, sweep_page(store, plan, rows, metrics))

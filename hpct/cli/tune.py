@@ -317,15 +317,17 @@ def results(store: Path, plot: str | None, out: Path | None, top: int = 10) -> N
                                  f"importance, or all; got {plot!r}", option("--plot"))
             study, definition = _load(store, None)
             from hpct.tune.study import finished_trials
+            from hpct.viz.study import plot_history, plot_importance
 
             for kind in kinds[plot]:
                 target = out if out is not None and len(kinds[plot]) == 1 else \
                     store.with_name(f"{store.stem}-{kind}.png")
                 with placed(option("--plot")):
                     if kind == "history":
-                        what = output.plot_history(definition, finished_trials(study), target)
+                        what = plot_history(definition, finished_trials(study), target)
                     else:
-                        what = output.plot_importance(definition, study, target)
+                        imp, n_feasible = output.importances(study)
+                        what = plot_importance(definition["name"], imp, n_feasible, target)
                 _say(f"wrote {target}: {what}")
     except SweepError as exc:
         raise _bad(exc, whole_file(store)) from None

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 import shlex
-from pathlib import Path
 from typing import Any
 
 from hpct.sweep.axes import format_value
@@ -134,65 +133,14 @@ def _node(root: Any, loc: list[Any]) -> Any:
     return node
 
 
-# --------------------------------------------------------------------------- plots
+# --------------------------------------------------------------------------- importances
 
 
-def plot_history(definition: dict[str, Any], trials: list[Any], target: Path) -> str:
-    """Objective against trial: feasible trials as dots, trials stopped because they could
-    not win as rings (their value so far, a bound), infeasible ones as crosses at the
-    axis edge, the best so far as a line."""
-    from hpct.viz.plots import _pyplot
-
-    plt = _pyplot()
-    direction = definition["objective"]["direction"]
-    fig, ax = plt.subplots(figsize=(7.5, 4.2))
-    xs, ys, sx, sy, bx, by, ix = [], [], [], [], [], [], []
-    best: float | None = None
-    for t in trials:
-        a = t.user_attrs
-        v = a.get("value")
-        if a.get("feasible") and a.get("complete") and v is not None:
-            xs.append(t.number)
-            ys.append(v)
-            if best is None or (v < best if direction == "minimize" else v > best):
-                best = v
-        elif a.get("feasible") and v is not None:  # stopped: cannot beat the best
-            sx.append(t.number)
-            sy.append(v)
-        else:
-            ix.append(t.number)
-        if best is not None:
-            bx.append(t.number)
-            by.append(best)
-    ax.plot(xs, ys, "o", ms=3.5, color="tab:blue", label="feasible trial")
-    if sx:
-        ax.plot(sx, sy, "o", ms=3.5, mfc="none", color="tab:gray",
-                label="stopped: cannot beat the best (value so far)")
-    if by:
-        ax.step(bx, by, where="post", color="tab:green", label="best so far")
-    if ix:
-        lo, hi = ax.get_ylim() if ys else (0.0, 1.0)
-        edge = hi if direction == "minimize" else lo
-        ax.plot(ix, [edge] * len(ix), "x", ms=4, color="tab:red", label="infeasible")
-    obj = definition["objective"]
-    ax.set_xlabel("trial")
-    ax.set_ylabel(f"{obj['aggregate']} of {obj['metric']}", fontsize=8)
-    ax.set_title(f"study {definition['name']} ({obj['direction']})")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(target, dpi=110)
-    plt.close(fig)
-    return f"objective of {len(trials)} trials"
-
-
-def plot_importance(definition: dict[str, Any], study: Any, target: Path) -> str:
+def importances(study: Any) -> tuple[dict[str, float], int]:
     """Parameter importances over the feasible, complete trials (Optuna's PED-ANOVA: how
     much each parameter's distribution in the best 10 % differs from all; no
-    scikit-learn needed)."""
+    scikit-learn needed), by column name, and how many trials they are over."""
     import optuna
-
-    from hpct.viz.plots import _pyplot
 
     feasible = [t for t in study.get_trials(deepcopy=False)
                 if t.user_attrs.get("feasible") and t.user_attrs.get("complete")
@@ -204,13 +152,4 @@ def plot_importance(definition: dict[str, Any], study: Any, target: Path) -> str
     sub = optuna.create_study(direction=study.direction)
     sub.add_trials(feasible)
     imp = optuna.importance.get_param_importances(sub, evaluator=evaluator, normalize=True)
-    plt = _pyplot()
-    names = list(imp)[::-1]
-    fig, ax = plt.subplots(figsize=(7.5, 0.5 + 0.45 * len(names)))
-    ax.barh([_short(n) for n in names], [imp[n] for n in names], color="tab:blue")
-    ax.set_xlabel("importance (PED-ANOVA, feasible trials)")
-    ax.set_title(f"study {definition['name']}: {len(feasible)} feasible trials")
-    fig.tight_layout()
-    fig.savefig(target, dpi=110)
-    plt.close(fig)
-    return ", ".join(f"{_short(n)} {imp[n]:.2f}" for n in list(imp))
+    return {_short(n): v for n, v in imp.items()}, len(feasible)

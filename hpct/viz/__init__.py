@@ -2,11 +2,6 @@
 
 from __future__ import annotations
 
+from hpct.console import cell
 
-def cell(value: object, digits: int = 3) -> str:
-    """A value for a table: '-' when missing, floats to ``digits`` significant digits."""
-    if value is None:
-        return "-"
-    if isinstance(value, float):
-        return f"{value:.{digits}g}"
-    return str(value)
+__all__ = ["cell"]

@@ -1,5 +1,5 @@
-"""One self-contained HTML page per run (``hpct run --report DIR``, ``hpct report DIR``) or
-per sweep (``hpct results STORE --report``).
+"""One self-contained HTML page per run (``hpct run --report DIR``, ``hpct report DIR``);
+a sweep's page is :mod:`hpct.sweep.page`, both in the shell of :mod:`hpct.html`.
 
 Everything the page shows is inside the file: the diagram as inline SVG, the traces as
 JSON drawn by a few lines of inline JavaScript (interactive: hover for values, click a
@@ -18,9 +18,7 @@ from __future__ import annotations
 import base64
 import csv
 import datetime as _dt
-import html
 import json
-import shlex
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -28,14 +26,13 @@ from typing import Any
 
 import numpy as np
 
+from hpct.html import esc, reproduce_command
+from hpct.html import page as html_page
+
 REPORT_FILES = ("report.html", "run.json", "metrics.json", "trace.npz", "diagram.svg")
 VIDEO_NAMES = ("video.mp4", "video.gif")
 MAX_POINTS = 1500  # per trace in the page (a stride over the ticks)
 PER_PANEL = 8  # a level with more controllers shares one panel, as in plot.png
-
-
-def _esc(value: object) -> str:
-    return html.escape(str(value), quote=True)
 
 
 # ----------------------------------------------------------------------------- a run
@@ -111,13 +108,6 @@ class ReportSession:
                 "overrides": self.overrides, "seed": self.seed,
                 "command": reproduce_command(self.config_name, self.overrides, self.seed),
                 "video": None if self.video is None else str(self.video)}
-
-
-def reproduce_command(config: str, overrides: Sequence[str], seed: int) -> str:
-    parts = ["hpct", "run", config, "--seed", str(seed)]
-    for o in overrides:
-        parts += ["--set", o]
-    return shlex.join(parts)
 
 
 def write_trace(path: Path, columns: dict[str, np.ndarray]) -> None:
@@ -247,13 +237,13 @@ def _metrics_tables(metrics: dict[str, Any]) -> str:
            ("seed", metrics.get("seed"))]
     if metrics.get("reason"):
         top.append(("reason", metrics["reason"]))
-    rows = "".join(f"<tr><th>{_esc(k)}</th><td>{_esc(_fmt(v))}</td></tr>" for k, v in top)
-    plant = "".join(f"<tr><th>{_esc(k)}</th><td>{_esc(_fmt(v))}</td></tr>"
+    rows = "".join(f"<tr><th>{esc(k)}</th><td>{esc(_fmt(v))}</td></tr>" for k, v in top)
+    plant = "".join(f"<tr><th>{esc(k)}</th><td>{esc(_fmt(v))}</td></tr>"
                     for k, v in (metrics.get("plant") or {}).items()
                     if not isinstance(v, list | dict))
     ctrl_rows = "".join(
-        f"<tr><th>{_esc(name)}</th>" + "".join(
-            f"<td>{_esc(_fmt(c.get(k)))}</td>"
+        f"<tr><th>{esc(name)}</th>" + "".join(
+            f"<td>{esc(_fmt(c.get(k)))}</td>"
             for k in ("rms_error", "max_abs_error", "final_error", "settling_time"))
         + "</tr>" for name, c in (metrics.get("controllers") or {}).items())
     return (f'<div class=cols><table class=kv><caption>run</caption>{rows}</table>'
@@ -270,8 +260,8 @@ def _claims(metrics: dict[str, Any]) -> str:
     passed = sum(bool(e["passed"]) for e in items)
     rows = "".join(
         f'<tr class="claim {"pass" if e["passed"] else "fail"}"><td class=mark>'
-        f'{"pass" if e["passed"] else "FAIL"}</td><td>{_esc(e["claim"])}</td>'
-        f'<td>{_esc(_fmt(e.get("value")))}</td></tr>' for e in items)
+        f'{"pass" if e["passed"] else "FAIL"}</td><td>{esc(e["claim"])}</td>'
+        f'<td>{esc(_fmt(e.get("value")))}</td></tr>' for e in items)
     return (f'<p><b>{passed} of {len(items)}</b> claims hold.</p><table class=grid id=claims>'
             f'<tr><th></th><th>claim</th><th>value</th></tr>{rows}</table>')
 
@@ -290,21 +280,21 @@ def run_page(resolved: Any, metrics: dict[str, Any], columns: dict[str, np.ndarr
                    f'to move around)</p><div id=diagram class="diagram fit">{svg[start:]}'
                    '</div>')
     else:
-        diagram = f'<p id=diagram class=note>No diagram: {_esc(note)}</p>'
+        diagram = f'<p id=diagram class=note>No diagram: {esc(note)}</p>'
     status = metrics.get("status", "?")
     passed = status == "ok" and all(e["passed"] for e in metrics.get("expectations") or [])
     verdict = ('<span class="badge pass">passed</span>' if passed
-               else f'<span class="badge fail">{_esc("failed" if status == "ok" else status)}'
+               else f'<span class="badge fail">{esc("failed" if status == "ok" else status)}'
                '</span>')
     data = json.dumps(_traces(resolved, columns), separators=(",", ":")).replace("</", "<\\/")
     when = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
     body = f"""
-<header><h1>{_esc(model.name)} {verdict}</h1>
-<p class=desc>{_esc(description)}</p>
-<p class=meta>plant {_esc(resolved.spec.key)} · {len(resolved.levels)} levels ·
+<header><h1>{esc(model.name)} {verdict}</h1>
+<p class=desc>{esc(description)}</p>
+<p class=meta>plant {esc(resolved.spec.key)} · {len(resolved.levels)} levels ·
 {sum(len(lv.controllers) for lv in resolved.levels)} controllers · control every
-{resolved.control_dt:g} s · seed {_esc(metrics.get("seed"))}</p></header>
-<section><h2>Reproduce</h2><pre id=command>{_esc(info.get("command", ""))}</pre></section>
+{resolved.control_dt:g} s · seed {esc(metrics.get("seed"))}</p></header>
+<section><h2>Reproduce</h2><pre id=command>{esc(info.get("command", ""))}</pre></section>
 <section><h2>Claims</h2>{_claims(metrics)}</section>
 <section><h2>Hierarchy</h2>{diagram}</section>
 <section><h2>Video</h2>{_video_tag(video)}</section>
@@ -312,42 +302,13 @@ def run_page(resolved: Any, metrics: dict[str, Any], columns: dict[str, np.ndarr
 controller; hover for values, click a legend entry to hide it.</p><div id=traces></div>
 </section>
 <section><h2>Metrics</h2>{_metrics_tables(metrics)}</section>
-<section><h2>Config</h2><details><summary>{_esc(info.get("config", ""))}</summary>
-<pre>{_esc(info.get("config_text", ""))}</pre></details></section>
-<footer>hpct {_esc(__version__)} · made {when}</footer>
+<section><h2>Config</h2><details><summary>{esc(info.get("config", ""))}</summary>
+<pre>{esc(info.get("config_text", ""))}</pre></details></section>
+<footer>hpct {esc(__version__)} · made {when}</footer>
 <script type="application/json" id=trace-data>{data}</script>
 """
-    return _page(f"{model.name}: hpct report", body, PLOT_JS)
+    return html_page(f"{model.name}: hpct report", body, PLOT_JS)
 
-
-CSS = """
-body{font:14px/1.45 system-ui,-apple-system,"Segoe UI",Helvetica,Arial,sans-serif;
-  margin:0 auto;max-width:1200px;padding:0 18px 40px;color:#1d232b;background:#fff}
-h1{font-size:24px;margin:18px 0 4px}
-h2{font-size:17px;border-bottom:1px solid #dde3ea;padding-bottom:3px;margin-top:26px}
-.desc{max-width:900px}
-.meta,.note,footer{color:#5b6675}
-pre{background:#f5f7fa;padding:8px 10px;border-radius:4px;overflow-x:auto;font-size:12.5px}
-table{border-collapse:collapse;margin:6px 0 12px;font-size:13px}
-caption{text-align:left;font-weight:600;padding:2px 0}
-th,td{padding:3px 9px;border-bottom:1px solid #e6eaef;text-align:left}
-td{font-variant-numeric:tabular-nums}
-.cols{display:flex;gap:40px;flex-wrap:wrap;align-items:flex-start}
-.badge{font-size:13px;padding:2px 8px;border-radius:10px;vertical-align:middle}
-.pass .mark,.badge.pass{color:#fff;background:#2e7d32}
-.fail .mark,.badge.fail{color:#fff;background:#c62828}
-.mark{font-weight:600;text-align:center;border-radius:3px}
-.diagram{overflow:auto;max-height:90vh;border:1px solid #e6eaef;padding:6px}
-.diagram.fit svg{max-width:100%;height:auto}
-.video{max-width:100%;border:1px solid #e6eaef}
-.panel{display:inline-block;margin:2px 6px 8px 0;vertical-align:top}
-.panel svg{display:block}
-.lvl{margin:8px 0 2px;font-weight:600}
-.legend span{cursor:pointer;margin-right:10px;font-size:12px}
-.legend span.off{opacity:.35}
-figure{margin:8px 0}
-figure img{max-width:560px;width:100%}
-"""
 
 PLOT_JS = r"""
 (function () {
@@ -500,117 +461,3 @@ PLOT_JS = r"""
   }
 })();
 """
-
-
-def _page(title: str, body: str, script: str = "") -> str:
-    # the policy forbids every fetch: the page cannot reach the network even by mistake
-    policy = ("default-src 'none'; img-src data:; media-src data:; style-src 'unsafe-inline';"
-              " script-src 'unsafe-inline'")
-    js = f"<script>{script}</script>" if script else ""
-    return (f'<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
-            f'<meta http-equiv="Content-Security-Policy" content="{policy}">'
-            f'<meta name="viewport" content="width=device-width, initial-scale=1">'
-            f"<title>{_esc(title)}</title><style>{CSS}</style></head>\n<body>{body}{js}"
-            "</body></html>\n")
-
-
-# ----------------------------------------------------------------------------- a sweep
-
-
-def _png_data(fig: Any) -> str:
-    import io
-
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100)
-    return base64.b64encode(buf.getvalue()).decode()
-
-
-def sweep_page(store: Path, plan: dict[str, Any], rows: list[Any], metrics: list[str]) -> str:
-    """A sweep's page: its summary table, a plot per metric, the best and worst runs."""
-    import tempfile
-
-    from hpct.sweep import summary
-    from hpct.sweep.axes import format_value
-
-    records = summary.summarise(plan, rows, metrics)
-    paths = [a["path"] for a in plan["axes"]]
-    head = "".join(f"<th>{_esc(summary.label(plan, p))}</th>" for p in paths)
-    head += "<th>ok</th>" + "".join(f"<th>{_esc(m)}</th>" for m in metrics)
-    body_rows = []
-    for rec in records:
-        cells = "".join(f"<td>{_esc(format_value(rec['point'][p]))}</td>"
-                        for p in paths)
-        bad = " class=fail" if rec["failed"] else ""
-        cells += f"<td{bad}>{rec['ok']}/{rec['runs']}</td>"
-        cells += "".join(f"<td>{_esc(rec['stats'][m].render())}</td>" for m in metrics)
-        body_rows.append(f"<tr>{cells}</tr>")
-    table = f"<table class=grid id=summary><tr>{head}</tr>{''.join(body_rows)}</table>"
-    plots = []
-    with tempfile.TemporaryDirectory() as tmp:
-        for m in metrics:
-            if not paths or not any(r["stats"][m].n for r in records):
-                continue
-            target = Path(tmp) / "plot.png"
-            try:
-                what = summary.plot(plan, records, m, target)
-            except Exception as exc:  # a metric that cannot be drawn is said, not fatal
-                plots.append(f"<p class=note>{_esc(m)}: not drawn ({_esc(exc)})</p>")
-                continue
-            data = base64.b64encode(target.read_bytes()).decode()
-            plots.append(f'<figure><img alt="{_esc(m)}" src="data:image/png;base64,{data}">'
-                         f"<figcaption>{_esc(what)}</figcaption></figure>")
-    extremes = _extremes(plan, rows, metrics[0]) if metrics else ""
-    failures = "".join(f"<li>{_esc(_point(plan, point))} seed {seed}: {_esc(why)}</li>"
-                       for point, seed, why in summary.failures(plan, rows))
-    body = f"""
-<header><h1>sweep {_esc(plan.get("name", ""))}</h1>
-<p class=meta>{_esc(store)} · {len(records)} points × {len(plan.get("seeds", []))} seeds ·
-{len(rows)} runs stored</p></header>
-<section><h2>Summary (mean ± std over seeds)</h2>{table}</section>
-<section><h2>Metrics</h2>{"".join(plots) or "<p class=note>nothing to draw</p>"}</section>
-<section><h2>Best and worst runs</h2>{extremes}</section>
-<section><h2>Failed runs</h2>{f"<ul>{failures}</ul>" if failures else "<p>none</p>"}</section>
-"""
-    return _page(f"sweep {plan.get('name', '')}: hpct report", body)
-
-
-def _point(plan: dict[str, Any], point: dict[str, Any]) -> str:
-    from hpct.sweep import summary
-    from hpct.sweep.axes import format_value
-
-    return ", ".join(f"{summary.label(plan, p)}={format_value(v)}" for p, v in point.items())
-
-
-def _extremes(plan: dict[str, Any], rows: list[Any], metric: str) -> str:
-    from hpct.sweep import summary
-
-    scored = []
-    for r in rows:
-        if r.status != "ok" or r.metrics is None:
-            continue
-        try:
-            v = summary.lookup(r.metrics, metric)
-        except KeyError:
-            continue
-        if isinstance(v, int | float) and not isinstance(v, bool) and np.isfinite(v):
-            scored.append((float(v), r))
-    if not scored:
-        return f"<p class=note>no run has a number for {_esc(metric)}</p>"
-    scored.sort(key=lambda x: x[0])
-    lower_better = any(w in metric for w in ("error", "drift", "tilt", "time", "fell"))
-    best, worst = (scored[0], scored[-1]) if lower_better else (scored[-1], scored[0])
-    out = [f"<p>by <code>{_esc(metric)}</code> ({'lower' if lower_better else 'higher'} "
-           "is better)</p><table class=grid><tr><th></th><th>point</th><th>seed</th>"
-           f"<th>{_esc(metric)}</th><th>claims</th><th>reproduce (with --report DIR to "
-           "see it)</th></tr>"]
-    from hpct.sweep.axes import format_value
-
-    for label, (v, r) in (("best", best), ("worst", worst)):
-        claims = r.metrics.get("expectations") or []
-        held = f"{sum(bool(e['passed']) for e in claims)}/{len(claims)}"
-        sets = [*plan.get("set", []), *(f"{p}={format_value(x)}" for p, x in r.point.items())]
-        command = reproduce_command(str(plan.get("config", "CONFIG")), sets, r.seed)
-        out.append(f"<tr><th>{label}</th><td>{_esc(_point(plan, r.point))}</td>"
-                   f"<td>{r.seed}</td><td>{_esc(_fmt(v))}</td><td>{held}</td>"
-                   f"<td><code>{_esc(command)}</code></td></tr>")
-    return "".join(out) + "</table>"
