@@ -1,5 +1,6 @@
-"""``hpct run``: one experiment, its summary, and the files --out, --plot, --video and
---report write."""
+"""``hpct run``: one experiment (:mod:`hpct.experiment`), its summary, and the files --out,
+--plot (:mod:`hpct.viz.outputs`), --video (:mod:`hpct.viz.video`) and --report
+(:mod:`hpct.viz.report`) write."""
 
 from __future__ import annotations
 
@@ -29,51 +30,55 @@ from hpct.cli.common import (
 from hpct.config.errors import ConfigError
 from hpct.console import escape
 
+ConfigArg = Annotated[Path, typer.Argument(help=CONFIG_HELP)]
+SeedOpt = Annotated[int | None, typer.Option(help="override the config's seed")]
+OutOpt = Annotated[
+    Path | None, typer.Option("--out", help="write metrics.json, trace.csv, plot.png here")
+]
+JsonOpt = Annotated[bool, typer.Option("--json", help="print only the metrics JSON")]
+PlotOpt = Annotated[bool, typer.Option("--plot", help="write the plot (to --out or cwd)")]
+GuiOpt = Annotated[bool, typer.Option("--gui", help="open the engine's window if it has one")]
+VideoOpt = Annotated[
+    Path | None, typer.Option("--video", help="write a video of the run: FILE.gif, or "
+                              "FILE.mp4 (H.264, needs `pip install 'hpct[video]'`)")
+]
+FpsOpt = Annotated[float, typer.Option(help="frames per second of --video", min=1)]
+VideoSizeOpt = Annotated[
+    str, typer.Option("--video-size", help="WIDTHxHEIGHT of --video's frames")
+]
+VideoSpeedOpt = Annotated[
+    float, typer.Option("--video-speed", help="sim seconds per video second (1: real "
+                        "time)", min=0.01, max=100.0)
+]
+ReportOpt = Annotated[
+    Path | None, typer.Option("--report", help="write DIR/report.html (one self-contained "
+                              "page: diagram, metrics, claims, traces, video) and the "
+                              "files it is made from")
+]
+ReportVideoOpt = Annotated[
+    bool, typer.Option("--report-video/--no-report-video",
+                       help="record a video for --report (when the plant can render)")
+]
+
 
 def run(
-    config: Annotated[Path, typer.Argument(help=CONFIG_HELP)],
+    config: ConfigArg,
     set_: SetOpt = None,
-    seed: Annotated[int | None, typer.Option(help="override the config's seed")] = None,
-    out_dir: Annotated[
-        Path | None, typer.Option("--out", help="write metrics.json, trace.csv, plot.png here")
-    ] = None,
-    as_json: Annotated[bool, typer.Option("--json", help="print only the metrics JSON")] = False,
-    plot: Annotated[bool, typer.Option("--plot", help="write the plot (to --out or cwd)")] = False,
-    gui: Annotated[bool, typer.Option("--gui", help="open the engine's window if it has one")]
-    = False,
-    video: Annotated[
-        Path | None, typer.Option("--video", help="write a video of the run: FILE.gif, or "
-                                  "FILE.mp4 (H.264, needs `pip install 'hpct[video]'`)")
-    ] = None,
-    fps: Annotated[float, typer.Option(help="frames per second of --video", min=1)] = 20.0,
-    video_size: Annotated[
-        str, typer.Option("--video-size", help="WIDTHxHEIGHT of --video's frames")
-    ] = "640x480",
-    video_speed: Annotated[
-        float, typer.Option("--video-speed", help="sim seconds per video second (1: real "
-                            "time)", min=0.01, max=100.0)
-    ] = 1.0,
-    report_dir: Annotated[
-        Path | None, typer.Option("--report", help="write DIR/report.html (one self-contained "
-                                  "page: diagram, metrics, claims, traces, video) and the "
-                                  "files it is made from")
-    ] = None,
-    report_video: Annotated[
-        bool, typer.Option("--report-video/--no-report-video",
-                           help="record a video for --report (when the plant can render)")
-    ] = True,
+    seed: SeedOpt = None,
+    out_dir: OutOpt = None,
+    as_json: JsonOpt = False,
+    plot: PlotOpt = False,
+    gui: GuiOpt = False,
+    video: VideoOpt = None,
+    fps: FpsOpt = 20.0,
+    video_size: VideoSizeOpt = "640x480",
+    video_speed: VideoSpeedOpt = 1.0,
+    report_dir: ReportOpt = None,
+    report_video: ReportVideoOpt = True,
 ) -> None:
     """Run one experiment; exit 1 if it diverged or an `expect:` claim failed."""
-    from hpct.config.loader import read_text
-    from hpct.experiment import load
-
-    given = str(config)
-    try:
-        config = resolve(config)
-        text = read_text(config)  # read once: what runs is what a report records
-        experiment = load(config, overrides=set_ or [], seed=seed, gui=gui, text=text)
-    except ConfigError as exc:
-        raise report(exc) from None
+    overrides = set_ or []
+    path, text, experiment = _load(config, overrides, seed, gui)
     if out_dir is not None or plot:  # before the run: an unusable --out would lose it
         _prepare_outputs(out_dir, plot)
     size = _video_size(video_size)
@@ -81,53 +86,17 @@ def run(
     if report_dir is not None:
         from hpct.viz.report import ReportSession
 
-        session = ReportSession.prepare(report_dir, experiment, text, set_ or [],
+        session = ReportSession.prepare(report_dir, experiment, text, overrides,
                                         video=video, record=report_video, error=bad_input,
-                                        given=given)
+                                        given=str(config))
         if video is None and session.video is not None:
             video = session.video
-    if video is not None:
-        check_target("--video", video)
-        from hpct.viz.video import VideoError, can_render, check_format
-
-        if not can_render(experiment.resolved.spec):
-            raise bad_input(f"--video:1:1: {experiment.resolved.spec.key} cannot render")
-        try:
-            check_format(video)
-        except VideoError as exc:
-            raise bad_input(f"--video:1:1: {exc}") from None
-    recorder = None
-    if video is not None:
-        from hpct.viz.video import VideoRecorder, markers_of
-
-        recorder = VideoRecorder(video, fps, experiment.resolved.control_dt, size=size,
-                                 speed=video_speed, markers=markers_of(experiment.resolved))
-    try:
-        result = _run_with_progress(experiment, quiet=as_json, video=recorder)
-    except PlantError as exc:  # the plant could not be built: placed at plant.params
-        from hpct.config.loader import read_document
-
-        where = read_document(config, set_ or []).problem(("plant", "params"), str(exc))
-        raise bad_input(str(where)) from None
+    recorder = None if video is None else _recorder(video, experiment, fps, size, video_speed)
+    result = _execute(experiment, path, overrides, as_json, recorder)
     if out_dir is not None or plot:
-        try:
-            _write_outputs(result, out_dir or Path("."), trace=out_dir is not None,
-                           plot=plot or out_dir is not None)
-        except KeyboardInterrupt:  # a second Ctrl-C: what is written is whole, the rest not
-            err.print("interrupted while writing the outputs: the files written are "
-                      "complete, the others were not written", markup=False)
-            raise typer.Exit(INTERRUPTED) from None
-        except OSError as exc:
-            raise bad_input(f"--out:1:1: cannot write {exc.filename}: {exc.strerror}") \
-                from None
+        _write_outputs(result, out_dir, plot)
     if session is not None:
-        try:
-            page = session.write(result)
-        except OSError as exc:
-            raise bad_input(f"--report:1:1: cannot write {exc.filename}: {exc.strerror}") \
-                from None
-        if not as_json:
-            err.print(f"wrote {page}", markup=False, highlight=False, soft_wrap=True)
+        _write_report(session, result, as_json)
     if as_json:
         sys.stdout.write(json.dumps(result.metrics, default=json_default) + "\n")
     else:
@@ -137,6 +106,21 @@ def run(
     raise typer.Exit(OK if result.passed else FAILED)
 
 
+def _load(config: Path, overrides: list[str], seed: int | None, gui: bool
+          ) -> tuple[Path, str, Any]:
+    """The config's path, its text (read once: what runs is what a report records) and the
+    experiment built from it."""
+    from hpct.config.loader import read_text
+    from hpct.experiment import load
+
+    try:
+        path = resolve(config)
+        text = read_text(path)
+        return path, text, load(path, overrides=overrides, seed=seed, gui=gui, text=text)
+    except ConfigError as exc:
+        raise report(exc) from None
+
+
 def _video_size(text: str) -> tuple[int, int]:
     from hpct.viz.video import parse_size
 
@@ -144,6 +128,34 @@ def _video_size(text: str) -> tuple[int, int]:
         return parse_size(text)
     except ValueError as exc:
         raise bad_input(f"--video-size:1:1: {exc}") from None
+
+
+def _recorder(video: Path, experiment: Any, fps: float, size: tuple[int, int],
+              speed: float) -> Any:
+    """A recorder for --video, once the target, the plant and the format are known good."""
+    check_target("--video", video)
+    from hpct.viz.video import VideoError, VideoRecorder, can_render, check_format, markers_of
+
+    if not can_render(experiment.resolved.spec):
+        raise bad_input(f"--video:1:1: {experiment.resolved.spec.key} cannot render")
+    try:
+        check_format(video)
+    except VideoError as exc:
+        raise bad_input(f"--video:1:1: {exc}") from None
+    return VideoRecorder(video, fps, experiment.resolved.control_dt, size=size, speed=speed,
+                         markers=markers_of(experiment.resolved))
+
+
+def _execute(experiment: Any, path: Path, overrides: list[str], quiet: bool,
+             recorder: Any) -> Any:
+    """The run; a plant that cannot be built is placed at ``plant.params``."""
+    try:
+        return _run_with_progress(experiment, quiet=quiet, video=recorder)
+    except PlantError as exc:
+        from hpct.config.loader import read_document
+
+        where = read_document(path, overrides).problem(("plant", "params"), str(exc))
+        raise bad_input(str(where)) from None
 
 
 def _run_with_progress(experiment: Any, quiet: bool, video: Any = None) -> Any:
@@ -158,36 +170,38 @@ def _run_with_progress(experiment: Any, quiet: bool, video: Any = None) -> Any:
         return experiment.run(lambda t, _: bar.update(task, completed=t), video=video)
 
 
-OUTPUTS = ("metrics.json", "trace.csv", "plot.png")  # what `run --out DIR` writes
-
-
 def _prepare_outputs(out_dir: Path | None, plot: bool) -> None:
     """Refuse an --out that cannot be written (a file in its place, no permission), and
     remove the files this run will write from a reused one, so none is left from before."""
-    from hpct.atomic import check_writable, clear_outputs
+    from hpct.viz.outputs import prepare
 
-    if out_dir is None:
-        problem = check_writable(Path("."))
-        if problem is not None:
-            raise bad_input(f"--plot:1:1: {problem}")
-        return
-    problem = clear_outputs(out_dir, OUTPUTS, "run")
+    problem = prepare(out_dir)
     if problem is not None:
-        raise bad_input(f"--out:1:1: {problem}")
+        raise bad_input(f"{'--plot' if out_dir is None else '--out'}:1:1: {problem}")
 
 
-def _write_outputs(result: Any, directory: Path, trace: bool, plot: bool) -> None:
-    from hpct.atomic import write_text
+def _write_outputs(result: Any, out_dir: Path | None, plot: bool) -> None:
+    from hpct.viz.outputs import write
 
-    directory.mkdir(parents=True, exist_ok=True)
-    if trace:
-        write_text(directory / "metrics.json",
-                   json.dumps(result.metrics, indent=2, default=json_default) + "\n")
-        result.rollout.to_csv(directory / "trace.csv")
-    if plot:
-        from hpct.viz.plots import plot_rollout
+    try:
+        write(result, out_dir or Path("."), trace=out_dir is not None,
+              plot=plot or out_dir is not None)
+    except KeyboardInterrupt:  # a second Ctrl-C: what is written is whole, the rest not
+        err.print("interrupted while writing the outputs: the files written are "
+                  "complete, the others were not written", markup=False)
+        raise typer.Exit(INTERRUPTED) from None
+    except OSError as exc:
+        raise bad_input(f"--out:1:1: cannot write {exc.filename}: {exc.strerror}") from None
 
-        plot_rollout(result.rollout, directory / "plot.png", title=result.metrics["name"])
+
+def _write_report(session: Any, result: Any, quiet: bool) -> None:
+    try:
+        page = session.write(result)
+    except OSError as exc:
+        raise bad_input(f"--report:1:1: cannot write {exc.filename}: {exc.strerror}") \
+            from None
+    if not quiet:
+        err.print(f"wrote {page}", markup=False, highlight=False, soft_wrap=True)
 
 
 def _print_summary(result: Any) -> None:
