@@ -10,9 +10,13 @@ import typer
 
 from hpct.config.errors import ConfigError
 from hpct.console import LazyConsole
+from hpct.sweep.errors import SweepError
 
 out = LazyConsole(emoji=False)
 err = LazyConsole(stderr=True, emoji=False)
+# what `hpct sweep`, `results` and `tune` print (rich's defaults, as they always had)
+sweep_out = LazyConsole()
+sweep_err = LazyConsole(stderr=True)
 
 OK, FAILED, BAD_INPUT, INTERRUPTED = 0, 1, 2, 130
 
@@ -56,3 +60,17 @@ def fmt(value: Any) -> str:
     from hpct.viz import cell
 
     return cell(value, digits=4)
+
+
+def bad_sweep(exc: SweepError, where: str) -> typer.Exit:
+    """A sweep or study's bad input as one located line (``where`` when the error has no
+    place of its own), exit 2."""
+    sweep_err.print(str(exc.at(where)), markup=False, highlight=False, soft_wrap=True)
+    return typer.Exit(BAD_INPUT)
+
+
+def print_table(table: Any) -> None:
+    """Full width when piped (logs, files); the terminal's width otherwise."""
+    from rich.console import Console
+
+    (sweep_out if sweep_out.is_terminal else Console(width=240)).print(table)

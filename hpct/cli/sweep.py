@@ -16,26 +16,8 @@ from typing import Annotated, Any
 
 import typer
 
-from hpct.console import LazyConsole
+from hpct.cli.common import FAILED, INTERRUPTED, OK, bad_sweep, print_table, sweep_err, sweep_out
 from hpct.sweep.errors import SweepError, option, placed, whole_file
-
-OK, FAILED, BAD_INPUT, INTERRUPTED = 0, 1, 2, 130
-
-_out = LazyConsole()
-_err = LazyConsole(stderr=True)
-
-
-def _bad(exc: SweepError, where: str) -> typer.Exit:
-    """One located line (``where`` when the error has no place of its own), exit 2."""
-    _err.print(str(exc.at(where)), markup=False, highlight=False, soft_wrap=True)
-    return typer.Exit(BAD_INPUT)
-
-
-def _print_table(table: Any) -> None:
-    """Full width when piped (logs, files); the terminal's width otherwise."""
-    from rich.console import Console
-
-    (_out if _out.is_terminal else Console(width=240)).print(table)
 
 
 def _point_label(point: dict[str, Any]) -> str:
@@ -174,10 +156,10 @@ def sweep(
                      samples=samples, seeds=seeds, sets=set_, metrics=metric,
                      analysis=analysis)
     except SweepError as exc:
-        raise _bad(exc, whole_file(target if target is not None else file)) from None
+        raise bad_sweep(exc, whole_file(target if target is not None else file)) from None
     sw, store_path, todo = go.sweep, go.store, go.todo
     n_seeds = len(sw.seeds)
-    _err.print(
+    sweep_err.print(
         f"sweep [bold]{sw.name}[/]: {len(sw.points)} points × {n_seeds} seed"
         f"{'s' if n_seeds != 1 else ''} = {len(sw.runs)} runs; "
         f"{len(sw.runs) - len(todo)} already done, {len(todo)} to run; store {store_path}",
@@ -188,20 +170,22 @@ def sweep(
         raise typer.Exit(OK)
     try:
         report = _run_with_bar(sw, store_path, go.executor, fail_fast,
-                               quiet or not _err.is_terminal, len(todo))
+                               quiet or not sweep_err.is_terminal, len(todo))
     except SweepError as exc:
-        raise _bad(exc, whole_file(store_path)) from None
+        raise bad_sweep(exc, whole_file(store_path)) from None
     except KeyboardInterrupt:
-        _err.print("interrupted: finished runs are stored; run the same command to resume")
+        sweep_err.print("interrupted: finished runs are stored; run the same command to resume")
         raise typer.Exit(INTERRUPTED) from None
     try:
         code = _show(store_path, sw.sweep_id, list(sw.metrics))
     except SweepError as exc:
-        raise _bad(exc, whole_file(store_path)) from None
+        raise bad_sweep(exc, whole_file(store_path)) from None
     if report.stopped:
-        _err.print("stopped by --fail-fast; run again to resume", highlight=False, soft_wrap=True)
-    _err.print(f"ran {report.ran} ({report.ok} ok, {report.failed} failed), skipped "
-               f"{report.skipped}; hpct results {store_path}", highlight=False, soft_wrap=True)
+        sweep_err.print("stopped by --fail-fast; run again to resume", highlight=False,
+                        soft_wrap=True)
+    sweep_err.print(f"ran {report.ran} ({report.ok} ok, {report.failed} failed), skipped "
+                    f"{report.skipped}; hpct results {store_path}", highlight=False,
+                    soft_wrap=True)
     raise typer.Exit(FAILED if report.stopped or code else OK)
 
 
@@ -222,8 +206,9 @@ def _run_with_bar(sw: Any, store_path: Path, ex: Any, fail_fast: bool, quiet: bo
     if quiet:
         def plain(event: str, spec: Any, outcome: dict[str, Any] | None) -> None:
             if event == "done" and outcome and outcome["status"] != "ok":
-                _err.print(f"failed: {_point_label(spec.point)} seed={spec.seed}: "
-                           f"{outcome.get('error')}", markup=False, highlight=False, soft_wrap=True)
+                sweep_err.print(f"failed: {_point_label(spec.point)} seed={spec.seed}: "
+                                f"{outcome.get('error')}", markup=False, highlight=False,
+                                soft_wrap=True)
 
         return run_sweep(sw, store_path, ex, fail_fast=fail_fast, listener=plain)
 
@@ -240,7 +225,7 @@ def _run_with_bar(sw: Any, store_path: Path, ex: Any, fail_fast: bool, quiet: bo
     failed = 0
     with Progress(TextColumn(f"[bold]{sw.name}"), BarColumn(), MofNCompleteColumn(),
                   TextColumn("[red]{task.fields[failed]} failed"), TimeElapsedColumn(),
-                  TextColumn("ETA"), TimeRemainingColumn(), console=_err.console) as bar:
+                  TextColumn("ETA"), TimeRemainingColumn(), console=sweep_err.console) as bar:
         task = bar.add_task("sweep", total=todo, failed=0)
 
         def listener(event: str, spec: Any, outcome: dict[str, Any] | None) -> None:
@@ -266,7 +251,7 @@ def _show(store_path: Path, sweep_id: str | None, metrics: list[str]) -> int:
     metrics = chosen_metrics(plan, rows, metrics)
     summary.check_metrics(rows, metrics)
     records = summary.summarise(plan, rows, metrics)
-    _print_table(summary.render(plan, records, metrics))
+    print_table(summary.render(plan, records, metrics))
     _claims_held(rows, metrics)
     return FAILED if _print_failures(plan, rows) else OK
 
@@ -276,8 +261,8 @@ def _print_failures(plan: dict[str, Any], rows: list[Any]) -> int:
 
     fails = summary.failures(plan, rows)
     for point, seed, reason in fails:
-        _out.print(f"failed: {_point_label(point)} seed={seed}: {reason}", markup=False,
-                   highlight=False, soft_wrap=True)
+        sweep_out.print(f"failed: {_point_label(point)} seed={seed}: {reason}", markup=False,
+                        highlight=False, soft_wrap=True)
     return len(fails)
 
 
@@ -287,8 +272,8 @@ def _claims_held(rows: list[Any], metrics: list[str]) -> None:
     if "passed" in metrics:
         done = [r.metrics for r in rows if r.status == "ok" and r.metrics]
         held = sum(bool(m.get("passed")) for m in done)
-        _out.print(f"claims held on {held} of {len(done)} finished runs", markup=False,
-                   highlight=False, soft_wrap=True)
+        sweep_out.print(f"claims held on {held} of {len(done)} finished runs", markup=False,
+                        highlight=False, soft_wrap=True)
 
 
 def results(
@@ -312,13 +297,13 @@ def results(
                                 ("--y", y), ("--sweep", sweep_id)) if v] + \
             (["--report"] if report else [])
         if given:
-            raise _bad(SweepError("not for a study (hpct tune): use --plot history | "
+            raise bad_sweep(SweepError("not for a study (hpct tune): use --plot history | "
                                   "importance | all", option(given[0])), "")
         tune_commands.results(store, plot, out)
     try:
         _results(store, list(metric or []), export, plot, out, x, y, sweep_id, report)
     except SweepError as exc:
-        raise _bad(exc, whole_file(store)) from None
+        raise bad_sweep(exc, whole_file(store)) from None
     raise typer.Exit(OK)
 
 
@@ -343,25 +328,25 @@ def _results(store: Path, given: list[str], export: Path | None, plot: str | Non
         with placed(option("--x" if x is not None else "--plot")):
             summary.plot_axes(plan, x, y)
     records = summary.summarise(plan, rows, metrics)
-    _print_table(summary.render(plan, records, metrics))
+    print_table(summary.render(plan, records, metrics))
     _claims_held(rows, metrics)
     _print_failures(plan, rows)
     if export is not None:
         with placed(option("--export")):
             n = summary.export(plan, rows, export)
-        _err.print(f"wrote {n} runs to {export}", highlight=False, soft_wrap=True)
+        sweep_err.print(f"wrote {n} runs to {export}", highlight=False, soft_wrap=True)
     if plot:
         target = out or store.with_name(f"{store.stem}-{plot.replace('.', '_')}.png")
         with placed(option("--plot")):
             what = summary.plot(plan, records, plot, target, x=x, y=y)
-        _err.print(f"wrote {target}: {what}", highlight=False, soft_wrap=True)
+        sweep_err.print(f"wrote {target}: {what}", highlight=False, soft_wrap=True)
     if report:
         from hpct.atomic import write_text
         from hpct.sweep.page import sweep_page
 
         page = store.with_name(f"{store.stem}-report.html")
         write_text(page, sweep_page(store, plan, rows, metrics))
-        _err.print(f"wrote {page}", highlight=False, soft_wrap=True)
+        sweep_err.print(f"wrote {page}", highlight=False, soft_wrap=True)
 
 
 def _check_metrics(rows: Any, metrics: list[str], given: list[str], plot: str | None,

@@ -13,14 +13,9 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
-from rich.console import Console
 
+from hpct.cli.common import FAILED, INTERRUPTED, OK, bad_sweep, print_table, sweep_err, sweep_out
 from hpct.sweep.errors import SweepError, option, placed, whole_file
-
-OK, FAILED, BAD_INPUT, INTERRUPTED = 0, 1, 2, 130
-
-_out = Console()
-_err = Console(stderr=True)
 
 TargetArg = Annotated[
     Path | None,
@@ -122,13 +117,8 @@ TopOpt = Annotated[int, typer.Option(help="rows of the best-trials table")]
 QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="no line per trial")]
 
 
-def _bad(exc: SweepError, where: str) -> typer.Exit:
-    _err.print(str(exc.at(where)), markup=False, highlight=False, soft_wrap=True)
-    return typer.Exit(BAD_INPUT)
-
-
 def _say(text: str) -> None:
-    _err.print(text, markup=False, highlight=False, soft_wrap=True)
+    sweep_err.print(text, markup=False, highlight=False, soft_wrap=True)
 
 
 def tune(
@@ -169,13 +159,13 @@ def tune(
                      sampler_seed=sampler_seed, claims=claims, early_stop=early_stop,
                      baseline=baseline, timeout=timeout)
     except SweepError as exc:
-        raise _bad(exc, whole_file(target if target is not None else "CONFIG")) from None
+        raise bad_sweep(exc, whole_file(target if target is not None else "CONFIG")) from None
     _say(_study_line(go.tune, go.store))
     try:
         report = run_study(go.tune, go.store, go.executor, go.workers,
                            None if quiet else _trial_line)
     except SweepError as exc:
-        raise _bad(exc, whole_file(go.store)) from None
+        raise bad_sweep(exc, whole_file(go.store)) from None
     except KeyboardInterrupt:
         _say("interrupted: finished runs and trials are stored; run the same command to resume")
         raise typer.Exit(INTERRUPTED) from None
@@ -183,7 +173,7 @@ def tune(
     try:
         code = _show(go.store, go.tune.name, top, write_best)
     except SweepError as exc:
-        raise _bad(exc, whole_file(go.store)) from None
+        raise bad_sweep(exc, whole_file(go.store)) from None
     raise typer.Exit(code)
 
 
@@ -217,25 +207,24 @@ def _report_line(report: Any) -> str:
 
 def _show(store_path: Path, name: str | None, top: int, write_best: Path | None) -> int:
     """The best-trials table, the best as a --set line (and a written config)."""
-    from hpct.cli.sweep import _print_table
     from hpct.tune import output
     from hpct.tune.stored import best_config, load_study, relative
     from hpct.tune.study import best_trial, finished_trials
 
     study, definition = load_study(store_path, name)
     trials = finished_trials(study)
-    _print_table(output.table(definition, trials, top))
+    print_table(output.table(definition, trials, top))
     best = best_trial(definition["objective"]["direction"], trials)
     if best is None:
-        _out.print(f"no feasible trial among {len(trials)}", highlight=False)
+        sweep_out.print(f"no feasible trial among {len(trials)}", highlight=False)
         if write_best is not None:
             raise SweepError("no feasible trial to write", option("--write-best"))
         return FAILED
     obj = definition["objective"]
-    _out.print(f"best: trial {best.number}, {obj['aggregate']} {obj['metric']} = "
-               f"{best.value:.6g}", highlight=False, soft_wrap=True)
-    _out.print(output.set_line(relative(Path(definition["config"])), best.params),
-               markup=False, highlight=False, soft_wrap=True)
+    sweep_out.print(f"best: trial {best.number}, {obj['aggregate']} {obj['metric']} = "
+                    f"{best.value:.6g}", highlight=False, soft_wrap=True)
+    sweep_out.print(output.set_line(relative(Path(definition["config"])), best.params),
+                    markup=False, highlight=False, soft_wrap=True)
     if write_best is not None:
         from hpct.atomic import write_text
 
@@ -266,7 +255,7 @@ def results(store: Path, plot: str | None, out: Path | None, top: int = 10) -> N
                     what = _plot(store, kind, target)
                 _say(f"wrote {target}: {what}")
     except SweepError as exc:
-        raise _bad(exc, whole_file(store)) from None
+        raise bad_sweep(exc, whole_file(store)) from None
     raise typer.Exit(code)
 
 
