@@ -65,3 +65,23 @@ def test_the_sweep_layer_used_by_tune_is_public() -> None:
                 private += [f"{p.name}: {node.module}.{a.name}" for a in node.names
                             if a.name.startswith("_")]
     assert private == []
+
+
+def test_no_import_cycle_through_the_cli_sweep_tune_or_viz() -> None:
+    """Following every import (of a module, or of a name from its package), no module of
+    these packages leads back to itself."""
+    names = {".".join(p.relative_to(ROOT.parent).with_suffix("").parts).removesuffix(
+        ".__init__"): p for p in ROOT.rglob("*.py")}
+    graph = {m: {i for i in _imports(p) if i in names} - {m} for m, p in names.items()}
+
+    def reaches(start: str) -> set[str]:
+        seen: set[str] = set()
+        todo = [start]
+        while todo:
+            for nxt in graph[todo.pop()] - seen:
+                seen.add(nxt)
+                todo.append(nxt)
+        return seen
+
+    mine = [m for m in names if _under(m, ("hpct.cli", "hpct.sweep", "hpct.tune", "hpct.viz"))]
+    assert [m for m in mine if m in reaches(m)] == []

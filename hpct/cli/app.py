@@ -15,19 +15,17 @@ import typer
 import typer.core
 
 from hpct import __version__
-from hpct.cli import (
-    analyze,
-    compare,
-    config,
-    diagram,
-    listing,
-    report,
-    run,
-    sweep,
-    tune,
-    validate,
-)
+from hpct.cli.analyze import analyze
 from hpct.cli.common import BAD_INPUT, INTERRUPTED, OK, err, out
+from hpct.cli.compare import compare
+from hpct.cli.config import config
+from hpct.cli.diagram import diagram
+from hpct.cli.listing import list_, schema
+from hpct.cli.report import plot, report_cmd
+from hpct.cli.run import run
+from hpct.cli.sweep import results, sweep
+from hpct.cli.tune import tune
+from hpct.cli.validate import validate
 
 
 class _OneLineUsageErrors(typer.core.TyperGroup):
@@ -100,16 +98,16 @@ def main(
 
 
 # One line per command, in the order `hpct --help` lists them.
-app.command()(run.run)
-app.command()(validate.validate)
-app.command(name="config")(config.config)
-app.command()(listing.schema)
-app.command(name="list")(listing.list_)
-app.command()(analyze.analyze)
-app.command()(compare.compare)
-app.command(name="report")(report.report_cmd)
-app.command()(report.plot)
-app.command()(diagram.diagram)
-app.command(name="sweep")(sweep.sweep)
-app.command(name="results")(sweep.results)
-app.command(name="tune")(tune.tune)
+app.command()(run)
+app.command()(validate)
+app.command(name="config")(config)
+app.command()(schema)
+app.command(name="list")(list_)
+app.command()(analyze)
+app.command()(compare)
+app.command(name="report")(report_cmd)
+app.command()(plot)
+app.command()(diagram)
+app.command(name="sweep")(sweep)
+app.command(name="results")(results)
+app.command(name="tune")(tune)

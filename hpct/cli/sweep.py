@@ -289,7 +289,7 @@ def results(
 ) -> None:
     """Show a stored sweep's summary again; export its runs; plot a metric. For a study
     (`hpct tune`): its best trials; --plot history | importance | all."""
-    from hpct.cli import tune as tune_commands
+    from hpct.cli.tune import results as study_results
     from hpct.tune.stored import is_tune_store
 
     if is_tune_store(store):
@@ -299,7 +299,7 @@ def results(
         if given:
             raise bad_sweep(SweepError("not for a study (hpct tune): use --plot history | "
                                   "importance | all", option(given[0])), "")
-        tune_commands.results(store, plot, out)
+        study_results(store, plot, out)
     try:
         _results(store, list(metric or []), export, plot, out, x, y, sweep_id, report)
     except SweepError as exc:
