@@ -27,6 +27,7 @@ LAYERS = {
     "hpct.atomic": "core",
     "hpct.catalog": "core",
     "hpct.console": "core",
+    "hpct.html": "core",
     "hpct.plain": "core",
     "hpct.rollout": "core",
     "hpct.suggest": "core",
@@ -52,11 +53,9 @@ LAYERS = {
 ALLOWED = {
     # control must not import backends: did_you_mean moves to hpct.suggest (gait helper)
     ("hpct.control.patterns", "hpct.backends.registry"),
-    # the sweep / tune / viz triangle, now inside the command layer: the cli helper
-    # breaks the cycle between its two modules and the last two upward imports
-    ("hpct.cli.tune", "hpct.cli.sweep"),
+    # `python -m hpct.sweep` runs the command layer's sweep command (cli helper: the entry
+    # point belongs to the command layer, or goes)
     ("hpct.sweep.__main__", "hpct.cli.sweep"),
-    ("hpct.tune.output", "hpct.viz.plots"),
     # --set values are read by loader.parse_yaml, and loader applies the overrides: the YAML
     # reader moves to a module of its own (extends helper, who owns loader.py, or the lead)
     ("hpct.config.overrides", "hpct.config.loader"),

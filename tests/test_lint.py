@@ -22,9 +22,6 @@ MAX_FUNCTION_LINES = 60
 LONG_MODULES = {
     "hpct/backends/pybullet_legged.py",  # legged helper (hpct/backends/legged/)
     "hpct/control/gait.py",  # gait helper (hpct/control/gait/)
-    "hpct/sweep/plan.py",  # cli helper
-    "hpct/tune/spec.py",  # cli helper
-    "hpct/viz/report.py",  # cli helper
 }
 
 LONG_FUNCTIONS = {
@@ -32,17 +29,10 @@ LONG_FUNCTIONS = {
     ("hpct/backends/pybullet_legged.py", "reset"),  # legged helper
     ("hpct/backends/pybullet_world.py", "robot_urdf"),  # legged helper
     ("hpct/backends/urdf_model.py", "load"),  # legged helper
-    ("hpct/cli/run.py", "run"),  # cli helper
-    ("hpct/cli/sweep.py", "results"),  # cli helper
-    ("hpct/cli/sweep.py", "sweep"),  # cli helper
-    ("hpct/cli/tune.py", "tune"),  # cli helper
     ("hpct/control/fast.py", "compile_tick"),  # gait helper
     ("hpct/control/fast.py", "_vector_update"),  # gait helper
     ("hpct/control/fast.py", "_scalar_update"),  # gait helper
     ("hpct/control/gait.py", "update"),  # gait helper
-    ("hpct/sweep/axes.py", "parse_values"),  # cli helper
-    ("hpct/sweep/plan.py", "build"),  # cli helper
-    ("hpct/tune/spec.py", "build"),  # cli helper
 }
 
 
