@@ -47,15 +47,13 @@ LAYERS = {
     "hpct.baselines": "viz",  # comparisons with a table each (hpct.viz.cell)
     "hpct.cli": "cli",
     "hpct.__main__": "cli",
+    "hpct.sweep.__main__": "cli",  # `python -m hpct.sweep`: an entry point, as hpct.__main__
 }
 
 # (importer, imported): known on 2026-12-23, to be deleted by whoever is named
 ALLOWED = {
     # control must not import backends: did_you_mean moves to hpct.suggest (gait helper)
     ("hpct.control.patterns", "hpct.backends.registry"),
-    # `python -m hpct.sweep` runs the command layer's sweep command (cli helper: the entry
-    # point belongs to the command layer, or goes)
-    ("hpct.sweep.__main__", "hpct.cli.sweep"),
     # --set values are read by loader.parse_yaml, and loader applies the overrides: the YAML
     # reader moves to a module of its own (extends helper, who owns loader.py, or the lead)
     ("hpct.config.overrides", "hpct.config.loader"),
