@@ -11,7 +11,7 @@ from typing import Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from hpct.config.strict import Strict
+from hpct.config.base import Strict
 from hpct.control.gait import patterns
 from hpct.control.gait.settings import GaitSettings
 
