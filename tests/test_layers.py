@@ -31,7 +31,6 @@ LAYERS = {
     "hpct.plain": "core",
     "hpct.rollout": "core",
     "hpct.suggest": "core",
-    "hpct.text": "core",  # the gait helper's interim did_you_mean (see hpct/suggest.py)
     "hpct.threads": "core",
     "hpct.timestep": "core",
     "hpct.config": "config",
@@ -52,8 +51,6 @@ LAYERS = {
 
 # (importer, imported): known on 2026-12-23, to be deleted by whoever is named
 ALLOWED = {
-    # control must not import backends: did_you_mean moves to hpct.suggest (gait helper)
-    ("hpct.control.patterns", "hpct.backends.registry"),
     # --set values are read by loader.parse_yaml, and loader applies the overrides: the YAML
     # reader moves to a module of its own (extends helper, who owns loader.py, or the lead)
     ("hpct.config.overrides", "hpct.config.loader"),
