@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from hpct.backends.base import Disturbance, Plant, PlantDiverged, Window
+from hpct.backends.base import Disturbance, EpisodeEnded, Plant, PlantDiverged, Window
 from hpct.backends.registry import plant_class
 from hpct.config.errors import ConfigError, Problem
 from hpct.config.limits import MAX_SEED
@@ -52,18 +52,23 @@ from hpct.signals import evaluate
 
 Progress = Callable[[float, float], None]  # (sim time, duration)
 
+# statuses of a run that finished: the whole duration, or the plant's episode ended
+FINISHED = ("ok", "terminated", "truncated")
+
 
 @dataclass
 class Result:
-    status: str  # "ok" | "diverged" | "interrupted" | "error" (raised mid-run)
+    # "ok" | "terminated" | "truncated" (the episode ended) | "diverged" | "interrupted" |
+    # "error" (raised mid-run)
+    status: str
     metrics: dict[str, Any]
     rollout: Rollout
     reason: str | None = None
 
     @property
     def passed(self) -> bool:
-        """Ran to the end and every expectation held."""
-        return self.status == "ok" and all(e["passed"] for e in self.metrics["expectations"])
+        """Ran to the end (of the duration or the episode) and every expectation held."""
+        return self.status in FINISHED and all(e["passed"] for e in self.metrics["expectations"])
 
 
 @dataclass
@@ -112,7 +117,7 @@ class Experiment:
 
     def build_plant(self) -> Plant:
         r = self.resolved
-        return plant_class(r.spec)(r.params, r.physics_dt, gui=self.gui)
+        return plant_class(r.spec)(r.params, r.physics_dt, gui=self.gui, spec=r.spec)
 
     def build_hierarchy(self, plant: Plant | None, noise_rng: np.random.Generator) -> Hierarchy:
         r = self.resolved
@@ -252,6 +257,7 @@ class Experiment:
         schedule = self.disturbance_schedule(streams.disturbance)
         plant = self.build_plant()
         plant.scheduled = frozenset(event.kind for _, event in schedule)
+        plant.run_seed = self.seed
         status, reason, done = "ok", None, 0
         try:
             plant.reset(streams.plant)
@@ -309,6 +315,10 @@ class Experiment:
                         video.add(plant.render())
         except PlantDiverged as exc:
             return "diverged", str(exc), k
+        except EpisodeEnded as exc:  # raised by after_tick: tick k was whole, keep it
+            block[k] = state
+            rollout.command[k] = command
+            return exc.status, str(exc), k + 1
         except KeyboardInterrupt:  # keep what was simulated: the run ends as a result
             return "interrupted", "interrupted by the user", k
         except Exception as exc:  # the plant (or engine) failed mid-run: a result too
@@ -362,7 +372,8 @@ class Experiment:
             metrics["expectations"].append({"metric": e.metric, "claim": describe(e),
                                             "value": _plain(value), "passed": check(e, value)})
         # every claim holds (and the run finished): what `hpct run` exits 0 on
-        metrics["passed"] = status == "ok" and all(e["passed"] for e in metrics["expectations"])
+        metrics["passed"] = status in FINISHED and all(e["passed"]
+                                                       for e in metrics["expectations"])
         return metrics
 
 

@@ -188,27 +188,44 @@ class Disturbance:
 
 
 class PlantError(Exception):
-    """A plant could not be built or driven (a bug or an impossible parameter set)."""
+    """A plant could not be built or driven (a bug or an impossible parameter set).
+
+    ``loc``: the config's data path the problem is about (default ``plant.params``)."""
+
+    def __init__(self, message: str, loc: tuple[str, ...] = ("plant", "params")) -> None:
+        super().__init__(message)
+        self.loc = loc
 
 
 class PlantDiverged(Exception):
     """The simulation left its valid range; the run ends with ``status: diverged``."""
 
 
+class EpisodeEnded(Exception):
+    """The plant's episode is over (an env's ``terminated`` or ``truncated``), raised by
+    :meth:`Plant.after_tick`: the run ends with that status, the tick it ended on kept."""
+
+    def __init__(self, status: str, reason: str) -> None:
+        super().__init__(reason)
+        self.status = status
+
+
 class Plant(ABC, Generic[P]):
     """A simulated plant stepped at a fixed ``physics_dt``; ``P`` is its parameter model.
 
     ``spec`` is the registered :class:`PlantSpec` whose ``factory`` names this class (found
-    on construction; a class serves one spec). Subclasses build their world in
+    on construction; a class serves one spec, unless it is given its spec). Subclasses build their world in
     :meth:`reset` (or restore one built before, only where the run is then bit for bit a
     fresh build's: :mod:`hpct.backends.world_cache`) and keep actuator commands applied on
     every :meth:`step` until the next :meth:`write`.
     """
 
-    def __init__(self, params: P, physics_dt: float, *, gui: bool = False) -> None:
+    def __init__(self, params: P, physics_dt: float, *, gui: bool = False,
+                 spec: PlantSpec[P] | None = None) -> None:
         from hpct.backends.registry import spec_for
 
-        self.spec: PlantSpec[P] = spec_for(type(self))
+        # ``spec``: for a class serving a family of specs (one per gymnasium env id)
+        self.spec: PlantSpec[P] = spec if spec is not None else spec_for(type(self))
         if not isinstance(params, self.spec.params):
             raise PlantError(f"{self.spec.key} takes {self.spec.params.__name__}, "
                              f"got {type(params).__name__}")
@@ -220,6 +237,9 @@ class Plant(ABC, Generic[P]):
         # the kinds of disturbance the coming run delivers, set before reset by whoever
         # schedules them (an Experiment): a plant may build for them (a fresh world)
         self.scheduled: frozenset[str] = frozenset()
+        # the run's own seed, set before reset by an Experiment (reset gets the plant's
+        # stream of it): a plant whose engine takes a seed of its own may use it as given
+        self.run_seed: int | None = None
 
     @abstractmethod
     def reset(self, seed: int) -> None:

@@ -37,8 +37,18 @@ _ENTRIES: dict[str, dict[str, str]] = {
                  "urdf": "hpct.backends.pybullet_urdf:SPEC"},
 }
 
+# backend -> "module:FUNCTION" (model -> PlantSpec, ValueError for a bad name) and the
+# models `hpct list` shows: a family of plants that takes any model of its backend (a
+# gymnasium env id); the function is engine-free, like a spec's module
+_FAMILIES: dict[str, tuple[str, tuple[str, ...]]] = {
+    "gymnasium": ("hpct.backends.gymnasium:spec", (
+        "CartPole-v1", "MountainCarContinuous-v0", "LunarLanderContinuous-v3",
+        "LunarLander-v3", "BipedalWalker-v3", "Ant-v5")),
+}
+
 _BUILTIN_MODULES = frozenset(ref.partition(":")[0] for entries in _ENTRIES.values()
-                             for ref in entries.values())
+                             for ref in entries.values()) | frozenset(
+    ref.partition(":")[0] for ref, _ in _FAMILIES.values())
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_-]*")
 _FACTORY = re.compile(r"[A-Za-z_][\w.]*:[A-Za-z_][\w.]*")
@@ -115,7 +125,7 @@ def register(spec: PlantSpec[Any], *, replace: bool = False) -> PlantSpec[Any]:
     A built-in plant cannot be replaced; another registered one only with ``replace``."""
     check_spec(spec)
     key = (spec.backend, spec.model)
-    if spec.model in _ENTRIES.get(spec.backend, {}):
+    if spec.model in _ENTRIES.get(spec.backend, {}) or spec.backend in _FAMILIES:
         raise InvalidPlant(f"{spec.key} is a built-in plant")
     if spec.factory.partition(":")[0] in _BUILTIN_MODULES:
         raise InvalidPlant(f"{spec.key}: factory {spec.factory!r} is a built-in plant's module "
@@ -164,6 +174,7 @@ def broken_entry_points() -> dict[str, str]:
 def _keys() -> dict[str, list[str]]:
     _discover()
     out = {b: list(ms) for b, ms in _ENTRIES.items()}
+    out.update({b: list(shown) for b, (_, shown) in _FAMILIES.items()})
     for backend, model in _registered:
         out.setdefault(backend, []).append(model)
     return out
@@ -187,6 +198,8 @@ def get_spec(backend: str, model: str) -> PlantSpec[Any]:
             assert isinstance(loaded, PlantSpec)
             spec = _builtin[(backend, model)] = loaded
         return spec
+    if backend in _FAMILIES:
+        return _family_spec(backend, model)
     _discover()
     found = _registered.get((backend, model))
     if found is not None:
@@ -201,6 +214,18 @@ def get_spec(backend: str, model: str) -> PlantSpec[Any]:
         f"backend {backend!r} has no model {model!r}"
         f"{did_you_mean(model, models(backend))}; known: {', '.join(models(backend))}{broken}"
     )
+
+
+def _family_spec(backend: str, model: str) -> PlantSpec[Any]:
+    spec = _builtin.get((backend, model))
+    if spec is None:
+        try:
+            made = _load(_FAMILIES[backend][0])(model)  # type: ignore[operator]
+        except ValueError as exc:
+            raise UnknownPlant(str(exc)) from None
+        assert isinstance(made, PlantSpec)
+        spec = _builtin[(backend, model)] = made
+    return spec
 
 
 def all_specs() -> list[PlantSpec[Any]]:

@@ -39,7 +39,7 @@ from hpct.control.patterns import ControllerInfo, PatternError, generate
 CONTROLLER_KEYS = ("rms_error", "max_abs_error", "final_error", "settling_time",
                    "settling_times", "settling_time_max", "final_perception")
 TOP_KEYS = ("status", "sim_time", "steps", "wall_time", "seed", "diverged_at", "interrupted_at",
-            "reason", "passed")
+            "terminated_at", "truncated_at", "reason", "passed")
 DRIVABLE = ("bias", "bias_rate", "kp", "ki", "kd", "reference")
 
 
