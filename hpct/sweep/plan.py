@@ -348,8 +348,9 @@ def build(
                 a = parse_axis(text, random=flag == "--random")
             axes[a.path] = a
             axis_places[a.path] = option(flag, i)
-    if not axes:
-        raise SweepError("nothing to sweep: give --grid/--random axes or a sweep file",
+    if not axes and seeds is None and "seeds" not in data:  # axes, or episodes over seeds
+        raise SweepError("nothing to sweep: give --grid/--random axes, --seeds N (episodes "
+                         "of the config as it is) or a sweep file",
                          whole_file(sweep_file) if sweep_file is not None else "--grid:1:1")
     if "seed" in axes:
         raise SweepError("sweep seeds with --seeds (or `seeds:` in a sweep file), not an axis",
@@ -369,8 +370,9 @@ def build(
     seed_spec = seeds if seeds is not None else _seeds_from_file(file)
     n_seeds = len(seed_spec) if isinstance(seed_spec, list) else \
         1 if seed_spec is None else int(seed_spec)
-    largest = max(axes.values(), key=lambda a: len(a.values) if a.kind == "grid" else 0)
-    with placed(axis_places[largest.path]):
+    largest = max(axes.values(), key=lambda a: len(a.values) if a.kind == "grid" else 0,
+                  default=None)
+    with placed(axis_places[largest.path] if largest is not None else seeds_place):
         check_size(list(axes.values()), samples, max(n_seeds, 1))
     with placed(seeds_place):
         seed_list = list(seed_spec) if isinstance(seed_spec, list) \
@@ -396,7 +398,7 @@ def build(
                      places["fixed"], axis_places)
     runs: list[RunSpec] = []
     ids = RunIds(config_hash, fixed, analysis)
-    grid_only = all(a.kind == "grid" for a in axes.values())
+    grid_only = bool(axes) and all(a.kind == "grid" for a in axes.values())
     texts = ids.grid_texts(list(axes.values())) if grid_only else None
     for pi, point in enumerate(points):
         text = texts[pi] if texts is not None else ids.point_text(point)
