@@ -27,6 +27,10 @@ from tests.conftest import ROOT
 
 SPECS = registry.all_specs()
 IDS = [s.key for s in SPECS]
+# plants buildable from their default parameters; a gymnasium env's names come from its
+# config (tests/test_gymnasium.py checks that plant with configured parameters)
+BUILT = [s for s in SPECS if s.backend != "gymnasium"]
+BUILT_IDS = [s.key for s in BUILT]
 TICKS = 20  # control ticks per check
 SUBSTEPS = 4  # physics steps per control tick
 SEED = 7
@@ -286,32 +290,32 @@ def test_describe_imports_no_engine(spec: PlantSpec[Any],
     assert describe_imports[spec.key] == [], f"{spec.key}: describe imported an engine"
 
 
-@pytest.mark.parametrize("spec", SPECS, ids=IDS)
+@pytest.mark.parametrize("spec", BUILT, ids=BUILT_IDS)
 def test_reset_with_a_seed_is_deterministic(spec: PlantSpec[Any]) -> None:
     check_deterministic(spec)
 
 
-@pytest.mark.parametrize("spec", SPECS, ids=IDS)
+@pytest.mark.parametrize("spec", BUILT, ids=BUILT_IDS)
 def test_signals_are_finite(spec: PlantSpec[Any]) -> None:
     check_signals_finite(spec)
 
 
-@pytest.mark.parametrize("spec", SPECS, ids=IDS)
+@pytest.mark.parametrize("spec", BUILT, ids=BUILT_IDS)
 def test_actuators_can_be_written(spec: PlantSpec[Any]) -> None:
     check_actuators(spec)
 
 
-@pytest.mark.parametrize("spec", SPECS, ids=IDS)
+@pytest.mark.parametrize("spec", BUILT, ids=BUILT_IDS)
 def test_disturbances_are_accepted(spec: PlantSpec[Any]) -> None:
     check_disturbances(spec)
 
 
-@pytest.mark.parametrize("spec", SPECS, ids=IDS)
+@pytest.mark.parametrize("spec", BUILT, ids=BUILT_IDS)
 def test_metrics_are_the_declared_keys(spec: PlantSpec[Any]) -> None:
     check_metrics(spec)
 
 
-@pytest.mark.parametrize("spec", SPECS, ids=IDS)
+@pytest.mark.parametrize("spec", BUILT, ids=BUILT_IDS)
 def test_jacobian_matches_finite_differences(spec: PlantSpec[Any]) -> None:
     check_jacobian(spec)
 

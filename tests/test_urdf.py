@@ -204,7 +204,8 @@ def test_validate_is_engine_free_and_quick(tmp_path: Path) -> None:
         "for f in sys.argv[1:]:\n"
         "    t = time.perf_counter(); load_config(f); times.append(time.perf_counter() - t)\n"
         "engines = sorted(m for m in sys.modules\n"
-        "                 if m.split('.')[0] in ('pymunk', 'pybullet', 'pybullet_data'))\n"
+        "                 if m.split('.')[0] in ('pymunk', 'pybullet', 'pybullet_data',\n"
+        "                                        'gymnasium', 'Box2D', 'mujoco', 'pygame'))\n"
         "print(json.dumps({'times': times, 'engines': engines}))\n"
     )
     proc = subprocess.run([sys.executable, "-c", script, *files], capture_output=True,

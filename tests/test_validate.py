@@ -43,7 +43,8 @@ def test_validate_imports_no_physics_engine() -> None:
         "except SystemExit as exc:\n"
         "    code = exc.code\n"
         "engines = sorted(m for m in sys.modules\n"
-        "                 if m.split('.')[0] in ('pymunk', 'pybullet', 'pybullet_data'))\n"
+        "                 if m.split('.')[0] in ('pymunk', 'pybullet', 'pybullet_data',\n"
+        "                                        'gymnasium', 'Box2D', 'mujoco', 'pygame'))\n"
         "print(json.dumps({'code': code, 'engines': engines}))\n"
     )
     proc = subprocess.run([sys.executable, "-c", script, *(str(p) for p in _configs())],
