@@ -192,7 +192,8 @@ class PlantError(Exception):
 
     ``loc``: the config's data path the problem is about (default ``plant.params``)."""
 
-    def __init__(self, message: str, loc: tuple[str, ...] = ("plant", "params")) -> None:
+    def __init__(self, message: str,
+                 loc: tuple[str | int, ...] = ("plant", "params")) -> None:
         super().__init__(message)
         self.loc = loc
 

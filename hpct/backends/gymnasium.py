@@ -13,7 +13,9 @@ does, and ``hpct validate`` checks a config without importing gymnasium):
 - ``discrete``: for a discrete action space, the actuator values each action stands for
   (``{0: [0, 0], 2: [1, 0], ...}``); every step takes the action whose values are nearest
   to the commands;
-- ``info``: numeric ``info`` entries to report as metrics (``KEY_final``, ``KEY_mean``).
+- ``info``: numeric ``info`` entries to report as metrics (``KEY_final``, ``KEY_mean``);
+- ``attributes``: ``{metric: dotted.attribute}`` of the unwrapped env, read when the run
+  ends and reported as ``METRIC_final`` (the walker's ``hull.position.x``).
 
 One physics step is one ``env.step``; ``physics_dt`` is only hpct's clock for it (time =
 steps x physics_dt) and must equal the env's own step where the env states one (``dt``,
@@ -41,7 +43,7 @@ from hpct.backends.base import (
     PlantSpec,
 )
 
-RESERVED = ("observation", "action", "discrete", "info")
+RESERVED = ("observation", "action", "discrete", "info", "attributes")
 METRICS = ("return", "episode_steps", "terminated", "truncated", "final_reward")
 # gymnasium's own env id rule: [namespace/]name[-vN]
 ENV_ID = re.compile(r"(?:[\w:.-]+/)?[\w:.-]+?(?:-v\d+)?")
@@ -106,6 +108,9 @@ class GymParams(PlantParams):
     discrete: dict[int, tuple[float, ...]] | None = Field(
         None, description="discrete action -> the actuator values it stands for")
     info: tuple[str, ...] = Field((), description="numeric info entries reported as metrics")
+    attributes: dict[str, str] = Field(
+        default_factory=dict, description="metric -> dotted attribute of the unwrapped env, "
+        "read at the end of the run")
 
     @model_validator(mode="after")
     def _consistent(self) -> GymParams:
@@ -149,7 +154,8 @@ def action_slots(p: GymParams) -> list[tuple[int, str]]:
 
 
 def metric_names(p: GymParams) -> tuple[str, ...]:
-    return METRICS + tuple(f"{k}_{s}" for k in p.info for s in ("final", "mean"))
+    return METRICS + tuple(f"{k}_{s}" for k in p.info for s in ("final", "mean")) + tuple(
+        f"{k}_final" for k in p.attributes)
 
 
 def _interface(p: GymParams) -> Interface:
@@ -278,6 +284,11 @@ class GymPlant(Plant[GymParams]):
             out[f"{key}_final"] = self._info_last.get(key)
             total = self._info_sum.get(key)
             out[f"{key}_mean"] = None if total is None or not self.steps else total / self.steps
+        if self.params.attributes:
+            from hpct.backends import gymnasium_env as ge
+
+            for key, path in self.params.attributes.items():
+                out[f"{key}_final"] = ge.attribute(self.env, path)
         return out
 
     def render(self, size: tuple[int, int] | None = None,

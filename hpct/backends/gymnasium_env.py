@@ -71,7 +71,7 @@ def check_spaces(env: Any, params: GymParams, slots: list[tuple[int, str]]
         if top >= size:
             raise PlantError(f"{env.spec.id}: the observation has {size} components "
                                    f"(0 to {size - 1}), {entry.name!r} reads component {top}",
-                                   ("plant", "params", "observation", str(i)))
+                                   ("plant", "params", "observation", i))
     if isinstance(act_space, gym.spaces.Discrete):
         if params.discrete is None:
             raise PlantError(f"{env.spec.id}'s actions are {act_space}: map them to "
@@ -93,7 +93,7 @@ def check_spaces(env: Any, params: GymParams, slots: list[tuple[int, str]]
         if slot >= width:
             raise PlantError(f"{env.spec.id}: the action has {width} components, "
                                    f"{name!r} writes component {slot}",
-                                   ("plant", "params", "action", str(i)))
+                                   ("plant", "params", "action", i))
     low = np.asarray(act_space.low, dtype=float)
     high = np.asarray(act_space.high, dtype=float)
     zero = np.clip(np.zeros(width), low, high).astype(act_space.dtype)
@@ -111,3 +111,14 @@ def frame(env: Any, size: tuple[int, int] | None) -> np.ndarray:
 
         img = np.asarray(Image.fromarray(img).resize(tuple(size)), dtype=np.uint8)
     return img
+
+
+def attribute(env: Any, path: str) -> float | None:
+    """A numeric attribute of the unwrapped env by dotted path (None if absent or not a
+    number)."""
+    value: Any = None if env is None else env.unwrapped
+    for part in path.split("."):
+        value = getattr(value, part, None)
+    if isinstance(value, bool | np.bool_):
+        return float(value)
+    return float(value) if isinstance(value, int | float | np.number) else None

@@ -104,10 +104,10 @@ def run(
                                  speed=video_speed, markers=markers_of(experiment.resolved))
     try:
         result = _run_with_progress(experiment, quiet=as_json, video=recorder)
-    except PlantError as exc:  # the plant could not be built: placed at plant.params
+    except PlantError as exc:  # the plant could not be built: placed where it says
         from hpct.config.loader import read_document
 
-        where = read_document(config, set_ or []).problem(("plant", "params"), str(exc))
+        where = read_document(config, set_ or []).problem(exc.loc, str(exc))
         raise bad_input(str(where)) from None
     if out_dir is not None or plot:
         try:
