@@ -215,10 +215,11 @@ class Plant(ABC, Generic[P]):
     """A simulated plant stepped at a fixed ``physics_dt``; ``P`` is its parameter model.
 
     ``spec`` is the registered :class:`PlantSpec` whose ``factory`` names this class (found
-    on construction; a class serves one spec, unless it is given its spec). Subclasses build their world in
-    :meth:`reset` (or restore one built before, only where the run is then bit for bit a
-    fresh build's: :mod:`hpct.backends.world_cache`) and keep actuator commands applied on
-    every :meth:`step` until the next :meth:`write`.
+    on construction; a class serves one spec unless it is given its spec, as a family's
+    class is). Subclasses build their world in :meth:`reset` (or restore one built before,
+    only where the run is then bit for bit a fresh build's:
+    :mod:`hpct.backends.world_cache`) and keep actuator commands applied on every
+    :meth:`step` until the next :meth:`write`.
     """
 
     def __init__(self, params: P, physics_dt: float, *, gui: bool = False,

@@ -126,11 +126,11 @@ class GymParams(PlantParams):
         if self.discrete is not None:
             if not self.discrete:
                 raise ValueError("discrete: map at least one action to actuator values")
-            for key, values in self.discrete.items():
-                if key < 0:
-                    raise ValueError(f"discrete: actions are numbered from 0, got {key}")
+            for action, values in self.discrete.items():
+                if action < 0:
+                    raise ValueError(f"discrete: actions are numbered from 0, got {action}")
                 if len(values) != len(self.action):
-                    raise ValueError(f"discrete: action {key} has {len(values)} values for "
+                    raise ValueError(f"discrete: action {action} has {len(values)} values for "
                                      f"{len(self.action)} actuators")
         return self
 
@@ -209,7 +209,7 @@ class GymPlant(Plant[GymParams]):
         self._reset_tallies()
         self.time = 0.0
         seed_ = self.run_seed if self.run_seed is not None else seed
-        obs, info = self.env.reset(seed=int(seed_))
+        obs, _ = self.env.reset(seed=int(seed_))
         self._observe(obs)
         self._points = None if self.params.discrete is None else (
             np.array(list(self.params.discrete), dtype=int),

@@ -109,7 +109,8 @@ def frame(env: Any, size: tuple[int, int] | None) -> np.ndarray:
     if size is not None and (img.shape[1], img.shape[0]) != tuple(size):
         from PIL import Image
 
-        img = np.asarray(Image.fromarray(img).resize(tuple(size)), dtype=np.uint8)
+        img = np.asarray(Image.fromarray(img).resize((int(size[0]), int(size[1]))),
+                         dtype=np.uint8)
     return img
 
 

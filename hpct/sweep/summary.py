@@ -149,6 +149,8 @@ def summarise(plan: dict[str, Any], rows: list[RunRow], metrics: list[str]) -> l
             "stats": {m: stat([_value(r, m) for r in ok]) for m in metrics},
         })
     if not plan["axes"]:  # the config as it is over seeds: episodes
+        from hpct.sweep.episodes import episodes
+
         records[0]["episodes"] = episodes(plan, rows)
     return records
 
@@ -172,7 +174,11 @@ def render(plan: dict[str, Any], records: list[dict[str, Any]], metrics: list[st
 
     table = _render_points(plan, records, metrics)
     found = records[0].get("episodes") if len(records) == 1 else None
-    return table if found is None else Group(table, render_episodes(found))
+    if found is None:
+        return table
+    from hpct.sweep.episodes import render_episodes
+
+    return Group(table, render_episodes(found))
 
 
 def _render_points(plan: dict[str, Any], records: list[dict[str, Any]],
@@ -199,67 +205,6 @@ def _render_points(plan: dict[str, Any], records: list[dict[str, Any]],
             style = "yellow"
         table.add_row(*(format_value(rec["point"][p]) for p in paths), count,
                       *(rec["stats"][m].render() for m in metrics), style=style)
-    return table
-
-
-# --------------------------------------------------------------------------- episodes
-
-
-def episodes(plan: dict[str, Any], rows: list[RunRow]) -> dict[str, Any] | None:
-    """A sweep of the config as it is over seeds (no axes), read as episodes: for each
-    claim of its ``expect:``, on how many of the planned episodes it held (a failed or
-    missing run meets none), and the distribution of the plant's ``return`` over the
-    finished ones. None for a sweep with axes."""
-    if plan["axes"]:
-        return None
-    by_id = {r.run_id: r for r in rows}
-    planned = [by_id.get(run_id) for run_id, *_ in plan["runs"]]
-    done = [r for r in planned if r is not None and r.status == "ok" and r.metrics]
-    claims: list[dict[str, Any]] = []
-    for r in done:
-        assert r.metrics is not None
-        for i, e in enumerate(r.metrics.get("expectations") or []):
-            if i == len(claims):
-                claims.append({"claim": e.get("claim") or e.get("metric"), "held": 0})
-            claims[i]["held"] += bool(e.get("passed"))
-    held_all = sum(bool(r.metrics and r.metrics.get("passed")) for r in done)
-    returns = [float(v) for v in (_value(r, "plant.return") for r in done)
-               if isinstance(v, int | float) and not isinstance(v, bool)]
-    return {"episodes": len(planned), "finished": len(done), "claims": claims,
-            "all_claims": held_all, "return": _distribution(returns)}
-
-
-def _distribution(xs: list[float]) -> dict[str, Any] | None:
-    """mean, worst (min), best, sample std and the 5/25/50/75 % quantiles of ``xs``."""
-    if not xs:
-        return None
-    import numpy as np
-
-    a = np.asarray(xs, dtype=float)
-    q = np.quantile(a, [0.05, 0.25, 0.5, 0.75])
-    return {"n": int(a.size), "mean": float(a.mean()), "worst": float(a.min()),
-            "best": float(a.max()), "std": float(a.std(ddof=1)) if a.size > 1 else 0.0,
-            "q05": float(q[0]), "q25": float(q[1]), "median": float(q[2]),
-            "q75": float(q[3]), "values": [float(x) for x in a]}
-
-
-def render_episodes(found: dict[str, Any]) -> Any:
-    """The episodes as a rich Table: each claim's count and fraction, then the return."""
-    from rich.table import Table
-
-    n = found["episodes"]
-    table = Table(title=f"{n} episodes ({found['finished']} finished)", title_justify="left")
-    table.add_column("claim")
-    table.add_column("episodes", justify="right")
-    table.add_column("fraction", justify="right")
-    for c in [*found["claims"], {"claim": "every claim", "held": found["all_claims"]}]:
-        table.add_row(str(c["claim"]), f"{c['held']}/{n}", f"{c['held'] / n:.0%}" if n else "—")
-    ret = found["return"]
-    if ret is not None:
-        table.add_row("return: mean / worst / best", "",
-                      f"{_num(ret['mean'])} / {_num(ret['worst'])} / {_num(ret['best'])}")
-        table.add_row("return: std / 5 % / median", "",
-                      f"{_num(ret['std'])} / {_num(ret['q05'])} / {_num(ret['median'])}")
     return table
 
 

@@ -559,7 +559,9 @@ def sweep_page(store: Path, plan: dict[str, Any], rows: list[Any], metrics: list
             data = base64.b64encode(target.read_bytes()).decode()
             plots.append(f'<figure><img alt="{_esc(m)}" src="data:image/png;base64,{data}">'
                          f"<figcaption>{_esc(what)}</figcaption></figure>")
-    episodes = _episodes_section(records[0].get("episodes") if len(records) == 1 else None)
+    from hpct.sweep.episodes import episodes_html
+
+    episodes = episodes_html(records[0].get("episodes") if len(records) == 1 else None)
     extremes = _extremes(plan, rows, metrics[0]) if metrics else ""
     failures = "".join(f"<li>{_esc(_point(plan, point))} seed {seed}: {_esc(why)}</li>"
                        for point, seed, why in summary.failures(plan, rows))
@@ -573,41 +575,6 @@ def sweep_page(store: Path, plan: dict[str, Any], rows: list[Any], metrics: list
 <section><h2>Failed runs</h2>{f"<ul>{failures}</ul>" if failures else "<p>none</p>"}</section>
 """
     return _page(f"sweep {plan.get('name', '')}: hpct report", body)
-
-
-def _episodes_section(found: dict[str, Any] | None) -> str:
-    """A sweep of episodes: each claim's share of them and the return's distribution."""
-    if found is None:
-        return ""
-    n = found["episodes"]
-    rows = "".join(f"<tr><td>{_esc(c['claim'])}</td><td>{c['held']}/{n}</td>"
-                   f"<td>{c['held'] / n:.0%}</td></tr>" if n else ""
-                   for c in [*found["claims"],
-                             {"claim": "every claim", "held": found["all_claims"]}])
-    ret = found["return"]
-    figure = ""
-    if ret is not None:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots(figsize=(6.4, 3.2), constrained_layout=True)
-        ax.hist(ret["values"], bins=min(30, max(5, ret["n"] // 3)), color="#4c72b0")
-        ax.axvline(ret["mean"], color="black", lw=1, label=f"mean {ret['mean']:.4g}")
-        ax.axvline(ret["worst"], color="red", lw=1, ls="--", label=f"worst {ret['worst']:.4g}")
-        ax.set_xlabel("return")
-        ax.set_ylabel("episodes")
-        ax.legend(fontsize=8)
-        data = _png_data(fig)
-        plt.close(fig)
-        figure = (f'<figure><img alt="return" src="data:image/png;base64,{data}"><figcaption>'
-                  f"return over {ret['n']} episodes: mean {ret['mean']:.4g}, worst "
-                  f"{ret['worst']:.4g}, std {ret['std']:.4g}, 5 % {ret['q05']:.4g}, median "
-                  f"{ret['median']:.4g}</figcaption></figure>")
-    return (f"\n<section><h2>Episodes ({n}, {found['finished']} finished)</h2>"
-            f"<table class=grid id=episodes><tr><th>claim</th><th>episodes</th>"
-            f"<th>fraction</th></tr>{rows}</table>{figure}</section>")
 
 
 def _point(plan: dict[str, Any], point: dict[str, Any]) -> str:
