@@ -18,6 +18,7 @@ import pytest
 import yaml
 
 import hpct
+from hpct.experiment import FINISHED
 from tests.conftest import CONFIGS, shared_run
 
 Claim = tuple[str, str, Any, tuple[float, float | None] | None]  # metric, op, bound, window
@@ -228,6 +229,18 @@ CLAIMS: dict[str, list[Claim]] = {
        for name in ("a1_push", "a1_rough")},
     # issue 15: the A1 walks at >= 0.1 m/s (10 s to the end), no fall
     "a1_walk": [OK, STANDS, ("plant.mean_vx", "ge", 0.1, None)],
+    # issue 27: Gymnasium envs; an episode ends terminated or truncated (docs/gymnasium.md)
+    "gym_cartpole": [("status", "eq", "truncated", None),
+                     ("plant.episode_steps", "eq", 500, None),
+                     ("plant.return", "ge", 475.0, None)],
+    "gym_mountaincar": [("status", "eq", "terminated", None),
+                        ("plant.return", "ge", 90.0, None)],
+    **{name: [("status", "eq", "terminated", None), ("plant.final_reward", "gt", 50.0, None),
+              ("plant.return", "ge", 200.0, None)]
+       for name in ("gym_lunarlander", "gym_lunarlander_discrete")},
+    # issue 27: it stands (the acceptance, walking, is a strict xfail in test_gymnasium)
+    "gym_bipedalwalker": [("status", "eq", "truncated", None),
+                          ("plant.final_reward", "gt", -100.0, None)],
 }
 # The one config whose full run is quick enough for `-m "not slow"`; CI runs them all.
 FAST = {"two_level"}
@@ -296,7 +309,7 @@ def test_the_table_catches_a_loosened_claim(tmp_path: Path) -> None:
 def test_claims_hold(path: Path) -> None:
     result = shared_run(path)
     failed = [e["claim"] for e in result.metrics["expectations"] if not e["passed"]]
-    assert result.status == "ok" and not failed, failed
+    assert result.status in FINISHED and not failed, failed
     assert result.metrics["expectations"], "a shipped config states its claims"
 
 
