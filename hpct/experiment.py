@@ -117,7 +117,10 @@ class Experiment:
 
     def build_plant(self) -> Plant:
         r = self.resolved
-        return plant_class(r.spec)(r.params, r.physics_dt, gui=self.gui, spec=r.spec)
+        cls = plant_class(r.spec)
+        if cls.family:
+            return cls(r.params, r.physics_dt, gui=self.gui, spec=r.spec)
+        return cls(r.params, r.physics_dt, gui=self.gui)
 
     def build_hierarchy(self, plant: Plant | None, noise_rng: np.random.Generator) -> Hierarchy:
         r = self.resolved

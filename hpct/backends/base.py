@@ -12,7 +12,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Generic, TypeVar
+from typing import Any, ClassVar, Generic, TypeVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict
@@ -222,11 +222,14 @@ class Plant(ABC, Generic[P]):
     :meth:`step` until the next :meth:`write`.
     """
 
+    # one class serving a family of specs (one per gymnasium env id): it is built with
+    # ``spec=``, since its class alone does not say which spec it is
+    family: ClassVar[bool] = False
+
     def __init__(self, params: P, physics_dt: float, *, gui: bool = False,
                  spec: PlantSpec[P] | None = None) -> None:
         from hpct.backends.registry import spec_for
 
-        # ``spec``: for a class serving a family of specs (one per gymnasium env id)
         self.spec: PlantSpec[P] = spec if spec is not None else spec_for(type(self))
         if not isinstance(params, self.spec.params):
             raise PlantError(f"{self.spec.key} takes {self.spec.params.__name__}, "

@@ -178,6 +178,8 @@ def spec(model: str) -> PlantSpec[GymParams]:
 class GymPlant(Plant[GymParams]):
     """One env episode; the observation after the last step is what ``read`` returns."""
 
+    family = True
+
     def __init__(self, params: GymParams, physics_dt: float, *, gui: bool = False,
                  spec: PlantSpec[GymParams] | None = None) -> None:
         super().__init__(params, physics_dt, gui=gui, spec=spec)

@@ -291,10 +291,13 @@ def run_page(resolved: Any, metrics: dict[str, Any], columns: dict[str, np.ndarr
                    '</div>')
     else:
         diagram = f'<p id=diagram class=note>No diagram: {_esc(note)}</p>'
+    from hpct.experiment import FINISHED
+
     status = metrics.get("status", "?")
-    passed = status == "ok" and all(e["passed"] for e in metrics.get("expectations") or [])
+    finished = status in FINISHED  # the duration, or the plant's episode, ran out
+    passed = finished and all(e["passed"] for e in metrics.get("expectations") or [])
     verdict = ('<span class="badge pass">passed</span>' if passed
-               else f'<span class="badge fail">{_esc("failed" if status == "ok" else status)}'
+               else f'<span class="badge fail">{_esc("failed" if finished else status)}'
                '</span>')
     data = json.dumps(_traces(resolved, columns), separators=(",", ":")).replace("</", "<\\/")
     when = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
