@@ -237,6 +237,8 @@ CLAIMS: dict[str, list[Claim]] = {
     **{name: [("status", "eq", "terminated", None), ("plant.final_reward", "gt", 50.0, None),
               ("plant.return", "ge", 200.0, None)]
        for name in ("gym_lunarlander", "gym_lunarlander_discrete")},
+    # issue 27: it never falls over (the goal, 0.5 m/s, is a strict xfail in test_gymnasium)
+    "gym_ant": [("status", "eq", "truncated", None)],
     # issue 27: it stands (the acceptance, walking, is a strict xfail in test_gymnasium)
     "gym_bipedalwalker": [("status", "eq", "truncated", None),
                           ("plant.final_reward", "gt", -100.0, None)],

@@ -242,3 +242,16 @@ def test_bipedalwalker_walks_half_the_course_without_falling() -> None:
 def test_bipedalwalker_goal_return() -> None:
     m = _episode(CONFIGS / "gym_bipedalwalker.yaml", 1)
     assert m["plant"]["return"] >= 300.0, m["plant"]
+
+
+ANT = ("measured with `hpct run gym_ant --seed S` for S in 0-9: 10/10 run the 1000 steps "
+       "without terminating, mean forward speed -0.150 .. 0.124 m/s (none >= 0.5)")
+
+
+@pytest.mark.xfail(strict=True, reason=f"Ant-v5 goal (>= 0.5 m/s for 1000 steps on 10/10) "
+                   f"not reached: {ANT}")
+def test_ant_walks_half_a_metre_a_second() -> None:
+    pytest.importorskip("mujoco")
+    m = _episode(CONFIGS / "gym_ant.yaml", 0)
+    assert m["status"] == "truncated", m["status"]
+    assert m["plant"]["x_velocity_mean"] >= 0.5, m["plant"]
