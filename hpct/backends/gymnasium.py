@@ -170,7 +170,8 @@ def spec(model: str) -> PlantSpec[GymParams]:
         raise ValueError(f"{model!r} is not a Gymnasium env id ([namespace/]name[-vN])")
     return PlantSpec(
         backend="gymnasium", model=model,
-        summary="any Gymnasium env: signals and actuators named in params (docs/gymnasium.md)",
+        summary=f"Gymnasium's {model}: signals and actuators named in params "
+        "(docs/gymnasium.md)",
         params=GymParams, describe=_interface,
         factory="hpct.backends.gymnasium:GymPlant", default_physics_dt=None)
 
