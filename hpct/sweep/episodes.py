@@ -5,9 +5,9 @@ terminal and as HTML for ``hpct results --report``."""
 from __future__ import annotations
 
 import math
-from html import escape
 from typing import Any
 
+from hpct.html import esc
 from hpct.sweep.store import RunRow
 from hpct.sweep.summary import lookup
 
@@ -95,7 +95,7 @@ def episodes_html(found: dict[str, Any] | None) -> str:
     if found is None:
         return ""
     n = found["episodes"]
-    rows = "".join(f"<tr><td>{escape(c['claim'])}</td><td>{c['held']}/{n}</td>"
+    rows = "".join(f"<tr><td>{esc(c['claim'])}</td><td>{c['held']}/{n}</td>"
                    f"<td>{c['held'] / n:.0%}</td></tr>" if n else ""
                    for c in [*found["claims"],
                              {"claim": "every claim", "held": found["all_claims"]}])
