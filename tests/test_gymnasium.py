@@ -156,12 +156,9 @@ def test_episode_metrics_status_and_determinism() -> None:
     env = gymnasium.make("CartPole-v1")
     first, _ = env.reset(seed=5)
     env.close()
-    plant = hpct.load(config, seed=5).build_plant()
-    plant.run_seed = 5
-    plant.reset(0)
-    assert np.array_equal(plant.read(("cart.x", "cart.vx", "pole.angle", "pole.rate")),
-                          np.asarray(first, dtype=float))
-    plant.close()
+    run = hpct.load(config, overrides=[short], seed=5).run()
+    x, vx, angle, minus_rate = run.rollout.perception[0]  # the first tick's perceptions
+    assert np.array_equal([x, vx, angle, -minus_rate], np.asarray(first, dtype=float))
 
 
 def test_info_entries_are_metrics(tmp_path: Path) -> None:
@@ -172,6 +169,10 @@ def test_info_entries_are_metrics(tmp_path: Path) -> None:
     path = _write(tmp_path, text)
     m = _episode(path, 0, "timing.duration=5")
     assert m["plant"]["x_velocity_final"] is None and m["plant"]["x_velocity_mean"] is None
+    pytest.importorskip("mujoco")
+    ant = _episode(CONFIGS / "gym_ant.yaml", 0, "timing.duration=1.0")  # 20 steps
+    assert isinstance(ant["plant"]["x_velocity_mean"], float)
+    assert isinstance(ant["plant"]["x_velocity_final"], float)
 
 
 def test_frames_make_a_video(tmp_path: Path) -> None:
