@@ -11,8 +11,6 @@ run the plant's task metrics are computed from the recording over the config's
 
 from __future__ import annotations
 
-import math
-import time as wallclock
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from hpct.backends.base import Disturbance, Plant, PlantDiverged, Window
+from hpct.backends.base import Disturbance, Plant, Window
 from hpct.backends.registry import plant_class
 from hpct.config.errors import ConfigError, Problem
 from hpct.config.limits import MAX_SEED
@@ -238,89 +236,14 @@ class Experiment:
         return [(int(np.ceil(when / dt - 1e-9)), ev) for when, _, ev in events]
 
     def run(self, progress: Progress | None = None, video: Any = None) -> Result:
-        """Simulate the whole duration. ``video``: an object with ``every`` (ticks),
-        ``add(frame)`` and ``close()``, optionally ``capture(plant, references)`` which renders
-        the frame itself (see :class:`hpct.viz.video.VideoRecorder`)."""
-        r = self.resolved
-        streams = Streams.from_seed(self.seed)
-        started = wallclock.perf_counter()
-        ticks = round(r.model.timing.duration / r.control_dt)
-        rollout = Rollout.allocate(ticks, r.control_dt,
-                                   [(lv.name, lv.names) for lv in r.levels], self.actuators,
-                                   list(r.interface.records))
-        own = self.reference_table(rollout.time)
-        schedule = self.disturbance_schedule(streams.disturbance)
-        plant = self.build_plant()
-        plant.scheduled = frozenset(event.kind for _, event in schedule)
-        status, reason, done = "ok", None, 0
-        try:
-            plant.reset(streams.plant)
-            hierarchy = self.build_hierarchy(plant, streams.noise)
-            status, reason, done = self._loop(plant, hierarchy, rollout, own, schedule,
-                                              ticks, progress, video)
-            plant_metrics = plant.metrics()
-        finally:
-            plant.close()
-        rollout.truncate(done)
-        metrics = self._metrics(rollout, own[:done], status, reason, done, plant_metrics,
-                                wallclock.perf_counter() - started)
-        return Result(status, metrics, rollout, reason)
+        """Simulate the whole duration (a :class:`hpct.simulation.Simulation` run to its
+        end). ``video``: an object with ``every`` (ticks), ``add(frame)`` and ``close()``,
+        optionally ``capture(plant, references)`` which renders the frame itself (see
+        :class:`hpct.viz.video.VideoRecorder`)."""
+        from hpct.simulation import Simulation
 
-    def _loop(self, plant: Plant, hierarchy: Hierarchy, rollout: Rollout, own: np.ndarray,
-              schedule: list[tuple[int, Disturbance]], ticks: int,
-              progress: Progress | None, video: Any) -> tuple[str, str | None, int]:
-        substeps = self.resolved.substeps
-        duration = self.resolved.model.timing.duration
-        names, actuators = self.read_signals, tuple(self.actuators)
-        n_base, record = len(self.base_signals), self._record_index
-        next_event = 0
-        report_every = max(1, ticks // 200)
-        block, state = rollout.controller_block, hierarchy.buffer  # the same layout
-        assert block is not None and block.shape[1] == state.shape[0]
-        # each tick's readings are kept whole (one row copy); the recorded columns are
-        # taken from them once, after the loop
-        readings = np.full((ticks, len(names)), np.nan)
-        k = 0
-        try:
-            for k in range(ticks):
-                while next_event < len(schedule) and schedule[next_event][0] <= k:
-                    plant.disturb(schedule[next_event][1])
-                    next_event += 1
-                values = plant.read(names)
-                signals = values[:n_base]
-                # a finite sum means every reading is finite (a NaN or inf makes it NaN or
-                # inf); only a non-finite sum, or an overflowing one, needs the full check
-                if not math.isfinite(sum(signals.tolist())) and not np.isfinite(signals).all():
-                    raise PlantDiverged("non-finite perception")
-                readings[k] = values
-                command = hierarchy.tick(signals, own[k])
-                plant.write(actuators, command)
-                for _ in range(substeps):
-                    plant.step()
-                plant.after_tick()
-                block[k] = state  # perceptions, references and outputs at once
-                rollout.command[k] = command
-                if progress is not None and k % report_every == 0:
-                    progress(k * self.resolved.control_dt, duration)
-                if video is not None and k % video.every == 0:
-                    if hasattr(video, "capture"):  # sized frames with reference markers
-                        video.capture(plant, hierarchy.references)
-                    else:
-                        video.add(plant.render())
-        except PlantDiverged as exc:
-            return "diverged", str(exc), k
-        except KeyboardInterrupt:  # keep what was simulated: the run ends as a result
-            return "interrupted", "interrupted by the user", k
-        except Exception as exc:  # the plant (or engine) failed mid-run: a result too
-            text = " ".join(str(exc).split()) or "(no message)"
-            return "error", f"{type(exc).__name__}: {text}", k
-        finally:
-            rollout.recorded[:] = readings[:, record]
-            if video is not None:
-                video.close()
-        if progress is not None:
-            progress(duration, duration)
-        return "ok", None, ticks
+        with Simulation(self) as sim:
+            return sim.run(progress=progress, video=video)
 
     def _metrics(self, rollout: Rollout, own: np.ndarray, status: str, reason: str | None,
                  done: int, plant_metrics: dict[str, Any], wall: float) -> dict[str, Any]:

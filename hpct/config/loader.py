@@ -239,9 +239,10 @@ def _data_loc(loc: Loc, missing: bool) -> Loc:
     return tuple(kept)
 
 
-def _model_at(loc: Loc) -> type[BaseModel] | None:
-    """The pydantic model whose fields apply at ``loc`` (for 'did you mean')."""
-    current: Any = ExperimentConfig
+def _model_at(loc: Loc, root: type[BaseModel] = ExperimentConfig) -> type[BaseModel] | None:
+    """The pydantic model whose fields apply at ``loc`` under ``root`` (for 'did you
+    mean')."""
+    current: Any = root
     for elem in loc:
         current = _step(current, elem)
         if current is None:
@@ -280,11 +281,11 @@ def _descend(annotation: Any) -> Any:
     return None
 
 
-def _message(err: ErrorDetails, loc: Loc) -> str:
+def _message(err: ErrorDetails, loc: Loc, root: type[BaseModel] = ExperimentConfig) -> str:
     kind = err["type"]
     if kind == "extra_forbidden":
         key = str(loc[-1])
-        model = _model_at(loc[:-1])
+        model = _model_at(loc[:-1], root)
         hint = ""
         if model is not None:
             close = difflib.get_close_matches(key, list(model.model_fields), n=1, cutoff=0.6)
@@ -307,7 +308,9 @@ def _is_type_mismatch(kind: str) -> bool:
     return kind.endswith(("_type", "_parsing"))
 
 
-def problems_from_validation(exc: ValidationError, doc: Document) -> list[Problem]:
+def problems_from_validation(exc: ValidationError, doc: Document,
+                             root: type[BaseModel] = ExperimentConfig) -> list[Problem]:
+    """One problem per place, placed by ``doc``; ``root``: the model validated."""
     errors = [(_data_loc(tuple(e["loc"]), e["type"] in ("missing", "extra_forbidden")), e)
               for e in exc.errors()]
     deeper = {loc[:n] for loc, _ in errors for n in range(len(loc))}
@@ -315,7 +318,7 @@ def problems_from_validation(exc: ValidationError, doc: Document) -> list[Proble
     for loc, err in errors:
         if _is_type_mismatch(err["type"]) and loc in deeper:
             continue  # a union member of another type got further: its errors say more
-        message = _message(err, loc)
+        message = _message(err, loc, root)
         msgs = grouped.setdefault(loc, [])
         if message not in msgs:
             msgs.append(message)

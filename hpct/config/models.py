@@ -7,6 +7,7 @@ shapes against expanded controller lists) live in :mod:`hpct.config.semantic`.
 from __future__ import annotations
 
 import itertools
+from pathlib import Path
 from typing import Annotated, Any, Literal
 
 from pydantic import (
@@ -16,6 +17,7 @@ from pydantic import (
     Discriminator,
     Field,
     Tag,
+    ValidationError,
     ValidationInfo,
     field_validator,
     model_validator,
@@ -28,9 +30,24 @@ Name = Annotated[str, Field(pattern=NAME)]
 
 
 class Strict(BaseModel):
-    """Unknown keys are errors; every number is finite (NaN and inf are refused)."""
+    """Unknown keys are errors; every number is finite (NaN and inf are refused).
+
+    Built in code (``Model(field=...)``), a mistake raises
+    :class:`hpct.config.build.CodeConfigError` with the messages a file would give, placed
+    at the calling line; a file is validated without this constructor."""
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+    def __init__(self, /, **data: Any) -> None:
+        try:
+            super().__init__(**data)
+        except ValidationError as exc:
+            from hpct.config.build import validation_error
+
+            raise validation_error(exc, type(self), data) from None
+
+    # validating a file (model_validate) does not call this constructor
+    __init__.__pydantic_base_init__ = True  # type: ignore[attr-defined]
 
 
 def _ordered(window: tuple[float, float | None]) -> tuple[float, float | None]:
@@ -558,6 +575,26 @@ class MetricsConfig(Strict):
 
 
 class ExperimentConfig(Strict):
+    """A whole experiment: what a config file holds (``hpct.Config`` in code).
+
+    Built in code, it is also checked against its plant's interface (signal, actuator
+    and controller names, linkage shapes), as ``hpct validate`` checks a file."""
+
+    def __init__(self, /, **data: Any) -> None:
+        super().__init__(**data)
+        from hpct.config.build import resolve_in_code
+
+        resolve_in_code(self)
+
+    __init__.__pydantic_base_init__ = True  # type: ignore[attr-defined]
+
+    def to_yaml(self, path: str | Path | None = None) -> str:
+        """This config as YAML text; with ``path``, written there too. Loading the text
+        gives an equal config."""
+        from hpct.config.build import to_yaml
+
+        return to_yaml(self, path)
+
     name: Name
     description: str = ""
     seed: int = Field(0, ge=0, le=MAX_SEED, description="0 .. 2^63-1")

@@ -1,0 +1,412 @@
+"""A run stepped by hand: ``sim = hpct.Simulation(config, seed=...)``.
+
+A :class:`Simulation` holds one run's plant, hierarchy and recording. :meth:`~Simulation.step`
+is one control tick, exactly the tick of ``hpct run`` (deliver due disturbances, read the
+plant, tick the hierarchy, write the actuators, step the physics, let the plant check its
+bounds, record); :meth:`~Simulation.run` runs many ticks through the same fast loop that
+``hpct run`` uses (:meth:`hpct.experiment.Experiment.run` is built on it), and
+:meth:`~Simulation.result` gives the metrics and rollout of what has been simulated so far.
+Between ticks :attr:`~Simulation.references` reads and sets the controllers' own
+references (a change acts from the next tick on).
+
+For a policy that replaces the hierarchy (see :mod:`hpct.gym`) a tick is split in two:
+:meth:`~Simulation.observe` (disturbances, then the plant's readings) and
+:meth:`~Simulation.act` (write the given command, step, check, record).
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import time as wallclock
+from collections.abc import Iterator, Mapping, MutableMapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hpct.backends.base import Plant, PlantDiverged
+from hpct.config.models import ExperimentConfig
+from hpct.control.hierarchy import Hierarchy
+from hpct.experiment import Experiment, Progress, Result, Streams
+from hpct.rollout import Rollout
+
+ConfigLike = str | Path | ExperimentConfig | Experiment
+
+
+class Values(Mapping[str, float]):
+    """Named values of one tick: ``values["bob.x"]``; ``values.array`` is the array itself
+    (in :attr:`names` order), a view into the run's recording."""
+
+    __slots__ = ("_index", "array")
+
+    def __init__(self, index: Mapping[str, int], array: np.ndarray) -> None:
+        self._index, self.array = index, array
+
+    def __getitem__(self, name: str) -> float:
+        return float(self.array[self._index[name]])
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._index)
+
+    def __len__(self) -> int:
+        return len(self._index)
+
+    @property
+    def names(self) -> list[str]:
+        return list(self._index)
+
+    def __repr__(self) -> str:
+        return "{" + ", ".join(f"{k!r}: {self[k]:.6g}" for k in self._index) + "}"
+
+
+class Tick:
+    """What one control tick saw and did: its start ``time`` (s), the plant ``signals`` the
+    hierarchy perceives, every controller's ``perceptions``, ``references`` and ``outputs``,
+    and the actuator ``command`` written (each a :class:`Values`)."""
+
+    __slots__ = ("command", "index", "outputs", "perceptions", "references", "signals", "time")
+
+    def __init__(self, index: int, time: float, signals: Values, perceptions: Values,
+                 references: Values, outputs: Values, command: Values) -> None:
+        self.index, self.time, self.signals = index, time, signals
+        self.perceptions, self.references, self.outputs = perceptions, references, outputs
+        self.command = command
+
+    def __repr__(self) -> str:
+        return f"Tick({self.index}, t={self.time:g} s)"
+
+
+class References(MutableMapping[str, float]):
+    """The controllers' own references (the config's ``references:``, added to what a
+    linkage delivers): reading gives the value the next tick uses; setting one holds the
+    new value from the next tick to the end of the run."""
+
+    def __init__(self, sim: Simulation) -> None:
+        self._sim = sim
+
+    def __getitem__(self, name: str) -> float:
+        sim = self._sim
+        return float(sim._own[min(sim.tick_index, sim.ticks - 1), sim._column(name)])
+
+    def __setitem__(self, name: str, value: float) -> None:
+        sim = self._sim
+        sim._own[sim.tick_index:, sim._column(name)] = float(value)
+
+    def __delitem__(self, name: str) -> None:
+        raise TypeError("a controller always has a reference; set it to 0.0 instead")
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._sim.controllers)
+
+    def __len__(self) -> int:
+        return len(self._sim.controllers)
+
+
+class SimulationEnded(RuntimeError):
+    """A tick was asked of a simulation that has ended (finished, diverged, failed)."""
+
+
+def experiment_of(config: ConfigLike, seed: int | None = None,
+                  overrides: list[str] | None = None, gui: bool = False) -> Experiment:
+    """An :class:`Experiment` from a file or packaged name, a config built in code (checked
+    against its plant here, problems reported at the caller's line), or an experiment."""
+    if isinstance(config, Experiment):
+        if overrides:
+            raise ValueError("overrides apply to a file; pass the Experiment without them")
+        return config if seed is None else Experiment(config.resolved, seed, gui=gui or config.gui)
+    if isinstance(config, ExperimentConfig):
+        if overrides:
+            raise ValueError("overrides apply to a file; change the config's fields instead")
+        from hpct.config.build import resolve_in_code
+
+        resolved = resolve_in_code(config)
+        return Experiment(resolved, resolved.model.seed if seed is None else seed, gui=gui)
+    from hpct.experiment import load
+
+    return load(config, overrides, seed=seed, gui=gui)
+
+
+class Simulation:
+    """One run of ``config`` (a file, a packaged config's name, an :class:`ExperimentConfig`
+    or an :class:`Experiment`) that is stepped by hand; ``seed`` replaces the config's.
+
+    ``sim.step()`` is one control tick (a :class:`Tick`), ``sim.run(until=t)`` runs to
+    time ``t`` (the end when None) and returns :meth:`result`; ``sim.references["x"] = 1``
+    changes a reference from the next tick on. Stepped to the end, by either, a
+    simulation gives the metrics and rollout of ``hpct run`` bit for bit (but
+    ``wall_time``). ``observe`` names further plant signals read every tick (for
+    observations; they are in :attr:`observation`)."""
+
+    def __init__(self, config: ConfigLike, seed: int | None = None, *,
+                 overrides: list[str] | None = None, gui: bool = False,
+                 observe: Sequence[str] = ()) -> None:
+        self.experiment = experiment_of(config, seed, overrides, gui)
+        exp = self.experiment
+        r = exp.resolved
+        self.dt = r.control_dt
+        self.ticks = round(r.model.timing.duration / r.control_dt)
+        self.controllers = [c.name for lv in r.levels for c in lv.controllers]
+        self.signal_names = list(exp.base_signals)
+        self.actuators = list(exp.actuators)
+        extra = [s for s in observe if s not in exp.read_signals]
+        self._names = tuple(exp.read_signals) + tuple(extra)
+        self._n_base = len(exp.base_signals)
+        self._observed = np.array([self._names.index(s) for s in observe], dtype=int)
+        self._ctrl_index = {c: i for i, c in enumerate(self.controllers)}
+        self._sig_index = {s: i for i, s in enumerate(self.signal_names)}
+        self._act_index = {a: i for i, a in enumerate(self.actuators)}
+        self.plant: Plant | None = None
+        self.hierarchy: Hierarchy | None = None
+        self.reset()
+
+    # ------------------------------------------------------------------ state
+
+    @property
+    def seed(self) -> int:
+        return self.experiment.seed
+
+    @property
+    def time(self) -> float:
+        """The start time of the next tick, s."""
+        return self.tick_index * self.dt
+
+    @property
+    def done(self) -> bool:
+        """The run has ended: every tick simulated, or it diverged, failed or was stopped."""
+        return self.status != "running"
+
+    @property
+    def references(self) -> References:
+        return References(self)
+
+    @property
+    def observation(self) -> np.ndarray:
+        """This tick's readings of the ``observe`` signals (after :meth:`observe`)."""
+        return self._readings[min(self.tick_index, self.ticks - 1), self._observed]
+
+    def _column(self, name: str) -> int:
+        try:
+            return self._ctrl_index[name]
+        except KeyError:
+            from hpct.config.semantic import did_you_mean
+
+            raise KeyError(f"no controller named {name!r}"
+                           f"{did_you_mean(name, self.controllers)}") from None
+
+    def reset(self, seed: int | None = None) -> None:
+        """Start the run again (from ``seed`` when given; else the same seed)."""
+        self.close()
+        if seed is not None:
+            self.experiment = Experiment(self.experiment.resolved, seed, gui=self.experiment.gui)
+        exp, r = self.experiment, self.experiment.resolved
+        streams = Streams.from_seed(exp.seed)
+        self._started = wallclock.perf_counter()
+        self.rollout = Rollout.allocate(self.ticks, r.control_dt,
+                                        [(lv.name, lv.names) for lv in r.levels],
+                                        self.actuators, list(r.interface.records))
+        self._own = exp.reference_table(self.rollout.time)
+        self._schedule = exp.disturbance_schedule(streams.disturbance)
+        self._next_event = 0
+        self._readings = np.full((self.ticks, len(self._names)), np.nan)
+        self.tick_index, self.status = 0, "running"
+        self.reason: str | None = None
+        self._plant_metrics: dict[str, Any] | None = None
+        self._observed_at = -1  # the tick whose readings observe() has taken
+        plant = exp.build_plant()
+        plant.scheduled = frozenset(event.kind for _, event in self._schedule)
+        try:
+            plant.reset(streams.plant)
+            self.hierarchy = exp.build_hierarchy(plant, streams.noise)
+        except BaseException:
+            plant.close()
+            raise
+        self.plant = plant
+
+    def close(self) -> None:
+        """Release the plant (a run's result stays available)."""
+        if self.plant is not None:
+            if self._plant_metrics is None:
+                self._plant_metrics = self.plant.metrics()
+            self.plant.close()
+            self.plant = None
+
+    def __enter__(self) -> Simulation:
+        return self
+
+    def __exit__(self, *_: object) -> None:
+        self.close()
+
+    # ------------------------------------------------------------------ ticks
+
+    def _live(self) -> tuple[Plant, Hierarchy]:
+        if self.done or self.plant is None or self.hierarchy is None:
+            end = f" ({self.status} at {self.time:g} s)" if self.status != "running" else ""
+            raise SimulationEnded(f"the simulation has ended{end}; reset() starts it again")
+        return self.plant, self.hierarchy
+
+    def step(self) -> Tick:
+        """One control tick of the hierarchy; returns what it saw and did. If the plant
+        diverges (or fails) in it, :attr:`status` says so and the tick's values are NaN."""
+        self._live()
+        k = self.tick_index
+        self._advance(k + 1)
+        return self.tick(k)
+
+    def run(self, until: float | None = None, progress: Progress | None = None,
+            video: Any = None) -> Result:
+        """Tick until time ``until`` (s; the end of the run when None), then
+        :meth:`result`. ``progress`` and ``video`` as :meth:`Experiment.run` takes them."""
+        self._live()
+        stop = self.ticks if until is None else \
+            min(self.ticks, max(self.tick_index, math.ceil(until / self.dt - 1e-9)))
+        self._advance(stop, progress, video)
+        return self.result()
+
+    def tick(self, k: int) -> Tick:
+        """The recorded tick ``k`` (0 <= k < ticks simulated, or the one that failed)."""
+        n = len(self.controllers)
+        row = self.rollout.controller_block[k]  # type: ignore[index]
+        c = self._ctrl_index
+        return Tick(k, k * self.dt, Values(self._sig_index, self._readings[k, :self._n_base]),
+                    Values(c, row[:n]), Values(c, row[n:2 * n]), Values(c, row[2 * n:]),
+                    Values(self._act_index, self.rollout.command[k]))
+
+    def _advance(self, stop: int, progress: Progress | None = None, video: Any = None) -> None:
+        """Ticks from the current one up to ``stop``: the loop of ``hpct run``."""
+        plant, hierarchy = self._live()
+        r = self.experiment.resolved
+        substeps, duration, dt = r.substeps, r.model.timing.duration, r.control_dt
+        names, actuators, n_base = self._names, tuple(self.actuators), self._n_base
+        schedule, next_event, own = self._schedule, self._next_event, self._own
+        readings, rollout = self._readings, self.rollout
+        report_every = max(1, self.ticks // 200)
+        block, state = rollout.controller_block, hierarchy.buffer  # the same layout
+        assert block is not None and block.shape[1] == state.shape[0]
+        k = start = self.tick_index
+        try:
+            for k in range(start, stop):
+                while next_event < len(schedule) and schedule[next_event][0] <= k:
+                    plant.disturb(schedule[next_event][1])
+                    next_event += 1
+                values = plant.read(names)
+                signals = values[:n_base]
+                # a finite sum means every reading is finite (a NaN or inf makes it NaN or
+                # inf); only a non-finite sum, or an overflowing one, needs the full check
+                if not math.isfinite(sum(signals.tolist())) and not np.isfinite(signals).all():
+                    raise PlantDiverged("non-finite perception")
+                readings[k] = values
+                command = hierarchy.tick(signals, own[k])
+                plant.write(actuators, command)
+                for _ in range(substeps):
+                    plant.step()
+                plant.after_tick()
+                block[k] = state  # perceptions, references and outputs at once
+                rollout.command[k] = command
+                if progress is not None and k % report_every == 0:
+                    progress(k * dt, duration)
+                if video is not None and k % video.every == 0:
+                    if hasattr(video, "capture"):  # sized frames with reference markers
+                        video.capture(plant, hierarchy.references)
+                    else:
+                        video.add(plant.render())
+            k = stop
+        except BaseException as exc:
+            self._fail(exc)
+        finally:
+            self.tick_index, self._next_event = k, next_event
+            if video is not None:
+                video.close()
+        if self.tick_index == self.ticks and self.status == "running":
+            self.status = "ok"
+            if progress is not None:
+                progress(duration, duration)
+
+    def _fail(self, exc: BaseException) -> None:
+        """End the run on a divergence, Ctrl-C or an error raised mid-run (other
+        BaseExceptions propagate)."""
+        if isinstance(exc, PlantDiverged):
+            self.status, self.reason = "diverged", str(exc)
+        elif isinstance(exc, KeyboardInterrupt):  # keep what was simulated
+            self.status, self.reason = "interrupted", "interrupted by the user"
+        elif isinstance(exc, Exception):  # the plant (or engine) failed mid-run
+            text = " ".join(str(exc).split()) or "(no message)"
+            self.status, self.reason = "error", f"{type(exc).__name__}: {text}"
+        else:
+            raise exc
+
+    # ------------------------------------------------------------------ split ticks
+
+    def observe(self) -> np.ndarray:
+        """The first half of a tick: deliver the disturbances due, read the plant; returns
+        the hierarchy's base signals (:attr:`signal_names`). A divergence ends the run
+        (:attr:`status`) and returns the readings as they are."""
+        plant, _ = self._live()
+        k = self.tick_index
+        values = np.full(len(self._names), np.nan)
+        try:
+            while self._next_event < len(self._schedule) and \
+                    self._schedule[self._next_event][0] <= k:
+                plant.disturb(self._schedule[self._next_event][1])
+                self._next_event += 1
+            values = plant.read(self._names)
+            signals = values[:self._n_base]
+            if not math.isfinite(sum(signals.tolist())) and not np.isfinite(signals).all():
+                raise PlantDiverged("non-finite perception")
+            self._readings[k] = values
+        except BaseException as exc:
+            self._fail(exc)
+            return values[:self._n_base]
+        self._observed_at = k
+        return signals
+
+    def act(self, command: np.ndarray | None = None, state: np.ndarray | None = None) -> None:
+        """The second half of a tick: write ``command`` (in :attr:`actuators` order; None:
+        the hierarchy's own, ticked on the observed signals), step the physics, check,
+        record. ``state``: the perceptions, references and outputs to record for it (a
+        policy's hierarchy buffer; default the hierarchy's own, or NaN when it did not
+        run)."""
+        plant, hierarchy = self._live()
+        k = self.tick_index
+        if self._observed_at != k:
+            raise RuntimeError("act() needs observe() first, once per tick")
+        try:
+            if command is None:
+                command = hierarchy.tick(self._readings[k, :self._n_base], self._own[k])
+                state = hierarchy.buffer if state is None else state
+            plant.write(tuple(self.actuators), np.asarray(command, dtype=float))
+            for _ in range(self.experiment.resolved.substeps):
+                plant.step()
+            plant.after_tick()
+            if state is not None:
+                self.rollout.controller_block[k] = state  # type: ignore[index]
+            self.rollout.command[k] = command
+            self.tick_index = k + 1
+        except BaseException as exc:
+            self._fail(exc)
+        if self.tick_index == self.ticks and self.status == "running":
+            self.status = "ok"
+
+    def own_references(self) -> np.ndarray:
+        """Every controller's own reference at the current tick (a view: writing it sets
+        this tick's references only)."""
+        return self._own[min(self.tick_index, self.ticks - 1)]
+
+    # ------------------------------------------------------------------ results
+
+    def result(self) -> Result:
+        """Metrics and rollout of the ticks simulated so far (of the whole run once
+        :attr:`done`): those of ``hpct run`` for a finished run. An unfinished run's status
+        is ``ok`` and its ``sim_time`` says how far it got."""
+        done = self.tick_index
+        status = "ok" if self.status == "running" else self.status
+        rollout = copy.copy(self.rollout)
+        rollout.recorded = self.rollout.recorded  # filled from the readings, then cut
+        rollout.recorded[:done] = self._readings[:done, self.experiment._record_index]
+        rollout.truncate(done)
+        plant_metrics = self._plant_metrics if self.plant is None else self.plant.metrics()
+        metrics = self.experiment._metrics(
+            rollout, self._own[:done], status, self.reason, done, plant_metrics or {},
+            wallclock.perf_counter() - self._started)
+        return Result(status, metrics, rollout, self.reason)
+
