@@ -152,7 +152,8 @@ class Simulation:
         extra = [s for s in observe if s not in exp.read_signals]
         self._names = tuple(exp.read_signals) + tuple(extra)
         self._n_base = len(exp.base_signals)
-        self._observed = np.array([self._names.index(s) for s in observe], dtype=int)
+        self.read_names = self._names  # what each tick reads, in order
+        self.observed_index = np.array([self._names.index(s) for s in observe], dtype=int)
         self._ctrl_index = {c: i for i, c in enumerate(self.controllers)}
         self._sig_index = {s: i for i, s in enumerate(self.signal_names)}
         self._act_index = {a: i for i, a in enumerate(self.actuators)}
@@ -183,7 +184,11 @@ class Simulation:
     @property
     def observation(self) -> np.ndarray:
         """This tick's readings of the ``observe`` signals (after :meth:`observe`)."""
-        return self._readings[min(self.tick_index, self.ticks - 1), self._observed]
+        return self.reading()[self.observed_index]
+
+    def reading(self) -> np.ndarray:
+        """This tick's readings, in :attr:`read_names` order (after :meth:`observe`)."""
+        return self._readings[min(self.tick_index, self.ticks - 1)]
 
     def _column(self, name: str) -> int:
         try:
