@@ -63,6 +63,12 @@ class Result:
         """Ran to the end and every expectation held."""
         return self.status == "ok" and all(e["passed"] for e in self.metrics["expectations"])
 
+    def _repr_html_(self) -> str:
+        """In a notebook: the claims, the metrics and a trace plot."""
+        from hpct.viz.notebook import result_html
+
+        return result_html(self)
+
 
 @dataclass
 class Streams:

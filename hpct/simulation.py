@@ -369,8 +369,8 @@ class Simulation:
         """The second half of a tick: write ``command`` (in :attr:`actuators` order; None:
         the hierarchy's own, ticked on the observed signals), step the physics, check,
         record. ``state``: the perceptions, references and outputs to record for it (a
-        policy's hierarchy buffer; default the hierarchy's own, or NaN when it did not
-        run)."""
+        policy's hierarchy buffer; default the hierarchy's own when it ran, else the
+        perceptions, the top level's references and NaN for the rest)."""
         plant, hierarchy = self._live()
         k = self.tick_index
         if self._observed_at != k:
@@ -383,14 +383,27 @@ class Simulation:
             for _ in range(self.experiment.resolved.substeps):
                 plant.step()
             plant.after_tick()
-            if state is not None:
-                self.rollout.controller_block[k] = state  # type: ignore[index]
+            if state is None:
+                state = self._perceived(hierarchy, k)
+            self.rollout.controller_block[k] = state  # type: ignore[index]
             self.rollout.command[k] = command
             self.tick_index = k + 1
         except BaseException as exc:
             self._fail(exc)
         if self.tick_index == self.ticks and self.status == "running":
             self.status = "ok"
+
+    def _perceived(self, hierarchy: Hierarchy, k: int) -> np.ndarray:
+        """Without the hierarchy's tick: every perception, the top level's references
+        (its own), NaN for the rest."""
+        signals = self._readings[k, :self._n_base]
+        n = len(self.controllers)
+        state = np.full(3 * n, np.nan)
+        for level in hierarchy.levels:
+            state[level.span] = level.perception @ signals
+        top = hierarchy.levels[0].span
+        state[n + top.start:n + top.stop] = self._own[k, top]
+        return state
 
     def own_references(self) -> np.ndarray:
         """Every controller's own reference at the current tick (a view: writing it sets

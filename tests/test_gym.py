@@ -64,10 +64,8 @@ def test_an_episode_with_the_hierarchy_as_policy_gives_the_metrics_of_hpct_run()
         done = terminated or truncated
     assert truncated and not terminated
     expected = load("quadruped_walk", overrides).run().metrics
-    got = info["metrics"]
-    for m in (got, expected):
-        m.pop("wall_time")
-    assert got == expected
+    expected.pop("wall_time")
+    assert info["metrics"] == expected
     env.close()
 
 

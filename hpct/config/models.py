@@ -595,6 +595,12 @@ class ExperimentConfig(Strict):
 
         return to_yaml(self, path)
 
+    def _repr_html_(self) -> str:
+        """In a notebook: the hierarchy diagram (graphviz), or its text view."""
+        from hpct.viz.notebook import config_html
+
+        return config_html(self)
+
     name: Name
     description: str = ""
     seed: int = Field(0, ge=0, le=MAX_SEED, description="0 .. 2^63-1")

@@ -14,8 +14,8 @@
 - ``render_mode="rgb_array"``: frames from the plant's renderer; seeds through
   ``reset(seed=...)`` (the first unseeded reset uses the config's seed).
 
-The episode's metrics (those of ``hpct run``: controllers, plant, claims) are in the last
-step's ``info["metrics"]``.
+The episode's metrics (those of ``hpct run``: controllers, plant, claims; not its
+``wall_time``) are in the last step's ``info["metrics"]``.
 """
 
 from __future__ import annotations
@@ -205,7 +205,7 @@ class HpctEnv(gymnasium.Env[np.ndarray, np.ndarray]):
             result = sim.result()
             failed = sum(not e["passed"] for e in result.metrics["expectations"])
             reward += self.reward_spec.claims * failed
-            info["metrics"] = result.metrics
+            info["metrics"] = {k: v for k, v in result.metrics.items() if k != "wall_time"}
         return self._observation(), float(reward), bool(terminated), bool(truncated), info
 
     def render(self) -> Any:  # type: ignore[override]
