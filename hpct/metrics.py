@@ -51,6 +51,33 @@ def _settle(t: np.ndarray, err: np.ndarray, start: int, stop: int, band: float) 
     return float(t[last + 1] - t[start])
 
 
+def _step_response(t: np.ndarray, y: np.ndarray, first: int, stop: int,
+                   target: float) -> tuple[float | None, float | None]:
+    """(10-90 % rise time, overshoot) of the response to a reference change that starts
+    after tick ``first - 1`` and ends at ``target``, over ticks up to ``stop``: the fraction
+    of the way from the perception before the change to the target, and how far past the
+    target it went (a fraction of the step, 0 if never past). None where undefined (no
+    step, or never reaching 90 %)."""
+    start = max(first - 1, 0)
+    step = target - y[start]
+    if stop - start < 2 or abs(step) <= 1e-12 * max(1.0, abs(target)):
+        return None, None
+    f = (y[start:stop] - y[start]) / step
+    overshoot = float(max(0.0, float(np.max(f)) - 1.0))
+    above10 = np.flatnonzero(f >= 0.1)
+    above90 = np.flatnonzero(f >= 0.9)
+    if above10.size == 0 or above90.size == 0:
+        return None, overshoot
+    return float(t[start + above90[0]] - t[start + above10[0]]), overshoot
+
+
+def _step_keys(rises: list[tuple[float | None, float | None]]) -> dict[str, Any]:
+    return {"rise_time": rises[-1][0] if rises else None,
+            "rise_times": [r for r, _ in rises],
+            "overshoot": rises[-1][1] if rises else None,
+            "overshoots": [o for _, o in rises]}
+
+
 def controller_metrics(t: np.ndarray, y: np.ndarray, r: np.ndarray, own: np.ndarray,
                        band: float | None) -> dict[str, Any]:
     """Error statistics and settling times; changes are those of the controller's own
@@ -58,14 +85,16 @@ def controller_metrics(t: np.ndarray, y: np.ndarray, r: np.ndarray, own: np.ndar
     if t.size == 0:
         return {"rms_error": None, "max_abs_error": None, "final_error": None,
                 "settling_time": None, "settling_times": [], "settling_time_max": None,
-                "final_perception": None}
+                "final_perception": None, **_step_keys([])}
     err = r - y
     segments = _change_segments(own)
     times: list[float | None] = []
-    for i, (_, last, size) in enumerate(segments):
+    rises = []
+    for i, (first, last, size) in enumerate(segments):
         stop = segments[i + 1][0] if i + 1 < len(segments) else t.size
         width = band if band is not None else DEFAULT_BAND * size
         times.append(_settle(t, err, last, stop, width))
+        rises.append(_step_response(t, y, first, stop, float(own[last])))
     if not segments and band is not None:
         times.append(_settle(t, err, 0, t.size, band))
     return {
@@ -77,6 +106,7 @@ def controller_metrics(t: np.ndarray, y: np.ndarray, r: np.ndarray, own: np.ndar
         "settling_time_max": (None if not times or any(x is None for x in times)
                               else float(max(x for x in times if x is not None))),
         "final_perception": float(y[-1]),
+        **_step_keys(rises),
     }
 
 
@@ -106,10 +136,12 @@ def all_controller_metrics(rollout: Rollout, own: np.ndarray, bands: list[float 
         band = bands[i]
         segments = _change_segments(np.ascontiguousarray(mine[:, i])) if moves[i] else []
         times: list[float | None] = []
-        for k, (_, last, size) in enumerate(segments):
+        rises = []
+        for k, (first, last, size) in enumerate(segments):
             stop = segments[k + 1][0] if k + 1 < len(segments) else tm.size
             width = band if band is not None else DEFAULT_BAND * size
             times.append(_settle(tm, err[i], last, stop, width))
+            rises.append(_step_response(tm, y[:, i], first, stop, float(mine[last, i])))
         if not segments and band is not None:
             times.append(_settle(tm, err[i], 0, tm.size, band))
         out[name] = {
@@ -121,6 +153,7 @@ def all_controller_metrics(rollout: Rollout, own: np.ndarray, bands: list[float 
             "settling_time_max": (None if not times or any(x is None for x in times)
                                   else float(max(x for x in times if x is not None))),
             "final_perception": final_perception[i],
+            **_step_keys(rises),
         }
     return out
 

@@ -521,3 +521,25 @@ def test_all_controller_metrics_are_each_controller_s_own() -> None:
                 assert got[name] == controller_metrics(
                     ro.time[m], ro.perception[m, i], ro.reference[m, i], own[m, i],
                     bands[i]), (ticks, window, name)
+
+
+def test_rise_time_and_overshoot_of_known_step_responses() -> None:
+    from hpct.metrics import controller_metrics
+
+    dt, tau, zeta, wn = 1e-4, 0.5, 0.3, 4.0
+    t = np.arange(0, 10, dt)
+    ref = np.where(t >= 1.0, 2.0, 0.0)
+    s = np.clip(t - 1.0 + dt, 0, None)  # the response starts on the first tick at 2.0
+    first = 2.0 * (1 - np.exp(-s / tau))
+    m = controller_metrics(t, first, ref, ref, None)
+    assert m["rise_time"] == pytest.approx(tau * np.log(9), abs=2 * dt)
+    assert m["overshoot"] == 0.0 and m["rise_times"] == [m["rise_time"]]
+    wd = wn * np.sqrt(1 - zeta**2)
+    second = 2.0 * (1 - np.exp(-zeta * wn * s) * (np.cos(wd * s) + zeta * wn / wd
+                                                 * np.sin(wd * s)))
+    m = controller_metrics(t, second, ref, ref, None)
+    assert m["overshoot"] == pytest.approx(np.exp(-zeta * np.pi / np.sqrt(1 - zeta**2)),
+                                           rel=1e-4)
+    assert m["overshoots"] == [m["overshoot"]]
+    still = controller_metrics(t, np.zeros_like(t), np.zeros_like(t), np.zeros_like(t), None)
+    assert still["rise_time"] is None and still["overshoot"] is None

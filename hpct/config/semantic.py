@@ -37,7 +37,8 @@ from hpct.control.gait import offsets as gait_offsets
 from hpct.control.patterns import ControllerInfo, PatternError, generate
 
 CONTROLLER_KEYS = ("rms_error", "max_abs_error", "final_error", "settling_time",
-                   "settling_times", "settling_time_max", "final_perception")
+                   "settling_times", "settling_time_max", "final_perception", "rise_time",
+                   "rise_times", "overshoot", "overshoots")
 TOP_KEYS = ("status", "sim_time", "steps", "wall_time", "seed", "diverged_at", "interrupted_at",
             "reason", "passed")
 DRIVABLE = ("bias", "bias_rate", "kp", "ki", "kd", "reference")
