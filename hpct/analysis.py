@@ -10,6 +10,7 @@ state of the closed loop is ``[x, z, y_f]``; references do not affect its eigenv
 from __future__ import annotations
 
 import itertools
+import json
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -63,27 +64,116 @@ class Analysis:
 
 
 def closed_loop(experiment: Experiment) -> tuple[np.ndarray, list[str]]:
+    """The closed-loop state matrix and the names of its states."""
+    loop = _build(experiment, [])
+    return loop.A, loop.state
+
+
+@dataclass
+class StateSpace:
+    """The closed loop as ``x' = A x + B r``, ``y = C x + D r``: inputs ``r`` the top
+    level's references, outputs ``y`` its perceptions."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    state: list[str]
+    inputs: list[str]
+    outputs: list[str]
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"A": self.A.tolist(), "B": self.B.tolist(), "C": self.C.tolist(),
+                "D": self.D.tolist(), "state": self.state, "inputs": self.inputs,
+                "outputs": self.outputs}
+
+    def to_control(self) -> Any:
+        """A ``control.StateSpace`` (python-control, ``pip install 'hpct[control]'``)."""
+        import control
+
+        return control.ss(self.A, self.B, self.C, self.D, states=self.state,
+                          inputs=self.inputs, outputs=self.outputs)
+
+    def write(self, path: str | Path) -> None:
+        """The matrices to ``.json``, ``.npz`` or ``.mat`` (MATLAB, through scipy)."""
+        from hpct.atomic import atomic_path
+
+        path = Path(path)
+        if path.suffix not in (".json", ".npz", ".mat"):
+            raise AnalysisError(f"{path}: export to .json, .npz or .mat")
+        with atomic_path(path) as tmp:
+            if path.suffix == ".json":
+                Path(tmp).write_text(json.dumps(self.as_dict()) + "\n")
+            elif path.suffix == ".npz":
+                with open(tmp, "wb") as fh:
+                    np.savez(fh, A=self.A, B=self.B, C=self.C, D=self.D,
+                             state=self.state, inputs=self.inputs, outputs=self.outputs)
+            else:
+                from scipy.io import savemat
+
+                savemat(tmp, {"A": self.A, "B": self.B, "C": self.C, "D": self.D,
+                              "state": self.state, "inputs": self.inputs,
+                              "outputs": self.outputs})
+
+
+def state_space(config: str | Path | Experiment, overrides: list[str] | None = None, *,
+                text: str | None = None) -> Any:
+    """The linearised closed loop of a linear plant's hierarchy, from the top level's
+    references to its perceptions: a ``control.StateSpace`` when python-control is
+    installed, else a :class:`StateSpace` of the matrices."""
+    experiment = config if isinstance(config, Experiment) else \
+        load(config, overrides or [], text=text)
+    matrices = state_space_matrices(experiment)
+    try:
+        return matrices.to_control()
+    except ImportError:
+        return matrices
+
+
+def state_space_matrices(experiment: Experiment) -> StateSpace:
+    """:func:`state_space` as plain matrices."""
+    top = experiment.resolved.levels[0].controllers
+    loop = _build(experiment, [c.name for c in top])
+    n = loop.A.shape[0]
+    C = np.array([loop.perception(c) for c in top]).reshape(len(top), -1)
+    C = np.hstack([C, np.zeros((len(top), n - C.shape[1]))])
+    return StateSpace(loop.A[:, :n], loop.A[:, n:], C, np.zeros((len(top), len(top))),
+                      loop.state, [c.name for c in top], [c.name for c in top])
+
+
+@dataclass
+class _Loop:
+    A: np.ndarray  # (n, n + inputs): the state matrix, then the input columns
+    state: list[str]
+    perception: Any  # controller -> its perception's row over the plant state
+
+
+def _check_linear(experiment: Experiment) -> None:
     r = experiment.resolved
     if not r.spec.linear:
         raise AnalysisError(f"{r.spec.key} is not a linear plant; analyze needs backend linear")
-    plant = experiment.build_plant()
-    A, B, C, names = plant.state_space()
-    row = {n: i for i, n in enumerate(names)}
-    n_x = A.shape[0]
-    actuators = list(r.interface.actuators)
-
-    ctrls = [c for lv in r.levels for c in lv.controllers]
-    if any(c.drives for c in ctrls):
+    if any(c.drives for lv in r.levels for c in lv.controllers):
         raise AnalysisError("controllers with `drives` make the loop bilinear; not analysable")
     for lv in r.levels[1:]:
         if lv.linkage is not None and (lv.linkage.kind == "jacobian" or lv.linkage.noise):
             raise AnalysisError(f"level {lv.name!r}: only static, noise-free linkages")
+
+
+def _build(experiment: Experiment, inputs: list[str]) -> _Loop:
+    """The closed loop's matrix, with a column per named controller's own reference."""
+    _check_linear(experiment)
+    r = experiment.resolved
+    A, B, C, names = experiment.build_plant().state_space()
+    row = {n: i for i, n in enumerate(names)}
+    n_x = A.shape[0]
+    ctrls = [c for lv in r.levels for c in lv.controllers]
     # integrator and filter states
     z_of = {c.name: i for i, c in enumerate(c for c in ctrls if c.ki != 0)}
     f_of = {c.name: i for i, c in enumerate(c for c in ctrls if c.kd != 0 and c.d_filter > 0)}
     n = n_x + len(z_of) + len(f_of)
     state = [f"x{i}" for i in range(n_x)]
     state += [f"{name}.integral" for name in z_of] + [f"{name}.filter" for name in f_of]
+    width = n + len(inputs)
 
     def perception(c: Any) -> np.ndarray:
         p = np.zeros(len(names))
@@ -93,50 +183,60 @@ def closed_loop(experiment: Experiment) -> tuple[np.ndarray, list[str]]:
             p[row[s]] += w
         return p @ C  # row over x
 
-    deriv = np.zeros((n, n))  # filled row by row for z and y_f
-    outputs: list[np.ndarray] = []  # per level: (n_ctrl, n) rows of output over the state
+    deriv = np.zeros((n, width))  # filled row by row for z and y_f
     upper: np.ndarray | None = None
     for li, lv in enumerate(r.levels):
-        rows = []
         matrix = None if li == 0 else experiment._linkage(li, None, np.random.default_rng(0))
+        rows = []
         for ci, c in enumerate(lv.controllers):
-            y = np.zeros(n)
+            y = np.zeros(width)
             y[:n_x] = perception(c)
-            ref = np.zeros(n)
+            ref = np.zeros(width)
             if upper is not None and matrix is not None:
                 ref = matrix.matrix[:, ci] @ upper
-            e = ref - y
-            o = c.kp * e
-            if c.name in z_of:
-                k = n_x + z_of[c.name]
-                o = o.copy()
-                o[k] += c.ki
-                deriv[k] = e
-            if c.kd != 0:
-                if c.name in f_of:
-                    k = n_x + len(z_of) + f_of[c.name]
-                    filt = np.zeros(n)
-                    filt[k] = 1.0
-                    deriv[k] = (y - filt) / c.d_filter
-                    o = o - c.kd * (y - filt) / c.d_filter
-                else:
-                    pcb = y[:n_x] @ B
-                    if np.any(np.abs(pcb) > 1e-12):
-                        raise AnalysisError(f"{c.name!r}: unfiltered derivative of a signal "
-                                            "the input moves directly; set d_filter > 0")
-                    o = o.copy()
-                    o[:n_x] -= c.kd * (y[:n_x] @ A)
-            rows.append(o)
+            if c.name in inputs:
+                ref[n + inputs.index(c.name)] += 1.0
+            rows.append(_output_row(c, y, ref, n_x, (z_of, f_of), deriv, (A, B)))
         upper = np.array(rows)
-        outputs.append(upper)
-    bottom = r.levels[-1]
-    U = np.zeros((len(actuators), n))
-    for ci, c in enumerate(bottom.controllers):
+    U = np.zeros((len(r.interface.actuators), width))
+    actuators = list(r.interface.actuators)
+    for ci, c in enumerate(r.levels[-1].controllers):
         assert c.actuator is not None  # validated: every bottom controller drives one
-        U[actuators.index(c.actuator)] += outputs[-1][ci]
+        U[actuators.index(c.actuator)] += upper[ci]  # type: ignore[index]
     closed = deriv.copy()
-    closed[:n_x] = np.hstack([A, np.zeros((n_x, n - n_x))]) + B @ U
-    return closed, state
+    closed[:n_x] = np.hstack([A, np.zeros((n_x, width - n_x))]) + B @ U
+    return _Loop(closed, state, perception)
+
+
+def _output_row(c: Any, y: np.ndarray, ref: np.ndarray, n_x: int,
+                states: tuple[dict[str, int], dict[str, int]], deriv: np.ndarray,
+                plant: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
+    """A controller's output as a row over the state (and inputs); fills its integrator's
+    and filter's rows of ``deriv``."""
+    z_of, f_of = states
+    A, B = plant
+    e = ref - y
+    o = c.kp * e
+    if c.name in z_of:
+        k = n_x + z_of[c.name]
+        o = o.copy()
+        o[k] += c.ki
+        deriv[k] = e
+    if c.kd != 0:
+        if c.name in f_of:
+            k = n_x + len(z_of) + f_of[c.name]
+            filt = np.zeros(y.size)
+            filt[k] = 1.0
+            deriv[k] = (y - filt) / c.d_filter
+            o = o - c.kd * (y - filt) / c.d_filter
+        else:
+            pcb = y[:n_x] @ B
+            if np.any(np.abs(pcb) > 1e-12):
+                raise AnalysisError(f"{c.name!r}: unfiltered derivative of a signal "
+                                    "the input moves directly; set d_filter > 0")
+            o = o.copy()
+            o[:n_x] -= c.kd * (y[:n_x] @ A)
+    return o
 
 
 def analyse(config: str | Path, overrides: list[str], value: float | None = None, *,
