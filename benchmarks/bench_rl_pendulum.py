@@ -7,10 +7,10 @@ Run: nice python benchmarks/bench_rl_pendulum.py [--minutes 13] [--seeds 0,1,2]
 The env is ``hpct.gym.make("pendulum", reward={"terms": [{"error": "bob_x"}]})``: the
 action is the cart force (bounded to the plant's 60 N, rescaled to [-1, 1] for PPO), the
 observation the cart-pole's nine signals, the reward -|bob x error| per 4 ms tick (the bob
-is sent to +1 m at 1 s and to -1 m at 15 s, pushed at 9 s; a fall costs -12,000). PPO acts every ``REPEAT``
-ticks (the same action held), so an episode of 24 s is 1,200 decisions; the hierarchy acts
-every tick. Both are scored on the per-tick reward summed over the episode, and on the
-config's bob settling metrics from the episode's ``info["metrics"]``.
+is sent to +1 m at 1 s and to -1 m at 15 s, pushed at 9 s; a fall costs -12,000). PPO
+acts every ``REPEAT`` ticks (the same action held), so an episode of 24 s is 1,200
+decisions; the hierarchy acts every tick. Both are scored on the per-tick reward summed
+over the episode, and on the config's bob settling metrics from the episode's ``info["metrics"]``.
 """
 
 from __future__ import annotations

@@ -9,11 +9,12 @@ import pytest
 
 gymnasium = pytest.importorskip("gymnasium")
 
+from gymnasium.utils.env_checker import check_env  # noqa: E402
+
 import hpct  # noqa: E402
 import hpct.gym  # noqa: E402
 from hpct.experiment import load  # noqa: E402
 from hpct.packaged import names  # noqa: E402
-from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 SHORT = 0.2  # s: the checker takes a few steps and resets only
 

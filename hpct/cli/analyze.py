@@ -12,6 +12,10 @@ import typer
 from hpct.cli.common import SetOpt, bad_input, check_target, fmt, out, report, resolve
 from hpct.config.errors import ConfigError
 
+ExportOpt = Annotated[Path | None, typer.Option(
+    help="write the closed loop's state-space matrices A, B, C, D (inputs: the top level's "
+         "references; outputs: its perceptions) to FILE.json, .npz or .mat")]
+
 
 def analyze(
     config: Annotated[
@@ -31,19 +35,13 @@ def analyze(
     csv: Annotated[
         Path | None, typer.Option(help="--grid: write every point's eigenvalues to FILE.csv")
     ] = None,
-    export: Annotated[
-        Path | None, typer.Option(help="write the closed loop's state-space matrices A, B, C, "
-                                       "D (inputs: the top level's references; outputs: its "
-                                       "perceptions) to FILE.json, .npz or .mat")
-    ] = None,
+    export: ExportOpt = None,
 ) -> None:
     """Closed-loop eigenvalues, damping ratios and dominant time constant (linear plants)."""
     from hpct.analysis import AnalysisError, analyse, root_locus
 
     try:
-        config = resolve(config)
-        if export is not None and (grid or locus is not None):
-            raise bad_input("--export:1:1: --export goes without --grid and --locus")
+        config = _export(resolve(config), set_ or [], export, bool(grid or locus))
         if grid:
             if locus is not None:
                 raise bad_input("--grid:1:1: give --grid or --locus, not both")
@@ -53,8 +51,6 @@ def analyze(
             raise bad_input("--csv:1:1: --csv goes with --grid")
         if locus is None:
             result = analyse(config, set_ or [])
-            if export is not None:
-                _export(config, set_ or [], export)
             if as_json:
                 sys.stdout.write(json.dumps(result.as_dict()) + "\n")
             else:
@@ -83,17 +79,23 @@ def analyze(
         raise bad_input(f"{config}:1:1: {exc}") from None
 
 
-def _export(config: Path, overrides: list[str], path: Path) -> None:
-    """``--export``: the state-space matrices written whole (bad suffix: bad input)."""
+def _export(config: Path, overrides: list[str], path: Path | None, varied: bool) -> Path:
+    """``--export``: the state-space matrices written whole (bad suffix, or given with
+    --grid or --locus: bad input); returns ``config``."""
     from hpct.analysis import state_space_matrices
     from hpct.experiment import load
 
+    if path is None:
+        return config
+    if varied:
+        raise bad_input("--export:1:1: --export goes without --grid and --locus")
     if path.suffix not in (".json", ".npz", ".mat"):
         raise bad_input(f"--export:1:1: {path}: export to .json, .npz or .mat")
     try:
         state_space_matrices(load(config, overrides)).write(path)
     except OSError as exc:
         raise bad_input(f"--export:1:1: cannot write {path}: {exc.strerror}") from None
+    return config
 
 
 def _placed_after_sets(exc: ConfigError, sets: int, axes: list[tuple[str, int]]

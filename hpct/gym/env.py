@@ -66,7 +66,7 @@ class HpctEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     output limits for actuators, unbounded for references); ``overrides``: ``--set``
     style, for a file."""
 
-    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 30}
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 30}  # noqa: RUF012
 
     def __init__(self, config: ConfigLike = "pendulum", *, action: str = "actuators",
                  observe: list[str] | None = None, reward: Reward | dict[str, Any] | None = None,
@@ -153,7 +153,8 @@ class HpctEnv(gymnasium.Env[np.ndarray, np.ndarray]):
             low, high = np.full((2, len(self.action_names)), np.inf) * [[-1], [1]]
         if bounds is not None:
             low, high = np.full(low.shape, bounds[0]), np.full(high.shape, bounds[1])
-        self.action_space = spaces.Box(low.astype(float), high.astype(float), dtype=np.float64)
+        self._box = spaces.Box(low.astype(float), high.astype(float), dtype=np.float64)
+        self.action_space = self._box
         n = len(self.observation_names)
         self.observation_space = spaces.Box(-np.inf, np.inf, (n,), dtype=np.float64)
 
@@ -185,8 +186,8 @@ class HpctEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         if self._done:
             raise RuntimeError("the episode has ended: call reset()")
         sim = self.sim
-        a = np.clip(np.asarray(action, dtype=float).reshape(-1), self.action_space.low,
-                    self.action_space.high)
+        box = self._box
+        a = np.clip(np.asarray(action, dtype=float).reshape(-1), box.low, box.high)
         if self.action_kind == "actuators":
             sim.act(a, state=self._state)
         else:
@@ -208,7 +209,7 @@ class HpctEnv(gymnasium.Env[np.ndarray, np.ndarray]):
             info["metrics"] = {k: v for k, v in result.metrics.items() if k != "wall_time"}
         return self._observation(), float(reward), bool(terminated), bool(truncated), info
 
-    def render(self) -> Any:  # type: ignore[override]
+    def render(self) -> Any:
         if self.render_mode != "rgb_array":
             return None
         plant = self.sim.plant
