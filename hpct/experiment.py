@@ -53,6 +53,10 @@ Progress = Callable[[float, float], None]  # (sim time, duration)
 
 @dataclass
 class Result:
+    """A run's outcome: ``status`` (ok, diverged, interrupted, error), ``metrics`` (what
+    ``hpct run --json`` prints), ``rollout`` (every trace) and the ``reason`` it ended
+    early. Shown in a notebook as its claims, metrics and traces."""
+
     status: str  # "ok" | "diverged" | "interrupted" | "error" (raised mid-run)
     metrics: dict[str, Any]
     rollout: Rollout
@@ -87,6 +91,10 @@ class Streams:
 
 @dataclass
 class Experiment:
+    """A validated config (``resolved``) with the seed of its run: what :func:`load`
+    returns; :meth:`run` simulates it to the end, :class:`hpct.simulation.Simulation`
+    steps it by hand."""
+
     resolved: Resolved
     seed: int
     gui: bool = False

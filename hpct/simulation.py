@@ -63,15 +63,44 @@ class Values(Mapping[str, float]):
 class Tick:
     """What one control tick saw and did: its start ``time`` (s), the plant ``signals`` the
     hierarchy perceives, every controller's ``perceptions``, ``references`` and ``outputs``,
-    and the actuator ``command`` written (each a :class:`Values`)."""
+    and the actuator ``command`` written (each a :class:`Values`, read from the run's
+    recording when asked for)."""
 
-    __slots__ = ("command", "index", "outputs", "perceptions", "references", "signals", "time")
+    __slots__ = ("_sim", "index")
 
-    def __init__(self, index: int, time: float, signals: Values, perceptions: Values,
-                 references: Values, outputs: Values, command: Values) -> None:
-        self.index, self.time, self.signals = index, time, signals
-        self.perceptions, self.references, self.outputs = perceptions, references, outputs
-        self.command = command
+    def __init__(self, sim: Simulation, index: int) -> None:
+        self._sim, self.index = sim, index
+
+    @property
+    def time(self) -> float:
+        return self.index * self._sim.dt
+
+    @property
+    def signals(self) -> Values:
+        sim = self._sim
+        return Values(sim._sig_index, sim._readings[self.index, :sim._n_base])
+
+    def _block(self, part: int) -> Values:
+        sim = self._sim
+        n = len(sim.controllers)
+        row = sim.rollout.controller_block[self.index]  # type: ignore[index]
+        return Values(sim._ctrl_index, row[part * n:(part + 1) * n])
+
+    @property
+    def perceptions(self) -> Values:
+        return self._block(0)
+
+    @property
+    def references(self) -> Values:
+        return self._block(1)
+
+    @property
+    def outputs(self) -> Values:
+        return self._block(2)
+
+    @property
+    def command(self) -> Values:
+        return Values(self._sim._act_index, self._sim.rollout.command[self.index])
 
     def __repr__(self) -> str:
         return f"Tick({self.index}, t={self.time:g} s)"
@@ -165,6 +194,7 @@ class Simulation:
 
     @property
     def seed(self) -> int:
+        """The run's seed."""
         return self.experiment.seed
 
     @property
@@ -179,6 +209,7 @@ class Simulation:
 
     @property
     def references(self) -> References:
+        """The controllers' own references, to read and set between ticks."""
         return References(self)
 
     @property
@@ -227,6 +258,11 @@ class Simulation:
             plant.close()
             raise
         self.plant = plant
+        # what step() needs, looked up once
+        self._fast: tuple[Any, ...] = (
+            plant, self.hierarchy, self._names, tuple(self.actuators), self._n_base,
+            r.substeps, self.rollout.controller_block, self.hierarchy.buffer,
+            self.rollout.command, self._readings, self._own)
 
     def close(self) -> None:
         """Release the plant (a run's result stays available)."""
@@ -253,10 +289,34 @@ class Simulation:
     def step(self) -> Tick:
         """One control tick of the hierarchy; returns what it saw and did. If the plant
         diverges (or fails) in it, :attr:`status` says so and the tick's values are NaN."""
-        self._live()
+        if self.status != "running":
+            self._live()
         k = self.tick_index
-        self._advance(k + 1)
-        return self.tick(k)
+        plant, hierarchy, names, actuators, n_base, substeps, block, state, commands, \
+            readings, own = self._fast
+        try:
+            schedule = self._schedule
+            while self._next_event < len(schedule) and schedule[self._next_event][0] <= k:
+                plant.disturb(schedule[self._next_event][1])
+                self._next_event += 1
+            values = plant.read(names)
+            signals = values[:n_base]
+            if not math.isfinite(sum(signals.tolist())) and not np.isfinite(signals).all():
+                raise PlantDiverged("non-finite perception")
+            readings[k] = values
+            command = hierarchy.tick(signals, own[k])
+            plant.write(actuators, command)
+            for _ in range(substeps):
+                plant.step()
+            plant.after_tick()
+            block[k] = state
+            commands[k] = command
+            self.tick_index = k + 1
+        except BaseException as exc:
+            self._fail(exc)
+        if self.tick_index == self.ticks and self.status == "running":
+            self.status = "ok"
+        return Tick(self, k)
 
     def run(self, until: float | None = None, progress: Progress | None = None,
             video: Any = None) -> Result:
@@ -270,12 +330,7 @@ class Simulation:
 
     def tick(self, k: int) -> Tick:
         """The recorded tick ``k`` (0 <= k < ticks simulated, or the one that failed)."""
-        n = len(self.controllers)
-        row = self.rollout.controller_block[k]  # type: ignore[index]
-        c = self._ctrl_index
-        return Tick(k, k * self.dt, Values(self._sig_index, self._readings[k, :self._n_base]),
-                    Values(c, row[:n]), Values(c, row[n:2 * n]), Values(c, row[2 * n:]),
-                    Values(self._act_index, self.rollout.command[k]))
+        return Tick(self, k)
 
     def _advance(self, stop: int, progress: Progress | None = None, video: Any = None) -> None:
         """Ticks from the current one up to ``stop``: the loop of ``hpct run``."""
