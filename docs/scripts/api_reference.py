@@ -11,6 +11,8 @@ from __future__ import annotations
 import importlib
 import inspect
 import sys
+import types
+import typing
 from pathlib import Path
 from typing import Any
 
@@ -61,10 +63,20 @@ def _signature(obj: Any) -> str:
         return "(...)"
 
 
-def _type(annotation: Any) -> str:
-    text = annotation.__name__ if isinstance(annotation, type) else str(annotation)
-    text = text.replace("typing.", "").replace("hpct.config.models.", "")
-    return text.replace("NoneType", "None").replace("|", "\\|")
+def _type(a: Any) -> str:
+    """A field's type as written in code, without validation metadata."""
+    origin, args = typing.get_origin(a), typing.get_args(a)
+    if origin is typing.Annotated:
+        return _type(args[0])
+    if origin in (typing.Union, types.UnionType):
+        return " | ".join(_type(x) for x in args)
+    if origin is typing.Literal:
+        return " | ".join(repr(x) for x in args)
+    if origin is not None:
+        return f"{getattr(origin, '__name__', str(origin))}[{', '.join(map(_type, args))}]"
+    if a is type(None):
+        return "None"
+    return a.__name__ if isinstance(a, type) else str(a).replace("typing.", "")
 
 
 def _model(model: type[BaseModel]) -> list[str]:
@@ -74,7 +86,8 @@ def _model(model: type[BaseModel]) -> list[str]:
         default = "required" if info.is_required() else (
             "(empty)" if info.default_factory is not None else f"`{info.default!r}`")
         what = (info.description or "").replace("|", "\\|").replace("\n", " ")
-        lines.append(f"| `{shown}` | `{_type(info.annotation)}` | {default} | {what} |")
+        shown_type = _type(info.annotation).replace("|", "\\|")
+        lines.append(f"| `{shown}` | `{shown_type}` | {default} | {what} |")
     return lines
 
 
