@@ -188,6 +188,7 @@ class Simulation:
         self._act_index = {a: i for i, a in enumerate(self.actuators)}
         self.plant: Plant | None = None
         self.hierarchy: Hierarchy | None = None
+        self._perceive: np.ndarray | None = None  # every perception's row (for act())
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -451,11 +452,11 @@ class Simulation:
     def _perceived(self, hierarchy: Hierarchy, k: int) -> np.ndarray:
         """Without the hierarchy's tick: every perception, the top level's references
         (its own), NaN for the rest."""
-        signals = self._readings[k, :self._n_base]
+        if self._perceive is None:
+            self._perceive = np.vstack([level.perception for level in hierarchy.levels])
         n = len(self.controllers)
         state = np.full(3 * n, np.nan)
-        for level in hierarchy.levels:
-            state[level.span] = level.perception @ signals
+        state[:n] = self._perceive @ self._readings[k, :self._n_base]
         top = hierarchy.levels[0].span
         state[n + top.start:n + top.stop] = self._own[k, top]
         return state

@@ -103,6 +103,14 @@ class HpctEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         names = [c.name for lv in full.resolved.levels for c in lv.controllers]
         self._targets = table[:, [names.index(t.error) if t.error else 0
                                   for t, _ in self._terms]]
+        # the terms as arrays: x = weights @ signals, negated and offset by the reference
+        # for errors, then |x|, x^2 or x, times the gain
+        self._weights = np.array([w for _, w in self._terms]).reshape(len(self._terms), -1)
+        self._is_error = np.array([t.error is not None for t, _ in self._terms], dtype=float)
+        self._weights = self._weights * np.where(self._is_error, 1.0, -1.0)[:, None]
+        forms = ("abs", "square", "value")
+        self._form = np.array([forms.index(t.form) for t, _ in self._terms])
+        self._gain = np.array([t.weight for t, _ in self._terms])
         self._setup_spaces(action_bounds)
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": max(1, round(1 / self.sim.dt))}
@@ -239,15 +247,10 @@ class HpctEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         return self._values()[self.sim.observed_index[:len(self.observation_names)]].copy()
 
     def _reward(self) -> float:
-        values = self._values()[self._reward_index]
-        row = self._targets[min(self.sim.tick_index, self.sim.ticks - 1)]
-        total = self.reward_spec.alive
-        for j, (term, weights) in enumerate(self._terms):
-            x = float(weights @ values)
-            if term.error is not None:
-                x = float(row[j]) - x
-            x = abs(x) if term.form == "abs" else x * x if term.form == "square" else x
-            total += term.weight * x
+        x = self._weights @ self._values()[self._reward_index]
+        x = self._targets[min(self.sim.tick_index, self.sim.ticks - 1)] * self._is_error - x
+        x = np.where(self._form == 0, np.abs(x), np.where(self._form == 1, x * x, x))
+        total = self.reward_spec.alive + float(self._gain @ x)
         return total if np.isfinite(total) else -1e9
 
     def _fell(self) -> bool:
