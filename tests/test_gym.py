@@ -41,7 +41,11 @@ def _level(name: str) -> str:
     return levels[min(1, len(levels) - 1)].name
 
 
-@pytest.mark.parametrize("name", names())
+HEAVY = {"mini_cheetah", "laikago"}  # a URDF built anew at each of the checker's resets
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n in HEAVY else n
+                                  for n in names()])
 def test_every_packaged_config_is_a_valid_env_for_both_action_kinds(name: str):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # unbounded boxes are warned about, not refused

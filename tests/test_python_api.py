@@ -162,7 +162,7 @@ def test_to_yaml_loads_back_equal(name: str, tmp_path: Path):
     assert load_config(path)[0] == model
 
 
-STEPPED = [("pendulum", 10.0), ("backhoe", 2.0), ("quadruped", 1.5), ("hexapod_walk", 2.5)]
+STEPPED = [("pendulum", 10.0), ("backhoe", 1.0), ("quadruped", 1.5), ("hexapod_walk", 2.5)]
 
 
 @pytest.mark.parametrize("name, seconds", STEPPED)

@@ -9,13 +9,14 @@
   are left out). :attr:`HpctEnv.action_names` lists them.
 - **reward**: a declared :class:`~hpct.gym.reward.Reward` (terms over signals and
   controller errors, a fall penalty, a claims penalty).
-- **termination**: the plant fell (its ``fell`` metric), diverged or failed; truncation:
-  the config's duration is reached.
+- **termination**: the plant fell (its ``fell`` metric turned true: a plant that starts
+  fallen, a hanging pole, is not ended by it), diverged or failed; truncation: the
+  config's duration is reached.
 - ``render_mode="rgb_array"``: frames from the plant's renderer; seeds through
   ``reset(seed=...)`` (the first unseeded reset uses the config's seed).
 
 The episode's metrics (those of ``hpct run``: controllers, plant, claims; not its
-``wall_time``) are in the last step's ``info["metrics"]``.
+``wall_time``; NaN as None) are in the last step's ``info["metrics"]``.
 """
 
 from __future__ import annotations
@@ -117,6 +118,7 @@ class HpctEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         self._state: np.ndarray | None = None  # a policy's hierarchy, recorded with a step
         self._seeded = False
         self._done = True
+        self._fell_at_start = False
 
     # ------------------------------------------------------------------ set-up
 
@@ -188,6 +190,7 @@ class HpctEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         self._state = None
         self._done = False
         self.sim.observe()
+        self._fell_at_start = self._fell()  # a plant that starts fallen (a hanging pole)
         return self._observation(), {"time": self.sim.time}
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
@@ -203,7 +206,7 @@ class HpctEnv(gymnasium.Env[np.ndarray, np.ndarray]):
             sim.act()
         if not sim.done:
             sim.observe()
-        terminated = sim.status in TERMINAL or self._fell()
+        terminated = sim.status in TERMINAL or (self._fell() and not self._fell_at_start)
         truncated = not terminated and sim.done
         reward = self._reward()
         info: dict[str, Any] = {"time": sim.time, "status": sim.status}
@@ -214,7 +217,8 @@ class HpctEnv(gymnasium.Env[np.ndarray, np.ndarray]):
             result = sim.result()
             failed = sum(not e["passed"] for e in result.metrics["expectations"])
             reward += self.reward_spec.claims * failed
-            info["metrics"] = {k: v for k, v in result.metrics.items() if k != "wall_time"}
+            info["metrics"] = _finite({k: v for k, v in result.metrics.items()
+                                       if k != "wall_time"})
         return self._observation(), float(reward), bool(terminated), bool(truncated), info
 
     def render(self) -> Any:
@@ -258,3 +262,14 @@ class HpctEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         if plant is None or "fell" not in self.full.resolved.interface.metrics:
             return False
         return bool(plant.metrics().get("fell"))
+
+
+def _finite(value: Any) -> Any:
+    """Metrics with NaN (a controller that did not run has no errors) as None."""
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_finite(v) for v in value]
+    if isinstance(value, float) and not np.isfinite(value):
+        return None
+    return value
