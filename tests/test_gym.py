@@ -89,6 +89,13 @@ def test_a_random_action_episode_of_the_legged_robot_ends_terminated_when_it_fal
     env.close()
 
 
+def test_the_ids_name_every_packaged_config_and_the_module_prefix_imports_them():
+    assert hpct.gym.register_envs() == [f"hpct/{n}" for n in names()]
+    env = gymnasium.make("hpct.gym:hpct/two_leg")
+    assert env.unwrapped.action_names == ["leg_x.force", "leg_y.force"]
+    env.close()
+
+
 def test_level_actions_reward_terms_seeds_and_frames():
     reward = {"terms": [{"error": "bob_x"}, {"signal": "pole.angle", "weight": -0.1,
                                               "form": "square"}], "alive": 1.0}
