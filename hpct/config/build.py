@@ -18,7 +18,6 @@ from typing import Any
 
 import pydantic
 import pydantic_core
-import yaml
 from pydantic import BaseModel, ValidationError
 
 from hpct.config.errors import ConfigError, Problem, SemanticError
@@ -85,10 +84,11 @@ def resolve_in_code(model: Any) -> Any:
 
 
 def to_yaml(model: BaseModel, path: str | Path | None = None) -> str:
-    """The config as YAML text (the fields that were given, in the models' order); with
-    ``path``, also written there (whole or not at all)."""
-    data = model.model_dump(mode="json", by_alias=True, exclude_unset=True)
-    text = yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=100)
+    """The config as YAML text (the fields that were given, in the models' order, written
+    as the shipped configs are); with ``path``, also written there (whole or not at all)."""
+    from hpct.config.extends import dump_yaml
+
+    text = dump_yaml(model.model_dump(mode="json", by_alias=True, exclude_unset=True))
     if path is not None:
         from hpct.atomic import atomic_path
 
