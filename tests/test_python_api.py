@@ -148,7 +148,7 @@ def test_a_mistake_in_code_gives_the_files_message_at_the_calling_line():
                        "levels": levels})
     (problem,) = err.value.problems
     assert problem.file == __file__
-    in_yaml = _yaml_problem(good.replace("perceive: bob.x\n", "perceive: bob.xx\n"))
+    in_yaml = _yaml_problem(good.replace("perceive: bob.x}", "perceive: bob.xx}"))
     assert in_yaml == f"{problem.path}: {problem.message}"
     assert "(did you mean 'bob.x'?)" in problem.message
 
