@@ -42,8 +42,8 @@ _LAZY = {
     "ConfigError": ("hpct.config.errors", "ConfigError"),
     "Experiment": ("hpct.experiment", "Experiment"),
     "Result": ("hpct.experiment", "Result"),
-    "Simulation": ("hpct.simulation", "Simulation"),
-    "Tick": ("hpct.simulation", "Tick"),
+    "Simulation": ("hpct.experiment", "Simulation"),  # which also lets it take files
+    "Tick": ("hpct.tick", "Tick"),
     "Policy": ("hpct.gym.policy", "Policy"),
 }
 

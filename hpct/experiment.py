@@ -11,7 +11,6 @@ run the plant's task metrics are computed from the recording over the config's
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -23,7 +22,7 @@ from hpct.backends.registry import plant_class
 from hpct.config.errors import ConfigError, Problem
 from hpct.config.limits import MAX_SEED
 from hpct.config.loader import load_config
-from hpct.config.models import DisturbanceConfig
+from hpct.config.models import DisturbanceConfig, ExperimentConfig
 from hpct.config.semantic import LevelSpec, Resolved
 from hpct.control.bank import ControllerBank, Gains
 from hpct.control.gait import GaitSequencer
@@ -47,46 +46,10 @@ from hpct.metrics import (
 )
 from hpct.rollout import Rollout
 from hpct.signals import evaluate
+from hpct.simulation import Progress, Result, Simulation, Streams
 
-Progress = Callable[[float, float], None]  # (sim time, duration)
-
-
-@dataclass
-class Result:
-    """A run's outcome: ``status`` (ok, diverged, interrupted, error), ``metrics`` (what
-    ``hpct run --json`` prints), ``rollout`` (every trace) and the ``reason`` it ended
-    early. Shown in a notebook as its claims, metrics and traces."""
-
-    status: str  # "ok" | "diverged" | "interrupted" | "error" (raised mid-run)
-    metrics: dict[str, Any]
-    rollout: Rollout
-    reason: str | None = None
-
-    @property
-    def passed(self) -> bool:
-        """Ran to the end and every expectation held."""
-        return self.status == "ok" and all(e["passed"] for e in self.metrics["expectations"])
-
-    def _repr_html_(self) -> str:
-        """In a notebook: the claims, the metrics and a trace plot."""
-        from hpct.viz.notebook import result_html
-
-        return result_html(self)
-
-
-@dataclass
-class Streams:
-    """Independent random streams split from the one run seed."""
-
-    plant: int
-    noise: np.random.Generator
-    disturbance: np.random.Generator
-
-    @classmethod
-    def from_seed(cls, seed: int) -> Streams:
-        plant, noise, disturbance = np.random.SeedSequence(seed).spawn(3)
-        return cls(int(plant.generate_state(1)[0]), np.random.default_rng(noise),
-                   np.random.default_rng(disturbance))
+__all__ = ["ConfigLike", "Experiment", "Progress", "Result", "Simulation", "Streams",
+           "experiment_of", "load"]
 
 
 @dataclass
@@ -254,8 +217,6 @@ class Experiment:
         end). ``video``: an object with ``every`` (ticks), ``add(frame)`` and ``close()``,
         optionally ``capture(plant, references)`` which renders the frame itself (see
         :class:`hpct.viz.video.VideoRecorder`)."""
-        from hpct.simulation import Simulation
-
         with Simulation(self) as sim:
             return sim.run(progress=progress, video=video)
 
@@ -358,3 +319,27 @@ def load(path: str | Path, overrides: list[str] | None = None, seed: int | None 
     source = path if text is not None else resolve(path)
     _, resolved = load_config(source, overrides, text=text)
     return Experiment(resolved, resolved.model.seed if seed is None else seed, gui=gui)
+
+
+ConfigLike = str | Path | ExperimentConfig | Experiment
+
+
+def experiment_of(config: ConfigLike, seed: int | None = None,
+                  overrides: list[str] | None = None, gui: bool = False) -> Experiment:
+    """An :class:`Experiment` from a file or packaged name, a config built in code (checked
+    against its plant here, problems reported at the caller's line), or an experiment."""
+    if isinstance(config, Experiment):
+        if overrides:
+            raise ValueError("overrides apply to a file; pass the Experiment without them")
+        return config if seed is None else Experiment(config.resolved, seed, gui=gui or config.gui)
+    if isinstance(config, ExperimentConfig):
+        if overrides:
+            raise ValueError("overrides apply to a file; change the config's fields instead")
+        from hpct.config.build import resolve_in_code
+
+        resolved = resolve_in_code(config)
+        return Experiment(resolved, resolved.model.seed if seed is None else seed, gui=gui)
+    return load(config, overrides, seed=seed, gui=gui)
+
+
+Simulation.coerce = experiment_of

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -21,8 +21,10 @@ from hpct.backends.base import (
     Window,
     window_mask,
 )
-from hpct.config.models import Expectation
 from hpct.rollout import Rollout
+
+if TYPE_CHECKING:
+    from hpct.config.models import Expectation
 
 DEFAULT_BAND = 0.02  # fraction of each reference change
 
@@ -71,11 +73,33 @@ def _step_response(t: np.ndarray, y: np.ndarray, first: int, stop: int,
     return float(t[start + above90[0]] - t[start + above10[0]]), overshoot
 
 
-def _step_keys(rises: list[tuple[float | None, float | None]]) -> dict[str, Any]:
-    return {"rise_time": rises[-1][0] if rises else None,
-            "rise_times": [r for r, _ in rises],
-            "overshoot": rises[-1][1] if rises else None,
-            "overshoots": [o for _, o in rises]}
+def _controller_entry(rms_error: float | None, max_abs_error: float | None,
+                      final_error: float | None, times: list[float | None],
+                      final_perception: float | None,
+                      rises: list[tuple[float | None, float | None]] | None = None
+                      ) -> dict[str, Any]:
+    """One controller's metrics, by key: the only place a controller metric is named
+    (:data:`CONTROLLER_KEYS`, which ``expect:`` accepts, is read from it). ``rises``:
+    (rise time, overshoot) of each change of its own reference."""
+    rises = rises or []
+    return {
+        "rms_error": rms_error,
+        "max_abs_error": max_abs_error,
+        "final_error": final_error,
+        "settling_time": times[-1] if times else None,
+        "settling_times": times,
+        "settling_time_max": (None if not times or any(x is None for x in times)
+                              else float(max(x for x in times if x is not None))),
+        "final_perception": final_perception,
+        "rise_time": rises[-1][0] if rises else None,
+        "rise_times": [r for r, _ in rises],
+        "overshoot": rises[-1][1] if rises else None,
+        "overshoots": [o for _, o in rises],
+    }
+
+
+# the keys of every controller's metrics (``controllers.NAME.KEY``), in order
+CONTROLLER_KEYS: tuple[str, ...] = tuple(_controller_entry(None, None, None, [], None))
 
 
 def controller_metrics(t: np.ndarray, y: np.ndarray, r: np.ndarray, own: np.ndarray,
@@ -83,9 +107,7 @@ def controller_metrics(t: np.ndarray, y: np.ndarray, r: np.ndarray, own: np.ndar
     """Error statistics and settling times; changes are those of the controller's own
     reference signal ``own`` (the top level's references, or a lower level's own)."""
     if t.size == 0:
-        return {"rms_error": None, "max_abs_error": None, "final_error": None,
-                "settling_time": None, "settling_times": [], "settling_time_max": None,
-                "final_perception": None, **_step_keys([])}
+        return _controller_entry(None, None, None, [], None)
     err = r - y
     segments = _change_segments(own)
     times: list[float | None] = []
@@ -97,17 +119,8 @@ def controller_metrics(t: np.ndarray, y: np.ndarray, r: np.ndarray, own: np.ndar
         rises.append(_step_response(t, y, first, stop, float(own[last])))
     if not segments and band is not None:
         times.append(_settle(t, err, 0, t.size, band))
-    return {
-        "rms_error": float(np.sqrt(np.mean(err**2))),
-        "max_abs_error": float(np.max(np.abs(err))),
-        "final_error": float(abs(err[-1])),
-        "settling_time": times[-1] if times else None,
-        "settling_times": times,
-        "settling_time_max": (None if not times or any(x is None for x in times)
-                              else float(max(x for x in times if x is not None))),
-        "final_perception": float(y[-1]),
-        **_step_keys(rises),
-    }
+    return _controller_entry(float(np.sqrt(np.mean(err**2))), float(np.max(np.abs(err))),
+                             float(abs(err[-1])), times, float(y[-1]), rises)
 
 
 def all_controller_metrics(rollout: Rollout, own: np.ndarray, bands: list[float | None],
@@ -144,17 +157,8 @@ def all_controller_metrics(rollout: Rollout, own: np.ndarray, bands: list[float 
             rises.append(_step_response(tm, y[:, i], first, stop, float(mine[last, i])))
         if not segments and band is not None:
             times.append(_settle(tm, err[i], 0, tm.size, band))
-        out[name] = {
-            "rms_error": rms_error[i],
-            "max_abs_error": max_abs_error[i],
-            "final_error": final_error[i],
-            "settling_time": times[-1] if times else None,
-            "settling_times": times,
-            "settling_time_max": (None if not times or any(x is None for x in times)
-                                  else float(max(x for x in times if x is not None))),
-            "final_perception": final_perception[i],
-            **_step_keys(rises),
-        }
+        out[name] = _controller_entry(rms_error[i], max_abs_error[i], final_error[i], times,
+                                      final_perception[i], rises)
     return out
 
 

@@ -17,148 +17,74 @@ For a policy that replaces the hierarchy (see :mod:`hpct.gym`) a tick is split i
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 import time as wallclock
-from collections.abc import Iterator, Mapping, MutableMapping, Sequence
-from pathlib import Path
-from typing import Any
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from hpct.backends.base import Plant, PlantDiverged
-from hpct.config.models import ExperimentConfig
 from hpct.control.hierarchy import Hierarchy
-from hpct.experiment import Experiment, Progress, Result, Streams
 from hpct.rollout import Rollout
+from hpct.tick import References, Tick
 
-ConfigLike = str | Path | ExperimentConfig | Experiment
+if TYPE_CHECKING:
+    from hpct.experiment import Experiment
+
+Progress = Callable[[float, float], None]  # (sim time, duration)
 
 
-class Values(Mapping[str, float]):
-    """Named values of one tick: ``values["bob.x"]``; ``values.array`` is the array itself
-    (in :attr:`names` order), a view into the run's recording."""
+@dataclass
+class Result:
+    """A run's outcome: ``status`` (ok, diverged, interrupted, error), ``metrics`` (what
+    ``hpct run --json`` prints), ``rollout`` (every trace) and the ``reason`` it ended
+    early. Shown in a notebook as its claims, metrics and traces."""
 
-    __slots__ = ("_index", "array")
-
-    def __init__(self, index: Mapping[str, int], array: np.ndarray) -> None:
-        self._index, self.array = index, array
-
-    def __getitem__(self, name: str) -> float:
-        return float(self.array[self._index[name]])
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(self._index)
-
-    def __len__(self) -> int:
-        return len(self._index)
+    status: str  # "ok" | "diverged" | "interrupted" | "error" (raised mid-run)
+    metrics: dict[str, Any]
+    rollout: Rollout
+    reason: str | None = None
 
     @property
-    def names(self) -> list[str]:
-        return list(self._index)
+    def passed(self) -> bool:
+        """Ran to the end and every expectation held."""
+        return self.status == "ok" and all(e["passed"] for e in self.metrics["expectations"])
 
-    def __repr__(self) -> str:
-        return "{" + ", ".join(f"{k!r}: {self[k]:.6g}" for k in self._index) + "}"
+    def _repr_html_(self) -> str:
+        """In a notebook: the claims, the metrics and a trace plot."""
+        from hpct.display import html
 
-
-class Tick:
-    """What one control tick saw and did: its start ``time`` (s), the plant ``signals`` the
-    hierarchy perceives, every controller's ``perceptions``, ``references`` and ``outputs``,
-    and the actuator ``command`` written (each a :class:`Values`, read from the run's
-    recording when asked for)."""
-
-    __slots__ = ("_sim", "index")
-
-    def __init__(self, sim: Simulation, index: int) -> None:
-        self._sim, self.index = sim, index
-
-    @property
-    def time(self) -> float:
-        return self.index * self._sim.dt
-
-    @property
-    def signals(self) -> Values:
-        sim = self._sim
-        return Values(sim._sig_index, sim._readings[self.index, :sim._n_base])
-
-    def _block(self, part: int) -> Values:
-        sim = self._sim
-        n = len(sim.controllers)
-        row = sim.rollout.controller_block[self.index]  # type: ignore[index]
-        return Values(sim._ctrl_index, row[part * n:(part + 1) * n])
-
-    @property
-    def perceptions(self) -> Values:
-        return self._block(0)
-
-    @property
-    def references(self) -> Values:
-        return self._block(1)
-
-    @property
-    def outputs(self) -> Values:
-        return self._block(2)
-
-    @property
-    def command(self) -> Values:
-        return Values(self._sim._act_index, self._sim.rollout.command[self.index])
-
-    def __repr__(self) -> str:
-        return f"Tick({self.index}, t={self.time:g} s)"
+        return html("result", self)
 
 
-class References(MutableMapping[str, float]):
-    """The controllers' own references (the config's ``references:``, added to what a
-    linkage delivers): reading gives the value the next tick uses; setting one holds the
-    new value from the next tick to the end of the run."""
+@dataclass
+class Streams:
+    """Independent random streams split from the one run seed."""
 
-    def __init__(self, sim: Simulation) -> None:
-        self._sim = sim
+    plant: int
+    noise: np.random.Generator
+    disturbance: np.random.Generator
 
-    def __getitem__(self, name: str) -> float:
-        sim = self._sim
-        return float(sim._own[min(sim.tick_index, sim.ticks - 1), sim._column(name)])
+    @classmethod
+    def from_seed(cls, seed: int) -> Streams:
+        plant, noise, disturbance = np.random.SeedSequence(seed).spawn(3)
+        return cls(int(plant.generate_state(1)[0]), np.random.default_rng(noise),
+                   np.random.default_rng(disturbance))
 
-    def __setitem__(self, name: str, value: float) -> None:
-        sim = self._sim
-        sim._own[sim.tick_index:, sim._column(name)] = float(value)
 
-    def __delitem__(self, name: str) -> None:
-        raise TypeError("a controller always has a reference; set it to 0.0 instead")
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(self._sim.controllers)
-
-    def __len__(self) -> int:
-        return len(self._sim.controllers)
 
 
 class SimulationEnded(RuntimeError):
     """A tick was asked of a simulation that has ended (finished, diverged, failed)."""
 
 
-def experiment_of(config: ConfigLike, seed: int | None = None,
-                  overrides: list[str] | None = None, gui: bool = False) -> Experiment:
-    """An :class:`Experiment` from a file or packaged name, a config built in code (checked
-    against its plant here, problems reported at the caller's line), or an experiment."""
-    if isinstance(config, Experiment):
-        if overrides:
-            raise ValueError("overrides apply to a file; pass the Experiment without them")
-        return config if seed is None else Experiment(config.resolved, seed, gui=gui or config.gui)
-    if isinstance(config, ExperimentConfig):
-        if overrides:
-            raise ValueError("overrides apply to a file; change the config's fields instead")
-        from hpct.config.build import resolve_in_code
-
-        resolved = resolve_in_code(config)
-        return Experiment(resolved, resolved.model.seed if seed is None else seed, gui=gui)
-    from hpct.experiment import load
-
-    return load(config, overrides, seed=seed, gui=gui)
-
-
 class Simulation:
-    """One run of ``config`` (a file, a packaged config's name, an :class:`ExperimentConfig`
-    or an :class:`Experiment`) that is stepped by hand; ``seed`` replaces the config's.
+    """One run of ``config`` (a file, a packaged config's name, an ``hpct.Config`` or an
+    :class:`~hpct.experiment.Experiment`) that is stepped by hand; ``seed`` replaces the
+    config's.
 
     ``sim.step()`` is one control tick (a :class:`Tick`), ``sim.run(until=t)`` runs to
     time ``t`` (the end when None) and returns :meth:`result`; ``sim.references["x"] = 1``
@@ -167,10 +93,20 @@ class Simulation:
     ``wall_time``). ``observe`` names further plant signals read every tick (for
     observations; they are in :attr:`observation`)."""
 
-    def __init__(self, config: ConfigLike, seed: int | None = None, *,
+    # hpct.experiment.experiment_of, which turns a config into an Experiment (set when
+    # hpct.experiment is imported: it imports this module, so this one does not import it)
+    coerce: Callable[..., Any] | None = None
+
+    def __init__(self, config: Any, seed: int | None = None, *,
                  overrides: list[str] | None = None, gui: bool = False,
                  observe: Sequence[str] = ()) -> None:
-        self.experiment = experiment_of(config, seed, overrides, gui)
+        if Simulation.coerce is not None:
+            self.experiment: Experiment = Simulation.coerce(config, seed, overrides, gui)
+        elif hasattr(config, "resolved") and seed is None and not overrides:
+            self.experiment = config
+        else:
+            raise TypeError("a file, a name or a config needs hpct.experiment imported: "
+                            "use hpct.Simulation")
         exp = self.experiment
         r = exp.resolved
         self.dt = r.control_dt
@@ -235,7 +171,7 @@ class Simulation:
         """Start the run again (from ``seed`` when given; else the same seed)."""
         self.close()
         if seed is not None:
-            self.experiment = Experiment(self.experiment.resolved, seed, gui=self.experiment.gui)
+            self.experiment = dataclasses.replace(self.experiment, seed=seed)
         exp, r = self.experiment, self.experiment.resolved
         streams = Streams.from_seed(exp.seed)
         self._started = wallclock.perf_counter()

@@ -25,7 +25,7 @@ def test_every_example_of_the_python_guide_runs(tmp_path: Path, monkeypatch) -> 
     assert len(blocks) >= 8
     namespace: dict = {"__name__": "docs_python"}
     for i, code in enumerate(blocks):
-        exec(compile(code, f"docs/python.md example {i + 1}", "exec"), namespace)  # noqa: S102
+        exec(compile(code, f"docs/python.md example {i + 1}", "exec"), namespace)
     assert (tmp_path / "chase.yaml").exists()
 
 

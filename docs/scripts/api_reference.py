@@ -24,8 +24,8 @@ OUT = ROOT / "docs" / "api.md"
 # (module, public names in the order shown); a name may be "public=module.attr"
 SECTIONS: list[tuple[str, str, list[str]]] = [
     ("Loading and running", "hpct.experiment", ["load", "Experiment", "Result"]),
-    ("Stepping a run", "hpct.simulation",
-     ["Simulation", "Tick", "Values", "References", "SimulationEnded"]),
+    ("Stepping a run", "hpct.simulation", ["Simulation", "SimulationEnded"]),
+    ("", "hpct.tick", ["Tick", "Values", "References"]),
     ("Gymnasium environments", "hpct.gym", ["make", "register_envs"]),
     ("", "hpct.gym.env", ["HpctEnv"]),
     ("", "hpct.gym.reward", ["Reward", "Term"]),

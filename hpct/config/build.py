@@ -95,3 +95,12 @@ def to_yaml(model: BaseModel, path: str | Path | None = None) -> str:
         with atomic_path(Path(path)) as tmp:
             Path(tmp).write_text(text, encoding="utf-8")
     return text
+
+
+def _install() -> None:
+    from hpct.config.base import Strict
+
+    Strict.code = sys.modules[__name__]
+
+
+_install()

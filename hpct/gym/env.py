@@ -29,9 +29,8 @@ import numpy as np
 from gymnasium import spaces
 
 from hpct.config.limits import MAX_SEED
-from hpct.experiment import Experiment
+from hpct.experiment import ConfigLike, Experiment, Simulation, experiment_of
 from hpct.gym.reward import Reward, Term
-from hpct.simulation import ConfigLike, Simulation, experiment_of
 
 TERMINAL = ("diverged", "error", "interrupted")
 

@@ -26,8 +26,8 @@ from typing import Any
 
 import numpy as np
 
-from hpct.experiment import Streams
-from hpct.simulation import ConfigLike, experiment_of
+from hpct.experiment import ConfigLike, experiment_of
+from hpct.simulation import Streams
 
 
 class Policy:
