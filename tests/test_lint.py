@@ -24,7 +24,6 @@ LONG_MODULES = {
 }
 
 LONG_FUNCTIONS = {
-    ("hpct/analysis.py", "closed_loop"),  # api helper
     ("hpct/backends/pybullet_legged.py", "reset"),  # legged helper
     ("hpct/backends/pybullet_world.py", "robot_urdf"),  # legged helper
     ("hpct/backends/urdf_model.py", "load"),  # legged helper

@@ -148,13 +148,14 @@ def _recorder(video: Path, experiment: Any, fps: float, size: tuple[int, int],
 
 def _execute(experiment: Any, path: Path, overrides: list[str], quiet: bool,
              recorder: Any) -> Any:
-    """The run; a plant that cannot be built is placed at ``plant.params``."""
+    """The run; a plant that cannot be built is placed where it says (its ``loc``:
+    ``plant.params`` unless the plant names another place)."""
     try:
         return _run_with_progress(experiment, quiet=quiet, video=recorder)
     except PlantError as exc:
         from hpct.config.loader import read_document
 
-        where = read_document(path, overrides).problem(("plant", "params"), str(exc))
+        where = read_document(path, overrides).problem(exc.loc, str(exc))
         raise bad_input(str(where)) from None
 
 

@@ -9,6 +9,7 @@ members, which pydantic puts in error locations, from this module's namespace).
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any, Literal
 
 from pydantic import (
@@ -301,6 +302,29 @@ class MetricsConfig(Strict):
 
 
 class ExperimentConfig(Strict):
+    """A whole experiment: what a config file holds (``hpct.Config`` in code).
+
+    Built in code, it is also checked against its plant's interface (signal, actuator
+    and controller names, linkage shapes), as ``hpct validate`` checks a file."""
+
+    def __init__(self, /, **data: Any) -> None:
+        super().__init__(**data)
+        if Strict.code is not None:
+            Strict.code.resolve_in_code(self)
+
+    __init__.__pydantic_base_init__ = True  # type: ignore[attr-defined]
+
+    def to_yaml(self, path: str | Path | None = None) -> str:
+        """This config as YAML text; with ``path``, written there too. Loading the text
+        gives an equal config."""
+        return str(Strict.code.to_yaml(self, path))
+
+    def _repr_html_(self) -> str:
+        """In a notebook: the hierarchy diagram (graphviz), or its text view."""
+        from hpct.display import html
+
+        return html("config", self)
+
     name: Name
     description: str = ""
     seed: int = Field(0, ge=0, le=MAX_SEED, description="0 .. 2^63-1")
