@@ -21,7 +21,8 @@ SHORT = 0.2  # s: the checker takes a few steps and resets only
 
 def _short(name: str) -> list[str]:
     """A duration the config's own events allow, as short as it lets."""
-    return [f"timing.duration={max(SHORT, _latest(name))}"]
+    ticks = 5 * load(name).resolved.control_dt  # a gym env's tick may be long (1 s)
+    return [f"timing.duration={max(SHORT, _latest(name), ticks)}"]
 
 
 def _latest(name: str) -> float:

@@ -8,8 +8,8 @@ import math
 from typing import Any
 
 from hpct.html import esc
+from hpct.sweep.metric_path import lookup
 from hpct.sweep.store import RunRow
-from hpct.sweep.summary import lookup
 
 
 def _num(v: float) -> str:

@@ -12,6 +12,7 @@ from typing import Any
 
 from hpct.sweep.axes import format_value
 from hpct.sweep.errors import SweepError
+from hpct.sweep.metric_path import lookup
 from hpct.sweep.store import RunRow
 
 
@@ -36,20 +37,6 @@ class Stat:
 
 def _num(v: float) -> str:
     return f"{v:.4g}" if math.isfinite(v) else str(v)
-
-
-def lookup(metrics: dict[str, Any], key: str) -> Any:
-    """A dotted path into a metrics dict (list items by index); KeyError if absent."""
-    cur: Any = metrics
-    for part in key.split("."):
-        if isinstance(cur, dict) and part in cur:
-            cur = cur[part]
-        elif (isinstance(cur, list) and part.lstrip("-").isdigit()
-              and -len(cur) <= int(part) < len(cur)):
-            cur = cur[int(part)]
-        else:
-            raise KeyError(key)
-    return cur
 
 
 def flatten(metrics: dict[str, Any], prefix: str = "") -> dict[str, Any]:

@@ -48,7 +48,7 @@ class Objective:
 
     def of_run(self, metrics: dict[str, Any]) -> float | None:
         """The run's objective value, or None if a metric is missing or not a number."""
-        from hpct.sweep.summary import lookup
+        from hpct.sweep.metric_path import lookup
 
         values: list[float] = []
         for m in self.metrics:
