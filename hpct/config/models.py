@@ -1,50 +1,39 @@
 """Pydantic models of an experiment file.
 
 Shape checks live here; checks that need the plant's interface (signal names, linkage
-shapes against expanded controller lists) live in :mod:`hpct.config.semantic`.
+shapes against expanded controller lists) live in :mod:`hpct.config.semantic`. The base
+model and shared field types are in :mod:`hpct.config.base`, the reference signals in
+:mod:`hpct.config.references` (imported here too: the loader reads the names of union
+members, which pydantic puts in error locations, from this module's namespace).
 """
 
 from __future__ import annotations
 
-import itertools
-from typing import Annotated, Any, Literal
+from pathlib import Path
+from typing import Any, Literal
 
 from pydantic import (
-    AfterValidator,
-    BaseModel,
-    ConfigDict,
-    Discriminator,
     Field,
-    Tag,
     ValidationInfo,
     field_validator,
     model_validator,
 )
 
+from hpct.config.base import NAME, Name, Strict, TimeWindow
+from hpct.config.gait import Gait
 from hpct.config.limits import MAX_SEED
-
-NAME = r"^[A-Za-z_][A-Za-z0-9_]*$"
-Name = Annotated[str, Field(pattern=NAME)]
-
-
-class Strict(BaseModel):
-    """Unknown keys are errors; every number is finite (NaN and inf are refused)."""
-
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
-
-
-def _ordered(window: tuple[float, float | None]) -> tuple[float, float | None]:
-    t0, t1 = window
-    if t0 < 0:
-        raise ValueError(f"a window starts at t0 >= 0, got {t0}")
-    if t1 is not None and t1 <= t0:
-        raise ValueError(f"a window needs t0 < t1, got [{t0}, {t1}]")
-    return window
-
-
-# [t0, t1) in seconds, t1 null: to the end of the run
-TimeWindow = Annotated[tuple[float, float | None], AfterValidator(_ordered)]
-
+from hpct.config.references import (  # noqa: F401
+    Move,
+    MoveRef,
+    Reference,
+    Sine,
+    SineRef,
+    Steps,
+    Waypoints,
+)
+from hpct.control.drivable import DRIVABLE
+from hpct.suggest import did_you_mean
+from hpct.timestep import substeps
 
 # --------------------------------------------------------------------------- plant
 
@@ -65,12 +54,7 @@ class Timing(Strict):
     def _whole_multiple(cls, control_dt: float | None, info: ValidationInfo) -> float | None:
         physics_dt = info.data.get("physics_dt")
         if physics_dt is not None and control_dt is not None:
-            ratio = control_dt / physics_dt
-            if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6:
-                raise ValueError(
-                    f"control_dt ({control_dt}) must be a whole multiple of "
-                    f"physics_dt ({physics_dt}); ratio is {ratio:.6g}"
-                )
+            substeps(control_dt, physics_dt)
         return control_dt
 
 
@@ -111,11 +95,12 @@ class GainsConfig(Strict):
 
 class DriveConfig(Strict):
     """Route a controller's output to a parameter of the level below instead of through
-    the linkage: ``target`` is ``CONTROLLER.PARAM`` of the level below (PARAM one of
-    bias, bias_rate, kp, ki, kd, reference) or ``linkage.UPPER.LOWER`` of the level below's
-    own linkage (the matrix between the level below and the one under it)."""
+    the linkage: ``target`` is ``CONTROLLER.PARAM`` of the level below or
+    ``linkage.UPPER.LOWER`` of the level below's own linkage (the matrix between the level
+    below and the one under it)."""
 
-    target: str = Field(description="CONTROLLER.PARAM or linkage.UPPER.LOWER")
+    target: str = Field(description=f"CONTROLLER.PARAM (PARAM one of {', '.join(DRIVABLE)}) "
+                        "or linkage.UPPER.LOWER")
     gain: float = Field(1.0, description="multiplies the output")
     mode: Literal["add", "set"] = Field(
         "add", description="add to the configured value, or replace it"
@@ -200,10 +185,7 @@ class Linkage(Strict):
         if v == "identity" or v == "jacobian":
             return {"kind": v}
         if isinstance(v, str):
-            import difflib
-
-            close = difflib.get_close_matches(v, ["identity", "jacobian"], n=1, cutoff=0.6)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            hint = did_you_mean(v, ["identity", "jacobian"])
             raise ValueError(f"unknown linkage {v!r}{hint}; a linkage is identity, jacobian, "
                              "a matrix (rows per upper controller) or a mapping with one of "
                              "kind, matrix, pattern, jacobian")
@@ -232,122 +214,6 @@ class Linkage(Strict):
         return self
 
 
-class Gait(Strict):
-    """A stepping sequencer level (see :mod:`hpct.control.gait`): its controllers are
-    generated (stride_vx, stride_vy, stride_yaw_rate, and per leg leg<i>_step_x|y|z and
-    leg<i>_stance), and its stance outputs switch each leg between the body rows and the
-    foot rows of the linkage two levels down."""
-
-    pattern: Literal["wave", "crawl", "ripple", "tripod", "trot"] | None = Field(
-        None, description="a named gait; or give `offsets`"
-    )
-    offsets: list[float] | None = Field(
-        None, description="phase offset of each leg, fractions of a cycle in [0, 1)"
-    )
-    period: float = Field(gt=0, description="step cycle, s")
-    duty: float = Field(gt=0, lt=1, description="fraction of the cycle a leg supports")
-    step_height: float = Field(0.05, ge=0, description="height of the swing arc, m")
-    min_support: int | None = Field(
-        None, ge=0, description="other legs that must bear load before one lifts "
-        "(default: 3, or all but the largest group that steps together when fewer)",
-    )
-    start: float = Field(0.0, ge=0, description="time stepping begins, s")
-    touchdown_after: float = Field(
-        0.6, ge=0, le=1, description="fraction of the swing after which a sensed contact "
-        "ends it early",
-    )
-    descend_speed: float = Field(
-        0.3, gt=0, description="a late foot keeps descending at this speed, m/s"
-    )
-    reach: float = Field(
-        0.1, gt=0, description="a foot is sent at most this far from its home position, m"
-    )
-    turn: Literal["linear", "rotate"] = Field(
-        "linear", description="where turned feet are sent: `linear`, each foot along its "
-        "home point's ground velocity; `rotate`, the homes rotated about the footprint "
-        "centre (the instantaneous centre of rotation when also moving), swung round it",
-    )
-    swing: Literal["arc", "clear"] = Field(
-        "arc", description="swing path: `arc` (a sine arc step_height over the straight "
-        "line from lift-off to landing) or `clear` (up to step_height above the higher of "
-        "lift-off and landing before moving forward, down only over the landing point: "
-        "clears a riser)",
-    )
-    seek: bool = Field(
-        False, description="a supporting foot sensed off the ground reaches down for it "
-        "(at descend_speed) instead of hanging",
-    )
-    shift: float = Field(
-        0.0, ge=0, le=1, description="before a leg lifts, send the body this fraction of "
-        "the way to the centroid of the other legs' feet (adds the channels surge_shift "
-        "and sway_shift, which set the body surge and sway references; 0: off)",
-    )
-    reseat_after: float | None = Field(
-        None, gt=0, description="a support foot sensed off the ground this long (s) is "
-        "lowered again by its foot controllers until it touches down (none: never)",
-    )
-    shift_lead: float = Field(
-        0.1, ge=0, le=0.5, description="fraction of a cycle over which the body shift "
-        "rises before a lift (and falls after the swing)",
-    )
-    recover: bool = Field(
-        False, description="legs that share a phase offset lift together or not at all, "
-        "and while the cycle waits for support, feet that lost the ground are lowered",
-    )
-    leg_loss: Literal["none", "regroup"] = Field(
-        "none", description="regroup: perceive leg<i>.attached and, when a leg is lost, "
-        "step the legs that remain in groups that keep a stable support",
-    )
-    timed_swing: bool = Field(
-        False, description="a swing lasts its swing time from lift-off, on its own clock, "
-        "instead of following the central phase (which holds while a leg waits for support)",
-    )
-    seek_standing: bool = Field(
-        False, description="before walking begins, a foot sensed off the ground (for "
-        "reseat_after, if set) reaches straight down for it at descend_speed, so the robot "
-        "stands on every foot when the first leg lifts",
-    )
-    search_depth: float | None = Field(
-        None, gt=0, le=1.0, description="a descending or seeking foot that stays this far "
-        "(m) above where it is sent down (it can go no further) without sensing the ground "
-        "is stepped again, to its home (none: it keeps reaching down, and the cycle may "
-        "wait for it)",
-    )
-    stance_inward: float | None = Field(
-        None, gt=0, le=1.0, description="a support foot drawn in toward the body's centre "
-        "line (under its hip) is stepped again, to where a lift now would land, once that "
-        "landing lies this far (m) further out from the centre line than the foot and "
-        "more than min_support feet support the body; one foot at a time (none: it stays "
-        "until its step falls due)",
-    )
-    rehome: float | None = Field(
-        None, ge=0, le=1, description="with leg_loss regroup: once regrouped, move the "
-        "remaining legs' homes this fraction of the way to centring them under the body, "
-        "and hold the body over the new homes' centre, the rest of the way from the "
-        "centroid of the remaining feet to where it stood on all its legs (adds the "
-        "channels surge_shift and sway_shift, which set the body surge and sway "
-        "references); none: homes unchanged, the body over the centroid",
-    )
-    order: Literal["travel", "fixed"] = Field(
-        "travel", description="for the back-to-front gaits (wave, crawl, ripple): `travel` "
-        "steps from the trailing legs to the leading ones whichever way the stride goes "
-        "(mirrored front to back walking backwards; the wave and crawl step each pair "
-        "across the body walking sideways); `fixed` keeps the forward order",
-    )
-
-    @model_validator(mode="after")
-    def _one_source(self) -> Gait:
-        if (self.pattern is None) == (self.offsets is None):
-            raise ValueError("a gait needs exactly one of `pattern` or `offsets`")
-        if self.rehome is not None and self.leg_loss != "regroup":
-            raise ValueError("rehome moves the homes after a regroup: it needs "
-                             "leg_loss: regroup")
-        for o in self.offsets or []:
-            if not 0.0 <= o < 1.0:
-                raise ValueError(f"phase offsets are fractions of a cycle in [0, 1), got {o}")
-        return self
-
-
 class LevelConfig(Strict):
     name: Name = Field(description="unique level name")
     defaults: GainsConfig = Field(default_factory=GainsConfig,
@@ -367,128 +233,6 @@ class LevelConfig(Strict):
         if self.gait is not None and self.controllers:
             raise ValueError("a gait level generates its controllers: remove `controllers`")
         return self
-
-
-# --------------------------------------------------------------------------- signals
-
-
-class Steps(Strict):
-    steps: list[tuple[float, float]] = Field(min_length=1, description="[[t, value], ...]")
-    initial: float = 0.0
-
-    @field_validator("steps")
-    @classmethod
-    def _monotone(cls, points: list[tuple[float, float]]) -> list[tuple[float, float]]:
-        return _check_times(points)
-
-
-class Waypoints(Strict):
-    waypoints: list[tuple[float, float]] = Field(
-        min_length=1, description="[[t, value], ...] joined by straight lines"
-    )
-
-    @field_validator("waypoints")
-    @classmethod
-    def _monotone(cls, points: list[tuple[float, float]]) -> list[tuple[float, float]]:
-        return _check_times(points)
-
-
-class Sine(Strict):
-    amplitude: float
-    period: float = Field(gt=0)
-    offset: float = 0.0
-    phase: float = Field(0.0, description="radians")
-    start: float = 0.0
-
-
-class SineRef(Strict):
-    sine: Sine
-
-
-class Move(Strict):
-    """An operator's move: from one value to another at a set speed, starting at ``start``,
-    the speed easing in and out over ``ease`` seconds (raised cosine) at each end."""
-
-    model_config = ConfigDict(extra="forbid", populate_by_name=True, allow_inf_nan=False)
-
-    start: float = Field(ge=0, description="when the move begins, s")
-    from_: float = Field(alias="from", description="value before the move")
-    to: float = Field(description="value after the move")
-    speed: float = Field(gt=0, description="cruising speed, units per second")
-    ease: float = Field(0.0, ge=0, description="seconds of speed ramp at each end")
-
-    @property
-    def duration(self) -> float:
-        """Time from start to arrival: distance / speed + ease."""
-        return abs(self.to - self.from_) / self.speed + self.ease
-
-    @model_validator(mode="after")
-    def _ease_fits(self) -> Move:
-        if 2 * self.ease > self.duration + 1e-12:
-            raise ValueError(f"ease ({self.ease} s) is too long for a move of "
-                             f"{abs(self.to - self.from_)} at {self.speed} per s")
-        return self
-
-
-class MoveRef(Strict):
-    move: Move | list[Move] = Field(description="one move, or moves one after another")
-
-    @property
-    def moves(self) -> list[Move]:
-        return self.move if isinstance(self.move, list) else [self.move]
-
-    @model_validator(mode="after")
-    def _in_sequence(self) -> MoveRef:
-        moves = self.moves
-        if not moves:
-            raise ValueError("`move` needs at least one move")
-        for a, b in itertools.pairwise(moves):
-            if b.start < a.start + a.duration - 1e-9:
-                raise ValueError(f"a move starting at {b.start} s overlaps the one before "
-                                 f"(which ends at {a.start + a.duration:g} s)")
-            if abs(b.from_ - a.to) > 1e-12:
-                raise ValueError(f"a move starting at {b.start} s begins at {b.from_}, but "
-                                 f"the move before ends at {a.to}")
-        return self
-
-
-_REFERENCE_KEYS = {"steps": "Steps", "waypoints": "Waypoints", "sine": "SineRef",
-                   "move": "MoveRef"}
-
-
-def _reference_kind(value: Any) -> str | None:
-    """Which reference form a value is, so a mistake is reported against that form only."""
-    if isinstance(value, BaseModel):
-        return type(value).__name__
-    if isinstance(value, dict):
-        return next((tag for key, tag in _REFERENCE_KEYS.items() if key in value), None)
-    if isinstance(value, int | float) and not isinstance(value, bool):
-        return "float"
-    return None
-
-
-Reference = Annotated[
-    Annotated[float, Field(allow_inf_nan=False), Tag("float")]
-    | Annotated[Steps, Tag("Steps")]
-    | Annotated[Waypoints, Tag("Waypoints")]
-    | Annotated[SineRef, Tag("SineRef")]
-    | Annotated[MoveRef, Tag("MoveRef")],
-    Discriminator(
-        _reference_kind,
-        custom_error_type="reference_kind",
-        custom_error_message="a reference is a number or a mapping with one of: "
-        "steps, waypoints, sine, move",
-    ),
-]
-
-
-def _check_times(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
-    times = [t for t, _ in points]
-    for i in range(1, len(times)):
-        if times[i] < times[i - 1]:
-            raise ValueError(f"times must not decrease: point {i} is at t = {times[i]}, "
-                             f"after t = {times[i - 1]}")
-    return points
 
 
 # --------------------------------------------------------------------------- disturbances
@@ -558,6 +302,29 @@ class MetricsConfig(Strict):
 
 
 class ExperimentConfig(Strict):
+    """A whole experiment: what a config file holds (``hpct.Config`` in code).
+
+    Built in code, it is also checked against its plant's interface (signal, actuator
+    and controller names, linkage shapes), as ``hpct validate`` checks a file."""
+
+    def __init__(self, /, **data: Any) -> None:
+        super().__init__(**data)
+        if Strict.code is not None:
+            Strict.code.resolve_in_code(self)
+
+    __init__.__pydantic_base_init__ = True  # type: ignore[attr-defined]
+
+    def to_yaml(self, path: str | Path | None = None) -> str:
+        """This config as YAML text; with ``path``, written there too. Loading the text
+        gives an equal config."""
+        return str(Strict.code.to_yaml(self, path))
+
+    def _repr_html_(self) -> str:
+        """In a notebook: the hierarchy diagram (graphviz), or its text view."""
+        from hpct.display import html
+
+        return html("config", self)
+
     name: Name
     description: str = ""
     seed: int = Field(0, ge=0, le=MAX_SEED, description="0 .. 2^63-1")

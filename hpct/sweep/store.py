@@ -170,19 +170,7 @@ class Store:
         self.kind = kind
         self._lock: int | None = None
         self.where = whole_file(self.path)  # where its errors are placed
-        if self.path.exists() and not self.path.is_file():
-            raise SweepError("not a file", self.where)
-        if not create and not self.path.is_file():
-            raise SweepError("no sweep store here", self.where)
-        if not create and self.path.stat().st_size == 0:
-            raise SweepError("empty, not a sweep store", self.where)
-        fresh = not self.path.is_file() or self.path.stat().st_size == 0
-        if create:
-            try:
-                self.path.parent.mkdir(parents=True, exist_ok=True)
-            except OSError as exc:
-                raise SweepError(f"cannot create {self.path.parent}: {exc.strerror}",
-                                 self.where) from None
+        fresh = self._check_file(create)
         try:
             if create:
                 self.db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
@@ -217,6 +205,22 @@ class Store:
             raise SweepError(f"unsupported store schema {version}", self.where)
         if create:
             self._claim(kind, exclusive)
+
+    def _check_file(self, create: bool) -> bool:
+        """Refuse what cannot be a store; True when the store is still to be made."""
+        if self.path.exists() and not self.path.is_file():
+            raise SweepError("not a file", self.where)
+        if not create and not self.path.is_file():
+            raise SweepError("no sweep store here", self.where)
+        if not create and self.path.stat().st_size == 0:
+            raise SweepError("empty, not a sweep store", self.where)
+        if create:
+            try:
+                self.path.parent.mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                raise SweepError(f"cannot create {self.path.parent}: {exc.strerror}",
+                                 self.where) from None
+        return not self.path.is_file() or self.path.stat().st_size == 0
 
     def _claim(self, kind: str, exclusive: bool) -> None:
         """Refuse a store of the other kind, or (``exclusive``) one another writer holds."""

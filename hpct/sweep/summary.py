@@ -12,6 +12,7 @@ from typing import Any
 
 from hpct.sweep.axes import format_value
 from hpct.sweep.errors import SweepError
+from hpct.sweep.metric_path import lookup
 from hpct.sweep.store import RunRow
 
 
@@ -36,20 +37,6 @@ class Stat:
 
 def _num(v: float) -> str:
     return f"{v:.4g}" if math.isfinite(v) else str(v)
-
-
-def lookup(metrics: dict[str, Any], key: str) -> Any:
-    """A dotted path into a metrics dict (list items by index); KeyError if absent."""
-    cur: Any = metrics
-    for part in key.split("."):
-        if isinstance(cur, dict) and part in cur:
-            cur = cur[part]
-        elif (isinstance(cur, list) and part.lstrip("-").isdigit()
-              and -len(cur) <= int(part) < len(cur)):
-            cur = cur[int(part)]
-        else:
-            raise KeyError(key)
-    return cur
 
 
 def flatten(metrics: dict[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -86,8 +73,11 @@ def stat(values: list[Any]) -> Stat:
 
 
 def default_metrics(rows: list[RunRow]) -> list[str]:
-    """Settling time and rms error of the first controller (the top level's first)."""
+    """An episode's return and whether its claims held, for a plant that reports a return
+    (an env's); otherwise settling time and rms error of the first controller."""
     for r in rows:
+        if r.status == "ok" and r.metrics and "return" in (r.metrics.get("plant") or {}):
+            return ["plant.return", "passed"]
         if r.status == "ok" and r.metrics and r.metrics.get("controllers"):
             first = next(iter(r.metrics["controllers"]))
             return [f"controllers.{first}.settling_time", f"controllers.{first}.rms_error"]
@@ -145,6 +135,10 @@ def summarise(plan: dict[str, Any], rows: list[RunRow], metrics: list[str]) -> l
             "reasons": sorted({r.error or r.run_status or "failed" for r in failed}),
             "stats": {m: stat([_value(r, m) for r in ok]) for m in metrics},
         })
+    if not plan["axes"]:  # the config as it is over seeds: episodes
+        from hpct.sweep.episodes import episodes
+
+        records[0]["episodes"] = episodes(plan, rows)
     return records
 
 
@@ -161,7 +155,21 @@ def table_records(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 
 def render(plan: dict[str, Any], records: list[dict[str, Any]], metrics: list[str]) -> Any:
-    """A rich Table: axis values, runs ok/total, metric mean ± std over seeds."""
+    """A rich Table: axis values, runs ok/total, metric mean ± std over seeds; for a sweep
+    of episodes (no axes), followed by :func:`render_episodes`."""
+    from rich.console import Group
+
+    table = _render_points(plan, records, metrics)
+    found = records[0].get("episodes") if len(records) == 1 else None
+    if found is None:
+        return table
+    from hpct.sweep.episodes import render_episodes
+
+    return Group(table, render_episodes(found))
+
+
+def _render_points(plan: dict[str, Any], records: list[dict[str, Any]],
+                   metrics: list[str]) -> Any:
     from rich.table import Table
 
     seeds = len(plan["seeds"])
