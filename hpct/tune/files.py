@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from hpct.sweep.errors import SweepError, from_problem, whole_file
 from hpct.sweep.files import SweepFile
@@ -39,7 +39,7 @@ class TuneFileModel(BaseModel):
     seeds: int | list[int] | None = None
     trials: int | None = None
     sampler: Literal["tpe", "cmaes", "random"] | None = None
-    sampler_seed: int | None = None
+    sampler_seed: Annotated[int, Field(ge=0, le=2**32 - 1)] | None = None
     claims: bool | None = None
     early_stop: bool | None = None
     baseline: bool | None = None

@@ -218,6 +218,8 @@ def build(
     param_list = [p for p, _ in found.values()]
     use_baseline = baseline if baseline is not None else bool(m.baseline)
     base_values = _baseline(cfg, fixed, read.text, param_list) if use_baseline else None
+    if sampler_seed is not None and not 0 <= sampler_seed < 2**32:
+        raise SweepError(f"must be 0 .. 2^32-1, got {sampler_seed}", option("--sampler-seed"))
     return Tune(
         name=m.name or (source.stem if source else cfg.stem), config=cfg,
         config_hash=read.config_hash, config_text=read.text, fixed=fixed,
