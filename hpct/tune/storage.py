@@ -54,7 +54,8 @@ def storage_errors() -> tuple[type[BaseException], ...]:
 
     optuna = import_optuna()
     return (sqlite3.Error, sqlalchemy.exc.SQLAlchemyError,
-            optuna.exceptions.StorageInternalError, optuna.exceptions.UpdateFinishedTrialError)
+            optuna.exceptions.StorageInternalError, optuna.exceptions.UpdateFinishedTrialError,
+            RuntimeError)  # Optuna's "table schema" check of a damaged alembic_version
 
 
 @contextlib.contextmanager
