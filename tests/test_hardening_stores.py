@@ -286,6 +286,8 @@ TUNE_DAMAGE = {
     "trial_params_gone": _sql("DROP TABLE trial_params"),
     "version_info_gone": _sql("DELETE FROM version_info"),
     "plan_not_json": _sql("UPDATE sweeps SET plan = '{'"),
+    "trial_state_unknown": _sql("UPDATE trials SET state = ''"),  # found by the fuzz
+    "schema_version_damaged": _sql("UPDATE alembic_version SET version_num = ''"),  # idem
     "corrupt_pages": _corrupt_pages,
     "truncated": _truncate,
 }
