@@ -161,7 +161,8 @@ class Linkage(Strict):
     row i says where upper controller i sends its output (the paper's 6 x 12 convention).
     """
 
-    kind: Literal["identity", "matrix", "pattern", "jacobian"]
+    kind: Literal["identity", "matrix", "pattern", "jacobian"] = Field(
+        description="identity, a matrix, a named pattern or the plant's jacobian")
     matrix: list[list[float]] | dict[str, dict[str, float]] | None = Field(
         None, description="rows per upper controller, or {upper: {lower: weight}}"
     )
@@ -177,7 +178,7 @@ class Linkage(Strict):
         "matches this glob (e.g. 'leg*.foot.*') take their rows from the plant's jacobian "
         "instead, re-evaluated every update_every ticks",
     )
-    noise: NoiseConfig | None = None
+    noise: NoiseConfig | None = Field(None, description="seeded noise on the entries")
 
     @model_validator(mode="before")
     @classmethod
@@ -242,15 +243,16 @@ class RandomKicks(Strict):
     every: float = Field(gt=0, description="seconds between kicks")
     magnitude: float = Field(gt=0, description="size of each kick (norm of the vector)")
     axes: list[int] = Field(default_factory=lambda: [0], description="vector components used")
-    start: float = Field(0.0, ge=0)
-    until: float | None = None
+    start: float = Field(0.0, ge=0, description="no kick before this time, s")
+    until: float | None = Field(None, description="no kick after this time, s (null: to the end)")
 
 
 class DisturbanceConfig(Strict):
     kind: str = Field(description="impulse, velocity, force, displace, remove_leg, ...")
     target: str = Field(description="body or element the plant names")
     at: float | None = Field(None, ge=0, description="time of the event, s")
-    value: float | list[float] | None = None
+    value: float | list[float] | None = Field(
+        None, description="size of the event, a number or a vector, in the kind's unit")
     duration: float | None = Field(None, gt=0, description="force: how long it is held")
     random: RandomKicks | None = Field(None, description="seeded kicks instead of one event")
 
@@ -268,12 +270,12 @@ class DisturbanceConfig(Strict):
 
 class Expectation(Strict):
     metric: str = Field(description="dotted path into the metrics, e.g. plant.fell")
-    lt: float | None = None
-    le: float | None = None
-    gt: float | None = None
-    ge: float | None = None
-    eq: float | bool | str | None = None
-    ne: float | bool | str | None = None
+    lt: float | None = Field(None, description="holds if the metric is below this")
+    le: float | None = Field(None, description="holds if the metric is at most this")
+    gt: float | None = Field(None, description="holds if the metric is above this")
+    ge: float | None = Field(None, description="holds if the metric is at least this")
+    eq: float | bool | str | None = Field(None, description="holds if the metric equals this")
+    ne: float | bool | str | None = Field(None, description="holds if the metric differs from this")
     window: TimeWindow | None = Field(
         None, description="controllers.* and the plant's task metrics recomputed over "
         "[t0, t1) (t1 null: to the end)"
@@ -325,11 +327,12 @@ class ExperimentConfig(Strict):
 
         return html("config", self)
 
-    name: Name
-    description: str = ""
+    name: Name = Field(description="the experiment's name")
+    description: str = Field("", description="what it shows; `hpct list --configs` prints its "
+                             "first sentence")
     seed: int = Field(0, ge=0, le=MAX_SEED, description="0 .. 2^63-1")
-    plant: PlantConfig
-    timing: Timing
+    plant: PlantConfig = Field(description="the plant: backend, model and parameters")
+    timing: Timing = Field(description="physics step, control tick and duration")
     levels: list[LevelConfig] = Field(min_length=1, description="top level first")
     actuators: dict[str, str] = Field(
         default_factory=dict, description="plant input -> bottom-level controller"
@@ -337,8 +340,10 @@ class ExperimentConfig(Strict):
     references: dict[str, Reference] = Field(
         default_factory=dict, description="controller -> reference signal (default 0)"
     )
-    disturbances: list[DisturbanceConfig] = Field(default_factory=list)
+    disturbances: list[DisturbanceConfig] = Field(
+        default_factory=list, description="events applied to the plant during the run")
     metrics: MetricsConfig = Field(
         default_factory=MetricsConfig, description="how the run's metrics are taken"
     )
-    expect: list[Expectation] = Field(default_factory=list)
+    expect: list[Expectation] = Field(
+        default_factory=list, description="claims on the metrics: `hpct run` exits 1 if one fails")

@@ -22,7 +22,7 @@ from hpct.config.base import Strict
 
 class Steps(Strict):
     steps: list[tuple[float, float]] = Field(min_length=1, description="[[t, value], ...]")
-    initial: float = 0.0
+    initial: float = Field(0.0, description="value before the first step")
 
     @field_validator("steps")
     @classmethod
@@ -42,15 +42,16 @@ class Waypoints(Strict):
 
 
 class Sine(Strict):
-    amplitude: float
-    period: float = Field(gt=0)
-    offset: float = 0.0
+    amplitude: float = Field(description="half the peak-to-peak swing")
+    period: float = Field(gt=0, description="s")
+    offset: float = Field(0.0, description="the value the sine swings about")
     phase: float = Field(0.0, description="radians")
-    start: float = 0.0
+    start: float = Field(0.0, description="time the sine begins, s (before it: its value at "
+                         "that time)")
 
 
 class SineRef(Strict):
-    sine: Sine
+    sine: Sine = Field(description="offset + amplitude sin(2 pi (t - start) / period + phase)")
 
 
 class Move(Strict):
