@@ -47,3 +47,30 @@ def test_ci_then_runs_the_installed_hpct_outside_the_checkout() -> None:
     for command in ("hpct run quadruped", "hpct compare pendulum", "hpct compare backhoe",
                     "hpct validate 'hpct:*'"):
         assert command in outside, command
+
+
+def test_the_readme_is_a_front_door() -> None:
+    """At most 150 lines (issue 25); its command table names every command of the CLI, and
+    every document it links to exists."""
+    import typer.main
+
+    from hpct.cli import app
+
+    text = (ROOT / "README.md").read_text()
+    assert len(text.splitlines()) <= 150
+    table = text.split("## Commands", 1)[1].split("\n## ", 1)[0]
+    listed = set(re.findall(r"^\| `hpct ([a-z]+)", table, re.M))
+    assert listed >= set(typer.main.get_command(app).commands), listed  # type: ignore[attr-defined]
+    for link in re.findall(r"\]\((docs/[^)#]+)", text):
+        assert (ROOT / link).exists(), link
+    assert "docs/architecture.md" in text
+
+
+def test_the_walking_guide_is_short_and_its_numbers_have_a_page() -> None:
+    """docs/walking.md is a guide of at most 300 lines; the measured numbers live in
+    docs/results/walking.md, each table under the command that made it."""
+    guide = (ROOT / "docs" / "walking.md").read_text()
+    assert len(guide.splitlines()) <= 300
+    assert "results/walking.md" in guide
+    results = (ROOT / "docs" / "results" / "walking.md").read_text()
+    assert results.count("hpct run") >= 10

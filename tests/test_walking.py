@@ -1,6 +1,6 @@
 """The legged robot walks (issue 11): the plant's stepping signals against Bullet, and
 walking runs on the real pybullet plant. Full-length (60 s, 10 seeds) numbers are in
-docs/walking.md; these runs are shortened."""
+docs/results/walking.md; these runs are shortened."""
 
 from __future__ import annotations
 
@@ -385,7 +385,7 @@ def _forward_speed(result: Any, window: float = 1.0) -> tuple[np.ndarray, np.nda
 def test_hexapod_follows_a_change_of_command_within_three_seconds() -> None:
     """Acceptance 5, shortened: told 0 it stands still; 0 -> 0.1 m/s at 5 s is followed
     (trailing 1 s mean of the true speed within 0.02 m/s of the command for 3 s) within
-    3 s. The 60 s sequence 0, 0.1, 0, -0.1 is in docs/walking.md."""
+    3 s. The 60 s sequence 0, 0.1, 0, -0.1 is in docs/results/walking.md."""
     result = hpct.load("configs/hexapod_walk_fast.yaml", overrides=[
         "timing.duration=11.5", "references.vx={steps: [[0, 0.0], [5, 0.1]]}"]).run()
     assert result.status == "ok" and result.metrics["plant"]["fell"] is False
@@ -408,7 +408,7 @@ TOP_SPEED_GOALS = [
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="top speeds measured (60 s, no fall): hexapod "
                    "0.351 m/s of 0.8 (hexapod_walk_fast at a 0.4 command), the others in "
-                   "the table in docs/walking.md; each is short of its goal")
+                   "the table in docs/results/walking.md; each is short of its goal")
 @pytest.mark.parametrize(("config", "goal", "extra"), TOP_SPEED_GOALS,
                          ids=["hexapod_tripod", "quadruped_wave", "quadruped_trot"])
 def test_top_speed_goals(config: str, goal: float, extra: tuple[str, ...]) -> None:
@@ -422,7 +422,7 @@ def test_top_speed_goals(config: str, goal: float, extra: tuple[str, ...]) -> No
 
 
 # issue 12: turning. The shipped turning configs run 15 s (window [6, 15)); the 60 s
-# numbers, both ways round, are in docs/walking.md.
+# numbers, both ways round, are in docs/results/walking.md.
 TURNS = [("hexapod_turn.yaml", 1.3, 60.0), ("quadruped_turn.yaml", 0.7, 30.0)]
 QUADRUPED_CLOCKWISE = pytest.mark.xfail(strict=True, reason="measured: centroid_drift "
                                         "0.132 m over [6, 15) s (1.03 turns) against 0.125; "
@@ -465,7 +465,7 @@ def test_hexapod_walks_an_arc_of_radius_vx_over_yaw_rate() -> None:
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="measured: 79 deg/s over [6, 60) s at a 2.62 rad/s "
                    "command, as at 1.3 rad/s: the feet's reach and the shoulders' yaw "
-                   "range cap it; see docs/walking.md")
+                   "range cap it; see docs/results/walking.md")
 def test_hexapod_turns_in_place_at_the_goal_rate() -> None:
     """Issue 12's goal: 150 deg/s (a hand-written IK controller reaches 204)."""
     result = hpct.load("configs/hexapod_turn.yaml", overrides=[

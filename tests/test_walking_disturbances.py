@@ -1,7 +1,7 @@
 """Kicks and a lost leg (issue 12, item 4; acceptance 5-7) on the real pybullet plant.
 
 The runs are shortened; the 60 s (walking) and 36 s (standing) numbers over seeds 0-9 are
-in docs/walking.md. The shipped configs' own claims are checked by test_configs.py.
+in docs/results/walking.md. The shipped configs' own claims are checked by test_configs.py.
 """
 
 from __future__ import annotations
