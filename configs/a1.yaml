@@ -10,7 +10,7 @@ plant:
   backend: pybullet
   model: urdf
   params:
-    urdf: a1
+    body: {urdf: a1}
 timing: {duration: 8.0}
 levels:
   - name: body

@@ -9,7 +9,7 @@ plant:
   backend: pybullet
   model: urdf
   params:
-    urdf: a1
+    body: {urdf: a1}
 timing: {duration: 33.0}
 levels:
   - name: body

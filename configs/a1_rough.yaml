@@ -9,9 +9,8 @@ plant:
   backend: pybullet
   model: urdf
   params:
-    urdf: a1
-    terrain: rough
-    rough_amplitude: 0.02
+    body: {urdf: a1}
+    terrain: {kind: rough, amplitude: 0.02}
 timing: {duration: 33.0}
 levels:
   - name: body

@@ -10,7 +10,9 @@ seed: 0
 plant:
   backend: pybullet
   model: urdf
-  params: {urdf: a1, stance: sensed, odometry_weights: load}
+  params:
+    body: {urdf: a1}
+    sensing: {stance: sensed, odometry_weights: load}
 timing: {duration: 30.0}                  # 60 s runs in docs/urdf.md
 levels:                                   # top first
   - name: command

@@ -10,7 +10,7 @@ plant:
   backend: pybullet
   model: urdf
   params:
-    urdf: aliengo
+    body: {urdf: aliengo}
 timing: {duration: 8.0}
 levels:
   - name: body

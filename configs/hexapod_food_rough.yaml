@@ -14,10 +14,16 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 6, start_height: 0.18, stance: sensed, odometry_weights: load,
-           food: {count: 8, area: 4.0},
-           terrain: rough, rough_amplitude: 0.04, rough_size: 8.0, plane: footholds,
-           foothold_blend: 0.3, height_sensing: feet}
+  params:
+    body: {legs: 6, start_height: 0.18}
+    terrain: {kind: rough, amplitude: 0.04, size: 8.0}
+    sensing:
+      stance: sensed
+      odometry_weights: load
+      plane: footholds
+      foothold_blend: 0.3
+      height: feet
+    objects: {food: {count: 8, area: 4.0}}
 timing: {duration: 120.0}
 levels:                                   # top first
   - name: navigate

@@ -10,8 +10,10 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 6, start_height: 0.18, stance: sensed, odometry_weights: load,
-           landmarks: [[-3.0, 0.0]]}
+  params:
+    body: {legs: 6, start_height: 0.18}
+    sensing: {stance: sensed, odometry_weights: load}
+    objects: {landmarks: [[-3.0, 0.0]]}
 timing: {duration: 45.0}
 levels:                                   # top first
   - name: navigate

@@ -14,9 +14,10 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 6, start_height: 0.18, stance: sensed, height_sensing: feet,
-           terrain: stairs, stairs_riser: 0.04, stairs_tread: 0.3, stairs_count: 5,
-           stairs_direction: down}
+  params:
+    body: {legs: 6, start_height: 0.18}
+    terrain: {kind: stairs, riser: 0.04, tread: 0.3, count: 5, direction: down}
+    sensing: {stance: sensed, height: feet}
 timing: {duration: 30.0}                  # 60 s runs in docs/walking.md
 levels:                                   # top first
   - name: command

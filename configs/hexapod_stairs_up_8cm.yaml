@@ -15,9 +15,10 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 6, start_height: 0.18, stance: sensed, height_sensing: feet,
-           terrain: stairs, stairs_riser: 0.08, stairs_tread: 0.3, stairs_count: 5,
-           stairs_landing: 5.0}
+  params:
+    body: {legs: 6, start_height: 0.18}
+    terrain: {kind: stairs, riser: 0.08, tread: 0.3, count: 5, landing: 5.0}
+    sensing: {stance: sensed, height: feet}
 timing: {duration: 70.0}                  # the last riser is passed at ~52 s
 levels:                                   # top first
   - name: command

@@ -12,8 +12,9 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 6, start_height: 0.18,
-           stance: sensed}
+  params:
+    body: {legs: 6, start_height: 0.18}
+    sensing: {stance: sensed}
 timing: {duration: 15.0}                  # short for CI; 60 s runs in docs/walking.md
 levels:                                   # top first
   - name: command

@@ -12,8 +12,9 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 6, start_height: 0.18,
-           stance: sensed, odometry_weights: load}
+  params:
+    body: {legs: 6, start_height: 0.18}
+    sensing: {stance: sensed, odometry_weights: load}
 timing: {duration: 30.0}                  # 60 s runs in docs/walking.md
 levels:                                   # top first
   - name: command

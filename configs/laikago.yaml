@@ -10,7 +10,7 @@ plant:
   backend: pybullet
   model: urdf
   params:
-    urdf: laikago
+    body: {urdf: laikago}
 timing: {duration: 8.0}
 levels:
   - name: body

@@ -10,7 +10,7 @@ plant:
   backend: pybullet
   model: urdf
   params:
-    urdf: mini_cheetah
+    body: {urdf: mini_cheetah}
 timing: {duration: 8.0}
 levels:
   - name: body

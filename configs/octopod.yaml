@@ -7,7 +7,8 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 8, start_height: 0.18}
+  params:
+    body: {legs: 8, start_height: 0.18}
 timing: {duration: 8.0}                 # physics_dt and control_dt default to 1/240 s
 levels:                                   # top first
   - name: body

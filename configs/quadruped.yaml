@@ -11,8 +11,7 @@ plant:
   backend: pybullet
   model: legged
   params:
-    legs: 4
-    start_height: 0.18
+    body: {legs: 4, start_height: 0.18}
 timing: {duration: 8.0}                 # physics_dt and control_dt default to 1/240 s
 levels:                                   # top first
   - name: body

@@ -11,8 +11,10 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 4, start_height: 0.18, stance: sensed, odometry_weights: load,
-           food: {count: 8, area: 4.0}}
+  params:
+    body: {legs: 4, start_height: 0.18}
+    sensing: {stance: sensed, odometry_weights: load}
+    objects: {food: {count: 8, area: 4.0}}
 timing: {duration: 120.0}
 levels:                                   # top first
   - name: navigate

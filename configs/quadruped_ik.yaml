@@ -12,8 +12,7 @@ plant:
   backend: pybullet
   model: legged
   params:
-    legs: 4
-    start_height: 0.18
+    body: {legs: 4, start_height: 0.18}
 timing: {duration: 8.0}
 levels:                                   # top first
   - name: body

@@ -10,7 +10,9 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 4, terrain: rough, rough_amplitude: 0.04, rough_cell: 0.15, start_height: 0.18}
+  params:
+    body: {legs: 4, start_height: 0.18}
+    terrain: {kind: rough, amplitude: 0.04, cell: 0.15}
 timing: {duration: 20.0}                 # physics_dt and control_dt default to 1/240 s
 levels:                                   # top first
   - name: body

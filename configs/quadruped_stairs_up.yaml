@@ -19,9 +19,10 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 4, start_height: 0.18, stance: sensed, odometry_weights: load,
-           terrain: stairs, stairs_riser: 0.04, stairs_tread: 0.3, stairs_count: 5,
-           stairs_landing: 5.0}
+  params:
+    body: {legs: 4, start_height: 0.18}
+    terrain: {kind: stairs, riser: 0.04, tread: 0.3, count: 5, landing: 5.0}
+    sensing: {stance: sensed, odometry_weights: load}
 timing: {duration: 45.0}                  # the body centre passes the last riser at ~40 s
 levels:                                   # top first
   - name: command

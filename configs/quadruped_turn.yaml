@@ -11,8 +11,9 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 4, start_height: 0.18,
-           stance: sensed, contact_release: 0.02}   # a lifted foot leaves the odometry sooner
+  params:
+    body: {legs: 4, start_height: 0.18}
+    sensing: {stance: sensed, contact_release: 0.02}   # a lifted foot leaves the odometry sooner
 timing: {duration: 15.0}                  # short for CI; 60 s runs in docs/walking.md
 levels:                                   # top first
   - name: command

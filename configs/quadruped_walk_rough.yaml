@@ -17,9 +17,10 @@ seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 4, start_height: 0.18, stance: sensed,
-           terrain: rough, rough_amplitude: 0.04, rough_cell: 0.15, rough_size: 14.0,
-           plane: footholds, foothold_blend: 0.2, height_sensing: feet}
+  params:
+    body: {legs: 4, start_height: 0.18}
+    terrain: {kind: rough, amplitude: 0.04, cell: 0.15, size: 14.0}
+    sensing: {stance: sensed, plane: footholds, foothold_blend: 0.2, height: feet}
 timing: {duration: 30.0}                  # 60 s runs in docs/walking.md
 levels:                                   # top first
   - name: command

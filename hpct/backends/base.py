@@ -23,6 +23,12 @@ class PlantParams(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
+    @classmethod
+    def unknown_parameter(cls, loc: tuple[str | int, ...]) -> str | None:
+        """The message for a key at ``loc`` (under ``plant.params``) that the model does
+        not have, or None for the usual one (a plant whose parameters moved says where)."""
+        return None
+
 
 P = TypeVar("P", bound=PlantParams)
 
@@ -201,7 +207,7 @@ class Plant(ABC, Generic[P]):
     ``spec`` is the registered :class:`PlantSpec` whose ``factory`` names this class (found
     on construction; a class serves one spec). Subclasses build their world in
     :meth:`reset` (or restore one built before, only where the run is then bit for bit a
-    fresh build's: :mod:`hpct.backends.world_cache`) and keep actuator commands applied on
+    fresh build's: :mod:`hpct.backends.legged.world`) and keep actuator commands applied on
     every :meth:`step` until the next :meth:`write`.
     """
 

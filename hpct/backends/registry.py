@@ -33,8 +33,8 @@ _ENTRIES: dict[str, dict[str, str]] = {
         "biped2d": "hpct.backends.pymunk_biped:SPEC",
         "cartpole": "hpct.backends.pymunk_cartpole:CARTPOLE",
     },
-    "pybullet": {"legged": "hpct.backends.pybullet_legged:SPEC",
-                 "urdf": "hpct.backends.pybullet_urdf:SPEC"},
+    "pybullet": {"legged": "hpct.backends.legged.plant:SPEC",
+                 "urdf": "hpct.backends.legged.plant:URDF_SPEC"},
 }
 
 _BUILTIN_MODULES = frozenset(ref.partition(":")[0] for entries in _ENTRIES.values()

@@ -7,7 +7,7 @@ robot's kinematic model, height by a range sensor. The conventional side is
 kinematics of the demanded body pose (0.30 m high, level, each foot under its knee),
 computed with the robot's kinematic model, above the same PI joint-rate loops.
 
-Both get the same wrong model: the plant parameter ``kinematic_errors`` scales the thigh
+Both get the same wrong model: the plant parameter ``body.kinematic_errors`` scales the thigh
 and shin lengths the model assumes, per leg (the real links stay as they are), and the IK
 side solves with the same wrong lengths. The errors are :data:`PATTERNS` times 10 % or
 20 %: every link longer, every link shorter, or mixed (front thighs long and rear thighs
@@ -80,11 +80,12 @@ def ik_references(case: Case) -> dict[str, float]:
     stance at ``HEIGHT`` puts it (under the knee, level body), solved with the model's
     lengths."""
     import hpct
-    from hpct.backends.pybullet_legged import geometry
-    from hpct.backends.pybullet_world import stance_for_height
+    from hpct.backends.legged.body import BuiltinBody
+    from hpct.backends.legged.procedural import stance_for_height
 
-    params = hpct.load(IK_CONFIG).resolved.params
-    geom = geometry(params)
+    body = hpct.load(IK_CONFIG).resolved.params.body
+    assert isinstance(body, BuiltinBody)
+    geom = body.geometry
     pitch0, _ = stance_for_height(geom, HEIGHT)
     reach = geom.thigh_length * math.cos(pitch0)  # shin vertical: the foot under the knee
     z = -(HEIGHT - geom.foot_radius)
@@ -98,7 +99,7 @@ def ik_references(case: Case) -> dict[str, float]:
 
 def overrides(controller: str, case: Case) -> list[str]:
     """The ``--set`` overrides of one row: the wrong model, and for IK its references."""
-    out = [f"plant.params.kinematic_errors={json.dumps(case.errors())}",
+    out = [f"plant.params.body.kinematic_errors={json.dumps(case.errors())}",
            f"metrics.plant_window={json.dumps(list(WINDOW))}"]
     if controller == "IK angles":
         out += [f"references.{name}={value!r}" for name, value in ik_references(case).items()]

@@ -121,7 +121,11 @@ def resolve(model: ExperimentConfig, source: str = "") -> Resolved:
         out = []
         for err in exc.errors():
             loc = ("plant", "params", *err["loc"])
-            if err["type"] == "extra_forbidden":
+            moved = spec.params.unknown_parameter(err["loc"]) \
+                if err["type"] == "extra_forbidden" else None
+            if moved is not None:
+                msg = moved
+            elif err["type"] == "extra_forbidden":
                 key = str(err["loc"][-1])
                 msg = f"{spec.key} has no parameter {key!r}" + (
                     did_you_mean(key, list(spec.params.model_fields))
@@ -581,7 +585,7 @@ def _check_leg_removals(model: ExperimentConfig, interface: Interface, issues: l
     legs = interface.disturbances.get("remove_leg", {})
     if not legs:
         return
-    from hpct.backends.pybullet_legged import MIN_LEGS_ATTACHED  # its rule; no engine
+    from hpct.backends.legged.events import MIN_LEGS_ATTACHED  # its rule; no engine
     events = sorted((d.at, i, d.target) for i, d in enumerate(model.disturbances)
                     if d.kind == "remove_leg" and d.at is not None and d.target in legs)
     removed: list[str] = []

@@ -5,7 +5,7 @@ Rows are recognised by the upper controllers' perceptions (the signal's last par
 ``body.height`` -> height; the controller's name as a fallback), columns by the lower
 controllers' perceptions ``leg<i>.<yaw|pitch|knee>.rate``, so neither order matters.
 Leg ``2k`` is the left and ``2k + 1`` the right leg of pair ``k``, pair 0 at the front;
-joint signs follow :mod:`hpct.backends.pybullet_world` (pitch up lifts the foot, knee up
+joint signs follow :mod:`hpct.backends.legged.procedural` (pitch up lifts the foot, knee up
 swings the foot outward, yaw counter-clockwise from above). The intuition per row:
 
 * height: to rise, push every thigh down (pitch -1) and open every knee (+1) so the

@@ -1,10 +1,10 @@
-"""A legged robot from a URDF file on pybullet (plant ``pybullet:urdf``).
+"""A legged robot from a URDF file (``plant.params.body: {urdf: ...}``).
 
 ``urdf`` is a path (relative to the config file's folder, or absolute) or the name of a
-model that comes with pybullet (:data:`hpct.backends.urdf_model.SHIPPED`: ``a1``,
+model that comes with pybullet (:data:`hpct.backends.legged.urdf_model.SHIPPED`: ``a1``,
 ``laikago``, ``aliengo``, ``mini_cheetah``, each with a preset: base orientation,
 standing and rest pose, torque limit where the URDF gives none). The legs and feet are
-found in the XML (:mod:`hpct.backends.urdf_model`), so ``hpct validate`` knows the
+found in the XML (:mod:`hpct.backends.legged.urdf_model`), so ``hpct validate`` knows the
 interface without loading Bullet.
 
 Joints ``leg<i>.<role>`` (roles by position from the body, ``abduct``, ``hip``, ``knee``
@@ -13,34 +13,27 @@ for three-joint legs; ``roles`` and ``joint_roles`` rename them) with ``.angle``
 ``torque_limit``; Bullet enforces the URDF's position limits). The motors' velocity
 control is switched off: the joints are driven by torque alone.
 
-Perceptions are those of the built-in robot (:mod:`hpct.backends.pybullet_legged`, whose
-plant this one extends): ``body.height`` sensed above the ground below the base;
-``body.pitch/roll/yaw/surge/sway`` from forward kinematics of the joint angles (the chains
-read from the URDF) relative to the feet, ``leg<i>.foot.x|y|z`` with analytic jacobians.
-The nominal footprint (body.yaw's reference) is the feet at the ``stand`` pose. The robot
-starts at rest (``rest`` pose) with its feet on the ground.
+Perceptions are those of the built-in robot (:mod:`hpct.backends.legged.plant`):
+``body.height`` sensed above the ground below the base; ``body.pitch/roll/yaw/surge/sway``
+from forward kinematics of the joint angles (the chains read from the URDF) relative to
+the feet, ``leg<i>.foot.x|y|z`` with analytic jacobians. The nominal footprint (body.yaw's
+reference) is the feet at the ``stand`` pose. The robot starts at rest (``rest`` pose)
+with its feet on the ground.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
-from hpct.backends.base import Interface, PlantSpec, TaskTrace
-from hpct.backends.pybullet_legged import (
-    Kinematics,
-    LeggedParams,
-    LeggedPlant,
-)
-from hpct.backends.pybullet_legged import describe as legged_describe
-from hpct.backends.pybullet_legged import task_metrics as legged_task_metrics
-from hpct.backends.urdf_model import Chain, Robot, UrdfError, load, resolve, rpy_matrix
+from hpct.backends.legged.body import Body, BodyParams, spawn_height
+from hpct.backends.legged.pose import ChainKinematics, Kinematics
+from hpct.backends.legged.urdf_model import Robot, UrdfError, load, resolve, rpy_matrix
+from hpct.backends.legged.world import stdout_to_stderr
 
 
 @dataclass(frozen=True)
@@ -61,28 +54,15 @@ PRESETS = {
                       base_rpy=(math.pi / 2, 0.0, math.pi / 2)),
 }
 
-# the built-in robot's geometry: pybullet:urdf takes its own from the URDF
-GEOMETRY = ("legs", "body_length", "body_width", "body_thickness", "body_mass", "hip_mass",
-            "thigh_length", "thigh_mass", "shin_length", "shin_mass", "foot_radius",
-            "leg_span", "yaw_limits", "pitch_limits", "knee_limits", "yaw_torque",
-            "pitch_torque", "knee_torque", "start_height", "footprint_height",
-            "drop_removed_legs", "kinematic_errors")
-
-
-def _plain(v: Any) -> Any:
-    return tuple(_plain(x) for x in v) if isinstance(v, list | tuple) else v
-
-
 def default_roles(n: int) -> tuple[str, ...]:
     return {3: ("abduct", "hip", "knee"), 2: ("hip", "knee")}.get(
         n, tuple(f"j{k}" for k in range(n)))
 
 
-class UrdfParams(LeggedParams):
-    """The built-in robot's ground, sensing and navigation parameters, with the robot
-    from a URDF (its geometry parameters do not apply and are refused)."""
+class UrdfBody(BodyParams):
+    """A robot from a URDF file: its links, joints, limits and mass read from the XML."""
 
-    hidden_params: ClassVar[tuple[str, ...]] = GEOMETRY  # not listed by `hpct list`
+    kind: ClassVar[str] = "urdf"
 
     feet: tuple[str, ...] | None = Field(
         None, description="foot links in leg order (default: the last link of each leg "
@@ -116,18 +96,6 @@ class UrdfParams(LeggedParams):
         "effort, else the preset's)",
     )
 
-    @model_validator(mode="before")
-    @classmethod
-    def _no_geometry(cls, data: Any) -> Any:
-        if isinstance(data, dict):
-            fields = LeggedParams.model_fields
-            given = [k for k in GEOMETRY if k in data and k != "legs"
-                     and _plain(data[k]) != _plain(fields[k].default)]
-            if given:
-                raise ValueError(f"pybullet:urdf takes {', '.join(given)} from the URDF; "
-                                 "remove them")
-        return data
-
     @field_validator("urdf")
     @classmethod
     def _urdf(cls, v: str, info: ValidationInfo) -> str:
@@ -156,7 +124,7 @@ class UrdfParams(LeggedParams):
         return v
 
     @model_validator(mode="after")
-    def _fit(self) -> UrdfParams:
+    def _fit(self) -> UrdfBody:
         robot = self.robot()
         n = robot.legs[0].chain.n
         if self.roles is not None and len(self.roles) != n:
@@ -165,15 +133,12 @@ class UrdfParams(LeggedParams):
             pose = getattr(self, what)
             if pose is not None and len(pose) != n:
                 raise ValueError(f"{what} gives {len(pose)} angles; the legs have {n} joints")
-        names = joint_list(self, robot)
+        names = self.joints()
         if len(set(names)) != len(names):
             raise ValueError("two joints of one leg have the same role")
         if len(robot.legs) % 2 or not 4 <= len(robot.legs) <= 12:
-            raise ValueError(f"{robot.path}: {len(robot.legs)} legs; pybullet:urdf takes "
+            raise ValueError(f"{robot.path}: {len(robot.legs)} legs; pybullet:legged takes "
                              "an even number from 4 to 12")
-        if "legs" in self.model_fields_set and self.legs != len(robot.legs):
-            raise ValueError(f"legs: the URDF has {len(robot.legs)}")
-        object.__setattr__(self, "legs", len(robot.legs))
         if self.torque_limit is None and self.preset().torque_limit is None:
             missing = [j.name for leg in robot.legs for j in leg.chain.movable
                        if not j.effort]
@@ -189,6 +154,7 @@ class UrdfParams(LeggedParams):
         return Preset(stand=(), rest=())
 
     def robot(self) -> Robot:
+        """The robot read from the file (once: :func:`load` keeps it)."""
         return load(self.urdf, self.feet, self.rotation())
 
     def rotation(self) -> tuple[float, float, float]:
@@ -205,156 +171,68 @@ class UrdfParams(LeggedParams):
             return list(preset)
         return self.pose("stand") if what == "rest" else [0.0] * n
 
+    def n_legs(self) -> int:
+        return len(self.robot().legs)
 
-def joint_list(p: UrdfParams, robot: Robot) -> tuple[str, ...]:
-    """``leg<i>.<role>`` of every movable joint, leg by leg."""
-    out = []
-    for i, leg in enumerate(robot.legs):
-        roles = p.roles or default_roles(leg.chain.n)
-        for k, joint in enumerate(leg.chain.movable):
-            out.append(f"leg{i}.{p.joint_roles.get(joint.name, roles[k])}")
-    return tuple(out)
+    def joints(self) -> tuple[str, ...]:
+        """``leg<i>.<role>`` of every movable joint, leg by leg."""
+        out = []
+        for i, leg in enumerate(self.robot().legs):
+            roles = self.roles or default_roles(leg.chain.n)
+            for k, joint in enumerate(leg.chain.movable):
+                out.append(f"leg{i}.{self.joint_roles.get(joint.name, roles[k])}")
+        return tuple(out)
 
+    def torque_limits(self) -> np.ndarray:
+        fallback = self.torque_limit or self.preset().torque_limit
+        return np.array([self.torque_limit or j.effort or fallback or 0.0
+                         for leg in self.robot().legs for j in leg.chain.movable])
 
-def torque_limits(p: UrdfParams, robot: Robot) -> np.ndarray:
-    fallback = p.torque_limit or p.preset().torque_limit
-    return np.array([p.torque_limit or j.effort or fallback or 0.0
-                     for leg in robot.legs for j in leg.chain.movable])
+    def total_mass(self) -> float:
+        return self.robot().mass
 
+    def stance(self) -> tuple[Kinematics, list[float], int]:
+        """The kinematics with the stand pose's footprint, the standing joint angles and
+        the joints per leg."""
+        robot = self.robot()
+        chains = [leg.chain for leg in robot.legs]
+        stand = self.pose("stand")
+        nominal = np.array([c.foot(stand)[:2] for c in chains])
+        radius = max(leg.radius for leg in robot.legs)
+        return ChainKinematics(chains, radius, nominal), stand * len(chains), chains[0].n
 
-class ChainKinematics(Kinematics):
-    """:class:`Kinematics` (support sets, footholds, the body pose relative to the feet)
-    over URDF leg chains instead of the built-in three-joint legs."""
-
-    def __init__(self, chains: Sequence[Chain], radius: float, nominal: np.ndarray) -> None:
-        legs = len(chains)
-        self.chains = list(chains)
-        self.jpl = chains[0].n
-        self.geom = dataclasses.make_dataclass("Legs", [("legs", int)])(legs)
-        self.hx, self.hy, self.side = [0.0] * legs, [0.0] * legs, [1.0] * legs
-        self.l1s = self.l2s = [0.0] * legs  # the built-in legs' link lengths: unused
-        self.radius = radius
-        self.nominal = nominal
-        self._cache: dict[tuple[int, ...], tuple[list[Any], float, float, float]] = {}
-        self.footholds: list[tuple[float, float, float] | None] | None = None
-        self.settle: float | None = None  # as in Kinematics (foothold_blend)
-        self.share = [0.0] * legs
-        self._down_at: list[float | None] = [None] * legs
-        self._counted: list[tuple[float, float, float] | None] = [None] * legs
-        self.set_present(np.ones(legs, dtype=bool))
-
-    def foot(self, q: Sequence[float], leg: int) -> tuple[float, float, float]:
-        k = self.jpl
-        return self.chains[leg].foot(q[k * leg:k * leg + k])
-
-    def foot_jacobian(self, q: Sequence[float], leg: int) -> np.ndarray:
-        k = self.jpl
-        return self.chains[leg].jacobian(q[k * leg:k * leg + k])
-
-    def pose(self, q: Sequence[float]) -> tuple[float, float, float, float, float, float]:
-        """As :meth:`Kinematics.pose`, with feet from the chains (plain floats)."""
-        feet = {leg: self.foot(q, leg) for leg in self.legs}
-        sx = sy = hxx = hxy = hyx = hyy = 0.0
-        for row in self._rows:
-            x, y, _ = feet[row[0] // 3]
-            px, py = row[4], row[5]
-            sx, sy = sx + x, sy + y
-            hxx, hxy, hyx, hyy = hxx + x * px, hxy + x * py, hyx + y * px, hyy + y * py
-        sums = [0.0] * 8  # x, y, z, xx, xy, xz, yy, yz
-        settle = self.settle is not None
-        for row in self._plane_rows:
-            leg = row[0] // 3
-            held = None if self.footholds is None or (leg in self.support and not settle) \
-                else self.footholds[leg]
-            share = self.share[leg] if settle else 0.0
-            x, y, z = held if held is not None and share <= 0.0 else feet[leg]
-            if held is not None and 0.0 < share < 1.0:  # settling: part where it was
-                x, y, z = (h + share * (v - h) for h, v in zip(held, (x, y, z), strict=True))
-            for k, v in enumerate((x, y, z, x * x, x * y, x * z, y * y, y * z)):
-                sums[k] += v
-        inv = self.inv_n
-        return self._fit(sx * inv, sy * inv, hxx, hxy, hyx, hyy, tuple(sums),
-                         len(self._plane_rows))
+    def build(self) -> Body:
+        return UrdfRobot(self)
 
 
-def kinematics(p: UrdfParams) -> tuple[ChainKinematics, list[float], int]:
-    """The kinematics with the stand pose's footprint, the standing joint angles and the
-    joints per leg (``Interface.stance``)."""
-    robot = p.robot()
-    chains = [leg.chain for leg in robot.legs]
-    stand = p.pose("stand")
-    nominal = np.array([c.foot(stand)[:2] for c in chains])
-    radius = max(leg.radius for leg in robot.legs)
-    return ChainKinematics(chains, radius, nominal), stand * len(chains), chains[0].n
+class UrdfRobot(Body):
+    """A URDF robot built for one plant. Never restorable: a URDF robot's links other
+    than the feet (boxes, meshes) may rest near the ground at the start, where a contact
+    manifold with several points left from the run before would change the solver's
+    order (see :mod:`hpct.backends.legged.world`)."""
 
-
-def describe(p: UrdfParams) -> Interface:
-    robot = p.robot()
-    out = legged_describe(p, joint_list(p, robot))
-    disturbances = {k: v for k, v in out.disturbances.items() if k != "remove_leg"}
-    return dataclasses.replace(out, disturbances=disturbances,
-                               stance=lambda: kinematics(p))
-
-
-def task_metrics(trace: TaskTrace) -> dict[str, Any]:
-    """As the built-in robot's, with this robot's joints, torque limits and mass."""
-    p = trace.params
-    assert isinstance(p, UrdfParams)
-    robot = p.robot()
-    return legged_task_metrics(trace, joint_list(p, robot), torque_limits(p, robot),
-                               robot.mass)
-
-
-class UrdfPlant(LeggedPlant):
-    """The built-in robot's plant with the robot loaded from the URDF."""
-
-    def __init__(self, params: UrdfParams, physics_dt: float, *, gui: bool = False) -> None:
+    def __init__(self, params: UrdfBody) -> None:
+        super().__init__(params)
         self.model = robot = params.robot()
-        self._names = joint_list(params, robot)
-        self._jpl = robot.legs[0].chain.n
-        super().__init__(params, physics_dt, gui=gui)
-        self._rest = params.pose("rest") * len(robot.legs)
+        self.rest = params.pose("rest") * len(robot.legs)
         size = robot.base_size
-        self._half = (0.0, 0.0, 0.0) if size is None else \
-            (0.5 * size[0], 0.5 * size[1], 0.5 * size[2])
-        self._contact_margin = math.inf if size is None else self._contact_margin
+        self.half = None if size is None else (0.5 * size[0], 0.5 * size[1], 0.5 * size[2])
+        self._foot_links: dict[int, int] = {}
 
-    def _restorable(self) -> bool:
-        """Never: a URDF robot's links other than the feet (boxes, meshes) may rest near
-        the ground at the start, where a contact manifold with several points left from
-        the run before would change the solver's order (see the built-in robot's)."""
-        return False
-
-    def _kinematics(self) -> Kinematics:
-        assert isinstance(self.params, UrdfParams)
-        return kinematics(self.params)[0]
-
-    def _torque_limits(self) -> np.ndarray:
-        assert isinstance(self.params, UrdfParams)
-        return torque_limits(self.params, self.params.robot())
-
-    def _joint_names(self) -> tuple[str, ...]:
-        return self._names
-
-    def _foot_leg(self, link: int) -> int | None:
+    def foot_leg(self, link: int) -> int | None:
         return self._foot_links.get(link)
 
-    def _load_robot(self, c: Any, pybullet: Any) -> None:
-        p: UrdfParams = self.params  # type: ignore[assignment]
-        rest = self._rest
-        feet = np.array([self.kin.foot(rest, leg) for leg in range(p.legs)])
-        cy, sy = math.cos(p.start_yaw), math.sin(p.start_yaw)
-        world_xy = np.stack([cy * feet[:, 0] - sy * feet[:, 1],
-                             sy * feet[:, 0] + cy * feet[:, 1]], 1)
-        ground = self.terrain.max_height_near(world_xy)
-        z0 = ground - float(feet[:, 2].min()) + self.kin.radius + 0.002
-        turn = rpy_matrix((0.0, 0.0, p.start_yaw)) @ rpy_matrix(p.rotation())
-        orn = _quaternion(turn)
-        from hpct.backends.pybullet_world import stdout_to_stderr
-
+    def load(self, c: Any, pybullet: Any, ground: Any, start_yaw: float,
+             kin: Kinematics) -> int:
+        p = self.params
+        assert isinstance(p, UrdfBody)
+        rest = self.rest
+        feet = np.array([kin.foot(rest, leg) for leg in range(len(self.model.legs))])
+        z0 = spawn_height(ground, feet, start_yaw, kin.radius)
+        turn = rpy_matrix((0.0, 0.0, start_yaw)) @ rpy_matrix(p.rotation())
         with stdout_to_stderr():
-            self.robot = r = int(c.loadURDF(self.model.path, (0.0, 0.0, z0), orn,
-                                            flags=pybullet.URDF_USE_INERTIA_FROM_FILE))
+            r = int(c.loadURDF(self.model.path, (0.0, 0.0, z0), _quaternion(turn),
+                               flags=pybullet.URDF_USE_INERTIA_FROM_FILE))
         index, links = {}, {}
         for j in range(c.getNumJoints(r)):
             info = c.getJointInfo(r, j)
@@ -374,15 +252,11 @@ class UrdfPlant(LeggedPlant):
         for link in self._foot_links:
             c.changeDynamics(r, link, lateralFriction=p.foot_friction)
         rot = rpy_matrix(p.rotation())
-        self._body_matrix: Callable[[Any], tuple[Any, ...]] | None = None
-        if not np.allclose(rot, np.eye(3)):
+        self.matrix = None
+        if not np.allclose(rot, np.eye(3)):  # the body frame, not the URDF base's
             raw, back = pybullet.getMatrixFromQuaternion, rot.T
-            self._body_matrix = lambda q: tuple((np.reshape(raw(q), (3, 3)) @ back).ravel())
-
-    def reset(self, seed: int) -> None:
-        super().reset(seed)
-        if self._body_matrix is not None:  # the body frame, not the URDF base's
-            self._matrix = self._body_matrix
+            self.matrix = lambda q: tuple((np.reshape(raw(q), (3, 3)) @ back).ravel())
+        return r
 
 
 def _quaternion(m: np.ndarray) -> tuple[float, float, float, float]:
@@ -395,16 +269,3 @@ def _quaternion(m: np.ndarray) -> tuple[float, float, float, float]:
     z = math.copysign(math.sqrt(max(0.0, 1.0 - m[0, 0] - m[1, 1] + m[2, 2])) / 2,
                       m[1, 0] - m[0, 1])
     return x, y, z, w
-
-
-SPEC = PlantSpec(
-    backend="pybullet",
-    model="urdf",
-    summary="a legged robot from a URDF file (A1, Laikago, Aliengo, Mini Cheetah shipped) "
-    "over flat, rough or stair ground",
-    params=UrdfParams,
-    describe=describe,
-    factory="hpct.backends.pybullet_urdf:UrdfPlant",
-    default_physics_dt=1.0 / 240.0,
-    task_metrics=task_metrics,
-)

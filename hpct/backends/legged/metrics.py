@@ -1,15 +1,21 @@
-"""Walking metrics of the legged robot, from the recorded run (numpy only, no engine).
+"""The legged robot's task metrics, from the recorded run (numpy only, no engine):
+attitude and height errors, walking and terrain.
 
-Each function takes the arrays of one window (one entry per control tick) and returns a
-plain float, an int, or None when the window is too short to say.
+Each helper takes the arrays of one window (one entry per control tick) and returns a
+plain float, an int, or None when the window is too short to say; :func:`task_metrics`
+is the plant spec's.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
+
+from hpct.backends.base import TaskTrace, max_abs, maximum, rms
+from hpct.backends.legged.params import LeggedParams
 
 G = 9.81
 
@@ -134,3 +140,83 @@ def stairs_cleared(x: np.ndarray, edges: Sequence[float]) -> int | None:
         return None
     x0, x1 = float(x[0]), float(x[-1])
     return sum(1 for e in edges if x0 < e <= x1)
+
+
+# ------------------------------------------------------------------ over a run
+
+TASK_METRICS = ("max_rel_tilt_deg", "max_world_tilt_deg", "height_rms_error", "max_height_error",
+                *WALKING_METRICS,
+                *TERRAIN_METRICS)
+
+
+def task_metrics(trace: TaskTrace) -> dict[str, Any]:
+    """Over the window: the largest tilt relative to the plane of the feet (the angle
+    between the body's z axis and the plane's normal, from pitch and roll, as the robot
+    perceives them), the largest world tilt (the simulator's truth), and the RMS and
+    largest error of ``body.height`` against the height controller's reference (None
+    without a controller perceiving exactly ``body.height``); the walking and terrain
+    metrics."""
+    pitch, roll = trace.signals["body.pitch"], trace.signals["body.roll"]
+    rel = np.degrees(np.arccos(np.clip(np.cos(pitch) * np.cos(roll), -1.0, 1.0)))
+    ref = trace.references.get("body.height")
+    err = None if ref is None else trace.signals["body.height"] - ref
+    world = trace.signals.get("body.tilt")
+    return {"max_rel_tilt_deg": maximum(rel),
+            "max_world_tilt_deg": None if world is None else maximum(np.degrees(world)),
+            "height_rms_error": rms(err),
+            "max_height_error": max_abs(err), **_walking(trace),
+            **_terrain(trace)}
+
+
+def _terrain(trace: TaskTrace) -> dict[str, Any]:
+    """``climbed`` (m, from the body's world height) and ``stairs_cleared`` (on stairs
+    only, else None)."""
+    p = trace.params
+    assert isinstance(p, LeggedParams)
+    sig = trace.signals
+    z, x = sig.get("body.z"), sig.get("body.x")
+    edges = p.terrain.edges()
+    return {"climbed": None if z is None else climbed(z),
+            "stairs_cleared": stairs_cleared(x, edges)
+            if x is not None and edges is not None else None}
+
+
+def _walking(trace: TaskTrace) -> dict[str, Any]:
+    """The walking metrics; steps and touchdown_error need sensed stance
+    (``sensing.stance: sensed``), else they are None. The cost of transport counts the
+    body's joints, their torque limits and its mass."""
+    p = trace.params
+    assert isinstance(p, LeggedParams)
+    sig = trace.signals
+    if "body.x" not in sig:  # a trace recorded without the body's track
+        return dict.fromkeys(WALKING_METRICS)
+    out: dict[str, Any] = walking_metrics(trace.time, sig["body.x"], sig["body.y"],
+                                          sig["body.heading"], trace.control_dt)
+    joints, limits, mass = p.body.joints(), p.body.torque_limits(), p.body.total_mass()
+    torques = np.stack([trace.commands[f"{j}.torque"] for j in joints
+                        if f"{j}.torque" in trace.commands] or [np.zeros(len(trace))])
+    rates = np.stack([sig[f"{j}.rate"] for j in joints if f"{j}.torque" in trace.commands]
+                     or [np.zeros(len(trace))])
+    limit = np.asarray(limits, dtype=float)[:len(torques), None]
+    torques = np.clip(torques, -limit, limit)  # what the motors could deliver
+    out["cost_of_transport"] = cost_of_transport(torques, rates, trace.control_dt,
+                                                 mass, out["distance"])
+    out["turn_radius"] = turn_radius(sig["body.x"], sig["body.y"])
+    out["centroid_drift"] = centroid_drift(sig["body.x"], sig["body.y"])
+    if p.sensing.stance != "sensed" or len(trace) < 2:
+        out.update(steps=None, touchdown_error=None)
+        return {k: out[k] for k in WALKING_METRICS}
+    events = touchdowns([sig[f"leg{i}.contact"] for i in range(p.legs)])
+    by_signal = {next(iter(c.perceive)): c for c in trace.controllers.values()
+                 if len(c.perceive) == 1}
+    targets, feet_xy = [], []
+    for i in range(p.legs):
+        cx, cy = by_signal.get(f"leg{i}.foot.x"), by_signal.get(f"leg{i}.foot.y")
+        targets.append(None if cx is None or cy is None else (cx.reference, cy.reference))
+        feet_xy.append((sig[f"leg{i}.foot.x"], sig[f"leg{i}.foot.y"]))
+    out["steps"] = int(sum(e.size for e in events))
+    out["touchdown_error"] = touchdown_error(events, targets, feet_xy)
+    return {k: out[k] for k in WALKING_METRICS}
+
+
+# --------------------------------------------------------------------------- plant

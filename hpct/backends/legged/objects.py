@@ -1,5 +1,6 @@
-"""Things in the legged robot's world: food blobs and landmarks, what the robot senses of
-them, and how well it reached them (numpy only; the plant draws them in Bullet).
+"""Things in the legged robot's world (``plant.params.objects``): food blobs and
+landmarks, what the robot senses of them, and how well it reached them (numpy only; the
+plant draws them in Bullet).
 
 A blob is eaten when the body centre comes within ``eat_radius`` of it (horizontally);
 the senses then point at the nearest blob still uneaten. A landmark is reached within
@@ -57,6 +58,60 @@ class Food(BaseModel):
         if self.clear_start >= 0.5 * math.sqrt(2.0) * self.area:
             raise ValueError("clear_start leaves no room in the area")
         return self
+
+
+class ObjectsParams(BaseModel):
+    """``plant.params.objects``: what the robot can find in its world."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    food: Food | None = Field(
+        None, description="food blobs scattered from the seed (senses food.bearing, "
+        "food.distance, food.ahead, food.visible)",
+    )
+    landmarks: tuple[tuple[float, float], ...] = Field(
+        (), max_length=100, description="landmark positions (x, y) in the world, m "
+        "(senses landmark<k>.bearing, .distance, .ahead)",
+    )
+    landmark_radius: float = Field(
+        0.3, gt=0, le=100.0, description="a landmark counts as reached within this "
+        "horizontal distance of the body centre, m",
+    )
+
+    def signals(self) -> tuple[str, ...]:
+        """The senses of food and landmarks."""
+        return (FOOD_SIGNALS if self.food is not None else ()) \
+            + landmark_signals(len(self.landmarks))
+
+    def metrics(self) -> tuple[str, ...]:
+        names = (FOOD_METRICS if self.food is not None else ()) \
+            + (LANDMARK_METRICS if self.landmarks else ())
+        return tuple(dict.fromkeys(names))
+
+    def targets(self, seed: int) -> Targets:
+        """The run's food (scattered from ``seed``) and landmarks."""
+        return Targets(self.food, np.zeros((0, 2)) if self.food is None
+                       else scatter(self.food, seed),
+                       np.array(self.landmarks, dtype=float).reshape(-1, 2),
+                       self.landmark_radius)
+
+    def draw(self, c: Any, targets: Targets, height_at: Any) -> list[int]:
+        """Food as green spheres and landmarks as red poles: drawn, never touched; the
+        blobs' body ids."""
+        blobs: list[int] = []
+        food = self.food
+        for x, y in targets.blobs:
+            assert food is not None
+            shape = c.createVisualShape(c.GEOM_SPHERE, radius=food.radius,
+                                        rgbaColor=(0.2, 0.8, 0.2, 1.0))
+            z = height_at(float(x), float(y), 2.0) + food.radius
+            blobs.append(c.createMultiBody(0.0, -1, shape, (float(x), float(y), z)))
+        for x, y in targets.landmarks:
+            shape = c.createVisualShape(c.GEOM_CYLINDER, radius=0.03, length=0.6,
+                                        rgbaColor=(0.85, 0.2, 0.2, 1.0))
+            z = height_at(float(x), float(y), 2.0) + 0.3
+            c.createMultiBody(0.0, -1, shape, (float(x), float(y), z))
+        return blobs
 
 
 def landmark_signals(count: int) -> tuple[str, ...]:

@@ -1,4 +1,5 @@
-"""Procedural legged robots for pybullet: geometry, forward kinematics and the URDF.
+"""The built-in robot's geometry, forward kinematics and URDF text (procedural: from its
+dimensions, ``plant.params.body``).
 
 Conventions (body frame): x forward, y left, z up, origin at the body's centre. Legs come
 in pairs along the body, pair 0 at the front; leg ``2k`` is the left leg of pair ``k`` and
@@ -19,15 +20,13 @@ from __future__ import annotations
 
 import math
 import os
-import sys
 import tempfile
-from collections.abc import Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass
-from types import ModuleType
 from typing import Any
 
 import numpy as np
+
+from hpct.backends.legged.world import stdout_to_stderr
 
 JOINTS = ("yaw", "pitch", "knee")
 
@@ -189,38 +188,6 @@ def robot_urdf(geom: LegGeometry) -> str:
         ]
     parts.append("</robot>")
     return "\n".join(parts)
-
-
-@contextmanager
-def stdout_to_stderr() -> Iterator[None]:
-    """Send what C code prints to stdout (pybullet's banners) to stderr meanwhile, so that
-    stdout carries only hpct's own output (``hpct run --json``)."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    try:
-        os.dup2(2, 1)
-        yield
-    finally:
-        sys.stdout.flush()
-        os.dup2(saved, 1)
-        os.close(saved)
-
-
-def pybullet_module() -> ModuleType:
-    """pybullet, imported quietly (its import prints a build banner to stdout)."""
-    with stdout_to_stderr():
-        import pybullet
-    return pybullet
-
-
-def connect(gui: bool) -> Any:
-    """A fresh BulletClient (DIRECT, or GUI when asked and a display exists)."""
-    pybullet = pybullet_module()
-    from pybullet_utils import bullet_client
-
-    mode = pybullet.GUI if gui and os.environ.get("DISPLAY") else pybullet.DIRECT
-    with stdout_to_stderr():
-        return bullet_client.BulletClient(connection_mode=mode)
 
 
 def load_robot(client: Any, geom: LegGeometry, position: tuple[float, float, float],

@@ -1,4 +1,6 @@
-"""Built physics worlds kept for the next run of the same plant in this process.
+"""The legged robot's pybullet world: connecting to the engine, the world's settings
+(``plant.params.world``), and built worlds kept for the next run of the same plant in
+this process.
 
 Building a pybullet world (a client, the terrain, the robot's URDF) costs about 30 ms, as
 much as a tenth of a short run. A sweep worker, ``hpct compare`` and the tests run the
@@ -27,13 +29,75 @@ from __future__ import annotations
 import atexit
 import contextlib
 import os
+import sys
 from collections import OrderedDict
-from collections.abc import Callable, Hashable
+from collections.abc import Callable, Hashable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
+from types import ModuleType
 from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field
 
 ENV = "HPCT_WORLD_REUSE"
 MAX_WORLDS = 2  # enough for two plants run in turn (hpct compare A B); each is a few MB
+
+
+class WorldParams(BaseModel):
+    """``plant.params.world``: the engine's settings and where the robot starts."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    solver_iterations: int = Field(50, ge=1, le=10_000,
+                                   description="Bullet constraint solver iterations")
+    start_yaw: float = Field(0.0, description="initial world heading, rad")
+
+
+@contextmanager
+def stdout_to_stderr() -> Iterator[None]:
+    """Send what C code prints to stdout (pybullet's banners) to stderr meanwhile, so that
+    stdout carries only hpct's own output (``hpct run --json``)."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        os.dup2(2, 1)
+        yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def pybullet_module() -> ModuleType:
+    """pybullet, imported quietly (its import prints a build banner to stdout)."""
+    with stdout_to_stderr():
+        import pybullet
+    return pybullet
+
+
+def connect(gui: bool) -> Any:
+    """A fresh BulletClient (DIRECT, or GUI when asked and a display exists)."""
+    pybullet = pybullet_module()
+    from pybullet_utils import bullet_client
+
+    mode = pybullet.GUI if gui and os.environ.get("DISPLAY") else pybullet.DIRECT
+    with stdout_to_stderr():
+        return bullet_client.BulletClient(connection_mode=mode)
+
+
+def restore(c: Any, state: int, robot: int) -> None:
+    """Return a used world to the state saved right after its build. ``restoreState``
+    sets positions and velocities but keeps the run's contact pairs, whose stale points
+    ``getContactPoints`` would report before the first step (a fresh world has none):
+    so the robot is first moved out of reach of everything and a collision pass drops
+    every pair of it, then the state is restored again."""
+    c.restoreState(state)
+    c.resetBasePositionAndOrientation(robot, (0.0, 0.0, 1e6), (0.0, 0.0, 0.0, 1.0))
+    c.performCollisionDetection()
+    c.restoreState(state)
+
+
+# ------------------------------------------------------------------ reuse
 
 
 def enabled() -> bool:
