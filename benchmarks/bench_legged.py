@@ -29,7 +29,7 @@ GOALS = {4: 0.70, 8: 0.80}  # legs: hpct run / bare loop, issue 16 (12 legs: mea
 
 
 def overrides(legs: int, seconds: float) -> list[str]:
-    return [f"plant.params.legs={legs}", "plant.params.start_height=0.30",
+    return [f"plant.params.body.legs={legs}", "plant.params.body.start_height=0.30",
             f"timing.duration={seconds}"]
 
 
@@ -110,7 +110,7 @@ def breakdown(legs: int, seconds: float) -> dict[str, float]:
     * ``setup``: everything of ``Experiment.run`` outside the loop (building the world and
       the hierarchy, closing, the final metrics), spread over the steps.
     """
-    import hpct.backends.pybullet_legged as legged
+    import hpct.backends.legged.plant as legged
     import hpct.experiment as experiment
     from hpct.experiment import load
 

@@ -8,7 +8,7 @@ description: >
   configs/quadruped.yaml's claims with 4, 6, 8, 10 and 12 legs.
 config: ../configs/quadruped.yaml
 axes:
-  plant.params.legs: {values: [4, 6, 8, 10, 12], label: legs}
+  plant.params.body.legs: {values: [4, 6, 8, 10, 12], label: legs}
 seeds: 1
 metrics:
   - passed                              # 1: every claim of the config holds

@@ -344,9 +344,9 @@ def test_set_path_typo_gets_did_you_mean(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize(("value", "message"), [
-    ("plant.params.rough_cell=1e-6", r"heightfield of 6\.4e\+13 cells \(limit 1,000,000\)"),
-    ("plant.params.solver_iterations=1000000000", r"less than or equal to 10000"),
-    ("plant.params.stairs_count=100000", r"less than or equal to 1000"),
+    ("plant.params.terrain.cell=1e-6", r"heightfield of 6\.4e\+13 cells \(limit 1,000,000\)"),
+    ("plant.params.world.solver_iterations=1000000000", r"less than or equal to 10000"),
+    ("plant.params.terrain={kind: stairs, count: 100000}", r"less than or equal to 1000"),
 ])
 def test_terrain_and_solver_sizes_are_bounded(value: str, message: str) -> None:
     """Each was accepted and sized the engine's work without limit."""
@@ -375,7 +375,7 @@ def test_json_output_stays_json_when_bullet_warns() -> None:
     root = Path(__file__).resolve().parent.parent
     res = subprocess.run([*console_script(), "run", "configs/quadruped.yaml", "--json",
                           "--set", "timing.duration=0.05", "--set", "disturbances=[]",
-                          "--set", "plant.params.body_length=1e-12"],
+                          "--set", "plant.params.body.length=1e-12"],
                          capture_output=True, text=True, cwd=root, timeout=120)
     assert "b3Warning" in res.stderr, res.stderr[-500:]
     assert json.loads(res.stdout)["name"] == "quadruped"

@@ -16,14 +16,11 @@ import pytest
 from pydantic import ValidationError
 
 from hpct.backends.base import Disturbance, PlantError
-from hpct.backends.pybullet_legged import (
-    BODY,
-    LeggedParams,
-    LeggedPlant,
-    describe,
-    joint_names,
-)
-from hpct.backends.pybullet_world import feet, stance_for_height
+from hpct.backends.legged.body import joint_names
+from hpct.backends.legged.interface import BODY, describe
+from hpct.backends.legged.params import LeggedParams
+from hpct.backends.legged.plant import LeggedPlant
+from hpct.backends.legged.procedural import feet, stance_for_height
 from hpct.backends.registry import get_spec
 from hpct.control.legged_pattern import legged
 from hpct.control.patterns import ControllerInfo, PatternError, generate
@@ -49,7 +46,7 @@ def _infos(legs: int) -> tuple[list[ControllerInfo], list[ControllerInfo]]:
 
 
 def _standing_plant(legs: int) -> LeggedPlant:
-    plant = LeggedPlant(LeggedParams(legs=legs, start_height=0.30), 1 / 240)
+    plant = LeggedPlant(LeggedParams(body={"legs": legs, "start_height": 0.30}), 1 / 240)
     plant.reset(0)
     return plant
 
@@ -59,7 +56,7 @@ def _standing_plant(legs: int) -> LeggedPlant:
 
 def test_registered_and_engine_free_interface() -> None:
     spec = get_spec("pybullet", "legged")
-    iface = describe(LeggedParams(legs=6))
+    iface = describe(LeggedParams(body={"legs": 6}))
     assert spec.default_physics_dt == pytest.approx(1 / 240)
     assert iface.signals[:6] == BODY
     assert "leg5.knee.angle" in iface.signals and "leg5.knee.rate" in iface.signals
@@ -72,7 +69,7 @@ def test_registered_and_engine_free_interface() -> None:
 @pytest.mark.parametrize("legs", [3, 5, 2, 14])
 def test_leg_count_must_be_even_4_to_12(legs: int) -> None:
     with pytest.raises(ValidationError):
-        LeggedParams(legs=legs)
+        LeggedParams(body={"legs": legs})
 
 
 def test_forward_kinematics_matches_bullet() -> None:
@@ -86,10 +83,10 @@ def test_forward_kinematics_matches_bullet() -> None:
         c.resetJointState(r, j, float(q.ravel()[j]))
     pos, orn = c.getBasePositionAndOrientation(r)
     rot = np.array(c.getMatrixFromQuaternion(orn)).reshape(3, 3)
-    for leg, want in enumerate(feet(plant.geom, q)):
+    for leg, want in enumerate(feet(plant.body.geom, q)):
         state = c.getLinkState(r, 3 * leg + 2, computeForwardKinematics=True)
         link = np.array(c.getMatrixFromQuaternion(state[5])).reshape(3, 3)
-        world = np.array(state[4]) + link @ np.array([0.0, plant.geom.shin_length, 0.0])
+        world = np.array(state[4]) + link @ np.array([0.0, plant.body.geom.shin_length, 0.0])
         np.testing.assert_allclose(rot.T @ (world - np.array(pos)), want, atol=1e-9)
     plant.close()
 
@@ -141,7 +138,7 @@ def test_pattern_moves_each_perception_its_own_way(legs: int) -> None:
     """d(perception)/d(joints) @ pattern.T at the stance: each body controller's output
     moves its own perception the right way (positive diagonal) and dominates its row."""
     plant = _standing_plant(legs)
-    pitch, knee = stance_for_height(plant.geom, 0.30)
+    pitch, knee = stance_for_height(plant.body.geom, 0.30)
     for leg in range(legs):
         plant.client.resetJointState(plant.robot, 3 * leg + 1, pitch)
         plant.client.resetJointState(plant.robot, 3 * leg + 2, knee)
@@ -183,7 +180,7 @@ def test_velocity_kick_changes_body_velocity() -> None:
 
 
 def test_rough_terrain_is_seeded() -> None:
-    params = LeggedParams(terrain="rough", start_height=0.30)
+    params = LeggedParams(terrain={"kind": "rough"}, body={"start_height": 0.30})
     a, b, c = (LeggedPlant(params, 1 / 240) for _ in range(3))
     a.reset(1)
     b.reset(1)
@@ -219,7 +216,7 @@ def test_quadruped_rises_and_holds() -> None:
 @pytest.mark.parametrize("legs", [6, 8, 10, 12])
 def test_more_legs_same_claims(legs: int) -> None:
     """4: the quadruped config with legs=6, 8, 10 (and 12) meets the same claims."""
-    m = _run("quadruped.yaml", [f"plant.params.legs={legs}", "timing.duration=5.0"])
+    m = _run("quadruped.yaml", [f"plant.params.body.legs={legs}", "timing.duration=5.0"])
     assert not _failed(m), _failed(m)
 
 
@@ -276,10 +273,11 @@ def test_configs_exist() -> None:
 def test_stairs_terrain_is_ready() -> None:
     """The stair field for the walking issue: it builds, the robot stands in front of it,
     and the sensed height counts from the tread below the body."""
-    m = _run("quadruped.yaml", ["plant.params.terrain=stairs", "timing.duration=3.0"])
+    m = _run("quadruped.yaml", ["plant.params.terrain={kind: stairs}", "timing.duration=3.0"])
     assert not _failed(m), _failed(m)
-    plant = LeggedPlant(LeggedParams(terrain="stairs", stairs_start=0.8, stairs_riser=0.04,
-                                     stairs_tread=0.3, start_height=0.30), 1 / 240)
+    plant = LeggedPlant(LeggedParams(
+        terrain={"kind": "stairs", "start": 0.8, "riser": 0.04, "tread": 0.3},
+        body={"start_height": 0.30}), 1 / 240)
     plant.reset(0)
     plant.disturb(Disturbance("displace", "body", np.array([1.25, 0.0, 0.2])))
     x, z = plant.read(("body.x", "body.z"))
@@ -292,22 +290,22 @@ def test_stairs_up_and_down_surfaces() -> None:
     """The stair surface (what body.height and the spawn use) matches the built boxes: up,
     five 4 cm risers from x 0.8 m every 0.3 m to a landing of stairs_landing; down, from a
     landing at 0.2 m behind the start to the ground."""
-    from hpct.backends.pybullet_terrain import TerrainSpec, stairs_height
+    from hpct.backends.legged.terrain import Stairs
 
-    up = TerrainSpec("stairs", 1.0, 0.0, 0.15, 8.0, 0.8, 0.04, 0.3, 5, 2.0, "up", 1.0)
-    assert [stairs_height(up, x, 0.0) for x in (0.0, 0.79, 0.81, 1.15, 2.05, 2.99, 3.01)] \
+    up = Stairs(start=0.8, riser=0.04, tread=0.3, count=5, width=2.0, landing=1.0)
+    assert [up.height(x, 0.0) for x in (0.0, 0.79, 0.81, 1.15, 2.05, 2.99, 3.01)] \
         == pytest.approx([0.0, 0.0, 0.04, 0.08, 0.2, 0.2, 0.0])
-    assert stairs_height(up, 1.0, 1.5) == 0.0  # beside the flight
-    down = TerrainSpec("stairs", 1.0, 0.0, 0.15, 8.0, 0.8, 0.04, 0.3, 5, 2.0, "down")
-    assert [stairs_height(down, x, 0.0) for x in (-1.0, 0.0, 0.79, 0.81, 1.15, 1.75, 2.05)] \
+    assert up.height(1.0, 1.5) == 0.0  # beside the flight
+    down = Stairs(start=0.8, riser=0.04, tread=0.3, count=5, width=2.0, direction="down")
+    assert [down.height(x, 0.0) for x in (-1.0, 0.0, 0.79, 0.81, 1.15, 1.75, 2.05)] \
         == pytest.approx([0.2, 0.2, 0.2, 0.16, 0.12, 0.04, 0.0])
-    plant = LeggedPlant(LeggedParams(terrain="stairs", stairs_direction="down",
-                                     start_height=0.30), 1 / 240)
+    plant = LeggedPlant(LeggedParams(terrain={"kind": "stairs", "direction": "down"},
+                                     body={"start_height": 0.30}), 1 / 240)
     plant.reset(0)
     try:  # it stands on the landing; the ray from above meets the box where the sum says
         for x in (0.0, 0.95, 1.55, 2.3):
             hit = plant.client.rayTest((x, 0.5, 1.0), (x, 0.5, -1.0))[0]
-            assert hit[3][2] == pytest.approx(stairs_height(down, x, 0.5), abs=1e-6)
+            assert hit[3][2] == pytest.approx(down.height(x, 0.5), abs=1e-6)
         assert plant.read(("body.z",))[0] > 0.2
     finally:
         plant.close()
@@ -319,25 +317,25 @@ TWIST = "disturbances=[{kind: velocity, target: body.angular, at: 3.0, value: [0
 
 
 def test_kinematic_errors_scale_the_model_not_the_robot() -> None:
-    from hpct.backends.pybullet_legged import Kinematics, geometry
+    from hpct.backends.legged.body import BuiltinBody
+    from hpct.backends.legged.pose import Kinematics
 
     errors = ((0.1, -0.2), (0.0, 0.0), (-0.1, 0.05), (0.2, 0.2))
-    p = LeggedParams(kinematic_errors=errors)
-    geom = geometry(p)
-    assert geom == geometry(LeggedParams())  # the links built are the real ones
+    geom = BuiltinBody(kinematic_errors=errors).geometry
+    assert geom == BuiltinBody().geometry  # the links built are the real ones
     nominal = np.zeros((4, 2))
     kin, exact = Kinematics(geom, nominal, errors), Kinematics(geom, nominal)
     q = [0.1, -0.3, -1.2] * 4
     for leg, (e1, e2) in enumerate(errors):
-        wrong = LeggedParams(thigh_length=0.16 * (1 + e1), shin_length=0.26 * (1 + e2))
-        want = feet(geometry(wrong), np.array([q[:3]] * 4))[leg]
+        wrong = BuiltinBody(thigh_length=0.16 * (1 + e1), shin_length=0.26 * (1 + e2))
+        want = feet(wrong.geometry, np.array([q[:3]] * 4))[leg]
         assert kin.foot(q, leg) == pytest.approx(tuple(want), abs=1e-12)
     assert kin.foot(q, 1) == exact.foot(q, 1)
     assert kin.pose(q) != exact.pose(q)
     with pytest.raises(ValidationError, match="one \\(thigh, shin\\) pair per leg"):
-        LeggedParams(kinematic_errors=((0.1, 0.1),))
+        BuiltinBody(kinematic_errors=((0.1, 0.1),))
     with pytest.raises(ValidationError, match="above -1"):
-        LeggedParams(kinematic_errors=((-1.0, 0.0),) * 4)
+        BuiltinBody(kinematic_errors=((-1.0, 0.0),) * 4)
 
 
 def test_zero_kinematic_errors_change_nothing() -> None:
@@ -346,7 +344,7 @@ def test_zero_kinematic_errors_change_nothing() -> None:
     short = ["timing.duration=1.0"]
     a = hpct.load(CONFIGS / "quadruped.yaml", overrides=short).run()
     b = hpct.load(CONFIGS / "quadruped.yaml", overrides=[
-        *short, "plant.params.kinematic_errors=[[0, 0], [0, 0], [0, 0], [0, 0]]"]).run()
+        *short, "plant.params.body.kinematic_errors=[[0, 0], [0, 0], [0, 0], [0, 0]]"]).run()
     assert np.array_equal(a.rollout.perception, b.rollout.perception)
 
 
@@ -411,7 +409,7 @@ def test_legs_sweep_holds_the_claims_on_4_to_12_legs(tmp_path: Path) -> None:
     store = tmp_path / "legs.sqlite"
     report = run_sweep(build(sweep_file=ROOT / "sweeps" / "legs.yaml"), store, LocalExecutor(2))
     with Store(store, create=False) as st:
-        rows = {r.point["plant.params.legs"]: r.metrics for r in st.runs()}
+        rows = {r.point["plant.params.body.legs"]: r.metrics for r in st.runs()}
     assert report.ok == 5 and sorted(rows) == [4, 6, 8, 10, 12]
     for legs, m in rows.items():
         failed = [e["claim"] for e in m["expectations"] if not e["passed"]]

@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 
 import hpct
-from hpct.backends import pybullet_legged as legged
 from hpct.backends import pymunk_arm as arm
 from hpct.backends import pymunk_biped as biped
 from hpct.backends.base import (
@@ -24,6 +23,8 @@ from hpct.backends.base import (
     rms,
     window_mask,
 )
+from hpct.backends.legged import metrics as legged
+from hpct.backends.legged.params import LeggedParams
 from hpct.backends.registry import all_specs, get_spec
 from hpct.config.models import Expectation
 from hpct.metrics import (
@@ -221,13 +222,13 @@ def test_legged_height_error_of_a_known_sine_and_offset() -> None:
     flat = np.zeros(T.size)
     sig = {"body.height": 0.30 + a * np.sin(2 * np.pi * T), "body.pitch": flat,
            "body.roll": flat}
-    m = legged.task_metrics(_trace(legged.LeggedParams(), sig, {"body.height": ref}))
+    m = legged.task_metrics(_trace(LeggedParams(), sig, {"body.height": ref}))
     assert set(m) == set(legged.TASK_METRICS)
     assert m["height_rms_error"] == pytest.approx(a / math.sqrt(2), rel=1e-9)
     assert m["max_height_error"] == pytest.approx(a, rel=1e-3)
     assert m["max_rel_tilt_deg"] == 0.0
     sig["body.height"] = ref + 0.01
-    m = legged.task_metrics(_trace(legged.LeggedParams(), sig, {"body.height": ref}))
+    m = legged.task_metrics(_trace(LeggedParams(), sig, {"body.height": ref}))
     assert m["height_rms_error"] == pytest.approx(0.01) == m["max_height_error"]
 
 
@@ -238,11 +239,11 @@ def test_legged_tilt_relative_to_the_feet_and_no_reference() -> None:
     roll = np.zeros(T.size)
     roll[100] = math.radians(4.0)
     sig = {"body.height": np.full(T.size, 0.3), "body.pitch": pitch, "body.roll": roll}
-    m = legged.task_metrics(_trace(legged.LeggedParams(), sig))
+    m = legged.task_metrics(_trace(LeggedParams(), sig))
     expect = math.degrees(math.acos(math.cos(math.radians(3)) * math.cos(math.radians(4))))
     assert m["max_rel_tilt_deg"] == pytest.approx(expect)  # about 5 deg
     assert m["height_rms_error"] is None and m["max_height_error"] is None
-    empty = _trace(legged.LeggedParams(), sig).window((10.0, None))
+    empty = _trace(LeggedParams(), sig).window((10.0, None))
     assert all(v is None for v in legged.task_metrics(empty).values())
 
 
@@ -250,7 +251,7 @@ def _ground_track(x: np.ndarray, y: np.ndarray, heading: np.ndarray) -> dict[str
     flat = np.zeros(x.size)
     sig = {"body.height": np.full(x.size, 0.3), "body.pitch": flat, "body.roll": flat,
            "body.x": x, "body.y": y, "body.heading": heading}
-    return legged.task_metrics(_trace(legged.LeggedParams(), sig, time=np.arange(x.size) * DT))
+    return legged.task_metrics(_trace(LeggedParams(), sig, time=np.arange(x.size) * DT))
 
 
 def test_turn_radius_of_an_arc_and_none_for_a_straight_walk() -> None:
@@ -293,8 +294,8 @@ def test_legged_climbed_and_stairs_cleared_of_a_known_track() -> None:
     sig = {"body.height": np.full(T.size, 0.3), "body.pitch": np.zeros(T.size),
            "body.roll": np.zeros(T.size), "body.x": x, "body.y": np.zeros(T.size),
            "body.z": z, "body.heading": np.zeros(T.size)}
-    stairs = legged.LeggedParams(terrain="stairs", stairs_start=0.8, stairs_tread=0.3,
-                                 stairs_count=5)
+    stairs = LeggedParams(terrain={"kind": "stairs", "start": 0.8, "tread": 0.3,
+                                   "count": 5})
     m = legged.task_metrics(_trace(stairs, sig))
     assert set(m) == set(legged.TASK_METRICS)
     assert m["climbed"] == pytest.approx(0.16) and m["stairs_cleared"] == 5
@@ -302,7 +303,7 @@ def test_legged_climbed_and_stairs_cleared_of_a_known_track() -> None:
     sig["body.z"] = z[::-1]  # going down
     m = legged.task_metrics(_trace(stairs, sig))
     assert m["stairs_cleared"] == 2 and m["climbed"] == pytest.approx(-0.16)
-    flat = legged.task_metrics(_trace(legged.LeggedParams(), sig))
+    flat = legged.task_metrics(_trace(LeggedParams(), sig))
     assert flat["stairs_cleared"] is None and flat["climbed"] == pytest.approx(-0.16)
 
 

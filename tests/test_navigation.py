@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 
 import hpct
-from hpct.backends.legged_navigation import Food, Targets, scatter, senses
-from hpct.backends.pybullet_legged import LeggedParams, describe
+from hpct.backends.legged.interface import describe
+from hpct.backends.legged.objects import Food, Targets, scatter, senses
+from hpct.backends.legged.params import LeggedParams
 from hpct.config.errors import ConfigError
 from tests.conftest import CONFIGS, shared_run
 
@@ -77,10 +78,11 @@ def test_the_track_is_sampled_so_sway_within_a_step_is_not_walking() -> None:
 
 
 def test_the_interface_has_senses_and_metrics_only_when_asked() -> None:
-    plain = describe(LeggedParams(legs=6))
+    plain = describe(LeggedParams(body={"legs": 6}))
     assert not any(s.startswith(("food.", "landmark")) for s in plain.signals)
     assert "food_eaten" not in plain.metrics
-    both = describe(LeggedParams(legs=6, food=Food(), landmarks=((1.0, 2.0), (3.0, 0.0))))
+    both = describe(LeggedParams(body={"legs": 6}, objects={
+        "food": Food(), "landmarks": ((1.0, 2.0), (3.0, 0.0))}))
     assert {"food.bearing", "food.distance", "food.ahead", "food.visible",
             "landmark1.bearing", "landmark1.ahead"} <= set(both.signals)
     assert {"food_eaten", "time_to_first_food", "path_efficiency", "landmark_reached",

@@ -14,11 +14,12 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from hpct.backends.pybullet_legged import LeggedParams, geometry, joint_names
-from hpct.backends.pybullet_legged import describe as legged_describe
-from hpct.backends.pybullet_urdf import UrdfParams, kinematics
-from hpct.backends.pybullet_world import robot_urdf
-from hpct.backends.urdf_model import SHIPPED, data_dir, resolve
+from hpct.backends.legged.body import BuiltinBody, joint_names
+from hpct.backends.legged.body_urdf import UrdfBody
+from hpct.backends.legged.interface import describe as legged_describe
+from hpct.backends.legged.params import LeggedParams, UrdfParams
+from hpct.backends.legged.procedural import robot_urdf
+from hpct.backends.legged.urdf_model import SHIPPED, data_dir, resolve
 from hpct.cli import app
 from hpct.control.kinematic_pattern import kinematic
 from hpct.control.legged_pattern import ROWS, legged
@@ -46,7 +47,7 @@ def test_generated_linkage_is_the_hand_written_one(legs: int) -> None:
     """On the built-in robot the pattern computed from its kinematics at the standing pose
     equals the paper's hand-written `legged` pattern, entry for entry: with knees (the
     default rows coordinated: height and pitch) and without (no row coordinated)."""
-    iface = legged_describe(LeggedParams(legs=legs))
+    iface = legged_describe(LeggedParams(body={"legs": legs}))
     up, lo = _body_rows(), _joint_rows(joint_names(legs))
     assert np.array_equal(kinematic(up, lo, {}, iface), legged(up, lo, {"knees": True}))
     assert np.array_equal(kinematic(up, lo, {"coordinated": []}, iface),
@@ -76,10 +77,10 @@ def test_chains_read_from_a_urdf_match_the_built_in_kinematics(tmp_path: Path) -
     feet and body pose (the chain kinematics read from the XML are the analytic ones)."""
     p = LeggedParams()
     path = tmp_path / "mine.urdf"
-    path.write_text(robot_urdf(geometry(p)))
-    mine = UrdfParams(urdf=str(path), roles=("yaw", "pitch", "knee"),
-                      stand=tuple(legged_describe(p).stance()[1][:3]))  # type: ignore[misc]
-    kin, q0, jpl = kinematics(mine)
+    path.write_text(robot_urdf(BuiltinBody().geometry))
+    mine = UrdfBody(urdf=str(path), roles=("yaw", "pitch", "knee"),
+                    stand=tuple(legged_describe(p).stance()[1][:3]))  # type: ignore[misc]
+    kin, q0, jpl = mine.stance()
     builtin, bq0, _ = legged_describe(p).stance()  # type: ignore[misc]
     assert jpl == 3 and np.allclose(q0, bq0)
     rng = np.random.default_rng(0)
@@ -97,13 +98,13 @@ def test_chains_read_from_a_urdf_match_the_built_in_kinematics(tmp_path: Path) -
 def test_kinematics_match_bullet(model: str) -> None:
     """Each shipped model's feet from the XML chains are where Bullet puts the foot links
     (in the body frame, at the rest pose and at a random pose)."""
-    from hpct.backends.pybullet_urdf import UrdfPlant
+    from hpct.backends.legged.plant import UrdfPlant
 
-    plant = UrdfPlant(UrdfParams(urdf=model), 1 / 240)
+    plant = UrdfPlant(UrdfParams(body={"urdf": model}), 1 / 240)
     plant.reset(0)
     c, r = plant.client, plant.robot
     rng = np.random.default_rng(1)
-    q = (np.asarray(plant._rest) + rng.uniform(-0.1, 0.1, plant.n_joints)).tolist()
+    q = (np.asarray(plant.body.rest) + rng.uniform(-0.1, 0.1, plant.n_joints)).tolist()
     for j, angle in zip(plant.jids, q, strict=True):
         c.resetJointState(r, j, angle, 0.0)
     pos, orn = c.getBasePositionAndOrientation(r)
@@ -112,10 +113,12 @@ def test_kinematics_match_bullet(model: str) -> None:
     inv_pos, inv_orn = c.invertTransform(*inertial)
     link_pos, link_orn = c.multiplyTransforms(pos, orn, inv_pos, inv_orn)
     world = np.array(c.getMatrixFromQuaternion(link_orn)).reshape(3, 3)
-    from hpct.backends.urdf_model import rpy_matrix
+    from hpct.backends.legged.urdf_model import rpy_matrix
 
-    body = world @ rpy_matrix(plant.params.rotation()).T  # type: ignore[attr-defined]
-    for link, leg in plant._foot_links.items():
+    urdf_body = plant.params.body
+    assert isinstance(urdf_body, UrdfBody)
+    body = world @ rpy_matrix(urdf_body.rotation()).T
+    for link, leg in plant.body._foot_links.items():  # type: ignore[attr-defined]
         foot = np.array(c.getLinkState(r, link, computeForwardKinematics=1)[4])
         # the foot link's frame origin (getLinkState [4] is its world frame position)
         assert np.allclose(body.T @ (foot - link_pos), plant.kin.foot(q, leg), atol=1e-6)
@@ -125,11 +128,11 @@ def test_kinematics_match_bullet(model: str) -> None:
 @needs_data
 def test_shipped_models_are_found_and_numbered() -> None:
     for model in MODELS:
-        p = UrdfParams(urdf=model)
+        p = UrdfBody(urdf=model)
         assert p.urdf == resolve(model) and p.urdf.endswith(SHIPPED[model])
         robot = p.robot()
-        assert p.legs == len(robot.legs) == 4
-        kin, q0, _ = kinematics(p)
+        assert p.n_legs() == len(robot.legs) == 4
+        kin, q0, _ = p.stance()
         feet = np.array([kin.foot(q0, leg) for leg in range(4)])
         # front pair first, left before right; feet below the body
         assert feet[0, 0] > 0 > feet[2, 0] and feet[0, 1] > 0 > feet[1, 1]
@@ -137,8 +140,8 @@ def test_shipped_models_are_found_and_numbered() -> None:
 
 
 def _config(tmp_path: Path, urdf: str, extra: str = "") -> Path:
-    text = (CONFIGS / "a1.yaml").read_text().replace("    urdf: a1\n",
-                                                     f"    urdf: {urdf}\n{extra}")
+    text = (CONFIGS / "a1.yaml").read_text().replace(
+        "    body: {urdf: a1}\n", f"    body:\n      urdf: {urdf}\n{extra}")
     path = tmp_path / "robot.yaml"
     path.write_text(text)
     return path
@@ -147,9 +150,9 @@ def _config(tmp_path: Path, urdf: str, extra: str = "") -> Path:
 def _users_robot(folder: Path) -> Path:
     """A config beside its own URDF (the built-in robot's, written out), in ``folder``."""
     folder.mkdir()
-    (folder / "mine.urdf").write_text(robot_urdf(geometry(LeggedParams())))
-    cfg = _config(folder, "mine.urdf", "    roles: [yaw, pitch, knee]\n"
-                  "    stand: [0.0, -0.125, -1.446]\n    rest: [0.0, 0.125, -1.696]\n")
+    (folder / "mine.urdf").write_text(robot_urdf(BuiltinBody().geometry))
+    cfg = _config(folder, "mine.urdf", "      roles: [yaw, pitch, knee]\n"
+                  "      stand: [0.0, -0.125, -1.446]\n      rest: [0.0, 0.125, -1.696]\n")
     text = cfg.read_text().replace('"leg*.abduct.rate"', '"leg*.yaw.rate"').replace(
         '"leg*.hip.rate"', '"leg*.pitch.rate"').replace("height: 0.27", "height: 0.30")
     cfg.write_text(text)
@@ -164,7 +167,7 @@ def _broken(tmp_path: Path, kind: str) -> Path:
                                             "</robot>\n")
         return _config(tmp_path, "bad.urdf")
     if kind == "unknown joint":
-        return _config(tmp_path, "a1", "    joint_roles: {FL_hip_jiont: abduct}\n")
+        return _config(tmp_path, "a1", "      joint_roles: {FL_hip_jiont: abduct}\n")
     text = Path(resolve("a1")).read_text()
     for joint in ("FL_upper_joint", "FL_lower_joint"):
         text = text.replace(f'<joint name="{joint}" type="revolute">',
@@ -234,9 +237,15 @@ def test_a_users_urdf_runs_from_any_directory(tmp_path: Path) -> None:
     assert math.isfinite(metrics["plant"]["final_height"])
 
 
-def test_geometry_of_the_built_in_robot_is_refused() -> None:
-    with pytest.raises(ValueError, match="takes thigh_length from the URDF"):
-        UrdfParams(thigh_length=0.3)  # type: ignore[call-arg]
+def test_geometry_of_the_built_in_robot_is_refused(tmp_path: Path) -> None:
+    """A URDF body has no built-in dimensions: one located line says the URDF gives them."""
+    path = _config(tmp_path, "a1", "      thigh_length: 0.3\n")
+    result = CliRunner().invoke(app, ["validate", str(path)])
+    assert result.exit_code == 2
+    lines = [ln for ln in result.output.splitlines() if ln.strip()]
+    assert len(lines) == 1 and LOCATED.match(lines[0]), result.output
+    assert lines[0].endswith("plant.params.body.thigh_length: a URDF body has no parameter "
+                             "'thigh_length' (the URDF gives its geometry)"), lines[0]
     # a dump of validated parameters validates again (sweeps and reports do that)
     p = UrdfParams()
     assert UrdfParams.model_validate(p.model_dump()) == p

@@ -11,27 +11,25 @@ import numpy as np
 import pytest
 
 import hpct
-from hpct.backends.pybullet_legged import (
-    Kinematics,
-    LeggedParams,
-    LeggedPlant,
-    geometry,
-    load_excess,
-)
-from hpct.backends.pybullet_world import feet, stance_for_height
+from hpct.backends.legged.body import BuiltinBody
+from hpct.backends.legged.params import LeggedParams
+from hpct.backends.legged.plant import LeggedPlant
+from hpct.backends.legged.pose import Kinematics
+from hpct.backends.legged.procedural import feet, stance_for_height
+from hpct.backends.legged.sensing import load_excess
 from hpct.experiment import Result, Streams
 from tests.conftest import shared_run
 
 
 def _kinematics(legs: int = 6) -> Kinematics:
-    geom = geometry(LeggedParams(legs=legs))
+    geom = BuiltinBody(legs=legs).geometry
     pitch, knee = stance_for_height(geom, 0.30)
     nominal = feet(geom, np.tile([0.0, pitch, knee], (legs, 1)))[:, :2]
     return Kinematics(geom, nominal)
 
 
 def _stance_q(legs: int = 6) -> list[float]:
-    geom = geometry(LeggedParams(legs=legs))
+    geom = BuiltinBody(legs=legs).geometry
     pitch, knee = stance_for_height(geom, 0.30)
     return list(np.tile([0.0, pitch, knee], legs))
 
@@ -71,12 +69,12 @@ def test_plant_jacobian_entries_are_the_foot_blocks() -> None:
     """jacobian() (planned once per names) copies each foot row's entries from its leg's
     analytic block, zero for other legs' joints, for any order of names; torques written
     in any actuator order are clipped to each joint's own limit."""
-    plant = LeggedPlant(LeggedParams(legs=4), 1 / 240)
+    plant = LeggedPlant(LeggedParams(body={"legs": 4}), 1 / 240)
     plant.reset(0)
     try:
         for _ in range(30):
             plant.step()
-        names = plant._joint_names()
+        names = plant.body.joints
         q = list(plant.read([f"{n}.angle" for n in names]))
         rng = np.random.default_rng(2)
         feet_names = [f"leg{i}.foot.{a}" for i in range(4) for a in "xyz"]
@@ -188,7 +186,8 @@ def test_load_excess_is_the_load_a_linear_spread_does_not_explain() -> None:
 
 def _standing_plant(legs: int, seconds: float) -> tuple[LeggedPlant, hpct.Experiment]:
     exp = hpct.load("configs/quadruped.yaml",
-                    overrides=[f"plant.params.legs={legs}", "plant.params.stance=sensed"])
+                    overrides=[f"plant.params.body.legs={legs}",
+                               "plant.params.sensing.stance=sensed"])
     plant = exp.build_plant()
     streams = Streams.from_seed(0)
     plant.reset(streams.plant)
@@ -217,10 +216,10 @@ def test_feet_contacts_and_loads_of_a_standing_robot() -> None:
         for leg in range(n):
             state = c.getLinkState(r, 3 * leg + 2, computeForwardKinematics=True)
             link_rot = np.array(c.getMatrixFromQuaternion(state[5])).reshape(3, 3)
-            world = np.array(state[4]) + link_rot @ [0.0, plant.geom.shin_length, 0.0]
+            world = np.array(state[4]) + link_rot @ [0.0, plant.body.geom.shin_length, 0.0]
             np.testing.assert_allclose(rot.T @ (world - pos), foot[leg], atol=1e-6)
         assert (contact == 1.0).all()
-        weight = geometry(plant.params).total_mass() * 9.81
+        weight = plant.params.body.total_mass() * 9.81
         assert load.sum() == pytest.approx(weight, rel=0.03)
         # the load the statics leave open (six feet down): its own total and moment nil
         excess = plant.read([f"leg{i}.load_excess" for i in range(n)])
@@ -282,7 +281,7 @@ def test_quadruped_wave_walks_at_the_commanded_speed() -> None:
 
 def _mean_vx(result: Result, start: float, stop: float) -> float:
     """True forward speed of the body over [start, stop), from the recorded track."""
-    from hpct.backends.legged_walking import walking_metrics
+    from hpct.backends.legged.metrics import walking_metrics
 
     r = result.rollout
     cols = {name: r.recorded[:, r.records.index(name)]
@@ -336,7 +335,7 @@ def test_the_same_walking_config_walks_with_any_number_of_legs(legs: int) -> Non
     """Issue 11 asks 1 m in 60 s of walking; here 16 s (14 s of walking), pro rata."""
     result = hpct.load("configs/hexapod_walk.yaml", overrides=[
         "timing.duration=16", "metrics.plant_window=[2.0, null]",
-        f"plant.params.legs={legs}"]).run()
+        f"plant.params.body.legs={legs}"]).run()
     p = result.metrics["plant"]
     assert p["fell"] is False
     assert p["distance"] > 1.0 * 14.0 / 58.0
@@ -434,7 +433,7 @@ def _claims_of_a_turn_in_place(p: dict, command: float, least_deg: float) -> Non
     assert p["fell"] is False
     assert abs(rate) >= least_deg and math.copysign(1.0, rate) == math.copysign(1.0, command)
     assert rate == pytest.approx(math.degrees(command), rel=0.2)
-    assert p["centroid_drift"] <= 0.25 * LeggedParams().body_length  # about one turn
+    assert p["centroid_drift"] <= 0.25 * BuiltinBody().length  # about one turn
 
 
 @pytest.mark.slow

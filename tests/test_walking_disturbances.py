@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hpct.backends.legged_walking import walking_metrics
+from hpct.backends.legged.metrics import walking_metrics
 from tests.conftest import shared_run
 
 PUSH = "hexapod_walk_push.yaml"

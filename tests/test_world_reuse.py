@@ -14,10 +14,11 @@ import numpy as np
 import pytest
 
 import hpct
-from hpct.backends import world_cache
 from hpct.backends.base import Disturbance
-from hpct.backends.pybullet_legged import LeggedParams, LeggedPlant
-from hpct.backends.world_cache import WORLDS, World, WorldCache
+from hpct.backends.legged import world as world_cache
+from hpct.backends.legged.params import LeggedParams
+from hpct.backends.legged.plant import LeggedPlant
+from hpct.backends.legged.world import WORLDS, World, WorldCache
 from tests.conftest import CONFIGS
 
 DT = 1.0 / 240.0
@@ -83,7 +84,7 @@ def test_the_key_holds_every_parameter_and_a_held_world_is_never_shared() -> Non
     one.close()
     other.close()
     assert len(WORLDS) == 1  # one kept per key; the other closed
-    heavy = LeggedPlant(LeggedParams(body_mass=9.0), DT)
+    heavy = LeggedPlant(LeggedParams(body={"mass": 9.0}), DT)
     heavy.reset(0)
     assert WORLDS.hits == 0 and _mass(heavy) == 9.0
     heavy.close()
@@ -93,14 +94,14 @@ def test_the_key_holds_every_parameter_and_a_held_world_is_never_shared() -> Non
     again.close()
     # the seed is in the key only where the build draws from it (the food blobs)
     assert again._world_key(0) == again._world_key(1)
-    food = LeggedPlant(LeggedParams(food={"count": 3}), DT)
+    food = LeggedPlant(LeggedParams(objects={"food": {"count": 3}}), DT)
     assert food._world_key(0) != food._world_key(1)
 
 
 def test_worlds_that_restoring_cannot_return_are_never_kept() -> None:
-    for params in (LeggedParams(terrain="rough", rough_size=2.0),  # differ when reused
-                   LeggedParams(terrain="stairs"),
-                   LeggedParams(start_height=0.08)):  # the body near the ground
+    for params in (LeggedParams(terrain={"kind": "rough", "size": 2.0}),  # differ when reused
+                   LeggedParams(terrain={"kind": "stairs"}),
+                   LeggedParams(body={"start_height": 0.08})):  # the body near the ground
         plant = LeggedPlant(params, DT)
         assert plant._world_key(0) is None
         plant.reset(0)

@@ -3,7 +3,7 @@
 Run: python docs/scripts/check_world_reuse.py [--duration S] [CONFIG ...]
      (CONFIG: a name in configs/; default every pybullet config)
 
-For each config whose world is reused (see hpct.backends.world_cache): run it on a fresh
+For each config whose world is reused (see hpct.backends.legged.world): run it on a fresh
 build (``HPCT_WORLD_REUSE=0``); then, in the same process with reuse on, run it knocked
 over (a velocity kick at 0.5 s: the world is left with the robot fallen, far from its
 start, in contact) and run it again on the world that left. The metrics (wall time
@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 
 import hpct
-from hpct.backends.world_cache import ENV, WORLDS
+from hpct.backends.legged.world import ENV, WORLDS
 from hpct.config.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -20,7 +20,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import hpct
-from hpct.backends.legged_navigation import scatter
+from hpct.backends.legged.objects import scatter
 from hpct.experiment import Streams
 
 
@@ -50,7 +50,8 @@ def main() -> None:
     else:
         seeds = [int(s) for s in args.seeds.split(",")]
     params = hpct.load(args.config).resolved.params  # validated, with defaults
-    food = getattr(params, "food", None)
+    objects = params.objects  # type: ignore[attr-defined]  # a legged plant's
+    food = objects.food
     eat = 0.15 if food is None else food.eat_radius
     cols = min(5, len(seeds))
     rows = -(-len(seeds) // cols)
@@ -69,7 +70,7 @@ def main() -> None:
             ax.set_title(f"seed {seed}: {int(eaten.sum())} of {len(blobs)} eaten", fontsize=9)
         else:
             ax.set_title(f"seed {seed}", fontsize=9)
-        for lx, ly in getattr(params, "landmarks", ()):
+        for lx, ly in objects.landmarks:
             ax.plot(lx, ly, "rs", ms=6)
         ax.set_aspect("equal")
         ax.tick_params(labelsize=7)

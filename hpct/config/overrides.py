@@ -1,7 +1,9 @@
 """``--set PATH=VALUE`` overrides on raw config data.
 
 PATH is dotted; list items are addressed by index or by their ``name``; a mapping key
-that itself contains dots (``cart.force``) is matched whole. VALUE is parsed as YAML
+that itself contains dots (``cart.force``) is matched whole. Below ``plant.params`` a
+missing mapping is made (``plant.params.world.start_yaw=1`` on a config without
+``world:``): the plant's parameters are checked where they are validated. VALUE is parsed as YAML
 (safely), so ``2``, ``[1, 2]`` and ``{kp: 3}`` all work.
 """
 
@@ -57,6 +59,9 @@ def locate(data: Any, segments: list[str]) -> tuple[Loc, Any, str | int]:
             raise KeyError(f"{'.'.join(segments[:i]) or 'the config'} is not a mapping or list")
         if i + width >= len(segments):
             return tuple(loc), cur, key
+        if isinstance(cur, dict) and key not in cur and loc[:2] == ["plant", "params"]:
+            cur[key] = {}  # a parameter group the config leaves at its defaults: the
+            # plant's parameter model checks (and locates) every key set in it
         if isinstance(cur, dict) and key not in cur:
             from hpct.backends.registry import did_you_mean
 
