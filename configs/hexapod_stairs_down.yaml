@@ -7,7 +7,7 @@ description: >
   landing before it moves forward (`swing: clear`), so it clears a riser wherever the
   riser lies in the step, and comes down until it senses the tread; a supporting foot
   off the ground reaches down for it (`seek`). body.height is sensed from the plane of
-  the feet that are down (`height_sensing: feet`), so the body does not jump as it
+  the feet that are down (`sensing.height: feet`), so the body does not jump as it
   passes a riser, and pitch and roll hold the body parallel to that plane. See
   docs/walking.md.
 seed: 0

@@ -4,7 +4,7 @@ description: >
   The hexapod walks at the commanded 0.1 m/s down a flight of five 8 cm risers and 30 cm
   treads, from the landing it starts on (the first riser 0.8 m ahead) to the ground,
   with the wave gait of hexapod_stairs_up_8cm (one leg at a time, 3.6 s cycle) and 11 cm
-  steps (`swing: clear`, `seek`, `height_sensing: feet`). See docs/walking.md.
+  steps (`swing: clear`, `seek`, `sensing.height: feet`). See docs/walking.md.
 seed: 0
 plant:
   backend: pybullet

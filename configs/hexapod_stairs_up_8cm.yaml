@@ -9,7 +9,7 @@ description: >
   higher of lift-off and landing before it moves forward (`swing: clear`) and comes down
   until it senses the tread; a supporting foot off the ground reaches down for it
   (`seek`); body.height and pitch are sensed from the plane of the feet that are down
-  (`height_sensing: feet`). The reach (0.1 m) caps the stride at about 0.045 m/s, and
+  (`sensing.height: feet`). The reach (0.1 m) caps the stride at about 0.045 m/s, and
   the body centre passes the last riser at about 52 s. See docs/walking.md.
 seed: 0
 plant:

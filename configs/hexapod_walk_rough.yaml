@@ -7,10 +7,10 @@ description: >
   off the ground reaches down for it (`seek`, and before walking `seek_standing`), a
   swinging foot comes down wherever it meets the ground (sensed contact) and one that
   finds none within reach is stepped again (`search_depth`), and the body is held level
-  with, and at its height above, the plane of the footholds (`plane: footholds`: each
+  with, and at its height above, the plane of the footholds (`sensing.plane: footholds`: each
   foot where it is down, or where it was last down, so the plane does not jump as a
-  foot lifts; `foothold_blend`: a foot that lands moves into the plane over 0.3 s, so
-  it does not jump as a foot lands either; `height_sensing: feet`). Otherwise the
+  foot lifts; `sensing.foothold_blend`: a foot that lands moves into the plane over 0.3 s, so
+  it does not jump as a foot lands either; `sensing.height: feet`). Otherwise the
   hierarchy and gains are those of `hexapod_walk` on flat ground, but for stiffer pitch
   and roll (kp 20, against 15). See docs/walking.md.
 seed: 0

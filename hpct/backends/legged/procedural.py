@@ -123,6 +123,54 @@ def _rod(mass: float, length: float, radius: float,
     return across, along, across
 
 
+def _leg_urdf(geom: LegGeometry, i: int, hip: np.ndarray) -> list[str]:
+    """The links and joints of leg ``i`` (hip at ``hip``), as URDF text."""
+    rad = 0.02
+    l1, l2 = geom.thigh_length, geom.shin_length
+    (ylo, yhi), (plo, phi), (klo, khi) = geom.limits
+    ty, tp, tk = geom.torque_limits
+    damping = geom.joint_damping
+    turn = 0.0 if i % 2 == 0 else math.pi
+    hx, hy, hz = hip
+    h, arm = geom.hip_mass, geom.armature
+    hip_i = 4e-4 * h / 0.1
+    # a geared motor's reflected rotor inertia, lumped into the link it turns; added on
+    # every axis because Bullet rejects tensors that break the triangle inequality
+    t1 = _rod(geom.thigh_mass, l1, rad, arm)
+    t2 = _rod(geom.shin_mass, l2, rad, arm)
+    cyl = 'rpy="1.5707963 0 0"'
+    return [
+        f'<link name="leg{i}_hip">',
+        _inertial(h, hip_i + arm, hip_i + arm, hip_i + arm),
+        f'<visual><geometry><sphere radius="{rad * 1.6}"/></geometry>'
+        '<material name="leg"/></visual></link>',
+        f'<joint name="leg{i}_yaw" type="revolute"><parent link="body"/>'
+        f'<child link="leg{i}_hip"/><origin xyz="{hx} {hy} {hz}" rpy="0 0 {turn}"/>'
+        f'<axis xyz="0 0 1"/><limit lower="{ylo}" upper="{yhi}" effort="{ty}" '
+        f'velocity="30"/><dynamics damping="{damping}"/></joint>',
+        f'<link name="leg{i}_thigh">',
+        _inertial(geom.thigh_mass, *t1, xyz=f"0 {l1 / 2} 0"),
+        f'<visual><origin xyz="0 {l1 / 2} 0" {cyl}/><geometry><cylinder radius="{rad}" '
+        f'length="{l1}"/></geometry><material name="leg"/></visual></link>',
+        f'<joint name="leg{i}_pitch" type="revolute"><parent link="leg{i}_hip"/>'
+        f'<child link="leg{i}_thigh"/><origin xyz="0 0 0" rpy="0 0 0"/>'
+        f'<axis xyz="1 0 0"/><limit lower="{plo}" upper="{phi}" effort="{tp}" '
+        f'velocity="30"/><dynamics damping="{damping}"/></joint>',
+        f'<link name="leg{i}_shin">',
+        _inertial(geom.shin_mass, *t2, xyz=f"0 {l2 / 2} 0"),
+        f'<visual><origin xyz="0 {l2 / 2} 0" {cyl}/><geometry><cylinder radius="{rad}" '
+        f'length="{l2}"/></geometry><material name="leg"/></visual>',
+        f'<visual><origin xyz="0 {l2} 0"/><geometry><sphere radius="{geom.foot_radius}"/>'
+        '</geometry><material name="foot"/></visual>',
+        f'<collision><origin xyz="0 {l2} 0"/><geometry>'
+        f'<sphere radius="{geom.foot_radius}"/></geometry></collision></link>',
+        f'<joint name="leg{i}_knee" type="revolute"><parent link="leg{i}_thigh"/>'
+        f'<child link="leg{i}_shin"/><origin xyz="0 {l1} 0" rpy="0 0 0"/>'
+        f'<axis xyz="1 0 0"/><limit lower="{klo}" upper="{khi}" effort="{tk}" '
+        f'velocity="30"/><dynamics damping="{damping}"/></joint>',
+    ]
+
+
 def robot_urdf(geom: LegGeometry) -> str:
     """A URDF string for the robot: a box body and ``legs`` three-joint legs."""
     length, width, thick = geom.body_size
@@ -141,51 +189,8 @@ def robot_urdf(geom: LegGeometry) -> str:
         "</link>",
     ]
     hips = geom.hips()
-    rad = 0.02
-    l1, l2 = geom.thigh_length, geom.shin_length
-    (ylo, yhi), (plo, phi), (klo, khi) = geom.limits
-    ty, tp, tk = geom.torque_limits
-    damping = geom.joint_damping
     for i in range(geom.legs):
-        turn = 0.0 if i % 2 == 0 else math.pi
-        hx, hy, hz = hips[i]
-        h, arm = geom.hip_mass, geom.armature
-        hip_i = 4e-4 * h / 0.1
-        # a geared motor's reflected rotor inertia, lumped into the link it turns; added on
-        # every axis because Bullet rejects tensors that break the triangle inequality
-        t1 = _rod(geom.thigh_mass, l1, rad, arm)
-        t2 = _rod(geom.shin_mass, l2, rad, arm)
-        cyl = 'rpy="1.5707963 0 0"'
-        parts += [
-            f'<link name="leg{i}_hip">',
-            _inertial(h, hip_i + arm, hip_i + arm, hip_i + arm),
-            f'<visual><geometry><sphere radius="{rad * 1.6}"/></geometry>'
-            '<material name="leg"/></visual></link>',
-            f'<joint name="leg{i}_yaw" type="revolute"><parent link="body"/>'
-            f'<child link="leg{i}_hip"/><origin xyz="{hx} {hy} {hz}" rpy="0 0 {turn}"/>'
-            f'<axis xyz="0 0 1"/><limit lower="{ylo}" upper="{yhi}" effort="{ty}" '
-            f'velocity="30"/><dynamics damping="{damping}"/></joint>',
-            f'<link name="leg{i}_thigh">',
-            _inertial(geom.thigh_mass, *t1, xyz=f"0 {l1 / 2} 0"),
-            f'<visual><origin xyz="0 {l1 / 2} 0" {cyl}/><geometry><cylinder radius="{rad}" '
-            f'length="{l1}"/></geometry><material name="leg"/></visual></link>',
-            f'<joint name="leg{i}_pitch" type="revolute"><parent link="leg{i}_hip"/>'
-            f'<child link="leg{i}_thigh"/><origin xyz="0 0 0" rpy="0 0 0"/>'
-            f'<axis xyz="1 0 0"/><limit lower="{plo}" upper="{phi}" effort="{tp}" '
-            f'velocity="30"/><dynamics damping="{damping}"/></joint>',
-            f'<link name="leg{i}_shin">',
-            _inertial(geom.shin_mass, *t2, xyz=f"0 {l2 / 2} 0"),
-            f'<visual><origin xyz="0 {l2 / 2} 0" {cyl}/><geometry><cylinder radius="{rad}" '
-            f'length="{l2}"/></geometry><material name="leg"/></visual>',
-            f'<visual><origin xyz="0 {l2} 0"/><geometry><sphere radius="{geom.foot_radius}"/>'
-            '</geometry><material name="foot"/></visual>',
-            f'<collision><origin xyz="0 {l2} 0"/><geometry>'
-            f'<sphere radius="{geom.foot_radius}"/></geometry></collision></link>',
-            f'<joint name="leg{i}_knee" type="revolute"><parent link="leg{i}_thigh"/>'
-            f'<child link="leg{i}_shin"/><origin xyz="0 {l1} 0" rpy="0 0 0"/>'
-            f'<axis xyz="1 0 0"/><limit lower="{klo}" upper="{khi}" effort="{tk}" '
-            f'velocity="30"/><dynamics damping="{damping}"/></joint>',
-        ]
+        parts += _leg_urdf(geom, i, hips[i])
     parts.append("</robot>")
     return "\n".join(parts)
 

@@ -294,6 +294,97 @@ def _box(root: ET.Element, link: str) -> tuple[float, float, float] | None:
 _CACHE: dict[tuple[str, float, tuple[str, ...] | None, tuple[float, ...]], Robot] = {}
 
 
+class _Tree:
+    """A parsed URDF's links and joints, and the way from each link up to the base."""
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+        self.root = root = _parse(path)
+        self.links = tuple(str(el.get("name")) for el in root.findall("link"))
+        self.joints = {j.name: j for j in (_joint(el, path) for el in root.findall("joint"))}
+        if not self.links:
+            raise UrdfError(f"URDF file {path} has no <link>")
+        self.by_child = {j.child: j for j in self.joints.values()}
+        self.children: dict[str, list[Joint]] = {}
+        for j in self.joints.values():
+            self.children.setdefault(j.parent, []).append(j)
+        roots = [name for name in self.links if name not in self.by_child]
+        if len(roots) != 1:
+            raise UrdfError(f"URDF file {path}: expected one base link, found {roots}")
+        self.base = roots[0]
+
+    def chain_to(self, link: str) -> list[Joint]:
+        """The joints from the base to ``link``, in order."""
+        out: list[Joint] = []
+        while link in self.by_child:
+            j = self.by_child[link]
+            out.append(j)
+            link = j.parent
+            if len(out) > len(self.joints):
+                raise UrdfError(f"URDF file {self.path}: the joints form a loop")
+        return out[::-1]
+
+    def find_feet(self) -> list[str]:
+        """Of the leaf links below each first movable joint, the one with the most movable
+        joints on its way."""
+        best: dict[str, tuple[int, int, str]] = {}  # first movable joint -> (n, order, leaf)
+        for order, link in enumerate(self.links):
+            if self.children.get(link) or link == self.base:
+                continue
+            movable = [j for j in self.chain_to(link) if j.movable]
+            if not movable:
+                continue
+            old = best.get(movable[0].name)
+            if old is None or len(movable) > old[0]:
+                best[movable[0].name] = (len(movable), order, link)
+        return [leaf for _, _, leaf in best.values()]
+
+    def named_feet(self, feet: Sequence[str]) -> list[str]:
+        for f in feet:
+            if f not in self.links:
+                from hpct.backends.registry import did_you_mean
+
+                raise UrdfError(f"URDF file {self.path} has no link {f!r}"
+                                f"{did_you_mean(f, list(self.links))}")
+        return list(feet)
+
+    def legs(self, foot_links: list[str], base_rpy: Sequence[float]) -> list[Leg]:
+        rot = rpy_matrix(base_rpy)
+        legs = []
+        for f in foot_links:
+            radius, centre = _sphere(self.root, f)
+            chain = Chain(self.chain_to(f), rot, centre)
+            if chain.n < 2:
+                raise UrdfError(f"URDF file {self.path}: the leg to foot link {f!r} has "
+                                f"{chain.n} movable joint{'s' * (chain.n != 1)} "
+                                f"({', '.join(j.name for j in chain.movable) or 'none'}); "
+                                "a leg needs at least two")
+            legs.append(Leg(f, chain, radius))
+        if len(legs) < 3:
+            raise UrdfError(f"URDF file {self.path}: found {len(legs)} legs, at least three "
+                            "needed")
+        counts = {leg.chain.n for leg in legs}
+        if len(counts) != 1:
+            raise UrdfError(f"URDF file {self.path}: legs with different numbers of joints "
+                            f"({sorted(counts)})")
+        return legs
+
+    def mass(self) -> float:
+        mass = 0.0
+        for el in self.root.findall("link/inertial/mass"):
+            try:
+                mass += float(el.get("value") or 0.0)
+            except ValueError:
+                raise UrdfError(f"URDF file {self.path}: mass {el.get('value')!r} is not a "
+                                "number") from None
+        return mass
+
+
+def check(robot: Robot) -> None:
+    """Checks of a parsed robot before it is used (none yet): the place for the input
+    validation of issue 29 (limits, inertias, masses); raise :class:`UrdfError`."""
+
+
 def load(path: str, feet: Sequence[str] | None = None,
          base_rpy: Sequence[float] = (0.0, 0.0, 0.0)) -> Robot:
     """Parse ``path`` and find its legs (``feet`` names the foot links in leg order)."""
@@ -304,80 +395,14 @@ def load(path: str, feet: Sequence[str] | None = None,
     key = (path, stamp, None if feet is None else tuple(feet), tuple(base_rpy))
     if key in _CACHE:
         return _CACHE[key]
-    root = _parse(path)
-    links = tuple(str(el.get("name")) for el in root.findall("link"))
-    joints = {j.name: j for j in (_joint(el, path) for el in root.findall("joint"))}
-    if not links:
-        raise UrdfError(f"URDF file {path} has no <link>")
-    by_child = {j.child: j for j in joints.values()}
-    children: dict[str, list[Joint]] = {}
-    for j in joints.values():
-        children.setdefault(j.parent, []).append(j)
-    roots = [name for name in links if name not in by_child]
-    if len(roots) != 1:
-        raise UrdfError(f"URDF file {path}: expected one base link, found {roots}")
-    base = roots[0]
-
-    def chain_to(link: str) -> list[Joint]:
-        out: list[Joint] = []
-        while link in by_child:
-            j = by_child[link]
-            out.append(j)
-            link = j.parent
-            if len(out) > len(joints):
-                raise UrdfError(f"URDF file {path}: the joints form a loop")
-        return out[::-1]
-
-    if feet is None:
-        best: dict[str, tuple[int, int, str]] = {}  # first movable joint -> (n, order, leaf)
-        for order, link in enumerate(links):
-            if children.get(link) or link == base:
-                continue
-            joints_to = chain_to(link)
-            movable = [j for j in joints_to if j.movable]
-            if not movable:
-                continue
-            n = len(movable)
-            old = best.get(movable[0].name)
-            if old is None or n > old[0]:
-                best[movable[0].name] = (n, order, link)
-        foot_links = [leaf for _, _, leaf in best.values()]
-    else:
-        foot_links = list(feet)
-        for f in foot_links:
-            if f not in links:
-                from hpct.backends.registry import did_you_mean
-
-                raise UrdfError(f"URDF file {path} has no link {f!r}"
-                                f"{did_you_mean(f, list(links))}")
-    rot = rpy_matrix(base_rpy)
-    legs = []
-    for f in foot_links:
-        radius, centre = _sphere(root, f)
-        chain = Chain(chain_to(f), rot, centre)
-        if chain.n < 2:
-            raise UrdfError(f"URDF file {path}: the leg to foot link {f!r} has "
-                            f"{chain.n} movable joint{'s' * (chain.n != 1)} "
-                            f"({', '.join(j.name for j in chain.movable) or 'none'}); a leg "
-                            "needs at least two")
-        legs.append(Leg(f, chain, radius))
-    if len(legs) < 3:
-        raise UrdfError(f"URDF file {path}: found {len(legs)} legs, at least three needed")
-    counts = {leg.chain.n for leg in legs}
-    if len(counts) != 1:
-        raise UrdfError(f"URDF file {path}: legs with different numbers of joints "
-                        f"({sorted(counts)})")
+    tree = _Tree(path)
+    legs = tree.legs(tree.find_feet() if feet is None else tree.named_feet(feet), base_rpy)
     if feet is None:
         legs = _numbered(legs)
-    mass = 0.0
-    for el in root.findall("link/inertial/mass"):
-        try:
-            mass += float(el.get("value") or 0.0)
-        except ValueError:
-            raise UrdfError(f"URDF file {path}: mass {el.get('value')!r} is not a "
-                            "number") from None
-    robot = Robot(path, root.get("name") or "", base, links, joints, tuple(legs),
-                  _box(root, base), mass)
+    mass = tree.mass()
+    robot = Robot(path, tree.root.get("name") or "", tree.base, tree.links, tree.joints,
+                  tuple(legs), _box(tree.root, tree.base), mass)
+    check(robot)
     _CACHE[key] = robot
     return robot
 
