@@ -105,7 +105,8 @@ def kinematic(upper: list[ControllerInfo], lower: list[ControllerInfo],
         raise PatternError("kinematic pattern: this plant has no standing-pose kinematics "
                            "(a legged plant has)")
     coordinated_rows = options.get("coordinated", ["height", "pitch"])
-    if not isinstance(coordinated_rows, list) or not set(coordinated_rows) <= set(ROWS):
+    if not isinstance(coordinated_rows, list) or not all(
+            isinstance(row, str) and row in ROWS for row in coordinated_rows):
         raise PatternError(f"kinematic pattern: coordinated must be a list of "
                            f"{', '.join(ROWS)}")
     threshold = options.get("threshold", 0.6)
