@@ -121,7 +121,6 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
     def _world_key(self, seed: int) -> Hashable | None:
         """Everything the built world depends on, the key it is reused under (see
         :mod:`hpct.backends.legged.world`); None: build it afresh and never reuse it."""
-
         p: LeggedParams = self.params
         if self.gui or not enabled() or not self._restorable():
             return None
