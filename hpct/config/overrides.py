@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import Any
 
 from hpct.config.errors import Loc
+from hpct.suggest import did_you_mean
 
 
 class OverrideError(ValueError):
@@ -63,8 +64,6 @@ def locate(data: Any, segments: list[str]) -> tuple[Loc, Any, str | int]:
             cur[key] = {}  # a parameter group the config leaves at its defaults: the
             # plant's parameter model checks (and locates) every key set in it
         if isinstance(cur, dict) and key not in cur:
-            from hpct.backends.registry import did_you_mean
-
             hint = did_you_mean(str(key), [str(k) for k in cur])
             raise KeyError(f"no key {key!r} under {'.'.join(map(str, loc)) or 'the top level'}"
                            f"{hint}")
