@@ -20,15 +20,11 @@ MAX_MODULE_LINES = 500
 MAX_FUNCTION_LINES = 60
 
 LONG_MODULES = {
-    "hpct/backends/pybullet_legged.py",  # legged helper (hpct/backends/legged/)
     "hpct/control/gait.py",  # gait helper (hpct/control/gait/)
 }
 
 LONG_FUNCTIONS = {
     ("hpct/analysis.py", "closed_loop"),  # api helper
-    ("hpct/backends/pybullet_legged.py", "reset"),  # legged helper
-    ("hpct/backends/pybullet_world.py", "robot_urdf"),  # legged helper
-    ("hpct/backends/urdf_model.py", "load"),  # legged helper
     ("hpct/control/fast.py", "compile_tick"),  # gait helper
     ("hpct/control/fast.py", "_vector_update"),  # gait helper
     ("hpct/control/fast.py", "_scalar_update"),  # gait helper

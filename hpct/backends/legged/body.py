@@ -8,15 +8,16 @@ model (:meth:`BodyParams.stance`: the pose fit over its feet, the standing joint
 the joints per leg). Built for a run (:meth:`BodyParams.build`), a :class:`Body` loads the
 robot into a world, tells which Bullet link is which foot, and drops a removed leg.
 
-Which body a mapping is: ``urdf`` given (or the plant ``pybullet:urdf``): a URDF robot;
-otherwise the built-in one, whose dimensions are the mapping's keys.
+Which body a mapping is (:mod:`hpct.backends.legged.params` decides): ``urdf`` given (or
+the plant ``pybullet:urdf``): a URDF robot; otherwise the built-in one, whose dimensions
+are the mapping's keys.
 """
 
 from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from typing import Any, ClassVar
 
 import numpy as np
@@ -261,31 +262,3 @@ class BuiltinRobot(Body):
 
     def drop_leg(self, c: Any, robot: int, leg: int) -> int:
         return drop_leg_copy(c, robot, leg, self.geom)
-
-
-def plain(v: Any) -> Any:
-    """Lists as tuples, recursively (to compare YAML values with field defaults)."""
-    return tuple(plain(x) for x in v) if isinstance(v, list | tuple) else v
-
-
-def parse(value: Any, context: Any, urdf_default: bool) -> BodyParams:
-    """``plant.params.body``: a URDF robot when it names ``urdf`` (or the plant is
-    ``pybullet:urdf``), else the built-in robot."""
-    if isinstance(value, BodyParams):
-        return value
-    if not isinstance(value, dict):
-        raise ValueError("body needs a mapping (the built-in robot's dimensions, or urdf: ...)")
-    if "urdf" in value or urdf_default:
-        from hpct.backends.legged.body_urdf import UrdfBody
-
-        return UrdfBody.model_validate(value, context=context)
-    return BuiltinBody.model_validate(value, context=context)
-
-
-def fields_of(kind: str) -> Sequence[str]:
-    """The parameter names of a body kind (builtin | urdf)."""
-    if kind == "urdf":
-        from hpct.backends.legged.body_urdf import UrdfBody
-
-        return list(UrdfBody.model_fields)
-    return list(BuiltinBody.model_fields)

@@ -30,9 +30,9 @@ from pydantic import (
 )
 
 from hpct.backends.base import PlantParams
-from hpct.backends.legged import body as bodies
 from hpct.backends.legged import terrain as terrains
 from hpct.backends.legged.body import BodyParams, BuiltinBody
+from hpct.backends.legged.body_urdf import UrdfBody
 from hpct.backends.legged.events import EventsParams
 from hpct.backends.legged.objects import ObjectsParams
 from hpct.backends.legged.sensing import SensingParams
@@ -67,6 +67,17 @@ MOVED: dict[str, str] = {
 }
 
 
+def parse_body(value: Any, context: Any, urdf_default: bool) -> BodyParams:
+    """``plant.params.body``: a URDF robot when it names ``urdf`` (or the plant is
+    ``pybullet:urdf``), else the built-in robot."""
+    if isinstance(value, BodyParams):
+        return value
+    if not isinstance(value, dict):
+        raise ValueError("body needs a mapping (the built-in robot's dimensions, or urdf: ...)")
+    cls = UrdfBody if "urdf" in value or urdf_default else BuiltinBody
+    return cls.model_validate(value, context=context)
+
+
 class LeggedParams(PlantParams):
     """``pybullet:legged``: a legged robot (built-in or from a URDF) over a terrain."""
 
@@ -94,7 +105,7 @@ class LeggedParams(PlantParams):
     @classmethod
     def _body(cls, v: Any, handler: ValidatorFunctionWrapHandler,
               info: ValidationInfo) -> BodyParams:
-        return bodies.parse(v, info.context, cls.urdf_body)
+        return parse_body(v, info.context, cls.urdf_body)
 
     @field_validator("terrain", mode="wrap")
     @classmethod
@@ -122,7 +133,7 @@ class LeggedParams(PlantParams):
             return None
         group, where = str(loc[0]), ".".join(map(str, loc[:-1]))
         if group == "body" and len(loc) == 2:
-            urdf, builtin = bodies.fields_of("urdf"), bodies.fields_of("builtin")
+            urdf, builtin = list(UrdfBody.model_fields), list(BuiltinBody.model_fields)
             if key in builtin:
                 return f"a URDF body has no parameter {key!r} (the URDF gives its geometry)"
             if key in urdf:
@@ -158,6 +169,6 @@ class UrdfParams(LeggedParams):
     urdf_body: ClassVar[bool] = True
 
     body: SerializeAsAny[BodyParams] = Field(
-        default_factory=lambda: bodies.parse({}, None, True), description="the robot: "
+        default_factory=lambda: parse_body({}, None, True), description="the robot: "
         "urdf: NAME_OR_PATH (default a1) and a URDF robot's options",
     )
