@@ -11,21 +11,18 @@ run the plant's task metrics are computed from the recording over the config's
 
 from __future__ import annotations
 
-import math
-import time as wallclock
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from hpct.backends.base import Disturbance, Plant, PlantDiverged, Window
+from hpct.backends.base import Disturbance, Plant, Window
 from hpct.backends.registry import plant_class
 from hpct.config.errors import ConfigError, Problem
 from hpct.config.limits import MAX_SEED
 from hpct.config.loader import load_config
-from hpct.config.models import DisturbanceConfig
+from hpct.config.models import DisturbanceConfig, ExperimentConfig
 from hpct.config.semantic import LevelSpec, Resolved
 from hpct.control.bank import ControllerBank, Gains
 from hpct.control.gait import GaitSequencer
@@ -49,40 +46,18 @@ from hpct.metrics import (
 )
 from hpct.rollout import Rollout
 from hpct.signals import evaluate
+from hpct.simulation import FINISHED, Progress, Result, Simulation, Streams
 
-Progress = Callable[[float, float], None]  # (sim time, duration)
-
-
-@dataclass
-class Result:
-    status: str  # "ok" | "diverged" | "interrupted" | "error" (raised mid-run)
-    metrics: dict[str, Any]
-    rollout: Rollout
-    reason: str | None = None
-
-    @property
-    def passed(self) -> bool:
-        """Ran to the end and every expectation held."""
-        return self.status == "ok" and all(e["passed"] for e in self.metrics["expectations"])
-
-
-@dataclass
-class Streams:
-    """Independent random streams split from the one run seed."""
-
-    plant: int
-    noise: np.random.Generator
-    disturbance: np.random.Generator
-
-    @classmethod
-    def from_seed(cls, seed: int) -> Streams:
-        plant, noise, disturbance = np.random.SeedSequence(seed).spawn(3)
-        return cls(int(plant.generate_state(1)[0]), np.random.default_rng(noise),
-                   np.random.default_rng(disturbance))
+__all__ = ["FINISHED", "ConfigLike", "Experiment", "Progress", "Result", "Simulation", "Streams",
+           "experiment_of", "load"]
 
 
 @dataclass
 class Experiment:
+    """A validated config (``resolved``) with the seed of its run: what :func:`load`
+    returns; :meth:`run` simulates it to the end, :class:`hpct.simulation.Simulation`
+    steps it by hand."""
+
     resolved: Resolved
     seed: int
     gui: bool = False
@@ -112,7 +87,10 @@ class Experiment:
 
     def build_plant(self) -> Plant:
         r = self.resolved
-        return plant_class(r.spec)(r.params, r.physics_dt, gui=self.gui)
+        cls = plant_class(r.spec)
+        if cls.family:
+            return cls(r.params, r.physics_dt, gui=self.gui, spec=r.spec)
+        return cls(r.params, r.physics_dt, gui=self.gui)
 
     def build_hierarchy(self, plant: Plant | None, noise_rng: np.random.Generator) -> Hierarchy:
         r = self.resolved
@@ -238,89 +216,12 @@ class Experiment:
         return [(int(np.ceil(when / dt - 1e-9)), ev) for when, _, ev in events]
 
     def run(self, progress: Progress | None = None, video: Any = None) -> Result:
-        """Simulate the whole duration. ``video``: an object with ``every`` (ticks),
-        ``add(frame)`` and ``close()``, optionally ``capture(plant, references)`` which renders
-        the frame itself (see :class:`hpct.viz.video.VideoRecorder`)."""
-        r = self.resolved
-        streams = Streams.from_seed(self.seed)
-        started = wallclock.perf_counter()
-        ticks = round(r.model.timing.duration / r.control_dt)
-        rollout = Rollout.allocate(ticks, r.control_dt,
-                                   [(lv.name, lv.names) for lv in r.levels], self.actuators,
-                                   list(r.interface.records))
-        own = self.reference_table(rollout.time)
-        schedule = self.disturbance_schedule(streams.disturbance)
-        plant = self.build_plant()
-        plant.scheduled = frozenset(event.kind for _, event in schedule)
-        status, reason, done = "ok", None, 0
-        try:
-            plant.reset(streams.plant)
-            hierarchy = self.build_hierarchy(plant, streams.noise)
-            status, reason, done = self._loop(plant, hierarchy, rollout, own, schedule,
-                                              ticks, progress, video)
-            plant_metrics = plant.metrics()
-        finally:
-            plant.close()
-        rollout.truncate(done)
-        metrics = self._metrics(rollout, own[:done], status, reason, done, plant_metrics,
-                                wallclock.perf_counter() - started)
-        return Result(status, metrics, rollout, reason)
-
-    def _loop(self, plant: Plant, hierarchy: Hierarchy, rollout: Rollout, own: np.ndarray,
-              schedule: list[tuple[int, Disturbance]], ticks: int,
-              progress: Progress | None, video: Any) -> tuple[str, str | None, int]:
-        substeps = self.resolved.substeps
-        duration = self.resolved.model.timing.duration
-        names, actuators = self.read_signals, tuple(self.actuators)
-        n_base, record = len(self.base_signals), self._record_index
-        next_event = 0
-        report_every = max(1, ticks // 200)
-        block, state = rollout.controller_block, hierarchy.buffer  # the same layout
-        assert block is not None and block.shape[1] == state.shape[0]
-        # each tick's readings are kept whole (one row copy); the recorded columns are
-        # taken from them once, after the loop
-        readings = np.full((ticks, len(names)), np.nan)
-        k = 0
-        try:
-            for k in range(ticks):
-                while next_event < len(schedule) and schedule[next_event][0] <= k:
-                    plant.disturb(schedule[next_event][1])
-                    next_event += 1
-                values = plant.read(names)
-                signals = values[:n_base]
-                # a finite sum means every reading is finite (a NaN or inf makes it NaN or
-                # inf); only a non-finite sum, or an overflowing one, needs the full check
-                if not math.isfinite(sum(signals.tolist())) and not np.isfinite(signals).all():
-                    raise PlantDiverged("non-finite perception")
-                readings[k] = values
-                command = hierarchy.tick(signals, own[k])
-                plant.write(actuators, command)
-                for _ in range(substeps):
-                    plant.step()
-                plant.after_tick()
-                block[k] = state  # perceptions, references and outputs at once
-                rollout.command[k] = command
-                if progress is not None and k % report_every == 0:
-                    progress(k * self.resolved.control_dt, duration)
-                if video is not None and k % video.every == 0:
-                    if hasattr(video, "capture"):  # sized frames with reference markers
-                        video.capture(plant, hierarchy.references)
-                    else:
-                        video.add(plant.render())
-        except PlantDiverged as exc:
-            return "diverged", str(exc), k
-        except KeyboardInterrupt:  # keep what was simulated: the run ends as a result
-            return "interrupted", "interrupted by the user", k
-        except Exception as exc:  # the plant (or engine) failed mid-run: a result too
-            text = " ".join(str(exc).split()) or "(no message)"
-            return "error", f"{type(exc).__name__}: {text}", k
-        finally:
-            rollout.recorded[:] = readings[:, record]
-            if video is not None:
-                video.close()
-        if progress is not None:
-            progress(duration, duration)
-        return "ok", None, ticks
+        """Simulate the whole duration (a :class:`hpct.simulation.Simulation` run to its
+        end). ``video``: an object with ``every`` (ticks), ``add(frame)`` and ``close()``,
+        optionally ``capture(plant, references)`` which renders the frame itself (see
+        :class:`hpct.viz.video.VideoRecorder`)."""
+        with Simulation(self) as sim:
+            return sim.run(progress=progress, video=video)
 
     def _metrics(self, rollout: Rollout, own: np.ndarray, status: str, reason: str | None,
                  done: int, plant_metrics: dict[str, Any], wall: float) -> dict[str, Any]:
@@ -362,7 +263,8 @@ class Experiment:
             metrics["expectations"].append({"metric": e.metric, "claim": describe(e),
                                             "value": _plain(value), "passed": check(e, value)})
         # every claim holds (and the run finished): what `hpct run` exits 0 on
-        metrics["passed"] = status == "ok" and all(e["passed"] for e in metrics["expectations"])
+        metrics["passed"] = status in FINISHED and all(e["passed"]
+                                                       for e in metrics["expectations"])
         return metrics
 
 
@@ -421,3 +323,27 @@ def load(path: str | Path, overrides: list[str] | None = None, seed: int | None 
     source = path if text is not None else resolve(path)
     _, resolved = load_config(source, overrides, text=text)
     return Experiment(resolved, resolved.model.seed if seed is None else seed, gui=gui)
+
+
+ConfigLike = str | Path | ExperimentConfig | Experiment
+
+
+def experiment_of(config: ConfigLike, seed: int | None = None,
+                  overrides: list[str] | None = None, gui: bool = False) -> Experiment:
+    """An :class:`Experiment` from a file or packaged name, a config built in code (checked
+    against its plant here, problems reported at the caller's line), or an experiment."""
+    if isinstance(config, Experiment):
+        if overrides:
+            raise ValueError("overrides apply to a file; pass the Experiment without them")
+        return config if seed is None else Experiment(config.resolved, seed, gui=gui or config.gui)
+    if isinstance(config, ExperimentConfig):
+        if overrides:
+            raise ValueError("overrides apply to a file; change the config's fields instead")
+        from hpct.config.build import resolve_in_code
+
+        resolved = resolve_in_code(config)
+        return Experiment(resolved, resolved.model.seed if seed is None else seed, gui=gui)
+    return load(config, overrides, seed=seed, gui=gui)
+
+
+Simulation.coerce = experiment_of

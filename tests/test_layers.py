@@ -34,6 +34,7 @@ LAYERS = {
     "hpct.text": "core",  # the gait helper's interim did_you_mean (see hpct/suggest.py)
     "hpct.threads": "core",
     "hpct.timestep": "core",
+    "hpct.display": "core",  # _repr_html_: names the viz module, imported when asked
     "hpct.config": "config",
     "hpct.metrics": "config",  # checks expect: claims (config.models.Expectation)
     "hpct.packaged": "config",
@@ -41,6 +42,9 @@ LAYERS = {
     "hpct": "experiment",  # the package's own __init__: hpct.load, hpct.run
     "hpct.experiment": "experiment",
     "hpct.analysis": "experiment",
+    "hpct.simulation": "experiment",  # a run held open; Experiment.run is built on it
+    "hpct.tick": "experiment",  # a stepped tick's values, views into the simulation
+    "hpct.gym": "sweep/tune",  # Gymnasium envs and policies over simulations
     "hpct.sweep": "sweep/tune",
     "hpct.tune": "sweep/tune",
     "hpct.viz": "viz",

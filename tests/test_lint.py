@@ -24,7 +24,6 @@ LONG_MODULES = {
 }
 
 LONG_FUNCTIONS = {
-    ("hpct/analysis.py", "closed_loop"),  # api helper
     ("hpct/control/fast.py", "compile_tick"),  # gait helper
     ("hpct/control/fast.py", "_vector_update"),  # gait helper
     ("hpct/control/fast.py", "_scalar_update"),  # gait helper

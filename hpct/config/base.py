@@ -3,13 +3,14 @@ share (a name, a time window)."""
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Any, ClassVar
 
 from pydantic import (
     AfterValidator,
     BaseModel,
     ConfigDict,
     Field,
+    ValidationError,
 )
 
 NAME = r"^[A-Za-z_][A-Za-z0-9_]*$"
@@ -17,9 +18,28 @@ Name = Annotated[str, Field(pattern=NAME)]
 
 
 class Strict(BaseModel):
-    """Unknown keys are errors; every number is finite (NaN and inf are refused)."""
+    """Unknown keys are errors; every number is finite (NaN and inf are refused).
+
+    Built in code (``Model(field=...)``), a mistake raises
+    :class:`hpct.config.build.CodeConfigError` with the messages a file would give, placed
+    at the calling line; a file is validated without this constructor."""
 
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+    # hpct.config.build, which places the messages (set when it is imported, which
+    # importing hpct.config does): the models do not import it, as it reads them
+    code: ClassVar[Any] = None
+
+    def __init__(self, /, **data: Any) -> None:
+        try:
+            super().__init__(**data)
+        except ValidationError as exc:
+            if Strict.code is None:
+                raise
+            raise Strict.code.validation_error(exc, type(self), data) from None
+
+    # validating a file (model_validate) does not call this constructor
+    __init__.__pydantic_base_init__ = True  # type: ignore[attr-defined]
 
 
 def _ordered(window: tuple[float, float | None]) -> tuple[float, float | None]:

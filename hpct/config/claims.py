@@ -14,7 +14,7 @@ from hpct.suggest import did_you_mean
 # the scalars hpct.experiment writes at the top of a run's metrics (a layer above this
 # one; tests/test_metric_keys.py checks every one a run reports is here)
 TOP_KEYS = ("status", "sim_time", "steps", "wall_time", "seed", "diverged_at", "interrupted_at",
-            "reason", "passed")
+            "terminated_at", "truncated_at", "reason", "passed")
 
 
 def check_expectations(model: ExperimentConfig, level_of: dict[str, int], interface: Interface,

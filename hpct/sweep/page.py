@@ -48,6 +48,9 @@ def sweep_page(store: Path, plan: dict[str, Any], rows: list[Any], metrics: list
             data = base64.b64encode(target.read_bytes()).decode()
             plots.append(f'<figure><img alt="{esc(m)}" src="data:image/png;base64,{data}">'
                          f"<figcaption>{esc(what)}</figcaption></figure>")
+    from hpct.sweep.episodes import episodes_html
+
+    episodes = episodes_html(records[0].get("episodes") if len(records) == 1 else None)
     extremes = _extremes(plan, rows, metrics[0]) if metrics else ""
     failures = "".join(f"<li>{esc(_point(plan, point))} seed {seed}: {esc(why)}</li>"
                        for point, seed, why in summary.failures(plan, rows))
@@ -55,7 +58,7 @@ def sweep_page(store: Path, plan: dict[str, Any], rows: list[Any], metrics: list
 <header><h1>sweep {esc(plan.get("name", ""))}</h1>
 <p class=meta>{esc(store)} · {len(records)} points × {len(plan.get("seeds", []))} seeds ·
 {len(rows)} runs stored</p></header>
-<section><h2>Summary (mean ± std over seeds)</h2>{table}</section>
+<section><h2>Summary (mean ± std over seeds)</h2>{table}</section>{episodes}
 <section><h2>Metrics</h2>{"".join(plots) or "<p class=note>nothing to draw</p>"}</section>
 <section><h2>Best and worst runs</h2>{extremes}</section>
 <section><h2>Failed runs</h2>{f"<ul>{failures}</ul>" if failures else "<p>none</p>"}</section>

@@ -220,7 +220,7 @@ def build(
         (text, option("--set", i)) for i, text in enumerate(sets or [], 1)]
     fixed = tuple(text for text, _ in fixed_placed)
     fixed_places = [where for _, where in fixed_placed]
-    axes, axis_places = _axes(file, grid, random, whole or "--grid:1:1")
+    axes, axis_places = _axes(file, grid, random, whole or "--grid:1:1", seeds)
     samples, samples_place = _samples(file, samples)
     base_seed, resolved = _base_config(cfg, list(fixed), fixed_places, read.text)
     seed_list = _seeds(file, seeds, base_seed, axes, axis_places, samples)
@@ -255,9 +255,10 @@ def _open(sweep_file: str | Path | None) -> tuple[SweepFile, Path | None]:
 
 
 def _axes(file: SweepFile, grid: list[str] | None, random: list[str] | None,
-          nothing_at: str) -> tuple[dict[str, Axis], dict[str, str]]:
+          nothing_at: str, seeds: int | None = None) -> tuple[dict[str, Axis], dict[str, str]]:
     """The file's axes, then the command line's (replacing the file's on the same path),
-    and the place of each."""
+    and the place of each. None at all is a sweep of episodes when seeds are given (the
+    config as it is, over them)."""
     axes: dict[str, Axis] = {}
     axis_places: dict[str, str] = {}
     file_axes = file.data.get("axes") or {}
@@ -272,9 +273,9 @@ def _axes(file: SweepFile, grid: list[str] | None, random: list[str] | None,
                 a = parse_axis(text, random=flag == "--random")
             axes[a.path] = a
             axis_places[a.path] = option(flag, i)
-    if not axes:
-        raise SweepError("nothing to sweep: give --grid/--random axes or a sweep file",
-                         nothing_at)
+    if not axes and seeds is None and "seeds" not in file.data:
+        raise SweepError("nothing to sweep: give --grid/--random axes, --seeds N (episodes "
+                         "of the config as it is) or a sweep file", nothing_at)
     if "seed" in axes:
         raise SweepError("sweep seeds with --seeds (or `seeds:` in a sweep file), not an axis",
                          axis_places["seed"])
@@ -302,8 +303,9 @@ def _seeds(file: SweepFile, seeds: int | None, base_seed: int, axes: dict[str, A
     seed_spec = seeds if seeds is not None else seeds_from_file(file)
     n_seeds = len(seed_spec) if isinstance(seed_spec, list) else \
         1 if seed_spec is None else int(seed_spec)
-    largest = max(axes.values(), key=lambda a: len(a.values) if a.kind == "grid" else 0)
-    with placed(axis_places[largest.path]):
+    largest = max(axes.values(), key=lambda a: len(a.values) if a.kind == "grid" else 0,
+                  default=None)
+    with placed(axis_places[largest.path] if largest is not None else seeds_place):
         check_size(list(axes.values()), samples, max(n_seeds, 1))
     with placed(seeds_place):
         seed_list = list(seed_spec) if isinstance(seed_spec, list) \
@@ -338,7 +340,7 @@ def _runs(config_hash: str, fixed: tuple[str, ...], analysis: bool, axes: list[A
     """Every (point, seed) with its run id, point by point."""
     runs: list[RunSpec] = []
     ids = RunIds(config_hash, fixed, analysis)
-    texts = ids.grid_texts(axes) if all(a.kind == "grid" for a in axes) else None
+    texts = ids.grid_texts(axes) if axes and all(a.kind == "grid" for a in axes) else None
     for pi, point in enumerate(points):
         text = texts[pi] if texts is not None else ids.point_text(point)
         for si, seed in enumerate(seed_list):

@@ -86,8 +86,11 @@ def stat(values: list[Any]) -> Stat:
 
 
 def default_metrics(rows: list[RunRow]) -> list[str]:
-    """Settling time and rms error of the first controller (the top level's first)."""
+    """An episode's return and whether its claims held, for a plant that reports a return
+    (an env's); otherwise settling time and rms error of the first controller."""
     for r in rows:
+        if r.status == "ok" and r.metrics and "return" in (r.metrics.get("plant") or {}):
+            return ["plant.return", "passed"]
         if r.status == "ok" and r.metrics and r.metrics.get("controllers"):
             first = next(iter(r.metrics["controllers"]))
             return [f"controllers.{first}.settling_time", f"controllers.{first}.rms_error"]
@@ -145,6 +148,10 @@ def summarise(plan: dict[str, Any], rows: list[RunRow], metrics: list[str]) -> l
             "reasons": sorted({r.error or r.run_status or "failed" for r in failed}),
             "stats": {m: stat([_value(r, m) for r in ok]) for m in metrics},
         })
+    if not plan["axes"]:  # the config as it is over seeds: episodes
+        from hpct.sweep.episodes import episodes
+
+        records[0]["episodes"] = episodes(plan, rows)
     return records
 
 
@@ -161,7 +168,21 @@ def table_records(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 
 def render(plan: dict[str, Any], records: list[dict[str, Any]], metrics: list[str]) -> Any:
-    """A rich Table: axis values, runs ok/total, metric mean ± std over seeds."""
+    """A rich Table: axis values, runs ok/total, metric mean ± std over seeds; for a sweep
+    of episodes (no axes), followed by :func:`render_episodes`."""
+    from rich.console import Group
+
+    table = _render_points(plan, records, metrics)
+    found = records[0].get("episodes") if len(records) == 1 else None
+    if found is None:
+        return table
+    from hpct.sweep.episodes import render_episodes
+
+    return Group(table, render_episodes(found))
+
+
+def _render_points(plan: dict[str, Any], records: list[dict[str, Any]],
+                   metrics: list[str]) -> Any:
     from rich.table import Table
 
     seeds = len(plan["seeds"])
