@@ -19,15 +19,9 @@ LINTED = ("hpct", "tests", "benchmarks", "docs/scripts")
 MAX_MODULE_LINES = 500
 MAX_FUNCTION_LINES = 60
 
-LONG_MODULES = {
-    "hpct/backends/pybullet_legged.py",  # legged helper (hpct/backends/legged/)
-}
-
-LONG_FUNCTIONS = {
-    ("hpct/backends/pybullet_legged.py", "reset"),  # legged helper
-    ("hpct/backends/pybullet_world.py", "robot_urdf"),  # legged helper
-    ("hpct/backends/urdf_model.py", "load"),  # legged helper
-}
+# known overruns, each owner cutting them (issue 25 emptied both): a stale entry fails
+LONG_MODULES: set[str] = set()
+LONG_FUNCTIONS: set[tuple[str, str]] = set()
 
 
 def _sources() -> dict[str, str]:

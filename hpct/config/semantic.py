@@ -48,7 +48,11 @@ def resolve(model: ExperimentConfig, source: str = "") -> Resolved:
         out = []
         for err in exc.errors():
             loc = ("plant", "params", *err["loc"])
-            if err["type"] == "extra_forbidden":
+            moved = spec.params.unknown_parameter(err["loc"]) \
+                if err["type"] == "extra_forbidden" else None
+            if moved is not None:
+                msg = moved
+            elif err["type"] == "extra_forbidden":
                 key = str(err["loc"][-1])
                 msg = f"{spec.key} has no parameter {key!r}" + (
                     did_you_mean(key, list(spec.params.model_fields))
