@@ -4,14 +4,15 @@ description: >
   The hexapod walks at the commanded 0.1 m/s down a flight of five 8 cm risers and 30 cm
   treads, from the landing it starts on (the first riser 0.8 m ahead) to the ground,
   with the wave gait of hexapod_stairs_up_8cm (one leg at a time, 3.6 s cycle) and 11 cm
-  steps (`swing: clear`, `seek`, `height_sensing: feet`). See docs/walking.md.
+  steps (`swing: clear`, `seek`, `sensing.height: feet`). See docs/walking.md.
 seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 6, start_height: 0.18, stance: sensed, height_sensing: feet,
-           terrain: stairs, stairs_riser: 0.08, stairs_tread: 0.3, stairs_count: 5,
-           stairs_direction: down}
+  params:
+    body: {legs: 6, start_height: 0.18}
+    terrain: {kind: stairs, riser: 0.08, tread: 0.3, count: 5, direction: down}
+    sensing: {stance: sensed, height: feet}
 timing: {duration: 60.0}
 levels:                                   # top first
   - name: command

@@ -9,15 +9,16 @@ description: >
   higher of lift-off and landing before it moves forward (`swing: clear`) and comes down
   until it senses the tread; a supporting foot off the ground reaches down for it
   (`seek`); body.height and pitch are sensed from the plane of the feet that are down
-  (`height_sensing: feet`). The reach (0.1 m) caps the stride at about 0.045 m/s, and
+  (`sensing.height: feet`). The reach (0.1 m) caps the stride at about 0.045 m/s, and
   the body centre passes the last riser at about 52 s. See docs/walking.md.
 seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 6, start_height: 0.18, stance: sensed, height_sensing: feet,
-           terrain: stairs, stairs_riser: 0.08, stairs_tread: 0.3, stairs_count: 5,
-           stairs_landing: 5.0}
+  params:
+    body: {legs: 6, start_height: 0.18}
+    terrain: {kind: stairs, riser: 0.08, tread: 0.3, count: 5, landing: 5.0}
+    sensing: {stance: sensed, height: feet}
 timing: {duration: 70.0}                  # the last riser is passed at ~52 s
 levels:                                   # top first
   - name: command

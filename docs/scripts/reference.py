@@ -83,15 +83,19 @@ def _models(tp: Any) -> list[type[BaseModel]]:
     return found
 
 
-def _rows(model: type[BaseModel], prefix: str, seen: tuple[type, ...]) -> Iterator[str]:
-    """One table row per field, nested models expanded under their dotted path."""
+def _rows(model: type[BaseModel], prefix: str, seen: tuple[type, ...],
+          instance: BaseModel | None = None) -> Iterator[str]:
+    """One table row per field, nested models expanded under their dotted path; with an
+    ``instance`` (a plant's default parameters) a nested model is expanded as the class
+    its default value has (the built-in body, the flat terrain)."""
     for name, field in model.model_fields.items():
-        key = field.alias or name
-        path = f"{prefix}{key}"
+        path = f"{prefix}{field.alias or name}"
         tp = field.annotation
+        value = getattr(instance, name, None)
+        inner = [type(value)] if isinstance(value, BaseModel) else _models(tp)
+        shown = inner[0].__name__ if isinstance(value, BaseModel) else _type(tp)
         desc = (field.description or "").replace("\n", " ").replace("|", "\\|")
-        yield f"| `{path}` | {_type(tp)} | {_default(field)} | {desc} |"
-        inner = _models(tp)
+        yield f"| `{path}` | {shown} | {_default(field)} | {desc} |"
         origin = typing.get_origin(tp)
         sep = "[]." if origin in (list, tuple) else ".<key>." if origin is dict else "."
         for sub in inner:
@@ -99,16 +103,18 @@ def _rows(model: type[BaseModel], prefix: str, seen: tuple[type, ...]) -> Iterat
                 continue
             if len(inner) > 1:
                 yield f"| `{path}` as {sub.__name__} | | | {_doc(sub) or 'one of its forms'} |"
-            yield from _rows(sub, path + sep, (*seen, sub))
+            sub_instance = value if isinstance(value, BaseModel) else None
+            yield from _rows(sub, path + sep, (*seen, sub), sub_instance)
 
 
 def _doc(model: type) -> str:
     return (model.__doc__ or "").strip().split("\n\n")[0].replace("\n", " ").replace("|", "\\|")
 
 
-def table(model: type[BaseModel], prefix: str = "") -> list[str]:
+def table(model: type[BaseModel], prefix: str = "",
+          instance: BaseModel | None = None) -> list[str]:
     return ["| key | type | default | description |", "|---|---|---|---|",
-            *_rows(model, prefix, (model,)), ""]
+            *_rows(model, prefix, (model,), instance), ""]
 
 
 def _grouped(names: tuple[str, ...]) -> str:
@@ -127,9 +133,11 @@ def plants() -> list[str]:
         if not spec.factory.startswith("hpct."):
             continue  # a plugin installed here, not part of hpct
         lines += [f"### `{spec.key}`", "", spec.summary.strip(), ""]
-        lines += [f"`plant.params` ({spec.params.__name__}):", "", *table(spec.params)]
+        defaults = spec.params()
+        lines += [f"`plant.params` ({spec.params.__name__}; nested groups as their defaults "
+                  "are):", "", *table(spec.params, "", defaults)]
         try:
-            face = spec.describe(spec.params())
+            face = spec.describe(defaults)
         except Exception as exc:  # a plant that needs parameters to say what it has
             lines += [f"Signals and actuators depend on the parameters ({exc}).", ""]
             continue
