@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from hpct.backends.base import Disturbance, Plant, Window
-from hpct.backends.registry import plant_class
+from hpct.backends.registry import make_plant
 from hpct.config.errors import ConfigError, Problem
 from hpct.config.limits import MAX_SEED
 from hpct.config.loader import load_config
@@ -87,10 +87,7 @@ class Experiment:
 
     def build_plant(self) -> Plant:
         r = self.resolved
-        cls = plant_class(r.spec)
-        if cls.family:
-            return cls(r.params, r.physics_dt, gui=self.gui, spec=r.spec)
-        return cls(r.params, r.physics_dt, gui=self.gui)
+        return make_plant(r.spec, r.params, r.physics_dt, gui=self.gui)
 
     def build_hierarchy(self, plant: Plant | None, noise_rng: np.random.Generator) -> Hierarchy:
         r = self.resolved

@@ -61,9 +61,6 @@ ALLOWED = {
     # the same for extends.py, which reads its base with the loader's reader and checker
     # while the loader calls extend (merged from main on 2026-12-23; extends helper / lead)
     ("hpct.config.extends", "hpct.config.loader"),
-    # a plant finds its spec through the registry, which imports base: not yet assigned
-    # (the lead: the registry could set a plant class's spec, as Gymnasium's does)
-    ("hpct.backends.base", "hpct.backends.registry"),
 }
 
 

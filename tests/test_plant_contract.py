@@ -39,7 +39,7 @@ JACOBIAN_TOL = 1e-6
 
 
 def build(spec: PlantSpec[Any], seed: int = SEED) -> Plant[Any]:
-    plant = registry.plant_class(spec)(spec.params(), spec.default_physics_dt or 0.001)
+    plant = registry.make_plant(spec, spec.params(), spec.default_physics_dt or 0.001)
     plant.reset(seed)
     return plant
 
@@ -389,5 +389,8 @@ def test_a_class_without_a_registered_spec_says_so() -> None:
     class Unregistered(PointMass):
         pass
 
-    with pytest.raises(registry.InvalidPlant, match="no registered plant spec"):
+    # built directly, a subclass does not take its parent's spec (whose factory names the
+    # parent); through the registry it takes the spec it is built for
+    with pytest.raises(PlantError, match="Unregistered has no spec of its own"):
         Unregistered(POINT_MASS.params(), 0.001)
+    assert Unregistered(POINT_MASS.params(), 0.001, spec=POINT_MASS).spec is POINT_MASS

@@ -220,23 +220,28 @@ class EpisodeEnded(Exception):
 class Plant(ABC, Generic[P]):
     """A simulated plant stepped at a fixed ``physics_dt``; ``P`` is its parameter model.
 
-    ``spec`` is the registered :class:`PlantSpec` whose ``factory`` names this class (found
-    on construction; a class serves one spec unless it is given its spec, as a family's
-    class is). Subclasses build their world in :meth:`reset` (or restore one built before,
-    only where the run is then bit for bit a fresh build's:
-    :mod:`hpct.backends.legged.world`) and keep actuator commands applied on every
-    :meth:`step` until the next :meth:`write`.
+    ``spec`` is the registered :class:`PlantSpec` it is built for, handed over by whoever
+    builds it (:func:`hpct.backends.registry.make_plant`; one class may serve several
+    specs, as the gymnasium backend's serves every env id), else the class's
+    ``default_spec``. Subclasses build their world
+    in :meth:`reset` (or restore one built before, only where the run is then bit for bit
+    a fresh build's: :mod:`hpct.backends.legged.world`) and keep actuator commands applied
+    on every :meth:`step` until the next :meth:`write`.
     """
 
-    # one class serving a family of specs (one per gymnasium env id): it is built with
-    # ``spec=``, since its class alone does not say which spec it is
-    family: ClassVar[bool] = False
+    # the spec a class is built for when none is handed over (a built-in plant's module
+    # sets it beside its spec, so ``CartPole(CartPoleParams(), 0.001)`` works)
+    default_spec: ClassVar[PlantSpec[Any] | None] = None
 
-    def __init__(self, params: P, physics_dt: float, *, gui: bool = False,
-                 spec: PlantSpec[P] | None = None) -> None:
-        from hpct.backends.registry import spec_for
-
-        self.spec: PlantSpec[P] = spec if spec is not None else spec_for(type(self))
+    def __init__(self, params: P, physics_dt: float, *, spec: PlantSpec[P] | None = None,
+                 gui: bool = False) -> None:
+        if spec is None:
+            spec = type(self).default_spec
+            cls = type(self)
+            if spec is None or spec.factory != f"{cls.__module__}:{cls.__qualname__}":
+                raise PlantError(f"{cls.__qualname__} has no spec of its own: build it with "
+                                 "hpct.backends.registry.make_plant(spec, params, physics_dt)")
+        self.spec: PlantSpec[P] = spec
         if not isinstance(params, self.spec.params):
             raise PlantError(f"{self.spec.key} takes {self.spec.params.__name__}, "
                              f"got {type(params).__name__}")

@@ -179,11 +179,9 @@ def spec(model: str) -> PlantSpec[GymParams]:
 class GymPlant(Plant[GymParams]):
     """One env episode; the observation after the last step is what ``read`` returns."""
 
-    family = True
-
-    def __init__(self, params: GymParams, physics_dt: float, *, gui: bool = False,
-                 spec: PlantSpec[GymParams] | None = None) -> None:
-        super().__init__(params, physics_dt, gui=gui, spec=spec)
+    def __init__(self, params: GymParams, physics_dt: float, *,
+                 spec: PlantSpec[GymParams] | None = None, gui: bool = False) -> None:
+        super().__init__(params, physics_dt, spec=spec, gui=gui)
         self.env: Any = None
         self._signals = {n: i for e in params.observation for i, n in e.names()}
         self._slots = action_slots(params)

@@ -79,8 +79,9 @@ def _two_leg_interface(p: TwoLegParams) -> Interface:
 class LinearPlant(Plant[L]):
     """x' = A x + B u, signals = C x; exact discretisation over physics_dt."""
 
-    def __init__(self, params: L, physics_dt: float, *, gui: bool = False) -> None:
-        super().__init__(params, physics_dt, gui=gui)
+    def __init__(self, params: L, physics_dt: float, *,
+                 spec: PlantSpec[L] | None = None, gui: bool = False) -> None:
+        super().__init__(params, physics_dt, spec=spec, gui=gui)
         self.A, self.B, self.C, self.names = self.matrices()
         self._signal_index = NameIndex(self.names, self.spec.key, "signal")
         self._cols = NameIndex(self.interface.actuators, self.spec.key, "actuator")
@@ -248,3 +249,5 @@ TWO_LEG = PlantSpec(
     linear=True,
     default_physics_dt=0.001,
 )
+# a plant built directly (not through the registry) is built for this spec
+PointMass.default_spec, TwoLeg.default_spec = POINT_MASS, TWO_LEG

@@ -284,8 +284,9 @@ def task_metrics(trace: TaskTrace) -> dict[str, Any]:
 class Arm(Plant[ArmParams]):
     """The arm in a pymunk space; torques are assigned before every physics step."""
 
-    def __init__(self, params: ArmParams, physics_dt: float, *, gui: bool = False) -> None:
-        super().__init__(params, physics_dt, gui=gui)
+    def __init__(self, params: ArmParams, physics_dt: float, *,
+                 spec: PlantSpec[ArmParams] | None = None, gui: bool = False) -> None:
+        super().__init__(params, physics_dt, spec=spec, gui=gui)
         p: ArmParams = params
         self.n = p.n
         self.lengths = p.link_lengths()
@@ -481,3 +482,5 @@ SPEC = PlantSpec(
     default_physics_dt=0.001,
     task_metrics=task_metrics,
 )
+# a plant built directly (not through the registry) is built for this spec
+Arm.default_spec = SPEC

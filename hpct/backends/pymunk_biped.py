@@ -59,8 +59,9 @@ GROUND_TYPE = 14
 class Biped2D(Plant[BipedParams]):
     """The planar biped; conventions in :mod:`hpct.backends.biped_model`."""
 
-    def __init__(self, params: BipedParams, physics_dt: float, *, gui: bool = False) -> None:
-        super().__init__(params, physics_dt, gui=gui)
+    def __init__(self, params: BipedParams, physics_dt: float, *,
+                 spec: PlantSpec[BipedParams] | None = None, gui: bool = False) -> None:
+        super().__init__(params, physics_dt, spec=spec, gui=gui)
         self.p = params
         self.stems = joint_names(params)
         self.signs = joint_signs(params)
@@ -420,3 +421,5 @@ SPEC = PlantSpec(
     default_physics_dt=0.001,
     task_metrics=task_metrics,
 )
+# a plant built directly (not through the registry) is built for this spec
+Biped2D.default_spec = SPEC

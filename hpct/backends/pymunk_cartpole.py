@@ -93,8 +93,9 @@ def pole_properties(p: CartPoleParams) -> tuple[float, float, float]:
 class CartPole(Plant[CartPoleParams]):
     """The pymunk cart-pole; see the module docstring for geometry and signs."""
 
-    def __init__(self, params: CartPoleParams, physics_dt: float, *, gui: bool = False) -> None:
-        super().__init__(params, physics_dt, gui=gui)
+    def __init__(self, params: CartPoleParams, physics_dt: float, *,
+                 spec: PlantSpec[CartPoleParams] | None = None, gui: bool = False) -> None:
+        super().__init__(params, physics_dt, spec=spec, gui=gui)
         self._rows = NameIndex(SIGNALS, "pymunk:cartpole", "signal")
         self._state = np.zeros(len(SIGNALS))
         self._fresh = False
@@ -374,3 +375,5 @@ CARTPOLE = PlantSpec(
     factory="hpct.backends.pymunk_cartpole:CartPole",
     default_physics_dt=0.001,
 )
+# a plant built directly (not through the registry) is built for this spec
+CartPole.default_spec = CARTPOLE

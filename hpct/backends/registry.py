@@ -57,7 +57,6 @@ _builtin: dict[tuple[str, str], PlantSpec[Any]] = {}  # loaded built-in specs
 _registered: dict[tuple[str, str], PlantSpec[Any]] = {}  # register() and entry points
 _broken: dict[str, str] = {}  # entry point -> why it was not registered
 _discovered = False
-_by_factory: dict[str, list[PlantSpec[Any]]] | None = None
 
 
 class UnknownPlant(LookupError):
@@ -128,19 +127,12 @@ def register(spec: PlantSpec[Any], *, replace: bool = False) -> PlantSpec[Any]:
     if old is not None and old is not spec and not replace:
         raise InvalidPlant(f"{spec.key} is already registered (factory {old.factory})")
     _registered[key] = spec
-    _changed()
     return spec
 
 
 def unregister(backend: str, model: str) -> None:
     """Remove a plant added with :func:`register` (no error if it is not there)."""
     _registered.pop((backend, model), None)
-    _changed()
-
-
-def _changed() -> None:
-    global _by_factory
-    _by_factory = None
 
 
 def _discover() -> None:
@@ -238,30 +230,7 @@ def plant_class(spec: PlantSpec[Any]) -> type[Plant[Any]]:
     return cls
 
 
-def spec_for(cls: type[Plant[Any]]) -> PlantSpec[Any]:
-    """The one registered spec whose ``factory`` names ``cls``. A built-in class is found
-    among the built-in specs of its own module, without loading the others or reading the
-    installed packages' entry points (which cannot name a built-in class: see
-    :func:`register`)."""
-    global _by_factory
-    factory = f"{cls.__module__}:{cls.__qualname__}"
-    if cls.__module__ in _BUILTIN_MODULES:
-        found = [get_spec(backend, model) for backend, entries in _ENTRIES.items()
-                 for model, ref in entries.items()
-                 if ref.partition(":")[0] == cls.__module__]
-        found = [spec for spec in found if spec.factory == factory]
-    else:
-        if _by_factory is None:
-            table: dict[str, list[PlantSpec[Any]]] = {}
-            for spec in all_specs():
-                table.setdefault(spec.factory, []).append(spec)
-            _by_factory = table
-        found = _by_factory.get(factory, [])
-    if len(found) != 1:
-        why = ("no registered plant spec" if not found
-               else f"{len(found)} plant specs ({', '.join(s.key for s in found)})")
-        raise InvalidPlant(
-            f"{why} has factory {factory!r}: register a PlantSpec(factory={factory!r}) "
-            "(one spec per class; subclass to share code)"
-        )
-    return found[0]
+def make_plant(spec: PlantSpec[Any], params: PlantParams, physics_dt: float, *,
+               gui: bool = False) -> Plant[Any]:
+    """The plant of ``spec``, built with these parameters (its engine imported now)."""
+    return plant_class(spec)(params, physics_dt, spec=spec, gui=gui)

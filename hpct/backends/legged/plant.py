@@ -57,8 +57,9 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
     """One BulletClient per plant, built on reset or taken over, restored, from an
     earlier plant with the same parameters (:mod:`hpct.backends.legged.world`)."""
 
-    def __init__(self, params: LeggedParams, physics_dt: float, *, gui: bool = False) -> None:
-        super().__init__(params, physics_dt, gui=gui)
+    def __init__(self, params: LeggedParams, physics_dt: float, *,
+                 spec: PlantSpec[LeggedParams] | None = None, gui: bool = False) -> None:
+        super().__init__(params, physics_dt, spec=spec, gui=gui)
         p: LeggedParams = params
         self.body = body = p.body.build()
         self._foot_leg = body.foot_leg
@@ -482,3 +483,5 @@ URDF_SPEC = PlantSpec(
     default_physics_dt=1.0 / 240.0,
     task_metrics=task_metrics,
 )
+# a plant built directly (not through the registry) is built for this spec
+LeggedPlant.default_spec, UrdfPlant.default_spec = SPEC, URDF_SPEC
