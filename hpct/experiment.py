@@ -44,6 +44,7 @@ from hpct.metrics import (
     task_metrics,
     task_trace,
 )
+from hpct.plain import plain
 from hpct.rollout import Rollout
 from hpct.signals import evaluate
 from hpct.simulation import FINISHED, Progress, Result, Simulation, Streams
@@ -258,7 +259,7 @@ class Experiment:
             except KeyError:
                 value = None
             metrics["expectations"].append({"metric": e.metric, "claim": describe(e),
-                                            "value": _plain(value), "passed": check(e, value)})
+                                            "value": plain(value), "passed": check(e, value)})
         # every claim holds (and the run finished): what `hpct run` exits 0 on
         metrics["passed"] = status in FINISHED and all(e["passed"]
                                                        for e in metrics["expectations"])
@@ -299,12 +300,6 @@ def _expand_disturbance(d: DisturbanceConfig, size: int, duration: float,
         out.append((when, value))
         when += spec.every
     return out
-
-
-def _plain(value: Any) -> Any:
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
 
 
 def load(path: str | Path, overrides: list[str] | None = None, seed: int | None = None,

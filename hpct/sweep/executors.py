@@ -34,6 +34,7 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
+from hpct.plain import plain
 from hpct.sweep.errors import SweepError, option
 from hpct.threads import THREAD_VARS
 
@@ -64,7 +65,7 @@ def run_task(task: Task) -> Outcome:
         experiment = hpct.load(task["config"], overrides=list(task["overrides"]),
                                seed=task["seed"], text=task.get("text"))
         result = experiment.run()
-        metrics = _plain(dict(result.metrics))
+        metrics = plain(dict(result.metrics))
         run_status = str(getattr(result, "status", metrics.get("status", "ok")))
         if task.get("analysis"):
             metrics["analysis"] = _analysis(task)
@@ -111,17 +112,6 @@ def _analysis(task: Task) -> dict[str, Any]:
 def _first_line(exc: BaseException) -> str:
     text = str(exc).strip()
     return text.splitlines()[0] if text else "(no message)"
-
-
-def _plain(obj: Any) -> Any:
-    """Metrics as plain JSON types (numpy scalars and arrays converted)."""
-    if isinstance(obj, dict):
-        return {str(k): _plain(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_plain(v) for v in obj]
-    if hasattr(obj, "tolist"):
-        return obj.tolist()
-    return obj
 
 
 def died_outcome(task: Task, run_status: str, error: str, worker: str | None) -> Outcome:

@@ -9,6 +9,7 @@ from typing import Any
 
 import yaml
 
+from hpct.suggest import did_you_mean
 from hpct.sweep.axes import Axis, format_value, parse_values
 from hpct.sweep.errors import SweepError, from_problem, placed, whole_file
 
@@ -51,10 +52,7 @@ def read_sweep_file(path: str | Path) -> SweepFile:
                          whole_file(p))
     for key in file.data:
         if key not in FILE_KEYS:
-            import difflib
-
-            close = difflib.get_close_matches(str(key), FILE_KEYS, n=1)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            hint = did_you_mean(str(key), FILE_KEYS)
             raise file.error(f"unknown key{hint}; known: {', '.join(FILE_KEYS)}", key)
     return file
 
