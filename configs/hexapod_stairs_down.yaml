@@ -7,16 +7,17 @@ description: >
   landing before it moves forward (`swing: clear`), so it clears a riser wherever the
   riser lies in the step, and comes down until it senses the tread; a supporting foot
   off the ground reaches down for it (`seek`). body.height is sensed from the plane of
-  the feet that are down (`height_sensing: feet`), so the body does not jump as it
+  the feet that are down (`sensing.height: feet`), so the body does not jump as it
   passes a riser, and pitch and roll hold the body parallel to that plane. See
   docs/walking.md.
 seed: 0
 plant:
   backend: pybullet
   model: legged
-  params: {legs: 6, start_height: 0.18, stance: sensed, height_sensing: feet,
-           terrain: stairs, stairs_riser: 0.04, stairs_tread: 0.3, stairs_count: 5,
-           stairs_direction: down}
+  params:
+    body: {legs: 6, start_height: 0.18}
+    terrain: {kind: stairs, riser: 0.04, tread: 0.3, count: 5, direction: down}
+    sensing: {stance: sensed, height: feet}
 timing: {duration: 30.0}                  # 60 s runs in docs/walking.md
 levels:                                   # top first
   - name: command

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from hpct.backends.base import Disturbance, Plant, Window
-from hpct.backends.registry import plant_class
+from hpct.backends.registry import make_plant
 from hpct.config.errors import ConfigError, Problem
 from hpct.config.limits import MAX_SEED
 from hpct.config.loader import load_config
@@ -44,6 +44,7 @@ from hpct.metrics import (
     task_metrics,
     task_trace,
 )
+from hpct.plain import plain
 from hpct.rollout import Rollout
 from hpct.signals import evaluate
 from hpct.simulation import FINISHED, Progress, Result, Simulation, Streams
@@ -87,10 +88,7 @@ class Experiment:
 
     def build_plant(self) -> Plant:
         r = self.resolved
-        cls = plant_class(r.spec)
-        if cls.family:
-            return cls(r.params, r.physics_dt, gui=self.gui, spec=r.spec)
-        return cls(r.params, r.physics_dt, gui=self.gui)
+        return make_plant(r.spec, r.params, r.physics_dt, gui=self.gui)
 
     def build_hierarchy(self, plant: Plant | None, noise_rng: np.random.Generator) -> Hierarchy:
         r = self.resolved
@@ -261,7 +259,7 @@ class Experiment:
             except KeyError:
                 value = None
             metrics["expectations"].append({"metric": e.metric, "claim": describe(e),
-                                            "value": _plain(value), "passed": check(e, value)})
+                                            "value": plain(value), "passed": check(e, value)})
         # every claim holds (and the run finished): what `hpct run` exits 0 on
         metrics["passed"] = status in FINISHED and all(e["passed"]
                                                        for e in metrics["expectations"])
@@ -302,12 +300,6 @@ def _expand_disturbance(d: DisturbanceConfig, size: int, duration: float,
         out.append((when, value))
         when += spec.every
     return out
-
-
-def _plain(value: Any) -> Any:
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
 
 
 def load(path: str | Path, overrides: list[str] | None = None, seed: int | None = None,

@@ -61,7 +61,7 @@ def test_a_real_engine_message_still_shows(capfd: pytest.CaptureFixture[str]) ->
 def test_the_test_suite_imports_pybullet_quietly() -> None:
     """The suite's own runs (in this process) go through the same helper: importing the
     engine here prints nothing."""
-    code = ("from hpct.backends.pybullet_world import pybullet_module, connect\n"
+    code = ("from hpct.backends.legged.world import pybullet_module, connect\n"
             "pybullet_module(); connect(False)\n")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                        timeout=120)

@@ -1,6 +1,6 @@
 """The legged robot walks (issue 11): the plant's stepping signals against Bullet, and
 walking runs on the real pybullet plant. Full-length (60 s, 10 seeds) numbers are in
-docs/walking.md; these runs are shortened."""
+docs/results/walking.md; these runs are shortened."""
 
 from __future__ import annotations
 
@@ -11,27 +11,25 @@ import numpy as np
 import pytest
 
 import hpct
-from hpct.backends.pybullet_legged import (
-    Kinematics,
-    LeggedParams,
-    LeggedPlant,
-    geometry,
-    load_excess,
-)
-from hpct.backends.pybullet_world import feet, stance_for_height
+from hpct.backends.legged.body import BuiltinBody
+from hpct.backends.legged.params import LeggedParams
+from hpct.backends.legged.plant import LeggedPlant
+from hpct.backends.legged.pose import Kinematics
+from hpct.backends.legged.procedural import feet, stance_for_height
+from hpct.backends.legged.sensing import load_excess
 from hpct.experiment import Result, Streams
 from tests.conftest import shared_run
 
 
 def _kinematics(legs: int = 6) -> Kinematics:
-    geom = geometry(LeggedParams(legs=legs))
+    geom = BuiltinBody(legs=legs).geometry
     pitch, knee = stance_for_height(geom, 0.30)
     nominal = feet(geom, np.tile([0.0, pitch, knee], (legs, 1)))[:, :2]
     return Kinematics(geom, nominal)
 
 
 def _stance_q(legs: int = 6) -> list[float]:
-    geom = geometry(LeggedParams(legs=legs))
+    geom = BuiltinBody(legs=legs).geometry
     pitch, knee = stance_for_height(geom, 0.30)
     return list(np.tile([0.0, pitch, knee], legs))
 
@@ -71,12 +69,12 @@ def test_plant_jacobian_entries_are_the_foot_blocks() -> None:
     """jacobian() (planned once per names) copies each foot row's entries from its leg's
     analytic block, zero for other legs' joints, for any order of names; torques written
     in any actuator order are clipped to each joint's own limit."""
-    plant = LeggedPlant(LeggedParams(legs=4), 1 / 240)
+    plant = LeggedPlant(LeggedParams(body={"legs": 4}), 1 / 240)
     plant.reset(0)
     try:
         for _ in range(30):
             plant.step()
-        names = plant._joint_names()
+        names = plant.body.joints
         q = list(plant.read([f"{n}.angle" for n in names]))
         rng = np.random.default_rng(2)
         feet_names = [f"leg{i}.foot.{a}" for i in range(4) for a in "xyz"]
@@ -188,7 +186,8 @@ def test_load_excess_is_the_load_a_linear_spread_does_not_explain() -> None:
 
 def _standing_plant(legs: int, seconds: float) -> tuple[LeggedPlant, hpct.Experiment]:
     exp = hpct.load("configs/quadruped.yaml",
-                    overrides=[f"plant.params.legs={legs}", "plant.params.stance=sensed"])
+                    overrides=[f"plant.params.body.legs={legs}",
+                               "plant.params.sensing.stance=sensed"])
     plant = exp.build_plant()
     streams = Streams.from_seed(0)
     plant.reset(streams.plant)
@@ -217,10 +216,10 @@ def test_feet_contacts_and_loads_of_a_standing_robot() -> None:
         for leg in range(n):
             state = c.getLinkState(r, 3 * leg + 2, computeForwardKinematics=True)
             link_rot = np.array(c.getMatrixFromQuaternion(state[5])).reshape(3, 3)
-            world = np.array(state[4]) + link_rot @ [0.0, plant.geom.shin_length, 0.0]
+            world = np.array(state[4]) + link_rot @ [0.0, plant.body.geom.shin_length, 0.0]
             np.testing.assert_allclose(rot.T @ (world - pos), foot[leg], atol=1e-6)
         assert (contact == 1.0).all()
-        weight = geometry(plant.params).total_mass() * 9.81
+        weight = plant.params.body.total_mass() * 9.81
         assert load.sum() == pytest.approx(weight, rel=0.03)
         # the load the statics leave open (six feet down): its own total and moment nil
         excess = plant.read([f"leg{i}.load_excess" for i in range(n)])
@@ -282,7 +281,7 @@ def test_quadruped_wave_walks_at_the_commanded_speed() -> None:
 
 def _mean_vx(result: Result, start: float, stop: float) -> float:
     """True forward speed of the body over [start, stop), from the recorded track."""
-    from hpct.backends.legged_walking import walking_metrics
+    from hpct.backends.legged.metrics import walking_metrics
 
     r = result.rollout
     cols = {name: r.recorded[:, r.records.index(name)]
@@ -336,7 +335,7 @@ def test_the_same_walking_config_walks_with_any_number_of_legs(legs: int) -> Non
     """Issue 11 asks 1 m in 60 s of walking; here 16 s (14 s of walking), pro rata."""
     result = hpct.load("configs/hexapod_walk.yaml", overrides=[
         "timing.duration=16", "metrics.plant_window=[2.0, null]",
-        f"plant.params.legs={legs}"]).run()
+        f"plant.params.body.legs={legs}"]).run()
     p = result.metrics["plant"]
     assert p["fell"] is False
     assert p["distance"] > 1.0 * 14.0 / 58.0
@@ -385,7 +384,7 @@ def _forward_speed(result: Any, window: float = 1.0) -> tuple[np.ndarray, np.nda
 def test_hexapod_follows_a_change_of_command_within_three_seconds() -> None:
     """Acceptance 5, shortened: told 0 it stands still; 0 -> 0.1 m/s at 5 s is followed
     (trailing 1 s mean of the true speed within 0.02 m/s of the command for 3 s) within
-    3 s. The 60 s sequence 0, 0.1, 0, -0.1 is in docs/walking.md."""
+    3 s. The 60 s sequence 0, 0.1, 0, -0.1 is in docs/results/walking.md."""
     result = hpct.load("configs/hexapod_walk_fast.yaml", overrides=[
         "timing.duration=11.5", "references.vx={steps: [[0, 0.0], [5, 0.1]]}"]).run()
     assert result.status == "ok" and result.metrics["plant"]["fell"] is False
@@ -408,7 +407,7 @@ TOP_SPEED_GOALS = [
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="top speeds measured (60 s, no fall): hexapod "
                    "0.351 m/s of 0.8 (hexapod_walk_fast at a 0.4 command), the others in "
-                   "the table in docs/walking.md; each is short of its goal")
+                   "the table in docs/results/walking.md; each is short of its goal")
 @pytest.mark.parametrize(("config", "goal", "extra"), TOP_SPEED_GOALS,
                          ids=["hexapod_tripod", "quadruped_wave", "quadruped_trot"])
 def test_top_speed_goals(config: str, goal: float, extra: tuple[str, ...]) -> None:
@@ -422,7 +421,7 @@ def test_top_speed_goals(config: str, goal: float, extra: tuple[str, ...]) -> No
 
 
 # issue 12: turning. The shipped turning configs run 15 s (window [6, 15)); the 60 s
-# numbers, both ways round, are in docs/walking.md.
+# numbers, both ways round, are in docs/results/walking.md.
 TURNS = [("hexapod_turn.yaml", 1.3, 60.0), ("quadruped_turn.yaml", 0.7, 30.0)]
 QUADRUPED_CLOCKWISE = pytest.mark.xfail(strict=True, reason="measured: centroid_drift "
                                         "0.132 m over [6, 15) s (1.03 turns) against 0.125; "
@@ -434,7 +433,7 @@ def _claims_of_a_turn_in_place(p: dict, command: float, least_deg: float) -> Non
     assert p["fell"] is False
     assert abs(rate) >= least_deg and math.copysign(1.0, rate) == math.copysign(1.0, command)
     assert rate == pytest.approx(math.degrees(command), rel=0.2)
-    assert p["centroid_drift"] <= 0.25 * LeggedParams().body_length  # about one turn
+    assert p["centroid_drift"] <= 0.25 * BuiltinBody().length  # about one turn
 
 
 @pytest.mark.slow
@@ -465,7 +464,7 @@ def test_hexapod_walks_an_arc_of_radius_vx_over_yaw_rate() -> None:
 @pytest.mark.slow
 @pytest.mark.xfail(strict=True, reason="measured: 79 deg/s over [6, 60) s at a 2.62 rad/s "
                    "command, as at 1.3 rad/s: the feet's reach and the shoulders' yaw "
-                   "range cap it; see docs/walking.md")
+                   "range cap it; see docs/results/walking.md")
 def test_hexapod_turns_in_place_at_the_goal_rate() -> None:
     """Issue 12's goal: 150 deg/s (a hand-written IK controller reaches 204)."""
     result = hpct.load("configs/hexapod_turn.yaml", overrides=[

@@ -58,7 +58,7 @@ def check_leg_removals(model: ExperimentConfig, interface: Interface, issues: li
     legs = interface.disturbances.get("remove_leg", {})
     if not legs:
         return
-    from hpct.backends.pybullet_legged import MIN_LEGS_ATTACHED  # its rule; no engine
+    from hpct.backends.legged.events import MIN_LEGS_ATTACHED  # its rule; no engine
     events = sorted((d.at, i, d.target) for i, d in enumerate(model.disturbances)
                     if d.kind == "remove_leg" and d.at is not None and d.target in legs)
     removed: list[str] = []

@@ -300,7 +300,7 @@ def load_run_config(directory: Path, info: dict[str, Any], given: bool) -> Any:
             params = plant.get("params") if isinstance(plant, dict) else None
             robot = params.get("urdf") if isinstance(params, dict) else None
             if robot is not None:
-                from hpct.backends.urdf_model import SHIPPED
+                from hpct.backends.legged.urdf_model import SHIPPED
 
                 if not isinstance(robot, str) or robot not in SHIPPED:
                     raise FolderError(where, f"config_text: the robot file {robot!r} is "
