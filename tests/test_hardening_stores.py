@@ -66,8 +66,8 @@ def invoke(args: list[str]) -> tuple[int, str, str]:
 
 
 def one_located_line(err: str, where: str = "") -> str:
-    lines = [ln for ln in err.splitlines() if ln.strip() and not ln.startswith("study ")
-             and not ln.startswith("sweep ")]
+    lines = [ln for ln in err.splitlines() if ln.strip()  # the progress lines aside
+             and not ln.startswith(("study ", "sweep ", "ran "))]
     assert "Traceback" not in err and len(lines) == 1 and LOCATED.match(lines[0]), err
     assert lines[0].startswith(where), (where, lines[0])
     return lines[0]
@@ -288,6 +288,7 @@ TUNE_DAMAGE = {
     "plan_not_json": _sql("UPDATE sweeps SET plan = '{'"),
     "trial_state_unknown": _sql("UPDATE trials SET state = ''"),  # found by the fuzz
     "schema_version_damaged": _sql("UPDATE alembic_version SET version_num = ''"),  # idem
+    "system_attribute_without_key": _sql("UPDATE trial_system_attributes SET key = NULL"),
     "corrupt_pages": _corrupt_pages,
     "truncated": _truncate,
 }

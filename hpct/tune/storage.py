@@ -66,7 +66,7 @@ def store_errors(store_path: Path) -> Iterator[None]:
     except storage_errors() as exc:
         raise SweepError(f"cannot use the store: {one_line(exc)}", whole_file(store_path)) \
             from None
-    except (ValueError, LookupError, TypeError) as exc:  # damaged JSON, unknown enum values
+    except (ValueError, LookupError, TypeError, AttributeError) as exc:  # damaged rows
         if isinstance(exc, SweepError):
             raise
         raise SweepError(f"damaged store: {one_line(exc)}", whole_file(store_path)) from None
@@ -110,7 +110,7 @@ def load_study(store_path: Path, name: str | None = None) -> tuple[Any, dict[str
         found.get_trials(deepcopy=False)
     except storage_errors() as exc:
         raise SweepError(f"damaged or unreadable store: {one_line(exc)}", where) from None
-    except (ValueError, LookupError, TypeError) as exc:
+    except (ValueError, LookupError, TypeError, AttributeError) as exc:
         if isinstance(exc, SweepError):
             raise
         raise SweepError(f"damaged store: {one_line(exc)}", where) from None
