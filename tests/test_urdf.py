@@ -173,6 +173,7 @@ def _broken(tmp_path: Path, kind: str) -> Path:
         text = text.replace(f'<joint name="{joint}" type="revolute">',
                             f'<joint name="{joint}" type="fixed">')
     (tmp_path / "short.urdf").write_text(text)
+    (tmp_path / "meshes").symlink_to(Path(resolve("a1")).parent / "meshes")  # as Bullet needs
     return _config(tmp_path, "short.urdf")
 
 

@@ -30,6 +30,7 @@ from typing import Any, ClassVar
 import numpy as np
 from pydantic import Field, ValidationInfo, field_validator, model_validator
 
+from hpct.backends.base import PlantError
 from hpct.backends.legged.body import Body, BodyParams, spawn_height
 from hpct.backends.legged.pose import ChainKinematics, Kinematics
 from hpct.backends.legged.urdf_model import Robot, UrdfError, load, resolve, rpy_matrix
@@ -230,9 +231,14 @@ class UrdfRobot(Body):
         feet = np.array([kin.foot(rest, leg) for leg in range(len(self.model.legs))])
         z0 = spawn_height(ground, feet, start_yaw, kin.radius)
         turn = rpy_matrix((0.0, 0.0, start_yaw)) @ rpy_matrix(p.rotation())
-        with stdout_to_stderr():
-            r = int(c.loadURDF(self.model.path, (0.0, 0.0, z0), _quaternion(turn),
-                               flags=pybullet.URDF_USE_INERTIA_FROM_FILE))
+        try:
+            with stdout_to_stderr():
+                r = int(c.loadURDF(self.model.path, (0.0, 0.0, z0), _quaternion(turn),
+                                   flags=pybullet.URDF_USE_INERTIA_FROM_FILE))
+        except pybullet.error as exc:  # what the XML checks cannot foresee
+            raise PlantError(f"URDF file {self.model.path}: Bullet cannot load it ({exc}; "
+                             "its warnings are above)", loc=("plant", "params", "body", "urdf")
+                             ) from None
         index, links = {}, {}
         for j in range(c.getNumJoints(r)):
             info = c.getJointInfo(r, j)

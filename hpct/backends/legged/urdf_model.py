@@ -26,6 +26,7 @@ import os
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from xml.parsers import expat
 
 import numpy as np
 
@@ -36,6 +37,9 @@ SHIPPED = {
     "mini_cheetah": "mini_cheetah/mini_cheetah.urdf",
 }
 MOVABLE = ("revolute", "continuous")
+MAX_BYTES = 16 * 2**20  # the shipped models are 10-40 kB
+MAX_ELEMENTS = 20_000  # links + joints + their children; the shipped models have < 400
+MAX_LEGS = 12
 
 
 class UrdfError(ValueError):
@@ -218,18 +222,44 @@ class Robot:
     mass: float  # the sum of the links' inertial masses, kg
 
 
-def _parse(path: str) -> ET.Element:
+def _read(data: bytes) -> tuple[ET.Element, dict[int, int]]:
+    """The element tree of ``data`` and each element's line (by element identity); more
+    than :data:`MAX_ELEMENTS` elements are refused as they are met."""
+    builder = ET.TreeBuilder()
+    parser = expat.ParserCreate()
+    lines: dict[int, int] = {}
+
+    def start(tag: str, attrs: dict[str, str]) -> None:
+        if len(lines) >= MAX_ELEMENTS:
+            raise UrdfError(f"more than {MAX_ELEMENTS:,} XML elements")
+        lines[id(builder.start(tag, attrs))] = parser.CurrentLineNumber
+
+    parser.StartElementHandler = start
+    parser.EndElementHandler = builder.end
+    parser.CharacterDataHandler = builder.data
+    parser.Parse(data, True)
+    return builder.close(), lines
+
+
+def _parse(path: str) -> tuple[ET.Element, dict[int, int]]:
+    """The root element and each element's line, sizes checked before anything is built."""
     if not os.path.isfile(path):
         raise UrdfError(f"URDF file {path} not found")
     try:
-        root = ET.parse(path).getroot()
-    except ET.ParseError as exc:
+        size = os.path.getsize(path)
+        if size > MAX_BYTES:
+            raise UrdfError(f"{size:,} bytes; at most {MAX_BYTES:,} are read")
+        with open(path, "rb") as fh:
+            root, lines = _read(fh.read())
+    except expat.ExpatError as exc:
         raise UrdfError(f"URDF file {path} is not valid XML ({exc})") from None
+    except UrdfError as exc:
+        raise UrdfError(f"URDF file {path}: {exc}") from None
     except OSError as exc:
         raise UrdfError(f"URDF file {path} cannot be read ({exc.strerror})") from None
     if root.tag != "robot":
         raise UrdfError(f"URDF file {path}: the root element is <{root.tag}>, not <robot>")
-    return root
+    return root, lines
 
 
 def _joint(el: ET.Element, path: str) -> Joint:
@@ -261,33 +291,32 @@ def _joint(el: ET.Element, path: str) -> Joint:
                  rpy_matrix(rpy), xyz, ax / (norm or 1.0), lower, upper, num("effort"))
 
 
-def _sphere(root: ET.Element, link: str) -> tuple[float, np.ndarray]:
+def _sphere(link: ET.Element | None) -> tuple[float, np.ndarray]:
     """Radius and centre of the largest collision sphere of ``link`` (0 and its origin if
     none): the foot point is that centre."""
     best, centre = 0.0, np.zeros(3)
-    for el in root.findall("link"):
-        if el.get("name") != link:
+    if link is None:
+        return best, centre
+    for col in link.findall("collision"):
+        sphere = col.find("geometry/sphere")
+        if sphere is None:
             continue
-        for col in el.findall("collision"):
-            sphere = col.find("geometry/sphere")
-            if sphere is None:
-                continue
-            with contextlib.suppress(ValueError):
-                radius = float(sphere.get("radius") or 0.0)
-                if radius > best:
-                    origin = col.find("origin")
-                    best = radius
-                    centre = _floats(None if origin is None else origin.get("xyz"), 3,
-                                     (0, 0, 0), f"link {link!r} collision origin")
+        with contextlib.suppress(ValueError):
+            radius = float(sphere.get("radius") or 0.0)
+            if radius > best:
+                origin = col.find("origin")
+                best = radius
+                centre = _floats(None if origin is None else origin.get("xyz"), 3,
+                                 (0, 0, 0), f"link {link.get('name')!r} collision origin")
     return best, centre
 
 
-def _box(root: ET.Element, link: str) -> tuple[float, float, float] | None:
-    for el in root.findall("link"):
-        if el.get("name") == link:
-            for box in el.findall("collision/geometry/box"):
-                vals = _floats(box.get("size"), 3, (0, 0, 0), f"link {link!r} box")
-                return (float(vals[0]), float(vals[1]), float(vals[2]))
+def _box(link: ET.Element | None) -> tuple[float, float, float] | None:
+    if link is None:
+        return None
+    for box in link.findall("collision/geometry/box"):
+        vals = _floats(box.get("size"), 3, (0, 0, 0), f"link {link.get('name')!r} box")
+        return (float(vals[0]), float(vals[1]), float(vals[2]))
     return None
 
 
@@ -299,8 +328,13 @@ class _Tree:
 
     def __init__(self, path: str) -> None:
         self.path = path
-        self.root = root = _parse(path)
-        self.links = tuple(str(el.get("name")) for el in root.findall("link"))
+        self.root, self.lines = _parse(path)
+        root = self.root
+        from hpct.backends.legged import urdf_checks
+
+        urdf_checks.check_xml(root, self.lines, path)
+        self.elements = {str(el.get("name")): el for el in root.findall("link")}
+        self.links = tuple(self.elements)
         self.joints = {j.name: j for j in (_joint(el, path) for el in root.findall("joint"))}
         if not self.links:
             raise UrdfError(f"URDF file {path} has no <link>")
@@ -310,8 +344,10 @@ class _Tree:
             self.children.setdefault(j.parent, []).append(j)
         roots = [name for name in self.links if name not in self.by_child]
         if len(roots) != 1:
-            raise UrdfError(f"URDF file {path}: expected one base link, found {roots}")
+            raise UrdfError(f"URDF file {path}: expected one base link, found "
+                            f"{roots[:5]}{' ...' * (len(roots) > 5)}")
         self.base = roots[0]
+        urdf_checks.check_base(self.elements[self.base], self.lines, path)
 
     def chain_to(self, link: str) -> list[Joint]:
         """The joints from the base to ``link``, in order."""
@@ -326,20 +362,40 @@ class _Tree:
 
     def find_feet(self) -> list[str]:
         """Of the leaf links below each first movable joint, the one with the most movable
-        joints on its way."""
+        joints on its way (one walk down from the base: linear in the links)."""
+        # link -> (first movable joint on its way, movable joints on its way)
+        way: dict[str, tuple[str | None, int]] = {self.base: (None, 0)}
+        stack = [self.base]
         best: dict[str, tuple[int, int, str]] = {}  # first movable joint -> (n, order, leaf)
-        for order, link in enumerate(self.links):
-            if self.children.get(link) or link == self.base:
-                continue
-            movable = [j for j in self.chain_to(link) if j.movable]
-            if not movable:
-                continue
-            old = best.get(movable[0].name)
-            if old is None or len(movable) > old[0]:
-                best[movable[0].name] = (len(movable), order, link)
-        return [leaf for _, _, leaf in best.values()]
+        seen: dict[str, int] = {}  # first movable joint -> the first leaf's order
+        order = {name: k for k, name in enumerate(self.links)}
+        while stack:
+            link = stack.pop()
+            first, n = way[link]
+            below = self.children.get(link, [])
+            if not below and first is not None and link != self.base:
+                seen[first] = min(seen.get(first, order[link]), order[link])
+                old = best.get(first)
+                if old is None or n > old[0] or (n == old[0] and order[link] < old[1]):
+                    best[first] = (n, order[link], link)
+            for j in below:
+                if j.child in way:
+                    raise UrdfError(f"URDF file {self.path}: the joints form a loop")
+                way[j.child] = ((first or j.name) if j.movable else first,
+                                n + int(j.movable))
+                stack.append(j.child)
+        if len(best) > MAX_LEGS:
+            raise UrdfError(f"URDF file {self.path}: {len(best)} legs found, at most "
+                            f"{MAX_LEGS} are used")
+        return [best[f][2] for f in sorted(best, key=lambda f: seen[f])]
 
     def named_feet(self, feet: Sequence[str]) -> list[str]:
+        if len(feet) > MAX_LEGS:
+            raise UrdfError(f"URDF file {self.path}: {len(feet)} feet named, at most "
+                            f"{MAX_LEGS} are used")
+        twice = sorted({f for f in feet if list(feet).count(f) > 1})
+        if twice:
+            raise UrdfError(f"URDF file {self.path}: foot link {twice[0]!r} is named twice")
         for f in feet:
             if f not in self.links:
                 from hpct.backends.registry import did_you_mean
@@ -352,7 +408,7 @@ class _Tree:
         rot = rpy_matrix(base_rpy)
         legs = []
         for f in foot_links:
-            radius, centre = _sphere(self.root, f)
+            radius, centre = _sphere(self.elements.get(f))
             chain = Chain(self.chain_to(f), rot, centre)
             if chain.n < 2:
                 raise UrdfError(f"URDF file {self.path}: the leg to foot link {f!r} has "
@@ -401,7 +457,7 @@ def load(path: str, feet: Sequence[str] | None = None,
         legs = _numbered(legs)
     mass = tree.mass()
     robot = Robot(path, tree.root.get("name") or "", tree.base, tree.links, tree.joints,
-                  tuple(legs), _box(tree.root, tree.base), mass)
+                  tuple(legs), _box(tree.elements.get(tree.base)), mass)
     check(robot)
     _CACHE[key] = robot
     return robot
