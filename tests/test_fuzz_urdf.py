@@ -4,7 +4,7 @@ never raise anything but a located refusal (``UrdfError`` from the reader, pydan
 ``ValidationError`` from the body's parameters), each naming the file, and none takes
 longer than 10 s.
 
-The CI profile runs 60 examples (fixed by ``derandomize``); ``HPCT_FUZZ_URDF_EXAMPLES=N``
+The CI profile runs 100 examples (fixed by ``derandomize``); ``HPCT_FUZZ_URDF_EXAMPLES=N``
 runs N, ``HPCT_FUZZ_RANDOM=1`` draws new ones (docs/reliability.md has the long run).
 """
 
@@ -26,7 +26,7 @@ from hpct.backends.legged.urdf_model import SHIPPED, UrdfError, data_dir, load, 
 
 pytestmark = pytest.mark.skipif(data_dir() is None, reason="pybullet_data not installed")
 
-EXAMPLES = int(os.environ.get("HPCT_FUZZ_URDF_EXAMPLES", "60"))
+EXAMPLES = int(os.environ.get("HPCT_FUZZ_URDF_EXAMPLES", "100"))
 SETTINGS = settings(deadline=None, derandomize=not os.environ.get("HPCT_FUZZ_RANDOM"),
                     database=None, max_examples=EXAMPLES,
                     suppress_health_check=[HealthCheck.too_slow,
