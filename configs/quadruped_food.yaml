@@ -1,4 +1,5 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
+extends: hexapod_food.yaml
 name: quadruped_food
 description: >
   The trotting quadruped forages (the paper's Figure 4): eight food blobs lie scattered from
@@ -7,64 +8,15 @@ description: >
   sensor on the body, not the simulator's map) and sets the yaw_rate and vx commands: it
   turns toward the blob, walks to it, slower as it nears, and eats it on arrival; then
   the next nearest is sensed. No planner, no map. See docs/navigation.md.
-seed: 0
+remove:
+  - levels.body.controllers.surge.limit
 plant:
-  backend: pybullet
-  model: legged
-  params:
-    body: {legs: 4, start_height: 0.18}
-    sensing: {stance: sensed, odometry_weights: load}
-    objects: {food: {count: 8, area: 4.0}}
-timing: {duration: 120.0}
-levels:                                   # top first
-  - name: navigate
-    # no planner, no map: turn toward the nearest blob, walk on as far as it lies ahead
-    controllers:
-      - {name: turn_to, perceive: {food.bearing: -1.0}, kp: 1.5, limit: 0.8}
-      - {name: approach, perceive: {food.ahead: -1.0}, kp: 0.5, limit: [0.0, 0.15]}
-  - name: command
-    linkage:
-      matrix:
-        turn_to: {yaw_rate: 1.0}
-        approach: {vx: 1.0}
-    # as hexapod_walk_fast: the command is stepped at once (feedforward), the loop on the
-    # load-weighted odometry corrects the rest; i_limit: no windup while turning
-    defaults: {kp: 0.0, ki: 1.0, feedforward: 1.0, limit: 1.0, i_limit: 0.5}
-    controllers:
-      - {name: vx, perceive: body.ground_vx, kp: 0.5, ki: 0.5, feedforward: 0.7}
-      - {name: vy, perceive: body.ground_vy}
-      - {name: yaw_rate, perceive: body.ground_yaw_rate, limit: 1.5}
-  - name: gait
-    linkage:
-      matrix:
-        vx: {stride_vx: 1.0}
-        vy: {stride_vy: 1.0}
-        yaw_rate: {stride_yaw_rate: 1.0}
-    # quadruped_turn's 0.5 s trot: turned feet are swung round the footprint centre
-    gait: {pattern: trot, period: 0.5, duty: 0.5, step_height: 0.04, start: 2.0,
-           turn: rotate, reach: 0.12, timed_swing: true}
-  - name: body
-    linkage: {pattern: matching}          # each step target to its foot controller
-    defaults: {limit: 2.0}                # joint-rate demand, rad/s
-    controllers:
-      - {name: height, perceive: body.height, kp: 20.0, limit: 0.6, settle_band: 0.005}
-      - {name: pitch, perceive: body.pitch, kp: 15.0}
-      - {name: roll, perceive: body.roll, kp: 15.0}
-      - {name: yaw, perceive: body.yaw, kp: 8.0}
-      - {name: surge, perceive: body.surge, kp: 20.0, ki: 20.0}   # PI: no lag
-      - {name: sway, perceive: body.sway, kp: 20.0}
-      # foot position while stepping, through the leg's jacobian
-      - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 30.0}
+  params: {body: {legs: 4}}
+levels:
+  - {name: gait, gait: {pattern: trot, reach: 0.12}}
+  - {name: body, controllers: [{name: surge, kp: 20.0, ki: 20.0}]}
   - name: joints
-    linkage: {pattern: legged, options: {knees: true, yaw_knees: 0.25},
-              jacobian_rows: "leg*.foot.*"}
-    defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0}
-    controllers:
-      - {each: "leg*.yaw.rate", perceive: "{signal}", actuator: "{stem}.torque"}
-      - {each: "leg*.pitch.rate", perceive: "{signal}", actuator: "{stem}.torque"}
-      - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque"}
-references:
-  height: 0.30
+    linkage: {options: {yaw_knees: 0.25}}
 expect:
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}

@@ -1,4 +1,5 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
+extends: quadruped_walk.yaml
 name: quadruped_stairs_down
 description: >
   The quadruped walks with quadruped_walk's crawl (one leg at a time, 1.6 s cycle) at the
@@ -9,55 +10,9 @@ description: >
   it (`seek`), and one the body has rocked off is lowered again (`reseat_after`). Before
   each change of side the body is shifted toward the feet that stay down (`shift`). The
   body centre passes the last riser at about 24 s. See docs/walking.md.
-seed: 0
 plant:
-  backend: pybullet
-  model: legged
-  params:
-    body: {legs: 4, start_height: 0.18}
-    terrain: {kind: stairs, riser: 0.04, tread: 0.3, count: 5, direction: down}
-    sensing: {stance: sensed, odometry_weights: load}
-timing: {duration: 30.0}                  # 60 s runs in docs/walking.md
-levels:                                   # top first
-  - name: command
-    # stride (m/s, rad/s) = ki * integral of the speed error (odometry is too noisy for kp)
-    defaults: {kp: 0.0, ki: 1.0, limit: 1.0}
-    controllers:
-      # vx: the command is stepped at once (feedforward) and a slow, capped integral makes
-      # up the rest (as quadruped_walk)
-      - {name: vx, perceive: body.ground_vx, feedforward: 1.0, ki: 0.3, i_limit: 0.03}
-      - {name: vy, perceive: body.ground_vy}
-      - {name: yaw_rate, perceive: body.ground_yaw_rate, limit: 1.5}
-  - name: gait
-    linkage:
-      matrix:
-        vx: {stride_vx: 1.0}
-        vy: {stride_vy: 1.0}
-        yaw_rate: {stride_yaw_rate: 1.0}
-    gait: {pattern: crawl, period: 1.6, duty: 0.85, step_height: 0.07, start: 2.0,
-           shift: 0.3, shift_lead: 0.2, reseat_after: 0.05, swing: clear, seek: true}
-  - name: body
-    linkage: {pattern: matching}          # each step target to its foot controller
-    defaults: {limit: 2.0}                # joint-rate demand, rad/s
-    controllers:
-      - {name: height, perceive: body.height, kp: 20.0, limit: 0.6, settle_band: 0.005}
-      - {name: pitch, perceive: body.pitch, kp: 15.0}
-      - {name: roll, perceive: body.roll, kp: 15.0}
-      - {name: yaw, perceive: body.yaw, kp: 8.0}
-      - {name: surge, perceive: body.surge, kp: 20.0, ki: 40.0}   # PI: no lag
-      - {name: sway, perceive: body.sway, kp: 20.0}
-      # foot position while stepping, through the leg's jacobian
-      - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 30.0}
-  - name: joints
-    linkage: {pattern: legged, options: {knees: true}, jacobian_rows: "leg*.foot.*"}
-    defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0}
-    controllers:
-      - {each: "leg*.yaw.rate", perceive: "{signal}", actuator: "{stem}.torque"}
-      - {each: "leg*.pitch.rate", perceive: "{signal}", actuator: "{stem}.torque"}
-      - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque"}
-references:
-  height: 0.30
-  vx: {steps: [[2.0, 0.1]]}
+  params: {terrain: {kind: stairs, riser: 0.04, tread: 0.3, count: 5, direction: down}}
+levels: [{name: gait, gait: {step_height: 0.07, swing: clear, seek: true}}]
 metrics:
   plant_window: [2.0, null]                # the whole walk, from the start of stepping
 expect:                                   # over the walk [2 s, end)

@@ -1,4 +1,5 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
+extends: hexapod_walk.yaml
 name: quadruped_trot
 description: >
   The paper's walking robot: a quadruped stands up, then walks forward at the commanded
@@ -9,53 +10,11 @@ description: >
   the supporting legs (the `legged` 1/0/-1 pattern) and three foot controllers per leg
   through the stepping leg's jacobian; joint-rate controllers set the torques.
   See docs/walking.md.
-seed: 0
+remove:
+  - levels.body.controllers.surge.ki
 plant:
-  backend: pybullet
-  model: legged
-  params:
-    body: {legs: 4, start_height: 0.18}
-    sensing: {stance: sensed}
-timing: {duration: 30.0}                  # 60 s runs in docs/walking.md
-levels:                                   # top first
-  - name: command
-    # stride (m/s, rad/s) = ki * integral of the speed error (odometry is too noisy for kp)
-    defaults: {kp: 0.0, ki: 1.0, limit: 1.0}
-    controllers:
-      - {name: vx, perceive: body.ground_vx}
-      - {name: vy, perceive: body.ground_vy}
-      - {name: yaw_rate, perceive: body.ground_yaw_rate, limit: 1.5}
-  - name: gait
-    linkage:
-      matrix:
-        vx: {stride_vx: 1.0}
-        vy: {stride_vy: 1.0}
-        yaw_rate: {stride_yaw_rate: 1.0}
-    gait: {pattern: trot, period: 0.8, duty: 0.5, step_height: 0.05, start: 2.0}
-  - name: body
-    linkage: {pattern: matching}          # each step target to its foot controller
-    defaults: {limit: 2.0}                # joint-rate demand, rad/s
-    controllers:
-      - {name: height, perceive: body.height, kp: 20.0, limit: 0.6, settle_band: 0.005}
-      - {name: pitch, perceive: body.pitch, kp: 15.0}
-      - {name: roll, perceive: body.roll, kp: 15.0}
-      - {name: yaw, perceive: body.yaw, kp: 8.0}
-      - {name: surge, perceive: body.surge, kp: 20.0}
-      - {name: sway, perceive: body.sway, kp: 20.0}
-      # foot position while stepping, through the leg's jacobian
-      - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 30.0}
-  - name: joints
-    linkage: {pattern: legged, options: {knees: true}, jacobian_rows: "leg*.foot.*"}
-    defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0}
-    controllers:
-      - {each: "leg*.yaw.rate", perceive: "{signal}", actuator: "{stem}.torque"}
-      - {each: "leg*.pitch.rate", perceive: "{signal}", actuator: "{stem}.torque"}
-      - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque"}
-references:
-  height: 0.30
-  vx: {steps: [[2.0, 0.1]]}
-metrics:
-  plant_window: [10.0, null]              # walking metrics once the stride has settled
+  params: {body: {legs: 4}}
+levels: [{name: gait, gait: {pattern: trot}}]
 expect:                                   # over the plant window [10 s, end)
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}
