@@ -2,11 +2,9 @@
 extends: hexapod_food.yaml
 name: hexapod_landmark
 description: >
-  The walking hexapod navigates to a landmark 3 m behind it: a navigation level above the
-  walking commands perceives the landmark's bearing and how far it lies ahead (a direction
-  sensor on the body, not the simulator's map) and sets the yaw_rate and vx commands: it
-  turns on the spot while the landmark is behind, then walks to it, slower as it nears.
-  See docs/navigation.md.
+  The walking hexapod of hexapod_food.yaml navigates to a landmark 3 m behind it instead
+  of food: it turns on the spot while the landmark is behind, then walks to it, slower as
+  it nears. See docs/navigation.md.
 remove:
   - plant.params.objects.food
   - levels.navigate.controllers.turn_to.perceive.food.bearing

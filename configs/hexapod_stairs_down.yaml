@@ -2,15 +2,9 @@
 extends: hexapod_stairs_up.yaml
 name: hexapod_stairs_down
 description: >
-  The hexapod walks at the commanded 0.1 m/s with a tripod gait down a flight of five 4
-  cm risers and 30 cm treads, from the landing it starts on (the first riser 0.8 m
-  ahead) to the ground. A swinging foot rises 7 cm above the higher of lift-off and
-  landing before it moves forward (`swing: clear`), so it clears a riser wherever the
-  riser lies in the step, and comes down until it senses the tread; a supporting foot
-  off the ground reaches down for it (`seek`). body.height is sensed from the plane of
-  the feet that are down (`sensing.height: feet`), so the body does not jump as it
-  passes a riser, and pitch and roll hold the body parallel to that plane. See
-  docs/walking.md.
+  hexapod_stairs_up.yaml the other way: down five 4 cm risers and 30 cm treads, from the
+  landing it starts on (the first riser 0.8 m ahead) to the ground, with the same tripod
+  and stepping (`swing: clear`, `seek`, `sensing.height: feet`). See docs/walking.md.
 remove:
   - plant.params.terrain.landing
 plant:

@@ -2,14 +2,8 @@
 extends: quadruped_walk.yaml
 name: hexapod_walk
 description: >
-  The paper's walking robot: a hexapod stands up, then walks forward at the commanded
-  0.1 m/s with a tripod gait. Four levels: the commands (vx, vy, yaw_rate, compared with
-  the body's velocity over the ground sensed from the stance feet) set the stride of a gait
-  level; the gait sends stepping feet along arcs and switches each leg between supporting
-  the body and stepping by rewriting the linkage below; six body controllers act through
-  the supporting legs (the `legged` 1/0/-1 pattern) and three foot controllers per leg
-  through the stepping leg's jacobian; joint-rate controllers set the torques.
-  See docs/walking.md.
+  quadruped_walk.yaml (the paper's walking robot, four levels: commands, gait, body,
+  joints) on six legs with a tripod gait, at the commanded 0.1 m/s. See docs/walking.md.
 remove:
   - plant.params.sensing.odometry_weights
   - levels.command.controllers.vx.feedforward

@@ -2,10 +2,8 @@
 extends: a1.yaml
 name: mini_cheetah
 description: >
-  MIT Mini Cheetah from the URDF that comes with pybullet: it rises from its folded rest pose to
-  0.28 m and holds its body still. Six body controllers set joint-rate references through
-  the `kinematic` linkage (generated from the URDF's kinematics at the standing pose);
-  twelve PI joint-rate controllers set the joint torques. See docs/urdf.md.
+  a1.yaml's controllers on MIT Mini Cheetah (the URDF that comes with pybullet): it rises
+  from its folded rest pose to 0.28 m and holds its body still. See docs/urdf.md.
 plant:
   params: {body: {urdf: mini_cheetah}}
 levels: [{name: joints, defaults: {kp: 4.0, ki: 120.0}}]

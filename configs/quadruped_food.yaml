@@ -2,12 +2,9 @@
 extends: hexapod_food.yaml
 name: quadruped_food
 description: >
-  The trotting quadruped forages (the paper's Figure 4): eight food blobs lie scattered from
-  the seed over 4 m x 4 m around it. A navigation level above the walking commands
-  perceives the direction of the nearest blob and how far it lies ahead (a direction
-  sensor on the body, not the simulator's map) and sets the yaw_rate and vx commands: it
-  turns toward the blob, walks to it, slower as it nears, and eats it on arrival; then
-  the next nearest is sensed. No planner, no map. See docs/navigation.md.
+  hexapod_food.yaml on four legs, trotting (the paper's Figure 4): a navigation level
+  turns toward the nearest of eight seeded food blobs, walks to it and eats it; no
+  planner, no map. See docs/navigation.md.
 remove:
   - levels.body.controllers.surge.limit
 plant:

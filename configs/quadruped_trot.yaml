@@ -2,14 +2,8 @@
 extends: hexapod_walk.yaml
 name: quadruped_trot
 description: >
-  The paper's walking robot: a quadruped stands up, then walks forward at the commanded
-  0.1 m/s with a trot (diagonal pairs step together). Four levels: the commands (vx, vy, yaw_rate, compared with
-  the body's velocity over the ground sensed from the stance feet) set the stride of a gait
-  level; the gait sends stepping feet along arcs and switches each leg between supporting
-  the body and stepping by rewriting the linkage below; six body controllers act through
-  the supporting legs (the `legged` 1/0/-1 pattern) and three foot controllers per leg
-  through the stepping leg's jacobian; joint-rate controllers set the torques.
-  See docs/walking.md.
+  hexapod_walk.yaml on four legs with a trot (diagonal pairs step together), at the
+  commanded 0.1 m/s. See docs/walking.md.
 remove:
   - levels.body.controllers.surge.ki
 plant:

@@ -2,18 +2,10 @@
 extends: hexapod_walk_rough.yaml
 name: quadruped_walk_rough
 description: >
-  The quadruped walks at the commanded 0.1 m/s with a trot over seeded rough ground
-  (heights uniform in +-4 cm on a 15 cm grid; `--seed` draws another field), a 14 m
-  square centred on the start: twice the 6 m of a 60 s walk. A supporting foot sensed
-  off the ground reaches down for it (`seek`, and before walking `seek_standing`), a
-  swinging foot comes down wherever it meets the ground (sensed contact) and one that
-  finds none within reach is stepped again (`search_depth`), and the body is held level
-  with, and at its height above, the plane of the footholds (`sensing.plane: footholds`: each
-  foot where it is down, or where it was last down, so the plane does not jump as a
-  foot lifts; `sensing.foothold_blend`: a foot that lands moves into the plane over 0.2 s, so
-  it does not jump as a foot lands either; `sensing.height: feet`). Otherwise the
-  hierarchy and gains are those of `quadruped_trot` on flat ground, but for stiffer pitch
-  and roll (kp 18, against 15). See docs/walking.md.
+  hexapod_walk_rough.yaml's terrain options on the trotting quadruped of
+  quadruped_trot.yaml, over seeded +-4 cm rough ground; a landing foot moves into the
+  plane over 0.2 s (not 0.3 s), pitch and roll kp 18 (quadruped_trot: 15). See
+  docs/walking.md.
 remove:
   - levels.body.controllers.surge.ki
 plant:
