@@ -2,14 +2,11 @@
 extends: hexapod_walk.yaml
 name: hexapod_stairs_up
 description: >
-  The hexapod walks at the commanded 0.1 m/s with a tripod gait up a flight of five 4 cm
-  risers and 30 cm treads (the first riser 0.8 m ahead) onto a 5 m landing. A swinging
-  foot rises 7 cm above the higher of lift-off and landing before it moves forward
-  (`swing: clear`), so it clears a riser wherever the riser lies in the step, and comes
-  down until it senses the tread; a supporting foot off the ground reaches down for it
-  (`seek`). body.height is sensed from the plane of the feet that are down
-  (`sensing.height: feet`), so the body does not jump as it passes a riser, and pitch
-  and roll hold the body parallel to that plane. See docs/walking.md.
+  hexapod_walk.yaml up five 4 cm risers and 30 cm treads (the first 0.8 m ahead) onto a 5
+  m landing. A swinging foot rises 7 cm above the higher of lift-off and landing (`swing:
+  clear`) and comes down until it senses the tread; a support foot off the ground reaches
+  down (`seek`); body height and tilt are sensed from the plane of the feet that are down
+  (`sensing.height: feet`). See docs/walking.md.
 plant:
   params:
     terrain: {kind: stairs, riser: 0.04, tread: 0.3, count: 5, landing: 5.0}

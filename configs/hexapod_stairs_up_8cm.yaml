@@ -2,16 +2,11 @@
 extends: hexapod_stairs_up.yaml
 name: hexapod_stairs_up_8cm
 description: >
-  The hexapod walks at the commanded 0.1 m/s up a flight of five 8 cm risers (about 0.2
-  leg lengths) and 30 cm treads (the first riser 0.8 m ahead) onto a 5 m landing, with a
-  wave gait (one leg at a time, back to front, five feet down) on a 3.6 s cycle, not
-  hexapod_stairs_up's tripod: with the tripod it turns over at 13.2 s, and with the wave
-  on a 3.0 s cycle it stays on the second tread. A swinging foot rises 11 cm above the
-  higher of lift-off and landing before it moves forward (`swing: clear`) and comes down
-  until it senses the tread; a supporting foot off the ground reaches down for it
-  (`seek`); body.height and pitch are sensed from the plane of the feet that are down
-  (`sensing.height: feet`). The reach (0.1 m) caps the stride at about 0.045 m/s, and
-  the body centre passes the last riser at about 52 s. See docs/walking.md.
+  hexapod_stairs_up.yaml with 8 cm risers (about 0.2 leg lengths) and a wave gait (one leg
+  at a time, back to front) on a 3.6 s cycle: with the tripod it turns over at 13.2 s,
+  with the wave on a 3.0 s cycle it stays on the second tread. 11 cm steps; the 0.1 m
+  reach caps the stride at about 0.045 m/s, and the body passes the last riser at about 52
+  s. See docs/walking.md.
 plant:
   params: {terrain: {riser: 0.08}}
 timing: {duration: 70.0}                  # the last riser is passed at ~52 s

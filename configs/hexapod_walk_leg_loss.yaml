@@ -2,15 +2,11 @@
 extends: hexapod_walk.yaml
 name: hexapod_walk_leg_loss
 description: >
-  The walking hexapod of hexapod_walk.yaml (tripod gait, 0.1 m/s; here a 0.6 s cycle)
-  loses its front left leg at t = 10 s. The gait perceives which legs are attached
-  (leg<i>.attached) and regroups the five that remain into groups that step in turn, each
-  leaving a support polygon around the centroid of the remaining feet. It then moves the
-  feet's homes half way under the body and holds the body over the new homes' centre,
-  half way from the centroid of the remaining feet to where the body stood on six, so
-  that the steps aim where the feet stand. As in hexapod_walk_fast.yaml the odometry weighs
-  each support foot by its load and vx feeds its command forward into the stride. It
-  walks on at its commanded speed. See docs/walking.md.
+  hexapod_walk.yaml (here a 0.6 s cycle) loses its front left leg at t = 10 s. The gait
+  perceives which legs are attached (leg<i>.attached), regroups the five that remain and
+  moves the feet's homes half way under the body (`rehome`); as in hexapod_walk_fast.yaml
+  the odometry weighs support feet by load and vx feeds its command forward. It walks on
+  at its commanded speed. See docs/walking.md.
 plant:
   params: {sensing: {odometry_weights: load}}
 levels:

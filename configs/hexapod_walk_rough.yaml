@@ -2,18 +2,11 @@
 extends: hexapod_walk.yaml
 name: hexapod_walk_rough
 description: >
-  The hexapod walks at the commanded 0.1 m/s with a tripod gait over seeded rough ground
-  (heights uniform in +-4 cm on a 15 cm grid; `--seed` draws another field), a 14 m
-  square centred on the start: twice the 6 m of a 60 s walk. A supporting foot sensed
-  off the ground reaches down for it (`seek`, and before walking `seek_standing`), a
-  swinging foot comes down wherever it meets the ground (sensed contact) and one that
-  finds none within reach is stepped again (`search_depth`), and the body is held level
-  with, and at its height above, the plane of the footholds (`sensing.plane: footholds`: each
-  foot where it is down, or where it was last down, so the plane does not jump as a
-  foot lifts; `sensing.foothold_blend`: a foot that lands moves into the plane over 0.3 s, so
-  it does not jump as a foot lands either; `sensing.height: feet`). Otherwise the
-  hierarchy and gains are those of `hexapod_walk` on flat ground, but for stiffer pitch
-  and roll (kp 20, against 15). See docs/walking.md.
+  hexapod_walk.yaml over seeded rough ground (+-4 cm on a 15 cm grid; `--seed` draws
+  another field; a 14 m square, twice the 6 m of a 60 s walk). Feet reach down for the
+  ground (`seek`, `seek_standing`, `search_depth`); the body is held level with and above
+  the plane of the footholds, a landing foot moving into it over 0.3 s (`sensing.plane:
+  footholds`, `foothold_blend`); pitch and roll kp 20 (flat: 15). See docs/walking.md.
 plant:
   params:
     terrain: {kind: rough, amplitude: 0.04, cell: 0.15, size: 14.0}

@@ -2,14 +2,10 @@
 extends: quadruped_walk.yaml
 name: quadruped_stairs_down
 description: >
-  The quadruped walks with quadruped_walk's crawl (one leg at a time, 1.6 s cycle) at the
-  commanded 0.1 m/s down a flight of five 4 cm risers and 30 cm treads, from the landing
-  it starts on (the first riser 0.8 m ahead) to the ground. A swinging foot rises 7 cm
-  above the higher of lift-off and landing before it moves forward (`swing: clear`) and
-  comes down until it senses the tread; a supporting foot off the ground reaches down for
-  it (`seek`), and one the body has rocked off is lowered again (`reseat_after`). Before
-  each change of side the body is shifted toward the feet that stay down (`shift`). The
-  body centre passes the last riser at about 24 s. See docs/walking.md.
+  quadruped_walk.yaml's 1.6 s crawl down five 4 cm risers and 30 cm treads from the
+  landing it starts on (the first riser 0.8 m ahead) to the ground, stepping as in
+  quadruped_stairs_up.yaml (`swing: clear`, `seek`, `reseat_after`, `shift`). The body
+  passes the last riser at about 24 s. See docs/walking.md.
 plant:
   params: {terrain: {kind: stairs, riser: 0.04, tread: 0.3, count: 5, direction: down}}
 levels: [{name: gait, gait: {step_height: 0.07, swing: clear, seek: true}}]
