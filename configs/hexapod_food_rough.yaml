@@ -17,9 +17,11 @@ levels:
       seek_standing: true
       search_depth: 0.06
       recover: true
+      # a support foot drawn in toward the centre line (under its hip, anchoring the
+      # body against the turn) is stepped out once a step now lands 5 cm further out
       stance_inward: 0.05
   - name: joints
-    linkage: {options: {yaw_knees: 0.5}}
+    linkage: {options: {yaw_knees: 0.5}}   # as hexapod_turn: feet moved along the radius
 expect:
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}

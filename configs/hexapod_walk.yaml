@@ -16,4 +16,4 @@ plant:
   params: {body: {legs: 6}}
 levels:
   - {name: gait, gait: {pattern: tripod, period: 0.8, duty: 0.5}}
-  - {name: body, controllers: [{name: surge, ki: 20.0}]}
+  - {name: body, controllers: [{name: surge, ki: 20.0}]}   # PI: no lag behind a moving footprint

@@ -13,9 +13,16 @@ plant:
   params: {sensing: {odometry_weights: load}}
 levels:
   - name: command
+    # stride = feedforward x the command + ki x the integral of the speed error: the
+    # command is stepped at once and the loop corrects the rest; vx: a stride of 0.25
+    # walks about 0.25 m/s, 0.7 of it stepped at once, kp damps the overshoot (the
+    # load-weighted odometry is quiet enough for it)
     defaults: {feedforward: 1.0}
     controllers: [{name: vx, kp: 0.5, ki: 0.5, feedforward: 0.7}]
+  # timed_swing: a swing is not held mid-air while a leg waits
   - {name: gait, gait: {period: 0.5, step_height: 0.04, timed_swing: true}}
+  # surge stiffer than hexapod_walk's 20/20 so the body catches up within a cycle, and
+  # allowed 4 rad/s (2 caps the speed near 0.29 m/s)
   - {name: body, controllers: [{name: surge, kp: 30.0, ki: 40.0, limit: 4.0}]}
 references: {vx: {steps: [[2.0, 0.25]]}}
 expect:                                   # over the plant window [10 s, end)

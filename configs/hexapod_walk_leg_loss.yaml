@@ -11,6 +11,9 @@ plant:
   params: {sensing: {odometry_weights: load}}
 levels:
   - {name: command, controllers: [{name: vx, kp: 0.5, ki: 0.5, feedforward: 0.7}]}
+  # a 0.6 s tripod: once regrouped, each group's swing lasts 0.3 s (a 0.9 s cycle of
+  # three groups), so that the steps are short for the speed; rehome: the homes half
+  # way under the body
   - {name: gait, gait: {period: 0.6, recover: true, leg_loss: regroup, rehome: 0.5}}
 disturbances:
   - {kind: remove_leg, target: leg0, at: 10.0}

@@ -13,6 +13,9 @@ plant:
     sensing: {plane: footholds, foothold_blend: 0.3, height: feet}
 levels:
   - name: gait
+    # seek: a support foot off the ground reaches down for it; seek_standing: so does a
+    # foot left hanging as the robot stands up; search_depth: a foot that can reach no
+    # further down without ground is stepped again; recover: a tripod lifts whole
     gait:
       seek: true
       seek_standing: true
@@ -20,6 +23,8 @@ levels:
       recover: true
       timed_swing: true
   - name: body
+    # pitch and roll stiffer than on flat ground (15): the body drops less onto
+    # a tripod that lifts before the feet that landed carry their share
     controllers: [{name: pitch, kp: 20.0}, {name: roll, kp: 20.0}]
 expect:                                   # over the plant window [10 s, end)
   - {metric: status, eq: ok}

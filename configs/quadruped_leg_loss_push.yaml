@@ -15,3 +15,8 @@ disturbances:
   - kind: velocity
     target: body
     random: {every: 3.0, magnitude: 1.0, axes: [0, 1], start: 6.0, until: 35.0}
+expect:                                   # on seeds 0-9 (docs/walking.md)
+  - {metric: status, eq: ok}
+  - {metric: plant.fell, eq: false}
+  - {metric: plant.legs_removed, eq: 1}
+  - {metric: plant.max_height_error, le: 0.03}          # measured 0.023 m on every seed

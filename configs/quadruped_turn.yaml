@@ -8,6 +8,8 @@ description: >
   the body after it, held half a step ahead of the footprint (the gait's heading_lead);
   the yaw row moves the front and rear feet along the radius (`yaw_knees`).
   Clockwise: --set 'references.yaw_rate={steps: [[2.0, -0.7]]}'. See docs/walking.md.
+# yaw rate only: the odometry's translation noise while trotting round (RMS 0.06 m/s),
+# integrated into a stride by vx and vy loops, walked the body off its spot
 remove:
   - levels.command.controllers.vx
   - levels.command.controllers.vy
@@ -15,7 +17,7 @@ remove:
   - levels.gait.linkage.matrix.vy
   - references.vx
 plant:
-  params: {sensing: {contact_release: 0.02}}
+  params: {sensing: {contact_release: 0.02}}   # a lifted foot leaves the odometry sooner
 timing: {duration: 15.0}                  # short for CI; 60 s runs in docs/walking.md
 levels:
   - {name: command, controllers: [{name: yaw_rate, limit: 4.0}]}

@@ -15,6 +15,8 @@ plant:
 levels:
   - {name: gait, gait: {pattern: trot}}
   - name: body
+    # pitch and roll stiffer than on flat ground (15): the body drops less onto
+    # a diagonal that lifts before the feet that landed carry their share
     controllers: [{name: pitch, kp: 18.0}, {name: roll, kp: 18.0}]
 expect:                                   # over the plant window [10 s, end)
   - {metric: status, eq: ok}
