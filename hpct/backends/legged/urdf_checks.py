@@ -1,6 +1,6 @@
 """The numbers, names and files of a URDF checked before it is used (issue 29).
 
-Each problem is a :class:`~hpct.backends.legged.urdf_model.UrdfError` naming the file, the
+Each problem is a :class:`UrdfError` (also importable from ``urdf_model``) naming the file, the
 line of the element and the element: masses and inertias finite and not negative (the
 base's mass above zero, else Bullet fixes the base in the air), joint limits finite with
 ``lower <= upper``, efforts above zero and velocities not negative, geometry sizes finite
@@ -15,7 +15,12 @@ import os
 import xml.etree.ElementTree as ET
 from collections.abc import Iterator
 
-from hpct.backends.legged.urdf_model import MOVABLE, UrdfError
+MOVABLE = ("revolute", "continuous")  # the joint types a leg's joints may be
+
+
+class UrdfError(ValueError):
+    """The URDF cannot be used: missing, malformed, or its legs do not fit."""
+
 
 Lines = dict[int, int]
 # geometry element -> its size attributes and how many numbers each holds

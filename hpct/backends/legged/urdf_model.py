@@ -30,20 +30,18 @@ from xml.parsers import expat
 
 import numpy as np
 
+from hpct.backends.legged import urdf_checks
+from hpct.backends.legged.urdf_checks import MOVABLE, UrdfError
+
 SHIPPED = {
     "a1": "a1/a1.urdf",
     "laikago": "laikago/laikago_toes.urdf",
     "aliengo": "aliengo/aliengo.urdf",
     "mini_cheetah": "mini_cheetah/mini_cheetah.urdf",
 }
-MOVABLE = ("revolute", "continuous")
 MAX_BYTES = 16 * 2**20  # the shipped models are 10-40 kB
 MAX_ELEMENTS = 20_000  # links + joints + their children; the shipped models have < 400
 MAX_LEGS = 12
-
-
-class UrdfError(ValueError):
-    """The URDF cannot be used: missing, malformed, or its legs do not fit."""
 
 
 @functools.cache  # asked for by every preset lookup; the installed package does not move
@@ -330,8 +328,6 @@ class _Tree:
         self.path = path
         self.root, self.lines = _parse(path)
         root = self.root
-        from hpct.backends.legged import urdf_checks
-
         urdf_checks.check_xml(root, self.lines, path)
         self.elements = {str(el.get("name")): el for el in root.findall("link")}
         self.links = tuple(self.elements)
