@@ -5,7 +5,7 @@ description: >
   0.30 m and holds its body still. Six body controllers (height, pitch, roll, yaw, surge,
   sway) set joint-rate references through the `legged` linkage (1/0/-1, uniform in leg
   pairs); twelve PI joint-rate controllers set the joint torques. Try
-  `--set plant.params.legs=6` (or 8, 10, 12). See docs/legged.md.
+  `--set plant.params.body.legs=6` (or 8, 10, 12). See docs/legged.md.
 seed: 0
 plant:
   backend: pybullet

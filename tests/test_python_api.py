@@ -78,7 +78,7 @@ def quadruped() -> hpct.Config:
     return hpct.Config(
         name="quadruped", description=loaded.description, seed=0,
         plant=hpct.Plant(backend="pybullet", model="legged",
-                         params={"legs": 4, "start_height": 0.18}),
+                         params={"body": {"legs": 4, "start_height": 0.18}}),
         timing=hpct.Timing(duration=8.0),
         levels=[hpct.Level(name="body", defaults=hpct.Gains(limit=2.0), controllers=body),
                 hpct.Level(name="joints",

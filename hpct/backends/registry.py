@@ -227,10 +227,18 @@ def plant_class(spec: PlantSpec[Any]) -> type[Plant[Any]]:
         raise InvalidPlant(f"{spec.key}: factory {spec.factory!r} cannot be loaded: {exc}") from exc
     if not (isinstance(cls, type) and issubclass(cls, Plant)):
         raise InvalidPlant(f"{spec.key}: factory {spec.factory!r} is not a Plant subclass")
+    if cls.default_spec is None and spec.backend not in _FAMILIES \
+            and spec.factory == f"{cls.__module__}:{cls.__qualname__}":
+        cls.default_spec = spec  # a class of one spec knows it, built directly or not
     return cls
 
 
 def make_plant(spec: PlantSpec[Any], params: PlantParams, physics_dt: float, *,
                gui: bool = False) -> Plant[Any]:
-    """The plant of ``spec``, built with these parameters (its engine imported now)."""
-    return plant_class(spec)(params, physics_dt, spec=spec, gui=gui)
+    """The plant of ``spec``, built with these parameters (its engine imported now). A
+    class of one spec is built as ``cls(params, physics_dt, gui=gui)`` (a plug-in's
+    ``__init__`` need not take ``spec``); a family's class is handed ``spec=``."""
+    cls = plant_class(spec)
+    if cls.default_spec is spec:
+        return cls(params, physics_dt, gui=gui)
+    return cls(params, physics_dt, spec=spec, gui=gui)

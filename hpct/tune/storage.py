@@ -18,6 +18,18 @@ from hpct import __version__
 from hpct.sweep.errors import SweepError, whole_file
 from hpct.tune.spec import Tune
 
+ATTR_DEFINITION = "hpct_definition"  # the study attribute holding what it was made from
+
+
+def import_optuna() -> Any:
+    try:
+        import optuna
+    except ImportError:
+        raise SweepError("hpct tune needs Optuna: install the extra, pip install 'hpct[tune]'",
+                         "hpct tune:1:1") from None
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    return optuna
+
 
 def definition(tune: Tune) -> dict[str, Any]:
     """What ``hpct results`` shows of a study (stored with it)."""
@@ -49,8 +61,6 @@ def storage_errors() -> tuple[type[BaseException], ...]:
     import sqlite3
 
     import sqlalchemy.exc
-
-    from hpct.tune.study import import_optuna
 
     optuna = import_optuna()
     return (sqlite3.Error, sqlalchemy.exc.SQLAlchemyError,
@@ -87,7 +97,6 @@ def load_study(store_path: Path, name: str | None = None) -> tuple[Any, dict[str
     one, is a located SweepError."""
     from hpct.sweep.errors import option
     from hpct.sweep.store import read_only_uri, store_kind
-    from hpct.tune.study import ATTR_DEFINITION, import_optuna
 
     where = whole_file(store_path)
     if store_kind(store_path) != "tune":

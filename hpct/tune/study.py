@@ -45,20 +45,15 @@ from hpct.sweep.executors import LocalExecutor, RayExecutor, Task
 from hpct.sweep.plan import RunIds
 from hpct.sweep.store import Store
 from hpct.tune.spec import Point, Tune
-from hpct.tune.storage import DEFINITION_KEYS, definition, plan
+from hpct.tune.storage import (
+    ATTR_DEFINITION,
+    DEFINITION_KEYS,
+    definition,
+    import_optuna,
+    plan,
+)
 
 ATTR_STUDY = "hpct_study"  # the study's identity hash (a resumed store must match it)
-ATTR_DEFINITION = "hpct_definition"
-
-
-def import_optuna() -> Any:
-    try:
-        import optuna
-    except ImportError:
-        raise SweepError("hpct tune needs Optuna: install the extra, pip install 'hpct[tune]'",
-                         "hpct tune:1:1") from None
-    optuna.logging.set_verbosity(optuna.logging.WARNING)
-    return optuna
 
 
 def default_store(tune: Tune, root: str | Path = "runs") -> Path:
