@@ -170,6 +170,13 @@ def _sweep_path(base: Path, text: str) -> Path:
 # --------------------------------------------------------------------------- build
 
 
+def _sampler_seed(m: Any, given: int | None) -> int | None:
+    """``--sampler-seed`` (checked: a 32-bit seed) over the tune file's."""
+    if given is not None and not 0 <= given < 2**32:
+        raise SweepError(f"must be 0 .. 2^32-1, got {given}", option("--sampler-seed"))
+    return given if given is not None else m.sampler_seed
+
+
 def build(
     target: str | Path | None = None,
     *,
@@ -218,14 +225,12 @@ def build(
     param_list = [p for p, _ in found.values()]
     use_baseline = baseline if baseline is not None else bool(m.baseline)
     base_values = _baseline(cfg, fixed, read.text, param_list) if use_baseline else None
-    if sampler_seed is not None and not 0 <= sampler_seed < 2**32:
-        raise SweepError(f"must be 0 .. 2^32-1, got {sampler_seed}", option("--sampler-seed"))
     return Tune(
         name=m.name or (source.stem if source else cfg.stem), config=cfg,
         config_hash=read.config_hash, config_text=read.text, fixed=fixed,
         params=tuple(param_list), objective=objective, variants=tuple(p for p, _ in variants),
         seeds=tuple(seed_list), trials=_trials(m, trials), sampler=_sampler(m, sampler),
-        sampler_seed=sampler_seed if sampler_seed is not None else m.sampler_seed,
+        sampler_seed=_sampler_seed(m, sampler_seed),
         claims=_either(claims, m.claims, True), early_stop=_either(early_stop, m.early_stop, True),
         baseline=base_values,
         timeout=timeout if timeout is not None else m.timeout, source=source,
