@@ -288,7 +288,7 @@ def grid_matrices(config: str | Path, overrides: list[str],
     interior points, and where it does not hold (a plant parameter such as a mass, a
     derivative filter time) every point is built from the config text, read once."""
     if text is None:
-        from hpct.config.loader import read_text
+        from hpct.config.yaml_doc import read_text
         from hpct.packaged import resolve
 
         config = resolve(config)  # a packaged config's name, as load() takes it

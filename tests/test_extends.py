@@ -18,8 +18,7 @@ import hpct
 from hpct.cli import app
 from hpct.config import extends
 from hpct.config.errors import ConfigError
-from hpct.config.extends import resolved_yaml
-from hpct.config.loader import load_config, read_document
+from hpct.config.loader import load_config, read_document, resolved_yaml
 from tests.conftest import CONFIGS
 from tests.test_config_errors import _place, check_report
 

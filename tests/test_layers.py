@@ -54,14 +54,7 @@ LAYERS = {
 }
 
 # (importer, imported): known on 2026-12-23, to be deleted by whoever is named
-ALLOWED = {
-    # --set values are read by loader.parse_yaml, and loader applies the overrides: the YAML
-    # reader moves to a module of its own (extends helper, who owns loader.py, or the lead)
-    ("hpct.config.overrides", "hpct.config.loader"),
-    # the same for extends.py, which reads its base with the loader's reader and checker
-    # while the loader calls extend (merged from main on 2026-12-23; extends helper / lead)
-    ("hpct.config.extends", "hpct.config.loader"),
-}
+ALLOWED: set[tuple[str, str]] = set()  # issue 25 emptied it: no known violation is left
 
 
 def _modules() -> dict[str, Path]:

@@ -17,7 +17,7 @@ def config(
     set_: SetOpt = None,
 ) -> None:
     """Print the config as it runs (`extends:` bases merged, --set applied), as YAML."""
-    from hpct.config.extends import resolved_yaml
+    from hpct.config.loader import resolved_yaml
 
     try:
         text = resolved_yaml(resolve(config), set_ or [])

@@ -110,7 +110,7 @@ def _load(config: Path, overrides: list[str], seed: int | None, gui: bool
           ) -> tuple[Path, str, Any]:
     """The config's path, its text (read once: what runs is what a report records) and the
     experiment built from it."""
-    from hpct.config.loader import read_text
+    from hpct.config.yaml_doc import read_text
     from hpct.experiment import load
 
     try:

@@ -51,7 +51,8 @@ def _placed(problems: list[Problem], site: tuple[str, int, int]) -> list[Problem
 def validation_error(exc: ValidationError, model: type[BaseModel],
                      data: dict[str, Any]) -> CodeConfigError:
     """The file loader's messages for a model built from ``data`` in code."""
-    from hpct.config.loader import Document, problems_from_validation
+    from hpct.config.loader import problems_from_validation
+    from hpct.config.yaml_doc import Document
 
     site = call_site()
     problems = problems_from_validation(exc, Document(site[0], _plain(data)), model)
@@ -71,8 +72,8 @@ def _plain(data: Any) -> Any:
 
 def resolve_in_code(model: Any) -> Any:
     """:func:`hpct.config.semantic.resolve` with its problems placed at the caller."""
-    from hpct.config.loader import render_path
     from hpct.config.semantic import resolve
+    from hpct.config.yaml_doc import render_path
 
     try:
         return resolve(model)

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from hpct.config.errors import ConfigError, Loc, Problem
-from hpct.config.loader import MAX_NODES, Document, inherited, load_checked, parse_yaml, read_text
+from hpct.config.yaml_doc import MAX_NODES, Document, inherited, parse_yaml, read_text
 
 MAX_EXTENDS = 16  # bases in one chain; shipped configs use one
 KEYS = ("extends", "remove")  # read here, never seen by the schema
@@ -42,15 +42,6 @@ def extend(doc: Document, *, fast: bool = False, chain: Chain = ()) -> Document:
     if len(out.marks) > MAX_NODES:
         raise _error(doc, ("extends",), f"the merged config has more than {MAX_NODES} values")
     return out
-
-
-def resolved_yaml(path: str | Path, overrides: list[str] | None = None, *,
-                  text: str | None = None) -> str:
-    """The config ``path`` stands for, bases merged and overrides applied, as YAML (after
-    validating it: raises :class:`ConfigError` as :func:`~hpct.config.loader.load_config`).
-    """
-    doc = load_checked(path, overrides, text=text)[2]
-    return dump_yaml(doc.data)
 
 
 def dump_yaml(data: Any) -> str:

@@ -40,7 +40,7 @@ def parse_override(text: str, index: int = 1) -> tuple[list[str], Any]:
     if not raw.strip():
         return path.split("."), ""
     from hpct.config.errors import ConfigError
-    from hpct.config.loader import parse_yaml
+    from hpct.config.yaml_doc import parse_yaml
 
     try:  # the config reader: safe, guarded against bombs and deep nesting
         value = parse_yaml(raw, "--set").data

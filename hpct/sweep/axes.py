@@ -22,7 +22,7 @@ from typing import Any
 import yaml
 
 from hpct.config.limits import MAX_SEED, MAX_SWEEP_RUNS, MAX_SWEEP_SEEDS
-from hpct.config.loader import non_finite
+from hpct.config.yaml_doc import non_finite
 from hpct.sweep.errors import SweepError
 
 Point = dict[str, Any]

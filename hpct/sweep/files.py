@@ -41,7 +41,7 @@ def read_sweep_file(path: str | Path) -> SweepFile:
     if not p.is_file():
         raise SweepError("no such sweep file", whole_file(p))
     from hpct.config.errors import ConfigError
-    from hpct.config.loader import parse_yaml, read_text
+    from hpct.config.yaml_doc import parse_yaml, read_text
 
     try:  # the config reader's safe, located YAML (tags, aliases, duplicates, bombs)
         file = SweepFile(parse_yaml(read_text(p), str(p)))

@@ -74,7 +74,8 @@ def read_tune_file(path: str | Path) -> TuneFile:
     if not p.is_file():
         raise SweepError("no such tune file", whole_file(p))
     from hpct.config.errors import ConfigError
-    from hpct.config.loader import parse_yaml, problems_from_validation, read_text
+    from hpct.config.loader import problems_from_validation
+    from hpct.config.yaml_doc import parse_yaml, read_text
 
     try:
         file = TuneFile(parse_yaml(read_text(p), str(p)))
