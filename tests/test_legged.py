@@ -22,6 +22,7 @@ from hpct.backends.legged.params import LeggedParams
 from hpct.backends.legged.plant import LeggedPlant
 from hpct.backends.legged.procedural import feet, stance_for_height
 from hpct.backends.registry import get_spec
+from hpct.config.loader import load_config
 from hpct.control.legged_pattern import legged
 from hpct.control.patterns import ControllerInfo, PatternError, generate
 from tests.conftest import CONFIGS, ROOT, shared_run
@@ -266,7 +267,8 @@ def test_configs_exist() -> None:
                  "hexapod_leg_loss", "quadruped_leg_loss", "quadruped_noisy_linkage"):
         path: Path = CONFIGS / f"{name}.yaml"
         assert path.exists()
-        assert "expect:" in path.read_text()
+        # each states claims, written out or inherited from the config it extends
+        assert load_config(path)[0].expect, name
 
 
 @pytest.mark.slow
