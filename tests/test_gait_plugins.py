@@ -54,9 +54,9 @@ def test_an_entry_point_pattern_is_found_by_name(monkeypatch: pytest.MonkeyPatch
     is first not found; its offsets and (none) travel orders are the pattern's."""
     ep = importlib.metadata.EntryPoint("swapped_ep", f"{__name__}:SWAPPED",
                                        patterns.ENTRY_POINT_GROUP)
-    monkeypatch.setattr(patterns.importlib.metadata, "entry_points",
+    monkeypatch.setattr(importlib.metadata, "entry_points",
                         lambda group: [ep] if group == patterns.ENTRY_POINT_GROUP else [])
-    monkeypatch.setattr(patterns, "_discovered", False)
+    monkeypatch.setattr(patterns._plugins, "loaded", False)
     try:
         assert gait.offsets("swapped_ep", 6) == [0.5, 0.0, 0.0, 0.5, 0.5, 0.0]
         assert gait.travel_orders("swapped_ep", 6, 0.5) == {}

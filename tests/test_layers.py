@@ -29,6 +29,7 @@ LAYERS = {
     "hpct.console": "core",
     "hpct.html": "core",
     "hpct.plain": "core",
+    "hpct.plugins": "core",
     "hpct.rollout": "core",
     "hpct.suggest": "core",
     "hpct.threads": "core",

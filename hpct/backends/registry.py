@@ -18,9 +18,11 @@ import sys
 from typing import Any
 
 from hpct.backends.base import Plant, PlantParams, PlantSpec
+from hpct.plugins import EntryPoints
 from hpct.suggest import did_you_mean  # also importable from here, as before
 
 ENTRY_POINT_GROUP = "hpct.plants"
+_plugins = EntryPoints(ENTRY_POINT_GROUP, lambda ep: register(ep.load()))
 
 # backend -> model -> "module:ATTRIBUTE" of the PlantSpec
 _ENTRIES: dict[str, dict[str, str]] = {
@@ -55,8 +57,6 @@ _FACTORY = re.compile(r"[A-Za-z_][\w.]*:[A-Za-z_][\w.]*")
 
 _builtin: dict[tuple[str, str], PlantSpec[Any]] = {}  # loaded built-in specs
 _registered: dict[tuple[str, str], PlantSpec[Any]] = {}  # register() and entry points
-_broken: dict[str, str] = {}  # entry point -> why it was not registered
-_discovered = False
 
 
 class UnknownPlant(LookupError):
@@ -135,30 +135,17 @@ def unregister(backend: str, model: str) -> None:
     _registered.pop((backend, model), None)
 
 
-def _discover() -> None:
-    """Register the ``hpct.plants`` entry points once; record the ones that fail."""
-    global _discovered
-    if _discovered:
-        return
-    _discovered = True
-    for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
-        try:
-            register(ep.load())  # checked by register
-        except Exception as exc:  # a broken plugin must not break hpct
-            _broken[ep.name] = f"{ep.value}: {type(exc).__name__}: {exc}"
-
-
 def broken_entry_points() -> dict[str, str]:
     """Entry points of ``hpct.plants`` that could not be registered, with the reason."""
-    _discover()
-    return dict(_broken)
+    _plugins.discover()
+    return dict(_plugins.broken)
 
 
 # ------------------------------------------------------------------ looking up
 
 
 def _keys() -> dict[str, list[str]]:
-    _discover()
+    _plugins.discover()
     out = {b: list(ms) for b, ms in _ENTRIES.items()}
     out.update({b: list(shown) for b, (_, shown) in _FAMILIES.items()})
     for backend, model in _registered:
@@ -186,11 +173,11 @@ def get_spec(backend: str, model: str) -> PlantSpec[Any]:
         return spec
     if backend in _FAMILIES:
         return _family_spec(backend, model)
-    _discover()
+    _plugins.discover()
     found = _registered.get((backend, model))
     if found is not None:
         return found
-    broken = "".join(f"; entry point {n!r} failed: {why}" for n, why in _broken.items())
+    broken = "".join(f"; entry point {n!r} failed: {why}" for n, why in _plugins.broken.items())
     if backend not in backends():
         raise UnknownPlant(
             f"unknown backend {backend!r}{did_you_mean(backend, backends())}; "

@@ -21,7 +21,6 @@ or name it in an installed package's ``hpct.terrains`` entry point group
 
 from __future__ import annotations
 
-import importlib.metadata
 import math
 from typing import Any, ClassVar, Literal
 
@@ -29,7 +28,10 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
+from hpct.plugins import EntryPoints
+
 ENTRY_POINT_GROUP = "hpct.terrains"
+_plugins = EntryPoints(ENTRY_POINT_GROUP, lambda ep: register(ep.load()))
 MAX_HEIGHTFIELD_CELLS = 1_000_000  # rough terrain: (size / cell + 1)^2
 STAIRS_DOWN_BACK = 3.0  # m behind x = 0 the top landing of a descending flight starts
 
@@ -245,8 +247,6 @@ class Stairs(TerrainParams):
 
 _KINDS: dict[str, type[TerrainParams]] = {"flat": Flat, "rough": Rough, "stairs": Stairs}
 _BUILTIN = frozenset(_KINDS)
-_broken: dict[str, str] = {}  # entry point -> why it was not registered
-_discovered = False
 
 
 class InvalidTerrain(ValueError):
@@ -288,33 +288,20 @@ def unregister(kind: str) -> None:
         _KINDS.pop(kind, None)
 
 
-def _discover() -> None:
-    """Register the ``hpct.terrains`` entry points once; record the ones that fail."""
-    global _discovered
-    if _discovered:
-        return
-    _discovered = True
-    for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
-        try:
-            register(ep.load())
-        except Exception as exc:  # a broken plugin must not break hpct
-            _broken[ep.name] = f"{ep.value}: {type(exc).__name__}: {exc}"
-
-
 def kinds() -> list[str]:
     """Every terrain kind: built-in, registered and from entry points."""
-    _discover()
+    _plugins.discover()
     return sorted(_KINDS)
 
 
 def terrain_class(kind: str) -> type[TerrainParams]:
     """The class of a kind; KeyError with a message naming the closest known kind."""
-    _discover()
+    _plugins.discover()
     found = _KINDS.get(kind)
     if found is None:
         from hpct.backends.registry import did_you_mean
 
-        broken = "".join(f"; entry point {n!r} failed: {why}" for n, why in _broken.items())
+        broken = "".join(f"; entry point {n!r} failed: {why}" for n, why in _plugins.broken.items())
         raise KeyError(f"unknown terrain kind {kind!r}{did_you_mean(kind, kinds())}; "
                        f"known: {', '.join(kinds())}{broken}")
     return found

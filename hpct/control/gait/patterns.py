@@ -14,14 +14,15 @@ one with ``gait: {pattern: NAME}``.
 
 from __future__ import annotations
 
-import importlib.metadata
 import re
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
+from hpct.plugins import EntryPoints
 from hpct.suggest import did_you_mean
 
 ENTRY_POINT_GROUP = "hpct.gait_patterns"
+_plugins = EntryPoints(ENTRY_POINT_GROUP, lambda ep: register(ep.name, ep.load()))
 
 Offsets = Callable[[int, float], Sequence[float]]  # (legs, duty) -> one offset per leg
 Orders = Callable[[int, float], Mapping[str, Sequence[float]]]  # direction -> offsets
@@ -138,8 +139,6 @@ BUILTIN: dict[str, GaitPattern] = {
     "trot": GaitPattern(_alternate, "the tripod's two groups on four legs (the diagonals)"),
 }
 _registered: dict[str, GaitPattern] = {}
-_broken: dict[str, str] = {}  # entry point -> why it was not registered
-_discovered = False
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
 
@@ -168,22 +167,9 @@ def unregister(name: str) -> None:
     _registered.pop(name, None)
 
 
-def _discover() -> None:
-    """Register the ``hpct.gait_patterns`` entry points once; record the ones that fail."""
-    global _discovered
-    if _discovered:
-        return
-    _discovered = True
-    for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
-        try:
-            register(ep.name, ep.load())
-        except Exception as exc:  # a broken plugin must not break hpct
-            _broken[ep.name] = f"{ep.value}: {type(exc).__name__}: {exc}"
-
-
 def names() -> dict[str, str]:
     """Every pattern a config may name, with its summary."""
-    _discover()
+    _plugins.discover()
     return {name: p.summary for name, p in {**BUILTIN, **_registered}.items()}
 
 
@@ -191,10 +177,10 @@ def get(name: str) -> GaitPattern:
     """The pattern called ``name``; :class:`UnknownGaitPattern` names the closest."""
     found = BUILTIN.get(name) or _registered.get(name)
     if found is None:
-        _discover()
+        _plugins.discover()
         found = _registered.get(name)
     if found is None:
-        broken = "".join(f"; entry point {n!r} failed: {why}" for n, why in _broken.items())
+        broken = "".join(f"; entry point {n!r} failed: {why}" for n, why in _plugins.broken.items())
         raise UnknownGaitPattern(f"unknown gait pattern {name!r}"
                                  f"{did_you_mean(name, list(names()))}; "
                                  f"known: {', '.join(names())}{broken}")
