@@ -91,3 +91,21 @@ def test_a_study_without_a_feasible_trial_exits_1(tmp_path: Path) -> None:
                             "--store", str(tmp_path / "t.sqlite"), "--write-best", str(best)])
     assert r.exit_code == 1, r.output
     assert "no feasible trial" in r.output and not best.exists()
+
+
+def test_ctrl_c_while_the_command_starts_is_exit_130_in_one_line(
+        monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    """Ctrl-C before the command has started (importing the CLI takes most of a second)
+    ends with exit 130 and one line, not a KeyboardInterrupt traceback and exit -2."""
+    import hpct.__main__ as entry
+
+    def interrupted() -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(entry, "one_blas_thread", interrupted)
+    with pytest.raises(SystemExit) as exc:
+        entry.main()
+    assert exc.value.code == 130
+    err = capsys.readouterr().err
+    assert err.strip() == "hpct: interrupted before the command started"
+    assert "Traceback" not in err
