@@ -26,6 +26,16 @@ SetOpt = Annotated[
     typer.Option("--set", "-s", help="override PATH=VALUE (VALUE is YAML); repeatable"),
 ]
 
+# the options that sweep and tune share
+FixedSetOpt = Annotated[
+    list[str] | None,
+    typer.Option("--set", "-s", help="fixed override PATH=VALUE for every run"),
+]
+ExecutorOpt = Annotated[str, typer.Option(help="local | ray")]
+AddressOpt = Annotated[
+    str | None, typer.Option(help="ray: address of an existing cluster (or 'auto')")
+]
+
 
 def resolve(config: Path) -> Path:
     """A file path as given, or the packaged config it names (ConfigError if neither)."""

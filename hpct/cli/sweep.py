@@ -16,7 +16,18 @@ from typing import Annotated, Any
 
 import typer
 
-from hpct.cli.common import FAILED, INTERRUPTED, OK, bad_sweep, print_table, sweep_err, sweep_out
+from hpct.cli.common import (
+    FAILED,
+    INTERRUPTED,
+    OK,
+    AddressOpt,
+    ExecutorOpt,
+    FixedSetOpt,
+    bad_sweep,
+    print_table,
+    sweep_err,
+    sweep_out,
+)
 from hpct.sweep.errors import SweepError, option, placed, whole_file
 
 
@@ -56,11 +67,6 @@ SeedsOpt = Annotated[
     int | None, typer.Option(help="repeat each point with K seeds: config seed, +1, ...")
 ]
 
-SetOpt = Annotated[
-    list[str] | None,
-    typer.Option("--set", "-s", help="fixed override PATH=VALUE for every run"),
-]
-
 MetricOpt = Annotated[
     list[str] | None,
     typer.Option("--metric", "-m", help="metric to summarise (dotted); repeatable"),
@@ -70,14 +76,8 @@ StoreOpt = Annotated[
     Path | None, typer.Option(help="SQLite store (default runs/sweeps/NAME.sqlite)")
 ]
 
-ExecutorOpt = Annotated[str, typer.Option(help="local | ray")]
-
 WorkersOpt = Annotated[
     int | None, typer.Option(help="parallel runs (default: CPU count)")
-]
-
-AddressOpt = Annotated[
-    str | None, typer.Option(help="ray: address of an existing cluster (or 'auto')")
 ]
 
 AnalysisOpt = Annotated[
@@ -135,7 +135,7 @@ def sweep(
     random: RandomOpt = None,
     samples: SamplesOpt = None,
     seeds: SeedsOpt = None,
-    set_: SetOpt = None,
+    set_: FixedSetOpt = None,
     metric: MetricOpt = None,
     store: StoreOpt = None,
     executor: ExecutorOpt = "local",

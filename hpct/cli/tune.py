@@ -14,7 +14,18 @@ from typing import Annotated, Any
 
 import typer
 
-from hpct.cli.common import FAILED, INTERRUPTED, OK, bad_sweep, print_table, sweep_err, sweep_out
+from hpct.cli.common import (
+    FAILED,
+    INTERRUPTED,
+    OK,
+    AddressOpt,
+    ExecutorOpt,
+    FixedSetOpt,
+    bad_sweep,
+    print_table,
+    sweep_err,
+    sweep_out,
+)
 from hpct.sweep.errors import SweepError, option, placed, whole_file
 
 TargetArg = Annotated[
@@ -46,11 +57,6 @@ OverOpt = Annotated[
                  "a sweep file (its grid's points); repeatable; replaces the file's"),
 ]
 
-SetOpt = Annotated[
-    list[str] | None,
-    typer.Option("--set", "-s", help="fixed override PATH=VALUE for every run"),
-]
-
 TrialsOpt = Annotated[
     int | None, typer.Option(help="finished trials the study aims at, counting those "
                              "already in the store (default: the file's, else 100)")
@@ -61,12 +67,6 @@ SeedsOpt = Annotated[
 ]
 
 WorkersOpt = Annotated[int | None, typer.Option(help="parallel runs (default 1)")]
-
-ExecutorOpt = Annotated[str, typer.Option(help="local | ray")]
-
-AddressOpt = Annotated[
-    str | None, typer.Option(help="ray: address of an existing cluster (or 'auto')")
-]
 
 StoreOpt = Annotated[
     Path | None, typer.Option(help="SQLite file of the study and its runs (default "
@@ -128,7 +128,7 @@ def tune(
     maximize: MaximizeOpt = None,
     aggregate: AggregateOpt = None,
     over: OverOpt = None,
-    set_: SetOpt = None,
+    set_: FixedSetOpt = None,
     trials: TrialsOpt = None,
     seeds: SeedsOpt = None,
     workers: WorkersOpt = None,
