@@ -4,7 +4,8 @@ A plant is described twice. Its :class:`PlantSpec` is light metadata (parameter 
 signal and actuator names) that validation uses without importing any physics engine.
 Its :class:`Plant` subclass is the simulation itself; it is imported only to run. The
 spec names its class (``factory``); whoever builds the plant hands it its spec
-(:func:`hpct.backends.registry.make_plant`), so a plant declares the pair once. docs/plants.md has the contract and a worked example.
+(:func:`hpct.backends.registry.make_plant`), so a plant declares the pair once.
+docs/plants.md has the contract and a worked example.
 """
 
 from __future__ import annotations
