@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from pydantic import ValidationError
 
+import hpct
 from hpct.backends.pymunk_arm import Arm, ArmParams, forward, task_jacobian
 from hpct.baselines import backhoe as baseline
 from tests.conftest import CONFIGS, shared_run
@@ -198,6 +199,20 @@ def test_compare_rows_come_from_runs() -> None:
     assert all(r["status"] == "ok" for r in rows)
     # the baseline is a working controller, not a straw man: it tracks the traverse too
     assert rr_row["path dev mm"] < 10.0 and rr_row["reach final mm"] < 5.0
+
+
+@pytest.mark.parametrize("scenario", baseline.SCENARIOS, ids=lambda s: s.name)
+def test_resolved_rate_gains_reach_every_scenario(scenario: baseline.Scenario) -> None:
+    """The full ``hpct compare backhoe`` gives the baseline's gains to each top-level
+    controller, also of configs that extend another (read resolved, not as written)."""
+    path = baseline.CONFIGS / scenario.config
+    top = hpct.load(path).resolved.levels[0]
+    overrides = baseline.rr_overrides(path)
+    assert len(overrides) == 2 * len(top.controllers)
+    loaded = hpct.load(path, overrides=overrides).resolved.levels[0]
+    for c in loaded.controllers:
+        kp, ki = baseline.RR_GAINS[c.name if c.name in baseline.RR_GAINS else "equalise"]
+        assert (c.kp, c.ki) == (kp, ki), c.name
 
 
 # ----------------------------------------------------------------------------- issue 18

@@ -80,16 +80,14 @@ class ResolvedRate(Experiment):
 
 def rr_overrides(config: Path) -> list[str]:
     """``--set`` overrides giving the top-level controllers the resolved-rate gains."""
-    import yaml
+    import hpct
 
-    raw = yaml.safe_load(config.read_text())
-    top = raw["levels"][0]
+    top = hpct.load(config).resolved.levels[0]  # resolved: the config may extend another
     out = []
-    for c in top["controllers"]:
-        key = c["name"] if c["name"] in RR_GAINS else "equalise"
-        kp, ki = RR_GAINS[key]
-        out += [f"levels.{top['name']}.controllers.{c['name']}.kp={kp}",
-                f"levels.{top['name']}.controllers.{c['name']}.ki={ki}"]
+    for c in top.controllers:
+        kp, ki = RR_GAINS[c.name if c.name in RR_GAINS else "equalise"]
+        out += [f"levels.{top.name}.controllers.{c.name}.kp={kp}",
+                f"levels.{top.name}.controllers.{c.name}.ki={ki}"]
     return out
 
 
