@@ -3,17 +3,19 @@ extends: quadruped_walk.yaml
 name: hexapod_walk
 description: >
   quadruped_walk.yaml (the paper's walking robot, four levels: commands, gait, body,
-  joints) on six legs with a tripod gait, at the commanded 0.1 m/s. See docs/walking.md.
+  joints) on six legs with a tripod gait (three legs step together), at the commanded
+  0.1 m/s; the same config walks up to 0.8 m/s, backwards and sideways (change only
+  `references`). See docs/walking.md.
 remove:
-  - plant.params.sensing.odometry_weights
-  - levels.command.controllers.vx.feedforward
-  - levels.command.controllers.vx.ki
-  - levels.command.controllers.vx.i_limit
-  - levels.gait.gait.shift
-  - levels.gait.gait.shift_lead
   - levels.gait.gait.reseat_after
 plant:
   params: {body: {legs: 6}}
 levels:
-  - {name: gait, gait: {pattern: tripod, period: 0.8, duty: 0.5}}
-  - {name: body, controllers: [{name: surge, ki: 20.0}]}   # PI: no lag behind a moving footprint
+  - {name: gait, gait: {pattern: tripod, period: 0.4, duty: 0.5}}
+expect:                                   # over the plant window [10 s, end)
+  - {metric: status, eq: ok}
+  - {metric: plant.fell, eq: false}
+  - {metric: plant.mean_vx, ge: 0.095, le: 0.105}      # within 5 % of the 0.1 m/s command
+  - {metric: plant.lateral_drift, lt: 0.06}            # 3 % of the ~2 m walked
+  - {metric: plant.max_rel_tilt_deg, lt: 5.0}
+  - {metric: plant.touchdown_error, lt: 0.02}          # feet land within 2 cm of where sent

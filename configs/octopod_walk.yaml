@@ -6,4 +6,4 @@ description: >
   the sides half a cycle apart), at the commanded 0.1 m/s. See docs/walking.md.
 plant:
   params: {body: {legs: 8}}
-levels: [{name: gait, gait: {pattern: ripple, period: 1.0, duty: 0.75}}]
+levels: [{name: gait, gait: {pattern: ripple, period: 0.5, duty: 0.5}}]

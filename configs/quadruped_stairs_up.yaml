@@ -3,17 +3,14 @@ extends: quadruped_walk.yaml
 name: quadruped_stairs_up
 description: >
   quadruped_walk.yaml's crawl up five 4 cm risers and 30 cm treads (the first 0.8 m ahead)
-  onto a 5 m landing (`swing: clear`, `seek`, `reseat_after`, `shift`). A 2.6 s cycle, not
-  1.6 s (with the shorter swing a front foot stuck at the first riser), and a swing ends
-  on contact only after 80 % of it, not 60 % (a foot brushing a riser face is not taken to
-  have landed). The 0.1 m reach caps the 0.1 m/s command at about 0.055 m/s; the body
-  passes the last riser at about 38 s. See docs/walking.md.
+  onto a 5 m landing: a swinging foot rises 11 cm above the higher of lift-off and landing
+  (`swing: clear`) and a support foot off the ground reaches down (`seek`). 8 cm risers
+  down: `--set plant.params.terrain.riser=0.08` on quadruped_stairs_down.yaml (up, it
+  falls: docs/results/walking.md). See docs/walking.md.
 plant:
   params: {terrain: {kind: stairs, riser: 0.04, tread: 0.3, count: 5, landing: 5.0}}
 timing: {duration: 45.0}                  # the body centre passes the last riser at ~40 s
-levels:
-  - name: gait
-    gait: {period: 2.6, step_height: 0.07, swing: clear, seek: true, touchdown_after: 0.8}
+levels: [{name: gait, gait: {step_height: 0.11, swing: clear, seek: true}}]
 metrics:
   plant_window: [2.0, null]                # the whole walk, from the start of stepping
 expect:                                   # over the walk [2 s, end)

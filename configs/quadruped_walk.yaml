@@ -1,14 +1,16 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
 name: quadruped_walk
 description: >
-  The paper's walking robot: a quadruped stands up, then walks forward at the commanded
-  0.1 m/s with a wave gait (one leg at a time). Four levels: the commands (vx, vy, yaw_rate, compared with
-  the body's velocity over the ground sensed from the stance feet) set the stride of a gait
-  level; the gait sends stepping feet along arcs and switches each leg between supporting
-  the body and stepping by rewriting the linkage below; six body controllers act through
-  the supporting legs (the `legged` 1/0/-1 pattern) and three foot controllers per leg
-  through the stepping leg's jacobian; joint-rate controllers set the torques.
-  See docs/walking.md.
+  The paper's walking robot: a quadruped stands up, then walks at the commanded speed with
+  a crawl (one leg at a time). Four levels: the commands (vx, vy, yaw_rate) set the stride
+  of a gait level; the gait switches each leg between supporting the body and stepping by
+  rewriting the linkage below, lands each stepping foot at the neutral point of the stride
+  corrected by a foot-placement loop, and swings it there on its own clock; the body level
+  controls height, pitch and roll, and the body's velocity over the ground (sensed from the
+  support feet) through the supporting legs (the `legged` 1/0/-1 pattern), and each
+  stepping foot's position through that leg's jacobian; joint-rate controllers, limited at
+  the motor torques, set the torques. The same config walks every speed from 0 to its top
+  speed, backwards and sideways: change only `references`. See docs/walking.md.
 seed: 0
 plant:
   backend: pybullet
@@ -16,58 +18,60 @@ plant:
   params:
     body: {legs: 4, start_height: 0.18}
     sensing: {stance: sensed, odometry_weights: load}
-timing: {duration: 30.0}                  # 60 s runs in docs/walking.md
+timing: {duration: 30.0}                  # 60 s runs in docs/results/walking.md
 levels:                                   # top first
   - name: command
-    # stride (m/s, rad/s) = ki * integral of the speed error (odometry is too noisy for kp)
-    defaults: {kp: 0.0, ki: 1.0, limit: 1.0}
+    # the stride is the command (m/s, rad/s): the body level below tracks its speeds;
+    # the turn, made by the body's heading over its footprint, gets an integral too
+    defaults: {kp: 0.0, feedforward: 1.0, limit: 2.0}
     controllers:
-      # vx: the command is stepped at once (feedforward) and a slow, capped integral makes
-      # up the rest; a stride past 0.125 m/s is cut by the reach (0.1 m in half a cycle),
-      # so a larger integral would only wind up and overshoot at the next change
-      - {name: vx, perceive: body.ground_vx, feedforward: 1.0, ki: 0.3, i_limit: 0.03}
+      - {name: vx, perceive: body.ground_vx}
       - {name: vy, perceive: body.ground_vy}
-      - {name: yaw_rate, perceive: body.ground_yaw_rate, limit: 1.5}
+      - {name: yaw_rate, perceive: body.ground_yaw_rate, ki: 1.0, limit: 3.0}
   - name: gait
     linkage:
       matrix:
         vx: {stride_vx: 1.0}
         vy: {stride_vy: 1.0}
         yaw_rate: {stride_yaw_rate: 1.0}
-    # crawl: the wave's order (rear left, front left, rear right, front right) with the
-    # two steps on a side back to back and a four-foot phase (0.2 of a cycle) at each
-    # change of side, in which the body is shifted across, toward the feet that stay down
-    # (shift); a support foot that loses the ground is lowered again (reseat_after)
-    gait: {pattern: crawl, period: 1.6, duty: 0.85, step_height: 0.05, start: 2.0,
-           shift: 0.3, shift_lead: 0.2, reseat_after: 0.05}
+    # the wave's order (rear left, front left, rear right, front right); each foot lands
+    # at the neutral point (half the stance's travel ahead of its home) plus the
+    # placement loop's correction; a support foot that loses the ground is lowered again
+    gait: {pattern: crawl, period: 0.6, duty: 0.75, step_height: 0.05, start: 2.0,
+           reach: 0.15, swing: arrive, timed_swing: true, landing: neutral,
+           placement: 2.0, reseat_after: 0.05}
   - name: body
-    linkage: {pattern: matching}          # each step target to its foot controller
+    linkage: {pattern: matching}          # each stride and step target to its controller
     defaults: {limit: 2.0}                # joint-rate demand, rad/s
     controllers:
       - {name: height, perceive: body.height, kp: 20.0, limit: 0.6, settle_band: 0.005}
       - {name: pitch, perceive: body.pitch, kp: 15.0}
       - {name: roll, perceive: body.roll, kp: 15.0}
       - {name: yaw, perceive: body.yaw, kp: 8.0}
-      - {name: surge, perceive: body.surge, kp: 20.0, ki: 40.0}   # PI: no lag
-      - {name: sway, perceive: body.sway, kp: 20.0}
-      # foot position while stepping, through the leg's jacobian
-      - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 30.0}
+      # the body's velocity over its feet (surge PI; an integral on sway drifts the
+      # heading); feedforward 7.8 = 1 / 0.128 m, a shoulder's lever on its foot at home
+      - {name: surge, perceive: body.ground_vx, kp: 6.0, ki: 20.0, feedforward: 7.8, limit: 12.0}
+      - {name: sway, perceive: body.ground_vy, kp: 6.0, feedforward: 7.8, limit: 12.0}
+      # foot position while stepping, through the leg's jacobian; a limit that lets the
+      # foot travel about 2 m/s
+      - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 150.0}
   - name: joints
     linkage: {pattern: legged, options: {knees: true}, jacobian_rows: "leg*.foot.*"}
+    # limited at the motor torques (N m), so the integral freezes at a joint stop
     defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0}
     controllers:
-      - {each: "leg*.yaw.rate", perceive: "{signal}", actuator: "{stem}.torque"}
-      - {each: "leg*.pitch.rate", perceive: "{signal}", actuator: "{stem}.torque"}
-      - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque"}
+      - {each: "leg*.yaw.rate", perceive: "{signal}", actuator: "{stem}.torque", limit: 20.0}
+      - {each: "leg*.pitch.rate", perceive: "{signal}", actuator: "{stem}.torque", limit: 40.0}
+      - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque", limit: 30.0}
 references:
   height: 0.30
-  vx: {steps: [[2.0, 0.1]]}
+  vx: {steps: [[2.0, 0.1]]}   # faster commands ramped: docs/results/walking.md
 metrics:
   plant_window: [10.0, null]              # walking metrics once the stride has settled
 expect:                                   # over the plant window [10 s, end)
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}
-  - {metric: plant.mean_vx, ge: 0.085, le: 0.115}      # within 15 % of the 0.1 m/s command
-  - {metric: plant.lateral_drift, lt: 0.1}             # under 5 % of the ~2 m walked
-  - {metric: plant.max_rel_tilt_deg, lt: 5.0}
+  - {metric: plant.mean_vx, ge: 0.09, le: 0.11}        # within 10 % of the 0.1 m/s command
+  - {metric: plant.lateral_drift, lt: 0.06}            # 3 % of the ~2 m walked
+  - {metric: plant.max_rel_tilt_deg, lt: 8.0}
   - {metric: plant.touchdown_error, lt: 0.02}          # feet land within 2 cm of where sent

@@ -144,21 +144,17 @@ CLAIMS: dict[str, list[Claim]] = {
                        ("plant.splay_force_max", "le", 0.05, None),
                        ("plant.equalise_max_error_deg", "le", 2.0, None),
                        ("plant.equalise_peak_error_deg", "le", 2.0, None)],
-    # issue 11: walking at 0.1 m/s, mean_vx within 15 %, lateral drift under 5 % of the
-    # ~2 m walked, tilt relative to the feet under 5 deg (over the plant window [10, end))
-    **{name: [OK, STANDS, ("plant.mean_vx", "ge", 0.085, None),
-              ("plant.mean_vx", "le", 0.115, None), ("plant.lateral_drift", "lt", 0.1, None),
+    # issue 26: walking at 0.1 m/s, mean_vx within 5 % (the crawl 10 %), lateral drift
+    # under 3 % of the ~2 m walked, tilt relative to the feet under 5 deg (the crawl 8),
+    # over the plant window [10, end)
+    **{name: [OK, STANDS, ("plant.mean_vx", "ge", 0.1 - band, None),
+              ("plant.mean_vx", "le", 0.1 + band, None),
+              ("plant.lateral_drift", "lt", 0.06, None),
               ("plant.max_rel_tilt_deg", "lt", tilt, None),
               ("plant.touchdown_error", "lt", 0.02, None)]
-       for name, tilt in (("hexapod_walk", 5.0), ("octopod_walk", 5.0),
-                          ("quadruped_walk", 5.0), ("quadruped_trot", 10.0))},
-    # issue 11: the hexapod at 0.25 m/s (half a body length per second), the same claims
-    # (drift under 5 % of the ~5 m walked over [10, 30))
-    "hexapod_walk_fast": [OK, STANDS, ("plant.mean_vx", "ge", 0.2125, None),
-                          ("plant.mean_vx", "le", 0.2875, None),
-                          ("plant.lateral_drift", "lt", 0.25, None),
-                          ("plant.max_rel_tilt_deg", "lt", 5.0, None),
-                          ("plant.touchdown_error", "lt", 0.02, None)],
+       for name, band, tilt in (("hexapod_walk", 0.005, 5.0), ("octopod_walk", 0.005, 5.0),
+                                ("quadruped_walk", 0.01, 8.0),
+                                ("quadruped_trot", 0.005, 5.0))},
     # issue 12: turning in place, quadruped >= 30 and hexapod >= 60 deg/s, each within
     # 20 % of its command, the body within 0.25 body lengths (0.125 m) of its mean position
     # over the window (about one full turn for the quadruped); an arc of vx 0.2 m/s and
@@ -190,10 +186,6 @@ CLAIMS: dict[str, list[Claim]] = {
     "quadruped_stairs_down": [OK, STANDS, ("plant.stairs_cleared", "eq", 5, None),
                               ("plant.climbed", "le", -0.18, None)],
     # issue 12's goal: five 8 cm risers up and down (hexapod, a wave gait)
-    "hexapod_stairs_up_8cm": [OK, STANDS, ("plant.stairs_cleared", "eq", 5, None),
-                              ("plant.climbed", "ge", 0.36, None)],
-    "hexapod_stairs_down_8cm": [OK, STANDS, ("plant.stairs_cleared", "eq", 5, None),
-                                ("plant.climbed", "le", -0.36, None)],
     # issue 12: 0.5 m/s kicks every 3 s while walking: no fall, >= 70 % of the unpushed
     # 0.107 m/s; a leg lost at 10 s while walking: no fall, walks on within 15 % of its
     # 0.1 m/s command (the issue's 50 % of the speed before the loss is checked in

@@ -66,11 +66,26 @@ class Gait(Strict):
         "channel heading_lead (perceiving body.yaw) that holds the body the other half "
         "ahead of its footprint",
     )
-    swing: Literal["arc", "clear"] = Field(
+    swing: Literal["arc", "clear", "arrive"] = Field(
         "arc", description="swing path: `arc` (a sine arc step_height over the straight "
-        "line from lift-off to landing) or `clear` (up to step_height above the higher of "
+        "line from lift-off to landing), `clear` (up to step_height above the higher of "
         "lift-off and landing before moving forward, down only over the landing point: "
-        "clears a riser)",
+        "clears a riser) or `arrive` (up to step_height above the higher of the two, the "
+        "travel over the ground done by three quarters of the swing, then down past the "
+        "landing point; a foot not down when its swing time is over descends on without "
+        "holding the cycle)",
+    )
+    landing: Literal["stride", "neutral"] = Field(
+        "stride", description="where a lifted foot lands: `stride`, its home plus half a "
+        "stride of its home point's ground velocity over the whole period (stride x "
+        "period / 2); `neutral`, the neutral point, home plus half the stance's travel "
+        "(stride x duty x period / 2), about which the stance sweeps the foot evenly",
+    )
+    placement: float = Field(
+        0.0, ge=0, description="gain (1/s) of the foot-placement loop: it perceives the "
+        "mean offset of the support feet from their homes (reference 0) and integrates it "
+        "into where the feet land, so that a body drifting ahead of (or beside) its "
+        "footprint is caught by the next steps (Raibert's placement; 0: off)",
     )
     seek: bool = Field(
         False, description="a supporting foot sensed off the ground reaches down for it "

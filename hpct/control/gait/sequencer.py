@@ -81,6 +81,7 @@ class GaitSequencer:
         self.regroup_pending = False
         self.groups: list[list[int]] | None = None  # after a regroup; None: stand still
         self.hold = np.zeros(2)  # (surge, sway) the body is held at (rehome)
+        self.place = np.zeros(2)  # (x, y) the placement loop adds to every landing
 
     # ------------------------------------------------------------------ the tick's phases
 
@@ -96,6 +97,7 @@ class GaitSequencer:
             self._stand(out, feet, contact)
             return out
         self._begin(feet, stride)
+        self._place(feet, contact)
         self._advance_phase()
         local, due = self._windows()
         self.waiting = False
@@ -151,10 +153,29 @@ class GaitSequencer:
         if self.settings.cycle.travel_offsets is not None:
             self._follow_travel(stride)
 
+    def _place(self, feet: np.ndarray, contact: np.ndarray) -> None:
+        """The foot-placement loop (``placement``): the landing offset integrates minus
+        the support feet's mean offset from their homes (reference 0), within reach."""
+        gain = self.settings.step.placement
+        assert self.home is not None
+        support = (self.state == STANCE) & contact & self.present
+        if not gain or not support.any():
+            return
+        error = (feet[support, :2] - self.home[support, :2]).mean(axis=0)
+        self.place -= gain * self.dt * error
+        reach = self.settings.step.reach
+        size = float(np.hypot(*self.place))
+        if size > reach:
+            self.place *= reach / size
+
     def _advance_phase(self) -> None:
         """The central phase moves on unless a late foot descends or a leg waits for
-        support (reseated feet do not hold it)."""
-        if not ((self.state == DESCEND) & ~self.reseating).any() and not self.waiting:
+        support (reseated feet do not hold it, nor do late feet of the ``arrive``
+        swing)."""
+        late = (self.state == DESCEND) & ~self.reseating
+        if self.settings.step.swing == "arrive":
+            late[:] = False
+        if not late.any() and not self.waiting:
             self.phase += self.dt / self.period
 
     def _windows(self) -> tuple[np.ndarray, np.ndarray]:
@@ -355,12 +376,16 @@ class GaitSequencer:
         """Where leg ``leg`` (or every leg) would land if it lifted now."""
         assert self.home is not None
         step, period = self.settings.step, self.settings.cycle.period
+        if step.landing == "neutral":  # half the stance's travel, not the period's
+            period *= self.duty
+        home = self.home.copy()
+        home[:, :2] += self.place
         if step.turn == "rotate":
-            land = turned(self.home, stride, period, step.reach)
+            land = turned(home, stride, period, step.reach)
             return land if leg is None else land[leg]
         if leg is not None:
-            return landing(self.home[leg], stride, period, step.reach)
-        return np.array([landing(self.home[i], stride, period, step.reach)
+            return landing(home[leg], stride, period, step.reach)
+        return np.array([landing(home[i], stride, period, step.reach)
                          for i in range(self.legs)])
 
     def lead(self, stride: np.ndarray) -> float:

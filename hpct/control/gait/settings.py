@@ -38,6 +38,8 @@ class StepSettings:
     touchdown_after: float = 0.6
     descend_speed: float = 0.3
     timed_swing: bool = False
+    landing: str = "stride"
+    placement: float = 0.0
 
 
 @dataclass(frozen=True, kw_only=True)

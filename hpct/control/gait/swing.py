@@ -17,6 +17,10 @@ from hpct.control.gait.settings import StepSettings
 # the "clear" swing: the foot rises over the first CLEAR_RISE of the swing, descends over
 # the last CLEAR_RISE, and moves over the ground between CLEAR_MOVE and 1 - CLEAR_MOVE
 CLEAR_RISE, CLEAR_MOVE = 0.3, 0.2
+# the "arrive" swing: the foot's travel over the ground ends at ARRIVE_MOVE of the swing;
+# it rises over the first ARRIVE_RISE and then descends to ARRIVE_DEPTH below the landing
+# point at the swing's end (past the expected ground: the touchdown is sensed on the way)
+ARRIVE_RISE, ARRIVE_MOVE, ARRIVE_DEPTH = 0.35, 0.75, 0.02
 
 
 def landing(home: np.ndarray, stride: np.ndarray, period: float, reach: float
@@ -90,6 +94,8 @@ def swing_point(a: np.ndarray, b: np.ndarray, s: float, step: StepSettings,
     path."""
     if step.swing == "clear":
         return _clear(a, b, s, step.step_height)
+    if step.swing == "arrive":
+        return _arrive(a, b, s, step.step_height)
     ease = s * s * (3.0 - 2.0 * s)
     z = a[2] + (b[2] - a[2]) * s + step.step_height * math.sin(math.pi * s)
     if step.turn == "rotate" and home is not None:
@@ -114,6 +120,20 @@ def _clear(a: np.ndarray, b: np.ndarray, s: float, height: float) -> np.ndarray:
     else:
         z = apex
     m = _ease(min(1.0, max(0.0, (s - CLEAR_MOVE) / (1.0 - 2.0 * CLEAR_MOVE))))
+    return np.array([a[0] + (b[0] - a[0]) * m, a[1] + (b[1] - a[1]) * m, z])
+
+
+def _arrive(a: np.ndarray, b: np.ndarray, s: float, height: float) -> np.ndarray:
+    """A swing whose travel over the ground is over before its end: up to ``height`` above
+    the higher of lift-off and landing, forward until ARRIVE_MOVE of the swing, then down
+    past the landing point (ARRIVE_DEPTH below it at the end), so the foot meets the ground
+    on time or a little early instead of hovering while the cycle waits."""
+    apex = max(a[2], b[2]) + height
+    if s < ARRIVE_RISE:
+        z = a[2] + (apex - a[2]) * _ease(s / ARRIVE_RISE)
+    else:
+        z = apex + (b[2] - ARRIVE_DEPTH - apex) * _ease((s - ARRIVE_RISE) / (1.0 - ARRIVE_RISE))
+    m = _ease(min(1.0, s / ARRIVE_MOVE))
     return np.array([a[0] + (b[0] - a[0]) * m, a[1] + (b[1] - a[1]) * m, z])
 
 

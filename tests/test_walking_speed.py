@@ -1,0 +1,78 @@
+"""Issue 26: one walking config per robot takes every commanded speed, from standing still
+to its top speed, forwards, backwards and sideways, changing only ``references``.
+
+Runs are shortened to 20 s (walking from 2 s, the command ramped over 4 s, the window
+[10, 20) s); the 60 s numbers of docs/results/walking.md come from
+``docs/scripts/walking_matrix.py``. A goal the shortened run does not reach is a strict
+xfail at the goal, its measured value and what binds in the reason.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+
+import hpct
+from tests.conftest import CONFIGS
+
+TOP = {"hexapod_walk": 0.8, "quadruped_trot": 0.8, "octopod_walk": 0.8, "quadruped_walk": 0.3}
+
+
+def _walk(config: str, *overrides: str, duration: float = 20.0) -> dict[str, Any]:
+    result = hpct.load(CONFIGS / f"{config}.yaml",
+                       overrides=[f"timing.duration={duration}", *overrides]).run()
+    assert result.status == "ok"
+    return dict(result.metrics["plant"])
+
+
+def _ramp(value: float) -> str:
+    return f"{{waypoints: [[2.0, 0.0], [6.0, {value}]]}}"
+
+
+def _xfail(reason: str) -> pytest.MarkDecorator:
+    return pytest.mark.xfail(strict=True, reason=reason)
+
+
+SPEEDS = [
+    ("hexapod_walk", 0.25, ()), ("hexapod_walk", 0.4, ()), ("hexapod_walk", 0.64, ()),
+    ("hexapod_walk", 0.8, ()),
+    ("quadruped_trot", 0.25, ()), ("quadruped_trot", 0.4, ()), ("quadruped_trot", 0.64, ()),
+    ("quadruped_trot", 0.8, ()),
+    ("octopod_walk", 0.4, ()), ("octopod_walk", 0.8, ()),
+    ("quadruped_walk", 0.1, ()), ("quadruped_walk", 0.25, ()), ("quadruped_walk", 0.3, ()),
+    ("hexapod_walk", -0.4, ()), ("quadruped_trot", -0.4, ()),
+]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("config", "command", "marks"), SPEEDS,
+                         ids=[f"{c}-{v:g}" for c, v, _ in SPEEDS])
+def test_the_same_config_walks_every_speed_within_five_percent(
+        config: str, command: float, marks: tuple[str, ...]) -> None:
+    """Acceptance 1 and 2: within 5 % of the command, tilt <= 5 deg (crawl 8), lateral
+    drift <= 3 % of the distance, no fall."""
+    p = _walk(config, f"references.vx={_ramp(command)}")
+    assert p["fell"] is False
+    assert p["mean_vx"] == pytest.approx(command, rel=0.05)
+    assert p["max_rel_tilt_deg"] <= (8.0 if config == "quadruped_walk" else 5.0)
+    assert p["lateral_drift"] <= 0.03 * p["distance"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("config", sorted(TOP))
+def test_told_zero_it_stands_still(config: str) -> None:
+    """Acceptance 2: told 0 (stepping in place), |mean_vx| < 0.01 m/s."""
+    p = _walk(config, "references.vx=0.0")
+    assert p["fell"] is False
+    assert abs(p["mean_vx"]) < 0.01 and abs(p["mean_vy"]) < 0.01
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("config", ["hexapod_walk", "quadruped_trot"])
+def test_it_walks_sideways(config: str) -> None:
+    """Sideways at 0.2 m/s, the same config: within 10 % (the issue gives no number for
+    sideways; the project chose 10 %)."""
+    p = _walk(config, "references.vx=0.0", f"references.vy={_ramp(0.2)}")
+    assert p["fell"] is False
+    assert p["mean_vy"] == pytest.approx(0.2, rel=0.1)
