@@ -347,6 +347,10 @@ def test_set_path_typo_gets_did_you_mean(tmp_path: Path) -> None:
     ("plant.params.terrain.cell=1e-6", r"heightfield of 6\.4e\+13 cells \(limit 1,000,000\)"),
     ("plant.params.world.solver_iterations=1000000000", r"less than or equal to 10000"),
     ("plant.params.terrain={kind: stairs, count: 100000}", r"less than or equal to 1000"),
+    ("plant.params.terrain={kind: slope, angle_deg: -30}",
+     r"^--set:1:1: plant\.params\.terrain\.angle_deg: Input should be greater than -30"),
+    ("plant.params.terrain={kind: slope, angle_deg: 0}", r"terrain: angle_deg 0 is flat"),
+    ("plant.params.terrain={kind: slope, length: 1000}", r"less than or equal to 100"),
 ])
 def test_terrain_and_solver_sizes_are_bounded(value: str, message: str) -> None:
     """Each was accepted and sized the engine's work without limit."""

@@ -313,6 +313,55 @@ def test_stairs_up_and_down_surfaces() -> None:
         plant.close()
 
 
+def test_slope_up_and_down_surfaces() -> None:
+    """The slope's surface (what body.height and the spawn use) matches the built boxes:
+    up 15 deg from x -1 m over 2 m to a 2 m landing, the robot's start on the slope; down
+    10 deg from a landing (from 3 m behind the start) at 0.8 m over 3 m to the ground."""
+    from hpct.backends.legged.terrain import Slope
+
+    up = {"kind": "slope", "angle_deg": 15.0, "run_in": -1.0, "length": 2.0}
+    down = {"kind": "slope", "angle_deg": -10.0}
+    t15, t10 = math.tan(15 * DEG), math.tan(10 * DEG)
+    for terrain, xs, want in (
+            (up, (-1.5, -0.5, 0.0, 0.99, 1.01, 2.9, 3.1),
+             (0.0, 0.5 * t15, t15, 1.99 * t15, 2 * t15, 2 * t15, 0.0)),
+            (down, (-3.1, -2.9, 0.0, 0.79, 2.3, 3.79, 3.81),
+             (0.0, 3 * t10, 3 * t10, 3 * t10, 1.5 * t10, 0.01 * t10, 0.0))):
+        slope = Slope.model_validate(terrain)
+        assert [slope.height(x, 0.5) for x in xs] == pytest.approx(want)
+        assert slope.height(0.0, 1.5) == 0.0  # beside it
+        plant = LeggedPlant(LeggedParams(terrain=terrain, body={"start_height": 0.30}),
+                            1 / 240)
+        plant.reset(0)
+        try:  # the ray from above meets the boxes where the sum says
+            for x in xs:
+                hit = plant.client.rayTest((x, 0.5, 2.0), (x, 0.5, -1.0))[0]
+                assert hit[3][2] == pytest.approx(slope.height(x, 0.5), abs=1e-6)
+            z, height = plant.read(("body.z", "body.height"))
+            assert height == pytest.approx(z - slope.height(0.0, 0.0))
+        finally:
+            plant.close()
+
+
+SLOPE_15 = "plant.params.terrain={kind: slope, angle_deg: %s, run_in: -1.0}"
+
+
+@pytest.mark.parametrize(("config", "angle", "start_yaw"), [
+    ("quadruped.yaml", 15, 0.0), ("hexapod.yaml", 15, 0.0), ("quadruped.yaml", -15, 0.0),
+    ("quadruped.yaml", 15, math.pi / 2)])
+def test_stands_on_a_15_degree_slope(config: str, angle: int, start_yaw: float) -> None:
+    """Issue 26, acceptance 5: the standing configs on a 15 deg slope (facing up, down,
+    across it) hold their height to 5 mm RMS and slide less than 5 cm in 20 s. The body
+    stands tilted with the slope (level relative to its feet)."""
+    m = _run(config, [SLOPE_15 % angle, "timing.duration=22.0",
+                      f"plant.params.world.start_yaw={start_yaw}"])
+    assert not _failed(m), _failed(m)
+    p = m["plant"]
+    assert not p["fell"] and p["max_world_tilt_deg"] == pytest.approx(15.0, abs=0.5)
+    assert p["height_rms_error"] <= 0.005
+    assert p["distance"] / math.cos(15 * DEG) < 0.05  # along the slope, from 2 s to 22 s
+
+
 # ----------------------------------------------------------------------------- issue 18
 
 TWIST = "disturbances=[{kind: velocity, target: body.angular, at: 3.0, value: [0.0, 0.0, 3.0]}]"

@@ -305,6 +305,20 @@ def test_legged_climbed_and_stairs_cleared_of_a_known_track() -> None:
     assert m["stairs_cleared"] == 2 and m["climbed"] == pytest.approx(-0.16)
     flat = legged.task_metrics(_trace(LeggedParams(), sig))
     assert flat["stairs_cleared"] is None and flat["climbed"] == pytest.approx(-0.16)
+    assert flat["slope_cleared"] is None and m["slope_cleared"] is None
+
+
+def test_legged_slope_cleared_of_a_known_track() -> None:
+    """A slope from x 0.8 to 2.8 m: a body walking 0.5 -> 1.8 m crossed half of it, one
+    walking on to 3.5 m all of it, one sliding back from 1.3 to 0.5 m lost a quarter."""
+    slope = LeggedParams(terrain={"kind": "slope", "run_in": 0.8, "length": 2.0})
+    sig = {"body.height": np.full(T.size, 0.3), "body.pitch": np.zeros(T.size),
+           "body.roll": np.zeros(T.size), "body.y": np.zeros(T.size),
+           "body.z": np.zeros(T.size), "body.heading": np.zeros(T.size)}
+    for x0, x1, cleared in ((0.5, 1.8, 0.5), (0.5, 3.5, 1.0), (1.3, 0.5, -0.25)):
+        sig["body.x"] = np.linspace(x0, x1, T.size)
+        m = legged.task_metrics(_trace(slope, sig))
+        assert m["slope_cleared"] == pytest.approx(cleared) and m["stairs_cleared"] is None
 
 
 # ----------------------------------------------------------------- arm task metrics

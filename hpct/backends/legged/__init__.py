@@ -7,7 +7,7 @@
 ``urdf_model``            a URDF file read in numpy: its legs as joint chains
 ``pose``                  the pose fit of the body over its feet
 ``sensing``               contact, stance, the pose's plane, odometry
-``terrain``               flat, rough, stairs (a registry users add to)
+``terrain``               flat, rough, stairs, slope (a registry users add to)
 ``objects``               food and landmarks
 ``events``                disturbances, falls
 ``world``                 the pybullet world, its settings and its reuse

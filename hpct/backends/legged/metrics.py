@@ -25,7 +25,7 @@ WALKING_METRICS = ("mean_vx", "mean_vy", "mean_yaw_rate_deg", "distance", "later
 # a ground track whose points sweep less than this about the centre of their fitted circle
 # is straight: turn_radius is None
 STRAIGHT_SWEEP_DEG = 30.0
-TERRAIN_METRICS = ("climbed", "stairs_cleared")
+TERRAIN_METRICS = ("climbed", "stairs_cleared", "slope_cleared")
 
 
 def walking_metrics(time: np.ndarray, x: np.ndarray, y: np.ndarray, heading: np.ndarray,
@@ -142,6 +142,17 @@ def stairs_cleared(x: np.ndarray, edges: Sequence[float]) -> int | None:
     return sum(1 for e in edges if x0 < e <= x1)
 
 
+def slope_cleared(x: np.ndarray, span: tuple[float, float]) -> float | None:
+    """Fraction of a slope's horizontal length (from world x ``span[0]`` to ``span[1]``)
+    the body centre has crossed forward over the window: 1 from its foot to its top or
+    beyond, negative for ground lost backwards."""
+    if x.size < 2:
+        return None
+    start, end = span
+    x0, x1 = (min(max(float(v), start), end) for v in (x[0], x[-1]))
+    return (x1 - x0) / (end - start)
+
+
 # ------------------------------------------------------------------ over a run
 
 TASK_METRICS = ("max_rel_tilt_deg", "max_world_tilt_deg", "height_rms_error", "max_height_error",
@@ -169,16 +180,18 @@ def task_metrics(trace: TaskTrace) -> dict[str, Any]:
 
 
 def _terrain(trace: TaskTrace) -> dict[str, Any]:
-    """``climbed`` (m, from the body's world height) and ``stairs_cleared`` (on stairs
-    only, else None)."""
+    """``climbed`` (m, from the body's world height), ``stairs_cleared`` (on stairs
+    only, else None) and ``slope_cleared`` (on a slope only, else None)."""
     p = trace.params
     assert isinstance(p, LeggedParams)
     sig = trace.signals
     z, x = sig.get("body.z"), sig.get("body.x")
-    edges = p.terrain.edges()
+    edges, span = p.terrain.edges(), p.terrain.slope_span()
     return {"climbed": None if z is None else climbed(z),
             "stairs_cleared": stairs_cleared(x, edges)
-            if x is not None and edges is not None else None}
+            if x is not None and edges is not None else None,
+            "slope_cleared": slope_cleared(x, span)
+            if x is not None and span is not None else None}
 
 
 def _walking(trace: TaskTrace) -> dict[str, Any]:

@@ -89,8 +89,8 @@ class LeggedParams(PlantParams):
         "dimensions, or urdf: NAME_OR_PATH and a URDF robot's options",
     )
     terrain: SerializeAsAny[TerrainParams] = Field(
-        default_factory=Flat, description="the ground: kind (flat, rough, stairs, or a "
-        "registered kind) and that kind's parameters",
+        default_factory=Flat, description="the ground: kind (flat, rough, stairs, slope, or "
+        "a registered kind) and that kind's parameters",
     )
     sensing: SensingParams = Field(default_factory=SensingParams,
                                    description="contact, stance, pose plane, odometry")

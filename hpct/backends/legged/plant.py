@@ -464,7 +464,7 @@ SPEC = PlantSpec(
     backend="pybullet",
     model="legged",
     summary="a legged robot (the built-in box body on N three-joint legs, N even 4-12, or "
-    "a URDF robot) over flat, rough or stair ground",
+    "a URDF robot) over flat, rough, stair or sloped ground",
     params=LeggedParams,
     describe=describe,
     factory="hpct.backends.legged.plant:LeggedPlant",

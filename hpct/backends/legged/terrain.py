@@ -13,10 +13,16 @@ plant uses for ``body.height``). The kinds that come with hpct:
   landing at the top (``landing``, three treads by default); ``down``: a landing at the
   height of all the risers (from behind the robot's start) then ``count`` risers down to
   the ground, ``count - 1`` treads between them. Heights are analytic.
+* ``slope``: along +x, a plane inclined at ``angle_deg`` (a box turned about y) after a
+  flat ``run_in`` from the start. Up (a positive angle): from the ground to a landing
+  ``landing`` long at the top; down (negative): from a landing at the slope's full height
+  (from behind the robot's start) to the ground. A negative ``run_in`` puts the robot's
+  start on the slope (to stand on it). Heights are analytic.
 
 Adding a kind: subclass :class:`TerrainParams` and call :func:`register` with the class,
 or name it in an installed package's ``hpct.terrains`` entry point group
-(``slope = "my_pkg.slope:Slope"``). A config then writes ``terrain: {kind: slope, ...}``.
+(``plateau = "my_pkg.plateau:Plateau"``). A config then writes ``terrain: {kind: plateau,
+...}``.
 """
 
 from __future__ import annotations
@@ -34,6 +40,8 @@ ENTRY_POINT_GROUP = "hpct.terrains"
 _plugins = EntryPoints(ENTRY_POINT_GROUP, lambda ep: register(ep.load()))
 MAX_HEIGHTFIELD_CELLS = 1_000_000  # rough terrain: (size / cell + 1)^2
 STAIRS_DOWN_BACK = 3.0  # m behind x = 0 the top landing of a descending flight starts
+MAX_SLOPE_DEG = 30.0  # |angle_deg| below this (a legged robot's feet slip beyond it)
+SLOPE_THICKNESS = 0.2  # m, of the box whose top face is the slope
 
 
 class Ground:
@@ -120,6 +128,11 @@ class TerrainParams(BaseModel):
 
     def edges(self) -> list[float] | None:
         """x of each stair edge, for the ``stairs_cleared`` metric (None: no stairs)."""
+        return None
+
+    def slope_span(self) -> tuple[float, float] | None:
+        """x where a slope starts and ends, for the ``slope_cleared`` metric (None: no
+        slope)."""
         return None
 
 
@@ -243,9 +256,99 @@ class Stairs(TerrainParams):
         return StairsGround(client, bodies, self)
 
 
+class SlopeGround(Ground):
+    """A slope: height analytic."""
+
+    def __init__(self, client: Any, bodies: list[int], slope: Slope) -> None:
+        super().__init__(client, bodies, slope.friction)
+        self.slope = slope
+
+    def height_at(self, x: float, y: float, z_from: float) -> float:
+        return self.slope.height(x, y)
+
+
+class Slope(TerrainParams):
+    """A slope along +x, up to a landing or down from one (see the module docstring)."""
+
+    kind: Literal["slope"] = Field("slope", description="ground kind")
+    angle_deg: float = Field(
+        10.0, gt=-MAX_SLOPE_DEG, lt=MAX_SLOPE_DEG, description="inclination along +x, "
+        "degrees: positive climbs from the ground to a landing, negative descends from a "
+        "landing (the robot starts on it) to the ground",
+    )
+    run_in: float = Field(
+        0.8, gt=-STAIRS_DOWN_BACK, description="x where the slope starts, m: the flat "
+        "ground (up) or landing (down) before it; negative puts the robot's start on the "
+        "slope",
+    )
+    length: float = Field(3.0, gt=0, le=100.0,
+                          description="horizontal length of the slope, m")
+    landing: float = Field(2.0, ge=0, le=100.0, description="up: length of the flat "
+                           "landing at the top, m (0: the slope ends in a drop)")
+    width: float = Field(2.0, gt=0, le=100.0, description="width along y, m")
+
+    @model_validator(mode="after")
+    def _inclined(self) -> Slope:
+        if self.angle_deg == 0.0:
+            raise ValueError("angle_deg 0 is flat ground: use kind: flat")
+        return self
+
+    def rise(self) -> float:
+        """Height of the top of the slope above the ground, m."""
+        return self.length * math.tan(math.radians(abs(self.angle_deg)))
+
+    def margin(self) -> float:
+        # the ground under a corner of the body (within a metre of its centre) may stand
+        # this far above the ground under its centre
+        return math.tan(math.radians(abs(self.angle_deg)))
+
+    def slope_span(self) -> tuple[float, float] | None:
+        return self.run_in, self.run_in + self.length
+
+    def height(self, x: float, y: float) -> float:
+        """Height of the surface at (x, y) (0 off the slope and its landing)."""
+        if abs(y) > 0.5 * self.width:
+            return 0.0
+        top, start, end = self.rise(), self.run_in, self.run_in + self.length
+        if self.angle_deg < 0:  # down: a landing from behind the start, then the slope
+            if x < -STAIRS_DOWN_BACK or x >= end:
+                return 0.0
+            return top if x < start else top * (end - x) / self.length
+        if x < start or x >= end + self.landing:
+            return 0.0
+        return top if x >= end else top * (x - start) / self.length
+
+    def build(self, client: Any, rng: np.random.Generator) -> Ground:
+        import pybullet
+
+        a = math.radians(self.angle_deg)
+        top, half_w = self.rise(), 0.5 * self.width
+        # the box's top face runs from (run_in, height there) to the slope's end
+        mid_z = 0.5 * top
+        cx = self.run_in + 0.5 * self.length + 0.5 * SLOPE_THICKNESS * math.sin(a)
+        cz = mid_z - 0.5 * SLOPE_THICKNESS * math.cos(a)
+        half = (0.5 * self.length / math.cos(a), half_w, 0.5 * SLOPE_THICKNESS)
+        shape = client.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half)
+        visual = client.createVisualShape(pybullet.GEOM_BOX, halfExtents=half,
+                                          rgbaColor=(0.6, 0.6, 0.65, 1))
+        orn = client.getQuaternionFromEuler((0.0, -a, 0.0))
+        bodies = [plane(client), int(client.createMultiBody(0, shape, visual, (cx, 0.0, cz),
+                                                            orn))]
+        if a < 0:  # the landing the robot starts on, from behind it to the slope
+            depth = self.run_in + STAIRS_DOWN_BACK
+            bodies.append(box(client, (0.5 * depth, half_w, 0.5 * top),
+                              (self.run_in - 0.5 * depth, 0.0, 0.5 * top)))
+        elif self.landing > 0:
+            end = self.run_in + self.length
+            bodies.append(box(client, (0.5 * self.landing, half_w, 0.5 * top),
+                              (end + 0.5 * self.landing, 0.0, 0.5 * top)))
+        return SlopeGround(client, bodies, self)
+
+
 # ------------------------------------------------------------------ the registry
 
-_KINDS: dict[str, type[TerrainParams]] = {"flat": Flat, "rough": Rough, "stairs": Stairs}
+_KINDS: dict[str, type[TerrainParams]] = {"flat": Flat, "rough": Rough, "stairs": Stairs,
+                                          "slope": Slope}
 _BUILTIN = frozenset(_KINDS)
 
 
@@ -313,7 +416,8 @@ def parse(value: Any, context: Any = None) -> TerrainParams:
     if isinstance(value, TerrainParams):
         return value
     if not isinstance(value, dict):
-        raise ValueError("terrain needs a mapping with a `kind` (flat, rough, stairs, ...)")
+        raise ValueError("terrain needs a mapping with a `kind` (flat, rough, stairs, slope, "
+                         "...)")
     kind = value.get("kind", "flat")
     try:
         cls = terrain_class(str(kind))
