@@ -39,6 +39,8 @@ EXTRA = ("body.tilt", "body.x", "body.y", "body.z", "body.heading",
 # the body's velocity over the ground in its own axes, from the joint rates of the feet
 # that bear load (odometry, not the simulator's truth)
 GROUND = ("body.ground_vx", "body.ground_vy", "body.ground_yaw_rate")
+# the yaw gyro's rate and its integral, the heading from the start (hpct.backends.legged.gyro)
+GYRO = ("body.gyro_yaw_rate", "body.gyro_heading")
 FOOT = ("foot.x", "foot.y", "foot.z")
 
 
@@ -72,7 +74,7 @@ def describe(p: LeggedParams) -> Interface:
     removable = p.body.removable_legs
     per_joint = tuple(f"{j}.{part}" for j in joints for part in ("angle", "rate"))
     return Interface(
-        signals=BODY + per_joint + EXTRA + GROUND + foot_names(legs)
+        signals=BODY + per_joint + EXTRA + GYRO + GROUND + foot_names(legs)
         + contact_names(legs) + attached_names(legs) + p.objects.signals(),
         actuators=tuple(f"{j}.torque" for j in joints),
         kinematics=BODY + foot_names(legs),

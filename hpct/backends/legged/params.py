@@ -6,6 +6,7 @@
   its fields;
 * ``sensing``: contact, stance, the pose's plane, body.height, odometry
   (:mod:`hpct.backends.legged.sensing`);
+* ``gyro``: the yaw gyro's bias and noise (:mod:`hpct.backends.legged.gyro`);
 * ``world``: the engine's settings and the start heading (:mod:`hpct.backends.legged.world`);
 * ``events``: what counts as a fall, what a removed leg leaves
   (:mod:`hpct.backends.legged.events`);
@@ -34,6 +35,7 @@ from hpct.backends.legged import terrain as terrains
 from hpct.backends.legged.body import BodyParams, BuiltinBody
 from hpct.backends.legged.body_urdf import UrdfBody
 from hpct.backends.legged.events import EventsParams
+from hpct.backends.legged.gyro import GyroParams
 from hpct.backends.legged.objects import ObjectsParams
 from hpct.backends.legged.sensing import SensingParams
 from hpct.backends.legged.terrain import Flat, TerrainParams
@@ -94,6 +96,8 @@ class LeggedParams(PlantParams):
     )
     sensing: SensingParams = Field(default_factory=SensingParams,
                                    description="contact, stance, pose plane, odometry")
+    gyro: GyroParams = Field(default_factory=GyroParams,
+                             description="the yaw gyro's bias and noise")
     world: WorldParams = Field(default_factory=WorldParams,
                                description="engine settings and the start heading")
     events: EventsParams = Field(default_factory=EventsParams,

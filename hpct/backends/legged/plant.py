@@ -26,10 +26,12 @@ import numpy as np
 from hpct.backends.base import NameIndex, Plant, PlantSpec
 from hpct.backends.legged.body import BuiltinBody
 from hpct.backends.legged.events import Events
+from hpct.backends.legged.gyro import Gyro
 from hpct.backends.legged.interface import (
     BODY,
     EXTRA,
     GROUND,
+    GYRO,
     attached_names,
     contact_names,
     describe,
@@ -76,6 +78,7 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self._want_stepping = False
         self._want_excess = False  # leg<i>.load_excess, computed only once asked for
         self._want_vel = False
+        self._gyro: Gyro | None = None  # built once a gyro signal is asked for
         self.torque_limit = body.torque_limits
         self.kin = p.body.stance()[0]  # the robot's own kinematic model
         self.nominal = self.kin.nominal
@@ -86,16 +89,16 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
 
     def _layout(self, names: tuple[str, ...]) -> None:
         """The signal vector's layout and the indexes into it: BODY, angles, rates, EXTRA,
-        then the stepping signals (GROUND, feet, contacts, loads, attached), computed only
+        GYRO, then the stepping signals (GROUND, feet, contacts, loads, attached), computed only
         once asked for, then the senses of the world's objects."""
         n = self._legs
         layout = (list(BODY) + [f"{j}.angle" for j in names]
-                  + [f"{j}.rate" for j in names] + list(EXTRA) + list(GROUND)
+                  + [f"{j}.rate" for j in names] + list(EXTRA + GYRO) + list(GROUND)
                   + list(foot_names(n)) + list(contact_names(n)) + list(attached_names(n)))
         self._n_stepping_end = len(layout)
         layout += list(self.params.objects.signals())
         self._n_signals = len(layout)
-        self._n_base = len(BODY) + 2 * self.n_joints + len(EXTRA)
+        self._n_base = len(BODY) + 2 * self.n_joints + len(EXTRA) + len(GYRO)
         # the refreshed values go into the signal vector's bytes in one call each
         self._pack_base = struct.Struct(f"{self._n_base}d").pack_into
         self._pack_stepping = struct.Struct(
@@ -154,6 +157,7 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self.close()
         p: LeggedParams = self.params
         self.time = 0.0
+        self._seed = seed
         self.targets = p.objects.targets(seed)
         key = self._world_key(seed)
         world = None if key is None else WORLDS.take(key)
@@ -220,6 +224,8 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self._max_tilt = 0.0
         self._min_h = math.inf
         self._has_targets = self._n_signals > self._n_stepping_end
+        if self._gyro is not None:
+            self._gyro.start(self._seed)
 
     def _build_world(self, c: Any, pybullet: Any, seed: int) -> None:
         """Engine settings, the terrain, the robot at its start pose and the targets; sets
@@ -291,9 +297,10 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self._ground = ground = self.terrain.height_at(
             pos[0], pos[1], pos[2] - self._half[2] - 0.005)
         height = pose[0] if self._height_from_feet else pos[2] - ground
+        heading = math.atan2(rot[3], rot[0])
+        gyro = (0.0, 0.0) if self._gyro is None else self._gyro.read(self.time, heading)
         values = [height, *pose[1:], *q, *rates,
-                  math.acos(max(-1.0, min(1.0, rot[8]))), *pos,
-                  math.atan2(rot[3], rot[0]), *lin]
+                  math.acos(max(-1.0, min(1.0, rot[8]))), *pos, heading, *lin, *gyro]
         self._list = values
         self._pack_base(self._values, 0, *values)  # type: ignore[arg-type]  # a buffer
         if self._want_stepping:
@@ -307,6 +314,10 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
     def _asked_for(self, names: tuple[str, ...], index: np.ndarray) -> None:
         if not self._want_vel and {"body.vx", "body.vy", "body.vz"} & set(names):
             self._want_vel = True  # the base velocity is fetched only once asked for
+            self._fresh = False
+        if self._gyro is None and set(GYRO) & set(names):
+            self._gyro = Gyro(self.params.gyro)  # integrated from the next reading on
+            self._gyro.start(self.__dict__.get("_seed", 0))
             self._fresh = False
         if not self._want_stepping and bool((index >= self._n_base).any()):
             self._want_stepping = True  # feet, contacts and odometry likewise
