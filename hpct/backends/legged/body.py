@@ -66,6 +66,11 @@ class BodyParams(BaseModel):
         """The whole robot's mass, kg."""
         raise NotImplementedError
 
+    def joint_limits(self) -> np.ndarray:
+        """Each joint's (lower, upper) position limit, rad, in joint order ((n, 2); an
+        infinite bound where the joint has none)."""
+        raise NotImplementedError
+
     def stance(self) -> tuple[Kinematics, list[float], int]:
         """The robot's own kinematic model (fitted over the nominal footprint), the
         standing joint angles and the joints per leg."""
@@ -213,6 +218,9 @@ class BuiltinBody(BodyParams):
 
     def total_mass(self) -> float:
         return self.geometry.total_mass()
+
+    def joint_limits(self) -> np.ndarray:
+        return np.tile(np.array(self.geometry.limits, dtype=float), (self.legs, 1))
 
     def stance(self) -> tuple[Kinematics, list[float], int]:
         """The vertical-shin stance at ``footprint_height`` is the nominal footprint."""

@@ -192,6 +192,11 @@ class UrdfBody(BodyParams):
     def total_mass(self) -> float:
         return self.robot().mass
 
+    def joint_limits(self) -> np.ndarray:
+        return np.array([[-math.inf if j.lower is None else j.lower,
+                          math.inf if j.upper is None else j.upper]
+                         for leg in self.robot().legs for j in leg.chain.movable])
+
     def stance(self) -> tuple[Kinematics, list[float], int]:
         """The kinematics with the stand pose's footprint, the standing joint angles and
         the joints per leg."""

@@ -2,7 +2,8 @@
 URDF body by default): composes the body (:mod:`~hpct.backends.legged.body`), the terrain
 (:mod:`~hpct.backends.legged.terrain`), the foot sensing
 (:mod:`~hpct.backends.legged.sensing`), the pose fit (:mod:`~hpct.backends.legged.pose`),
-the events (:mod:`~hpct.backends.legged.events`) and the world's objects
+the events (:mod:`~hpct.backends.legged.events`), the legs' workspace
+(:mod:`~hpct.backends.legged.workspace`) and the world's objects
 (:mod:`~hpct.backends.legged.objects`) in one pybullet world
 (:mod:`~hpct.backends.legged.world`). Its signals are listed in
 :mod:`hpct.backends.legged.interface`; its parameters in
@@ -41,6 +42,7 @@ from hpct.backends.legged.interface import (
 from hpct.backends.legged.metrics import task_metrics
 from hpct.backends.legged.params import LeggedParams, UrdfParams
 from hpct.backends.legged.sensing import Sensing
+from hpct.backends.legged.workspace import Workspace
 from hpct.backends.legged.world import (
     WORLDS,
     World,
@@ -55,7 +57,7 @@ from hpct.backends.legged.world import (
 START_CLEARANCE = 0.05
 
 
-class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
+class LeggedPlant(Sensing, Events, Workspace, Plant[LeggedParams]):
     """One BulletClient per plant, built on reset or taken over, restored, from an
     earlier plant with the same parameters (:mod:`hpct.backends.legged.world`)."""
 
