@@ -7,6 +7,8 @@
 ``urdf_model``            a URDF file read in numpy: its legs as joint chains
 ``pose``                  the pose fit of the body over its feet
 ``sensing``               contact, stance, the pose's plane, odometry
+``gyro``                  the yaw gyro: the heading integrated, with bias and noise
+``workspace``             how far each foot can move from its home within the joint limits
 ``terrain``               flat, rough, stairs, slope (a registry users add to)
 ``objects``               food and landmarks
 ``events``                disturbances, falls
