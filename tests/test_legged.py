@@ -1,9 +1,10 @@
 """The legged robot on pybullet (issue 4): kinematics, the linkage pattern, and the shipped
 scenarios with their acceptance claims, in real physics.
 
-Budget: 4 minutes on 2 shared cores for the whole file; it simulates about 440 s at
-240 Hz (about 15 s of wall time on an idle machine). The acceptance runs are `slow`; runs
-of a shipped config as it is are shared with tests/test_configs.py.
+Budget: 4 minutes on 2 shared cores for the whole file; it simulates about 530 s at
+240 Hz (about 20 s of wall time on an idle machine; the four 22 s slope stands about
+6 s). The acceptance runs are `slow`; runs of a shipped config as it is are shared with
+tests/test_configs.py.
 """
 
 from __future__ import annotations
