@@ -2,7 +2,8 @@
 URDF body by default): composes the body (:mod:`~hpct.backends.legged.body`), the terrain
 (:mod:`~hpct.backends.legged.terrain`), the foot sensing
 (:mod:`~hpct.backends.legged.sensing`), the pose fit (:mod:`~hpct.backends.legged.pose`),
-the events (:mod:`~hpct.backends.legged.events`) and the world's objects
+the events (:mod:`~hpct.backends.legged.events`), the legs' workspace
+(:mod:`~hpct.backends.legged.workspace`) and the world's objects
 (:mod:`~hpct.backends.legged.objects`) in one pybullet world
 (:mod:`~hpct.backends.legged.world`). Its signals are listed in
 :mod:`hpct.backends.legged.interface`; its parameters in
@@ -26,10 +27,12 @@ import numpy as np
 from hpct.backends.base import NameIndex, Plant, PlantSpec
 from hpct.backends.legged.body import BuiltinBody
 from hpct.backends.legged.events import Events
+from hpct.backends.legged.gyro import Gyro
 from hpct.backends.legged.interface import (
     BODY,
     EXTRA,
     GROUND,
+    GYRO,
     attached_names,
     contact_names,
     describe,
@@ -39,6 +42,7 @@ from hpct.backends.legged.interface import (
 from hpct.backends.legged.metrics import task_metrics
 from hpct.backends.legged.params import LeggedParams, UrdfParams
 from hpct.backends.legged.sensing import Sensing
+from hpct.backends.legged.workspace import Workspace
 from hpct.backends.legged.world import (
     WORLDS,
     World,
@@ -53,7 +57,7 @@ from hpct.backends.legged.world import (
 START_CLEARANCE = 0.05
 
 
-class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
+class LeggedPlant(Sensing, Events, Workspace, Plant[LeggedParams]):
     """One BulletClient per plant, built on reset or taken over, restored, from an
     earlier plant with the same parameters (:mod:`hpct.backends.legged.world`)."""
 
@@ -76,6 +80,7 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self._want_stepping = False
         self._want_excess = False  # leg<i>.load_excess, computed only once asked for
         self._want_vel = False
+        self._gyro: Gyro | None = None  # built once a gyro signal is asked for
         self.torque_limit = body.torque_limits
         self.kin = p.body.stance()[0]  # the robot's own kinematic model
         self.nominal = self.kin.nominal
@@ -86,16 +91,16 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
 
     def _layout(self, names: tuple[str, ...]) -> None:
         """The signal vector's layout and the indexes into it: BODY, angles, rates, EXTRA,
-        then the stepping signals (GROUND, feet, contacts, loads, attached), computed only
+        GYRO, then the stepping signals (GROUND, feet, contacts, loads, attached), computed only
         once asked for, then the senses of the world's objects."""
         n = self._legs
         layout = (list(BODY) + [f"{j}.angle" for j in names]
-                  + [f"{j}.rate" for j in names] + list(EXTRA) + list(GROUND)
+                  + [f"{j}.rate" for j in names] + list(EXTRA + GYRO) + list(GROUND)
                   + list(foot_names(n)) + list(contact_names(n)) + list(attached_names(n)))
         self._n_stepping_end = len(layout)
         layout += list(self.params.objects.signals())
         self._n_signals = len(layout)
-        self._n_base = len(BODY) + 2 * self.n_joints + len(EXTRA)
+        self._n_base = len(BODY) + 2 * self.n_joints + len(EXTRA) + len(GYRO)
         # the refreshed values go into the signal vector's bytes in one call each
         self._pack_base = struct.Struct(f"{self._n_base}d").pack_into
         self._pack_stepping = struct.Struct(
@@ -154,6 +159,7 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self.close()
         p: LeggedParams = self.params
         self.time = 0.0
+        self._seed = seed
         self.targets = p.objects.targets(seed)
         key = self._world_key(seed)
         world = None if key is None else WORLDS.take(key)
@@ -220,6 +226,8 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self._max_tilt = 0.0
         self._min_h = math.inf
         self._has_targets = self._n_signals > self._n_stepping_end
+        if self._gyro is not None:
+            self._gyro.start(self._seed)
 
     def _build_world(self, c: Any, pybullet: Any, seed: int) -> None:
         """Engine settings, the terrain, the robot at its start pose and the targets; sets
@@ -291,9 +299,10 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self._ground = ground = self.terrain.height_at(
             pos[0], pos[1], pos[2] - self._half[2] - 0.005)
         height = pose[0] if self._height_from_feet else pos[2] - ground
+        heading = math.atan2(rot[3], rot[0])
+        gyro = (0.0, 0.0) if self._gyro is None else self._gyro.read(self.time, heading)
         values = [height, *pose[1:], *q, *rates,
-                  math.acos(max(-1.0, min(1.0, rot[8]))), *pos,
-                  math.atan2(rot[3], rot[0]), *lin]
+                  math.acos(max(-1.0, min(1.0, rot[8]))), *pos, heading, *lin, *gyro]
         self._list = values
         self._pack_base(self._values, 0, *values)  # type: ignore[arg-type]  # a buffer
         if self._want_stepping:
@@ -307,6 +316,10 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
     def _asked_for(self, names: tuple[str, ...], index: np.ndarray) -> None:
         if not self._want_vel and {"body.vx", "body.vy", "body.vz"} & set(names):
             self._want_vel = True  # the base velocity is fetched only once asked for
+            self._fresh = False
+        if self._gyro is None and set(GYRO) & set(names):
+            self._gyro = Gyro(self.params.gyro)  # integrated from the next reading on
+            self._gyro.start(self.__dict__.get("_seed", 0))
             self._fresh = False
         if not self._want_stepping and bool((index >= self._n_base).any()):
             self._want_stepping = True  # feet, contacts and odometry likewise
@@ -464,7 +477,7 @@ SPEC = PlantSpec(
     backend="pybullet",
     model="legged",
     summary="a legged robot (the built-in box body on N three-joint legs, N even 4-12, or "
-    "a URDF robot) over flat, rough or stair ground",
+    "a URDF robot) over flat, rough, stair or sloped ground",
     params=LeggedParams,
     describe=describe,
     factory="hpct.backends.legged.plant:LeggedPlant",
