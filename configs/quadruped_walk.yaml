@@ -22,12 +22,13 @@ timing: {duration: 30.0}                  # 60 s runs in docs/results/walking.md
 levels:                                   # top first
   - name: command
     # the stride is the command (m/s, rad/s): the body level below tracks its speeds;
-    # the turn, made by the body's heading over its footprint, gets an integral too
+    # yaw_rate also integrates the error of the gyro's rate of turn, which holds the
+    # heading (its integral is the heading error, with the gyro's drift)
     defaults: {kp: 0.0, feedforward: 1.0, limit: 2.0}
     controllers:
       - {name: vx, perceive: body.ground_vx}
       - {name: vy, perceive: body.ground_vy}
-      - {name: yaw_rate, perceive: body.ground_yaw_rate, ki: 1.0, limit: 3.0}
+      - {name: yaw_rate, perceive: body.gyro_yaw_rate, ki: 1.0, limit: 3.0}
   - name: gait
     linkage:
       matrix:
