@@ -9,8 +9,9 @@ description: >
   controls height, pitch and roll, and the body's velocity over the ground (sensed from the
   support feet) through the supporting legs (the `legged` 1/0/-1 pattern), and each
   stepping foot's position through that leg's jacobian; joint-rate controllers, limited at
-  the motor torques, set the torques. The same config walks every speed from 0 to its top
-  speed, backwards and sideways: change only `references`. See docs/walking.md.
+  the motor torques, set the torques. The heading is held on a gyro. The same config
+  walks every speed from 0 to its top speed, backwards and sideways: change only
+  `references`. See docs/walking.md.
 seed: 0
 plant:
   backend: pybullet
@@ -49,10 +50,11 @@ levels:                                   # top first
       - {name: pitch, perceive: body.pitch, kp: 15.0}
       - {name: roll, perceive: body.roll, kp: 15.0}
       - {name: yaw, perceive: body.yaw, kp: 8.0}
-      # the body's velocity over its feet (surge PI; an integral on sway drifts the
-      # heading); feedforward 7.8 = 1 / 0.128 m, a shoulder's lever on its foot at home
+      # the body's velocity over its feet (PI, with a feed-forward of the stride: surge's
+      # 7.8 = 1 / 0.128 m, a shoulder's lever on its foot at home; sway's 2.0 and its
+      # small integral measured: a larger sway integral turns the body)
       - {name: surge, perceive: body.ground_vx, kp: 6.0, ki: 20.0, feedforward: 7.8, limit: 12.0}
-      - {name: sway, perceive: body.ground_vy, kp: 6.0, feedforward: 7.8, limit: 12.0}
+      - {name: sway, perceive: body.ground_vy, kp: 6.0, ki: 5.0, feedforward: 2.0, limit: 12.0}
       # foot position while stepping, through the leg's jacobian; a limit that lets the
       # foot travel about 2 m/s
       - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 150.0}
