@@ -29,7 +29,7 @@ levels:                                   # top first
     controllers:
       - {name: vx, perceive: body.ground_vx}
       - {name: vy, perceive: body.ground_vy}
-      - {name: yaw_rate, perceive: body.gyro_yaw_rate, ki: 1.0, limit: 3.0}
+      - {name: yaw_rate, perceive: body.gyro_yaw_rate, ki: 3.0, limit: 3.0}
   - name: gait
     linkage:
       matrix:

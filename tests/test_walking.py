@@ -357,12 +357,11 @@ def test_walking_config_numbers_follow_the_hierarchy() -> None:
 
 @pytest.mark.slow
 def test_hexapod_tripod_walks_at_a_quarter_metre_per_second() -> None:
-    """Acceptance 2: hexapod_walk_fast (0.5 s tripod, load-weighted odometry, the command
-    fed forward into the stride) at 0.25 m/s over [10, 30) s."""
-    metrics = _shipped("hexapod_walk_fast.yaml")
-    _claims_of_a_straight_walk(metrics, 0.25, 0.15)
-    # the load-weighted odometry agrees with the truth (the equal-weighted one read 15 %
-    # low at this speed: a foot being lifted still counted, moving forward)
+    """Issue 11's 0.25 m/s, now by the general hexapod_walk (the command ramped over 4 s):
+    its claims, and the load-weighted odometry agrees with the truth."""
+    metrics = _walk("configs/hexapod_walk.yaml",
+                    "references.vx={waypoints: [[2.0, 0.0], [6.0, 0.25]]}")
+    _claims_of_a_straight_walk(metrics, 0.25, 0.05)
     odometry = metrics["controllers"]["vx"]["final_perception"]
     assert odometry == pytest.approx(0.25, abs=0.03)
 
@@ -385,7 +384,7 @@ def test_hexapod_follows_a_change_of_command_within_three_seconds() -> None:
     """Acceptance 5, shortened: told 0 it stands still; 0 -> 0.1 m/s at 5 s is followed
     (trailing 1 s mean of the true speed within 0.02 m/s of the command for 3 s) within
     3 s. The 60 s sequence 0, 0.1, 0, -0.1 is in docs/results/walking.md."""
-    result = hpct.load("configs/hexapod_walk_fast.yaml", overrides=[
+    result = hpct.load("configs/hexapod_walk.yaml", overrides=[
         "timing.duration=11.5", "references.vx={steps: [[0, 0.0], [5, 0.1]]}"]).run()
     assert result.status == "ok" and result.metrics["plant"]["fell"] is False
     t, mean = _forward_speed(result)
@@ -394,38 +393,12 @@ def test_hexapod_follows_a_change_of_command_within_three_seconds() -> None:
                if (np.abs(mean[(t >= a) & (t <= a + 3.0)] - 0.1) < 0.02).all()]
     assert settled, "not settled within 3 s of the change"
 
-
-# issue 11, acceptance 3: goals for the top speed (60 s without a fall); a run that falls
-# or lags within 20 s cannot meet them, so the tests run 20 s
-TOP_SPEED_GOALS = [
-    ("configs/hexapod_walk_fast.yaml", 0.8, ()),
-    ("configs/quadruped_walk.yaml", 0.3, ()),
-    ("configs/quadruped_trot.yaml", 0.8, ("levels.gait.gait.period=0.5",)),
-]
-
-
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="top speeds measured (60 s, no fall): hexapod "
-                   "0.351 m/s of 0.8 (hexapod_walk_fast at a 0.4 command), the others in "
-                   "the table in docs/results/walking.md; each is short of its goal")
-@pytest.mark.parametrize(("config", "goal", "extra"), TOP_SPEED_GOALS,
-                         ids=["hexapod_tripod", "quadruped_wave", "quadruped_trot"])
-def test_top_speed_goals(config: str, goal: float, extra: tuple[str, ...]) -> None:
-    result = hpct.load(config, overrides=["timing.duration=20", "levels.command.defaults."
-                                          f"limit={1.5 * goal}",
-                                          f"references.vx.steps=[[2.0, {goal}]]",
-                                          *extra]).run()
-    p = result.metrics["plant"]
-    assert p["fell"] is False
-    assert p["mean_vx"] >= 0.85 * goal
+# issue 11, acceptance 3 (top speeds): tests/test_walking_speed.py (issue 26)
 
 
 # issue 12: turning. The shipped turning configs run 15 s (window [6, 15)); the 60 s
 # numbers, both ways round, are in docs/results/walking.md.
 TURNS = [("hexapod_turn.yaml", 1.3, 60.0), ("quadruped_turn.yaml", 0.7, 30.0)]
-QUADRUPED_CLOCKWISE = pytest.mark.xfail(strict=True, reason="measured: centroid_drift "
-                                        "0.132 m over [6, 15) s (1.03 turns) against 0.125; "
-                                        "over 60 s 0.27 m in 6.6 turns")
 
 
 def _claims_of_a_turn_in_place(p: dict, command: float, least_deg: float) -> None:
@@ -441,7 +414,7 @@ def _claims_of_a_turn_in_place(p: dict, command: float, least_deg: float) -> Non
     pytest.param(*TURNS[0], 1.0, id="hexapod-anticlockwise"),
     pytest.param(*TURNS[0], -1.0, id="hexapod-clockwise"),
     pytest.param(*TURNS[1], 1.0, id="quadruped-anticlockwise"),
-    pytest.param(*TURNS[1], -1.0, id="quadruped-clockwise", marks=QUADRUPED_CLOCKWISE)])
+    pytest.param(*TURNS[1], -1.0, id="quadruped-clockwise")])
 def test_turns_in_place_both_ways(config: str, command: float, least: float,
                                   way: float) -> None:
     if way > 0:
@@ -505,8 +478,8 @@ def test_hexapod_walks_up_and_down_five_four_centimetre_steps(config: str) -> No
 @pytest.mark.slow
 @pytest.mark.parametrize("config", ["quadruped_stairs_up.yaml", "quadruped_stairs_down.yaml"])
 def test_quadruped_crawls_up_and_down_five_four_centimetre_steps(config: str) -> None:
-    """The crawl, one leg at a time (up with a 2.6 s cycle, a 45 s run: the body centre
-    passes the last riser at about 38 s; down with quadruped_walk's 1.6 s, 30 s)."""
+    """The crawl, one leg at a time, the general quadruped_walk's 0.6 s cycle with 11 cm
+    steps (up a 45 s run, down 30 s)."""
     p = _shipped(config)["plant"]
     sign = 1.0 if config.endswith("up.yaml") else -1.0
     assert p["fell"] is False
@@ -515,13 +488,13 @@ def test_quadruped_crawls_up_and_down_five_four_centimetre_steps(config: str) ->
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("config", ["hexapod_stairs_up_8cm.yaml",
-                                    "hexapod_stairs_down_8cm.yaml"])
+@pytest.mark.parametrize("config", ["hexapod_stairs_up.yaml", "hexapod_stairs_down.yaml"])
 def test_hexapod_walks_up_and_down_five_eight_centimetre_steps(config: str) -> None:
-    """Issue 12's goal: 8 cm risers (about 0.2 leg lengths), with 11 cm steps and a wave
-    gait on a 3.6 s cycle (the shipped runs, 70 s up and 60 s down, shared with
-    test_configs). The tripod of the 4 cm configs turns over at 13.2 s going up."""
-    p = _shipped(config)["plant"]
+    """Issue 12's goal: 8 cm risers (about 0.2 leg lengths), by the 4 cm configs with
+    `--set plant.params.terrain.riser=0.08` (issue 26: no config of its own), 40 s."""
+    result = hpct.load(f"configs/{config}", overrides=[
+        "plant.params.terrain.riser=0.08", "timing.duration=40"]).run()
+    p = result.metrics["plant"]
     sign = 1.0 if "_up" in config else -1.0
     assert p["fell"] is False
     assert p["stairs_cleared"] == 5
