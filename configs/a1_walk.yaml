@@ -1,11 +1,12 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
 name: a1_walk
 description: >
-  The Unitree A1 of a1.yaml walks forward at the commanded 0.1 m/s with a crawl gait (one
-  leg at a time), the hierarchy of quadruped_walk.yaml: commands, gait, body and foot
-  controllers, joint-rate controllers; the body rows of the linkage are the `kinematic`
-  pattern generated from the URDF, the foot rows the stepping leg's jacobian. See
-  docs/urdf.md.
+  The Unitree A1 of a1.yaml walks at the commanded speed with a trot (diagonal pairs step
+  together), the hierarchy of quadruped_walk.yaml: commands, gait (the neutral-point
+  landing with a foot-placement loop, a swing that arrives), body controllers of the
+  height, attitude and the body's velocity over the ground, and foot controllers,
+  joint-rate controllers; the body rows of the linkage are the `kinematic` pattern
+  generated from the URDF, the foot rows the stepping leg's jacobian. See docs/urdf.md.
 seed: 0
 plant:
   backend: pybullet
@@ -16,19 +17,21 @@ plant:
 timing: {duration: 30.0}                  # 60 s runs in docs/urdf.md
 levels:                                   # top first
   - name: command
-    defaults: {kp: 0.0, ki: 1.0, limit: 1.0}
+    # the stride is the command; yaw_rate integrates the gyro's rate error (heading hold)
+    defaults: {kp: 0.0, feedforward: 1.0, limit: 2.0}
     controllers:
-      - {name: vx, perceive: body.ground_vx, feedforward: 1.0, ki: 0.3, i_limit: 0.03}
+      - {name: vx, perceive: body.ground_vx}
       - {name: vy, perceive: body.ground_vy}
-      - {name: yaw_rate, perceive: body.ground_yaw_rate, limit: 1.5}
+      - {name: yaw_rate, perceive: body.gyro_yaw_rate, ki: 3.0, limit: 3.0}
   - name: gait
     linkage:
       matrix:
         vx: {stride_vx: 1.0}
         vy: {stride_vy: 1.0}
         yaw_rate: {stride_yaw_rate: 1.0}
-    gait: {pattern: crawl, period: 1.6, duty: 0.85, step_height: 0.05, start: 2.0,
-           shift: 0.3, shift_lead: 0.2, reseat_after: 0.05}
+    gait: {pattern: trot, period: 0.4, duty: 0.5, step_height: 0.05, start: 2.0,
+           reach: 0.15, swing: arrive, timed_swing: true, landing: neutral,
+           placement: 2.0, reseat_after: 0.05}
   - name: body
     linkage: {pattern: matching}          # each step target to its foot controller
     defaults: {kp: 3.0, limit: 1.0}
@@ -37,9 +40,10 @@ levels:                                   # top first
       - {name: pitch, perceive: body.pitch}
       - {name: roll, perceive: body.roll}
       - {name: yaw, perceive: body.yaw}
-      - {name: surge, perceive: body.surge, ki: 6.0}   # PI: no lag
-      - {name: sway, perceive: body.sway}
-      - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 30.0}
+      # the body's velocity over its feet (PI, the stride fed forward)
+      - {name: surge, perceive: body.ground_vx, ki: 10.0, feedforward: 1.0, limit: 20.0}
+      - {name: sway, perceive: body.ground_vy, ki: 2.0, feedforward: 1.0, limit: 20.0}
+      - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 150.0}
   - name: joints
     linkage:
       pattern: kinematic
