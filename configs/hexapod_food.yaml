@@ -27,7 +27,7 @@ levels:                                   # top first
       matrix:
         turn_to: {yaw_rate: 1.0}
         approach: {vx: 1.0}
-    # as hexapod_walk_fast: the command is stepped at once (feedforward), the loop on the
+    # as the position-surge hexapod_walk_fast had it: the command is stepped at once (feedforward), the loop on the
     # load-weighted odometry corrects the rest; i_limit: no windup while turning
     defaults: {kp: 0.0, ki: 1.0, feedforward: 1.0, limit: 1.0, i_limit: 0.5}
     controllers:
@@ -51,7 +51,7 @@ levels:                                   # top first
       - {name: pitch, perceive: body.pitch, kp: 15.0}
       - {name: roll, perceive: body.roll, kp: 15.0}
       - {name: yaw, perceive: body.yaw, kp: 8.0}
-      - {name: surge, perceive: body.surge, kp: 30.0, ki: 40.0, limit: 4.0}   # as hexapod_walk_fast
+      - {name: surge, perceive: body.surge, kp: 30.0, ki: 40.0, limit: 4.0}   # position surge (its own hierarchy)
       - {name: sway, perceive: body.sway, kp: 20.0}
       # foot position while stepping, through the leg's jacobian
       - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 30.0}

@@ -4,14 +4,21 @@ name: hexapod_walk
 description: >
   quadruped_walk.yaml (the paper's walking robot, four levels: commands, gait, body,
   joints) on six legs with a tripod gait (three legs step together), at the commanded
-  0.1 m/s; the same config walks up to 0.8 m/s, backwards and sideways (change only
-  `references`). See docs/walking.md.
+  0.1 m/s; the same config walks up to 0.8 m/s, backwards and sideways, and turns in
+  place at 150 deg/s (change only `references`). See docs/walking.md.
 remove:
   - levels.gait.gait.reseat_after
 plant:
   params: {body: {legs: 6}}
 levels:
   - {name: gait, gait: {pattern: tripod, period: 0.4, duty: 0.5}}
+  # the body's rate of turn over its feet, as surge and sway (the crawl of
+  # quadruped_walk.yaml keeps the heading over its footprint: it falls turning this way);
+  # the feed-forward 2.5 measured (a shoulder's 0.128 m lever on a foot about 0.3 m out)
+  - name: body
+    controllers:
+      - {name: yaw, perceive: body.ground_yaw_rate, kp: 2.0, ki: 5.0, feedforward: 2.5,
+         limit: 12.0}
 expect:                                   # over the plant window [10 s, end)
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}

@@ -4,7 +4,7 @@ name: hexapod_walk_leg_loss
 description: >
   hexapod_walk.yaml (here a 0.6 s cycle) loses its front left leg at t = 10 s. The gait
   perceives which legs are attached (leg<i>.attached), regroups the five that remain and
-  moves the feet's homes half way under the body (`rehome`); as in hexapod_walk_fast.yaml
+  moves the feet's homes half way under the body (`rehome`); as in hexapod_walk.yaml
   the odometry weighs support feet by load and vx feeds its command forward. It walks on
   at its commanded speed. See docs/walking.md.
 plant:
