@@ -1,56 +1,83 @@
-"""Legged robot: ``hpct run`` physics steps per second against a bare stepSimulation loop.
+"""Legged robot: ``hpct run`` physics steps per second against a bare stepSimulation loop,
+standing and walking, with the tick split part by part.
 
-Both sides use the same standing world (configs/quadruped.yaml started at its target
-height): the run executes the whole hierarchy (six body controllers, 3N joint-rate
-controllers, the plant's perceptions, torque writes and metrics) every 1/240 s; the bare
-loop calls only ``stepSimulation`` on the robot standing on its feet (see
-:func:`bare_loop`). Runs are interleaved and the best of ``--repeat`` is kept
-for each side (the machine may be shared). A run's time is all of ``Experiment.run``:
-building the world, the loop and the final metrics. The "I/O ceiling" column is the
-ratio of a loop that also makes, without Python around them, the Bullet calls every plant
-of the robot needs each step (read the joints and the base, write the torques): no Python
-plant can beat it. Each leg count then gets one
-instrumented run split part by part (:func:`breakdown`). Issue 16's goals (ratio >= 0.70
-at 4 legs, >= 0.80 at 8) are checked at the end: one reached prints as PASS, one not
-reached as XFAIL with the measured ratio (the goal stays).
+Standing rows (issue 16): configs/quadruped.yaml started at its target height on 4, 8 and
+12 legs. Walking rows (issue 30): ``quadruped_trot`` (trot), ``hexapod_walk`` (tripod),
+``quadruped_walk`` (crawl) and ``a1_walk`` (the A1's crawl). Each row times, in
+alternating rounds (the machine may be shared; the best of ``--rounds`` is kept):
 
-    python benchmarks/bench_legged.py [--seconds 10] [--repeat 3] [--legs 4 8 12]
+* ``run``: one whole ``Experiment.run`` (building the world, the loop, the final metrics)
+  of this checkout, in a fresh process;
+* ``prev``: the same run of another checkout (``--against TREE``, e.g. a worktree of the
+  commit before), in a fresh process;
+* ``bare``: ``stepSimulation`` alone, as many steps, on the row's world standing on its
+  feet (see :func:`bare_loop`); ``io``: that loop plus the Bullet calls any plant of the
+  robot makes each step (read the joints and the base, write the torques), the ceiling of
+  any Python plant.
+
+Then one instrumented run of each checkout is split (:func:`split`: µs per tick after the
+first 2.5 s): physics, Bullet I/O, the plant's Python, the hierarchy (of which the
+jacobian callback and the gait sequencer) and the loop.
+
+    python benchmarks/bench_legged.py [--rounds 5] [--seconds 10] [--against TREE]
+        [--rows trot tripod crawl a1 stand4 stand8 stand12]
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import os
+import subprocess
+import sys
 import time
 from pathlib import Path
 from typing import Any
 
-CONFIG = Path(__file__).resolve().parents[1] / "configs" / "quadruped.yaml"
-GOALS = {4: 0.70, 8: 0.80}  # legs: hpct run / bare loop, issue 16 (12 legs: measured)
+ROOT = Path(__file__).resolve().parents[1]
+# row: (config, overrides besides the duration)
+ROWS: dict[str, tuple[str, list[str]]] = {
+    "trot": ("quadruped_trot", []),
+    "tripod": ("hexapod_walk", []),
+    "crawl": ("quadruped_walk", []),
+    "a1": ("a1_walk", []),
+    **{f"stand{n}": ("quadruped", [f"plant.params.body.legs={n}",
+                                   "plant.params.body.start_height=0.30"])
+       for n in (4, 8, 12)},
+}
+# issue 30's goals: row -> least run / bare
+GOALS = {"trot": 0.40, "tripod": 0.40, "stand4": 0.60, "stand8": 0.70}
+PYTHON_GOALS = {"trot": 50.0, "tripod": 70.0}  # µs of hpct Python per walking tick
+SPLIT_FROM = 2.5  # s: the split counts the ticks after this
+PARTS = ("physics", "bullet_io", "plant", "jacobian", "sequencer", "hierarchy_rest", "loop")
 
 
-def overrides(legs: int, seconds: float) -> list[str]:
-    return [f"plant.params.body.legs={legs}", "plant.params.body.start_height=0.30",
-            f"timing.duration={seconds}"]
+def overrides(row: str, seconds: float) -> list[str]:
+    return [*ROWS[row][1], f"timing.duration={seconds}"]
 
 
-def hpct_run(legs: int, seconds: float) -> tuple[float, int, bool]:
-    """(wall seconds of Experiment.run, physics steps, stood) for one run."""
+def config(row: str) -> Path:
+    return ROOT / "configs" / f"{ROWS[row][0]}.yaml"
+
+
+def timed_run(row: str, seconds: float) -> dict[str, Any]:
+    """Wall seconds of one ``Experiment.run`` and its physics steps."""
     from hpct.experiment import load
 
-    exp = load(CONFIG, overrides(legs, seconds))
+    exp = load(config(row), overrides(row, seconds))
     start = time.perf_counter()
     result = exp.run()
     wall = time.perf_counter() - start
-    return wall, int(result.metrics["steps"]), not result.metrics["plant"]["fell"]
+    return {"wall": wall, "steps": int(result.metrics["steps"]),
+            "fell": bool(result.metrics["plant"]["fell"])}
 
 
-def bare_loop(legs: int, steps: int, segment: int = 24, io: bool = False) -> float:
-    """Wall seconds of ``steps`` bare stepSimulation calls on the same standing world.
+def bare_loop(row: str, steps: int, segment: int = 24, io: bool = False) -> float:
+    """Wall seconds of ``steps`` bare stepSimulation calls on the row's world.
 
     With ``io`` each step also makes the Bullet calls any plant of this robot needs, with
     no Python around them: one ``getJointStates`` of every joint, the base pose, and one
-    torque write of every joint (zero torques). That loop is the ceiling of the ratio for
-    any Python plant that reads and writes the robot every step.
+    torque write of every joint (zero torques).
 
     The robot is settled onto its feet by pybullet's position motors, which are then
     switched off (as the plant does); without torques it would sag, so the timed steps run
@@ -61,11 +88,10 @@ def bare_loop(legs: int, steps: int, segment: int = 24, io: bool = False) -> flo
 
     from hpct.experiment import load
 
-    exp = load(CONFIG, overrides(legs, 1.0))
-    plant = exp.build_plant()
+    exp = load(config(row), overrides(row, 1.0))
+    plant: Any = exp.build_plant()
     plant.reset(0)
-    cid, robot = plant._cid, plant.robot
-    joints = list(range(3 * legs))
+    cid, robot, joints = plant._cid, plant.robot, list(plant.jids)
     hold = [pybullet.getJointState(robot, j, physicsClientId=cid)[0] for j in joints]
     pybullet.setJointMotorControlArray(robot, joints, pybullet.POSITION_CONTROL,
                                        targetPositions=hold, forces=[60.0] * len(joints),
@@ -77,8 +103,8 @@ def bare_loop(legs: int, steps: int, segment: int = 24, io: bool = False) -> flo
                                        forces=[0.0] * len(joints), physicsClientId=cid)
     saved = pybullet.saveState(physicsClientId=cid)
     states, base = pybullet.getJointStates, pybullet.getBasePositionAndOrientation
-    motor, torque, zeros = pybullet.setJointMotorControlArray, pybullet.TORQUE_CONTROL, [
-        0.0] * len(joints)
+    motor, torque = pybullet.setJointMotorControlArray, pybullet.TORQUE_CONTROL
+    zeros = [0.0] * len(joints)
     wall, done = 0.0, 0
     while done < steps:
         pybullet.restoreState(saved, physicsClientId=cid)
@@ -99,125 +125,198 @@ def bare_loop(legs: int, steps: int, segment: int = 24, io: bool = False) -> flo
     return wall
 
 
-def breakdown(legs: int, seconds: float) -> dict[str, float]:
-    """Microseconds per physics step in one instrumented run (the timers add a little):
+IO_CALLS = ("_states", "_base", "_vel", "_contacts", "_motor", "_force")
 
-    * ``physics``: Bullet's stepSimulation;
-    * ``plant``: the plant's own Python and its other Bullet calls (reading the joint and
-      base states, the pose, torque writes, ``after_tick``'s checks and metrics);
-    * ``hierarchy``: ``Hierarchy.tick`` (the control core, :mod:`hpct.control`);
-    * ``loop``: the rest of the run loop (the finiteness check, the rollout's rows);
-    * ``setup``: everything of ``Experiment.run`` outside the loop (building the world and
-      the hierarchy, closing, the final metrics), spread over the steps.
+
+def split(row: str, seconds: float) -> dict[str, float]:
+    """µs per tick over the ticks after ``SPLIT_FROM`` s of one instrumented run (the
+    timers add a little to each part):
+
+    * ``physics``: Bullet's stepSimulation; ``bullet_io``: the plant's other Bullet calls
+      (joint and base states, contact points, torque writes);
+    * ``plant``: the plant's own Python (read, write, step and after_tick, less the two
+      above);
+    * ``jacobian``: the plant's jacobian callback, called by the hierarchy's jacobian
+      linkage; ``sequencer``: the gait sequencer's update; ``hierarchy_rest``: the rest
+      of ``Hierarchy.tick``;
+    * ``loop``: the rest of the run loop; ``whole``: the loop's wall time per tick.
     """
     import hpct.backends.legged.plant as legged
-    import hpct.experiment as experiment
-    from hpct.experiment import load
+    from hpct.experiment import Experiment, load
 
     clock = time.perf_counter
-    spent = {"physics": 0.0, "plant": 0.0, "hierarchy": 0.0, "loop": 0.0}
-    cls, exp_cls = legged.LeggedPlant, experiment.Experiment
-    saved = {name: getattr(cls, name) for name in ("reset", "read", "write", "step",
-                                                    "after_tick")}
-    saved_exp = {name: getattr(exp_cls, name) for name in ("build_hierarchy", "_loop")}
+    spent = dict.fromkeys(("physics", "bullet_io", "plant_all", "jacobian", "sequencer",
+                           "hierarchy"), 0.0)
+    mark: dict[str, Any] = {}
+    cls = legged.LeggedPlant
+    patched: list[tuple[Any, str, Any]] = []
 
-    def reset(self: legged.LeggedPlant, seed: int) -> None:
-        saved["reset"](self, seed)
-        raw = self._step
+    def patch(owner: Any, name: str, make: Any) -> None:
+        patched.append((owner, name, owner.__dict__.get(name)))
+        setattr(owner, name, make(getattr(owner, name)))
 
-        def timed(**kw: int) -> None:
-            start = clock()
-            raw(**kw)
-            spent["physics"] += clock() - start
+    def counting(key: str) -> Any:
+        def make(fn: Any) -> Any:
+            def call(*args: Any, **kw: Any) -> Any:
+                start = clock()
+                out = fn(*args, **kw)
+                spent[key] += clock() - start
+                return out
+            return call
+        return make
 
-        self._step = timed
-
-    def wrap(name: str) -> Any:
-        def call(self: legged.LeggedPlant, *args: object) -> object:
-            start = clock()
-            out = saved[name](self, *args)
-            spent["plant"] += clock() - start
-            return out
+    def reset(fn: Any) -> Any:
+        def call(self: Any, seed: int) -> None:
+            fn(self, seed)
+            self._step = counting("physics")(self._step)
+            for name in IO_CALLS:
+                self.__dict__[name] = counting("bullet_io")(self.__dict__[name])
         return call
 
-    def build_hierarchy(self: Any, *args: object) -> Any:
-        hierarchy = saved_exp["build_hierarchy"](self, *args)
-        inner = [hierarchy.tick]
+    def after_tick(fn: Any) -> Any:
+        timed = counting("plant_all")(fn)
 
-        def tick(*tick_args: object) -> Any:
-            start = clock()
-            out = inner[0](*tick_args)
-            spent["hierarchy"] += clock() - start
-            now = hierarchy.__dict__.get("tick")
-            if now is not tick:  # the first tick put the generated tick in its place
-                inner[0] = now
-                hierarchy.tick = tick
-            return out
+        def call(self: Any) -> None:
+            timed(self)
+            if self.time >= SPLIT_FROM:
+                mark.setdefault("first", (clock(), dict(spent)))
+                mark["last"] = (clock(), dict(spent))
+                mark["ticks"] = mark.get("ticks", -1) + 1
+        return call
 
-        hierarchy.tick = tick
-        return hierarchy
+    def build_hierarchy(fn: Any) -> Any:
+        def call(self: Any, *args: Any) -> Any:
+            h = fn(self, *args)
+            inner = [h.tick]
 
-    def loop(self: Any, *args: object) -> Any:
-        start = clock()
-        out = saved_exp["_loop"](self, *args)
-        spent["loop"] += clock() - start
-        return out
+            def tick(*a: Any) -> Any:
+                start = clock()
+                out = inner[0](*a)
+                spent["hierarchy"] += clock() - start
+                if h.__dict__.get("tick") is not tick:  # the generated tick took its place
+                    inner[0] = h.__dict__["tick"]
+                    h.tick = tick
+                return out
+            h.tick = tick
+            return h
+        return call
 
     try:
-        cls.reset = reset  # type: ignore[method-assign]
-        for name in ("read", "write", "step", "after_tick"):
-            setattr(cls, name, wrap(name))
-        exp_cls.build_hierarchy = build_hierarchy  # type: ignore[method-assign]
-        exp_cls._loop = loop  # type: ignore[method-assign]
-        exp = load(CONFIG, overrides(legs, seconds))
-        start = clock()
-        steps = int(exp.run().metrics["steps"])
-        total = clock() - start
+        patch(cls, "reset", reset)
+        for name in ("read", "write", "step"):
+            patch(cls, name, counting("plant_all"))
+        patch(cls, "after_tick", after_tick)
+        patch(cls, "jacobian", counting("jacobian"))
+        patch(Experiment, "build_hierarchy", build_hierarchy)
+        try:
+            from hpct.control.gait.sequencer import GaitSequencer
+            patch(GaitSequencer, "update", counting("sequencer"))
+        except ImportError:
+            pass
+        load(config(row), overrides(row, seconds)).run()
     finally:
-        for name, fn in saved.items():
-            setattr(cls, name, fn)
-        for name, fn in saved_exp.items():
-            setattr(exp_cls, name, fn)
-    us = 1e6 / steps
-    return {"physics": spent["physics"] * us,
-            "plant": (spent["plant"] - spent["physics"]) * us,
-            "hierarchy": spent["hierarchy"] * us,
-            "loop": (spent["loop"] - spent["plant"] - spent["hierarchy"]) * us,
-            "setup": (total - spent["loop"]) * us, "total": total * us}
+        for owner, name, old in reversed(patched):
+            if old is None:
+                delattr(owner, name)  # it was inherited
+            else:
+                setattr(owner, name, old)
+    (t0, s0), (t1, s1), n = mark["first"], mark["last"], mark["ticks"]
+    d = {k: (s1[k] - s0[k]) * 1e6 / n for k in s0}
+    whole = (t1 - t0) * 1e6 / n
+    out = {"physics": d["physics"], "bullet_io": d["bullet_io"],
+           "plant": d["plant_all"] - d["physics"] - d["bullet_io"],
+           "jacobian": d["jacobian"], "sequencer": d["sequencer"],
+           "hierarchy_rest": d["hierarchy"] - d["jacobian"] - d["sequencer"]}
+    out["loop"] = whole - sum(out.values())
+    out["whole"] = whole
+    return out
+
+
+def in_tree(tree: Path, what: str, row: str, seconds: float) -> dict[str, Any]:
+    """``timed_run`` or ``split`` of ``row`` by checkout ``tree``'s hpct, in a fresh
+    process (this script's functions, that checkout's package)."""
+    env = {**os.environ, "PYTHONPATH": str(tree)}
+    out = subprocess.run([sys.executable, __file__, "--worker", what, row, str(seconds)],
+                         env=env, capture_output=True, text=True, check=True)
+    return dict(json.loads(out.stdout.strip().splitlines()[-1]))
+
+
+def measure(row: str, args: argparse.Namespace) -> dict[str, Any]:
+    """Alternating rounds of this checkout's run, the other's (``--against``), the bare
+    loop and the I/O loop; best of each; then each checkout's split."""
+    best: dict[str, float] = {}
+    steps, fell = 0, False
+    for _ in range(args.rounds):
+        run = in_tree(ROOT, "run", row, args.seconds)
+        steps, fell = run["steps"], fell or run["fell"]
+        best["run"] = min(best.get("run", float("inf")), run["wall"])
+        if args.against:
+            prev = in_tree(args.against, "run", row, args.seconds)
+            best["prev"] = min(best.get("prev", float("inf")), prev["wall"])
+        best["bare"] = min(best.get("bare", float("inf")), bare_loop(row, steps))
+        best["io"] = min(best.get("io", float("inf")), bare_loop(row, steps, io=True))
+    out: dict[str, Any] = {"row": row, "steps": steps, "fell": fell, **best,
+                           "split": in_tree(ROOT, "split", row, args.seconds)}
+    if args.against:
+        out["prev_split"] = in_tree(args.against, "split", row, args.seconds)
+    return out
+
+
+def report(m: dict[str, Any]) -> None:
+    us = 1e6 / m["steps"]
+    line = (f"{m['row']:>7} {ROWS[m['row']][0]:>15} run {m['run'] * us:6.1f} µs"
+            f"  bare {m['bare'] * us:5.1f}  run/bare {m['bare'] / m['run']:.3f}"
+            f"  I/O ceiling {m['bare'] / m['io']:.3f}")
+    if "prev" in m:
+        line += (f"  prev {m['prev'] * us:6.1f} µs (run/bare {m['bare'] / m['prev']:.3f},"
+                 f" prev/run {m['prev'] / m['run']:.2f}x)")
+    print(line + ("  FELL" if m["fell"] else ""))
+    for key in ("split", "prev_split"):
+        if key in m:
+            s = m[key]
+            python = s["plant"] + s["jacobian"] + s["sequencer"] + s["hierarchy_rest"] \
+                + s["loop"]
+            print(f"{'':>8}{key:>10}: " + "  ".join(f"{p} {s[p]:.1f}" for p in PARTS)
+                  + f"  whole {s['whole']:.1f}  hpct Python {python:.1f}")
+
+
+def goals(results: dict[str, dict[str, Any]]) -> None:
+    print("issue 30 goals:")
+    for row, goal in GOALS.items():
+        if row in results:
+            ratio = results[row]["bare"] / results[row]["run"]
+            status = "PASS" if ratio >= goal else "XFAIL"
+            print(f"  {status}  {row}: run/bare >= {goal:.2f}  (measured {ratio:.3f})")
+    for row, goal in PYTHON_GOALS.items():
+        if row in results:
+            s = results[row]["split"]
+            python = s["whole"] - s["physics"] - s["bullet_io"]
+            status = "PASS" if python <= goal else "XFAIL"
+            print(f"  {status}  {row}: hpct Python per tick <= {goal:.0f} µs  (measured "
+                  f"{python:.1f}, of which the plant {s['plant']:.1f})")
 
 
 def main() -> None:
+    if len(sys.argv) > 1 and sys.argv[1] == "--worker":
+        what, row, seconds = sys.argv[2], sys.argv[3], float(sys.argv[4])
+        fn = timed_run if what == "run" else split
+        print(json.dumps(fn(row, seconds)))
+        return
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=10.0, help="simulated seconds per run")
-    ap.add_argument("--repeat", type=int, default=3, help="interleaved repeats, best kept")
-    ap.add_argument("--legs", type=int, nargs="+", default=[4, 8, 12])
+    ap.add_argument("--rounds", type=int, default=5, help="alternating rounds, best kept")
+    ap.add_argument("--against", type=Path, default=None,
+                    help="another checkout to time side by side (e.g. the commit before)")
+    ap.add_argument("--rows", nargs="+", default=list(ROWS), choices=list(ROWS))
+    ap.add_argument("--json", type=Path, default=None, help="also write the results here")
     args = ap.parse_args()
-    print(f"{'legs':>4} {'hpct run steps/s':>17} {'bare steps/s':>13} {'ratio':>6}"
-          f" {'I/O ceiling':>11}  stood"
-          "   per step (us): physics  plant  hierarchy  loop  setup  total")
-    ratios = {}
-    for legs in args.legs:
-        run_best = bare_best = io_best = float("inf")
-        steps, stood = 0, True
-        for _ in range(args.repeat):
-            wall, steps, ok = hpct_run(legs, args.seconds)
-            run_best = min(run_best, wall)
-            stood = stood and ok
-            bare_best = min(bare_best, bare_loop(legs, steps))
-            io_best = min(io_best, bare_loop(legs, steps, io=True))
-        run_rate, bare_rate = steps / run_best, steps / bare_best
-        ratios[legs] = run_rate / bare_rate
-        split = breakdown(legs, args.seconds)
-        print(f"{legs:>4} {run_rate:>17.0f} {bare_rate:>13.0f} {ratios[legs]:>6.2f}"
-              f" {bare_best / io_best:>11.2f}"
-              f"  {stood!s:5}  {split['physics']:>21.1f} {split['plant']:>6.1f}"
-              f" {split['hierarchy']:>10.1f} {split['loop']:>5.1f} {split['setup']:>6.1f}"
-              f" {split['total']:>6.1f}")
-    print("issue 16 goals (hpct run / bare loop):")
-    for legs, goal in GOALS.items():
-        if legs in ratios:
-            status = "PASS" if ratios[legs] >= goal else "XFAIL"
-            print(f"  {status}  {legs} legs: >= {goal:.2f}  (measured {ratios[legs]:.2f})")
+    results = {}
+    for row in args.rows:
+        results[row] = measure(row, args)
+        report(results[row])
+    goals(results)
+    if args.json:
+        args.json.write_text(json.dumps(results, indent=1))
 
 
 if __name__ == "__main__":

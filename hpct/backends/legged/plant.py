@@ -98,13 +98,11 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self._n_base = len(BODY) + 2 * self.n_joints + len(EXTRA)
         # the refreshed values go into the signal vector's bytes in one call each
         self._pack_base = struct.Struct(f"{self._n_base}d").pack_into
-        self._pack_stepping = struct.Struct(
-            f"{self._n_stepping_end - self._n_base}d").pack_into
         self._read_names: object = None  # the last names read and written, and their
         self._read_rows = np.zeros(0, dtype=int)  # index (read and write get the same
         self._write_names: object = None  # tuple every tick: one identity test)
         self._jacobian_plans: dict[tuple[tuple[str, ...], tuple[str, ...]], Any] = {}
-        self._blocks: dict[int, np.ndarray] = {}  # foot jacobians at the refreshed angles
+        self._support_index: dict[tuple[int, ...], np.ndarray] = {}
         # the written columns, their low and high torque limits, all joints in order
         self._write: tuple[np.ndarray, np.ndarray, np.ndarray, bool] = (
             np.zeros(0, dtype=int), np.zeros(0), np.zeros(0), False)
@@ -189,6 +187,7 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self._torque_mode = pybullet.TORQUE_CONTROL
         self._world_frame = pybullet.WORLD_FRAME
         self.jids = self.body.jids
+        self._map_links(self._client.getNumJoints(self.robot))
 
     def _start_run(self) -> None:
         """The run's state: torques off, every leg attached, nothing sensed yet."""
@@ -209,9 +208,10 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self._pending_impulse: tuple[float, ...] | None = None
         self._values = np.zeros(self._n_signals)
         self._list: list[float] = []
-        self.load = [0.0] * n
-        self.contact = [False] * n
-        self._loaded_at = [0.0] * n  # last time each foot's load reached contact_off
+        self.load = np.zeros(n)
+        self.contact = np.zeros(n, dtype=bool)
+        self._loaded_at = np.zeros(n)  # last time each foot's load reached contact_off
+        self._feet, self._jac = np.zeros((n, 3)), None
         self._ground_vel = [0.0, 0.0, 0.0]
         self._odometry_time: float | None = None
         self._fresh = False
@@ -277,7 +277,6 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
 
     def _refresh(self) -> None:
         cid, r = self._cid, self.robot
-        self._blocks = {}
         q, rates, _, _ = zip(*self._states(r, self.jids, physicsClientId=cid),
                                strict=True)
         pos, orn = self._base(r, physicsClientId=cid)
@@ -287,7 +286,12 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
             self._sense_contacts()
         if self._footholds:
             self.kin.hold_footholds(q, self.contact, self.time)
-        pose = self.kin.pose(q)
+        # every leg's foot (and its jacobian, for the stepping signals) once per tick,
+        # shared by the pose, the stepping signals and the jacobian callback
+        self._feet, self._jac = self.kin.legs_at(q, self._want_stepping)
+        pose = self.kin.pose_from(self._feet)
+        if pose is None:  # footholds: the plane's bookkeeping is the scalar fit's
+            pose = self.kin.pose(q)
         self._ground = ground = self.terrain.height_at(
             pos[0], pos[1], pos[2] - self._half[2] - 0.005)
         height = pose[0] if self._height_from_feet else pos[2] - ground
@@ -297,8 +301,7 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self._list = values
         self._pack_base(self._values, 0, *values)  # type: ignore[arg-type]  # a buffer
         if self._want_stepping:
-            self._pack_stepping(self._values, 8 * self._n_base,  # type: ignore[arg-type]
-                                *self._stepping_signals(q, rates))
+            self._values[self._n_base:self._n_stepping_end] = self._stepping_signals(rates)
         if self._has_targets:
             self._values[self._n_stepping_end:] = self.targets.signals(
                 pos[0], pos[1], values[len(BODY) + 2 * self.n_joints + 4])
@@ -364,12 +367,14 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         plan = self._jacobian_plans.get(key)
         if plan is None:
             plan = self._jacobian_plans[key] = self._jacobian_plan(*key)
-        cols, feet_plan, body = plan
-        q = self._list[6:6 + self.n_joints]
-        out = np.zeros((len(perceptions), len(cols)))
-        for leg, out_index, block_index in feet_plan:
-            out[out_index] = self._foot_block(q, leg)[block_index]
+        cols, src, dst, shape, body = plan
+        if self._jac is None:  # not computed by this tick's refresh
+            self._jac = self.kin.legs_at(self._list[6:6 + self.n_joints])[1]
+        out = np.zeros(shape[0] * shape[1])
+        out[dst] = self._jac.reshape(-1)[src]  # each foot entry from its leg's block
+        out = out.reshape(shape)
         if body:
+            q = self._list[6:6 + self.n_joints]
             rows = [r for _, r in body]
             at = [i for i, _ in body]
             h = 1e-5
@@ -382,38 +387,27 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         return out
 
     def _jacobian_plan(self, perceptions: tuple[str, ...], wrt: tuple[str, ...]
-                       ) -> tuple[list[int], list[tuple[int, Any, Any]],
+                       ) -> tuple[list[int], np.ndarray, np.ndarray, tuple[int, int],
                                   list[tuple[int, int]]]:
         """Where :meth:`jacobian`'s entries come from, for these names: the joint columns;
-        per leg, the (rows, columns) of the output its foot block fills and the (axes,
-        joints) of the block they take; the body perceptions (output row, pose index)."""
+        the flat indexes into the tick's foot jacobians (legs, 3, joints per leg) of the
+        foot entries and those of the output they fill; the output's shape; the body
+        perceptions (output row, pose index)."""
         names = self.body.joints
         cols = [names.index(w) for w in wrt]
         jpl = self._jpl
         body = [(i, BODY.index(s)) for i, s in enumerate(perceptions) if s in BODY]
-        by_leg: dict[int, list[tuple[int, int]]] = {}
+        src, dst = [], []
         for i, s in enumerate(perceptions):
-            if s not in BODY:
-                leg, axis = foot_of(s)
-                by_leg.setdefault(leg, []).append((i, axis))
-        feet_plan = []
-        for leg, entries in by_leg.items():
-            jcols = [jcol for jcol, j in enumerate(cols) if j // jpl == leg]
-            if not jcols:
+            if s in BODY:
                 continue
-            rows = np.array([i for i, _ in entries])[:, None]
-            axes = np.array([a for _, a in entries])[:, None]
-            within = np.array([cols[jcol] % jpl for jcol in jcols])[None, :]
-            feet_plan.append((leg, (rows, np.array(jcols)[None, :]), (axes, within)))
-        return cols, feet_plan, body
-
-    def _foot_block(self, q: Sequence[float], leg: int) -> np.ndarray:
-        """The leg's foot jacobian at the refreshed joint angles ``q`` (computed once per
-        refresh: odometry and :meth:`jacobian` share it)."""
-        block = self._blocks.get(leg)
-        if block is None:
-            block = self._blocks[leg] = self.kin.foot_jacobian(q, leg)
-        return block
+            leg, axis = foot_of(s)
+            for jcol, j in enumerate(cols):
+                if j // jpl == leg:
+                    src.append((3 * leg + axis) * jpl + j % jpl)
+                    dst.append(i * len(cols) + jcol)
+        return (cols, np.array(src, dtype=int), np.array(dst, dtype=int),
+                (len(perceptions), len(cols)), body)
 
     def kinematics_at(self, perceptions: Sequence[str], offset: np.ndarray) -> np.ndarray:
         """The body pose of :class:`Kinematics` (``body.height`` as its kinematic proxy) and

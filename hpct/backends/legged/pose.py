@@ -21,6 +21,11 @@ from hpct.backends.legged.procedural import LegGeometry
 from hpct.backends.legged.urdf_model import Chain
 
 
+# pose_from's products: x x, x y, x z, y y, y z (columns _A times _B of the feet), and
+# x px, x py, y px, y py (columns _XY times the nominal footprint px, py, px, py)
+_A, _B, _XY = [0, 0, 0, 1, 1], [0, 1, 2, 1, 2], [0, 0, 1, 1]
+
+
 class Kinematics:
     """Forward kinematics of the body relative to its feet.
 
@@ -60,11 +65,16 @@ class Kinematics:
         self.share = [0.0] * geom.legs  # with settle: each foot's weight where it stands
         self._down_at: list[float | None] = [None] * geom.legs  # when each foot touched
         self._counted: list[tuple[float, float, float] | None] = [None] * geom.legs
+        # the legs' constants as arrays over legs, for :meth:`legs_at`
+        self._hxy = np.array([self.hx, self.hy])
+        self._l1, self._l2 = np.array(self.l1s), np.array(self.l2s)
+        self._side = np.array(self.side)
         self.set_present(np.ones(geom.legs, dtype=bool))
 
     def set_present(self, present: np.ndarray) -> None:
         self.legs = tuple(int(i) for i in np.flatnonzero(present))
         self._cache.clear()
+        self._plans: dict[tuple[int, ...], Any] = {}  # pose_from's, per support set
         self.set_support(self.legs)
 
     def set_support(self, legs: Sequence[int]) -> None:
@@ -135,6 +145,31 @@ class Kinematics:
             entry = (rows, 1.0 / len(key), float(off[0]), float(off[1]))
             self._cache[key] = entry
         return entry
+
+    def legs_at(self, q: Sequence[float], jacobians: bool = True
+                ) -> tuple[np.ndarray, np.ndarray | None]:
+        """Every leg's foot (legs, 3) and, with ``jacobians``, foot jacobian (legs, 3, 3)
+        at the joint angles ``q``, as array operations over legs: the same operations as
+        :meth:`foot` and :meth:`foot_jacobian` leg by leg, so the same floats."""
+        a = np.asarray(q, dtype=float).reshape(-1, 3).T  # (3, legs): yaw, pitch, knee
+        ang = a.copy()
+        np.add(a[1], a[2], out=ang[2])  # the shin's angle pitch + knee
+        c, s = np.cos(ang), np.sin(ang)
+        l1, l2, side = self._l1, self._l2, self._side
+        l2c, l2s = l2 * c[2], l2 * s[2]
+        reach = l1 * c[1] + l2c
+        r = side * reach
+        feet = np.empty((3, len(l1)))
+        np.subtract(self._hxy[0], r * s[0], out=feet[0])
+        np.add(self._hxy[1], r * c[0], out=feet[1])
+        np.add(l1 * s[1], l2s, out=feet[2])
+        if not jacobians:
+            return feet.T, None
+        dr_dp, dr_dk = -feet[2], -l2s
+        nr, nsy, scy = -r, -side * s[0], side * c[0]
+        jac = np.stack([nr * c[0], nsy * dr_dp, nsy * dr_dk, nr * s[0], scy * dr_dp,
+                        scy * dr_dk, np.zeros_like(reach), reach, l2c], axis=1)
+        return feet.T, jac.reshape(-1, 3, 3)
 
     def foot(self, q: Sequence[float], leg: int) -> tuple[float, float, float]:
         """Foot-sphere centre (x, y, z) of one leg in the body frame."""
@@ -211,6 +246,43 @@ class Kinematics:
             syz += y * z
         return self._fit(xm, ym, hxx, hxy, hyx, hyy,
                          (sx, sy, sz, sxx, sxy, sxz, syy, syz), len(self._plane_rows))
+
+    def pose_from(self, feet: np.ndarray
+                  ) -> tuple[float, float, float, float, float, float] | None:
+        """:meth:`pose` from every leg's foot (``feet``, (legs, 3), from :meth:`legs_at`),
+        its sums as array reductions over the support and plane feet (each a sum down
+        the legs in order: the same floats as :meth:`pose`). None with footholds (their
+        bookkeeping is :meth:`pose`'s)."""
+        if self.footholds is not None:
+            return None
+        plan = self._plans.get(self.support)
+        if plan is None:
+            plan = self._plans[self.support] = self._pose_plan()
+        support, plane, footprint = plan
+        f = feet[support]
+        if plane is None:  # the plane through the support feet: one reduction
+            terms = np.concatenate([f, f[:, _A] * f[:, _B], f[:, _XY] * footprint], axis=1)
+            sx, sy, sz, sxx, sxy, sxz, syy, syz, hxx, hxy, hyx, hyy = \
+                np.add.reduce(terms, axis=0).tolist()
+            sums, n = (sx, sy, sz, sxx, sxy, sxz, syy, syz), len(support)
+        else:
+            sx, sy, hxx, hxy, hyx, hyy = np.add.reduce(np.concatenate(
+                [f[:, :2], f[:, _XY] * footprint], axis=1), axis=0).tolist()
+            p = feet[plane]
+            sums = tuple(np.add.reduce(np.concatenate([p, p[:, _A] * p[:, _B]], axis=1),
+                                       axis=0).tolist())
+            n = len(plane)
+        inv = self.inv_n
+        return self._fit(sx * inv, sy * inv, hxx, hxy, hyx, hyy, sums, n)
+
+    def _pose_plan(self) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
+        """For :meth:`pose_from` over the current support set: its legs, the plane's legs
+        (None: the same) and the support feet's nominal footprint as (px, py, px, py)."""
+        support = np.array([row[0] // 3 for row in self._rows])
+        footprint = np.array([[row[4], row[5], row[4], row[5]] for row in self._rows])
+        plane = None if self._plane_rows is self._rows else \
+            np.array([row[0] // 3 for row in self._plane_rows])
+        return support, plane, footprint
 
     def _pose_support(self, q: Sequence[float]
                       ) -> tuple[float, float, float, float, float, float]:
@@ -299,6 +371,17 @@ class ChainKinematics(Kinematics):
     def foot_jacobian(self, q: Sequence[float], leg: int) -> np.ndarray:
         k = self.jpl
         return self.chains[leg].jacobian(q[k * leg:k * leg + k])
+
+    def legs_at(self, q: Sequence[float], jacobians: bool = True
+                ) -> tuple[np.ndarray, np.ndarray | None]:
+        """As :meth:`Kinematics.legs_at`: each chain walked once (its foot and jacobian
+        from the same frames)."""
+        k, n = self.jpl, len(self.chains)
+        feet = np.empty((n, 3))
+        jac = np.empty((n, 3, k))
+        for leg, chain in enumerate(self.chains):
+            feet[leg], jac[leg] = chain.foot_and_jacobian(q[k * leg:k * leg + k])
+        return feet, jac
 
     def pose(self, q: Sequence[float]) -> tuple[float, float, float, float, float, float]:
         """As :meth:`Kinematics.pose`, with feet from the chains (plain floats)."""

@@ -187,14 +187,19 @@ class Chain:
 
     def jacobian(self, q: Sequence[float]) -> np.ndarray:
         """d(foot x, y, z)/d(joint angles), (3, n): axis x (foot - joint) per joint."""
-        frames, (fx, fy, fz) = self.frames(q)
+        return self.foot_and_jacobian(q)[1]
+
+    def foot_and_jacobian(self, q: Sequence[float]) -> tuple[Vec, np.ndarray]:
+        """:meth:`foot` and :meth:`jacobian` from one pass down the chain."""
+        frames, foot = self.frames(q)
+        fx, fy, fz = foot
         out = np.empty((3, len(frames)))
         for k, ((px, py, pz), (ax, ay, az)) in enumerate(frames):
             rx, ry, rz = fx - px, fy - py, fz - pz
             out[0, k] = ay * rz - az * ry
             out[1, k] = az * rx - ax * rz
             out[2, k] = ax * ry - ay * rx
-        return out
+        return foot, out
 
 
 @dataclass(frozen=True)
