@@ -128,6 +128,90 @@ def bare_loop(row: str, steps: int, segment: int = 24, io: bool = False) -> floa
 IO_CALLS = ("_states", "_base", "_vel", "_contacts", "_motor", "_force")
 
 
+class Split:
+    """Timers wrapped around the plant's, the hierarchy's and the sequencer's methods for
+    one run (see :func:`split`); counted from the first tick after ``SPLIT_FROM`` s."""
+
+    def __init__(self) -> None:
+        self.spent = dict.fromkeys(("physics", "bullet_io", "plant_all", "jacobian",
+                                    "sequencer", "hierarchy"), 0.0)
+        self.mark: dict[str, Any] = {}
+        self.patched: list[tuple[Any, str, Any]] = []
+
+    def patch(self, owner: Any, name: str, make: Any) -> None:
+        self.patched.append((owner, name, owner.__dict__.get(name)))
+        setattr(owner, name, make(getattr(owner, name)))
+
+    def restore(self) -> None:
+        for owner, name, old in reversed(self.patched):
+            if old is None:
+                delattr(owner, name)  # it was inherited
+            else:
+                setattr(owner, name, old)
+
+    def counting(self, key: str) -> Any:
+        spent, clock = self.spent, time.perf_counter
+
+        def make(fn: Any) -> Any:
+            def call(*args: Any, **kw: Any) -> Any:
+                start = clock()
+                out = fn(*args, **kw)
+                spent[key] += clock() - start
+                return out
+            return call
+        return make
+
+    def reset(self, fn: Any) -> Any:
+        def call(plant: Any, seed: int) -> None:
+            fn(plant, seed)
+            plant._step = self.counting("physics")(plant._step)
+            for name in IO_CALLS:
+                plant.__dict__[name] = self.counting("bullet_io")(plant.__dict__[name])
+        return call
+
+    def after_tick(self, fn: Any) -> Any:
+        timed, mark = self.counting("plant_all")(fn), self.mark
+
+        def call(plant: Any) -> None:
+            timed(plant)
+            if plant.time >= SPLIT_FROM:
+                mark.setdefault("first", (time.perf_counter(), dict(self.spent)))
+                mark["last"] = (time.perf_counter(), dict(self.spent))
+                mark["ticks"] = mark.get("ticks", -1) + 1
+        return call
+
+    def build_hierarchy(self, fn: Any) -> Any:
+        spent = self.spent
+
+        def call(exp: Any, *args: Any) -> Any:
+            h = fn(exp, *args)
+            inner = [h.tick]
+
+            def tick(*a: Any) -> Any:
+                start = time.perf_counter()
+                out = inner[0](*a)
+                spent["hierarchy"] += time.perf_counter() - start
+                if h.__dict__.get("tick") is not tick:  # the generated tick took its place
+                    inner[0] = h.__dict__["tick"]
+                    h.tick = tick
+                return out
+            h.tick = tick
+            return h
+        return call
+
+    def result(self) -> dict[str, float]:
+        (t0, s0), (t1, s1), n = self.mark["first"], self.mark["last"], self.mark["ticks"]
+        d = {k: (s1[k] - s0[k]) * 1e6 / n for k in s0}
+        whole = (t1 - t0) * 1e6 / n
+        out = {"physics": d["physics"], "bullet_io": d["bullet_io"],
+               "plant": d["plant_all"] - d["physics"] - d["bullet_io"],
+               "jacobian": d["jacobian"], "sequencer": d["sequencer"],
+               "hierarchy_rest": d["hierarchy"] - d["jacobian"] - d["sequencer"]}
+        out["loop"] = whole - sum(out.values())
+        out["whole"] = whole
+        return out
+
+
 def split(row: str, seconds: float) -> dict[str, float]:
     """µs per tick over the ticks after ``SPLIT_FROM`` s of one instrumented run (the
     timers add a little to each part):
@@ -144,92 +228,23 @@ def split(row: str, seconds: float) -> dict[str, float]:
     import hpct.backends.legged.plant as legged
     from hpct.experiment import Experiment, load
 
-    clock = time.perf_counter
-    spent = dict.fromkeys(("physics", "bullet_io", "plant_all", "jacobian", "sequencer",
-                           "hierarchy"), 0.0)
-    mark: dict[str, Any] = {}
-    cls = legged.LeggedPlant
-    patched: list[tuple[Any, str, Any]] = []
-
-    def patch(owner: Any, name: str, make: Any) -> None:
-        patched.append((owner, name, owner.__dict__.get(name)))
-        setattr(owner, name, make(getattr(owner, name)))
-
-    def counting(key: str) -> Any:
-        def make(fn: Any) -> Any:
-            def call(*args: Any, **kw: Any) -> Any:
-                start = clock()
-                out = fn(*args, **kw)
-                spent[key] += clock() - start
-                return out
-            return call
-        return make
-
-    def reset(fn: Any) -> Any:
-        def call(self: Any, seed: int) -> None:
-            fn(self, seed)
-            self._step = counting("physics")(self._step)
-            for name in IO_CALLS:
-                self.__dict__[name] = counting("bullet_io")(self.__dict__[name])
-        return call
-
-    def after_tick(fn: Any) -> Any:
-        timed = counting("plant_all")(fn)
-
-        def call(self: Any) -> None:
-            timed(self)
-            if self.time >= SPLIT_FROM:
-                mark.setdefault("first", (clock(), dict(spent)))
-                mark["last"] = (clock(), dict(spent))
-                mark["ticks"] = mark.get("ticks", -1) + 1
-        return call
-
-    def build_hierarchy(fn: Any) -> Any:
-        def call(self: Any, *args: Any) -> Any:
-            h = fn(self, *args)
-            inner = [h.tick]
-
-            def tick(*a: Any) -> Any:
-                start = clock()
-                out = inner[0](*a)
-                spent["hierarchy"] += clock() - start
-                if h.__dict__.get("tick") is not tick:  # the generated tick took its place
-                    inner[0] = h.__dict__["tick"]
-                    h.tick = tick
-                return out
-            h.tick = tick
-            return h
-        return call
-
+    timers, cls = Split(), legged.LeggedPlant
     try:
-        patch(cls, "reset", reset)
+        timers.patch(cls, "reset", timers.reset)
         for name in ("read", "write", "step"):
-            patch(cls, name, counting("plant_all"))
-        patch(cls, "after_tick", after_tick)
-        patch(cls, "jacobian", counting("jacobian"))
-        patch(Experiment, "build_hierarchy", build_hierarchy)
+            timers.patch(cls, name, timers.counting("plant_all"))
+        timers.patch(cls, "after_tick", timers.after_tick)
+        timers.patch(cls, "jacobian", timers.counting("jacobian"))
+        timers.patch(Experiment, "build_hierarchy", timers.build_hierarchy)
         try:
             from hpct.control.gait.sequencer import GaitSequencer
-            patch(GaitSequencer, "update", counting("sequencer"))
-        except ImportError:
+            timers.patch(GaitSequencer, "update", timers.counting("sequencer"))
+        except ImportError:  # the sequencer moved: counted in the hierarchy's rest
             pass
         load(config(row), overrides(row, seconds)).run()
     finally:
-        for owner, name, old in reversed(patched):
-            if old is None:
-                delattr(owner, name)  # it was inherited
-            else:
-                setattr(owner, name, old)
-    (t0, s0), (t1, s1), n = mark["first"], mark["last"], mark["ticks"]
-    d = {k: (s1[k] - s0[k]) * 1e6 / n for k in s0}
-    whole = (t1 - t0) * 1e6 / n
-    out = {"physics": d["physics"], "bullet_io": d["bullet_io"],
-           "plant": d["plant_all"] - d["physics"] - d["bullet_io"],
-           "jacobian": d["jacobian"], "sequencer": d["sequencer"],
-           "hierarchy_rest": d["hierarchy"] - d["jacobian"] - d["sequencer"]}
-    out["loop"] = whole - sum(out.values())
-    out["whole"] = whole
-    return out
+        timers.restore()
+    return timers.result()
 
 
 def in_tree(tree: Path, what: str, row: str, seconds: float) -> dict[str, Any]:

@@ -69,6 +69,8 @@ class Events:
     _has_targets: bool
     _blob_bodies: list[int]
     _contacts: Callable[..., Any]
+    _contacts_sensed: bool  # the refresh read the robot's contact points
+    _base_contact: bool  # and among them the base's
     _refresh: Callable[[], None]
 
     def disturb(self, event: Disturbance) -> None:
@@ -157,8 +159,10 @@ class Events:
         if not self._fell:
             rot, (hx, hy, hz) = self._rot, self._half
             lowest = v[k + 3] - abs(rot[6]) * hx - abs(rot[7]) * hy - abs(rot[8]) * hz
-            touching = lowest - self._ground < self._contact_margin and bool(
-                self._contacts(self.robot, -1, -1, physicsClientId=self._cid))
+            # the base's contacts: those the refresh read with the feet's, if it did
+            touching = lowest - self._ground < self._contact_margin and (
+                self._base_contact if self._contacts_sensed else
+                bool(self._contacts(self.robot, -1, -1, physicsClientId=self._cid)))
             if touching or tilt > self._fall_tilt:
                 self._fell = True
                 self._fell_time = self.time

@@ -102,7 +102,6 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self._read_rows = np.zeros(0, dtype=int)  # index (read and write get the same
         self._write_names: object = None  # tuple every tick: one identity test)
         self._jacobian_plans: dict[tuple[tuple[str, ...], tuple[str, ...]], Any] = {}
-        self._support_index: dict[tuple[int, ...], np.ndarray] = {}
         # the written columns, their low and high torque limits, all joints in order
         self._write: tuple[np.ndarray, np.ndarray, np.ndarray, bool] = (
             np.zeros(0, dtype=int), np.zeros(0), np.zeros(0), False)
@@ -208,10 +207,13 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self._pending_impulse: tuple[float, ...] | None = None
         self._values = np.zeros(self._n_signals)
         self._list: list[float] = []
-        self.load = np.zeros(n)
-        self.contact = np.zeros(n, dtype=bool)
-        self._loaded_at = np.zeros(n)  # last time each foot's load reached contact_off
-        self._feet, self._jac = np.zeros((n, 3)), None
+        self.load = [0.0] * n
+        self.contact = [False] * n
+        self._loaded_at = [0.0] * n  # last time each foot's load reached contact_off
+        self._base_contact = self._contacts_sensed = False
+        self._feet: list[float] = [0.0] * (3 * n)  # the tick's, from Kinematics.legs_at
+        self._jac: list[float] | None = None
+        self._jac_array: np.ndarray | None = None
         self._ground_vel = [0.0, 0.0, 0.0]
         self._odometry_time: float | None = None
         self._fresh = False
@@ -282,13 +284,15 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         pos, orn = self._base(r, physicsClientId=cid)
         lin = self._vel(r, physicsClientId=cid)[0] if self._want_vel else (0.0, 0.0, 0.0)
         self._rot = rot = self._matrix(orn)
-        if self._sense or self._want_stepping:
+        self._contacts_sensed = self._sense or self._want_stepping
+        if self._contacts_sensed:
             self._sense_contacts()
         if self._footholds:
             self.kin.hold_footholds(q, self.contact, self.time)
         # every leg's foot (and its jacobian, for the stepping signals) once per tick,
         # shared by the pose, the stepping signals and the jacobian callback
         self._feet, self._jac = self.kin.legs_at(q, self._want_stepping)
+        self._jac_array = None
         pose = self.kin.pose_from(self._feet)
         if pose is None:  # footholds: the plane's bookkeeping is the scalar fit's
             pose = self.kin.pose(q)
@@ -368,10 +372,8 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         if plan is None:
             plan = self._jacobian_plans[key] = self._jacobian_plan(*key)
         cols, src, dst, shape, body = plan
-        if self._jac is None:  # not computed by this tick's refresh
-            self._jac = self.kin.legs_at(self._list[6:6 + self.n_joints])[1]
         out = np.zeros(shape[0] * shape[1])
-        out[dst] = self._jac.reshape(-1)[src]  # each foot entry from its leg's block
+        out[dst] = self._jacobians().reshape(-1)[src]  # each foot entry from its block
         out = out.reshape(shape)
         if body:
             q = self._list[6:6 + self.n_joints]
@@ -408,6 +410,15 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
                     dst.append(i * len(cols) + jcol)
         return (cols, np.array(src, dtype=int), np.array(dst, dtype=int),
                 (len(perceptions), len(cols)), body)
+
+    def _jacobians(self) -> np.ndarray:
+        """Every leg's foot jacobian at the refreshed joint angles, (legs, 3, joints per
+        leg): made once per refresh, shared by the odometry and :meth:`jacobian`."""
+        if self._jac_array is None:
+            if self._jac is None:  # the refresh computed the feet only
+                self._jac = self.kin.legs_at(self._list[6:6 + self.n_joints])[1]
+            self._jac_array = np.array(self._jac).reshape(self._legs, 3, self._jpl)
+        return self._jac_array
 
     def kinematics_at(self, perceptions: Sequence[str], offset: np.ndarray) -> np.ndarray:
         """The body pose of :class:`Kinematics` (``body.height`` as its kinematic proxy) and

@@ -21,11 +21,6 @@ from hpct.backends.legged.procedural import LegGeometry
 from hpct.backends.legged.urdf_model import Chain
 
 
-# pose_from's products: x x, x y, x z, y y, y z (columns _A times _B of the feet), and
-# x px, x py, y px, y py (columns _XY times the nominal footprint px, py, px, py)
-_A, _B, _XY = [0, 0, 0, 1, 1], [0, 1, 2, 1, 2], [0, 0, 1, 1]
-
-
 class Kinematics:
     """Forward kinematics of the body relative to its feet.
 
@@ -65,16 +60,14 @@ class Kinematics:
         self.share = [0.0] * geom.legs  # with settle: each foot's weight where it stands
         self._down_at: list[float | None] = [None] * geom.legs  # when each foot touched
         self._counted: list[tuple[float, float, float] | None] = [None] * geom.legs
-        # the legs' constants as arrays over legs, for :meth:`legs_at`
-        self._hxy = np.array([self.hx, self.hy])
-        self._l1, self._l2 = np.array(self.l1s), np.array(self.l2s)
-        self._side = np.array(self.side)
+        # each leg's first joint and constants, for :meth:`legs_at`
+        self._legs_rows = [(3 * i, self.hx[i], self.hy[i], self.side[i], self.l1s[i],
+                            self.l2s[i]) for i in range(geom.legs)]
         self.set_present(np.ones(geom.legs, dtype=bool))
 
     def set_present(self, present: np.ndarray) -> None:
         self.legs = tuple(int(i) for i in np.flatnonzero(present))
         self._cache.clear()
-        self._plans: dict[tuple[int, ...], Any] = {}  # pose_from's, per support set
         self.set_support(self.legs)
 
     def set_support(self, legs: Sequence[int]) -> None:
@@ -147,29 +140,29 @@ class Kinematics:
         return entry
 
     def legs_at(self, q: Sequence[float], jacobians: bool = True
-                ) -> tuple[np.ndarray, np.ndarray | None]:
-        """Every leg's foot (legs, 3) and, with ``jacobians``, foot jacobian (legs, 3, 3)
-        at the joint angles ``q``, as array operations over legs: the same operations as
-        :meth:`foot` and :meth:`foot_jacobian` leg by leg, so the same floats."""
-        a = np.asarray(q, dtype=float).reshape(-1, 3).T  # (3, legs): yaw, pitch, knee
-        ang = a.copy()
-        np.add(a[1], a[2], out=ang[2])  # the shin's angle pitch + knee
-        c, s = np.cos(ang), np.sin(ang)
-        l1, l2, side = self._l1, self._l2, self._side
-        l2c, l2s = l2 * c[2], l2 * s[2]
-        reach = l1 * c[1] + l2c
-        r = side * reach
-        feet = np.empty((3, len(l1)))
-        np.subtract(self._hxy[0], r * s[0], out=feet[0])
-        np.add(self._hxy[1], r * c[0], out=feet[1])
-        np.add(l1 * s[1], l2s, out=feet[2])
-        if not jacobians:
-            return feet.T, None
-        dr_dp, dr_dk = -feet[2], -l2s
-        nr, nsy, scy = -r, -side * s[0], side * c[0]
-        jac = np.stack([nr * c[0], nsy * dr_dp, nsy * dr_dk, nr * s[0], scy * dr_dp,
-                        scy * dr_dk, np.zeros_like(reach), reach, l2c], axis=1)
-        return feet.T, jac.reshape(-1, 3, 3)
+                ) -> tuple[list[float], list[float] | None]:
+        """Every leg's foot (x, y, z per leg, flat) and, with ``jacobians``, its foot
+        jacobian (the (3, 3) block per leg, row by row, flat) at the joint angles ``q``,
+        in one pass over the legs: the same operations as :meth:`foot` and
+        :meth:`foot_jacobian`, so the same floats."""
+        cos, sin = math.cos, math.sin
+        feet: list[float] = []
+        jac: list[float] = []
+        for j, hx, hy, side, l1, l2 in self._legs_rows:
+            yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
+            ca, sa = cos(a2), sin(a2)
+            reach = l1 * cos(pitch) + l2 * ca
+            r = side * reach
+            cy, sy = cos(yaw), sin(yaw)
+            z = l1 * sin(pitch) + l2 * sa
+            feet += (hx - r * sy, hy + r * cy, z)
+            if jacobians:
+                dr_dp, dr_dk = -z, -l2 * sa
+                nsy, scy = -side * sy, side * cy
+                jac += (-side * reach * cy, nsy * dr_dp, nsy * dr_dk,
+                        -side * reach * sy, scy * dr_dp, scy * dr_dk,
+                        0.0, reach, l2 * ca)
+        return feet, jac if jacobians else None
 
     def foot(self, q: Sequence[float], leg: int) -> tuple[float, float, float]:
         """Foot-sphere centre (x, y, z) of one leg in the body frame."""
@@ -247,42 +240,38 @@ class Kinematics:
         return self._fit(xm, ym, hxx, hxy, hyx, hyy,
                          (sx, sy, sz, sxx, sxy, sxz, syy, syz), len(self._plane_rows))
 
-    def pose_from(self, feet: np.ndarray
+    def pose_from(self, feet: Sequence[float]
                   ) -> tuple[float, float, float, float, float, float] | None:
-        """:meth:`pose` from every leg's foot (``feet``, (legs, 3), from :meth:`legs_at`),
-        its sums as array reductions over the support and plane feet (each a sum down
-        the legs in order: the same floats as :meth:`pose`). None with footholds (their
-        bookkeeping is :meth:`pose`'s)."""
+        """:meth:`pose` from every leg's foot (``feet``: x, y, z per leg, flat, from
+        :meth:`legs_at`), the feet not computed again: the same sums in the same order,
+        so the same floats. None with footholds (their bookkeeping is :meth:`pose`'s)."""
         if self.footholds is not None:
             return None
-        plan = self._plans.get(self.support)
-        if plan is None:
-            plan = self._plans[self.support] = self._pose_plan()
-        support, plane, footprint = plan
-        f = feet[support]
-        if plane is None:  # the plane through the support feet: one reduction
-            terms = np.concatenate([f, f[:, _A] * f[:, _B], f[:, _XY] * footprint], axis=1)
-            sx, sy, sz, sxx, sxy, sxz, syy, syz, hxx, hxy, hyx, hyy = \
-                np.add.reduce(terms, axis=0).tolist()
-            sums, n = (sx, sy, sz, sxx, sxy, sxz, syy, syz), len(support)
-        else:
-            sx, sy, hxx, hxy, hyx, hyy = np.add.reduce(np.concatenate(
-                [f[:, :2], f[:, _XY] * footprint], axis=1), axis=0).tolist()
-            p = feet[plane]
-            sums = tuple(np.add.reduce(np.concatenate([p, p[:, _A] * p[:, _B]], axis=1),
-                                       axis=0).tolist())
-            n = len(plane)
+        sx = sy = hxx = hxy = hyx = hyy = 0.0
+        for row in self._rows:
+            j, px, py = row[0], row[4], row[5]
+            x, y = feet[j], feet[j + 1]
+            sx += x
+            sy += y
+            hxx += x * px
+            hxy += x * py
+            hyx += y * px
+            hyy += y * py
         inv = self.inv_n
-        return self._fit(sx * inv, sy * inv, hxx, hxy, hyx, hyy, sums, n)
-
-    def _pose_plan(self) -> tuple[np.ndarray, np.ndarray | None, np.ndarray]:
-        """For :meth:`pose_from` over the current support set: its legs, the plane's legs
-        (None: the same) and the support feet's nominal footprint as (px, py, px, py)."""
-        support = np.array([row[0] // 3 for row in self._rows])
-        footprint = np.array([[row[4], row[5], row[4], row[5]] for row in self._rows])
-        plane = None if self._plane_rows is self._rows else \
-            np.array([row[0] // 3 for row in self._plane_rows])
-        return support, plane, footprint
+        sx_ = sy_ = sz = sxx = sxy = sxz = syy = syz = 0.0
+        for row in self._plane_rows:
+            j = row[0]
+            x, y, z = feet[j], feet[j + 1], feet[j + 2]
+            sx_ += x
+            sy_ += y
+            sz += z
+            sxx += x * x
+            sxy += x * y
+            sxz += x * z
+            syy += y * y
+            syz += y * z
+        return self._fit(sx * inv, sy * inv, hxx, hxy, hyx, hyy,
+                         (sx_, sy_, sz, sxx, sxy, sxz, syy, syz), len(self._plane_rows))
 
     def _pose_support(self, q: Sequence[float]
                       ) -> tuple[float, float, float, float, float, float]:
@@ -373,15 +362,17 @@ class ChainKinematics(Kinematics):
         return self.chains[leg].jacobian(q[k * leg:k * leg + k])
 
     def legs_at(self, q: Sequence[float], jacobians: bool = True
-                ) -> tuple[np.ndarray, np.ndarray | None]:
-        """As :meth:`Kinematics.legs_at`: each chain walked once (its foot and jacobian
-        from the same frames)."""
-        k, n = self.jpl, len(self.chains)
-        feet = np.empty((n, 3))
-        jac = np.empty((n, 3, k))
+                ) -> tuple[list[float], list[float] | None]:
+        """As :meth:`Kinematics.legs_at` (the blocks (3, joints per leg)): each chain
+        walked once for its foot and its jacobian."""
+        k = self.jpl
+        feet: list[float] = []
+        jac: list[float] = []
         for leg, chain in enumerate(self.chains):
-            feet[leg], jac[leg] = chain.foot_and_jacobian(q[k * leg:k * leg + k])
-        return feet, jac
+            foot, block = chain.foot_and_jacobian(q[k * leg:k * leg + k])
+            feet += foot
+            jac += block
+        return feet, jac if jacobians else None
 
     def pose(self, q: Sequence[float]) -> tuple[float, float, float, float, float, float]:
         """As :meth:`Kinematics.pose`, with feet from the chains (plain floats)."""

@@ -94,16 +94,16 @@ def load_excess(xy: np.ndarray, load: np.ndarray) -> np.ndarray:
 class Sensing:
     """The legged plant's foot sensing, run from its refresh (a part of
     :class:`hpct.backends.legged.plant.LeggedPlant`, which sets the attributes used).
-    Per leg as arrays over legs: ``contact`` (bool), ``load`` (N), and the tick's feet
-    (``_feet``, (legs, 3)) and foot jacobians (``_jac``, (legs, 3, joints per leg)) that
-    the refresh computed once for the pose, these signals and the jacobian callback."""
+    It reads the tick's feet (``_feet``: x, y, z per leg) and foot jacobians
+    (``_jacobians()``: (legs, 3, joints per leg)) that the refresh computed once for the
+    pose, these signals and the jacobian callback."""
 
     _sensing: SensingParams
     _legs: int
     kin: Any
-    contact: np.ndarray
-    load: np.ndarray
-    _loaded_at: np.ndarray
+    contact: list[bool]
+    load: list[float]
+    _loaded_at: list[float]
     _ground_vel: list[float]
     _odometry_time: float | None
     _want_excess: bool
@@ -114,67 +114,70 @@ class Sensing:
     _cid: int
     _contacts: Callable[..., Any]  # pybullet.getContactPoints
     _foot_leg: Callable[[int], int | None]  # the body's
-    _link_leg: np.ndarray  # leg of Bullet link i - 1 (the base is -1), -1: not a foot
-    _feet: np.ndarray
-    _jac: np.ndarray | None
-    _support_index: dict[tuple[int, ...], np.ndarray]
+    _link_leg: list[int | None]  # the leg of Bullet link i - 1 (the base is -1)
+    _base_contact: bool
+    _feet: list[float]
+    _jacobians: Callable[[], np.ndarray]
 
     def _map_links(self, links: int) -> None:
-        """The leg of each of the robot's ``links`` Bullet links (and the base), as an
-        array the contact points are bucketed by."""
-        self._link_leg = np.array([-1 if (leg := self._foot_leg(link)) is None else leg
-                                   for link in range(-1, links)], dtype=int)
+        """The leg of each of the robot's ``links`` Bullet links and the base, looked up
+        by index as the contact points are bucketed."""
+        self._link_leg = [self._foot_leg(link) for link in range(-1, links)]
 
     def _sense_contacts(self) -> None:
-        """Foot loads from Bullet's contact points (one call for the robot, bucketed by
-        foot in the order Bullet gives them); contact with hysteresis; the support set of
-        the body perceptions when stance is sensed."""
-        n = self._legs
-        points = self._contacts(self.robot, physicsClientId=self._cid)
-        if points:
-            columns = tuple(zip(*points, strict=True))
-            legs = self._link_leg[np.array(columns[3]) + 1]
-            foot = legs >= 0
-            load = np.bincount(legs[foot], weights=np.array(columns[9])[foot], minlength=n)
-        else:
-            load = np.zeros(n)
-        s, now, contact = self._sensing, self.time, self.contact
-        contact |= load > s.contact_on
-        loaded = load >= s.contact_off
-        self._loaded_at[loaded] = now
-        # lifted once its load has stayed below contact_off for contact_release
-        contact &= loaded | (now - self._loaded_at < s.contact_release - 1e-9)
+        """Foot loads from Bullet's contact points (one call for every link of the robot,
+        bucketed by foot); whether the base touches anything (for the fall check);
+        contact with hysteresis; the support set of the body perceptions when stance is
+        sensed."""
+        load = [0.0] * self._legs
+        link_leg, base = self._link_leg, False
+        for pt in self._contacts(self.robot, physicsClientId=self._cid):
+            leg = link_leg[pt[3] + 1]
+            if leg is not None:
+                load[leg] += pt[9]
+            elif pt[3] == -1:
+                base = True
+        self._base_contact = base
+        s, now = self._sensing, self.time
+        for i, f in enumerate(load):
+            if f > s.contact_on:
+                self.contact[i] = True
+            if f >= s.contact_off:
+                self._loaded_at[i] = now
+            elif self.contact[i] and now - self._loaded_at[i] >= s.contact_release - 1e-9:
+                self.contact[i] = False
         self.load = load
         if self._sense:
-            support = tuple(np.flatnonzero(contact & self.present).tolist())
+            support = tuple(i for i in self.kin.legs if self.contact[i])
             if support != self.kin.support:
                 self.kin.set_support(support)
 
-    def _stepping_signals(self, rates: Sequence[float]) -> np.ndarray:
+    def _stepping_signals(self, rates: Sequence[float]) -> list[float]:
         """GROUND odometry, foot positions, contacts, loads, load excess and attached, in
         layout order, from the tick's feet and foot jacobians."""
-        kin, feet, jac = self.kin, self._feet, self._jac
-        assert jac is not None
-        support = self._support_index.get(kin.support)
-        if support is None:
-            support = self._support_index[kin.support] = np.array(sorted(kin.support))
-        loads = self.load.tolist()
+        kin, feet, load = self.kin, self._feet, self.load
+        support = sorted(kin.support)
         by_load = self._sensing.odometry_weights == "load" and sum(
-            loads[leg] for leg in kin.support) > 1e-9
-        # each support foot's velocity in the body frame from its joint rates
-        r = np.asarray(rates, dtype=float).reshape(len(feet), -1)
-        v = np.matmul(jac[support, :2], r[support, :, None])[:, :, 0]
-        xy = feet[support, :2]
-        k = self.load[support] if by_load else np.ones(len(support))
-        kc = k[:, None]
-        sx, sy, svx, svy, sw = np.add.reduce(
-            np.concatenate([kc * xy, kc * v, kc], axis=1), axis=0).tolist()
+            load[leg] for leg in kin.support) > 1e-9
+        # every leg's foot velocity in the body frame (x, y) from its joint rates: one
+        # batched product (the same floats as each leg's block times its rates)
+        jac = self._jacobians()
+        v = np.matmul(jac[:, :2], np.array(rates).reshape(len(jac), -1, 1)).ravel().tolist()
+        sx = sy = svx = svy = sw = 0.0
+        for leg in support:
+            k = load[leg] if by_load else 1.0
+            x, y = feet[3 * leg], feet[3 * leg + 1]
+            sx, sy = sx + k * x, sy + k * y
+            svx, svy = svx + k * v[2 * leg], svy + k * v[2 * leg + 1]
+            sw += k
         xm, ym, vxm, vym = sx / sw, sy / sw, svx / sw, svy / sw
         # feet fixed on the ground move in the body frame by -(v + w x r): fit v and w
-        dx, dy = xy[:, 0] - xm, xy[:, 1] - ym
-        num, den = np.add.reduce(np.stack(
-            [k * (dx * (v[:, 1] - vym) - dy * (v[:, 0] - vxm)), k * (dx * dx + dy * dy)],
-            axis=1), axis=0).tolist()
+        num = den = 0.0
+        for leg in support:
+            k = load[leg] if by_load else 1.0
+            dx, dy = feet[3 * leg] - xm, feet[3 * leg + 1] - ym
+            num += k * (dx * (v[2 * leg + 1] - vym) - dy * (v[2 * leg] - vxm))
+            den += k * (dx * dx + dy * dy)
         w = -num / den if den > 1e-12 else 0.0
         raw = (-vxm + w * ym, -vym - w * xm, w)
         last, self._odometry_time = self._odometry_time, self.time
@@ -185,10 +188,14 @@ class Sensing:
             a = min(1.0, (self.time - last) / tau)
             self._ground_vel = [g + a * (x - g) for g, x in zip(self._ground_vel, raw,
                                                                  strict=True)]
-        excess = np.zeros(self._legs)
+        n = self._legs
+        excess = [0.0] * n
         if self._want_excess:
-            down = np.flatnonzero(self.contact & self.present)
+            down = [leg for leg in kin.legs if self.contact[leg]]
             if len(down) >= 4:
-                excess[down] = load_excess(feet[down, :2], self.load[down])
-        return np.concatenate([self._ground_vel, feet.ravel(), self.contact, self.load,
-                               excess, self.present])
+                xy = np.array([[feet[3 * leg], feet[3 * leg + 1]] for leg in down])
+                part = load_excess(xy, np.array([load[leg] for leg in down]))
+                for leg, e in zip(down, part.tolist(), strict=True):
+                    excess[leg] = e
+        return [*self._ground_vel, *feet, *map(float, self.contact), *load,
+                *excess, *map(float, self.present.tolist())]

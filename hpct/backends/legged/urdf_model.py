@@ -187,19 +187,20 @@ class Chain:
 
     def jacobian(self, q: Sequence[float]) -> np.ndarray:
         """d(foot x, y, z)/d(joint angles), (3, n): axis x (foot - joint) per joint."""
-        return self.foot_and_jacobian(q)[1]
+        return np.array(self.foot_and_jacobian(q)[1]).reshape(3, -1)
 
-    def foot_and_jacobian(self, q: Sequence[float]) -> tuple[Vec, np.ndarray]:
-        """:meth:`foot` and :meth:`jacobian` from one pass down the chain."""
+    def foot_and_jacobian(self, q: Sequence[float]) -> tuple[Vec, list[float]]:
+        """:meth:`foot` and :meth:`jacobian` (flat, row by row) from one pass down the
+        chain."""
         frames, foot = self.frames(q)
         fx, fy, fz = foot
-        out = np.empty((3, len(frames)))
-        for k, ((px, py, pz), (ax, ay, az)) in enumerate(frames):
+        rows: tuple[list[float], list[float], list[float]] = ([], [], [])
+        for (px, py, pz), (ax, ay, az) in frames:
             rx, ry, rz = fx - px, fy - py, fz - pz
-            out[0, k] = ay * rz - az * ry
-            out[1, k] = az * rx - ax * rz
-            out[2, k] = ax * ry - ay * rx
-        return foot, out
+            rows[0].append(ay * rz - az * ry)
+            rows[1].append(az * rx - ax * rz)
+            rows[2].append(ax * ry - ay * rx)
+        return foot, rows[0] + rows[1] + rows[2]
 
 
 @dataclass(frozen=True)
