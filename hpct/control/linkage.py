@@ -89,11 +89,16 @@ class JacobianLinkage:
         self.noise = noise if noise and noise.active else None
         self.matrix = np.zeros((weights.shape[0], len(self.joints)))
         self.evaluations = 0
+        # one row per base name (a walking robot's foot rows): the plant's matrix as it is
+        self._identity = weights.shape[0] == weights.shape[1] and bool(
+            np.array_equal(weights, np.eye(weights.shape[0])))
 
     def update(self, tick: int) -> None:
         if (self.frozen and self.evaluations) or tick % self.every:
             return
-        raw = self.weights @ np.asarray(self.jacobian(self.base, self.joints), dtype=float)
+        raw = np.array(self.jacobian(self.base, self.joints), dtype=float)  # own copy
+        if not self._identity:
+            raw = self.weights @ raw
         if self.normalize == "rows":
             scale = np.max(np.abs(raw), axis=1, keepdims=True)
             raw = raw / np.where(scale > 0, scale, 1.0)

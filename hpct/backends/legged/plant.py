@@ -98,6 +98,8 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self._n_base = len(BODY) + 2 * self.n_joints + len(EXTRA)
         # the refreshed values go into the signal vector's bytes in one call each
         self._pack_base = struct.Struct(f"{self._n_base}d").pack_into
+        self._pack_stepping = struct.Struct(
+            f"{self._n_stepping_end - self._n_base}d").pack_into
         self._read_names: object = None  # the last names read and written, and their
         self._read_rows = np.zeros(0, dtype=int)  # index (read and write get the same
         self._write_names: object = None  # tuple every tick: one identity test)
@@ -305,7 +307,8 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self._list = values
         self._pack_base(self._values, 0, *values)  # type: ignore[arg-type]  # a buffer
         if self._want_stepping:
-            self._values[self._n_base:self._n_stepping_end] = self._stepping_signals(rates)
+            self._pack_stepping(self._values, 8 * self._n_base,  # type: ignore[arg-type]
+                                *self._stepping_signals(rates))
         if self._has_targets:
             self._values[self._n_stepping_end:] = self.targets.signals(
                 pos[0], pos[1], values[len(BODY) + 2 * self.n_joints + 4])
