@@ -92,6 +92,58 @@ def test_forward_kinematics_matches_bullet() -> None:
     plant.close()
 
 
+@pytest.mark.parametrize("body", ["builtin4", "builtin6_errors", "a1"])
+def test_one_pass_over_the_legs_gives_the_per_leg_floats(body: str) -> None:
+    """Issue 30: the feet and foot jacobians computed once per tick for every leg
+    (``legs_at``) and the pose fitted from them (``pose_from``) are the per-leg
+    kinematics' floats bit for bit, over support sets of 1 to all legs (fewer than three:
+    the plane through every attached foot) and with a leg removed."""
+    from hpct.backends.legged.body import BuiltinBody
+    from hpct.backends.legged.body_urdf import UrdfBody
+
+    params = {"builtin4": BuiltinBody(legs=4), "a1": UrdfBody(urdf="a1"),
+              "builtin6_errors": BuiltinBody(legs=6, kinematic_errors=[(0.1, -0.05)] * 6)}
+    kin, stand, jpl = params[body].stance()
+    legs = len(stand) // jpl
+    rng = np.random.default_rng(0)
+    for trial in range(60):
+        if trial == 30:
+            present = np.ones(legs, dtype=bool)
+            present[1] = False
+            kin.set_present(present)
+        q = tuple((np.array(stand) + rng.normal(0.0, 0.3, len(stand))).tolist())
+        feet_, jac = kin.legs_at(q)
+        assert jac is not None
+        blocks = np.array(jac).reshape(legs, 3, jpl)
+        for leg in range(legs):
+            assert tuple(feet_[3 * leg:3 * leg + 3]) == tuple(kin.foot(q, leg))
+            assert np.array_equal(blocks[leg], kin.foot_jacobian(q, leg))
+        size = int(rng.integers(1, len(kin.legs) + 1))
+        kin.set_support(sorted(rng.choice(kin.legs, size, replace=False).tolist()))
+        assert kin.pose_from(feet_) == kin.pose(q)
+
+
+def test_contacts_are_read_once_per_tick() -> None:
+    """Issue 30: a sensing tick asks Bullet for the robot's contact points once (the
+    feet's loads and the base's contact for the fall check from the same points)."""
+    plant = _standing_plant(4)
+    plant._want_stepping = True
+    calls = []
+    contacts = plant._contacts
+
+    def counted(*args: object, **kw: object) -> object:
+        calls.append(args)
+        return contacts(*args, **kw)
+
+    plant._contacts = counted
+    for _ in range(24):
+        plant.step()
+        plant.after_tick()
+    assert len(calls) == 24 and all(len(a) == 1 for a in calls)
+    assert plant.contact == [True] * 4 and min(plant.load) > 1.0
+    plant.close()
+
+
 # --------------------------------------------------------------------------- pattern
 
 
