@@ -319,7 +319,8 @@ def main() -> None:
         return
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=10.0, help="simulated seconds per run")
-    ap.add_argument("--rounds", type=int, default=5, help="alternating rounds, best kept")
+    ap.add_argument("--rounds", "--repeat", type=int, default=5,
+                    help="alternating rounds, best kept")
     ap.add_argument("--against", type=Path, default=None,
                     help="another checkout to time side by side (e.g. the commit before)")
     ap.add_argument("--rows", nargs="+", default=list(ROWS), choices=list(ROWS))

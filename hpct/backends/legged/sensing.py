@@ -156,27 +156,24 @@ class Sensing:
         """GROUND odometry, foot positions, contacts, loads, load excess and attached, in
         layout order, from the tick's feet and foot jacobians."""
         kin, feet, load = self.kin, self._feet, self.load
-        support = sorted(kin.support)
         by_load = self._sensing.odometry_weights == "load" and sum(
             load[leg] for leg in kin.support) > 1e-9
         # every leg's foot velocity in the body frame (x, y) from its joint rates: one
         # batched product (the same floats as each leg's block times its rates)
         jac = self._jacobians()
         v = np.matmul(jac[:, :2], np.array(rates).reshape(len(jac), -1, 1)).ravel().tolist()
+        moving = [(load[leg] if by_load else 1.0, feet[3 * leg], feet[3 * leg + 1],
+                   v[2 * leg], v[2 * leg + 1]) for leg in sorted(kin.support)]
         sx = sy = svx = svy = sw = 0.0
-        for leg in support:
-            k = load[leg] if by_load else 1.0
-            x, y = feet[3 * leg], feet[3 * leg + 1]
-            sx, sy = sx + k * x, sy + k * y
-            svx, svy = svx + k * v[2 * leg], svy + k * v[2 * leg + 1]
+        for k, x, y, vx, vy in moving:
+            sx, sy, svx, svy = sx + k * x, sy + k * y, svx + k * vx, svy + k * vy
             sw += k
         xm, ym, vxm, vym = sx / sw, sy / sw, svx / sw, svy / sw
         # feet fixed on the ground move in the body frame by -(v + w x r): fit v and w
         num = den = 0.0
-        for leg in support:
-            k = load[leg] if by_load else 1.0
-            dx, dy = feet[3 * leg] - xm, feet[3 * leg + 1] - ym
-            num += k * (dx * (v[2 * leg + 1] - vym) - dy * (v[2 * leg] - vxm))
+        for k, x, y, vx, vy in moving:
+            dx, dy = x - xm, y - ym
+            num += k * (dx * (vy - vym) - dy * (vx - vxm))
             den += k * (dx * dx + dy * dy)
         w = -num / den if den > 1e-12 else 0.0
         raw = (-vxm + w * ym, -vym - w * xm, w)
