@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import subprocess
 import sys
@@ -49,6 +50,10 @@ ROWS: dict[str, tuple[str, list[str]]] = {
 GOALS = {"trot": 0.40, "tripod": 0.40, "stand4": 0.60, "stand8": 0.70}
 PYTHON_GOALS = {"trot": 50.0, "tripod": 70.0}  # µs of hpct Python per walking tick
 SPLIT_FROM = 2.5  # s: the split counts the ticks after this
+# what a run and the bare loops are timed by: wall time (an idle machine's) or the
+# process's CPU time (on a loaded machine, nearer what an idle one's wall time would be)
+CLOCKS = {"wall": time.perf_counter, "cpu": time.process_time}
+CLOCK = CLOCKS["wall"]
 PARTS = ("physics", "bullet_io", "plant", "jacobian", "sequencer", "hierarchy_rest", "loop")
 
 
@@ -65,9 +70,9 @@ def timed_run(row: str, seconds: float) -> dict[str, Any]:
     from hpct.experiment import load
 
     exp = load(config(row), overrides(row, seconds))
-    start = time.perf_counter()
+    start = CLOCK()
     result = exp.run()
-    wall = time.perf_counter() - start
+    wall = CLOCK() - start
     return {"wall": wall, "steps": int(result.metrics["steps"]),
             "fell": bool(result.metrics["plant"]["fell"])}
 
@@ -109,7 +114,7 @@ def bare_loop(row: str, steps: int, segment: int = 24, io: bool = False) -> floa
     while done < steps:
         pybullet.restoreState(saved, physicsClientId=cid)
         n = min(segment, steps - done)
-        start = time.perf_counter()
+        start = CLOCK()
         if io:
             for _ in range(n):
                 states(robot, joints, physicsClientId=cid)
@@ -119,7 +124,7 @@ def bare_loop(row: str, steps: int, segment: int = 24, io: bool = False) -> floa
         else:
             for _ in range(n):
                 step(physicsClientId=cid)
-        wall += time.perf_counter() - start
+        wall += CLOCK() - start
         done += n
     plant.close()
     return wall
@@ -132,7 +137,8 @@ class Split:
     """Timers wrapped around the plant's, the hierarchy's and the sequencer's methods for
     one run (see :func:`split`); counted from the first tick after ``SPLIT_FROM`` s."""
 
-    def __init__(self) -> None:
+    def __init__(self, end: float) -> None:
+        self.end = end  # s: the run's last tick
         self.spent = dict.fromkeys(("physics", "bullet_io", "plant_all", "jacobian",
                                     "sequencer", "hierarchy"), 0.0)
         self.mark: dict[str, Any] = {}
@@ -175,9 +181,14 @@ class Split:
         def call(plant: Any) -> None:
             timed(plant)
             if plant.time >= SPLIT_FROM:
-                mark.setdefault("first", (time.perf_counter(), dict(self.spent)))
-                mark["last"] = (time.perf_counter(), dict(self.spent))
-                mark["ticks"] = mark.get("ticks", -1) + 1
+                if "first" not in mark:
+                    mark["first"] = (time.perf_counter(), time.process_time(),
+                                     dict(self.spent))
+                    mark["ticks"] = -1
+                mark["ticks"] += 1
+                if plant.time >= self.end - 1e-9:
+                    mark["last"] = (time.perf_counter(), time.process_time(),
+                                    dict(self.spent))
         return call
 
     def build_hierarchy(self, fn: Any) -> Any:
@@ -200,7 +211,8 @@ class Split:
         return call
 
     def result(self) -> dict[str, float]:
-        (t0, s0), (t1, s1), n = self.mark["first"], self.mark["last"], self.mark["ticks"]
+        (t0, c0, s0), (t1, c1, s1) = self.mark["first"], self.mark["last"]
+        n = self.mark["ticks"]
         d = {k: (s1[k] - s0[k]) * 1e6 / n for k in s0}
         whole = (t1 - t0) * 1e6 / n
         out = {"physics": d["physics"], "bullet_io": d["bullet_io"],
@@ -209,6 +221,9 @@ class Split:
                "hierarchy_rest": d["hierarchy"] - d["jacobian"] - d["sequencer"]}
         out["loop"] = whole - sum(out.values())
         out["whole"] = whole
+        # the process's CPU time over the same ticks: each part scaled by it (time taken
+        # by other processes falls on each part in proportion to its length)
+        out["whole_cpu"] = (c1 - c0) * 1e6 / n
         return out
 
 
@@ -223,12 +238,13 @@ def split(row: str, seconds: float) -> dict[str, float]:
     * ``jacobian``: the plant's jacobian callback, called by the hierarchy's jacobian
       linkage; ``sequencer``: the gait sequencer's update; ``hierarchy_rest``: the rest
       of ``Hierarchy.tick``;
-    * ``loop``: the rest of the run loop; ``whole``: the loop's wall time per tick.
+    * ``loop``: the rest of the run loop; ``whole``: the loop's wall time per tick;
+      ``whole_cpu``: the process's CPU time per tick over the same ticks.
     """
     import hpct.backends.legged.plant as legged
     from hpct.experiment import Experiment, load
 
-    timers, cls = Split(), legged.LeggedPlant
+    timers, cls = Split(seconds), legged.LeggedPlant
     try:
         timers.patch(cls, "reset", timers.reset)
         for name in ("read", "write", "step"):
@@ -251,30 +267,36 @@ def in_tree(tree: Path, what: str, row: str, seconds: float) -> dict[str, Any]:
     """``timed_run`` or ``split`` of ``row`` by checkout ``tree``'s hpct, in a fresh
     process (this script's functions, that checkout's package)."""
     env = {**os.environ, "PYTHONPATH": str(tree)}
-    out = subprocess.run([sys.executable, __file__, "--worker", what, row, str(seconds)],
-                         env=env, capture_output=True, text=True, check=True)
+    clock = next(k for k, v in CLOCKS.items() if v is CLOCK)
+    out = subprocess.run([sys.executable, __file__, "--worker", what, row, str(seconds),
+                          clock], env=env, capture_output=True, text=True, check=True)
     return dict(json.loads(out.stdout.strip().splitlines()[-1]))
+
+
+def scaled(s: dict[str, float]) -> dict[str, float]:
+    """A split's parts scaled to its CPU time per tick (see :meth:`Split.result`)."""
+    k = s["whole_cpu"] / s["whole"]
+    return {p: s[p] * k for p in (*PARTS, "whole")}
 
 
 def measure(row: str, args: argparse.Namespace) -> dict[str, Any]:
     """Alternating rounds of this checkout's run, the other's (``--against``), the bare
-    loop and the I/O loop; best of each; then each checkout's split."""
-    best: dict[str, float] = {}
+    loop, the I/O loop and each checkout's split; best of each (the split: the round of
+    least CPU time per tick)."""
+    trees = {"run": ROOT, **({"prev": args.against} if args.against else {})}
+    best: dict[str, Any] = {}
     steps, fell = 0, False
     for _ in range(args.rounds):
-        run = in_tree(ROOT, "run", row, args.seconds)
-        steps, fell = run["steps"], fell or run["fell"]
-        best["run"] = min(best.get("run", float("inf")), run["wall"])
-        if args.against:
-            prev = in_tree(args.against, "run", row, args.seconds)
-            best["prev"] = min(best.get("prev", float("inf")), prev["wall"])
+        for key, tree in trees.items():
+            run = in_tree(tree, "run", row, args.seconds)
+            steps, fell = run["steps"], fell or (run["fell"] and key == "run")
+            best[key] = min(best.get(key, float("inf")), run["wall"])
+            s = in_tree(tree, "split", row, args.seconds)
+            if s["whole_cpu"] < best.get(f"{key}_split", {"whole_cpu": math.inf})["whole_cpu"]:
+                best[f"{key}_split"] = s
         best["bare"] = min(best.get("bare", float("inf")), bare_loop(row, steps))
         best["io"] = min(best.get("io", float("inf")), bare_loop(row, steps, io=True))
-    out: dict[str, Any] = {"row": row, "steps": steps, "fell": fell, **best,
-                           "split": in_tree(ROOT, "split", row, args.seconds)}
-    if args.against:
-        out["prev_split"] = in_tree(args.against, "split", row, args.seconds)
-    return out
+    return {"row": row, "steps": steps, "fell": fell, **best}
 
 
 def report(m: dict[str, Any]) -> None:
@@ -286,11 +308,10 @@ def report(m: dict[str, Any]) -> None:
         line += (f"  prev {m['prev'] * us:6.1f} µs (run/bare {m['bare'] / m['prev']:.3f},"
                  f" prev/run {m['prev'] / m['run']:.2f}x)")
     print(line + ("  FELL" if m["fell"] else ""))
-    for key in ("split", "prev_split"):
+    for key in ("run_split", "prev_split"):
         if key in m:
-            s = m[key]
-            python = s["plant"] + s["jacobian"] + s["sequencer"] + s["hierarchy_rest"] \
-                + s["loop"]
+            s = scaled(m[key])
+            python = s["whole"] - s["physics"] - s["bullet_io"]
             print(f"{'':>8}{key:>10}: " + "  ".join(f"{p} {s[p]:.1f}" for p in PARTS)
                   + f"  whole {s['whole']:.1f}  hpct Python {python:.1f}")
 
@@ -304,7 +325,7 @@ def goals(results: dict[str, dict[str, Any]]) -> None:
             print(f"  {status}  {row}: run/bare >= {goal:.2f}  (measured {ratio:.3f})")
     for row, goal in PYTHON_GOALS.items():
         if row in results:
-            s = results[row]["split"]
+            s = scaled(results[row]["run_split"])
             python = s["whole"] - s["physics"] - s["bullet_io"]
             status = "PASS" if python <= goal else "XFAIL"
             print(f"  {status}  {row}: hpct Python per tick <= {goal:.0f} µs  (measured "
@@ -312,8 +333,10 @@ def goals(results: dict[str, dict[str, Any]]) -> None:
 
 
 def main() -> None:
+    global CLOCK
     if len(sys.argv) > 1 and sys.argv[1] == "--worker":
         what, row, seconds = sys.argv[2], sys.argv[3], float(sys.argv[4])
+        CLOCK = CLOCKS[sys.argv[5]]
         fn = timed_run if what == "run" else split
         print(json.dumps(fn(row, seconds)))
         return
@@ -325,7 +348,10 @@ def main() -> None:
                     help="another checkout to time side by side (e.g. the commit before)")
     ap.add_argument("--rows", nargs="+", default=list(ROWS), choices=list(ROWS))
     ap.add_argument("--json", type=Path, default=None, help="also write the results here")
+    ap.add_argument("--clock", choices=list(CLOCKS), default="wall",
+                    help="time runs and loops by wall time or by the process's CPU time")
     args = ap.parse_args()
+    CLOCK = CLOCKS[args.clock]
     results = {}
     for row in args.rows:
         results[row] = measure(row, args)
