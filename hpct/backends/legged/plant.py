@@ -291,12 +291,16 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
             self._sense_contacts()
         if self._footholds:
             self.kin.hold_footholds(q, self.contact, self.time)
-        # every leg's foot (and its jacobian, for the stepping signals) once per tick,
-        # shared by the pose, the stepping signals and the jacobian callback
-        self._feet, self._jac = self.kin.legs_at(q, self._want_stepping)
         self._jac_array = None
-        pose = self.kin.pose_from(self._feet)
-        if pose is None:  # footholds: the plane's bookkeeping is the scalar fit's
+        pose = None
+        if self._want_stepping:
+            # every leg's foot and its jacobian once per tick, shared by the pose, the
+            # stepping signals and the jacobian callback
+            self._feet, self._jac = self.kin.legs_at(q)
+            pose = self.kin.pose_from(self._feet)
+        else:  # the pose alone: its own pass over the support feet is the cheapest
+            self._jac = None  # the jacobian callback computes them if it is called
+        if pose is None:  # or footholds: the plane's bookkeeping is the scalar fit's
             pose = self.kin.pose(q)
         self._ground = ground = self.terrain.height_at(
             pos[0], pos[1], pos[2] - self._half[2] - 0.005)
