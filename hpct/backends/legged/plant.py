@@ -392,14 +392,11 @@ class LeggedPlant(Sensing, Events, Workspace, Plant[LeggedParams]):
         if plan is None:
             plan = self._jacobian_plans[key] = self._jacobian_plan(*key)
         cols, src, dst, shape, body = plan
-        out = np.zeros(shape[0] * shape[1])
-        out[dst] = self._jacobians().reshape(-1)[src]  # each foot entry from its block
-        out = out.reshape(shape)
+        out = np.zeros(shape)
+        out.flat[dst] = self._jacobians().reshape(-1)[src]  # each foot entry: its block's
         if body:
             q = self._list[6:6 + self.n_joints]
-            rows = [r for _, r in body]
-            at = [i for i, _ in body]
-            h = 1e-5
+            at, rows, h = [i for i, _ in body], [r for _, r in body], 1e-5
             for jcol, j in enumerate(cols):
                 plus, minus = list(q), list(q)
                 plus[j] += h
@@ -415,9 +412,7 @@ class LeggedPlant(Sensing, Events, Workspace, Plant[LeggedParams]):
         the flat indexes into the tick's foot jacobians (legs, 3, joints per leg) of the
         foot entries and those of the output they fill; the output's shape; the body
         perceptions (output row, pose index)."""
-        names = self.body.joints
-        cols = [names.index(w) for w in wrt]
-        jpl = self._jpl
+        cols, jpl = [self.body.joints.index(w) for w in wrt], self._jpl
         body = [(i, BODY.index(s)) for i, s in enumerate(perceptions) if s in BODY]
         src, dst = [], []
         for i, s in enumerate(perceptions):
@@ -430,15 +425,6 @@ class LeggedPlant(Sensing, Events, Workspace, Plant[LeggedParams]):
                     dst.append(i * len(cols) + jcol)
         return (cols, np.array(src, dtype=int), np.array(dst, dtype=int),
                 (len(perceptions), len(cols)), body)
-
-    def _jacobians(self) -> np.ndarray:
-        """Every leg's foot jacobian at the refreshed joint angles, (legs, 3, joints per
-        leg): made once per refresh, shared by the odometry and :meth:`jacobian`."""
-        if self._jac_array is None:
-            if self._jac is None:  # the refresh computed the feet only
-                self._jac = self.kin.legs_at(self._list[6:6 + self.n_joints])[1]
-            self._jac_array = np.array(self._jac).reshape(self._legs, 3, self._jpl)
-        return self._jac_array
 
     def kinematics_at(self, perceptions: Sequence[str], offset: np.ndarray) -> np.ndarray:
         """The body pose of :class:`Kinematics` (``body.height`` as its kinematic proxy) and

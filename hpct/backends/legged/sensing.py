@@ -117,12 +117,24 @@ class Sensing:
     _link_leg: list[int | None]  # the leg of Bullet link i - 1 (the base is -1)
     _base_contact: bool
     _feet: list[float]
-    _jacobians: Callable[[], np.ndarray]
+    _jac: list[float] | None  # the tick's foot jacobians, flat (None: not computed yet)
+    _jac_array: np.ndarray | None
+    _jpl: int
+    _list: list[float]
 
     def _map_links(self, links: int) -> None:
         """The leg of each of the robot's ``links`` Bullet links and the base, looked up
         by index as the contact points are bucketed."""
         self._link_leg = [self._foot_leg(link) for link in range(-1, links)]
+
+    def _jacobians(self) -> np.ndarray:
+        """Every leg's foot jacobian at the refreshed joint angles, (legs, 3, joints per
+        leg): made once per refresh, shared by the odometry and :meth:`jacobian`."""
+        if self._jac_array is None:
+            if self._jac is None:  # the refresh computed the feet only
+                self._jac = self.kin.legs_at(self._list[6:6 + self._jpl * self._legs])[1]
+            self._jac_array = np.array(self._jac).reshape(self._legs, 3, self._jpl)
+        return self._jac_array
 
     def _sense_contacts(self) -> None:
         """Foot loads from Bullet's contact points (one call for every link of the robot,
