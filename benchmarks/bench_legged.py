@@ -20,7 +20,10 @@ first 2.5 s): physics, Bullet I/O, the plant's Python, the hierarchy (of which t
 jacobian callback and the gait sequencer) and the loop.
 
     python benchmarks/bench_legged.py [--rounds 5] [--seconds 10] [--against TREE]
-        [--rows trot tripod crawl a1 stand4 stand8 stand12]
+        [--rows trot tripod crawl a1 stand4 stand8 stand12] [--plant]
+
+``--plant`` times only the plant's own work per tick, alone (:func:`plant_tick`), for
+each checkout in alternating rounds.
 """
 
 from __future__ import annotations
@@ -263,6 +266,69 @@ def split(row: str, seconds: float) -> dict[str, float]:
     return timers.result()
 
 
+def plant_tick(row: str, seconds: float) -> dict[str, Any]:
+    """The plant's own work per tick, alone: CPU µs of ``after_tick`` (the refresh and
+    its checks), ``read``, the jacobian linkages' update and ``write``, repeated on the
+    state the run reached at 3 s (min of 7 x 1000), and of its Bullet I/O calls alone."""
+    import hpct
+
+    sim = hpct.Simulation(str(config(row)), overrides=overrides(row, max(seconds, 4.0)))
+    while sim.tick_index < round(3.0 / sim.dt):
+        sim.step()
+    plant: Any = sim.plant
+    hierarchy: Any = sim.hierarchy
+    names, actuators = sim._names, tuple(sim.actuators)
+    command = sim.rollout.command[sim.tick_index - 1]
+    links = [lv.linkage for lv in hierarchy.levels
+             if hasattr(getattr(lv, "linkage", None), "jacobian")]
+
+    def tick() -> None:
+        plant._fresh = False
+        plant.after_tick()
+        plant.read(names)
+        for link in links:
+            link.update(0)
+        plant.write(actuators, command)
+
+    def io() -> None:
+        cid, robot = plant._cid, plant.robot
+        plant._states(robot, plant.jids, physicsClientId=cid)
+        plant._base(robot, physicsClientId=cid)
+        plant._contacts(robot, physicsClientId=cid)
+        plant._motor(robot, plant.jids, plant._torque_mode, forces=plant._torque_list,
+                     physicsClientId=cid)
+
+    out = {}
+    for key, fn in (("tick", tick), ("io", io)):
+        best = math.inf
+        for _ in range(7):
+            start = time.process_time()
+            for _ in range(1000):
+                fn()
+            best = min(best, (time.process_time() - start) * 1e3)
+        out[key] = best
+    sim.close()
+    return out
+
+
+def plant_rows(args: argparse.Namespace) -> None:
+    """``--plant``: :func:`plant_tick` of each row, this checkout and ``--against``
+    alternating, best of ``--rounds``."""
+    trees = {"this": ROOT, **({"prev": args.against} if args.against else {})}
+    for row in args.rows:
+        best: dict[str, dict[str, float]] = {}
+        for _ in range(args.rounds):
+            for key, tree in trees.items():
+                got = in_tree(tree, "plant", row, args.seconds)
+                if got["tick"] < best.get(key, {"tick": math.inf})["tick"]:
+                    best[key] = got
+        line = "  ".join(f"{key} {b['tick']:.1f} µs (Bullet I/O {b['io']:.1f})"
+                         for key, b in best.items())
+        if "prev" in best:
+            line += f"  this/prev {best['this']['tick'] / best['prev']['tick']:.2f}"
+        print(f"{row:>7} plant per tick: {line}", flush=True)
+
+
 def in_tree(tree: Path, what: str, row: str, seconds: float) -> dict[str, Any]:
     """``timed_run`` or ``split`` of ``row`` by checkout ``tree``'s hpct, in a fresh
     process (this script's functions, that checkout's package)."""
@@ -337,7 +403,7 @@ def main() -> None:
     if len(sys.argv) > 1 and sys.argv[1] == "--worker":
         what, row, seconds = sys.argv[2], sys.argv[3], float(sys.argv[4])
         CLOCK = CLOCKS[sys.argv[5]]
-        fn = timed_run if what == "run" else split
+        fn = {"run": timed_run, "split": split, "plant": plant_tick}[what]
         print(json.dumps(fn(row, seconds)))
         return
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -347,11 +413,16 @@ def main() -> None:
     ap.add_argument("--against", type=Path, default=None,
                     help="another checkout to time side by side (e.g. the commit before)")
     ap.add_argument("--rows", nargs="+", default=list(ROWS), choices=list(ROWS))
+    ap.add_argument("--plant", action="store_true",
+                    help="only the plant's own work per tick, alone (plant_tick)")
     ap.add_argument("--json", type=Path, default=None, help="also write the results here")
     ap.add_argument("--clock", choices=list(CLOCKS), default="wall",
                     help="time runs and loops by wall time or by the process's CPU time")
     args = ap.parse_args()
     CLOCK = CLOCKS[args.clock]
+    if args.plant:
+        plant_rows(args)
+        return
     results = {}
     for row in args.rows:
         results[row] = measure(row, args)
