@@ -56,10 +56,10 @@ def json_default(value: object) -> object:
     raise TypeError(f"not JSON serialisable: {type(value).__name__}")
 
 
-def clear_outputs(directory: Path, names: tuple[str, ...], writer: str) -> str | None:
+def check_outputs(directory: Path, names: tuple[str, ...], writer: str) -> str | None:
     """Why ``directory`` cannot take the files ``names`` (not writable, or a folder where a
-    file goes), or None once the old files of those names are removed, so none is left
-    from a previous run beside the new ones. ``writer`` names who writes them."""
+    file goes), or None. Nothing is removed: a previous run's files stay until
+    :meth:`Staging.commit` puts this run's in their place."""
     problem = check_writable(directory)
     if problem is not None:
         return problem
@@ -67,8 +67,55 @@ def clear_outputs(directory: Path, names: tuple[str, ...], writer: str) -> str |
         target = directory / name
         if target.is_dir():
             return f"{target} is a directory; the {writer} writes a file there"
-        target.unlink(missing_ok=True)
     return None
+
+
+class Staging:
+    """A run's files for one folder, written into a hidden folder inside it
+    (``.hpct-new.*``) and moved into place by :meth:`commit`: the folder keeps a previous
+    run's files until this run has files of its own, and then holds this run's only (the
+    other files named in ``clears`` go)."""
+
+    def __init__(self, directory: Path, clears: tuple[str, ...]) -> None:
+        self.directory = directory
+        self.clears = clears
+        self._stage: Path | None = None
+
+    def path(self, name: str) -> Path:
+        """Where to write the file ``name`` now (the hidden folder, made at first use)."""
+        if self._stage is None:
+            self.directory.mkdir(parents=True, exist_ok=True)
+            self._stage = Path(tempfile.mkdtemp(prefix=".hpct-new.", dir=self.directory))
+        return self._stage / name
+
+    def target(self, name: str) -> Path:
+        """Where the file ``name`` ends up."""
+        return self.directory / name
+
+    def commit(self) -> list[str]:
+        """Move the complete files written so far into place (each rename atomic) and, if
+        there were any, remove the folder's other files named in ``clears``; returns the
+        names moved. Without any, the folder is left as it was."""
+        moved: list[str] = []
+        if self._stage is not None and self._stage.is_dir():
+            for path in sorted(self._stage.iterdir()):
+                if not path.name.startswith("."):  # a temporary file of an unfinished write
+                    os.replace(path, self.directory / path.name)
+                    moved.append(path.name)
+        if moved:
+            for name in self.clears:
+                if name not in moved:
+                    (self.directory / name).unlink(missing_ok=True)
+        self.abandon()
+        return moved
+
+    def abandon(self) -> None:
+        """Remove the hidden folder and what is in it (the folder itself is untouched)."""
+        if self._stage is not None:
+            import shutil
+
+            shutil.rmtree(self._stage, ignore_errors=True)
+            self._stage = None
 
 
 def check_writable(directory: Path) -> str | None:

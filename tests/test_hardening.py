@@ -108,6 +108,37 @@ def test_non_finite_set_value_names_the_argument(value: str, path: str,
     check_report(stderr, "--set", (2, 1), path, FINITE)
 
 
+@pytest.mark.parametrize("override,says", [
+    ("levels.position.controllers.0.name=bad name", "must be letters, digits and _"),
+    ("levels.position.controllers.x.name=", "must be letters, digits and _"),
+    ("levels.velocity.controllers.vx.name=x", "duplicate controller name 'x'"),
+    ("levels.position.controllers.x.name=vx", "duplicate controller name 'vx'"),
+    ("levels.position.controllers.x={name: vx, perceive: mass.x, kp: 1}",
+     "duplicate controller name 'vx'"),
+    ("levels.0.name=velocity", "duplicate level name 'velocity'"),
+    ("levels.1.name=position", "duplicate level name 'position'"),
+], ids=["bad_name", "empty_name", "duplicate_later", "duplicate_earlier",
+        "whole_controller", "level_earlier", "level_later"])
+def test_a_name_given_with_set_is_placed_at_the_set(override: str, says: str) -> None:
+    """Issue 29 item 16: a bad or repeated name given with --set was placed at the config
+    file's line (of the controller, or of the other controller of that name)."""
+    code, _, stderr = invoke(["validate", str(CONFIGS / "two_level.yaml"), "--set", "seed=1",
+                              "--set", override])
+    assert code == 2
+    first = stderr.splitlines()[0]
+    assert first.startswith("--set:2:1: ") and says in first, stderr
+    assert f"(from --set {override})" in first
+
+
+def test_a_bad_name_in_the_file_is_placed_at_its_value(tmp_path: Path) -> None:
+    file = tmp_path / "exp.yaml"
+    file.write_text((CONFIGS / "two_level.yaml").read_text().replace("{name: x,", "{name: 9x,"))
+    code, _, stderr = invoke(["validate", str(file)])
+    assert code == 2
+    check_report(stderr, str(file), (15, 10), "levels.position.controllers.9x.name",
+                 "must be letters, digits and _")
+
+
 def test_infinite_bob_mass_does_not_abort_the_process() -> None:
     """pymunk aborted the whole process (SIGABRT) on an infinite mass."""
     proc = subprocess.run([*console_script(), "run", str(CONFIGS / "pendulum.yaml"),

@@ -1,17 +1,30 @@
 """Conventional controllers on the same plants, for ``hpct compare TOPIC``.
 
-Each module here exposes ``TITLE`` and ``compare(quick: bool = False) -> list[dict]``
-(one row per controller; every number from a real run).
+Each module here exposes ``TITLE``, ``compare(quick: bool = False, step=None) ->
+list[dict]`` (one row per controller; every number from a real run; ``step()`` called
+after each run) and ``runs(quick) -> int`` (how many runs that makes; at most, when the module sets
+``RUNS_AT_MOST``).
 """
 
 from __future__ import annotations
 
 import importlib
 import pkgutil
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from types import ModuleType
+from typing import TypeVar
 
 from hpct.viz import cell
+
+Step = Callable[[], None]  # called after each run of a comparison
+T = TypeVar("T")
+
+
+def stepped(value: T, step: Step | None) -> T:
+    """``value``, once ``step`` (if any) has been told a run is done."""
+    if step is not None:
+        step()
+    return value
 
 
 def available() -> list[str]:

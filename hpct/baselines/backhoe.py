@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from hpct import packaged
+from hpct.baselines import Step, stepped
 from hpct.control.linkage import JacobianLinkage
 from hpct.experiment import Experiment, Result
 
@@ -129,7 +130,13 @@ def row(scenario: Scenario, controller: str) -> dict[str, object]:
     }
 
 
-def compare(quick: bool = False) -> list[dict[str, object]]:
-    """Both controllers on every scenario (``quick``: the plain backhoe traverse only)."""
+def runs(quick: bool = False) -> int:
+    """How many runs :func:`compare` makes."""
+    return 2 * sum(1 for s in SCENARIOS if not quick or s.name in QUICK)
+
+
+def compare(quick: bool = False, step: Step | None = None) -> list[dict[str, object]]:
+    """Both controllers on every scenario (``quick``: the plain backhoe traverse only);
+    ``step`` is called after each run."""
     chosen = [s for s in SCENARIOS if not quick or s.name in QUICK]
-    return [row(s, c) for s in chosen for c in ("HPCT", "resolved rate")]
+    return [stepped(row(s, c), step) for s in chosen for c in ("HPCT", "resolved rate")]

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from hpct import packaged
+from hpct.baselines import Step, stepped
 
 TITLE = ("Quadruped standing with a wrong kinematic model (link lengths x (1 + e)): HPCT "
          "rate hierarchy vs joint-angle references from inverse kinematics")
@@ -129,6 +130,13 @@ def _mm(value: float | None) -> float | None:
     return None if value is None else 1000.0 * value
 
 
-def compare(quick: bool = False) -> list[dict[str, object]]:
-    """Two rows (HPCT, IK) per wrong model; each number measured from a run."""
-    return [run(name, case) for case in cases(quick) for name in ("HPCT rates", "IK angles")]
+def runs(quick: bool = False) -> int:
+    """How many runs :func:`compare` makes."""
+    return 2 * len(cases(quick))
+
+
+def compare(quick: bool = False, step: Step | None = None) -> list[dict[str, object]]:
+    """Two rows (HPCT, IK) per wrong model; each number measured from a run; ``step`` is
+    called after each run."""
+    return [stepped(run(name, case), step) for case in cases(quick)
+            for name in ("HPCT rates", "IK angles")]

@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from hpct import packaged
+from hpct.baselines import Step, stepped
 
 TITLE = ("Cart-pole (configs/pendulum.yaml): HPCT vs LQR; mismatch factors tried "
          "2^(k/2), |k| <= 12 (--quick: 2^k, |k| <= 4)")
@@ -253,23 +254,32 @@ def survived_range(run: Runner, param: str, quick: bool) -> tuple[float, float]:
     return bounds[0], bounds[1]
 
 
-def _cached(fn: Callable[..., Outcome]) -> Runner:
+def _cached(fn: Callable[..., Outcome], step: Step | None = None) -> Runner:
     memo: dict[tuple[float, float], Outcome] = {}
 
     def run(bob: float, rod: float) -> Outcome:
         key = (bob, rod)
         if key not in memo:
-            memo[key] = fn(bob, rod)
+            memo[key] = stepped(fn(bob, rod), step)
         return memo[key]
 
     return run
 
 
-def compare(quick: bool = False) -> list[dict[str, object]]:
-    """One row per controller; each number measured from a run (see module docstring)."""
+RUNS_AT_MOST = True  # runs() is a bound: each walk outward stops at its first failure
+
+
+def runs(quick: bool = False) -> int:
+    """The most runs :func:`compare` makes (a walk outward stops at its first failure)."""
+    return 2 * (1 + 2 * len(PARAMS) * factor_grid(quick)[1])
+
+
+def compare(quick: bool = False, step: Step | None = None) -> list[dict[str, object]]:
+    """One row per controller; each number measured from a run (see module docstring);
+    ``step`` is called after each run."""
     rows: list[dict[str, object]] = []
     for name, fn in (("HPCT", run_hpct), ("LQR", run_lqr)):
-        run = _cached(fn)
+        run = _cached(fn, step)
         nominal = run(1.0, 1.0)
         bob_lo, bob_hi = survived_range(run, "bob_mass", quick)
         rod_lo, rod_hi = survived_range(run, "rod_length", quick)

@@ -17,6 +17,7 @@ def compare(
     as_json: Annotated[bool, typer.Option("--json", help="print JSON rows")] = False,
     quick: Annotated[bool, typer.Option("--quick", help="fewer scenarios or a coarser search")]
     = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress on stderr")] = False,
     markdown: Annotated[bool, typer.Option("--markdown", help="print a markdown table")]
     = False,
 ) -> None:
@@ -30,7 +31,12 @@ def compare(
         raise bad_input(f"TOPIC:1:1: unknown comparison {topic!r}{did_you_mean(topic, topics)}; "
                         f"available: {', '.join(topics) or 'none'}")
     module = load_topic(topic)
-    rows = module.compare(quick=quick)
+    from hpct.cli.common import err
+    from hpct.progress import Progress
+
+    with Progress(err, f"compare {topic}", module.runs(quick), "runs", quiet=quiet,
+                  at_most=getattr(module, "RUNS_AT_MOST", False)) as bar:
+        rows = module.compare(quick=quick, step=bar.advance)
     if as_json:
         sys.stdout.write(json.dumps(rows, default=json_default) + "\n")
         return

@@ -36,6 +36,7 @@ OutOpt = Annotated[
     Path | None, typer.Option("--out", help="write metrics.json, trace.csv, plot.png here")
 ]
 JsonOpt = Annotated[bool, typer.Option("--json", help="print only the metrics JSON")]
+QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="no progress on stderr")]
 PlotOpt = Annotated[bool, typer.Option("--plot", help="write the plot (to --out or cwd)")]
 GuiOpt = Annotated[bool, typer.Option("--gui", help="open the engine's window if it has one")]
 VideoOpt = Annotated[
@@ -75,28 +76,37 @@ def run(
     video_speed: VideoSpeedOpt = 1.0,
     report_dir: ReportOpt = None,
     report_video: ReportVideoOpt = True,
+    quiet: QuietOpt = False,
 ) -> None:
     """Run one experiment; exit 1 if it diverged or an `expect:` claim failed."""
     overrides = set_ or []
     path, text, experiment = _load(config, overrides, seed, gui)
-    if out_dir is not None or plot:  # before the run: an unusable --out would lose it
-        _prepare_outputs(out_dir, plot)
-    size = _video_size(video_size)
-    session = None
-    if report_dir is not None:
-        from hpct.viz.report import ReportSession
+    stagings: dict[Path, Any] = {}
+    try:
+        out_stage = _prepare_outputs(out_dir, plot, stagings) if out_dir is not None or plot \
+            else None  # before the run: an unusable --out would lose it
+        size = _video_size(video_size)
+        session = None
+        if report_dir is not None:
+            from hpct.viz.outputs import clears
+            from hpct.viz.report import ReportSession
 
-        session = ReportSession.prepare(report_dir, experiment, text, overrides,
-                                        video=video, record=report_video, error=bad_input,
-                                        given=str(config))
-        if video is None and session.video is not None:
-            video = session.video
-    recorder = None if video is None else _recorder(video, experiment, fps, size, video_speed)
-    result = _execute(experiment, path, overrides, as_json, recorder)
-    if out_dir is not None or plot:
-        _write_outputs(result, out_dir, plot)
-    if session is not None:
-        _write_report(session, result, as_json)
+            session = ReportSession.prepare(
+                report_dir, experiment, text, overrides, video=video, record=report_video,
+                error=bad_input, given=str(config),
+                staging=_staging(stagings, report_dir, clears(report_dir)))
+            if video is None and session.video is not None:
+                video = session.video
+        recorder = None if video is None else _recorder(video, experiment, fps, size,
+                                                        video_speed)
+        from hpct.cli.interrupts import one_press_in
+
+        with one_press_in():
+            result = _computed(experiment, path, overrides, as_json or quiet, recorder)
+            _write_all(result, out_dir, plot, out_stage, session, stagings, as_json)
+    finally:
+        for staging in stagings.values():
+            staging.abandon()  # what was not put in place (a run refused or cut short)
     if as_json:
         sys.stdout.write(json.dumps(result.metrics, default=json_default) + "\n")
     else:
@@ -160,49 +170,96 @@ def _execute(experiment: Any, path: Path, overrides: list[str], quiet: bool,
 
 
 def _run_with_progress(experiment: Any, quiet: bool, video: Any = None) -> Any:
-    if quiet or not err.is_terminal:
-        return experiment.run(video=video)
-    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+    """The run, its progress in simulated seconds on stderr (:mod:`hpct.progress`)."""
+    from hpct.progress import Progress
 
-    with Progress(TextColumn(f"[bold]{experiment.name}"), BarColumn(),
-                  TextColumn("{task.completed:.1f}/{task.total:.1f} s sim"),
-                  TimeRemainingColumn(), console=err.console, transient=True) as bar:
-        task = bar.add_task("run", total=experiment.model.timing.duration)
-        return experiment.run(lambda t, _: bar.update(task, completed=t), video=video)
+    duration = experiment.model.timing.duration
+    with Progress(err, experiment.name, duration, "s sim", quiet=quiet, digits=1,
+                  transient=True) as bar:
+        return experiment.run(None if quiet else lambda t, _: bar.update(t), video=video)
 
 
-def _prepare_outputs(out_dir: Path | None, plot: bool) -> None:
-    """Refuse an --out that cannot be written (a file in its place, no permission), and
-    remove the files this run will write from a reused one, so none is left from before."""
-    from hpct.viz.outputs import prepare
+def _staging(stagings: dict[Path, Any], directory: Path, clears: tuple[str, ...]) -> Any:
+    """The one :class:`hpct.atomic.Staging` of ``directory`` (``--out`` and ``--report``
+    may name the same folder)."""
+    from hpct.atomic import Staging
+
+    key = directory.resolve()
+    if key not in stagings:
+        stagings[key] = Staging(directory, clears)
+    else:
+        stagings[key].clears = tuple(dict.fromkeys((*stagings[key].clears, *clears)))
+    return stagings[key]
+
+
+def _prepare_outputs(out_dir: Path | None, plot: bool, stagings: dict[Path, Any]) -> Any:
+    """Refuse an --out that cannot be written (a file in its place, no permission); its
+    staging (nothing in the folder is removed until this run's files are written)."""
+    from hpct.viz.outputs import clears, prepare
 
     problem = prepare(out_dir)
     if problem is not None:
         raise bad_input(f"{'--plot' if out_dir is None else '--out'}:1:1: {problem}")
+    return _staging(stagings, out_dir or Path("."), clears(out_dir))
 
 
-def _write_outputs(result: Any, out_dir: Path | None, plot: bool) -> None:
-    from hpct.viz.outputs import write
-
+def _computed(experiment: Any, path: Path, overrides: list[str], quiet: bool,
+              recorder: Any) -> Any:
+    """The run's result; a Ctrl-C past the grace while its metrics are computed ends the
+    command (130) with nothing written."""
     try:
-        write(result, out_dir or Path("."), trace=out_dir is not None,
-              plot=plot or out_dir is not None)
-    except KeyboardInterrupt:  # a second Ctrl-C: what is written is whole, the rest not
+        return _execute(experiment, path, overrides, quiet, recorder)
+    except KeyboardInterrupt:
+        err.print("interrupted before the results were made: nothing written",
+                  markup=False)
+        raise typer.Exit(INTERRUPTED) from None
+
+
+def _write_all(result: Any, out_dir: Path | None, plot: bool, out_stage: Any,
+               session: Any, stagings: dict[Path, Any], quiet: bool) -> None:
+    """Write every output into its folder's staging, then put them in place. A file that
+    cannot be written (a full disk) is one line naming it (exit 2), the others are still
+    written and kept; a Ctrl-C past the grace keeps the files written so far (exit 130)."""
+    from hpct.viz.outputs import writers
+
+    jobs: list[tuple[str, Any, str, Any]] = []  # option, staging, file name, writer
+    if out_stage is not None:
+        option = "--plot" if out_dir is None else "--out"
+        jobs += [(option, out_stage, name, write) for name, write in
+                 writers(result, trace=out_dir is not None, plot=plot or out_dir is not None)]
+    if session is not None:
+        jobs += [("--report", session.staging, name, write)
+                 for name, write in session.writers(result)]
+    failed: list[tuple[str, Path, OSError]] = []
+    try:
+        for option, staging, name, write in jobs:
+            try:
+                write(staging.path(name))
+            except OSError as exc:  # the disk is full, the folder went away, ...
+                failed.append((option, staging.target(name), exc))
+    except KeyboardInterrupt:
+        for staging in stagings.values():
+            staging.commit()
         err.print("interrupted while writing the outputs: the files written are "
                   "complete, the others were not written", markup=False)
         raise typer.Exit(INTERRUPTED) from None
-    except OSError as exc:
-        raise bad_input(f"--out:1:1: cannot write {exc.filename}: {exc.strerror}") from None
+    written = [staging.target(name) for staging in stagings.values()
+               for name in staging.commit()]
+    if failed:
+        raise bad_input(_not_written(failed, written))
+    if session is not None and not quiet:
+        err.print(f"wrote {session.staging.target('report.html')}", markup=False,
+                  highlight=False, soft_wrap=True)
 
 
-def _write_report(session: Any, result: Any, quiet: bool) -> None:
-    try:
-        page = session.write(result)
-    except OSError as exc:
-        raise bad_input(f"--report:1:1: cannot write {exc.filename}: {exc.strerror}") \
-            from None
-    if not quiet:
-        err.print(f"wrote {page}", markup=False, highlight=False, soft_wrap=True)
+def _not_written(failed: list[tuple[str, Path, OSError]], written: list[Path]) -> str:
+    """One line: the files that could not be written, why, and what was."""
+    option, _, exc = failed[0]
+    names = ", ".join(str(target) for _, target, _ in failed)
+    why = exc.strerror or str(exc) or type(exc).__name__
+    kept = f"written: {', '.join(str(p) for p in written)}" if written else \
+        "nothing written; the folder keeps the files it had"
+    return f"{option}:1:1: cannot write {names}: {why} ({kept})"
 
 
 def _print_plant(plant: dict[str, Any]) -> None:

@@ -98,7 +98,8 @@ DryRunOpt = Annotated[
     bool, typer.Option("--dry-run", help="list the runs and what is already done; run none")
 ]
 
-QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")]
+QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="no progress (failed runs "
+                                        "are still listed)")]
 
 ResultsStoreArg = Annotated[Path, typer.Argument(help="sweep store (.sqlite)")]
 
@@ -169,8 +170,7 @@ def sweep(
         _print_plan(sw, todo)
         raise typer.Exit(OK)
     try:
-        report = _run_with_bar(sw, store_path, go.executor, fail_fast,
-                               quiet or not sweep_err.is_terminal, len(todo))
+        report = _run_with_bar(sw, store_path, go.executor, fail_fast, quiet, len(todo))
     except SweepError as exc:
         raise bad_sweep(exc, whole_file(store_path)) from None
     except KeyboardInterrupt:
@@ -201,43 +201,21 @@ def _print_plan(sw: Any, todo: list[Any]) -> None:
 
 def _run_with_bar(sw: Any, store_path: Path, ex: Any, fail_fast: bool, quiet: bool,
                   todo: int) -> Any:
+    """The sweep's runs, their progress (:mod:`hpct.progress`) and each failure on a line."""
+    from hpct.progress import Progress
     from hpct.sweep.runner import run_sweep
 
-    if quiet:
-        def plain(event: str, spec: Any, outcome: dict[str, Any] | None) -> None:
-            if event == "done" and outcome and outcome["status"] != "ok":
-                sweep_err.print(f"failed: {_point_label(spec.point)} seed={spec.seed}: "
-                                f"{outcome.get('error')}", markup=False, highlight=False,
-                                soft_wrap=True)
-
-        return run_sweep(sw, store_path, ex, fail_fast=fail_fast, listener=plain)
-
-    from rich.markup import escape
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
-
     failed = 0
-    with Progress(TextColumn(f"[bold]{sw.name}"), BarColumn(), MofNCompleteColumn(),
-                  TextColumn("[red]{task.fields[failed]} failed"), TimeElapsedColumn(),
-                  TextColumn("ETA"), TimeRemainingColumn(), console=sweep_err.console) as bar:
-        task = bar.add_task("sweep", total=todo, failed=0)
-
+    with Progress(sweep_err, sw.name, todo, "runs", quiet=quiet) as bar:
         def listener(event: str, spec: Any, outcome: dict[str, Any] | None) -> None:
             nonlocal failed
             if event != "done" or outcome is None:
                 return
             if outcome["status"] != "ok":
                 failed += 1
-                text = escape(f"{_point_label(spec.point)} seed={spec.seed}: "
-                              f"{outcome.get('error')}")
-                bar.console.print(f"[red]failed[/]: {text}", highlight=False, soft_wrap=True)
-            bar.update(task, advance=1, failed=failed)
+                bar.say(f"failed: {_point_label(spec.point)} seed={spec.seed}: "
+                        f"{outcome.get('error')}")
+            bar.advance(1, note=f"{failed} failed" if failed else "")
 
         return run_sweep(sw, store_path, ex, fail_fast=fail_fast, listener=listener)
 

@@ -114,7 +114,8 @@ WriteBestOpt = Annotated[
 
 TopOpt = Annotated[int, typer.Option(help="rows of the best-trials table")]
 
-QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="no line per trial")]
+QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="no progress, no line per "
+                                        "trial")]
 
 
 def _say(text: str) -> None:
@@ -149,7 +150,6 @@ def tune(
     """Search a config's parameters (Optuna: TPE, CMA-ES) for the best worst case over
     variants and seeds; every run is a stored, reproducible run; resumable."""
     from hpct.tune.launch import prepare
-    from hpct.tune.study import run_study
 
     try:
         go = prepare(target, workers=workers, executor=executor, address=address, store=store,
@@ -162,8 +162,7 @@ def tune(
         raise bad_sweep(exc, whole_file(target if target is not None else "CONFIG")) from None
     _say(_study_line(go.tune, go.store))
     try:
-        report = run_study(go.tune, go.store, go.executor, go.workers,
-                           None if quiet else _trial_line)
+        report = _run_with_progress(go, quiet)
     except SweepError as exc:
         raise bad_sweep(exc, whole_file(go.store)) from None
     except KeyboardInterrupt:
@@ -177,6 +176,24 @@ def tune(
     raise typer.Exit(code)
 
 
+def _run_with_progress(go: Any, quiet: bool) -> Any:
+    """The study, its progress in trials (:mod:`hpct.progress`) and, unless ``quiet``, a
+    line per finished trial."""
+    from hpct.progress import Progress
+    from hpct.tune.study import run_study
+
+    with Progress(sweep_err, f"study {go.tune.name}", go.tune.trials, "trials", quiet=quiet,
+                  digits=1) as bar:
+        def ticker(done: float, aim: float) -> None:
+            bar.update(done, total=max(aim, 1.0))
+
+        def trial(result: Any, best: Any) -> None:
+            bar.say(_trial_text(result, best))
+
+        return run_study(go.tune, go.store, go.executor, go.workers,
+                         None if quiet else trial, ticker)
+
+
 def _study_line(tn: Any, store_path: Path) -> str:
     return (f"study {tn.name}: {len(tn.params)} parameters, {len(tn.variants)} variant"
             f"{'s' if len(tn.variants) != 1 else ''} x {len(tn.seeds)} seed"
@@ -184,15 +201,15 @@ def _study_line(tn: Any, store_path: Path) -> str:
             f"{tn.trials} trials, sampler {tn.sampler}; store {store_path}")
 
 
-def _trial_line(result: Any, best: Any) -> None:
+def _trial_text(result: Any, best: Any) -> str:
     """One line per finished trial (not with --quiet)."""
     value = f"{result.value:.4g}" if abs(result.value) != float("inf") else "—"
     state = "ok" if result.feasible and result.complete else \
         "stopped" if result.feasible else "infeasible"
     note = f" ({result.reason})" if result.reason else ""
     best_text = f"best {best.value:.4g} (trial {best.number})" if best else "no best yet"
-    _say(f"trial {result.number}: {value} {state}, {result.runs_done}/"
-         f"{result.runs_total} runs{note}; {best_text}")
+    return (f"trial {result.number}: {value} {state}, {result.runs_done}/"
+            f"{result.runs_total} runs{note}; {best_text}")
 
 
 def _report_line(report: Any) -> str:

@@ -44,6 +44,16 @@ class Issue:
 
     loc: Loc
     message: str
+    also: tuple[Loc, ...] = ()  # other places that make the problem (a name used twice)
+
+
+class FieldError(ValueError):
+    """A model validator's refusal of one of the model's fields: placed at that field
+    (its value, or the ``--set`` that gave it), not at the model as a whole."""
+
+    def __init__(self, field: str, message: str) -> None:
+        super().__init__(message)
+        self.field = field
 
 
 class SemanticError(Exception):

@@ -52,14 +52,15 @@ def _gain(ctrl: Controller, defaults: GainsConfig, name: str) -> Any:
 def resolve_levels(model: ExperimentConfig, interface: Interface,
                     issues: list[Issue]) -> list[LevelSpec]:
     readable = set(interface.readable)
-    seen_levels: set[str] = set()
+    seen_levels: dict[str, Loc] = {}
     seen: dict[str, Loc] = {}
     levels = []
     for li, level in enumerate(model.levels):
         lloc: Loc = ("levels", li)
         if level.name in seen_levels:
-            issues.append(Issue((*lloc, "name"), f"duplicate level name {level.name!r}"))
-        seen_levels.add(level.name)
+            issues.append(Issue((*lloc, "name"), f"duplicate level name {level.name!r}",
+                                ((*seen_levels[level.name], "name"),)))
+        seen_levels.setdefault(level.name, lloc)
         ctrls: list[ControllerSpec] = []
         gait = None
         if level.gait is not None:
@@ -76,7 +77,7 @@ def resolve_levels(model: ExperimentConfig, interface: Interface,
                 spec = _controller(raw, values, level, cloc, readable, issues)
                 if spec.name in seen:
                     issues.append(Issue((*cloc, "name"), f"duplicate controller name "
-                                        f"{spec.name!r}"))
+                                        f"{spec.name!r}", ((*seen[spec.name], "name"),)))
                 seen[spec.name] = cloc
                 ctrls.append(spec)
         levels.append(LevelSpec(level.name, ctrls, level.linkage, None, lloc, gait))

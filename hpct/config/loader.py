@@ -14,7 +14,7 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 from pydantic_core import ErrorDetails
 
-from hpct.config.errors import ConfigError, Issue, Loc, Problem, SemanticError
+from hpct.config.errors import ConfigError, FieldError, Issue, Loc, Problem, SemanticError
 from hpct.config.models import ExperimentConfig
 from hpct.config.overrides import OverrideError, apply_overrides
 from hpct.config.yaml_doc import (
@@ -122,6 +122,12 @@ def _message(err: ErrorDetails, loc: Loc, root: type[BaseModel] = ExperimentConf
     return msg
 
 
+def _field_loc(loc: Loc, err: ErrorDetails) -> Loc:
+    """A model validator's :class:`FieldError` is placed at its field."""
+    cause = (err.get("ctx") or {}).get("error")
+    return (*loc, cause.field) if isinstance(cause, FieldError) else loc
+
+
 def _is_type_mismatch(kind: str) -> bool:
     return kind.endswith(("_type", "_parsing"))
 
@@ -129,7 +135,8 @@ def _is_type_mismatch(kind: str) -> bool:
 def problems_from_validation(exc: ValidationError, doc: Document,
                              root: type[BaseModel] = ExperimentConfig) -> list[Problem]:
     """One problem per place, placed by ``doc``; ``root``: the model validated."""
-    errors = [(_data_loc(tuple(e["loc"]), e["type"] in ("missing", "extra_forbidden")), e)
+    errors = [(_field_loc(_data_loc(tuple(e["loc"]), e["type"] in ("missing",
+                                                                   "extra_forbidden")), e), e)
               for e in exc.errors()]
     deeper = {loc[:n] for loc, _ in errors for n in range(len(loc))}
     grouped: dict[Loc, list[str]] = {}
@@ -213,7 +220,8 @@ def _load(path: str | Path, overrides: list[str] | None, fast: bool,
     try:
         resolved = resolve(model, source=str(path))
     except SemanticError as exc:
-        raise ConfigError([doc.problem(i.loc, i.message) for i in exc.issues]) from None
+        raise ConfigError([doc.problem(doc.given_at(i.loc, i.also), i.message)
+                           for i in exc.issues]) from None
     return model, resolved, doc
 
 

@@ -20,6 +20,7 @@ from pydantic import (
 )
 
 from hpct.config.base import NAME, Name, Strict, TimeWindow
+from hpct.config.errors import FieldError
 from hpct.config.gait import Gait
 from hpct.config.limits import MAX_SEED
 from hpct.config.references import (  # noqa: F401
@@ -134,10 +135,8 @@ class Controller(GainsConfig):
             import re
 
             if not re.match(NAME, self.name):
-                raise ValueError(
-                    f"controller name {self.name!r} must be letters, digits and _ "
-                    "(not starting with a digit)"
-                )
+                raise FieldError("name", f"controller name {self.name!r} must be letters, "
+                                 "digits and _ (not starting with a digit)")
         return self
 
 

@@ -32,6 +32,12 @@ class Document:
     files: dict[Loc, str] = field(default_factory=dict)  # values from a base (extends)
     bases: dict[str, str] = field(default_factory=dict)  # base file -> the file extending it
 
+    def given_at(self, loc: Loc, also: tuple[Loc, ...]) -> Loc:
+        """Of the places that make one problem (``loc`` and ``also``), one a ``--set``
+        gave, else ``loc``: a name used twice is blamed on the override that repeats it."""
+        return next((place for place in (loc, *also)
+                     if any(place[:n] in self.overridden for n in range(len(place) + 1))), loc)
+
     def problem(self, loc: Loc, message: str) -> Problem:
         """Place a message at the deepest known position along ``loc`` (in the file that
         wrote the value there)."""

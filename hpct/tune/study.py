@@ -117,6 +117,7 @@ class StudyReport:
 
 
 Listener = Callable[[TrialResult, "Best | None"], None]
+Ticker = Callable[[float, float], None]  # (trials done, counting open trials' share; aim)
 
 
 @dataclass(frozen=True)
@@ -226,8 +227,9 @@ class Driver:
     """One invocation of a study (see the module docstring)."""
 
     def __init__(self, tune: Tune, store_path: Path, executor: LocalExecutor | RayExecutor,
-                 workers: int, listener: Listener | None = None) -> None:
-        self.tune = tune
+                 workers: int, listener: Listener | None = None, ticker: Ticker | None = None
+                 ) -> None:
+        self.tune, self.ticker = tune, ticker
         self.store_path = store_path
         self.executor = executor
         self.workers = max(1, workers)
@@ -261,6 +263,7 @@ class Driver:
             if self.tune.baseline is not None and not self.study.trials:
                 self.study.enqueue_trial(dict(self.tune.baseline))
             self.report = StudyReport(previous=self.done, recovered=recovered)
+            self._tick()  # the bar starts where a resumed study is
             self._feed()
             if self.pending:
                 self.executor.run(self.pending, self._on_start, self._on_done)
@@ -359,7 +362,15 @@ class Driver:
         self.report.runs += 1
         self._land(task["run_id"], outcome)
         self._feed()
+        self._tick()
         return True
+
+    def _tick(self) -> None:
+        """Tell the ticker this invocation's trials done (open ones by their runs' share)."""
+        if self.ticker is not None:
+            share = sum(len(o.verdicts) / len(o.runs) for o in self.open.values() if o.runs)
+            start = self.report.previous
+            self.ticker(self.done - start + share, max(0, self.tune.trials - start))
 
     def _land(self, run_id: str, outcome: dict[str, Any]) -> None:
         """A run's outcome reaches every open trial that waits for it."""
@@ -479,9 +490,11 @@ class Driver:
 
 
 def run_study(tune: Tune, store_path: Path, executor: LocalExecutor | RayExecutor,
-              workers: int, listener: Listener | None = None) -> StudyReport:
-    """Run (or resume) the study; a store that cannot be used is a located SweepError."""
+              workers: int, listener: Listener | None = None, ticker: Ticker | None = None
+              ) -> StudyReport:
+    """Run (or resume) the study (``listener``: each finished trial; ``ticker``: progress
+    after each run); a store that cannot be used is a located SweepError."""
     from hpct.tune.storage import store_errors
 
     with store_errors(store_path):
-        return Driver(tune, store_path, executor, workers, listener).run()
+        return Driver(tune, store_path, executor, workers, listener, ticker).run()

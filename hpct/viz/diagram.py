@@ -257,7 +257,9 @@ class DotJob:
 def _limit_output() -> None:  # in the child, before exec: dot's files stay bounded
     import resource
 
-    resource.setrlimit(resource.RLIMIT_FSIZE, (DOT_OUTPUT_LIMIT, DOT_OUTPUT_LIMIT))
+    hard = resource.getrlimit(resource.RLIMIT_FSIZE)[1]  # a lower one hpct runs under
+    limit = DOT_OUTPUT_LIMIT if hard == resource.RLIM_INFINITY else min(hard, DOT_OUTPUT_LIMIT)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
 
 
 def start(source: str, fmt: str = "svg") -> DotJob:

@@ -21,12 +21,15 @@ import json
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from hpct.html import esc, reproduce_command
 from hpct.html import page as html_page
+
+if TYPE_CHECKING:
+    from hpct.atomic import Staging
 
 REPORT_FILES = ("report.html", "run.json", "metrics.json", "trace.npz", "diagram.svg")
 VIDEO_NAMES = ("video.mp4", "video.gif")
@@ -52,42 +55,47 @@ class ReportSession:
     video: Path | None
     diagram: Any = None  # the running dot process, or the reason there is no diagram
     started: float = field(default=0.0)
+    staging: Staging | None = None  # where the files are written until they are all there
+    shown: Path | None = None  # where the video ends up (run.json names it)
 
     @classmethod
     def prepare(cls, directory: Path, experiment: Any, config_text: str, overrides: list[str],
-                *, video: Path | None, record: bool,
-                error: Callable[[str], Exception], given: str) -> ReportSession:
-        from hpct.atomic import clear_outputs
+                *, video: Path | None, record: bool, error: Callable[[str], Exception],
+                given: str, staging: Staging) -> ReportSession:
+        """Check the folder (nothing is removed: ``staging`` puts this run's files in place
+        once written) and start the diagram; a recorded video goes to ``staging``."""
+        from hpct.atomic import check_outputs
         from hpct.viz import diagram as dg
         from hpct.viz.video import can_render, mp4_available
 
-        # a folder holds one run's files: a former --out's trace.csv and plot.png go too
-        problem = clear_outputs(directory, (*REPORT_FILES, *VIDEO_NAMES, *OUT_FILES),
+        problem = check_outputs(directory, (*REPORT_FILES, *VIDEO_NAMES, *OUT_FILES),
                                 "report")
         if problem is not None:
             raise error(f"--report:1:1: {problem}")
+        shown = video
         if video is None and record and can_render(experiment.resolved.spec):
-            video = directory / ("video.mp4" if mp4_available() else "video.gif")
+            name = "video.mp4" if mp4_available() else "video.gif"
+            video, shown = staging.path(name), staging.target(name)
         session = cls(directory, experiment.resolved, config_text, given,
-                      list(overrides), experiment.seed, video)
+                      list(overrides), experiment.seed, video, staging=staging, shown=shown)
         try:  # dot draws while the plant runs
             session.diagram = dg.start(dg.dot_source(experiment.resolved))
         except (dg.DiagramError, OSError) as exc:
             session.diagram = str(exc)
         return session
 
-    def write(self, result: Any) -> Path:
-        """Write the folder's files and the page; returns the page's path."""
+    def writers(self, result: Any) -> list[tuple[str, Callable[[Path], None]]]:
+        """The folder's files and the page (last), each name with the function that writes
+        it (the diagram is finished here)."""
         from hpct.atomic import json_default, write_bytes, write_text
         from hpct.viz import diagram as dg
 
-        d = self.directory
-        d.mkdir(parents=True, exist_ok=True)
         columns, info = result.rollout.columns(), self.run_info()
-        write_text(d / "metrics.json", json.dumps(result.metrics, indent=2,
-                                                  default=json_default) + "\n")
-        write_trace(d / "trace.npz", columns)
-        write_text(d / "run.json", json.dumps(info, indent=2) + "\n")
+        metrics = json.dumps(result.metrics, indent=2, default=json_default) + "\n"
+        files: list[tuple[str, Callable[[Path], None]]] = [
+            ("metrics.json", lambda p: write_text(p, metrics)),
+            ("trace.npz", lambda p: write_trace(p, columns)),
+            ("run.json", lambda p: write_text(p, json.dumps(info, indent=2) + "\n"))]
         svg: str | None = None
         note = ""
         if isinstance(self.diagram, str):
@@ -95,21 +103,20 @@ class ReportSession:
         elif self.diagram is not None:
             try:
                 data = dg.finish(self.diagram)
-                write_bytes(d / "diagram.svg", data)
                 svg = data.decode()
+                files.append(("diagram.svg", lambda p: write_bytes(p, data)))
             except dg.DiagramError as exc:
                 note = str(exc)
-        page = d / "report.html"
         video = self.video if self.video is not None and self.video.exists() else None
-        write_text(page, run_page(self.resolved, result.metrics, columns, info, svg, note,
-                                  video))
-        return page
+        files.append(("report.html", lambda p: write_text(p, run_page(
+            self.resolved, result.metrics, columns, info, svg, note, video))))
+        return files
 
     def run_info(self) -> dict[str, Any]:
         return {"config": self.config_name, "config_text": self.config_text,
                 "overrides": self.overrides, "seed": self.seed,
                 "command": reproduce_command(self.config_name, self.overrides, self.seed),
-                "video": None if self.video is None else str(self.video)}
+                "video": None if self.shown is None else str(self.shown)}
 
 
 def write_trace(path: Path, columns: dict[str, np.ndarray]) -> None:
