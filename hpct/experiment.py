@@ -243,8 +243,26 @@ class Experiment:
         if status != "ok":
             metrics[f"{status}_at"] = float(done * r.control_dt)
             metrics["reason"] = reason
+        metrics["expectations"] = self._claims(metrics, rollout, own, bands, trace, plant_task)
+        # every claim holds (and the run finished): what `hpct run` exits 0 on
+        metrics["passed"] = status in FINISHED and all(e["passed"]
+                                                       for e in metrics["expectations"])
+        return metrics
+
+    def _claims(self, metrics: dict[str, Any], rollout: Rollout, own: np.ndarray,
+                bands: list[Any], trace: Any, plant_task: dict[str, Any]
+                ) -> list[dict[str, Any]]:
+        """Each ``expect:`` claim, its value and verdict; a claim whose window lies after
+        the run's end (a shortened or stopped run) is ``evaluated: false``, not failed."""
+        r = self.resolved
+        plant_window = r.model.metrics.plant_window
         windowed: dict[Window, dict[str, Any]] = {}  # claims sharing a window share it
+        claims: list[dict[str, Any]] = []
         for e in r.model.expect:
+            entry: dict[str, Any] = {"metric": e.metric, "claim": describe(e)}
+            if e.window is not None and e.window[0] >= metrics["sim_time"] - 1e-9:
+                claims.append({**entry, "value": None, "passed": False, "evaluated": False})
+                continue
             source = metrics
             if e.window is not None:
                 if e.window not in windowed:
@@ -258,12 +276,8 @@ class Experiment:
                 value = lookup(source, e.metric)
             except KeyError:
                 value = None
-            metrics["expectations"].append({"metric": e.metric, "claim": describe(e),
-                                            "value": plain(value), "passed": check(e, value)})
-        # every claim holds (and the run finished): what `hpct run` exits 0 on
-        metrics["passed"] = status in FINISHED and all(e["passed"]
-                                                       for e in metrics["expectations"])
-        return metrics
+            claims.append({**entry, "value": plain(value), "passed": check(e, value)})
+        return claims
 
 
 def _gains(spec: LevelSpec) -> Gains:

@@ -102,3 +102,53 @@ def test_plant_metrics_print_as_an_aligned_table() -> None:
     assert rows and all(len(ln) <= 100 for ln in r.stdout.splitlines()), r.stdout
     names = r.stdout[r.stdout.index("plant"):]
     assert "fell" in names and "mean_vx" in names
+
+
+@pytest.mark.parametrize("config,env,says", [
+    ("two_level.yaml", {"DISPLAY": ":0"}, "the linear:point_mass plant has no window"),
+    ("backhoe.yaml", {"DISPLAY": ":0"}, "the pymunk:arm plant has no window"),
+    ("quadruped.yaml", {"DISPLAY": ""}, "no display to open a window on"),
+    # Bullet ends the whole process (exit 1, nothing printed) on a display it cannot open
+    ("quadruped.yaml", {"DISPLAY": ":97"}, "no X server on display :97"),
+], ids=["linear", "pymunk_arm", "bullet_no_display", "bullet_display_gone"])
+def test_gui_that_cannot_open_a_window_says_so(config: str, env: dict[str, str],
+                                                says: str, tmp_path: Path,
+                                                monkeypatch: pytest.MonkeyPatch) -> None:
+    """Issue 29 item 20: --gui with no display, or on a plant without a window, ran
+    without a word."""
+    for key, value in env.items():
+        monkeypatch.setenv(key, value)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    if Path("/tmp/.X11-unix/X97").exists():
+        pytest.skip("an X server runs on display :97")
+    r = _hpct(["run", str(CONFIGS / config), *SHORT, "--gui", "-q"], tmp_path)
+    assert r.returncode in (0, 1), r.stderr[-2000:]
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"--gui:1:1: {says}"), r.stderr
+    assert lines[0].endswith("the run goes on without it")
+    assert "sim 0.05 s" in r.stdout  # it ran
+
+
+@pytest.mark.parametrize("as_json", [False, True], ids=["table", "json"])
+def test_a_claim_after_a_shortened_runs_end_is_not_evaluated(as_json: bool,
+                                                             tmp_path: Path) -> None:
+    """It printed `FAIL ... (value -)` for a claim over [2.0, end) of a 0.5 s run."""
+    import json
+
+    cmd = ["run", str(CONFIGS / "hexapod.yaml"), "--set", "timing.duration=0.5", "-q",
+           "--report", str(tmp_path / "r")] + (["--json"] if as_json else [])
+    r = _hpct(cmd, tmp_path)
+    assert r.returncode == 1, r.stderr[-2000:]  # the run does not show its claims hold
+    metrics = json.loads((tmp_path / "r" / "metrics.json").read_text())
+    windowed = [e for e in metrics["expectations"] if " over [" in e["claim"]]
+    assert windowed and all(e.get("evaluated") is False and e["value"] is None
+                            for e in windowed)
+    whole = [e for e in metrics["expectations"] if " over [" not in e["claim"]]
+    assert all("evaluated" not in e for e in whole)  # unchanged where they were evaluated
+    page = (tmp_path / "r" / "report.html").read_text()
+    assert page.count("not evaluated: the run ends at 0.5 s") == len(windowed)
+    if not as_json:
+        lines = [ln for ln in r.stdout.splitlines() if " over [" in ln]
+        assert lines and all(ln.lstrip().startswith("n/a") for ln in lines)
+        assert "not evaluated: the run ends at 0.5 s" in " ".join(r.stdout.split())
+        assert "FAIL" not in "".join(lines)

@@ -140,6 +140,59 @@ def test_shipped_studies_check_and_name_their_configs() -> None:
     assert walk.baseline is not None and walk.baseline["levels.gait.gait.period"] == 0.8
 
 
+def test_a_study_starts_from_the_configs_own_values_by_default() -> None:
+    """Issue 29 item 19: trial 0 is the config's own values (enqueued) unless asked not to,
+    so a short study is never worse than the config; a parameter the config does not write
+    (or writes outside the range) leaves trial 0 sampled, said, not refused."""
+    own = small(1)
+    assert own.baseline == {LEAN: 6.0, BOB_VX: 0.45}
+    assert small(1, baseline=False).baseline is None
+    unwritten = small(1, params=[f"{LEAN}=4:9", "levels.lean.controllers.lean.ki=0:1"])
+    assert unwritten.baseline is None
+    assert "levels.lean.controllers.lean.ki is not written in the config" in \
+        str(unwritten.no_baseline)
+    outside = small(1, params=[f"{LEAN}=7:9"])
+    assert outside.baseline is None and "outside" in str(outside.no_baseline)
+    with pytest.raises(SweepError, match="not written in the config"):  # asked for: refused
+        small(1, params=["levels.lean.controllers.lean.ki=0:1"], baseline=True)
+
+
+def test_a_short_study_is_never_worse_than_its_config(tmp_path: Path) -> None:
+    store = tmp_path / "b.sqlite"
+    res = runner.invoke(_app(), ["tune", str(CONFIG), "-p", f"{LEAN}=4:9", "--minimize",
+                                 "controllers.bob_x.rms_error", "--no-claims", "--trials",
+                                 "2", "--store", str(store), *[a for s in SHORT
+                                                               for a in ("--set", s)]])
+    assert res.exit_code == 0, res.output
+    assert "trial 0: the config's own values" in res.output
+    trials = [t for t in trials_of(store) if t.user_attrs.get("hpct_done")]
+    assert trials[0].params == {LEAN: 6.0}
+    own = hpct.load(CONFIG, overrides=SHORT).run().metrics["controllers"]["bob_x"]["rms_error"]
+    assert trials[0].user_attrs["value"] == pytest.approx(own)
+    assert min(t.user_attrs["value"] for t in trials) <= own
+
+
+def test_the_history_of_a_study_without_a_feasible_trial_draws_no_value() -> None:
+    """It drew every trial at a meaningless y = 1.00."""
+    from types import SimpleNamespace
+
+    from hpct.viz.study import history_figure
+
+    definition = {"name": "s", "objective": {"direction": "minimize", "aggregate": "worst",
+                                             "metric": "plant.x"}}
+    trials = [SimpleNamespace(number=i, user_attrs={"feasible": False, "value": None})
+              for i in range(4)]
+    ax = history_figure(definition, trials).axes[0]
+    assert list(ax.get_yticks()) == []
+    assert ax.get_ylabel().startswith("no feasible trial")
+    crosses = ax.get_lines()[0]
+    assert list(crosses.get_xdata()) == [0, 1, 2, 3]
+    feasible = [*trials, SimpleNamespace(number=4, user_attrs={
+        "feasible": True, "complete": True, "value": 0.25})]
+    ax = history_figure(definition, feasible).axes[0]
+    assert len(ax.get_yticks()) > 0 and ax.get_ylabel() == "worst of plant.x"
+
+
 # --------------------------------------------------------------------------- studies
 
 

@@ -245,6 +245,8 @@ class Plant(ABC, Generic[P]):
     # the spec a class is built for when none is handed over (a built-in plant's module
     # sets it beside its spec, so ``CartPole(CartPoleParams(), 0.001)`` works)
     default_spec: ClassVar[PlantSpec[Any] | None] = None
+    # the plant opens its engine's window when built with ``gui=True`` (``hpct run --gui``)
+    has_window: ClassVar[bool] = False
 
     def __init__(self, params: P, physics_dt: float, *, spec: PlantSpec[P] | None = None,
                  gui: bool = False) -> None:

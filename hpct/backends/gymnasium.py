@@ -179,6 +179,8 @@ def spec(model: str) -> PlantSpec[GymParams]:
 class GymPlant(Plant[GymParams]):
     """One env episode; the observation after the last step is what ``read`` returns."""
 
+    has_window = True  # the env's render_mode "human", where a display exists
+
     def __init__(self, params: GymParams, physics_dt: float, *,
                  spec: PlantSpec[GymParams] | None = None, gui: bool = False) -> None:
         super().__init__(params, physics_dt, spec=spec, gui=gui)

@@ -126,9 +126,39 @@ def _load(config: Path, overrides: list[str], seed: int | None, gui: bool
     try:
         path = resolve(config)
         text = read_text(path)
-        return path, text, load(path, overrides=overrides, seed=seed, gui=gui, text=text)
+        experiment = load(path, overrides=overrides, seed=seed, gui=gui, text=text)
     except ConfigError as exc:
         raise report(exc) from None
+    if gui:
+        why = _no_window(experiment)
+        if why is not None:
+            err.print(f"--gui:1:1: {why}; the run goes on without it", markup=False,
+                      highlight=False, soft_wrap=True)
+            experiment.gui = False
+    return path, text, experiment
+
+
+def _no_window(experiment: Any) -> str | None:
+    """Why ``--gui`` cannot open a window for this run (no window, no display), or None."""
+    import os
+
+    from hpct.backends.registry import plant_class
+
+    spec = experiment.resolved.spec
+    if not plant_class(spec).has_window:
+        return f"the {spec.key} plant has no window (--video records one)"
+    if not sys.platform.startswith("linux"):
+        return None
+    display = os.environ.get("DISPLAY", "")
+    if not display and not os.environ.get("WAYLAND_DISPLAY"):
+        return "no display to open a window on (DISPLAY is not set)"
+    import re
+
+    local = re.fullmatch(r"(?:unix)?:(\d+)(?:\.\d+)?", display)
+    if local and not Path(f"/tmp/.X11-unix/X{local.group(1)}").exists():
+        # the engine would end the process at once (exit 1) on a display it cannot open
+        return f"no X server on display {display} (no /tmp/.X11-unix/X{local.group(1)})"
+    return None
 
 
 def _video_size(text: str) -> tuple[int, int]:
@@ -305,6 +335,10 @@ def _print_summary(result: Any) -> None:
     if m["plant"]:
         _print_plant(m["plant"])
     for e in m["expectations"]:
+        if e.get("evaluated") is False:  # its window lies after the run's end
+            out.print(f"  [yellow]n/a[/]   {escape(e['claim'])}  (not evaluated: the run "
+                      f"ends at {round(m['sim_time'], 3)} s)")
+            continue
         mark = "[green]pass[/]" if e["passed"] else "[red]FAIL[/]"
         out.print(f"  {mark}  {escape(e['claim'])}  (value {escape(fmt(e['value']))})")
 

@@ -105,7 +105,8 @@ EarlyStopOpt = Annotated[
 
 BaselineOpt = Annotated[
     bool | None, typer.Option("--baseline/--no-baseline",
-                              help="first trial: the config's own values")
+                              help="first trial: the config's own values (default: "
+                              "yes when the config writes each parameter within its range)")
 ]
 
 WriteBestOpt = Annotated[
@@ -195,10 +196,12 @@ def _run_with_progress(go: Any, quiet: bool) -> Any:
 
 
 def _study_line(tn: Any, store_path: Path) -> str:
+    first = "trial 0: the config's own values" if tn.baseline is not None else \
+        f"trial 0 sampled ({tn.no_baseline})" if tn.no_baseline else "trial 0 sampled"
     return (f"study {tn.name}: {len(tn.params)} parameters, {len(tn.variants)} variant"
             f"{'s' if len(tn.variants) != 1 else ''} x {len(tn.seeds)} seed"
             f"{'s' if len(tn.seeds) != 1 else ''} = {tn.runs_per_trial} runs per trial, "
-            f"{tn.trials} trials, sampler {tn.sampler}; store {store_path}")
+            f"{tn.trials} trials, sampler {tn.sampler}, {first}; store {store_path}")
 
 
 def _trial_text(result: Any, best: Any) -> str:

@@ -17,7 +17,8 @@ A tune file is YAML, validated by a pydantic model (errors located ``FILE:LINE:C
     sampler_seed: 0
     claims: true                           # a run failing a claim of `expect:` is infeasible
     early_stop: true                       # stop a trial once it is infeasible or cannot win
-    baseline: false                        # trial 0: the config's own values of the params
+    baseline: true                         # trial 0: the config's own values (the default
+                                           # when the config writes each within its range)
 
 A METRIC is a dotted run metric (``plant.mean_vx``) or ``max(A, B, ...)`` / ``min(...)``
 of several, per run. The parameters, objective and variants are parsed by
@@ -94,6 +95,7 @@ class Tune:
     claims: bool = True
     early_stop: bool = True
     baseline: dict[str, float] | None = None
+    no_baseline: str | None = None  # why trial 0 is not the config's own values
     timeout: float | None = None
     source: Path | None = None
     over_text: tuple[str, ...] = field(default=())
@@ -223,8 +225,8 @@ def build(
                            [objective_where] * len(objective.metrics))
     _check_ends(cfg, read.text, fixed, fixed_places, variants, found)
     param_list = [p for p, _ in found.values()]
-    use_baseline = baseline if baseline is not None else bool(m.baseline)
-    base_values = _baseline(cfg, fixed, read.text, param_list) if use_baseline else None
+    base_values, no_baseline = _first_trial(_either(baseline, m.baseline, None), cfg, fixed,
+                                            read.text, param_list)
     return Tune(
         name=m.name or (source.stem if source else cfg.stem), config=cfg,
         config_hash=read.config_hash, config_text=read.text, fixed=fixed,
@@ -232,7 +234,7 @@ def build(
         seeds=tuple(seed_list), trials=_trials(m, trials), sampler=_sampler(m, sampler),
         sampler_seed=_sampler_seed(m, sampler_seed),
         claims=_either(claims, m.claims, True), early_stop=_either(early_stop, m.early_stop, True),
-        baseline=base_values,
+        baseline=base_values, no_baseline=no_baseline,
         timeout=timeout if timeout is not None else m.timeout, source=source,
         over_text=tuple(over_texts),
     )
@@ -402,6 +404,21 @@ def _sampler(m: TuneFileModel, sampler: str | None) -> str:
 
 def _value(p: Param, v: float) -> float | int:
     return round(v) if p.integer else v
+
+
+def _first_trial(asked: bool | None, cfg: Path, fixed: tuple[str, ...], text: str,
+                 params: list[Param]) -> tuple[dict[str, float] | None, str | None]:
+    """Trial 0's values: the config's own (asked for, or by default when the config writes
+    every parameter within its range; a study is then never worse than the config it
+    tunes), and why not, when they are not used by default."""
+    if asked is False:
+        return None, "--no-baseline"
+    if asked:
+        return _baseline(cfg, fixed, text, params), None
+    try:
+        return _baseline(cfg, fixed, text, params), None
+    except SweepError as exc:
+        return None, exc.message.removeprefix("baseline: ")
 
 
 def _baseline(cfg: Path, fixed: tuple[str, ...], text: str,

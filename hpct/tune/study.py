@@ -263,7 +263,6 @@ class Driver:
             if self.tune.baseline is not None and not self.study.trials:
                 self.study.enqueue_trial(dict(self.tune.baseline))
             self.report = StudyReport(previous=self.done, recovered=recovered)
-            self._tick()  # the bar starts where a resumed study is
             self._feed()
             if self.pending:
                 self.executor.run(self.pending, self._on_start, self._on_done)
@@ -369,8 +368,8 @@ class Driver:
         """Tell the ticker this invocation's trials done (open ones by their runs' share)."""
         if self.ticker is not None:
             share = sum(len(o.verdicts) / len(o.runs) for o in self.open.values() if o.runs)
-            start = self.report.previous
-            self.ticker(self.done - start + share, max(0, self.tune.trials - start))
+            self.ticker(self.done - self.report.previous + share,
+                        max(0, self.tune.trials - self.report.previous))
 
     def _land(self, run_id: str, outcome: dict[str, Any]) -> None:
         """A run's outcome reaches every open trial that waits for it."""
@@ -396,9 +395,10 @@ class Driver:
         if (metrics.get("plant") or {}).get("fell") is True:
             return Verdict(None, "the plant fell")
         if self.tune.claims and metrics.get("passed") is False:
-            failed = [e.get("claim") for e in metrics.get("expectations") or []
-                      if e.get("passed") is False]
-            return Verdict(None, "claim failed: " + (failed[0] if failed else "?"))
+            first: dict[str, Any] = next((e for e in metrics.get("expectations") or []
+                                          if e.get("passed") is False), {})
+            how = "not evaluated" if first.get("evaluated") is False else "failed"
+            return Verdict(None, f"claim {how}: {first.get('claim', '?')}")
         value = self.tune.objective.of_run(metrics)
         if value is None:
             return Verdict(None, f"no value of {self.tune.objective.text}")

@@ -275,10 +275,17 @@ def _claims(metrics: dict[str, Any]) -> str:
     if not items:
         return "<p class=note>The config makes no claims (no <code>expect:</code>).</p>"
     passed = sum(bool(e["passed"]) for e in items)
-    rows = "".join(
-        f'<tr class="claim {"pass" if e["passed"] else "fail"}"><td class=mark>'
-        f'{"pass" if e["passed"] else "FAIL"}</td><td>{esc(e["claim"])}</td>'
-        f'<td>{esc(_fmt(e.get("value")))}</td></tr>' for e in items)
+    end = f"not evaluated: the run ends at {round(float(metrics.get('sim_time') or 0), 3)} s"
+
+    def row(e: dict[str, Any]) -> str:
+        if e.get("evaluated") is False:  # its window lies after the run's end
+            return (f'<tr class="claim na"><td class=mark>n/a</td><td>{esc(e["claim"])}'
+                    f'</td><td>{esc(end)}</td></tr>')
+        return (f'<tr class="claim {"pass" if e["passed"] else "fail"}"><td class=mark>'
+                f'{"pass" if e["passed"] else "FAIL"}</td><td>{esc(e["claim"])}</td>'
+                f'<td>{esc(_fmt(e.get("value")))}</td></tr>')
+
+    rows = "".join(row(e) for e in items)
     return (f'<p><b>{passed} of {len(items)}</b> claims hold.</p><table class=grid id=claims>'
             f'<tr><th></th><th>claim</th><th>value</th></tr>{rows}</table>')
 

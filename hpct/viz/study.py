@@ -10,9 +10,21 @@ from hpct.viz.plots import _pyplot
 
 
 def plot_history(definition: dict[str, Any], trials: list[Any], target: Path) -> str:
-    """Objective against trial: feasible trials as dots, trials stopped because they could
-    not win as rings (their value so far, a bound), infeasible ones as crosses at the
-    axis edge, the best so far as a line."""
+    """Objective against trial (see :func:`history_figure`), written to ``target``."""
+    plt = _pyplot()
+    fig = history_figure(definition, trials)
+    fig.savefig(target, dpi=110)
+    plt.close(fig)
+    feasible = sum(1 for t in trials if t.user_attrs.get("feasible"))
+    return f"objective of {len(trials)} trials" + ("" if feasible else
+                                                   " (none feasible: no value drawn)")
+
+
+def history_figure(definition: dict[str, Any], trials: list[Any]) -> Any:
+    """Feasible trials as dots, trials stopped because they could not win as rings (their
+    value so far, a bound), infeasible ones as crosses at the axis edge, the best so far as
+    a line. With no feasible trial there is no value to draw: the crosses stand on a row
+    of their own, the value axis has no numbers."""
     plt = _pyplot()
     direction = definition["objective"]["direction"]
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
@@ -34,26 +46,31 @@ def plot_history(definition: dict[str, Any], trials: list[Any], target: Path) ->
         if best is not None:
             bx.append(t.number)
             by.append(best)
-    ax.plot(xs, ys, "o", ms=3.5, color="tab:blue", label="feasible trial")
+    obj = definition["objective"]
+    label = f"{obj['aggregate']} of {obj['metric']}"
+    if xs or sx:
+        ax.plot(xs, ys, "o", ms=3.5, color="tab:blue", label="feasible trial")
     if sx:
         ax.plot(sx, sy, "o", ms=3.5, mfc="none", color="tab:gray",
                 label="stopped: cannot beat the best (value so far)")
     if by:
         ax.step(bx, by, where="post", color="tab:green", label="best so far")
-    if ix:
-        lo, hi = ax.get_ylim() if ys else (0.0, 1.0)
+    if ix and (ys or sy):
+        lo, hi = ax.get_ylim()
         edge = hi if direction == "minimize" else lo
-        ax.plot(ix, [edge] * len(ix), "x", ms=4, color="tab:red", label="infeasible")
-    obj = definition["objective"]
+        ax.plot(ix, [edge] * len(ix), "x", ms=4, color="tab:red",
+                label="infeasible (at the edge: no value)")
+    elif ix:  # nothing feasible: no value axis to place them on
+        ax.plot(ix, [0.0] * len(ix), "x", ms=4, color="tab:red", label="infeasible")
+        ax.set_yticks([])
+        label = f"no feasible trial: no {label} to draw"
     ax.set_xlabel("trial")
-    ax.set_ylabel(f"{obj['aggregate']} of {obj['metric']}", fontsize=8)
+    ax.set_ylabel(label, fontsize=8)
     ax.set_title(f"study {definition['name']} ({obj['direction']})")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(target, dpi=110)
-    plt.close(fig)
-    return f"objective of {len(trials)} trials"
+    return fig
 
 
 def plot_importance(name: str, importance: dict[str, float], n_feasible: int,

@@ -57,6 +57,8 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
     """One BulletClient per plant, built on reset or taken over, restored, from an
     earlier plant with the same parameters (:mod:`hpct.backends.legged.world`)."""
 
+    has_window = True  # Bullet's GUI, where a display exists
+
     def __init__(self, params: LeggedParams, physics_dt: float, *,
                  spec: PlantSpec[LeggedParams] | None = None, gui: bool = False) -> None:
         super().__init__(params, physics_dt, spec=spec, gui=gui)
