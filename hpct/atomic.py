@@ -76,9 +76,10 @@ class Staging:
     run's files until this run has files of its own, and then holds this run's only (the
     other files named in ``clears`` go)."""
 
-    def __init__(self, directory: Path, clears: tuple[str, ...]) -> None:
+    def __init__(self, directory: Path, clears: tuple[str, ...], label: str = "") -> None:
         self.directory = directory
         self.clears = clears
+        self.label = label  # who writes there, for messages (an option: ``--out``)
         self._stage: Path | None = None
 
     def path(self, name: str) -> Path:

@@ -94,7 +94,7 @@ def run(
             session = ReportSession.prepare(
                 report_dir, experiment, text, overrides, video=video, record=report_video,
                 error=bad_input, given=str(config),
-                staging=_staging(stagings, report_dir, clears(report_dir)))
+                staging=_staging(stagings, report_dir, clears(report_dir), "--report"))
             if video is None and session.video is not None:
                 video = session.video
         recorder = None if video is None else _recorder(video, experiment, fps, size,
@@ -209,14 +209,15 @@ def _run_with_progress(experiment: Any, quiet: bool, video: Any = None) -> Any:
         return experiment.run(None if quiet else lambda t, _: bar.update(t), video=video)
 
 
-def _staging(stagings: dict[Path, Any], directory: Path, clears: tuple[str, ...]) -> Any:
+def _staging(stagings: dict[Path, Any], directory: Path, clears: tuple[str, ...],
+             option: str) -> Any:
     """The one :class:`hpct.atomic.Staging` of ``directory`` (``--out`` and ``--report``
     may name the same folder)."""
     from hpct.atomic import Staging
 
     key = directory.resolve()
     if key not in stagings:
-        stagings[key] = Staging(directory, clears)
+        stagings[key] = Staging(directory, clears, option)
     else:
         stagings[key].clears = tuple(dict.fromkeys((*stagings[key].clears, *clears)))
     return stagings[key]
@@ -230,7 +231,8 @@ def _prepare_outputs(out_dir: Path | None, plot: bool, stagings: dict[Path, Any]
     problem = prepare(out_dir)
     if problem is not None:
         raise bad_input(f"{'--plot' if out_dir is None else '--out'}:1:1: {problem}")
-    return _staging(stagings, out_dir or Path("."), clears(out_dir))
+    return _staging(stagings, out_dir or Path("."), clears(out_dir),
+                    "--plot" if out_dir is None else "--out")
 
 
 def _computed(experiment: Any, path: Path, overrides: list[str], quiet: bool,
@@ -253,33 +255,44 @@ def _write_all(result: Any, out_dir: Path | None, plot: bool, out_stage: Any,
     from hpct.viz.outputs import writers
 
     jobs: list[tuple[str, Any, str, Any]] = []  # option, staging, file name, writer
-    if out_stage is not None:
-        option = "--plot" if out_dir is None else "--out"
-        jobs += [(option, out_stage, name, write) for name, write in
-                 writers(result, trace=out_dir is not None, plot=plot or out_dir is not None)]
-    if session is not None:
-        jobs += [("--report", session.staging, name, write)
-                 for name, write in session.writers(result)]
     failed: list[tuple[str, Path, OSError]] = []
     try:
+        if out_stage is not None:
+            jobs += [("--plot" if out_dir is None else "--out", out_stage, name, write)
+                     for name, write in writers(result, trace=out_dir is not None,
+                                                plot=plot or out_dir is not None)]
+        if session is not None:  # (this waits for the diagram)
+            jobs += [("--report", session.staging, name, write)
+                     for name, write in session.writers(result)]
         for option, staging, name, write in jobs:
             try:
                 write(staging.path(name))
             except OSError as exc:  # the disk is full, the folder went away, ...
                 failed.append((option, staging.target(name), exc))
     except KeyboardInterrupt:
-        for staging in stagings.values():
-            staging.commit()
+        _commit(stagings)
         err.print("interrupted while writing the outputs: the files written are "
                   "complete, the others were not written", markup=False)
         raise typer.Exit(INTERRUPTED) from None
-    written = [staging.target(name) for staging in stagings.values()
-               for name in staging.commit()]
+    written = _commit(stagings)
     if failed:
         raise bad_input(_not_written(failed, written))
     if session is not None and not quiet:
         err.print(f"wrote {session.staging.target('report.html')}", markup=False,
                   highlight=False, soft_wrap=True)
+
+
+def _commit(stagings: dict[Path, Any]) -> list[Path]:
+    """Put every staging's files in place; the paths they now have. A folder that went away
+    or turned read-only meanwhile is one line (exit 2)."""
+    written: list[Path] = []
+    for staging in stagings.values():
+        try:
+            written += [staging.target(name) for name in staging.commit()]
+        except OSError as exc:
+            raise bad_input(f"{staging.label or '--out'}:1:1: cannot put the files in place in "
+                            f"{staging.directory}: {exc.strerror or exc}") from None
+    return written
 
 
 def _not_written(failed: list[tuple[str, Path, OSError]], written: list[Path]) -> str:
