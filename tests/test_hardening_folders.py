@@ -144,6 +144,9 @@ def test_report_and_plot_read_only_the_folders_own_files(
     for text in (page, out, err):
         assert "SECRET" not in text and base64.b64encode(SECRET).decode()[:40] not in text
     assert secret.read_bytes() == before[1]
+    if leak == "config_names_a_robot_file":  # refused before the file is opened (it was
+        # read, and refused as a URDF, once the robot moved to plant.params.body.urdf)
+        assert code == 2 and "the robot file" in err and "outside the folder" in err, err
 
 
 # ----------------------------------------------------------------------------- item 4

@@ -284,6 +284,17 @@ def video_bytes(path: Path) -> bytes:
     return data
 
 
+def _robots(params: Any, depth: int = 0) -> list[Any]:
+    """Every ``urdf:`` value in a plant's parameters, at any depth (``body.urdf``)."""
+    if depth > 20:
+        return []
+    if isinstance(params, dict):
+        found = [params["urdf"]] if "urdf" in params else []
+        return found + [r for v in params.values() for r in _robots(v, depth + 1)]
+    if isinstance(params, list):
+        return [r for v in params for r in _robots(v, depth + 1)]
+    return []
+
 
 def load_run_config(directory: Path, info: dict[str, Any], given: bool) -> Any:
     """The resolved config of a folder's run: run.json's text (a problem in it is placed at
@@ -297,11 +308,9 @@ def load_run_config(directory: Path, info: dict[str, Any], given: bool) -> Any:
         if not given:
             data = read_document(info["config"], text=info["config_text"]).data
             plant = data.get("plant") if isinstance(data, dict) else None
-            params = plant.get("params") if isinstance(plant, dict) else None
-            robot = params.get("urdf") if isinstance(params, dict) else None
-            if robot is not None:
-                from hpct.backends.legged.urdf_model import SHIPPED
+            from hpct.backends.legged.urdf_model import SHIPPED
 
+            for robot in _robots(plant.get("params") if isinstance(plant, dict) else None):
                 if not isinstance(robot, str) or robot not in SHIPPED:
                     raise FolderError(where, f"config_text: the robot file {robot!r} is "
                                       "outside the folder; give the run's config with "
