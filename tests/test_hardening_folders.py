@@ -117,6 +117,13 @@ def _config_names_a_robot_file(d: Path, secret: Path) -> None:
     (d / "run.json").write_text(json.dumps(info))
 
 
+def _config_extends_a_file(d: Path, secret: Path) -> None:
+    secret.write_text("name: SECRET\n")  # a config a sender points the run's config at
+    info = json.loads((d / "run.json").read_text())
+    info["config_text"] = f"extends: {secret}\n" + info["config_text"]
+    (d / "run.json").write_text(json.dumps(info))
+
+
 LEAKS: dict[str, Callable[[Path, Path], None]] = {
     "video_named_in_run_json": _video_named_in_run_json,
     "video_is_a_link": _video_is_a_link,
@@ -125,6 +132,7 @@ LEAKS: dict[str, Callable[[Path, Path], None]] = {
     "run_json_is_a_link": _run_json_is_a_link,
     "trace_is_a_link": _trace_is_a_link,
     "config_names_a_robot_file": _config_names_a_robot_file,
+    "config_extends_a_file": _config_extends_a_file,
 }
 
 
@@ -147,6 +155,21 @@ def test_report_and_plot_read_only_the_folders_own_files(
     if leak == "config_names_a_robot_file":  # refused before the file is opened (it was
         # read, and refused as a URDF, once the robot moved to plant.params.body.urdf)
         assert code == 2 and "the robot file" in err and "outside the folder" in err, err
+    if leak == "config_extends_a_file":  # the base was read (and its name shown)
+        assert code == 2 and "is not a packaged config" in err, err
+
+
+def test_a_run_of_a_config_extending_a_packaged_one_is_remade(tmp_path: Path) -> None:
+    """Bases that come with hpct are found by name: remaking such a run's page reads no
+    file the folder names."""
+    d = tmp_path / "r"
+    code, _, err = invoke(["run", str(CONFIGS / "hexapod_walk_rough.yaml"), "--set",
+                           "timing.duration=0.1", "--report", str(d), "--no-report-video",
+                           "-q"])
+    assert code == 1, err  # a 0.1 s walk fails its claims
+    assert "extends:" in json.loads((d / "run.json").read_text())["config_text"]
+    code, _, err = invoke(["report", str(d)])
+    assert code == 0, err
 
 
 # ----------------------------------------------------------------------------- item 4

@@ -14,7 +14,10 @@ overridden value in the child's.
 
 from __future__ import annotations
 
+import contextlib
 import os
+from collections.abc import Iterator
+from contextvars import ContextVar
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +27,20 @@ from hpct.config.yaml_doc import MAX_NODES, Document, inherited, parse_yaml, rea
 MAX_EXTENDS = 16  # bases in one chain; shipped configs use one
 KEYS = ("extends", "remove")  # read here, never seen by the schema
 Chain = tuple[tuple[str, Path], ...]  # (file as shown, real path), the loaded file first
+# set while a config from a file someone sent is loaded (a run folder's run.json): a base
+# is then found among the packaged configs by its name only, never as a path it names
+_PACKAGED_ONLY: ContextVar[str | None] = ContextVar("packaged_bases_only", default=None)
+
+
+@contextlib.contextmanager
+def packaged_bases_only(why: str) -> Iterator[None]:
+    """Within the block a base must be a packaged config (``a1.yaml``, ``hpct:a1``); any
+    other is refused, ``why`` saying what to do instead."""
+    token = _PACKAGED_ONLY.set(why)
+    try:
+        yield
+    finally:
+        _PACKAGED_ONLY.reset(token)
 
 
 def extend(doc: Document, *, fast: bool = False, chain: Chain = ()) -> Document:
@@ -99,6 +116,15 @@ def _find(doc: Document, target: Any, chain: Chain) -> str:
         raise _error(doc, ("extends",), "a config's name or a path (relative to "
                      f"this file) is expected, got {target!r}")
     found: str | None = None
+    only = _PACKAGED_ONLY.get()
+    if only is not None:
+        named = None if "/" in target or os.sep in target else \
+            packaged.find(target.removeprefix(packaged.PREFIX))
+        if named is None:
+            what = repr(target) if len(target) < 60 else repr(target[:57]) + "..."
+            raise _error(doc, ("extends",), f"the base {what} is not a packaged config; "
+                         f"{only}")
+        return str(named)
     try:
         if not target.startswith(packaged.PREFIX):
             local = os.path.normpath(os.path.join(os.path.dirname(doc.file), target))

@@ -299,27 +299,36 @@ def _robots(params: Any, depth: int = 0) -> list[Any]:
 def load_run_config(directory: Path, info: dict[str, Any], given: bool) -> Any:
     """The resolved config of a folder's run: run.json's text (a problem in it is placed at
     run.json) or the ``--config`` the user gave. A run.json config may name only a robot
-    model that comes with hpct: loading it reads no file outside the folder."""
+    model and bases (``extends:``) that come with hpct: loading it reads no file outside
+    the folder."""
+    from hpct.config.loader import load_config
+
+    if given:
+        return load_config(info["config"], info["overrides"], text=info["config_text"])[1]
     from hpct.config.errors import ConfigError
-    from hpct.config.loader import load_config, read_document
+    from hpct.config.extends import packaged_bases_only
 
     where = directory / "run.json"
     try:
-        if not given:
-            data = read_document(info["config"], text=info["config_text"]).data
-            plant = data.get("plant") if isinstance(data, dict) else None
-            from hpct.backends.legged.urdf_model import SHIPPED
-
-            for robot in _robots(plant.get("params") if isinstance(plant, dict) else None):
-                if not isinstance(robot, str) or robot not in SHIPPED:
-                    raise FolderError(where, f"config_text: the robot file {robot!r} is "
-                                      "outside the folder; give the run's config with "
-                                      "--config")
-        return load_config(info["config"], info["overrides"], text=info["config_text"])[1]
+        with packaged_bases_only("a file run.json names is not read: give the run's config "
+                                 "with --config"):
+            return _recorded_config(where, info)
     except ConfigError as exc:
-        if given:
-            raise
         raise FolderError(where, f"config_text: {exc.problems[0]}") from None
+
+
+def _recorded_config(where: Path, info: dict[str, Any]) -> Any:
+    """run.json's config, its robot checked first (only a packaged model)."""
+    from hpct.backends.legged.urdf_model import SHIPPED
+    from hpct.config.loader import load_config, read_document
+
+    data = read_document(info["config"], text=info["config_text"]).data
+    plant = data.get("plant") if isinstance(data, dict) else None
+    for robot in _robots(plant.get("params") if isinstance(plant, dict) else None):
+        if not isinstance(robot, str) or robot not in SHIPPED:
+            raise FolderError(where, f"config_text: the robot file {robot!r} is outside the "
+                              "folder; give the run's config with --config")
+    return load_config(info["config"], info["overrides"], text=info["config_text"])[1]
 
 
 def check_fits(directory: Path, resolved: Any, metrics: dict[str, Any] | None,
