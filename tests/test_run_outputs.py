@@ -180,3 +180,23 @@ def test_a_full_disk_is_one_line_naming_the_file(config: Path, option: str, limi
         assert all((out / n).read_bytes() != OLD.encode() for n in names)
         said = line.split("(written: ")[1]
         assert all(str(out / n) in said for n in kept)
+
+
+def test_a_video_that_cannot_be_written_is_one_line_and_the_run_is_kept(
+        tmp_path: Path) -> None:
+    """A full disk while the GIF was written ended in an OSError traceback from inside the
+    run, the run's results lost."""
+    video = tmp_path / "v.gif"
+    video.write_text(OLD)
+    args = _hpct("run", str(PENDULUM), "--set", "timing.duration=10", "-q", "--video",
+                 str(video))
+    proc = subprocess.run(args, capture_output=True, text=True, env=_env(), timeout=300,
+                          preexec_fn=lambda: _limited(50_000))
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
+    assert lines[0].startswith(f"--video:1:1: cannot write {video}")
+    assert "File too large" in lines[0]
+    assert video.read_text() == OLD  # written whole or not at all: the old file stays
+    assert "pendulum: ok" in proc.stdout  # the summary of the run that was kept
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["v.gif"]  # no temporary file

@@ -103,7 +103,8 @@ def run(
 
         with one_press_in():
             result = _computed(experiment, path, overrides, as_json or quiet, recorder)
-            _write_all(result, out_dir, plot, out_stage, session, stagings, as_json)
+            problem = _write_all(result, out_dir, plot, out_stage, session, stagings,
+                                 as_json, _video_failure(recorder, session))
     finally:
         for staging in stagings.values():
             staging.abandon()  # what was not put in place (a run refused or cut short)
@@ -111,6 +112,8 @@ def run(
         sys.stdout.write(json.dumps(result.metrics, default=json_default) + "\n")
     else:
         _print_summary(result)
+    if problem is not None:  # an output that could not be written: after the summary
+        raise bad_input(problem)
     if result.status == "interrupted":
         raise typer.Exit(INTERRUPTED)
     raise typer.Exit(OK if result.passed else FAILED)
@@ -247,15 +250,25 @@ def _computed(experiment: Any, path: Path, overrides: list[str], quiet: bool,
         raise typer.Exit(INTERRUPTED) from None
 
 
+def _video_failure(recorder: Any, session: Any) -> list[tuple[str, Path, str]]:
+    """The video that could not be written (a full disk), as :func:`_write_all` lists it."""
+    if recorder is None or recorder.error is None:
+        return []
+    if session is not None and recorder.path == session.video:
+        return [("--report", session.shown, recorder.error)]
+    return [("--video", recorder.path, recorder.error)]
+
+
 def _write_all(result: Any, out_dir: Path | None, plot: bool, out_stage: Any,
-               session: Any, stagings: dict[Path, Any], quiet: bool) -> None:
-    """Write every output into its folder's staging, then put them in place. A file that
-    cannot be written (a full disk) is one line naming it (exit 2), the others are still
-    written and kept; a Ctrl-C past the grace keeps the files written so far (exit 130)."""
+               session: Any, stagings: dict[Path, Any], quiet: bool,
+               failed: list[tuple[str, Path, str]]) -> str | None:
+    """Write every output into its folder's staging, then put them in place; the line
+    naming the files that could not be written (a full disk; ``failed`` has those already
+    known), if any: the others are still written and kept. A Ctrl-C past the grace keeps
+    the files written so far (exit 130)."""
     from hpct.viz.outputs import writers
 
     jobs: list[tuple[str, Any, str, Any]] = []  # option, staging, file name, writer
-    failed: list[tuple[str, Path, OSError]] = []
     try:
         if out_stage is not None:
             jobs += [("--plot" if out_dir is None else "--out", out_stage, name, write)
@@ -268,7 +281,8 @@ def _write_all(result: Any, out_dir: Path | None, plot: bool, out_stage: Any,
             try:
                 write(staging.path(name))
             except OSError as exc:  # the disk is full, the folder went away, ...
-                failed.append((option, staging.target(name), exc))
+                why = exc.strerror or str(exc) or type(exc).__name__
+                failed.append((option, staging.target(name), why))
     except KeyboardInterrupt:
         _commit(stagings)
         err.print("interrupted while writing the outputs: the files written are "
@@ -276,10 +290,11 @@ def _write_all(result: Any, out_dir: Path | None, plot: bool, out_stage: Any,
         raise typer.Exit(INTERRUPTED) from None
     written = _commit(stagings)
     if failed:
-        raise bad_input(_not_written(failed, written))
+        return _not_written(failed, written, bool(stagings))
     if session is not None and not quiet:
         err.print(f"wrote {session.staging.target('report.html')}", markup=False,
                   highlight=False, soft_wrap=True)
+    return None
 
 
 def _commit(stagings: dict[Path, Any]) -> list[Path]:
@@ -295,14 +310,14 @@ def _commit(stagings: dict[Path, Any]) -> list[Path]:
     return written
 
 
-def _not_written(failed: list[tuple[str, Path, OSError]], written: list[Path]) -> str:
+def _not_written(failed: list[tuple[str, Path, str]], written: list[Path],
+                 folders: bool) -> str:
     """One line: the files that could not be written, why, and what was."""
-    option, _, exc = failed[0]
+    option, _, why = failed[0]
     names = ", ".join(str(target) for _, target, _ in failed)
-    why = exc.strerror or str(exc) or type(exc).__name__
-    kept = f"written: {', '.join(str(p) for p in written)}" if written else \
-        "nothing written; the folder keeps the files it had"
-    return f"{option}:1:1: cannot write {names}: {why} ({kept})"
+    kept = f" (written: {', '.join(str(p) for p in written)})" if written else \
+        " (nothing written; the folder keeps the files it had)" if folders else ""
+    return f"{option}:1:1: cannot write {names}: {why}{kept}"
 
 
 def _print_plant(plant: dict[str, Any]) -> None:

@@ -8,6 +8,7 @@ shows the references that have a place in the world as markers (the plant draws 
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -78,6 +79,7 @@ class VideoRecorder:
         self.frames: list[np.ndarray] = []
         self._writer: Any = None
         self.count = 0
+        self.error: str | None = None  # why the file could not be written (the run goes on)
 
     @property
     def mp4(self) -> bool:
@@ -101,25 +103,55 @@ class VideoRecorder:
         if not self.mp4:
             self.frames.append(frame)
             return
-        if self._writer is None:
-            self._writer = _mp4_writer(self.path, self.fps)
-        self._writer.append_data(frame)
+        if self.error is not None:
+            return
+        try:
+            if self._writer is None:
+                self._writer = _mp4_writer(self.path, self.fps)
+            self._writer.append_data(frame)
+        except VideoError:
+            raise
+        except Exception as exc:
+            self._failed(exc)
 
     def close(self) -> None:
+        """Write the video; a file that cannot be written is :attr:`error`, not raised
+        (the run it records is kept), and leaves no partial file."""
         if self.mp4:
-            if self._writer is not None:
-                self._writer.close()
-                self._writer = None
+            writer, self._writer = self._writer, None
+            if writer is not None:
+                try:
+                    writer.close()
+                except Exception as exc:
+                    self._failed(exc)
             return
         from PIL import Image
+
+        from hpct.atomic import atomic_path
 
         if not self.frames:
             return
         images = [Image.fromarray(f) for f in self.frames]
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        images[0].save(self.path, save_all=True, append_images=images[1:], loop=0,
-                       duration=self.frame_ms, optimize=False)
         self.frames = []
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            with atomic_path(self.path) as tmp:
+                images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:],
+                               loop=0, duration=self.frame_ms, optimize=False)
+        except OSError as exc:
+            self._failed(exc)
+
+    def _failed(self, exc: BaseException) -> None:
+        why = getattr(exc, "strerror", None) or " ".join(str(exc).split())[:200] or \
+            type(exc).__name__
+        self.error = why
+        if self._writer is not None:
+            with contextlib.suppress(Exception):
+                self._writer.close()
+            self._writer = None
+        if self.mp4:  # written in place as it was recorded: no partial file is left
+            with contextlib.suppress(OSError):
+                self.path.unlink()
 
 
 GifRecorder = VideoRecorder  # the former name (GIF when the path ends in .gif)
