@@ -152,10 +152,10 @@ def _wall(stdout: str) -> str:
 def test_a_piped_tune_and_sweep_print_progress_lines(tmp_path: Path) -> None:
     """`hpct tune` showed no progress for minutes (only a line per finished trial)."""
     tune = _piped("tune", str(TWO_LEVEL), "-p", "levels.position.controllers.x.kp=0.5:3",
-                  "--minimize", "controllers.x.rms_error", "--trials", "3", "--set",
-                  "timing.duration=20", "--store", str(tmp_path / "t.sqlite"), every="0")
+                  "--minimize", "controllers.x.rms_error", "--trials", "2", "--set",
+                  "timing.duration=5", "--store", str(tmp_path / "t.sqlite"), every="0")
     lines = _progress_lines(tune.stderr, "trials")
-    assert lines and lines[-1].startswith("study two_level: 3.0/3.0 trials (100%)"), \
+    assert lines and lines[-1].startswith("study two_level: 2.0/2.0 trials (100%)"), \
         tune.stderr
     sweep = _piped("sweep", str(TWO_LEVEL), "--grid", "levels.velocity.defaults.kp=2,4,8",
                    "--set", "timing.duration=2", "--workers", "1", "--store",

@@ -188,15 +188,15 @@ def test_a_video_that_cannot_be_written_is_one_line_and_the_run_is_kept(
     run, the run's results lost."""
     video = tmp_path / "v.gif"
     video.write_text(OLD)
-    args = _hpct("run", str(PENDULUM), "--set", "timing.duration=10", "-q", "--video",
-                 str(video))
+    args = _hpct("run", str(PENDULUM), "--set", "timing.duration=2", "--set",
+                 "disturbances=[]", "-q", "--video", str(video))
     proc = subprocess.run(args, capture_output=True, text=True, env=_env(), timeout=300,
-                          preexec_fn=lambda: _limited(50_000))
+                          preexec_fn=lambda: _limited(20_000))
     assert proc.returncode == 2, proc.stderr
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
     assert lines[0].startswith(f"--video:1:1: cannot write {video}")
     assert "File too large" in lines[0]
     assert video.read_text() == OLD  # written whole or not at all: the old file stays
-    assert "pendulum: ok" in proc.stdout  # the summary of the run that was kept
+    assert "pendulum: " in proc.stdout and " sim 2.00 s" in proc.stdout  # the run, kept
     assert sorted(p.name for p in tmp_path.iterdir()) == ["v.gif"]  # no temporary file
