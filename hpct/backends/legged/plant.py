@@ -52,15 +52,12 @@ from hpct.backends.legged.world import (
     restore,
 )
 
-# a reused world needs the body this far above the ground at the start (Bullet's contact
-# breaking threshold is 0.02 m)
-START_CLEARANCE = 0.05
+START_CLEARANCE = 0.05  # m of body above ground a reused world needs (Bullet breaks contact: 0.02)
 
 
 class LeggedPlant(Sensing, Events, Workspace, Plant[LeggedParams]):
     """One BulletClient per plant, built on reset or taken over, restored, from an
     earlier plant with the same parameters (:mod:`hpct.backends.legged.world`)."""
-
     has_window = True  # Bullet's GUI, where a display exists
 
     def __init__(self, params: LeggedParams, physics_dt: float, *,
