@@ -117,6 +117,7 @@ class StudyReport:
 
 
 Listener = Callable[[TrialResult, "Best | None"], None]
+Ticker = Callable[[float, float], None]  # (trials done, counting open trials' share; aim)
 
 
 @dataclass(frozen=True)
@@ -226,8 +227,9 @@ class Driver:
     """One invocation of a study (see the module docstring)."""
 
     def __init__(self, tune: Tune, store_path: Path, executor: LocalExecutor | RayExecutor,
-                 workers: int, listener: Listener | None = None) -> None:
-        self.tune = tune
+                 workers: int, listener: Listener | None = None, ticker: Ticker | None = None
+                 ) -> None:
+        self.tune, self.ticker = tune, ticker
         self.store_path = store_path
         self.executor = executor
         self.workers = max(1, workers)
@@ -359,7 +361,15 @@ class Driver:
         self.report.runs += 1
         self._land(task["run_id"], outcome)
         self._feed()
+        self._tick()
         return True
+
+    def _tick(self) -> None:
+        """Tell the ticker this invocation's trials done (open ones by their runs' share)."""
+        if self.ticker is not None:
+            share = sum(len(o.verdicts) / len(o.runs) for o in self.open.values() if o.runs)
+            self.ticker(self.done - self.report.previous + share,
+                        max(0, self.tune.trials - self.report.previous))
 
     def _land(self, run_id: str, outcome: dict[str, Any]) -> None:
         """A run's outcome reaches every open trial that waits for it."""
@@ -385,9 +395,10 @@ class Driver:
         if (metrics.get("plant") or {}).get("fell") is True:
             return Verdict(None, "the plant fell")
         if self.tune.claims and metrics.get("passed") is False:
-            failed = [e.get("claim") for e in metrics.get("expectations") or []
-                      if e.get("passed") is False]
-            return Verdict(None, "claim failed: " + (failed[0] if failed else "?"))
+            first: dict[str, Any] = next((e for e in metrics.get("expectations") or []
+                                          if e.get("passed") is False), {})
+            how = "not evaluated" if first.get("evaluated") is False else "failed"
+            return Verdict(None, f"claim {how}: {first.get('claim', '?')}")
         value = self.tune.objective.of_run(metrics)
         if value is None:
             return Verdict(None, f"no value of {self.tune.objective.text}")
@@ -479,9 +490,11 @@ class Driver:
 
 
 def run_study(tune: Tune, store_path: Path, executor: LocalExecutor | RayExecutor,
-              workers: int, listener: Listener | None = None) -> StudyReport:
-    """Run (or resume) the study; a store that cannot be used is a located SweepError."""
+              workers: int, listener: Listener | None = None, ticker: Ticker | None = None
+              ) -> StudyReport:
+    """Run (or resume) the study (``listener``: each finished trial; ``ticker``: progress
+    after each run); a store that cannot be used is a located SweepError."""
     from hpct.tune.storage import store_errors
 
     with store_errors(store_path):
-        return Driver(tune, store_path, executor, workers, listener).run()
+        return Driver(tune, store_path, executor, workers, listener, ticker).run()
