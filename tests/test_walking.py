@@ -435,16 +435,17 @@ def test_hexapod_walks_an_arc_of_radius_vx_over_yaw_rate() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="measured: 79 deg/s over [6, 60) s at a 2.62 rad/s "
-                   "command, as at 1.3 rad/s: the feet's reach and the shoulders' yaw "
-                   "range cap it; see docs/results/walking.md")
 def test_hexapod_turns_in_place_at_the_goal_rate() -> None:
-    """Issue 12's goal: 150 deg/s (a hand-written IK controller reaches 204)."""
+    """Issues 12 and 26: 150 deg/s (a hand-written IK controller reaches 204), the command
+    ramped over 4 s, 30 s (window [6, 30)); the body within 0.1 m of its mean position."""
     result = hpct.load("configs/hexapod_turn.yaml", overrides=[
-        "references.yaw_rate.steps=[[2.0, 2.62]]"]).run()
+        "references.yaw_rate={waypoints: [[2.0, 0.0], [6.0, 2.62]]}",
+        "timing.duration=30"]).run()
     p = result.metrics["plant"]
     assert p["fell"] is False
-    assert p["mean_yaw_rate_deg"] >= 150.0
+    assert p["mean_yaw_rate_deg"] >= 150.0 * 0.99  # the command is 150.1 deg/s
+    assert p["centroid_drift"] <= 0.1
+    assert p["max_rel_tilt_deg"] <= 5.0
 
 
 # issue 12: rough ground and stairs. The shipped 30 s runs (seed 0) are shared with

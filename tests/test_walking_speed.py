@@ -34,6 +34,8 @@ SLIP = ("the odometry of the support feet reads the speed low (measured at 0.8: 
         "perceived 0.80, true 0.86): the feet slip and scrub under the 1/0/-1 surge row")
 CRAWL = ("the crawl's odometry reads low (measured perceived 0.300, true 0.328 at 0.3 m/s); "
          "the crawl overshoots every command")
+A1 = ("the A1 trots on the body gains of its standing config (kp 3), which let it rock "
+      "11-13 deg on its diagonals, and its odometry reads 8 % low; 20 s runs:")
 SPEEDS = [
     ("hexapod_walk", 0.25, None), ("hexapod_walk", 0.4, None), ("hexapod_walk", 0.64, None),
     ("hexapod_walk", 0.8, None),
@@ -48,6 +50,9 @@ SPEEDS = [
     ("quadruped_walk", 0.3, "measured 0.217 m/s (20 s run): the crawl falls behind its "
      "0.3 m/s command; what binds was not measured"),
     ("hexapod_walk", -0.4, None), ("quadruped_trot", -0.4, None),
+    ("a1_walk", 0.25, f"{A1} measured 0.272 m/s, tilt 13.1 deg"),
+    ("a1_walk", 0.6, f"{A1} measured 0.650 m/s, tilt 11.7 deg, drift 10 %"),
+    ("a1_walk", 1.0, f"{A1} it falls (tilt 14.9 deg when it does)"),
 ]
 CASES = [pytest.param(c, v, id=f"{c}-{v:g}",
                       marks=[pytest.mark.xfail(strict=True, reason=why)] if why else [])
@@ -84,3 +89,28 @@ def test_it_walks_sideways(config: str) -> None:
     p = _walk(config, "references.vx=0.0", f"references.vy={_ramp(0.2)}")
     assert p["fell"] is False
     assert p["mean_vy"] == pytest.approx(0.2, rel=0.1)
+
+
+TURNS = [
+    ("hexapod_walk", 150.0, None),
+    ("quadruped_trot", 90.0, "measured 43 deg/s (20 s run, tilt 8.9 deg): the trot's two "
+     "support feet turn the body through the 1/0/-1 yaw row about their own hips, not about "
+     "the body centre"),
+]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("config", "rate"), [
+    pytest.param(c, r, id=c, marks=[pytest.mark.xfail(strict=True, reason=why)] if why else [])
+    for c, r, why in TURNS])
+def test_the_same_config_turns_in_place(config: str, rate: float) -> None:
+    """Acceptance 3: the hexapod >= 150 deg/s, the quadruped >= 90, the centroid within
+    0.1 m of its mean position, tilt <= 5 deg."""
+    import math
+
+    p = _walk(config, "references.vx=0.0",
+              f"references.yaw_rate={_ramp(round(math.radians(rate), 4))}")
+    assert p["fell"] is False
+    assert p["mean_yaw_rate_deg"] >= 0.99 * rate
+    assert p["centroid_drift"] <= 0.1
+    assert p["max_rel_tilt_deg"] <= 5.0

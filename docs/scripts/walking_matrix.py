@@ -3,6 +3,7 @@ commanded speed (ramped over 4 s from the start of walking), backwards, sideways
 turning in place, 60 s runs; prints a markdown table and writes the numbers as JSON.
 
     python docs/scripts/walking_matrix.py OUT.json [--duration 60] [--only CONFIG ...]
+    python docs/scripts/walking_matrix.py --table OUT.json [OUT2.json ...]   # the table
 """
 
 from __future__ import annotations
@@ -48,7 +49,30 @@ def run(config: str, sets: list[str], duration: float) -> dict[str, object]:
     return {"status": result.metrics["status"], **{k: p.get(k) for k in keys}}
 
 
+def table(paths: list[str]) -> str:
+    """The markdown table of the rows in ``paths`` (JSON written by a run of this script)."""
+    lines = ["| config | command | fell | mean_vx | mean_vy | yaw rate deg/s | max tilt deg "
+             "| drift / distance | centroid drift m |", "|---" * 9 + "|"]
+    for path in paths:
+        for r in json.loads(Path(path).read_text()):
+            dist = r["distance"] or 0.0
+            drift = f"{100 * r['lateral_drift'] / dist:.1f} %" if dist > 0.5 else "-"
+            turning = r["case"].startswith("yaw")
+            lines.append(
+                f"| `{r['config']}` | {r['case']} | {'yes' if r['fell'] else 'no'} "
+                f"| {r['mean_vx']:+.3f} | {r['mean_vy']:+.3f} | {r['mean_yaw_rate_deg']:+.1f} "
+                f"| {r['max_rel_tilt_deg']:.1f} | {'-' if turning else drift} "
+                f"| {r['centroid_drift']:.3f} |" if turning else
+                f"| `{r['config']}` | {r['case']} | {'yes' if r['fell'] else 'no'} "
+                f"| {r['mean_vx']:+.3f} | {r['mean_vy']:+.3f} | {r['mean_yaw_rate_deg']:+.1f} "
+                f"| {r['max_rel_tilt_deg']:.1f} | {drift} | - |")
+    return "\n".join(lines)
+
+
 def main() -> int:
+    if sys.argv[1:2] == ["--table"]:
+        print(table(sys.argv[2:]))
+        return 0
     ap = argparse.ArgumentParser()
     ap.add_argument("out")
     ap.add_argument("--duration", type=float, default=60.0)

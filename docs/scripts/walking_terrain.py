@@ -2,7 +2,7 @@
 configs, changing only ``plant.params.terrain`` (and the command), on rough ground, slopes,
 stairs and under kicks; 60 s runs, the command ramped over 4 s from the start of walking.
 
-    python docs/scripts/walking_terrain.py OUT.json [--duration 60] [--seeds 0 1 ...]
+    python docs/scripts/walking_terrain.py OUT.json [--duration 60] [--seeds 0 ...] [--only C ...]
 """
 
 from __future__ import annotations
@@ -41,9 +41,11 @@ def main() -> int:
     ap.add_argument("out")
     ap.add_argument("--duration", type=float, default=60.0)
     ap.add_argument("--seeds", type=int, nargs="*", default=[0])
+    ap.add_argument("--only", nargs="*", default=list(COMMAND))
     a = ap.parse_args()
     rows = []
-    for config, v in COMMAND.items():
+    for config in a.only:
+        v = COMMAND[config]
         for label, sets in terrains():
             for seed in a.seeds:
                 ramp = f"references.vx={{waypoints: [[2.0, 0.0], [6.0, {v}]]}}"
