@@ -643,3 +643,63 @@ def test_a_support_foot_drawn_in_under_its_hip_is_stepped_out(inward: float | No
         assert gait.state[a] == SWING and gait.outward == 1
         np.testing.assert_allclose(gait.land[a], home[a])  # zero stride: lands at home
     assert set(np.flatnonzero(gait.state == SWING)) - {a} == lifted
+
+
+# ----------------------------------------------------------------------------- issue 26
+
+
+def test_a_neutral_landing_is_half_the_stances_travel_ahead_of_home() -> None:
+    """landing: neutral sends a foot stride x duty x period / 2 ahead (stride: x period / 2)."""
+    home, contact = _home(4), np.ones(4)
+    stride = np.array([0.1, 0.0, 0.0])
+    for landing, ahead in (("stride", 0.05), ("neutral", 0.1 * 0.75 * 1.0 / 2)):
+        gait = GaitSequencer(_settings(landing=landing), DT)
+        gait.update(stride, _perceptions(home, contact))
+        assert gait.state[2] == SWING
+        np.testing.assert_allclose(gait.land[2], home[2] + [ahead, 0.0, 0.0])
+
+
+def test_the_placement_loop_lands_the_feet_ahead_of_a_body_that_runs_ahead() -> None:
+    """Support feet behind their homes (the body ahead of its footprint): the placement
+    loop integrates that offset into every landing, within reach; off, landings stay."""
+    home, contact = _home(4), np.ones(4)
+    behind = home - [0.02, 0.0, 0.0]
+    for gain, expect in ((0.0, 0.0), (2.0, 2.0 * 0.02 * 10 * DT)):
+        gait = GaitSequencer(_settings(placement=gain, start=0.0), DT)
+        gait.update(np.zeros(3), _perceptions(home, contact))  # homes taken
+        contact_now = contact.copy()
+        contact_now[2] = 0.0  # leg 2 is stepping: not support
+        for _ in range(10):
+            gait.update(np.zeros(3), _perceptions(behind, contact_now))
+        np.testing.assert_allclose(gait.place, [expect, 0.0], atol=1e-12)
+    gait = GaitSequencer(_settings(placement=1e6, reach=0.03), DT)
+    gait.update(np.zeros(3), _perceptions(home, contact))
+    gait.update(np.zeros(3), _perceptions(behind, contact_now))
+    assert np.hypot(*gait.place) == pytest.approx(0.03)
+
+
+def test_an_arriving_swing_travels_first_then_goes_down_past_the_landing() -> None:
+    from hpct.control.gait.settings import StepSettings
+    from hpct.control.gait.swing import ARRIVE_DEPTH, ARRIVE_MOVE, swing_point
+
+    step = StepSettings(swing="arrive", step_height=0.05)
+    a, b = np.array([-0.05, 0.2, -0.28]), np.array([0.05, 0.2, -0.28])
+    np.testing.assert_allclose(swing_point(a, b, 0.0, step, None), a)
+    at_move = swing_point(a, b, ARRIVE_MOVE, step, None)
+    assert at_move[0] == pytest.approx(b[0]) and at_move[2] > b[2]  # over it, still up
+    end = swing_point(a, b, 1.0, step, None)
+    np.testing.assert_allclose(end, b - [0.0, 0.0, ARRIVE_DEPTH])
+
+
+def test_a_late_foot_of_an_arriving_swing_does_not_hold_the_cycle() -> None:
+    """(With two others enough support, so that the next leg may lift meanwhile.)"""
+    gait = GaitSequencer(_settings(swing="arrive", min_support=2), DT)
+    home, contact = _home(4), np.ones(4)
+    gait.update(np.zeros(3), _perceptions(home, contact))
+    contact[2] = 0.0
+    for _ in range(30):  # past the swing time (0.25 s), no touchdown
+        gait.update(np.zeros(3), _perceptions(home, contact))
+    assert gait.state[2] == DESCEND
+    phase = gait.phase
+    gait.update(np.zeros(3), _perceptions(home, contact))
+    assert gait.phase > phase  # the cycle goes on while the foot descends
