@@ -56,7 +56,8 @@ def table(paths: list[str]) -> str:
     for path in paths:
         for r in json.loads(Path(path).read_text()):
             dist = r["distance"] or 0.0
-            drift = f"{100 * r['lateral_drift'] / dist:.1f} %" if dist > 0.5 else "-"
+            straight = dist > 0.5 and r["case"].startswith("vx")
+            drift = f"{100 * r['lateral_drift'] / dist:.1f} %" if straight else "-"
             turning = r["case"].startswith("yaw")
             lines.append(
                 f"| `{r['config']}` | {r['case']} | {'yes' if r['fell'] else 'no'} "
