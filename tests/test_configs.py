@@ -147,14 +147,15 @@ CLAIMS: dict[str, list[Claim]] = {
     # issue 26: walking at 0.1 m/s, mean_vx within 5 % (the crawl 10 %), lateral drift
     # under 3 % of the ~2 m walked, tilt relative to the feet under 5 deg (the crawl 8),
     # over the plant window [10, end)
-    **{name: [OK, STANDS, ("plant.mean_vx", "ge", 0.1 - band, None),
-              ("plant.mean_vx", "le", 0.1 + band, None),
+    **{name: [OK, STANDS, ("plant.mean_vx", "ge", low, None),
+              ("plant.mean_vx", "le", high, None),
               ("plant.lateral_drift", "lt", 0.06, None),
               ("plant.max_rel_tilt_deg", "lt", tilt, None),
               ("plant.touchdown_error", "lt", 0.02, None)]
-       for name, band, tilt in (("hexapod_walk", 0.005, 5.0), ("octopod_walk", 0.005, 5.0),
-                                ("quadruped_walk", 0.01, 8.0),
-                                ("quadruped_trot", 0.005, 5.0))},
+       for name, low, high, tilt in (("hexapod_walk", 0.095, 0.105, 5.0),
+                                     ("octopod_walk", 0.095, 0.105, 5.0),
+                                     ("quadruped_walk", 0.09, 0.11, 8.0),
+                                     ("quadruped_trot", 0.095, 0.105, 5.0))},
     # issue 12: turning in place, quadruped >= 30 and hexapod >= 60 deg/s, each within
     # 20 % of its command, the body within 0.25 body lengths (0.125 m) of its mean position
     # over the window (about one full turn for the quadruped); an arc of vx 0.2 m/s and
