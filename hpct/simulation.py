@@ -198,6 +198,11 @@ class Simulation:
         try:
             plant.reset(streams.plant)
             self.hierarchy = exp.build_hierarchy(plant, streams.noise)
+            # imperfect sensing and actuation (plant.params.randomise), seeded like the
+            # plant's draws: None when the plant's are perfect
+            rnd = getattr(r.params, "randomise", None)
+            self._channel = rnd.channel(exp.base_signals, len(self.actuators), streams.plant) \
+                if rnd is not None and rnd.imperfect else None
         except BaseException:
             plant.close()
             raise
@@ -206,7 +211,7 @@ class Simulation:
         self._fast: tuple[Any, ...] = (
             plant, self.hierarchy, self._names, tuple(self.actuators), self._n_base,
             r.substeps, self.rollout.controller_block, self.hierarchy.buffer,
-            self.rollout.command, self._readings, self._own)
+            self.rollout.command, self._readings, self._own, self._channel)
 
     def close(self) -> None:
         """Release the plant (a run's result stays available)."""
@@ -237,7 +242,7 @@ class Simulation:
             self._live()
         k = self.tick_index
         plant, hierarchy, names, actuators, n_base, substeps, block, state, commands, \
-            readings, own = self._fast
+            readings, own, channel = self._fast
         try:
             schedule = self._schedule
             while self._next_event < len(schedule) and schedule[self._next_event][0] <= k:
@@ -248,8 +253,12 @@ class Simulation:
             if not math.isfinite(sum(signals.tolist())) and not np.isfinite(signals).all():
                 raise PlantDiverged("non-finite perception")
             readings[k] = values
-            command = hierarchy.tick(signals, own[k])
-            plant.write(actuators, command)
+            if channel is None:
+                command = hierarchy.tick(signals, own[k])
+                plant.write(actuators, command)
+            else:
+                command = hierarchy.tick(channel.sense(signals), own[k])
+                plant.write(actuators, channel.act(command))
             for _ in range(substeps):
                 plant.step()
             try:
@@ -289,6 +298,7 @@ class Simulation:
         substeps, duration, dt = r.substeps, r.model.timing.duration, r.control_dt
         names, actuators, n_base = self._names, tuple(self.actuators), self._n_base
         schedule, next_event, own = self._schedule, self._next_event, self._own
+        channel = self._channel
         readings, rollout = self._readings, self.rollout
         report_every = max(1, self.ticks // 200)
         block, state = rollout.controller_block, hierarchy.buffer  # the same layout
@@ -306,8 +316,12 @@ class Simulation:
                 if not math.isfinite(sum(signals.tolist())) and not np.isfinite(signals).all():
                     raise PlantDiverged("non-finite perception")
                 readings[k] = values
-                command = hierarchy.tick(signals, own[k])
-                plant.write(actuators, command)
+                if channel is None:
+                    command = hierarchy.tick(signals, own[k])
+                    plant.write(actuators, command)
+                else:  # the hierarchy sees noisy, late signals; the plant acts late
+                    command = hierarchy.tick(channel.sense(signals), own[k])
+                    plant.write(actuators, channel.act(command))
                 for _ in range(substeps):
                     plant.step()
                 try:
@@ -389,10 +403,15 @@ class Simulation:
         if self._observed_at != k:
             raise RuntimeError("act() needs observe() first, once per tick")
         try:
+            signals = self._readings[k, :self._n_base]
+            channel = self._channel
             if command is None:
-                command = hierarchy.tick(self._readings[k, :self._n_base], self._own[k])
+                command = hierarchy.tick(signals if channel is None
+                                         else channel.sense(signals), self._own[k])
                 state = hierarchy.buffer if state is None else state
-            plant.write(tuple(self.actuators), np.asarray(command, dtype=float))
+            command = np.asarray(command, dtype=float)
+            plant.write(tuple(self.actuators),
+                        command if channel is None else channel.act(command))
             for _ in range(self.experiment.resolved.substeps):
                 plant.step()
             ended: EpisodeEnded | None = None
@@ -415,14 +434,19 @@ class Simulation:
     def _perceived(self, hierarchy: Hierarchy, k: int) -> np.ndarray:
         """Without the hierarchy's tick: every perception, the top level's references
         (its own), NaN for the rest."""
-        if self._perceive is None:
-            self._perceive = np.vstack([level.perception for level in hierarchy.levels])
         n = len(self.controllers)
         state = np.full(3 * n, np.nan)
-        state[:n] = self._perceive @ self._readings[k, :self._n_base]
+        state[:n] = self._perceptions() @ self._readings[k, :self._n_base]
         top = hierarchy.levels[0].span
         state[n + top.start:n + top.stop] = self._own[k, top]
         return state
+
+    def _perceptions(self) -> np.ndarray:
+        """Every controller's perception as weights of the base signals, one row each."""
+        if self._perceive is None:
+            assert self.hierarchy is not None
+            self._perceive = np.vstack([level.perception for level in self.hierarchy.levels])
+        return self._perceive
 
     def own_references(self) -> np.ndarray:
         """Every controller's own reference at the current tick (a view: writing it sets
@@ -442,6 +466,10 @@ class Simulation:
         rollout.recorded[:done] = self._readings[:done, self.experiment._record_index]
         rollout.truncate(done)
         plant_metrics = self._plant_metrics if self.plant is None else self.plant.metrics()
+        if self._channel is not None:  # the truth: perceptions of the true readings
+            rollout.perception = self._readings[:done, :self._n_base] @ self._perceptions().T
+            plant_metrics = {**(plant_metrics or {}), "randomised": {
+                **(plant_metrics or {}).get("randomised", {}), **self._channel.drawn()}}
         metrics = self.experiment._metrics(
             rollout, self._own[:done], status, self.reason, done, plant_metrics or {},
             wallclock.perf_counter() - self._started)

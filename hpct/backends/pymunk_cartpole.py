@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from pydantic import Field, ValidationInfo, field_validator
@@ -32,12 +32,56 @@ from hpct.backends.base import (
     PlantSpec,
     check_finite,
 )
+from hpct.backends.imperfect import RandomiseParams, draw
 
 SIGNALS = (
     "cart.x", "cart.vx", "bob.x", "bob.vx", "bob.y", "bob.vy",
     "pole.angle", "pole.rate", "cart.applied_force",
 )
 _TARGETS = {"bob": 2, "cart": 2}
+# what randomise.physical scales: the masses, lengths and frictions
+PHYSICAL = ("cart_mass", "bob_mass", "bob_radius", "rod_length", "rod_mass", "friction",
+            "pivot_friction")
+_KIND = {"cart.x": "position", "bob.x": "position", "bob.y": "position",
+         "cart.vx": "velocity", "bob.vx": "velocity", "bob.vy": "velocity",
+         "pole.angle": "angle", "pole.rate": "rate", "cart.applied_force": "force"}
+
+
+class CartPoleRandomise(RandomiseParams):
+    """``plant.params.randomise`` of the cart-pole (:mod:`hpct.backends.imperfect`):
+    ``physical: F`` draws every physical parameter (:data:`PHYSICAL`) times uniform(1 - F,
+    1 + F), each from its own stream (``{NAME: F}``: those named); a parameter that is 0
+    stays 0."""
+
+    KINDS: ClassVar[tuple[str, ...]] = ("position", "velocity", "angle", "rate", "force")
+
+    physical: float | dict[str, float] | None = Field(
+        None, description="every physical parameter (or those named) times uniform(1 - F, "
+        "1 + F), 0 <= F < 1")
+
+    @field_validator("physical")
+    @classmethod
+    def _fractions(cls, v: float | dict[str, float] | None) -> Any:
+        for name, f in ({"physical": v} if isinstance(v, float | int) else v or {}).items():
+            if name != "physical" and name not in PHYSICAL:
+                raise ValueError(f"no physical parameter {name!r}; "
+                                 f"parameters: {', '.join(PHYSICAL)}")
+            if not 0 <= f < 1:
+                raise ValueError(f"a fraction is 0 <= F < 1 (1 or more reaches zero mass or "
+                                 f"length), not {f:g}")
+        return v
+
+    @classmethod
+    def kind_of(cls, signal: str) -> str | None:
+        return _KIND.get(signal)
+
+    def draw(self, p: CartPoleParams, seed: int) -> dict[str, float]:
+        """The run's physical parameters (those drawn)."""
+        v = self.physical
+        fractions = dict.fromkeys(PHYSICAL, float(v)) if isinstance(v, float | int) \
+            else dict(v or {})
+        return {name: getattr(p, name) * draw(seed, name, (1 - f, 1 + f))
+                for name, f in fractions.items()}
 
 
 class CartPoleParams(PlantParams):
@@ -56,6 +100,9 @@ class CartPoleParams(PlantParams):
     cart_x0: float = Field(0.0, description="initial cart position, m")
     iterations: int = Field(30, ge=1, le=10_000, description="pymunk solver iterations")
     max_speed: float = Field(1e3, gt=0, description="|velocity| beyond this counts as diverged")
+    randomise: CartPoleRandomise | None = Field(
+        None, description="physical parameters drawn per run from the seed, sensor noise "
+        "and delays (hpct.backends.imperfect)")
 
     @field_validator("cart_x0")
     @classmethod
@@ -75,7 +122,7 @@ def _interface(p: CartPoleParams) -> Interface:
         metrics=(
             "fell", "max_angle_deg", "min_angle_deg", "max_force", "cart_travel",
             "final_angle_deg",
-            "hit_track_end", "max_joint_error",
+            "hit_track_end", "max_joint_error", *(("randomised",) if p.randomise else ()),
         ),
     )
 
@@ -106,7 +153,11 @@ class CartPole(Plant[CartPoleParams]):
         from hpct.backends import pymunk_world as pw
 
         pm = pw.pymunk()
-        p: CartPoleParams = self.params
+        p = self._nominal = self.__dict__.get("_nominal", self.params)
+        self._drawn: dict[str, float] | None = None
+        if p.randomise is not None and p.randomise.physical:
+            self._drawn = p.randomise.draw(p, seed)
+            p = self.params = p.model_copy(update=self._drawn)  # this run's plant
         self.time = 0.0
         self.space = space = pw.new_space(gravity=-p.gravity, iterations=p.iterations)
         half = p.track_length / 2
@@ -266,6 +317,7 @@ class CartPole(Plant[CartPoleParams]):
             "final_angle_deg": math.degrees(float(self._refresh()[6])),
             "hit_track_end": self._hit_end,
             "max_joint_error": self._joint_error,
+            **({"randomised": self._drawn} if self._drawn is not None else {}),
         }
 
     def render(self, size: tuple[int, int] | None = None,

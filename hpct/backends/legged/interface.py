@@ -86,7 +86,8 @@ def describe(p: LeggedParams) -> Interface:
             **({"remove_leg": {f"leg{i}": 0 for i in range(legs)}} if removable else {}),
         },
         metrics=("fell", "fell_time", "max_tilt_deg", "min_height", "final_height",
-                 "legs_removed", *p.objects.metrics()),
+                 "legs_removed", *p.objects.metrics(),
+                 *(("randomised",) if p.randomise is not None else ())),
         task_metrics=TASK_METRICS,
         records=("body.height", "body.pitch", "body.roll", "body.tilt", "body.x", "body.y",
                  "body.z", "body.heading")

@@ -9,7 +9,9 @@
 * ``world``: the engine's settings and the start heading (:mod:`hpct.backends.legged.world`);
 * ``events``: what counts as a fall, what a removed leg leaves
   (:mod:`hpct.backends.legged.events`);
-* ``objects``: food and landmarks (:mod:`hpct.backends.legged.objects`).
+* ``objects``: food and landmarks (:mod:`hpct.backends.legged.objects`);
+* ``randomise``: physics drawn per run, sensor noise and delays
+  (:mod:`hpct.backends.legged.randomise`).
 
 The parameters were once flat (``plant.params.stairs_riser``); :data:`MOVED` names each
 old name's new place, and a config that still uses one is told where it went.
@@ -35,6 +37,7 @@ from hpct.backends.legged.body import BodyParams, BuiltinBody
 from hpct.backends.legged.body_urdf import UrdfBody
 from hpct.backends.legged.events import EventsParams
 from hpct.backends.legged.objects import ObjectsParams
+from hpct.backends.legged.randomise import LeggedRandomise, check_payload
 from hpct.backends.legged.sensing import SensingParams
 from hpct.backends.legged.terrain import Flat, TerrainParams
 from hpct.backends.legged.world import WorldParams
@@ -100,6 +103,9 @@ class LeggedParams(PlantParams):
                                  description="what counts as a fall; removed legs")
     objects: ObjectsParams = Field(default_factory=ObjectsParams,
                                    description="food and landmarks")
+    randomise: LeggedRandomise | None = Field(
+        None, description="physics drawn per run from the seed (friction, payload, centre "
+        "of mass, link masses, motor strength, joint offsets), sensor noise and delays")
 
     @field_validator("body", mode="wrap")
     @classmethod
@@ -115,6 +121,19 @@ class LeggedParams(PlantParams):
             raise ValueError(f"terrain is a mapping: terrain: {{kind: {v}}}, with that "
                              "kind's parameters in it")
         return terrains.parse(v, info.context)
+
+    @field_validator("randomise")
+    @classmethod
+    def _randomise(cls, v: LeggedRandomise | None,
+                   info: ValidationInfo) -> LeggedRandomise | None:
+        body = info.data.get("body")
+        if v is not None and body is not None:
+            base = body.mass if isinstance(body, BuiltinBody) else body.total_mass()
+            problem = check_payload(v, base, "base" if isinstance(body, BuiltinBody)
+                                    else "robot")
+            if problem is not None:
+                raise ValueError(problem)
+        return v
 
     @functools.cached_property
     def legs(self) -> int:

@@ -38,6 +38,7 @@ from hpct.backends.legged.interface import (
 )
 from hpct.backends.legged.metrics import task_metrics
 from hpct.backends.legged.params import LeggedParams, UrdfParams
+from hpct.backends.legged.randomise import Randomised
 from hpct.backends.legged.sensing import Sensing
 from hpct.backends.legged.world import (
     WORLDS,
@@ -53,7 +54,7 @@ from hpct.backends.legged.world import (
 START_CLEARANCE = 0.05
 
 
-class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
+class LeggedPlant(Sensing, Randomised, Events, Plant[LeggedParams]):
     """One BulletClient per plant, built on reset or taken over, restored, from an
     earlier plant with the same parameters (:mod:`hpct.backends.legged.world`)."""
 
@@ -83,6 +84,7 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         # below this clearance of the body's lowest corner, ask Bullet about contacts
         self._contact_margin = math.inf if body.half is None else 0.01 + p.terrain.margin()
         self._half = (0.0, 0.0, 0.0) if body.half is None else body.half
+        self._init_randomised(p.randomise)
 
     def _layout(self, names: tuple[str, ...]) -> None:
         """The signal vector's layout and the indexes into it: BODY, angles, rates, EXTRA,
@@ -123,8 +125,8 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         """Everything the built world depends on, the key it is reused under (see
         :mod:`hpct.backends.legged.world`); None: build it afresh and never reuse it."""
         p: LeggedParams = self.params
-        if self.gui or not enabled() or not self._restorable():
-            return None
+        if self.gui or not enabled() or not self._restorable() or self._randomise:
+            return None  # (a drawn world is the seed's: built afresh)
         if p.events.drop_removed_legs and "remove_leg" in self.scheduled:
             # the leg's loose copy is a body added mid-run: in a restored world it meets
             # the ground in another order than in a fresh one (measured: the runs part
@@ -231,6 +233,7 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self.terrain = p.terrain.build(c, np.random.default_rng(seed))
         self.robot = self.body.load(c, pybullet, self.terrain, p.world.start_yaw, self.kin)
         self._blob_bodies = p.objects.draw(c, self.targets, self.terrain.height_at)
+        self._draw_physics(c, seed)
 
     def close(self) -> None:
         """Hand a world the run left restorable to the cache for the next plant with the
@@ -265,6 +268,8 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         if self._held_force is not None:
             self._force(self.robot, -1, self._held_force, (0, 0, 0), self._world_frame,
                         physicsClientId=cid)
+        if self._com is not None:
+            self._com_moment()
         if self._pending_impulse is not None:
             j = self._pending_impulse
             dt = self.physics_dt
@@ -280,6 +285,8 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
         self._blocks = {}
         q, rates, _, _ = zip(*self._states(r, self.jids, physicsClientId=cid),
                                strict=True)
+        if self._offset is not None:  # the encoders' drawn zero offsets
+            q = tuple(a + b for a, b in zip(q, self._offset, strict=True))
         pos, orn = self._base(r, physicsClientId=cid)
         lin = self._vel(r, physicsClientId=cid)[0] if self._want_vel else (0.0, 0.0, 0.0)
         self._rot = rot = self._matrix(orn)
@@ -344,7 +351,9 @@ class LeggedPlant(Sensing, Events, Plant[LeggedParams]):
             np.minimum(np.maximum(values, low, out=self.torque), high, out=self.torque)
         else:
             self.torque[cols] = np.minimum(np.maximum(values, low), high)
-        if self._all_present:
+        if self._strength is not None:  # the motors' drawn strengths
+            self._torque_list = (self.torque * self._mask * self._strength).tolist()
+        elif self._all_present:
             self._torque_list = self.torque.tolist()
         else:
             self._torque_list = (self.torque * self._mask).tolist()

@@ -1,0 +1,195 @@
+"""A plant's world drawn per run, and imperfect sensing and actuation
+(``plant.params.randomise``), shared by the plants that offer it (the legged plant:
+:mod:`hpct.backends.legged.randomise`; the cart-pole: :mod:`hpct.backends.pymunk_cartpole`).
+
+Every factor is drawn once per run from its own stream, seeded by the plant's seed and
+the factor's name (:func:`stream`): adding a factor to a config leaves the other factors'
+draws as they were. A range is ``[lo, hi]`` (uniform; ``lo == hi`` or a single number: that
+value).
+
+Sensing and actuation (:class:`Channel`, run by :class:`hpct.simulation.Simulation`
+between the plant and the hierarchy):
+
+* ``noise: {KIND: STD}``: Gaussian noise (standard deviation STD, times ``noise_scale``)
+  added every control tick to each signal of that kind (the plant names its kinds and
+  which signal is which, :meth:`RandomiseParams.kind_of`);
+* ``sensing_delay``: the hierarchy sees the (noisy) readings this many control ticks late
+  (the first reading until there are enough);
+* ``actuation_delay``: the plant applies the hierarchy's command this many control ticks
+  late (zero until then).
+
+The hierarchy sees only the noisy, late signals; the plant's metrics and the controllers'
+metrics use the truth (each controller's perception recomputed from the true readings).
+
+Not :class:`hpct.config.models.NoiseConfig`: that one perturbs a linkage's matrix entries
+(a property of the controller), this one the plant's sensors and motors.
+"""
+
+from __future__ import annotations
+
+import math
+import zlib
+from collections.abc import Callable, Sequence
+from typing import Any, ClassVar
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, field_validator
+
+MAX_DELAY = 1000  # control ticks
+
+Range = tuple[float, float]
+
+
+def stream(seed: int, name: str) -> np.random.Generator:
+    """The factor ``name``'s own random stream for a run whose plant seed is ``seed``."""
+    return np.random.default_rng(np.random.SeedSequence(
+        seed, spawn_key=(zlib.crc32(name.encode()),)))
+
+
+def parse_range(value: Any, *, low: float | None = None, low_open: bool = False,
+                what: str = "") -> Range:
+    """``[lo, hi]`` or one number, finite, ``lo <= hi``, and at least ``low`` (above it
+    when ``low_open``); ValueError naming what is wrong."""
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        value = [value, value]
+    if not isinstance(value, list | tuple) or len(value) != 2 or not all(
+            isinstance(v, int | float) and not isinstance(v, bool) for v in value):
+        raise ValueError("a range is [lo, hi] (two numbers) or one number"
+                         + (" (an empty range draws nothing)" if value in ([], ()) else ""))
+    lo, hi = float(value[0]), float(value[1])
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        raise ValueError(f"the range [{value[0]}, {value[1]}] is not finite")
+    if lo > hi:
+        raise ValueError(f"the range [{lo:g}, {hi:g}] is reversed (lo > hi)")
+    if low is not None and (lo <= low if low_open else lo < low):
+        raise ValueError(f"the range [{lo:g}, {hi:g}] goes {'to' if low_open else 'below'} "
+                         f"{low:g}{f' ({what})' if what else ''}")
+    return lo, hi
+
+
+def draw(seed: int, name: str, r: Range, size: int | None = None) -> Any:
+    """Uniform over ``r`` from the factor's own stream (a float, or ``size`` of them)."""
+    rng = stream(seed, name)
+    if size is None:
+        return float(rng.uniform(r[0], r[1])) if r[1] > r[0] else r[0]
+    return rng.uniform(r[0], r[1], size) if r[1] > r[0] else np.full(size, r[0])
+
+
+def parse_delay(value: Any) -> tuple[int, int]:
+    """``N`` or ``[lo, hi]`` control ticks, whole, 0 to MAX_DELAY, lo <= hi."""
+    if isinstance(value, bool) or not (isinstance(value, int | float) or (
+            isinstance(value, list | tuple) and value)):
+        raise ValueError("a delay is a number of control ticks N or a range [lo, hi]")
+    if isinstance(value, int | float) and value < 0:
+        raise ValueError(f"a delay is never negative, not {value:g}")
+    lo, hi = parse_range(value, low=0.0, what="a delay is never negative")
+    if lo != int(lo) or hi != int(hi):
+        raise ValueError("a delay is a whole number of control ticks")
+    if hi > MAX_DELAY:
+        raise ValueError(f"a delay of {hi:g} ticks is beyond the {MAX_DELAY} allowed")
+    return int(lo), int(hi)
+
+
+class RandomiseParams(BaseModel):
+    """The sensing and actuation part of ``plant.params.randomise`` (a plant's subclass
+    adds its physical factors, names its signal kinds and says which signal is which)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    KINDS: ClassVar[tuple[str, ...]] = ()
+
+    noise: dict[str, float] = Field(
+        default_factory=dict, description="Gaussian sensor noise, standard deviation per "
+        "kind of signal (the plant's kinds), added every control tick")
+    noise_scale: float = Field(1.0, ge=0, description="every noise level times this")
+    sensing_delay: tuple[int, int] | None = Field(
+        None, description="control ticks the hierarchy sees the readings late: N or a "
+        "range [lo, hi] drawn per run")
+    actuation_delay: tuple[int, int] | None = Field(
+        None, description="control ticks the plant applies the commands late: N or a range "
+        "[lo, hi] drawn per run")
+
+    @field_validator("noise")
+    @classmethod
+    def _kinds(cls, v: dict[str, float]) -> dict[str, float]:
+        for kind, std in v.items():
+            if kind not in cls.KINDS:
+                raise ValueError(f"no signal kind {kind!r}; kinds: {', '.join(cls.KINDS)}")
+            if not math.isfinite(std) or std < 0:
+                raise ValueError(f"noise.{kind}: a standard deviation is finite and >= 0, "
+                                 f"not {std}")
+        return v
+
+    @field_validator("sensing_delay", "actuation_delay", mode="before")
+    @classmethod
+    def _delay(cls, v: Any) -> Any:
+        return None if v is None else parse_delay(v)
+
+    @classmethod
+    def kind_of(cls, signal: str) -> str | None:
+        """The kind of noise the plant's signal takes (None: none)."""
+        return None
+
+    @property
+    def imperfect(self) -> bool:
+        """Whether any sensing or actuation is imperfect (noise or a delay)."""
+        return bool(self.noise and self.noise_scale > 0) or any(
+            d is not None and d[1] > 0 for d in (self.sensing_delay, self.actuation_delay))
+
+    def delays(self, seed: int) -> dict[str, int]:
+        """The run's sensing and actuation delays, control ticks (each its own draw)."""
+        out = {}
+        for name in ("sensing_delay", "actuation_delay"):
+            r = getattr(self, name)
+            if r is not None:
+                out[name] = int(stream(seed, name).integers(r[0], r[1] + 1))
+        return out
+
+    def channel(self, signals: Sequence[str], n_actuators: int, seed: int) -> Channel:
+        """The run's sensing and actuation between the plant and the hierarchy."""
+        scale = self.noise_scale
+        std = np.array([scale * self.noise.get(k, 0.0) if (k := self.kind_of(s)) else 0.0
+                        for s in signals])
+        d = self.delays(seed)
+        return Channel(std, d.get("sensing_delay", 0), d.get("actuation_delay", 0),
+                       n_actuators, stream(seed, "noise"))
+
+
+class Channel:
+    """Sensor noise and ring-buffer delays for one run (see the module docstring)."""
+
+    def __init__(self, std: np.ndarray, sensing_delay: int, actuation_delay: int,
+                 n_actuators: int, rng: np.random.Generator) -> None:
+        self._std = std if bool(std.any()) else None
+        self._normal: Callable[[int], np.ndarray] = rng.standard_normal
+        self.sensing_delay, self.actuation_delay = sensing_delay, actuation_delay
+        self._seen = np.zeros((sensing_delay + 1, std.size))
+        self._sent = np.zeros((actuation_delay + 1, n_actuators))
+        self._k = 0
+
+    def sense(self, signals: np.ndarray) -> np.ndarray:
+        """What the hierarchy sees this tick of the true ``signals``."""
+        x = signals if self._std is None else signals + self._std * self._normal(
+            signals.size)
+        d = self.sensing_delay
+        if d == 0:
+            return x
+        if self._k == 0:
+            self._seen[:] = x  # the first reading until there are enough
+        self._seen[self._k % (d + 1)] = x
+        return self._seen[(self._k - d) % (d + 1)].copy()
+
+    def act(self, command: np.ndarray) -> np.ndarray:
+        """What the plant applies this tick of the hierarchy's ``command``; ends the
+        tick."""
+        d = self.actuation_delay
+        k, self._k = self._k, self._k + 1
+        if d == 0:
+            return command
+        self._sent[k % (d + 1)] = command
+        if k < d:
+            return np.zeros_like(command)
+        return self._sent[(k - d) % (d + 1)].copy()
+
+    def drawn(self) -> dict[str, int]:
+        return {"sensing_delay": self.sensing_delay, "actuation_delay": self.actuation_delay}
