@@ -53,7 +53,43 @@ def episodes(plan: dict[str, Any], rows: list[RunRow]) -> dict[str, Any] | None:
     returns = [float(v) for v in (_value(r, "plant.return") for r in done)
                if isinstance(v, int | float) and not isinstance(v, bool)]
     return {"episodes": len(planned), "finished": len(done), "claims": claims,
-            "all_claims": held_all, "return": _distribution(returns)}
+            "all_claims": held_all, "return": _distribution(returns),
+            "worst": worst_draw(plan, planned, len(claims))}
+
+
+def worst_draw(plan: dict[str, Any], planned: list[RunRow | None],
+               n_claims: int) -> dict[str, Any] | None:
+    """The episode that held the fewest claims (a failed or missing run: none; the first
+    seed of a tie): its seed, the claims it failed and what its plant drew
+    (``plant.randomised``). None when every episode held every claim."""
+    worst: tuple[int, int, RunRow | None] | None = None
+    for (_, _, _, seed), r in zip(plan["runs"], planned, strict=True):
+        ok = r is not None and r.status == "ok" and bool(r.metrics)
+        claims = (r.metrics or {}).get("expectations") or [] if r is not None else []
+        held = sum(bool(e.get("passed")) for e in claims) if ok else 0
+        if (held < n_claims or not ok) and (worst is None or held < worst[0]):
+            worst = (held, seed, r)
+    if worst is None:
+        return None
+    held, seed, r = worst
+    metrics = (r.metrics or {}) if r is not None else {}
+    failed = list(dict.fromkeys(e.get("metric") for e in metrics.get("expectations") or []
+                                if not e.get("passed")))
+    drawn = _value(r, "plant.randomised") if r is not None else None
+    return {"seed": seed, "held": held, "claims": n_claims,
+            "status": None if r is None else (r.run_status or r.status),
+            "failed": failed, "randomised": drawn if isinstance(drawn, dict) else None}
+
+
+def _drawn(values: dict[str, Any]) -> str:
+    """The drawn values in a line: numbers, and a list's range."""
+    parts = []
+    for k, v in values.items():
+        if isinstance(v, list) and v:
+            parts.append(f"{k} {min(v):.3g}..{max(v):.3g}")
+        elif isinstance(v, int | float) and not isinstance(v, bool):
+            parts.append(f"{k} {v:.3g}")
+    return ", ".join(parts)
 
 
 def _distribution(xs: list[float]) -> dict[str, Any] | None:
@@ -87,6 +123,14 @@ def render_episodes(found: dict[str, Any]) -> Any:
                       f"{_num(ret['mean'])} / {_num(ret['worst'])} / {_num(ret['best'])}")
         table.add_row("return: std / 5 % / median", "",
                       f"{_num(ret['std'])} / {_num(ret['q05'])} / {_num(ret['median'])}")
+    worst = found.get("worst")
+    if worst is not None:
+        table.add_row(f"worst draw: seed {worst['seed']} ({worst['status']})",
+                      f"{worst['held']}/{worst['claims']}", "claims held")
+        if worst["failed"]:
+            table.add_row("  failed: " + ", ".join(map(str, worst["failed"])), "", "")
+        if worst["randomised"]:
+            table.add_row("  drew: " + _drawn(worst["randomised"]), "", "")
     return table
 
 

@@ -1,0 +1,38 @@
+# The standing quadruped (configs/quadruped.yaml) over randomised physics, sensing and
+# actuation, scored by that config's own claims (rise to within 5 mm of 0.30 m in under
+# 2 s, then height RMS <= 5 mm and pitch and roll within 1 deg, no fall). Each seed draws
+# from the union of published training ranges (docs/robustness.md): friction 0.1-3.0,
+# payload -1..+3 kg, every link's mass +-20 %, centre of mass +-5 cm, motor strength
+# 0.9-1.1, joint offsets +-0.02 rad, legged_gym's sensor noise, 0-6 control ticks of
+# actuation lag, and 1 m/s pushes every 15 s (the run lasts 20 s: one push, at 15 s).
+# `hpct sweep` prints the fraction of draws that held every claim and the worst draw.
+# Run from the repository root (held-out draws: add --set seed=1000):
+#   hpct sweep sweeps/robust_quadruped.yaml --workers 1
+name: robust_quadruped
+description: >
+  configs/quadruped.yaml's claims over 200 draws of the union of published randomisation
+  ranges (friction, mass, centre of mass, motors, encoders, sensor noise, lag, pushes).
+config: ../configs/quadruped.yaml
+set:
+  timing.duration: 20.0
+  plant.params.randomise:
+    friction: [0.1, 3.0]            # walk-these-ways
+    payload: [-1.0, 3.0]            # walk-these-ways, kg on the base
+    link_mass_scale: [0.8, 1.2]     # pybullet's Minitaur randomiser
+    com_offset: 0.05                # Isaac Lab, m per axis
+    motor_strength: [0.9, 1.1]      # walk-these-ways
+    joint_offset: 0.02              # walk-these-ways' motor offset, rad
+    noise: {joint_position: 0.01, joint_velocity: 1.5, body_rate: 0.2}   # legged_gym
+    actuation_delay: [0, 6]         # control ticks (1/240 s each here)
+  disturbances:                     # legged_gym: up to 1 m/s every 15 s
+    - kind: velocity
+      target: body
+      random: {every: 15.0, magnitude: 1.0, axes: [0, 1], start: 15.0}
+seeds: 200
+metrics:
+  - passed                      # 1: every claim of the config holds
+  - plant.fell
+  - controllers.height.settling_time    # s (claim < 2)
+  - plant.height_rms_error              # m, from 2 s (claim <= 0.005)
+  - controllers.pitch.max_abs_error     # rad, from 2 s (claim <= 0.01745)
+  - controllers.roll.max_abs_error      # rad, from 2 s (claim <= 0.01745)
