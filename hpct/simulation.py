@@ -201,8 +201,8 @@ class Simulation:
             # imperfect sensing and actuation (plant.params.randomise), seeded like the
             # plant's draws: None when the plant's are perfect
             rnd = getattr(r.params, "randomise", None)
-            self._channel = rnd.channel(exp.base_signals, len(self.actuators), streams.plant) \
-                if rnd is not None and rnd.imperfect else None
+            self._channel = rnd.channel(exp.base_signals, len(self.actuators), streams.plant,
+                                        plant) if rnd is not None and rnd.imperfect else None
         except BaseException:
             plant.close()
             raise

@@ -133,8 +133,12 @@ class RandomiseParams(BaseModel):
     @property
     def imperfect(self) -> bool:
         """Whether any sensing or actuation is imperfect (noise or a delay)."""
-        return bool(self.noise and self.noise_scale > 0) or any(
+        return bool(self.noise and self.noise_scale > 0) or self._imperfect_extra() or any(
             d is not None and d[1] > 0 for d in (self.sensing_delay, self.actuation_delay))
+
+    def _imperfect_extra(self) -> bool:
+        """A subclass's further sensing errors (the legged plant's joint offsets)."""
+        return False
 
     def delays(self, seed: int) -> dict[str, int]:
         """The run's sensing and actuation delays, control ticks (each its own draw)."""
@@ -145,14 +149,18 @@ class RandomiseParams(BaseModel):
                 out[name] = int(stream(seed, name).integers(r[0], r[1] + 1))
         return out
 
-    def channel(self, signals: Sequence[str], n_actuators: int, seed: int) -> Channel:
-        """The run's sensing and actuation between the plant and the hierarchy."""
+    def noise_std(self, signals: Sequence[str]) -> np.ndarray:
+        """Each signal's noise, its kind's standard deviation times ``noise_scale``."""
         scale = self.noise_scale
-        std = np.array([scale * self.noise.get(k, 0.0) if (k := self.kind_of(s)) else 0.0
-                        for s in signals])
+        return np.array([scale * self.noise.get(k, 0.0) if (k := self.kind_of(s)) else 0.0
+                         for s in signals])
+
+    def channel(self, signals: Sequence[str], n_actuators: int, seed: int,
+                plant: Any = None) -> Channel:
+        """The run's sensing and actuation between ``plant`` and the hierarchy."""
         d = self.delays(seed)
-        return Channel(std, d.get("sensing_delay", 0), d.get("actuation_delay", 0),
-                       n_actuators, stream(seed, "noise"))
+        return Channel(self.noise_std(signals), d.get("sensing_delay", 0),
+                       d.get("actuation_delay", 0), n_actuators, stream(seed, "noise"))
 
 
 class Channel:
@@ -162,6 +170,9 @@ class Channel:
                  n_actuators: int, rng: np.random.Generator) -> None:
         self._std = std if bool(std.any()) else None
         self._normal: Callable[[int], np.ndarray] = rng.standard_normal
+        # a sensing error the plant computes into the signals (the legged plant's joint
+        # encoders: hpct.backends.legged.randomise.EncoderError); applied first
+        self.computed: Any = None
         self.sensing_delay, self.actuation_delay = sensing_delay, actuation_delay
         self._seen = np.zeros((sensing_delay + 1, std.size))
         self._sent = np.zeros((actuation_delay + 1, n_actuators))
@@ -169,8 +180,9 @@ class Channel:
 
     def sense(self, signals: np.ndarray) -> np.ndarray:
         """What the hierarchy sees this tick of the true ``signals``."""
-        x = signals if self._std is None else signals + self._std * self._normal(
-            signals.size)
+        x = signals if self.computed is None else self.computed.apply(signals)
+        if self._std is not None:
+            x = x + self._std * self._normal(signals.size)
         d = self.sensing_delay
         if d == 0:
             return x
@@ -191,5 +203,10 @@ class Channel:
             return np.zeros_like(command)
         return self._sent[(k - d) % (d + 1)].copy()
 
-    def drawn(self) -> dict[str, int]:
-        return {"sensing_delay": self.sensing_delay, "actuation_delay": self.actuation_delay}
+    def drawn(self) -> dict[str, Any]:
+        """The run's draws (delays, and the computed error's)."""
+        out: dict[str, Any] = {"sensing_delay": self.sensing_delay,
+                               "actuation_delay": self.actuation_delay}
+        if self.computed is not None:
+            out.update(self.computed.drawn())
+        return out

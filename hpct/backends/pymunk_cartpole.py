@@ -147,14 +147,16 @@ class CartPole(Plant[CartPoleParams]):
         self._state = np.zeros(len(SIGNALS))
         self._fresh = False
         self.space: Any = None
+        self._nominal = params  # the config's; self.params is the run's (randomise)
+        self._drawn: dict[str, float] | None = None
 
     # ------------------------------------------------------------------ world
     def reset(self, seed: int) -> None:
         from hpct.backends import pymunk_world as pw
 
         pm = pw.pymunk()
-        p = self._nominal = self.__dict__.get("_nominal", self.params)
-        self._drawn: dict[str, float] | None = None
+        p = self._nominal
+        self._drawn = None
         if p.randomise is not None and p.randomise.physical:
             self._drawn = p.randomise.draw(p, seed)
             p = self.params = p.model_copy(update=self._drawn)  # this run's plant
@@ -317,7 +319,7 @@ class CartPole(Plant[CartPoleParams]):
             "final_angle_deg": math.degrees(float(self._refresh()[6])),
             "hit_track_end": self._hit_end,
             "max_joint_error": self._joint_error,
-            **({"randomised": self._drawn} if self._drawn is not None else {}),
+            **({"randomised": self._drawn or {}} if self._nominal.randomise else {}),
         }
 
     def render(self, size: tuple[int, int] | None = None,

@@ -285,8 +285,6 @@ class LeggedPlant(Sensing, Randomised, Events, Plant[LeggedParams]):
         self._blocks = {}
         q, rates, _, _ = zip(*self._states(r, self.jids, physicsClientId=cid),
                                strict=True)
-        if self._offset is not None:  # the encoders' drawn zero offsets
-            q = tuple(a + b for a, b in zip(q, self._offset, strict=True))
         pos, orn = self._base(r, physicsClientId=cid)
         lin = self._vel(r, physicsClientId=cid)[0] if self._want_vel else (0.0, 0.0, 0.0)
         self._rot = rot = self._matrix(orn)

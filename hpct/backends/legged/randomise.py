@@ -14,9 +14,16 @@ Physical factors, each drawn once per run from its own stream:
   own draw;
 * ``motor_strength [lo, hi]``: each joint's applied torque times its own draw (after the
   torque limit: a weak motor also reaches less);
-* ``joint_offset H``: each joint encoder's zero off by uniform(-H, H) rad: the joint
-  angles and everything the plant computes from them (the body pose, the feet,
-  odometry) are those of the offset angles.
+* ``joint_offset H``: each joint encoder's zero off by uniform(-H, H) rad (a sensing
+  error, drawn once: :class:`EncoderError`).
+
+Joint angles are what the plant computes the body pose and the feet from, so their
+errors (the offsets, and ``noise.joint_position`` drawn every tick) reach the hierarchy
+through those too: it sees the joint angles plus the error, and the kinematic signals
+(``body.pitch``, ``roll``, ``yaw``, ``surge``, ``sway``, the feet, and ``body.height`` when
+sensed from the feet) computed at those angles (:class:`EncoderError`). Not odometry
+(``body.ground_*``, which also takes the rates) nor a ``jacobian`` linkage's matrix: those
+use the true angles.
 
 Pushes are disturbances: ``disturbances: [{kind: velocity, target: body, random: {every:
 15, magnitude: 1.0, axes: [0, 1], start: 15}}]``. The drawn values are in the run's
@@ -25,14 +32,14 @@ metrics under ``plant.randomised``.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
 from pydantic import Field, field_validator
 
-from hpct.backends.imperfect import RandomiseParams, Range, draw, parse_range
+from hpct.backends.imperfect import Channel, RandomiseParams, Range, draw, parse_range, stream
 
 KINDS = ("joint_position", "joint_velocity", "body_rate", "orientation", "height",
          "position", "velocity", "contact")
@@ -95,16 +102,34 @@ class LeggedRandomise(RandomiseParams):
     def physical(self) -> bool:
         """Whether any physical factor is drawn (then the world is built afresh)."""
         return any(v is not None for v in (self.friction, self.payload, self.com_offset,
-                                           self.link_mass_scale, self.motor_strength,
-                                           self.joint_offset))
+                                           self.link_mass_scale, self.motor_strength))
+
+    def _imperfect_extra(self) -> bool:
+        return bool(self.joint_offset)
+
+    def noise_std(self, signals: Sequence[str]) -> np.ndarray:
+        """The per-kind noise but on the joint angles (:class:`EncoderError` adds it)."""
+        std = super().noise_std(signals)
+        std[[self.kind_of(s) == "joint_position" for s in signals]] = 0.0
+        return std
+
+    def channel(self, signals: Sequence[str], n_actuators: int, seed: int,
+                plant: Any = None) -> Channel:
+        ch = super().channel(signals, n_actuators, seed, plant)
+        q_std = self.noise_scale * self.noise.get("joint_position", 0.0)
+        if plant is not None and (q_std > 0 or self.joint_offset):
+            joints = list(plant.body.joints)
+            offset = np.zeros(len(joints)) if not self.joint_offset else draw(
+                seed, "joint_offset", (-self.joint_offset, self.joint_offset), len(joints))
+            ch.computed = EncoderError(plant, list(signals), joints, offset, q_std,
+                                       stream(seed, "joint_position"))
+        return ch
 
     def draw(self, seed: int, links: int, joints: int) -> Draw:
         """This run's physical factors (``links``: the robot's links, the base not
         counted)."""
         com = None if self.com_offset is None else draw(
             seed, "com_offset", (-self.com_offset, self.com_offset), 3)
-        offset = None if self.joint_offset is None else draw(
-            seed, "joint_offset", (-self.joint_offset, self.joint_offset), joints)
         return Draw(
             friction=None if self.friction is None else draw(seed, "friction", self.friction),
             payload=None if self.payload is None else draw(seed, "payload", self.payload),
@@ -112,8 +137,7 @@ class LeggedRandomise(RandomiseParams):
             link_mass_scale=None if self.link_mass_scale is None else draw(
                 seed, "link_mass_scale", self.link_mass_scale, links + 1),
             motor_strength=None if self.motor_strength is None else draw(
-                seed, "motor_strength", self.motor_strength, joints),
-            joint_offset=offset)
+                seed, "motor_strength", self.motor_strength, joints))
 
 
 @dataclass(frozen=True)
@@ -125,7 +149,6 @@ class Draw:
     com_offset: np.ndarray | None
     link_mass_scale: np.ndarray | None  # the base's first, then link by link
     motor_strength: np.ndarray | None
-    joint_offset: np.ndarray | None
 
     def apply(self, c: Any, robot: int, feet: list[int], ground: list[int]) -> float:
         """Friction and masses into the built world; the base's mass after them, kg."""
@@ -190,8 +213,8 @@ class Randomised:
     _randomise: LeggedRandomise | None
     _drawn: Draw | None
     _strength: np.ndarray | None
-    _offset: list[float] | None
     _com: tuple[float, tuple[float, ...]] | None
+    _reports: bool
     _base: Callable[..., Any]
     _matrix: Callable[..., Any]
     _force: Callable[..., Any]
@@ -199,13 +222,14 @@ class Randomised:
 
     def _init_randomised(self, rnd: LeggedRandomise | None) -> None:
         self._randomise = rnd if rnd is not None and rnd.physical else None
-        self._drawn = self._strength = self._offset = self._com = None
+        self._drawn = self._strength = self._com = None
+        self._reports = rnd is not None  # plant.randomised: the draws ({}: none)
 
     def metrics(self) -> dict[str, Any]:
         """The plant's metrics, and the drawn values under ``randomised``."""
         out: dict[str, Any] = super().metrics()  # type: ignore[misc]
-        if self._drawn is not None:
-            out["randomised"] = self._drawn.metrics()
+        if self._reports:
+            out["randomised"] = {} if self._drawn is None else self._drawn.metrics()
         return out
 
     def _draw_physics(self, c: Any, seed: int) -> None:
@@ -219,7 +243,6 @@ class Randomised:
         feet = [link for link in range(links) if self.body.foot_leg(link) is not None]
         base = d.apply(c, r, feet, self.terrain.bodies)
         self._strength = d.motor_strength
-        self._offset = None if d.joint_offset is None else d.joint_offset.tolist()
         if d.com_offset is not None:
             self._com = (base * 9.81, tuple(d.com_offset.tolist()))
 
@@ -236,3 +259,40 @@ class Randomised:
                     physicsClientId=cid)
         self._force(self.robot, -1, (0.0, 0.0, weight), pos, self._world_frame,
                     physicsClientId=cid)
+
+
+class EncoderError:
+    """The joint encoders' errors as the hierarchy sees them (see the module docstring):
+    the drawn zero offsets plus Gaussian noise drawn every tick, added to the joint angles
+    it reads, and the kinematic signals it reads recomputed at the erring angles
+    (:meth:`~hpct.backends.legged.plant.LeggedPlant.kinematics_at`)."""
+
+    def __init__(self, plant: Any, signals: list[str], joints: list[str],
+                 offset: np.ndarray, std: float, rng: np.random.Generator) -> None:
+        self._plant, self._offset, self._std, self._rng = plant, offset, std, rng
+        at = {f"{j}.angle": i for i, j in enumerate(joints)}
+        self._angle_rows = np.array([k for k, s in enumerate(signals) if s in at], dtype=int)
+        self._angle_joint = np.array([at[s] for s in signals if s in at], dtype=int)
+        kinematic = set(_KINEMATIC) | ({"body.height"} if plant.params.sensing.height
+                                       == "feet" else set())
+        self._kin_names = tuple(s for s in signals if s in kinematic or _is_foot(s))
+        self._kin_rows = np.array([signals.index(s) for s in self._kin_names], dtype=int)
+
+    def apply(self, signals: np.ndarray) -> np.ndarray:
+        dq = self._offset if self._std == 0 else \
+            self._offset + self._std * self._rng.standard_normal(self._offset.size)
+        x = signals.copy()
+        x[self._angle_rows] += dq[self._angle_joint]
+        if self._kin_names:
+            x[self._kin_rows] = self._plant.kinematics_at(self._kin_names, dq)
+        return x
+
+    def drawn(self) -> dict[str, Any]:
+        return {"joint_offset": self._offset.tolist()} if self._offset.any() else {}
+
+
+_KINEMATIC = ("body.pitch", "body.roll", "body.yaw", "body.surge", "body.sway")
+
+
+def _is_foot(signal: str) -> bool:
+    return signal.startswith("leg") and signal.rsplit(".", 2)[-2:-1] == ["foot"]
