@@ -247,3 +247,54 @@ def test_every_robustness_sweep_file_plans(tmp_path: Path) -> None:
                                           str(tmp_path / f"{name}.sqlite")])
         assert result.exit_code == 0, result.output
         assert "200 seeds" in result.output
+
+
+# ------------------------------------------------------------------ acceptance (issue 31)
+# The measured numbers (200 draws, seeds 0-199, and held-out 1000-1199) are in
+# docs/robustness.md with their commands; these short checks stand for them.
+
+
+def test_the_docs_give_each_factors_breaking_point_and_its_command() -> None:
+    text = (ROOT / "docs" / "robustness.md").read_text()
+    for config in ("quadruped", "hexapod_walk"):
+        section = text.split(f"### Breaking points: {config}", 1)[1].split("\n## ", 1)[0]
+        for factor in ("friction", "payload", "lag", "noise", "motor strength"):
+            assert re.search(rf"^\| {factor} ", section, re.M), (config, factor)
+        assert f"sweeps/factors_{config}.yaml" in section
+    for name in ("quadruped", "hexapod_walk", "quadruped_trot", "quadruped_walk",
+                 "a1_walk", "pendulum"):
+        assert f"hpct sweep sweeps/robust_{name}.yaml" in text
+
+
+def _union(config: str) -> list[str]:
+    """The sweep file's fixed overrides (the union of the published ranges), as --set."""
+    import yaml
+
+    data = yaml.safe_load((ROOT / "sweeps" / f"robust_{config}.yaml").read_text())
+    return [f"{k}={json.dumps(v)}" for k, v in data["set"].items()]
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "issue 31 acceptance 1 (>= 99 % of draws): measured 0/200 draws (seeds 0-199) and "
+    "0/200 held-out (1000-1199) held every claim of quadruped.yaml under the union; one "
+    "control tick (4.2 ms) of actuation or sensing lag alone breaks the claims, and "
+    "legged_gym's joint-velocity noise alone does (docs/robustness.md)"))
+def test_the_standing_quadruped_holds_its_claims_under_the_union() -> None:
+    """Three draws of the union at the config's own 8 s (before the first push)."""
+    for seed in (0, 1, 2):
+        overrides = [*_union("quadruped"), "timing.duration=8", "disturbances=[]"]
+        assert _run("quadruped.yaml", *overrides, seed=seed).metrics["passed"], seed
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "issue 31 acceptance 2: the walking configs walk at 0.1 m/s, not the issue's speeds "
+    "(the walking hierarchy is being rewritten, issue 26); at 0.1 m/s under the union "
+    "measured in docs/robustness.md"))
+@pytest.mark.parametrize(("config", "speed"), [
+    ("hexapod_walk", 0.4), ("quadruped_trot", 0.4), ("quadruped_walk", 0.2),
+    ("a1_walk", 0.6)])
+def test_walking_at_the_issues_speed_holds_under_the_union(config: str,
+                                                           speed: float) -> None:
+    exp = hpct.load(CONFIGS / f"{config}.yaml")
+    assert exp.resolved.model.references["vx"].steps[-1][1] == pytest.approx(speed)
+    assert _run(f"{config}.yaml", *_union(config)).metrics["passed"]

@@ -102,7 +102,7 @@ class CartPoleParams(PlantParams):
     max_speed: float = Field(1e3, gt=0, description="|velocity| beyond this counts as diverged")
     randomise: CartPoleRandomise | None = Field(
         None, description="physical parameters drawn per run from the seed, sensor noise "
-        "and delays (hpct.backends.imperfect)")
+        "and delays (docs/robustness.md)")
 
     @field_validator("cart_x0")
     @classmethod

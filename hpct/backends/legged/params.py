@@ -104,8 +104,9 @@ class LeggedParams(PlantParams):
     objects: ObjectsParams = Field(default_factory=ObjectsParams,
                                    description="food and landmarks")
     randomise: LeggedRandomise | None = Field(
-        None, description="physics drawn per run from the seed (friction, payload, centre "
-        "of mass, link masses, motor strength, joint offsets), sensor noise and delays")
+        None, description="drawn per run from the seed: physics (friction, payload, centre "
+        "of mass, link masses, motor strength), encoder offsets; sensor noise and delays "
+        "(docs/robustness.md)")
 
     @field_validator("body", mode="wrap")
     @classmethod
