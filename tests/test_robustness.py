@@ -298,3 +298,14 @@ def test_walking_at_the_issues_speed_holds_under_the_union(config: str,
     exp = hpct.load(CONFIGS / f"{config}.yaml")
     assert exp.resolved.model.references["vx"].steps[-1][1] == pytest.approx(speed)
     assert _run(f"{config}.yaml", *_union(config)).metrics["passed"]
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "issue 31 acceptance 3 (>= 95 % of draws): measured RP_MAIN of 200 draws (seeds "
+    "0-199) and RP_HELD held-out (1000-1199) kept every claim of pendulum.yaml under "
+    "+-30 % physics, sensor noise and 0-3 ticks of lag; draw 2 is the first that fails "
+    "(docs/robustness.md)"))
+def test_the_cart_pole_keeps_its_claims_under_the_union() -> None:
+    """Draws 0-2 of the cart-pole's union, the whole 24 s (a pymunk run is short)."""
+    for seed in (0, 1, 2):
+        assert _run("pendulum.yaml", *_union("pendulum"), seed=seed).metrics["passed"], seed

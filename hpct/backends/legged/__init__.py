@@ -10,6 +10,7 @@
 ``terrain``               flat, rough, stairs (a registry users add to)
 ``objects``               food and landmarks
 ``events``                disturbances, falls
+``randomise``             physics drawn per run; encoder errors, noise and delays
 ``world``                 the pybullet world, its settings and its reuse
 ``params``                the nested parameters, and where each old flat name went
 ``interface``             the signals, actuators and metrics the plant offers
