@@ -7,7 +7,9 @@
 ``urdf_model``            a URDF file read in numpy: its legs as joint chains
 ``pose``                  the pose fit of the body over its feet
 ``sensing``               contact, stance, the pose's plane, odometry
-``terrain``               flat, rough, stairs (a registry users add to)
+``gyro``                  the yaw gyro: the heading integrated, with bias and noise
+``workspace``             how far each foot can move from its home within the joint limits
+``terrain``               flat, rough, stairs, slope (a registry users add to)
 ``objects``               food and landmarks
 ``events``                disturbances, falls
 ``randomise``             physics drawn per run; encoder errors, noise and delays
@@ -15,6 +17,7 @@
 ``params``                the nested parameters, and where each old flat name went
 ``interface``             the signals, actuators and metrics the plant offers
 ``metrics``               the task metrics of a recorded run
+``camera``                the picture: a camera following the body
 ``plant``                 the plant composing them (``pybullet:legged``, ``pybullet:urdf``)
 ========================  =============================================================
 

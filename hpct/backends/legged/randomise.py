@@ -52,7 +52,8 @@ _BODY = {"body.height": "height", "body.z": "height",
          **dict.fromkeys(("body.surge", "body.sway", "body.x", "body.y"), "position"),
          **dict.fromkeys(("body.vx", "body.vy", "body.vz", "body.ground_vx",
                           "body.ground_vy"), "velocity"),
-         "body.ground_yaw_rate": "body_rate"}
+         "body.ground_yaw_rate": "body_rate", "body.gyro_yaw_rate": "body_rate",
+         "body.gyro_heading": "orientation"}
 
 
 class LeggedRandomise(RandomiseParams):
