@@ -201,6 +201,16 @@ def test_a_bad_cart_pole_fraction_is_one_located_line(value: str, tmp_path: Path
     assert LOCATED.match(result.output.strip()), result.output
 
 
+def test_a_payload_a_urdf_base_cannot_carry_is_one_located_line(tmp_path: Path) -> None:
+    """A URDF robot's base mass is known once loaded: the run says so, located."""
+    path = tmp_path / "bad.yaml"
+    path.write_text(f"extends: {CONFIGS / 'a1.yaml'}\ntiming: {{duration: 0.1}}\nplant:\n"
+                    "  params:\n    randomise:\n      payload: -6\n")
+    result = CliRunner().invoke(app, ["run", str(path)])
+    assert result.exit_code == 2
+    assert LOCATED.match(result.output.strip()) and "no mass" in result.output
+
+
 def test_ranges_and_delays_parse() -> None:
     assert parse_range(2) == (2.0, 2.0) and parse_range([0.1, 3]) == (0.1, 3.0)
     assert parse_delay(3) == (3, 3) and parse_delay([0, 6]) == (0, 6)

@@ -166,8 +166,8 @@ class Draw:
             if base + self.payload <= 0:
                 from hpct.backends.base import PlantError
 
-                raise PlantError(f"randomise.payload: {self.payload:g} kg leaves the base "
-                                 f"{base + self.payload:g} kg", loc=(
+                raise PlantError(f"{self.payload:g} kg leaves the base no mass (it has "
+                                 f"{base:.3g} kg)", loc=(
                                      "plant", "params", "randomise", "payload"))
             _scale_mass(c, robot, -1, (base + self.payload) / base)
             base += self.payload
