@@ -288,7 +288,8 @@ def _union(config: str) -> list[str]:
     "issue 31 acceptance 1 (>= 99 % of draws): measured 0/200 draws (seeds 0-199) and "
     "0/200 held-out (1000-1199) held every claim of quadruped.yaml under the union; one "
     "control tick (4.2 ms) of actuation or sensing lag alone breaks the claims, and "
-    "legged_gym's joint-velocity noise alone does (docs/robustness.md)"))
+    "legged_gym's joint-velocity noise alone does; without those and the push, 200/200 "
+    "(docs/robustness.md)"))
 def test_the_standing_quadruped_holds_its_claims_under_the_union() -> None:
     """Three draws of the union at the config's own 8 s (before the first push)."""
     for seed in (0, 1, 2):
@@ -311,10 +312,10 @@ def test_walking_at_the_issues_speed_holds_under_the_union(config: str,
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "issue 31 acceptance 3 (>= 95 % of draws): measured RP_MAIN of 200 draws (seeds "
-    "0-199) and RP_HELD held-out (1000-1199) kept every claim of pendulum.yaml under "
-    "+-30 % physics, sensor noise and 0-3 ticks of lag; draw 2 is the first that fails "
-    "(docs/robustness.md)"))
+    "issue 31 acceptance 3 (>= 95 % of draws): measured 150/200 (75.0 %, seeds 0-199) "
+    "and 151/200 (75.5 %) held out (1000-1199) kept every claim of pendulum.yaml under "
+    "+-30 % physics, sensor noise and 0-3 ticks of lag; the velocity noise (0.1 m/s) is "
+    "what fails it, draw 2 the first (docs/robustness.md)"))
 def test_the_cart_pole_keeps_its_claims_under_the_union() -> None:
     """Draws 0-2 of the cart-pole's union, the whole 24 s (a pymunk run is short)."""
     for seed in (0, 1, 2):
