@@ -299,8 +299,10 @@ def test_the_standing_quadruped_holds_its_claims_under_the_union() -> None:
 
 @pytest.mark.xfail(strict=True, reason=(
     "issue 31 acceptance 2: the walking configs walk at 0.1 m/s, not the issue's speeds "
-    "(the walking hierarchy is being rewritten, issue 26); at 0.1 m/s under the union "
-    "measured in docs/robustness.md"))
+    "(the walking hierarchy is being rewritten, issue 26); at 0.1 m/s under the union, "
+    "30 draws each (seeds 0-29, held out 1000-1029): hexapod 0/30, trot 0/30, crawl "
+    "0/30, A1 0/30 held every claim; one tick of lag alone fails the hexapod's "
+    "(docs/robustness.md)"))
 @pytest.mark.parametrize(("config", "speed"), [
     ("hexapod_walk", 0.4), ("quadruped_trot", 0.4), ("quadruped_walk", 0.2),
     ("a1_walk", 0.6)])
