@@ -53,14 +53,13 @@ from hpct.backends.legged.world import (
     restore,
 )
 
-# a reused world needs the body this far above the ground at the start (Bullet's contact
-# breaking threshold is 0.02 m)
-START_CLEARANCE = 0.05
+START_CLEARANCE = 0.05  # m of body above ground a reused world needs (Bullet breaks contact: 0.02)
 
 
 class LeggedPlant(Sensing, Randomised, Events, Workspace, Plant[LeggedParams]):
     """One BulletClient per plant, built on reset or taken over, restored, from an
     earlier plant with the same parameters (:mod:`hpct.backends.legged.world`)."""
+    has_window = True  # Bullet's GUI, where a display exists
 
     def __init__(self, params: LeggedParams, physics_dt: float, *,
                  spec: PlantSpec[LeggedParams] | None = None, gui: bool = False) -> None:
@@ -111,7 +110,6 @@ class LeggedPlant(Sensing, Randomised, Events, Workspace, Plant[LeggedParams]):
         self._read_rows = np.zeros(0, dtype=int)  # index (read and write get the same
         self._write_names: object = None  # tuple every tick: one identity test)
         self._jacobian_plans: dict[tuple[tuple[str, ...], tuple[str, ...]], Any] = {}
-        self._blocks: dict[int, np.ndarray] = {}  # foot jacobians at the refreshed angles
         # the written columns, their low and high torque limits, all joints in order
         self._write: tuple[np.ndarray, np.ndarray, np.ndarray, bool] = (
             np.zeros(0, dtype=int), np.zeros(0), np.zeros(0), False)
@@ -197,6 +195,7 @@ class LeggedPlant(Sensing, Randomised, Events, Workspace, Plant[LeggedParams]):
         self._torque_mode = pybullet.TORQUE_CONTROL
         self._world_frame = pybullet.WORLD_FRAME
         self.jids = self.body.jids
+        self._map_links(self._client.getNumJoints(self.robot))
 
     def _start_run(self) -> None:
         """The run's state: torques off, every leg attached, nothing sensed yet."""
@@ -220,6 +219,10 @@ class LeggedPlant(Sensing, Randomised, Events, Workspace, Plant[LeggedParams]):
         self.load = [0.0] * n
         self.contact = [False] * n
         self._loaded_at = [0.0] * n  # last time each foot's load reached contact_off
+        self._base_contact = self._contacts_sensed = False
+        self._feet: list[float] = [0.0] * (3 * n)  # the tick's, from Kinematics.legs_at
+        self._jac: list[float] | None = None
+        self._jac_array: np.ndarray | None = None
         self._ground_vel = [0.0, 0.0, 0.0]
         self._odometry_time: float | None = None
         self._fresh = False
@@ -290,17 +293,27 @@ class LeggedPlant(Sensing, Randomised, Events, Workspace, Plant[LeggedParams]):
 
     def _refresh(self) -> None:
         cid, r = self._cid, self.robot
-        self._blocks = {}
         q, rates, _, _ = zip(*self._states(r, self.jids, physicsClientId=cid),
                                strict=True)
         pos, orn = self._base(r, physicsClientId=cid)
         lin = self._vel(r, physicsClientId=cid)[0] if self._want_vel else (0.0, 0.0, 0.0)
         self._rot = rot = self._matrix(orn)
-        if self._sense or self._want_stepping:
+        self._contacts_sensed = self._sense or self._want_stepping
+        if self._contacts_sensed:
             self._sense_contacts()
         if self._footholds:
             self.kin.hold_footholds(q, self.contact, self.time)
-        pose = self.kin.pose(q)
+        self._jac_array = None
+        pose = None
+        if self._want_stepping:
+            # every leg's foot and its jacobian once per tick, shared by the pose, the
+            # stepping signals and the jacobian callback
+            self._feet, self._jac = self.kin.legs_at(q)
+            pose = self.kin.pose_from(self._feet)
+        else:  # the pose alone: its own pass over the support feet is the cheapest
+            self._jac = None  # the jacobian callback computes them if it is called
+        if pose is None:  # or footholds: the plane's bookkeeping is the scalar fit's
+            pose = self.kin.pose(q)
         self._ground = ground = self.terrain.height_at(
             pos[0], pos[1], pos[2] - self._half[2] - 0.005)
         height = pose[0] if self._height_from_feet else pos[2] - ground
@@ -312,7 +325,7 @@ class LeggedPlant(Sensing, Randomised, Events, Workspace, Plant[LeggedParams]):
         self._pack_base(self._values, 0, *values)  # type: ignore[arg-type]  # a buffer
         if self._want_stepping:
             self._pack_stepping(self._values, 8 * self._n_base,  # type: ignore[arg-type]
-                                *self._stepping_signals(q, rates))
+                                *self._stepping_signals(rates))
         if self._has_targets:
             self._values[self._n_stepping_end:] = self.targets.signals(
                 pos[0], pos[1], values[len(BODY) + 2 * self.n_joints + 4])
@@ -384,15 +397,12 @@ class LeggedPlant(Sensing, Randomised, Events, Workspace, Plant[LeggedParams]):
         plan = self._jacobian_plans.get(key)
         if plan is None:
             plan = self._jacobian_plans[key] = self._jacobian_plan(*key)
-        cols, feet_plan, body = plan
-        q = self._list[6:6 + self.n_joints]
-        out = np.zeros((len(perceptions), len(cols)))
-        for leg, out_index, block_index in feet_plan:
-            out[out_index] = self._foot_block(q, leg)[block_index]
+        cols, src, dst, shape, body = plan
+        out = np.zeros(shape)
+        out.flat[dst] = self._jacobians().reshape(-1)[src]  # each foot entry: its block's
         if body:
-            rows = [r for _, r in body]
-            at = [i for i, _ in body]
-            h = 1e-5
+            q = self._list[6:6 + self.n_joints]
+            at, rows, h = [i for i, _ in body], [r for _, r in body], 1e-5
             for jcol, j in enumerate(cols):
                 plus, minus = list(q), list(q)
                 plus[j] += h
@@ -402,38 +412,25 @@ class LeggedPlant(Sensing, Randomised, Events, Workspace, Plant[LeggedParams]):
         return out
 
     def _jacobian_plan(self, perceptions: tuple[str, ...], wrt: tuple[str, ...]
-                       ) -> tuple[list[int], list[tuple[int, Any, Any]],
+                       ) -> tuple[list[int], np.ndarray, np.ndarray, tuple[int, int],
                                   list[tuple[int, int]]]:
         """Where :meth:`jacobian`'s entries come from, for these names: the joint columns;
-        per leg, the (rows, columns) of the output its foot block fills and the (axes,
-        joints) of the block they take; the body perceptions (output row, pose index)."""
-        names = self.body.joints
-        cols = [names.index(w) for w in wrt]
-        jpl = self._jpl
+        the flat indexes into the tick's foot jacobians (legs, 3, joints per leg) of the
+        foot entries and those of the output they fill; the output's shape; the body
+        perceptions (output row, pose index)."""
+        cols, jpl = [self.body.joints.index(w) for w in wrt], self._jpl
         body = [(i, BODY.index(s)) for i, s in enumerate(perceptions) if s in BODY]
-        by_leg: dict[int, list[tuple[int, int]]] = {}
+        src, dst = [], []
         for i, s in enumerate(perceptions):
-            if s not in BODY:
-                leg, axis = foot_of(s)
-                by_leg.setdefault(leg, []).append((i, axis))
-        feet_plan = []
-        for leg, entries in by_leg.items():
-            jcols = [jcol for jcol, j in enumerate(cols) if j // jpl == leg]
-            if not jcols:
+            if s in BODY:
                 continue
-            rows = np.array([i for i, _ in entries])[:, None]
-            axes = np.array([a for _, a in entries])[:, None]
-            within = np.array([cols[jcol] % jpl for jcol in jcols])[None, :]
-            feet_plan.append((leg, (rows, np.array(jcols)[None, :]), (axes, within)))
-        return cols, feet_plan, body
-
-    def _foot_block(self, q: Sequence[float], leg: int) -> np.ndarray:
-        """The leg's foot jacobian at the refreshed joint angles ``q`` (computed once per
-        refresh: odometry and :meth:`jacobian` share it)."""
-        block = self._blocks.get(leg)
-        if block is None:
-            block = self._blocks[leg] = self.kin.foot_jacobian(q, leg)
-        return block
+            leg, axis = foot_of(s)
+            for jcol, j in enumerate(cols):
+                if j // jpl == leg:
+                    src.append((3 * leg + axis) * jpl + j % jpl)
+                    dst.append(i * len(cols) + jcol)
+        return (cols, np.array(src, dtype=int), np.array(dst, dtype=int),
+                (len(perceptions), len(cols)), body)
 
     def kinematics_at(self, perceptions: Sequence[str], offset: np.ndarray) -> np.ndarray:
         """The body pose of :class:`Kinematics` (``body.height`` as its kinematic proxy) and

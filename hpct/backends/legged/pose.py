@@ -60,6 +60,9 @@ class Kinematics:
         self.share = [0.0] * geom.legs  # with settle: each foot's weight where it stands
         self._down_at: list[float | None] = [None] * geom.legs  # when each foot touched
         self._counted: list[tuple[float, float, float] | None] = [None] * geom.legs
+        # each leg's first joint and constants, for :meth:`legs_at`
+        self._legs_rows = [(3 * i, self.hx[i], self.hy[i], self.side[i], self.l1s[i],
+                            self.l2s[i]) for i in range(geom.legs)]
         self.set_present(np.ones(geom.legs, dtype=bool))
 
     def set_present(self, present: np.ndarray) -> None:
@@ -136,6 +139,31 @@ class Kinematics:
             self._cache[key] = entry
         return entry
 
+    def legs_at(self, q: Sequence[float], jacobians: bool = True
+                ) -> tuple[list[float], list[float] | None]:
+        """Every leg's foot (x, y, z per leg, flat) and, with ``jacobians``, its foot
+        jacobian (the (3, 3) block per leg, row by row, flat) at the joint angles ``q``,
+        in one pass over the legs: the same operations as :meth:`foot` and
+        :meth:`foot_jacobian`, so the same floats."""
+        cos, sin = math.cos, math.sin
+        feet: list[float] = []
+        jac: list[float] = []
+        for j, hx, hy, side, l1, l2 in self._legs_rows:
+            yaw, pitch, a2 = q[j], q[j + 1], q[j + 1] + q[j + 2]
+            ca, sa = cos(a2), sin(a2)
+            reach = l1 * cos(pitch) + l2 * ca
+            r = side * reach
+            cy, sy = cos(yaw), sin(yaw)
+            z = l1 * sin(pitch) + l2 * sa
+            feet += (hx - r * sy, hy + r * cy, z)
+            if jacobians:
+                dr_dp, dr_dk = -z, -l2 * sa
+                nsy, scy = -side * sy, side * cy
+                jac += (-side * reach * cy, nsy * dr_dp, nsy * dr_dk,
+                        -side * reach * sy, scy * dr_dp, scy * dr_dk,
+                        0.0, reach, l2 * ca)
+        return feet, jac if jacobians else None
+
     def foot(self, q: Sequence[float], leg: int) -> tuple[float, float, float]:
         """Foot-sphere centre (x, y, z) of one leg in the body frame."""
         j = 3 * leg
@@ -211,6 +239,39 @@ class Kinematics:
             syz += y * z
         return self._fit(xm, ym, hxx, hxy, hyx, hyy,
                          (sx, sy, sz, sxx, sxy, sxz, syy, syz), len(self._plane_rows))
+
+    def pose_from(self, feet: Sequence[float]
+                  ) -> tuple[float, float, float, float, float, float] | None:
+        """:meth:`pose` from every leg's foot (``feet``: x, y, z per leg, flat, from
+        :meth:`legs_at`), the feet not computed again: the same sums in the same order,
+        so the same floats. None with footholds (their bookkeeping is :meth:`pose`'s)."""
+        if self.footholds is not None:
+            return None
+        sx = sy = hxx = hxy = hyx = hyy = 0.0
+        for row in self._rows:
+            j, px, py = row[0], row[4], row[5]
+            x, y = feet[j], feet[j + 1]
+            sx += x
+            sy += y
+            hxx += x * px
+            hxy += x * py
+            hyx += y * px
+            hyy += y * py
+        inv = self.inv_n
+        sx_ = sy_ = sz = sxx = sxy = sxz = syy = syz = 0.0
+        for row in self._plane_rows:
+            j = row[0]
+            x, y, z = feet[j], feet[j + 1], feet[j + 2]
+            sx_ += x
+            sy_ += y
+            sz += z
+            sxx += x * x
+            sxy += x * y
+            sxz += x * z
+            syy += y * y
+            syz += y * z
+        return self._fit(sx * inv, sy * inv, hxx, hxy, hyx, hyy,
+                         (sx_, sy_, sz, sxx, sxy, sxz, syy, syz), len(self._plane_rows))
 
     def _pose_support(self, q: Sequence[float]
                       ) -> tuple[float, float, float, float, float, float]:
@@ -299,6 +360,19 @@ class ChainKinematics(Kinematics):
     def foot_jacobian(self, q: Sequence[float], leg: int) -> np.ndarray:
         k = self.jpl
         return self.chains[leg].jacobian(q[k * leg:k * leg + k])
+
+    def legs_at(self, q: Sequence[float], jacobians: bool = True
+                ) -> tuple[list[float], list[float] | None]:
+        """As :meth:`Kinematics.legs_at` (the blocks (3, joints per leg)): each chain
+        walked once for its foot and its jacobian."""
+        k = self.jpl
+        feet: list[float] = []
+        jac: list[float] = []
+        for leg, chain in enumerate(self.chains):
+            foot, block = chain.foot_and_jacobian(q[k * leg:k * leg + k])
+            feet += foot
+            jac += block
+        return feet, jac if jacobians else None
 
     def pose(self, q: Sequence[float]) -> tuple[float, float, float, float, float, float]:
         """As :meth:`Kinematics.pose`, with feet from the chains (plain floats)."""

@@ -93,7 +93,10 @@ def load_excess(xy: np.ndarray, load: np.ndarray) -> np.ndarray:
 
 class Sensing:
     """The legged plant's foot sensing, run from its refresh (a part of
-    :class:`hpct.backends.legged.plant.LeggedPlant`, which sets the attributes used)."""
+    :class:`hpct.backends.legged.plant.LeggedPlant`, which sets the attributes used).
+    It reads the tick's feet (``_feet``: x, y, z per leg) and foot jacobians
+    (``_jacobians()``: (legs, 3, joints per leg)) that the refresh computed once for the
+    pose, these signals and the jacobian callback."""
 
     _sensing: SensingParams
     _legs: int
@@ -106,22 +109,47 @@ class Sensing:
     _want_excess: bool
     _sense: bool
     time: float
-    _jpl: int
     present: np.ndarray
     robot: int
     _cid: int
     _contacts: Callable[..., Any]  # pybullet.getContactPoints
     _foot_leg: Callable[[int], int | None]  # the body's
-    _foot_block: Callable[[Sequence[float], int], np.ndarray]
+    _link_leg: list[int | None]  # the leg of Bullet link i - 1 (the base is -1)
+    _base_contact: bool
+    _feet: list[float]
+    _jac: list[float] | None  # the tick's foot jacobians, flat (None: not computed yet)
+    _jac_array: np.ndarray | None
+    _jpl: int
+    _list: list[float]
+
+    def _map_links(self, links: int) -> None:
+        """The leg of each of the robot's ``links`` Bullet links and the base, looked up
+        by index as the contact points are bucketed."""
+        self._link_leg = [self._foot_leg(link) for link in range(-1, links)]
+
+    def _jacobians(self) -> np.ndarray:
+        """Every leg's foot jacobian at the refreshed joint angles, (legs, 3, joints per
+        leg): made once per refresh, shared by the odometry and :meth:`jacobian`."""
+        if self._jac_array is None:
+            if self._jac is None:  # the refresh computed the feet only
+                self._jac = self.kin.legs_at(self._list[6:6 + self._jpl * self._legs])[1]
+            self._jac_array = np.array(self._jac).reshape(self._legs, 3, self._jpl)
+        return self._jac_array
 
     def _sense_contacts(self) -> None:
-        """Foot loads from Bullet's contact points; contact with hysteresis; the support
-        set of the body perceptions when stance is sensed."""
+        """Foot loads from Bullet's contact points (one call for every link of the robot,
+        bucketed by foot); whether the base touches anything (for the fall check);
+        contact with hysteresis; the support set of the body perceptions when stance is
+        sensed."""
         load = [0.0] * self._legs
+        link_leg, base = self._link_leg, False
         for pt in self._contacts(self.robot, physicsClientId=self._cid):
-            leg = self._foot_leg(pt[3])
+            leg = link_leg[pt[3] + 1]
             if leg is not None:
                 load[leg] += pt[9]
+            elif pt[3] == -1:
+                base = True
+        self._base_contact = base
         s, now = self._sensing, self.time
         for i, f in enumerate(load):
             if f > s.contact_on:
@@ -136,29 +164,26 @@ class Sensing:
             if support != self.kin.support:
                 self.kin.set_support(support)
 
-    def _stepping_signals(self, q: Sequence[float], rates: Sequence[float]) -> list[float]:
-        """GROUND odometry, foot positions, contacts, loads and attached, in layout
-        order."""
-        kin, jpl = self.kin, self._jpl
-        feet_xyz: list[float] = []
-        sx = sy = svx = svy = sw = 0.0
-        moving: list[tuple[float, float, float, float, float]] = []
+    def _stepping_signals(self, rates: Sequence[float]) -> list[float]:
+        """GROUND odometry, foot positions, contacts, loads, load excess and attached, in
+        layout order, from the tick's feet and foot jacobians."""
+        kin, feet, load = self.kin, self._feet, self.load
         by_load = self._sensing.odometry_weights == "load" and sum(
-            self.load[leg] for leg in kin.support) > 1e-9
-        for leg in range(self._legs):
-            x, y, z = kin.foot(q, leg)
-            feet_xyz += (x, y, z)
-            if leg in kin.support:
-                jac = self._foot_block(q, leg)
-                v = jac[:2] @ rates[jpl * leg:jpl * leg + jpl]
-                k = self.load[leg] if by_load else 1.0
-                moving.append((x, y, float(v[0]), float(v[1]), k))
-                sx, sy, svx, svy = sx + k * x, sy + k * y, svx + k * v[0], svy + k * v[1]
-                sw += k
+            load[leg] for leg in kin.support) > 1e-9
+        # every leg's foot velocity in the body frame (x, y) from its joint rates: one
+        # batched product (the same floats as each leg's block times its rates)
+        jac = self._jacobians()
+        v = np.matmul(jac[:, :2], np.array(rates).reshape(len(jac), -1, 1)).ravel().tolist()
+        moving = [(load[leg] if by_load else 1.0, feet[3 * leg], feet[3 * leg + 1],
+                   v[2 * leg], v[2 * leg + 1]) for leg in sorted(kin.support)]
+        sx = sy = svx = svy = sw = 0.0
+        for k, x, y, vx, vy in moving:
+            sx, sy, svx, svy = sx + k * x, sy + k * y, svx + k * vx, svy + k * vy
+            sw += k
         xm, ym, vxm, vym = sx / sw, sy / sw, svx / sw, svy / sw
         # feet fixed on the ground move in the body frame by -(v + w x r): fit v and w
         num = den = 0.0
-        for x, y, vx, vy, k in moving:
+        for k, x, y, vx, vy in moving:
             dx, dy = x - xm, y - ym
             num += k * (dx * (vy - vym) - dy * (vx - vxm))
             den += k * (dx * dx + dy * dy)
@@ -177,9 +202,9 @@ class Sensing:
         if self._want_excess:
             down = [leg for leg in kin.legs if self.contact[leg]]
             if len(down) >= 4:
-                xy = np.array([[feet_xyz[3 * leg], feet_xyz[3 * leg + 1]] for leg in down])
-                part = load_excess(xy, np.array([self.load[leg] for leg in down]))
+                xy = np.array([[feet[3 * leg], feet[3 * leg + 1]] for leg in down])
+                part = load_excess(xy, np.array([load[leg] for leg in down]))
                 for leg, e in zip(down, part.tolist(), strict=True):
                     excess[leg] = e
-        return [*self._ground_vel, *feet_xyz, *map(float, self.contact), *self.load,
+        return [*self._ground_vel, *feet, *map(float, self.contact), *load,
                 *excess, *map(float, self.present.tolist())]
