@@ -18,7 +18,7 @@ import hpct
 from hpct.backends.imperfect import Channel, parse_delay, parse_range, stream
 from hpct.backends.legged.randomise import LeggedRandomise
 from hpct.cli import app
-from hpct.sweep.episodes import episodes, worst_draw
+from hpct.sweep.episodes import episodes, episodes_html, worst_draw
 from hpct.sweep.store import RunRow
 from tests.conftest import CONFIGS, ROOT
 
@@ -236,6 +236,7 @@ def test_the_worst_draw_is_the_one_that_held_fewest_claims() -> None:
     worst = found["worst"]
     assert (worst["seed"], worst["held"], worst["failed"]) == (2, 0, ["m0", "m1"])
     assert worst["randomised"] == {"friction": 0.1}
+    assert "worst draw: seed 2" in episodes_html(found) and "friction 0.1" in episodes_html(found)
     assert worst_draw({"runs": plan["runs"][:1]}, rows[:1], 2) is None
 
 

@@ -164,6 +164,13 @@ def episodes_html(found: dict[str, Any] | None) -> str:
                   f"return over {ret['n']} episodes: mean {ret['mean']:.4g}, worst "
                   f"{ret['worst']:.4g}, std {ret['std']:.4g}, 5 % {ret['q05']:.4g}, median "
                   f"{ret['median']:.4g}</figcaption></figure>")
+    worst = found.get("worst")
+    if worst is not None:
+        drew = _drawn(worst["randomised"]) if worst["randomised"] else ""
+        rows += (f"<tr><td>worst draw: seed {worst['seed']} ({esc(str(worst['status']))})"
+                 f"<br>failed: {esc(', '.join(map(str, worst['failed'])))}"
+                 f"{'<br>drew: ' + esc(drew) if drew else ''}</td>"
+                 f"<td>{worst['held']}/{worst['claims']}</td><td>claims held</td></tr>")
     return (f"\n<section><h2>Episodes ({n}, {found['finished']} finished)</h2>"
             f"<table class=grid id=episodes><tr><th>claim</th><th>episodes</th>"
             f"<th>fraction</th></tr>{rows}</table>{figure}</section>")
