@@ -12,10 +12,12 @@
 ``terrain``               flat, rough, stairs, slope (a registry users add to)
 ``objects``               food and landmarks
 ``events``                disturbances, falls
+``randomise``             physics drawn per run; encoder errors, noise and delays
 ``world``                 the pybullet world, its settings and its reuse
 ``params``                the nested parameters, and where each old flat name went
 ``interface``             the signals, actuators and metrics the plant offers
 ``metrics``               the task metrics of a recorded run
+``camera``                the picture: a camera following the body
 ``plant``                 the plant composing them (``pybullet:legged``, ``pybullet:urdf``)
 ========================  =============================================================
 

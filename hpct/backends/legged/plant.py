@@ -41,6 +41,7 @@ from hpct.backends.legged.interface import (
 )
 from hpct.backends.legged.metrics import task_metrics
 from hpct.backends.legged.params import LeggedParams, UrdfParams
+from hpct.backends.legged.randomise import Randomised
 from hpct.backends.legged.sensing import Sensing
 from hpct.backends.legged.workspace import Workspace
 from hpct.backends.legged.world import (
@@ -55,7 +56,7 @@ from hpct.backends.legged.world import (
 START_CLEARANCE = 0.05  # m of body above ground a reused world needs (Bullet breaks contact: 0.02)
 
 
-class LeggedPlant(Sensing, Events, Workspace, Plant[LeggedParams]):
+class LeggedPlant(Sensing, Randomised, Events, Workspace, Plant[LeggedParams]):
     """One BulletClient per plant, built on reset or taken over, restored, from an
     earlier plant with the same parameters (:mod:`hpct.backends.legged.world`)."""
     has_window = True  # Bullet's GUI, where a display exists
@@ -87,6 +88,7 @@ class LeggedPlant(Sensing, Events, Workspace, Plant[LeggedParams]):
         # below this clearance of the body's lowest corner, ask Bullet about contacts
         self._contact_margin = math.inf if body.half is None else 0.01 + p.terrain.margin()
         self._half = (0.0, 0.0, 0.0) if body.half is None else body.half
+        self._init_randomised(p.randomise)
 
     def _layout(self, names: tuple[str, ...]) -> None:
         """The signal vector's layout and the indexes into it: BODY, angles, rates, EXTRA,
@@ -126,8 +128,8 @@ class LeggedPlant(Sensing, Events, Workspace, Plant[LeggedParams]):
         """Everything the built world depends on, the key it is reused under (see
         :mod:`hpct.backends.legged.world`); None: build it afresh and never reuse it."""
         p: LeggedParams = self.params
-        if self.gui or not enabled() or not self._restorable():
-            return None
+        if self.gui or not enabled() or not self._restorable() or self._randomise:
+            return None  # (a drawn world is the seed's: built afresh)
         if p.events.drop_removed_legs and "remove_leg" in self.scheduled:
             # the leg's loose copy is a body added mid-run: in a restored world it meets
             # the ground in another order than in a fresh one (measured: the runs part
@@ -242,6 +244,7 @@ class LeggedPlant(Sensing, Events, Workspace, Plant[LeggedParams]):
         self.terrain = p.terrain.build(c, np.random.default_rng(seed))
         self.robot = self.body.load(c, pybullet, self.terrain, p.world.start_yaw, self.kin)
         self._blob_bodies = p.objects.draw(c, self.targets, self.terrain.height_at)
+        self._draw_physics(c, seed)
 
     def close(self) -> None:
         """Hand a world the run left restorable to the cache for the next plant with the
@@ -276,6 +279,8 @@ class LeggedPlant(Sensing, Events, Workspace, Plant[LeggedParams]):
         if self._held_force is not None:
             self._force(self.robot, -1, self._held_force, (0, 0, 0), self._world_frame,
                         physicsClientId=cid)
+        if self._com is not None:
+            self._com_moment()
         if self._pending_impulse is not None:
             j = self._pending_impulse
             dt = self.physics_dt
@@ -370,7 +375,9 @@ class LeggedPlant(Sensing, Events, Workspace, Plant[LeggedParams]):
             np.minimum(np.maximum(values, low, out=self.torque), high, out=self.torque)
         else:
             self.torque[cols] = np.minimum(np.maximum(values, low), high)
-        if self._all_present:
+        if self._strength is not None:  # the motors' drawn strengths
+            self._torque_list = (self.torque * self._mask * self._strength).tolist()
+        elif self._all_present:
             self._torque_list = self.torque.tolist()
         else:
             self._torque_list = (self.torque * self._mask).tolist()
@@ -443,26 +450,10 @@ class LeggedPlant(Sensing, Events, Workspace, Plant[LeggedParams]):
 
     def render(self, size: tuple[int, int] | None = None,
                markers: Mapping[str, float] | None = None) -> np.ndarray:
-        """The camera follows the body: aimed at it from behind-left, turning with its
-        heading (smoothed, so a wobble does not shake the picture)."""
-        import pybullet
+        """The camera follows the body (:func:`hpct.backends.legged.camera.follow`)."""
+        from hpct.backends.legged.camera import follow
 
-        c = self._client  # drawing changes nothing restoring the state would not undo
-        pos, orn = c.getBasePositionAndOrientation(self.robot)
-        heading = math.degrees(c.getEulerFromQuaternion(orn)[2])
-        yaw = self.__dict__.get("_camera_yaw")  # drawing only: never read by the physics
-        if yaw is None or size is None:
-            yaw = heading
-        else:  # follow the heading with a lag of a few frames (shortest way round)
-            yaw += 0.2 * ((heading - yaw + 180.0) % 360.0 - 180.0)
-        self.__dict__["_camera_yaw"] = yaw
-        w, h = (320, 240) if size is None else size
-        cam_yaw = 45.0 if size is None else yaw - 45.0
-        view = c.computeViewMatrixFromYawPitchRoll(pos, 1.4, cam_yaw, -25.0, 0.0, 2)
-        proj = c.computeProjectionMatrixFOV(60.0, w / h, 0.05, 20.0)
-        w, h, rgb, _, _ = c.getCameraImage(w, h, view, proj,
-                                           renderer=pybullet.ER_TINY_RENDERER)
-        return np.asarray(rgb, dtype=np.uint8).reshape(h, w, 4)[:, :, :3].copy()
+        return follow(self, size)
 
 
 class UrdfPlant(LeggedPlant):
