@@ -30,6 +30,7 @@ LAYERS = {
     "hpct.html": "core",
     "hpct.plain": "core",
     "hpct.plugins": "core",
+    "hpct.progress": "core",
     "hpct.rollout": "core",
     "hpct.suggest": "core",
     "hpct.threads": "core",

@@ -145,6 +145,24 @@ def test_contacts_are_read_once_per_tick() -> None:
     plant.close()
 
 
+
+def test_the_base_on_the_ground_is_the_bases_contact_and_no_foots_load() -> None:
+    """The robot upside down, its base on the ground and its feet in the air: the contact
+    is the base's (for the fall check), not load on a foot (the built-in body's foot rule
+    maps the base's index -1 to the last leg)."""
+    plant = _standing_plant(4)
+    plant._want_stepping = True
+    assert plant._link_leg[0] is None
+    upside_down = plant.client.getQuaternionFromEuler((math.pi, 0.0, 0.0))
+    plant.client.resetBasePositionAndOrientation(plant.robot, (0.0, 0.0, 0.06), upside_down)
+    for _ in range(24):
+        plant.step()
+        plant.read(("body.height",))
+        plant.after_tick()
+    assert plant._base_contact
+    assert max(plant.load) == 0.0
+    plant.close()
+
 # --------------------------------------------------------------------------- pattern
 
 

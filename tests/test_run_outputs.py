@@ -11,6 +11,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import pytest
 from typer.testing import CliRunner
@@ -77,8 +78,17 @@ def test_a_double_ctrl_c_still_writes_the_results(tmp_path: Path) -> None:
 
 
 def test_a_ctrl_c_within_the_grace_counts_as_the_first() -> None:
+    """(Python's own SIGINT handler installed first: a pytest-xdist worker ignores it.)"""
     from hpct.cli.interrupts import one_press_in
 
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        _press_twice_within_the_grace(one_press_in)
+    finally:
+        signal.signal(signal.SIGINT, before)
+
+
+def _press_twice_within_the_grace(one_press_in: Any) -> None:
     with one_press_in(grace=0.5):
         with pytest.raises(KeyboardInterrupt):
             os.kill(os.getpid(), signal.SIGINT)

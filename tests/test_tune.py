@@ -137,7 +137,7 @@ def test_shipped_studies_check_and_name_their_configs() -> None:
     assert pend.objective.metrics == ("expectations.4.value", "expectations.6.value")
     walk = spec.build(tune_file="hexapod_walk")  # a packaged name
     assert walk.objective.direction == "maximize" and walk.seeds == (0, 1, 2)
-    assert walk.baseline is not None and walk.baseline["levels.gait.gait.period"] == 0.8
+    assert walk.baseline is not None and walk.baseline["levels.gait.gait.period"] == 0.4
 
 
 def test_a_study_starts_from_the_configs_own_values_by_default() -> None:

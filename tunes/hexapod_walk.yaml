@@ -5,8 +5,8 @@
 # 3 seeds, a fall in any run making a trial infeasible (the config's own claims are about
 # 0.1 m/s without kicks, so they are not constraints here).
 # Trial 0 is the config's own values. 60 trials take about 10 minutes on one worker; the
-# result is in docs/walking.md. Run from the repository root (resumable; the store is
-# runs/tunes/hexapod_walk.sqlite):
+# result in docs/walking.md is that of the walking hierarchy before issue 26. Run from
+# the repository root (resumable; the store is runs/tunes/hexapod_walk.sqlite):
 #   hpct tune tunes/hexapod_walk.yaml --write-best hexapod_walk_tuned.yaml
 #   hpct results runs/tunes/hexapod_walk.sqlite --plot all
 name: hexapod_walk
@@ -18,11 +18,11 @@ set:
   references.vx: {steps: [[2.0, 0.4]]}
   disturbances: [{kind: velocity, target: body, random: {every: 3.0, magnitude: 0.3, axes: [0, 1], start: 3.0}}]
 params:
-  levels.gait.gait.period: 0.5:1.2                              # s, 0.8
+  levels.gait.gait.period: 0.3:1.0                              # s, 0.4
   levels.gait.gait.duty: 0.5:0.7                                # 0.5 (tripod: >= 0.5)
   levels.gait.gait.step_height: 0.03:0.08                       # m, 0.05
-  levels.command.defaults.ki: 0.5:4:log                         # stride per speed error, 1.0
-  levels.body.controllers.surge.kp: 10:40:log                   # 20
+  levels.gait.gait.placement: 0.5:8:log                         # 1/s, 2
+  levels.body.controllers.surge.kp: 2:20:log                    # 6
   levels.body.controllers.surge.ki: 5:60:log                    # 20
   levels.body.controllers.height.kp: 10:40:log                  # 20
 maximize: plant.mean_vx                   # m/s over the plant window [10 s, end)

@@ -125,7 +125,8 @@ class Sensing:
     def _map_links(self, links: int) -> None:
         """The leg of each of the robot's ``links`` Bullet links and the base, looked up
         by index as the contact points are bucketed."""
-        self._link_leg = [self._foot_leg(link) for link in range(-1, links)]
+        # the base (-1) is no foot, whatever a body's foot rule would make of its index
+        self._link_leg = [None, *(self._foot_leg(link) for link in range(links))]
 
     def _jacobians(self) -> np.ndarray:
         """Every leg's foot jacobian at the refreshed joint angles, (legs, 3, joints per
