@@ -299,19 +299,22 @@ def test_the_standing_quadruped_holds_its_claims_under_the_union() -> None:
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "issue 31 acceptance 2: the walking configs walk at 0.1 m/s, not the issue's speeds "
-    "(the walking hierarchy is being rewritten, issue 26); at 0.1 m/s under the union, "
-    "30 draws each (seeds 0-29, held out 1000-1029): hexapod 0/30, trot 0/30, crawl "
-    "0/30, A1 0/30 held every claim; one tick of lag alone fails the hexapod's "
+    "issue 31 acceptance 2 (>= 95 % of draws walking at 0.4 m/s, crawl 0.2, A1 0.6): the "
+    "issue-26 configs at 0.4 m/s under the union, 30 draws (seeds 0-29): hexapod 1/30, "
+    "trot 2/30 held no fall and the speed within 15 %; with the physical factors alone "
+    "30/30 and 28/30, with 0-6 ticks of lag 3/30 each; draw 0 fails both "
     "(docs/robustness.md)"))
 @pytest.mark.parametrize(("config", "speed"), [
     ("hexapod_walk", 0.4), ("quadruped_trot", 0.4), ("quadruped_walk", 0.2),
     ("a1_walk", 0.6)])
 def test_walking_at_the_issues_speed_holds_under_the_union(config: str,
                                                            speed: float) -> None:
-    exp = hpct.load(CONFIGS / f"{config}.yaml")
-    assert exp.resolved.model.references["vx"].steps[-1][1] == pytest.approx(speed)
-    assert _run(f"{config}.yaml", *_union(config)).metrics["passed"]
+    """Draw 0 of the union at the issue's speed (ramped over 4 s), the issue's claims."""
+    claims = ("expect=[{metric: status, eq: ok}, {metric: plant.fell, eq: false}, "
+              f"{{metric: plant.mean_vx, ge: {0.85 * speed}, le: {1.15 * speed}}}]")
+    result = _run(f"{config}.yaml", *_union(config), claims,
+                  f"references.vx={{waypoints: [[2.0, 0.0], [6.0, {speed}]]}}", seed=0)
+    assert result.metrics["passed"]
 
 
 @pytest.mark.xfail(strict=True, reason=(
