@@ -9,9 +9,9 @@ description: >
   controls height, pitch and roll, and the body's velocity over the ground (sensed from the
   support feet) through the supporting legs (the `legged` 1/0/-1 pattern), and each
   stepping foot's position through that leg's jacobian; joint-rate controllers, limited at
-  the motor torques, set the torques. The heading is held on a gyro. The same config
-  walks every speed from 0 to its top speed, backwards and sideways: change only
-  `references`. See docs/walking.md.
+  the motor torques, set the torques. The heading is held on a gyro. Other speeds and
+  directions change only `references` (the crawl walks up to 0.25 m/s; told 0.3 it
+  falls: docs/results/walking.md). See docs/walking.md.
 seed: 0
 plant:
   backend: pybullet
@@ -55,8 +55,8 @@ levels:                                   # top first
       # small integral measured: a larger sway integral turns the body)
       - {name: surge, perceive: body.ground_vx, kp: 6.0, ki: 20.0, feedforward: 7.8, limit: 12.0}
       - {name: sway, perceive: body.ground_vy, kp: 6.0, ki: 5.0, feedforward: 2.0, limit: 12.0}
-      # foot position while stepping, through the leg's jacobian; a limit that lets the
-      # foot travel about 2 m/s
+      # foot position while stepping, through the leg's jacobian; limit 150, not 30 (at 30
+      # the feet sat at the limit in half the swing ticks)
       - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 150.0}
   - name: joints
     linkage: {pattern: legged, options: {knees: true}, jacobian_rows: "leg*.foot.*"}

@@ -40,12 +40,16 @@ def cases(config: str) -> list[tuple[str, list[str]]]:
     return out
 
 
-def run(config: str, sets: list[str], duration: float) -> dict[str, object]:
-    result = hpct.load(ROOT / "configs" / f"{config}.yaml",
+KEYS = ("fell", "mean_vx", "mean_vy", "mean_yaw_rate_deg", "distance", "lateral_drift",
+        "max_rel_tilt_deg", "centroid_drift", "touchdown_error")
+
+
+def run(config: str, sets: list[str], duration: float, seed: int | None = None,
+        keys: tuple[str, ...] = KEYS) -> dict[str, object]:
+    """One run of a shipped config with ``sets``: its status and plant metrics ``keys``."""
+    result = hpct.load(ROOT / "configs" / f"{config}.yaml", seed=seed,
                        overrides=[*sets, f"timing.duration={duration}"]).run()
     p = result.metrics["plant"]
-    keys = ("fell", "mean_vx", "mean_vy", "mean_yaw_rate_deg", "distance", "lateral_drift",
-            "max_rel_tilt_deg", "centroid_drift", "touchdown_error")
     return {"status": result.metrics["status"], **{k: p.get(k) for k in keys}}
 
 

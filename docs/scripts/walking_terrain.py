@@ -12,10 +12,11 @@ import json
 import sys
 from pathlib import Path
 
-import hpct
+from walking_matrix import ramp, run  # the same runs as the speed matrix
 
-ROOT = Path(__file__).resolve().parents[2]
 COMMAND = {"hexapod_walk": 0.4, "quadruped_trot": 0.4, "quadruped_walk": 0.2}
+KEYS = ("fell", "mean_vx", "max_rel_tilt_deg", "climbed", "stairs_cleared", "slope_cleared",
+        "lateral_drift")
 KICKS = ("disturbances=[{kind: velocity, target: body, "
          "random: {every: 3.0, magnitude: 0.5, axes: [0, 1], start: 3.0}}]")
 
@@ -48,15 +49,10 @@ def main() -> int:
         v = COMMAND[config]
         for label, sets in terrains():
             for seed in a.seeds:
-                ramp = f"references.vx={{waypoints: [[2.0, 0.0], [6.0, {v}]]}}"
-                result = hpct.load(ROOT / "configs" / f"{config}.yaml", seed=seed, overrides=[
-                    ramp, *sets, f"timing.duration={a.duration}"]).run()
-                p = result.metrics["plant"]
+                command = f"references.vx={ramp(v)}"
                 row = {"config": config, "case": label, "seed": seed, "command": v,
-                       "set": [ramp, *sets], "status": result.metrics["status"],
-                       **{k: p.get(k) for k in ("fell", "mean_vx", "max_rel_tilt_deg",
-                                                "climbed", "stairs_cleared",
-                                                "slope_cleared", "lateral_drift")}}
+                       "set": [command, *sets],
+                       **run(config, [command, *sets], a.duration, seed, KEYS)}
                 rows.append(row)
                 print(json.dumps(row), flush=True)
                 Path(a.out).write_text(json.dumps(rows, indent=1))

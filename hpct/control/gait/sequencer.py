@@ -157,9 +157,11 @@ class GaitSequencer:
         """The foot-placement loop (``placement``): the landing offset integrates minus
         the support feet's mean offset from their homes (reference 0), within reach."""
         gain = self.settings.step.placement
+        if not gain:
+            return
         assert self.home is not None
         support = (self.state == STANCE) & contact & self.present
-        if not gain or not support.any():
+        if not support.any():
             return
         error = (feet[support, :2] - self.home[support, :2]).mean(axis=0)
         self.place -= gain * self.dt * error
@@ -172,10 +174,9 @@ class GaitSequencer:
         """The central phase moves on unless a late foot descends or a leg waits for
         support (reseated feet do not hold it, nor do late feet of the ``arrive``
         swing)."""
-        late = (self.state == DESCEND) & ~self.reseating
-        if self.settings.step.swing == "arrive":
-            late[:] = False
-        if not late.any() and not self.waiting:
+        holds = self.settings.step.swing != "arrive" and bool(
+            ((self.state == DESCEND) & ~self.reseating).any())
+        if not holds and not self.waiting:
             self.phase += self.dt / self.period
 
     def _windows(self) -> tuple[np.ndarray, np.ndarray]:
