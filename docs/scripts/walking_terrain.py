@@ -31,8 +31,8 @@ def terrains() -> list[tuple[str, list[str]]]:
         for way in ("up", "down"):
             out.append((f"stairs {riser * 100:g} cm {way}", [
                 f"plant.params.terrain={{kind: stairs, riser: {riser}, tread: 0.3, count: 5, "
-                f"direction: {way}}}", "levels.gait.gait.step_height=0.11",
-                "levels.gait.gait.swing=clear", "levels.gait.gait.seek=true"]))
+                f"direction: {way}" + (", landing: 30.0}" if way == "up" else "}"),
+                "metrics.plant_window=[2.0, null]"]))
     out.append(("kicks 0.5 m/s every 3 s", [KICKS]))
     return out
 

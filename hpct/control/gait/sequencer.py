@@ -30,6 +30,10 @@ from hpct.control.gait.swing import heading_lead, landing, swing_point, turned
 
 STANCE, SWING, DESCEND, SEEK = 0, 1, 2, 3
 TRAVEL_BAND = 0.03  # m/s of stride: the hysteresis of a switch of travel order
+# ``swing: arrive``: a support foot sensed off the ground this long (s, after the contact
+# sensor's own release time) reaches down for it (an immediate seek upset fast turns on
+# flat ground: feet that skid for a tick were taken out of the support)
+SEEK_AFTER = 0.02
 
 
 class GaitSequencer:
@@ -40,6 +44,7 @@ class GaitSequencer:
         self.dt = dt
         self.legs = len(settings.cycle.offsets)
         self._lead = settings.step.turn == "rotate"
+        self._arrive = settings.step.swing == "arrive"
         self._shift = bool(settings.body.shift) or settings.recovery.rehome is not None
         self._extra = int(self._lead) + (len(SHIFT) if self._shift else 0)
         travel = dict(settings.cycle.travel_offsets or ())
@@ -72,6 +77,7 @@ class GaitSequencer:
         self.searches = 0  # feet stepped again after finding no ground (search_depth)
         self.outward = 0  # support feet stepped out again (stance_inward)
         self.reseating = np.zeros(n, dtype=bool)  # lowered again, not late: no waiting
+        self._feet = np.zeros((n, 3))  # this tick's feet (body frame)
         cycle = self.settings.cycle
         self._offsets = np.asarray(cycle.offsets, dtype=float)
         self.travel = "forward"  # the direction whose order is stepped (_follow_travel)
@@ -82,6 +88,8 @@ class GaitSequencer:
         self.groups: list[list[int]] | None = None  # after a regroup; None: stand still
         self.hold = np.zeros(2)  # (surge, sway) the body is held at (rehome)
         self.place = np.zeros(2)  # (x, y) the placement loop adds to every landing
+        self.ground = np.full(n, np.nan)  # arrive: the highest support foot at lift-off
+        self.off = np.zeros(n)  # s a support foot has been sensed off the ground (arrive)
 
     # ------------------------------------------------------------------ the tick's phases
 
@@ -92,6 +100,7 @@ class GaitSequencer:
         n = self.legs
         legs = y[3:3 + 4 * n].reshape(n, 4)
         feet, contact = legs[:, :3], legs[:, 3] > 0.5
+        self._feet = feet
         out = self._start_outputs(stride, feet, y)
         if not self._clock(stride):
             self._stand(out, feet, contact)
@@ -134,10 +143,11 @@ class GaitSequencer:
         return walking
 
     def _stand(self, out: np.ndarray, feet: np.ndarray, contact: np.ndarray) -> None:
-        """Before walking: every foot stays (or, with seek_standing, reaches down)."""
+        """Before walking: every foot stays (or, with seek_standing or the arrive swing,
+        reaches down)."""
         n = self.legs
         per_leg = out[3:3 + 4 * n].reshape(n, 4)
-        if self.settings.footing.seek_standing:
+        if self.settings.footing.seek_standing or self._arrive:
             self._seek_standing(feet, contact)
         per_leg[:, 3] = self.state == STANCE
         seeking = self.state == SEEK
@@ -196,7 +206,9 @@ class GaitSequencer:
                   local: np.ndarray, due: np.ndarray) -> None:
         """Leg i's tick: seek, lift, swing, descend, search (in that order)."""
         footing = self.settings.footing
-        if footing.seek and self.state[i] == STANCE and not contact[i]:
+        lost = self.state[i] == STANCE and not contact[i]
+        self.off[i] = self.off[i] + self.dt if lost else 0.0
+        if lost and (footing.seek or (self._arrive and self.off[i] >= SEEK_AFTER - 1e-12)):
             self.state[i] = SEEK  # a support foot off the ground reaches down for it
             self.land[i] = feet[i]
             self.depth[i] = 0.0
@@ -236,7 +248,7 @@ class GaitSequencer:
         a sensed touchdown late enough ends it, the end of its time starts the descent."""
         step = self.settings.step
         swing_part = 1.0 - self.duty
-        if step.timed_swing:  # its own clock: a held cycle does not hold it mid-air
+        if step.timed_swing or self._arrive:  # its own clock: a held cycle does not hold it
             self.progress[i] = min(1.0, self.progress[i]
                                    + self.dt / (swing_part * self.settings.cycle.period))
         else:
@@ -312,8 +324,12 @@ class GaitSequencer:
         self.done = (local < 1.0 - self.duty) & (local > 1.5 * self.dt / self.period)
 
     def _seek_standing(self, feet: np.ndarray, contact: np.ndarray) -> None:
-        """``seek_standing``: feet off the ground (for ``reseat_after``, or at once) seek it."""
-        for i in self._lost_for(contact, self.settings.footing.reseat_after or 0.0):
+        """``seek_standing`` (or the arrive swing): feet off the ground (for
+        ``reseat_after``, SEEK_AFTER with the arrive swing, or at once) seek it."""
+        footing = self.settings.footing
+        wait = footing.reseat_after if footing.reseat_after is not None else \
+            SEEK_AFTER if self._arrive else 0.0
+        for i in self._lost_for(contact, wait):
             self.state[i] = SEEK
             self.land[i] = feet[i]
             self.depth[i] = 0.0
@@ -399,6 +415,10 @@ class GaitSequencer:
                             self.settings.step.reach)
 
     def _start_swing(self, i: int, foot: np.ndarray, land: np.ndarray) -> None:
+        if self._arrive:  # the swing clears the highest support foot (a riser ahead)
+            down = self.state == STANCE
+            down[i] = False
+            self.ground[i] = float(self._feet[down, 2].max()) if down.any() else np.nan
         self.state[i] = SWING
         self.reseating[i] = False
         self.lift[i] = foot
@@ -450,8 +470,9 @@ class GaitSequencer:
 
     def _arc(self, i: int) -> np.ndarray:
         """Leg i's target on its swing now."""
+        ground = None if np.isnan(self.ground[i]) else float(self.ground[i])
         return swing_point(self.lift[i], self.land[i], self.progress[i], self.settings.step,
-                           self.home)
+                           self.home, ground)
 
     def _touch(self, i: int) -> None:
         self.state[i] = STANCE

@@ -87,15 +87,17 @@ def rotated(home: np.ndarray, stride: np.ndarray, period: float) -> np.ndarray:
 
 
 def swing_point(a: np.ndarray, b: np.ndarray, s: float, step: StepSettings,
-                home: np.ndarray | None) -> np.ndarray:
+                home: np.ndarray | None, ground: float | None = None) -> np.ndarray:
     """The foot's target at progress ``s`` of a swing from ``a`` to ``b``: a sine arc
     ``step_height`` high over the chord (``swing: arc``), swung round the footprint centre
-    for ``turn: rotate`` (angle and radius about it eased together), or the ``clear``
-    path."""
+    for ``turn: rotate`` (angle and radius about it eased together), the ``clear`` path,
+    or the ``arrive`` path, which clears ``step_height`` over the highest of lift-off,
+    landing and ``ground`` (the highest support foot, body frame; none: not counted)."""
     if step.swing == "clear":
         return _clear(a, b, s, step.step_height)
     if step.swing == "arrive":
-        return _arrive(a, b, s, step.step_height)
+        top = max(a[2], b[2]) if ground is None else max(a[2], b[2], ground)
+        return _arrive(a, b, s, top + step.step_height)
     ease = s * s * (3.0 - 2.0 * s)
     z = a[2] + (b[2] - a[2]) * s + step.step_height * math.sin(math.pi * s)
     if step.turn == "rotate" and home is not None:
@@ -123,12 +125,11 @@ def _clear(a: np.ndarray, b: np.ndarray, s: float, height: float) -> np.ndarray:
     return np.array([a[0] + (b[0] - a[0]) * m, a[1] + (b[1] - a[1]) * m, z])
 
 
-def _arrive(a: np.ndarray, b: np.ndarray, s: float, height: float) -> np.ndarray:
-    """A swing whose travel over the ground is over before its end: up to ``height`` above
-    the higher of lift-off and landing, forward until ARRIVE_MOVE of the swing, then down
-    past the landing point (ARRIVE_DEPTH below it at the end), so the foot meets the ground
-    on time or a little early instead of hovering while the cycle waits."""
-    apex = max(a[2], b[2]) + height
+def _arrive(a: np.ndarray, b: np.ndarray, s: float, apex: float) -> np.ndarray:
+    """A swing whose travel over the ground is over before its end: up to the height
+    ``apex``, forward until ARRIVE_MOVE of the swing, then down past the landing point
+    (ARRIVE_DEPTH below it at the end), so the foot meets the ground on time or a little
+    early instead of hovering while the cycle waits."""
     if s < ARRIVE_RISE:
         z = a[2] + (apex - a[2]) * _ease(s / ARRIVE_RISE)
     else:
