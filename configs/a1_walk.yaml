@@ -29,9 +29,7 @@ levels:                                   # top first
         vx: {stride_vx: 1.0}
         vy: {stride_vy: 1.0}
         yaw_rate: {stride_yaw_rate: 1.0}
-    gait: {pattern: trot, period: 0.4, duty: 0.5, step_height: 0.05, start: 2.0,
-           reach: 0.15, swing: arrive, timed_swing: true, landing: neutral,
-           placement: 2.0, reseat_after: 0.05}
+    gait: {pattern: trot, period: 0.4, duty: 0.5}
   - name: body
     linkage: {pattern: matching}          # each step target to its foot controller
     defaults: {kp: 3.0, limit: 1.0}

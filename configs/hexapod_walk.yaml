@@ -6,8 +6,6 @@ description: >
   joints) on six legs with a tripod gait (three legs step together), at the commanded
   0.1 m/s; the same config walks up to 0.8 m/s, backwards and sideways, and turns in
   place at 150 deg/s (change only `references`). See docs/walking.md.
-remove:
-  - levels.gait.gait.reseat_after
 plant:
   params: {body: {legs: 6}}
 levels:

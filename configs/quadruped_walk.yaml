@@ -36,12 +36,11 @@ levels:                                   # top first
         vx: {stride_vx: 1.0}
         vy: {stride_vy: 1.0}
         yaw_rate: {stride_yaw_rate: 1.0}
-    # the wave's order (rear left, front left, rear right, front right); each foot lands
-    # at the neutral point (half the stance's travel ahead of its home) plus the
-    # placement loop's correction; a support foot that loses the ground is lowered again
-    gait: {pattern: crawl, period: 0.6, duty: 0.75, step_height: 0.05, start: 2.0,
-           reach: 0.15, swing: arrive, timed_swing: true, landing: neutral,
-           placement: 2.0, reseat_after: 0.05}
+    # the wave's order (rear left, front left, rear right, front right); the defaults
+    # do the rest: each foot lands at the neutral point (half the stance's travel ahead of
+    # its home) plus the placement loop's correction, on a swing that arrives and clears
+    # the highest support foot; a support foot that loses the ground reaches down for it
+    gait: {pattern: crawl, period: 0.6, duty: 0.75}
   - name: body
     linkage: {pattern: matching}          # each stride and step target to its controller
     defaults: {limit: 2.0}                # joint-rate demand, rad/s

@@ -43,8 +43,9 @@ class Gait(Strict):
         "phase waits (default: 3, or all but the largest group that steps together when "
         "fewer)",
     )
-    start: float = Field(0.0, ge=0, description="time stepping begins, s (the feet's "
-                         "positions then are their homes)")
+    start: float = Field(2.0, ge=0, description="time stepping begins, s (the feet's "
+                         "positions then are their homes; the default leaves the robot 2 s "
+                         "to stand up)")
     touchdown_after: float = Field(
         0.6, ge=0, le=1, description="fraction of the swing after which a sensed contact "
         "ends it early",
@@ -54,9 +55,9 @@ class Gait(Strict):
         "descending at this speed, m/s, while the central phase waits for it",
     )
     reach: float = Field(
-        0.1, gt=0, description="a foot is sent at most this far from its home position, m "
-        "(a lifted foot lands at its home plus half a stride, stride x period / 2, along "
-        "its home point's ground velocity)",
+        0.15, gt=0, description="a foot is sent at most this far from its home position, m "
+        "(the landing and the placement loop's correction together; 0.15 m leaves the "
+        "placement loop room beyond the stance's travel on the built-in legs)",
     )
     turn: Literal["linear", "rotate"] = Field(
         "linear", description="where turned feet are sent: `linear`, each foot along its "
@@ -67,22 +68,25 @@ class Gait(Strict):
         "ahead of its footprint",
     )
     swing: Literal["arc", "clear", "arrive"] = Field(
-        "arc", description="swing path: `arc` (a sine arc step_height over the straight "
+        "arrive", description="swing path: `arc` (a sine arc step_height over the straight "
         "line from lift-off to landing), `clear` (up to step_height above the higher of "
         "lift-off and landing before moving forward, down only over the landing point: "
         "clears a riser) or `arrive` (up to step_height above the higher of the two, the "
         "travel over the ground done by three quarters of the swing, then down past the "
         "landing point; a foot not down when its swing time is over descends on without "
-        "holding the cycle)",
+        "holding the cycle; the swing runs on its own clock, clears step_height over the "
+        "highest support foot as well (a riser the feet ahead stand on), and a support foot "
+        "sensed off the ground for 20 ms reaches down for it, also while standing: the "
+        "default, every shipped walking config's)",
     )
     landing: Literal["stride", "neutral"] = Field(
-        "stride", description="where a lifted foot lands: `stride`, its home plus half a "
+        "neutral", description="where a lifted foot lands: `stride`, its home plus half a "
         "stride of its home point's ground velocity over the whole period (stride x "
         "period / 2); `neutral`, the neutral point, home plus half the stance's travel "
         "(stride x duty x period / 2), about which the stance sweeps the foot evenly",
     )
     placement: float = Field(
-        0.0, ge=0, description="gain (1/s) of the foot-placement loop: it perceives the "
+        2.0, ge=0, description="gain (1/s) of the foot-placement loop: it perceives the "
         "mean offset of the support feet from their homes (reference 0) and integrates it "
         "into where the feet land, so that a body drifting ahead of (or beside) its "
         "footprint is caught by the next steps (Raibert's placement; 0: off)",

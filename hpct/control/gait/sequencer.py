@@ -388,6 +388,21 @@ class GaitSequencer:
 
     def _lift(self, i: int, foot: np.ndarray, stride: np.ndarray) -> None:
         self._start_swing(i, foot, self._landings(stride, i))
+        if self._arrive:
+            self.ground[i] = self._ground_ahead(i, stride)
+
+    def _ground_ahead(self, i: int, stride: np.ndarray) -> float:
+        """The arrive swing's ground: the highest support foot among the legs whose homes
+        lie ahead of leg i's along the stride (vx, vy), as a riser the feet ahead already
+        stand on; NaN when there are none (the leading feet, or standing)."""
+        assert self.home is not None
+        v = stride[:2]
+        speed = float(np.hypot(*v))
+        if speed < 1e-6:
+            return float("nan")
+        ahead = (self.home[:, :2] - self.home[i, :2]) @ (v / speed) > 0.05
+        down = ahead & (self.state == STANCE) & self.present
+        return float(self._feet[down, 2].max()) if down.any() else float("nan")
 
     def _landings(self, stride: np.ndarray, leg: int | None = None) -> np.ndarray:
         """Where leg ``leg`` (or every leg) would land if it lifted now."""
@@ -415,10 +430,7 @@ class GaitSequencer:
                             self.settings.step.reach)
 
     def _start_swing(self, i: int, foot: np.ndarray, land: np.ndarray) -> None:
-        if self._arrive:  # the swing clears the highest support foot (a riser ahead)
-            down = self.state == STANCE
-            down[i] = False
-            self.ground[i] = float(self._feet[down, 2].max()) if down.any() else np.nan
+        self.ground[i] = np.nan
         self.state[i] = SWING
         self.reseating[i] = False
         self.lift[i] = foot
