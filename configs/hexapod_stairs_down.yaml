@@ -4,7 +4,7 @@ name: hexapod_stairs_down
 description: >
   hexapod_stairs_up.yaml the other way: down five 4 cm risers and 30 cm treads, from the
   landing it starts on (the first riser 0.8 m ahead) to the ground, with the same tripod
-  and stepping (`swing: clear`, `seek`, `sensing.height: feet`). See docs/walking.md.
+  and stepping (11 cm steps, `sensing.height: feet`). See docs/walking.md.
 remove:
   - plant.params.terrain.landing
 plant:

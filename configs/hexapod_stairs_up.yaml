@@ -3,9 +3,10 @@ extends: hexapod_walk.yaml
 name: hexapod_stairs_up
 description: >
   hexapod_walk.yaml up five 4 cm risers and 30 cm treads (the first 0.8 m ahead) onto a 5
-  m landing. A swinging foot rises 11 cm above the higher of lift-off and landing (`swing:
-  clear`) and comes down until it senses the tread; a support foot off the ground reaches
-  down (`seek`); body height and tilt are sensed from the plane of the feet that are down
+  m landing. The general walking design with 11 cm steps
+  (`step_height`: a front foot meets each riser unwarned; the feet behind also clear the
+  tread the feet ahead stand on); a foot comes down until it senses the tread, and a
+  support foot off the ground reaches down for it; body height and tilt are sensed from the plane of the feet that are down
   (`sensing.height: feet`). The same config climbs 6 and 8 cm risers: `--set
   plant.params.terrain.riser=0.08` (and hexapod_stairs_down.yaml descends them). See
   docs/walking.md.
@@ -13,7 +14,7 @@ plant:
   params:
     terrain: {kind: stairs, riser: 0.04, tread: 0.3, count: 5, landing: 5.0}
     sensing: {height: feet}
-levels: [{name: gait, gait: {step_height: 0.11, swing: clear, seek: true}}]
+levels: [{name: gait, gait: {step_height: 0.11}}]   # the front feet meet each riser unwarned
 metrics:
   plant_window: [2.0, null]                # the whole walk, from the start of stepping
 expect:                                   # over the walk [2 s, end)

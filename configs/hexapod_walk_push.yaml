@@ -5,7 +5,6 @@ description: >
   The walking hexapod of hexapod_walk.yaml (tripod gait, 0.1 m/s) kicked every 3 s: each
   kick adds 0.5 m/s to the body's velocity in a seeded random horizontal direction. It
   must not fall and must keep walking. See docs/walking.md.
-levels: [{name: gait, gait: {recover: true}}]
 disturbances:
   # kicks at t = 3, 6, 9, ... s, to the end of the run
   - kind: velocity

@@ -3,8 +3,8 @@ extends: hexapod_walk.yaml
 name: hexapod_walk_rough
 description: >
   hexapod_walk.yaml over seeded rough ground (+-4 cm on a 15 cm grid; `--seed` draws
-  another field; a 14 m square, twice the 6 m of a 60 s walk). Feet reach down for the
-  ground (`seek`, `seek_standing`, `search_depth`); the body is held level with and above
+  another field; a 14 m square, twice the 6 m of a 60 s walk). The gait is
+  hexapod_walk.yaml's (a support foot off the ground reaches down for it); the body is held level with and above
   the plane of the footholds, a landing foot moving into it over 0.3 s (`sensing.plane:
   footholds`, `foothold_blend`); pitch and roll kp 20 (flat: 15). See docs/walking.md.
 plant:
@@ -12,16 +12,6 @@ plant:
     terrain: {kind: rough, amplitude: 0.04, cell: 0.15, size: 14.0}
     sensing: {plane: footholds, foothold_blend: 0.3, height: feet}
 levels:
-  - name: gait
-    # seek: a support foot off the ground reaches down for it; seek_standing: so does a
-    # foot left hanging as the robot stands up; search_depth: a foot that can reach no
-    # further down without ground is stepped again; recover: a tripod lifts whole
-    gait:
-      seek: true
-      seek_standing: true
-      search_depth: 0.06
-      recover: true
-      timed_swing: true
   - name: body
     # pitch and roll stiffer than on flat ground (15): the body drops less onto
     # a tripod that lifts before the feet that landed carry their share

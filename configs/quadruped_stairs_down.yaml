@@ -3,12 +3,11 @@ extends: quadruped_walk.yaml
 name: quadruped_stairs_down
 description: >
   quadruped_walk.yaml's crawl down five 4 cm risers and 30 cm treads from the landing it
-  starts on (the first riser 0.8 m ahead) to the ground, stepping as in
-  quadruped_stairs_up.yaml (`swing: clear`, `seek`). 8 cm risers: `--set
+  starts on (the first riser 0.8 m ahead) to the ground, with
+  quadruped_walk.yaml's gait unchanged. 8 cm risers: `--set
   plant.params.terrain.riser=0.08`. See docs/walking.md.
 plant:
   params: {terrain: {kind: stairs, riser: 0.04, tread: 0.3, count: 5, direction: down}}
-levels: [{name: gait, gait: {step_height: 0.11, swing: clear, seek: true}}]
 metrics:
   plant_window: [2.0, null]                # the whole walk, from the start of stepping
 expect:                                   # over the walk [2 s, end)

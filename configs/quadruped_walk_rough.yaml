@@ -6,8 +6,6 @@ description: >
   quadruped_trot.yaml, over seeded +-4 cm rough ground; a landing foot moves into the
   plane over 0.2 s (not 0.3 s), pitch and roll kp 18 (quadruped_trot: 15). See
   docs/walking.md.
-remove:
-  - levels.body.controllers.surge.ki
 plant:
   params:
     body: {legs: 4}
