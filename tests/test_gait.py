@@ -703,3 +703,44 @@ def test_a_late_foot_of_an_arriving_swing_does_not_hold_the_cycle() -> None:
     phase = gait.phase
     gait.update(np.zeros(3), _perceptions(home, contact))
     assert gait.phase > phase  # the cycle goes on while the foot descends
+
+
+def test_an_arriving_swing_clears_the_ground_it_is_given() -> None:
+    from hpct.control.gait.settings import StepSettings
+    from hpct.control.gait.swing import swing_point
+
+    step = StepSettings(swing="arrive", step_height=0.05)
+    a, b = np.array([-0.05, 0.2, -0.28]), np.array([0.05, 0.2, -0.28])
+    top = max(swing_point(a, b, s, step, None, -0.20)[2] for s in np.linspace(0, 1, 101))
+    assert top == pytest.approx(-0.15)  # step_height over the riser, not over lift-off
+    flat = max(swing_point(a, b, s, step, None)[2] for s in np.linspace(0, 1, 101))
+    assert flat == pytest.approx(-0.23)
+
+
+def test_a_rear_foot_clears_the_tread_the_feet_ahead_stand_on() -> None:
+    """The wave lifts the rear left leg first; the front feet stand 8 cm higher (a riser
+    between the pairs): the arrive swing goes step_height over them."""
+    gait = GaitSequencer(_settings(swing="arrive"), DT)
+    feet, contact = _home(4), np.ones(4)
+    feet[:2, 2] = -0.20
+    stride = np.array([0.1, 0.0, 0.0])
+    top = -np.inf
+    for _ in range(20):
+        out = gait.update(stride, _perceptions(feet, contact))
+        contact[2] = 0.0  # leg 2 has lifted
+        top = max(top, out[3 + 4 * 2 + 2])
+    assert gait.state[2] == SWING
+    assert top == pytest.approx(-0.15, abs=2e-3)  # (sampled each tick), not -0.23
+
+
+def test_with_the_arrive_swing_a_support_foot_off_the_ground_reaches_down() -> None:
+    """After SEEK_AFTER (20 ms) off the ground, not at once; the arc swing leaves it."""
+    for swing, after in (("arrive", SEEK), ("arc", STANCE)):
+        gait = GaitSequencer(_settings(swing=swing), DT)
+        home, contact = _home(4), np.ones(4)
+        gait.update(np.zeros(3), _perceptions(home, contact))
+        contact[1] = 0.0  # leg 1 (front right) is not due at the start
+        gait.update(np.zeros(3), _perceptions(home, contact))
+        assert gait.state[1] == STANCE  # 10 ms off: still support
+        gait.update(np.zeros(3), _perceptions(home, contact))
+        assert gait.state[1] == after
