@@ -12,13 +12,6 @@ plant:
   params: {body: {legs: 6}}
 levels:
   - {name: gait, gait: {pattern: tripod, period: 0.4, duty: 0.5}}
-  # the body's rate of turn over its feet, as surge and sway (the crawl of
-  # quadruped_walk.yaml keeps the heading over its footprint: it falls turning this way);
-  # the feed-forward 2.5 measured (a shoulder's 0.128 m lever on a foot about 0.3 m out)
-  - name: body
-    controllers:
-      - {name: yaw, perceive: body.ground_yaw_rate, kp: 2.0, ki: 5.0, feedforward: 2.5,
-         limit: 12.0}
 expect:                                   # over the plant window [10 s, end)
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: false}

@@ -49,17 +49,21 @@ levels:                                   # top first
       - {name: height, perceive: body.height, kp: 20.0, limit: 0.6, settle_band: 0.005}
       - {name: pitch, perceive: body.pitch, kp: 15.0}
       - {name: roll, perceive: body.roll, kp: 15.0}
-      - {name: yaw, perceive: body.yaw, kp: 8.0}
-      # the body's velocity over its feet (PI, with a feed-forward of the stride: surge's
-      # 7.8 = 1 / 0.128 m, a shoulder's lever on its foot at home; sway's 2.0 and its
-      # small integral measured: a larger sway integral turns the body)
-      - {name: surge, perceive: body.ground_vx, kp: 6.0, ki: 20.0, feedforward: 7.8, limit: 12.0}
-      - {name: sway, perceive: body.ground_vy, kp: 6.0, ki: 5.0, feedforward: 2.0, limit: 12.0}
+      # the body's velocity over its feet (PI with a feed-forward of the stride): their
+      # outputs are body velocities (m/s, rad/s), which the velocity rows of the linkage
+      # below turn into the support legs' joint rates
+      - {name: yaw, perceive: body.ground_yaw_rate, kp: 0.8, ki: 2.0, feedforward: 1.0, limit: 5.0}
+      - {name: surge, perceive: body.ground_vx, kp: 0.8, ki: 2.5, feedforward: 1.0, limit: 1.5}
+      - {name: sway, perceive: body.ground_vy, kp: 0.8, ki: 0.6, feedforward: 1.0, limit: 1.5}
       # foot position while stepping, through the leg's jacobian; limit 150, not 30 (at 30
       # the feet sat at the limit in half the swing ticks)
       - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 150.0}
   - name: joints
-    linkage: {pattern: legged, options: {knees: true}, jacobian_rows: "leg*.foot.*"}
+    # height, pitch and roll: the paper's 1/0/-1 rows; the body's velocities: each tick,
+    # the support legs' joint rates that move the body at 1 m/s (1 rad/s about its
+    # centre) over its planted feet (velocity_rows); the feet: each leg's jacobian
+    linkage: {pattern: legged, options: {knees: true}, jacobian_rows: "leg*.foot.*",
+              velocity_rows: "body.ground_*"}
     # limited at the motor torques (N m), so the integral freezes at a joint stop
     defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0}
     controllers:

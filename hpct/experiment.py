@@ -23,6 +23,7 @@ from hpct.config.errors import ConfigError, Problem
 from hpct.config.limits import MAX_SEED
 from hpct.config.loader import load_config
 from hpct.config.models import DisturbanceConfig, ExperimentConfig
+from hpct.config.models import Linkage as LinkageConfig
 from hpct.config.semantic import LevelSpec, Resolved
 from hpct.control.bank import ControllerBank, Gains
 from hpct.control.gait import GaitSequencer
@@ -35,6 +36,7 @@ from hpct.control.linkage import (
     NoiseSpec,
     PartialJacobianLinkage,
     StaticLinkage,
+    VelocityLinkage,
 )
 from hpct.metrics import (
     all_controller_metrics,
@@ -128,10 +130,34 @@ class Experiment:
         noise = None
         if config.noise is not None:
             noise = Noise(NoiseSpec(**config.noise.model_dump()), shape, rng)
-        if config.kind != "jacobian" and not lower.jacobian_rows:
+        if config.kind != "jacobian" and not lower.jacobian_rows and not lower.velocity_rows:
             assert lower.matrix is not None
             return StaticLinkage(lower.matrix, noise)
-        rows = lower.jacobian_rows or list(range(shape[0]))
+        if plant is None:
+            raise ValueError("a jacobian linkage needs the plant")
+        joint_of = dict(zip(r.interface.joint_rates, r.interface.joints, strict=True))
+        joints = [joint_of[next(iter(c.perception))] for c in lower.controllers]
+        if config.kind == "jacobian":
+            return self._jacobian(plant, upper, list(range(shape[0])), joints, config, noise)
+        parts: list[tuple[list[int], JacobianLinkage | VelocityLinkage]] = []
+        if lower.jacobian_rows:
+            parts.append((lower.jacobian_rows, self._jacobian(
+                plant, upper, lower.jacobian_rows, joints, config, None)))
+        if lower.velocity_rows:
+            perceptions = [next(iter(upper.controllers[i].perception))
+                           for i in lower.velocity_rows]
+            parts.append((lower.velocity_rows, VelocityLinkage(
+                plant.body_rates, perceptions, joints, config.update_every,
+                config.velocity_damping)))
+        assert lower.matrix is not None
+        static = StaticLinkage(lower.matrix, noise).matrix
+        return PartialJacobianLinkage(static, *parts[0], *parts[1:])
+
+    @staticmethod
+    def _jacobian(plant: Plant, upper: LevelSpec, rows: list[int], joints: list[str],
+                  config: LinkageConfig, noise: Noise | None) -> JacobianLinkage:
+        """The jacobian linkage of ``upper``'s controllers ``rows`` (their perceptions as
+        weights over the kinematic names they use) over the joints ``joints``."""
         uppers = [upper.controllers[i] for i in rows]
         base: list[str] = []
         for c in uppers:
@@ -140,18 +166,8 @@ class Experiment:
         for i, c in enumerate(uppers):
             for s, w in c.perception.items():
                 weights[i, base.index(s)] += w
-        joint_of = dict(zip(r.interface.joint_rates, r.interface.joints, strict=True))
-        joints = [joint_of[next(iter(c.perception))] for c in lower.controllers]
-        if plant is None:
-            raise ValueError("a jacobian linkage needs the plant")
-        jacobian = JacobianLinkage(plant.jacobian, base, weights, joints, config.update_every,
-                                   config.normalize, config.frozen,
-                                   None if lower.jacobian_rows else noise)
-        if not lower.jacobian_rows:
-            return jacobian
-        assert lower.matrix is not None
-        static = StaticLinkage(lower.matrix, noise).matrix
-        return PartialJacobianLinkage(static, rows, jacobian)
+        return JacobianLinkage(plant.jacobian, base, weights, joints, config.update_every,
+                               config.normalize, config.frozen, noise)
 
     def _wire_gaits(self, levels: list[Level]) -> None:
         """A gait level's stance outputs switch the linkage two levels below it."""

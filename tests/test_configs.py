@@ -164,13 +164,14 @@ CLAIMS: dict[str, list[Claim]] = {
                      ("plant.mean_yaw_rate_deg", "le", 1.2 * 74.48, None),
                      ("plant.centroid_drift", "le", 0.125, None),
                      ("plant.max_rel_tilt_deg", "lt", 5.0, None)],
+    # (issue 26: the quadruped within 0.1 m, tilt within 5 deg; the arc within 15 %)
     "quadruped_turn": [OK, STANDS, ("plant.mean_yaw_rate_deg", "ge", 0.8 * 40.11, None),
                        ("plant.mean_yaw_rate_deg", "le", 1.2 * 40.11, None),
-                       ("plant.centroid_drift", "le", 0.125, None),
-                       ("plant.max_rel_tilt_deg", "lt", 10.0, None)],
-    "hexapod_arc": [OK, STANDS, ("plant.turn_radius", "ge", 0.4, None),
-                    ("plant.turn_radius", "le", 0.6, None),
-                    ("plant.max_rel_tilt_deg", "lt", 10.0, None)],
+                       ("plant.centroid_drift", "le", 0.1, None),
+                       ("plant.max_rel_tilt_deg", "lt", 5.0, None)],
+    "hexapod_arc": [OK, STANDS, ("plant.turn_radius", "ge", 0.425, None),
+                    ("plant.turn_radius", "le", 0.575, None),
+                    ("plant.max_rel_tilt_deg", "lt", 5.0, None)],
     # issue 12: +-4 cm rough ground, no fall, at least 70 % of the flat-ground mean_vx
     # (hexapod_walk 0.107, quadruped_trot 0.100 m/s), tilt to the feet within 5 deg
     **{name: [OK, STANDS, ("plant.mean_vx", "ge", vx, None),

@@ -430,7 +430,7 @@ def test_turns_in_place_both_ways(config: str, command: float, least: float,
 def test_hexapod_walks_an_arc_of_radius_vx_over_yaw_rate() -> None:
     p = _shipped("hexapod_arc.yaml")["plant"]
     assert p["fell"] is False
-    assert p["turn_radius"] == pytest.approx(0.2 / 0.4, rel=0.2)
+    assert p["turn_radius"] == pytest.approx(0.2 / 0.4, rel=0.15)  # issue 26: 15 %
     assert p["mean_vx"] > 0 and p["mean_yaw_rate_deg"] > 0
 
 

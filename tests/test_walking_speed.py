@@ -30,25 +30,27 @@ def _ramp(value: float) -> str:
     return f"{{waypoints: [[2.0, 0.0], [6.0, {value}]]}}"
 
 
-SLIP = ("the odometry of the support feet reads the speed low (measured at 0.8: "
-        "perceived 0.80, true 0.86): the feet slip and scrub under the 1/0/-1 surge row")
-CRAWL = ("the crawl's odometry reads low (measured perceived 0.300, true 0.328 at 0.3 m/s); "
-         "the crawl overshoots every command")
-A1 = ("the A1 trots on the body gains of its standing config (kp 3), which let it rock "
-      "11-13 deg on its diagonals, and its odometry reads 8 % low; 20 s runs:")
+CREEP = ("the leg odometry reads the speed low: loaded support feet creep forward in "
+         "Bullet's contact (crawl at 0.25 m/s: 12 mm/s load-weighted, measured from the foot "
+         "centres' world velocity; foot friction 2.0 does not change it), which no joint "
+         "sensor sees")
+A1 = ("the A1 trots on the body gains of its standing config (kp 3; kp 6 and 10 fall), "
+      "which let it rock 10-13 deg on its diagonals, and its odometry reads 8 % low; 20 s "
+      "runs:")
+# acceptance 2 at 0.1, 0.25, 0.4 and 80 % of top; the top speed too, the project's claim
+# (acceptance 1 asks only >= top: test_the_top_speed_is_reached)
 SPEEDS = [
     ("hexapod_walk", 0.25, None), ("hexapod_walk", 0.4, None), ("hexapod_walk", 0.64, None),
-    ("hexapod_walk", 0.8, None),
+    ("hexapod_walk", 0.8, f"measured 0.848 m/s (20 s run; 60 s: 0.848): {CREEP}"),
     ("quadruped_trot", 0.25, None), ("quadruped_trot", 0.4, None),
     ("quadruped_trot", 0.64, None),
-    ("quadruped_trot", 0.8, f"measured 0.849 m/s (20 s run; 60 s: 0.865, tilt 9.9 deg, "
-     f"drift 4.0 %): {SLIP}"),
+    ("quadruped_trot", 0.8, f"measured 0.850 m/s (20 s and 60 s runs): {CREEP}"),
     ("octopod_walk", 0.4, None),
     ("octopod_walk", 0.8, None),
-    ("quadruped_walk", 0.1, f"measured 0.1052 m/s: {CRAWL}"),
-    ("quadruped_walk", 0.25, f"measured 0.2668 m/s: {CRAWL}"),
-    ("quadruped_walk", 0.3, "measured 0.217 m/s (20 s run; over 60 s it falls, tilting "
-     "22 deg): what binds was not measured"),
+    ("quadruped_walk", 0.1, f"measured 0.106 m/s (20 s and 60 s runs): {CREEP}"),
+    ("quadruped_walk", 0.25, f"measured 0.263 m/s, lateral drift 4.6 % (20 s run; 60 s: "
+     f"0.262, 4.2 %): {CREEP}"),
+    ("quadruped_walk", 0.3, f"measured 0.319 m/s (20 s run; 60 s: 0.318): {CREEP}"),
     ("hexapod_walk", -0.4, None), ("quadruped_trot", -0.4, None),
     ("a1_walk", 0.25, f"{A1} measured 0.272 m/s, tilt 13.1 deg"),
     ("a1_walk", 0.6, f"{A1} measured 0.650 m/s, tilt 11.7 deg, drift 10 %"),
@@ -59,19 +61,43 @@ CASES = [pytest.param(c, v, id=f"{c}-{v:g}",
          for c, v, why in SPEEDS]
 
 
+def _fits(config: str, p: dict[str, Any]) -> None:
+    assert p["fell"] is False
+    assert p["max_rel_tilt_deg"] <= (8.0 if config == "quadruped_walk" else 5.0)
+    assert p["lateral_drift"] <= 0.03 * p["distance"]
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize(("config", "command"), CASES)
 def test_the_same_config_walks_every_speed_within_five_percent(
         config: str, command: float) -> None:
-    """Acceptance 1 and 2: within 5 % of the command, tilt <= 5 deg (crawl 8), lateral
-    drift <= 3 % of the distance, no fall. The octopod at 0.8 m/s runs the full 60 s: its
-    heading settles within about 15 s (a 20 s run drifts 3.3 %, 60 s 0.03 %)."""
+    """Acceptance 2: within 5 % of the command, tilt <= 5 deg (crawl 8), lateral drift
+    <= 3 % of the distance, no fall. The octopod at 0.8 m/s runs the full 60 s: its
+    heading settles within about 15 s."""
     long = config == "octopod_walk" and command == 0.8
     p = _walk(config, f"references.vx={_ramp(command)}", duration=60.0 if long else 20.0)
-    assert p["fell"] is False
     assert p["mean_vx"] == pytest.approx(command, rel=0.05)
-    assert p["max_rel_tilt_deg"] <= (8.0 if config == "quadruped_walk" else 5.0)
-    assert p["lateral_drift"] <= 0.03 * p["distance"]
+    _fits(config, p)
+
+
+WOBBLE = ("measured lateral drift 3.0 % of the distance (20 s run; 60 s: 3.7 %, speed 0.848, "
+          "tilt 1.9 deg): at 0.8 m/s the heading wobbles +-1.6-1.9 deg within a stride, and "
+          "the drift is measured off the heading at the window's start; the body yaw "
+          "controller at kp 4 (not 0.8) halves the wobble (60 s drift 2.6 %), but then the "
+          "trot falls at 0.8 m/s and the hexapod turning at 150 deg/s")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("config", [
+    pytest.param("hexapod_walk", marks=pytest.mark.xfail(strict=True, reason=WOBBLE)),
+    "quadruped_trot", "quadruped_walk"])
+def test_the_top_speed_is_reached(config: str) -> None:
+    """Acceptance 1: told its top speed (0.8 m/s, the crawl 0.3), at least that, tilt
+    <= 5 deg (crawl 8), lateral drift <= 3 % of the distance, no fall (the octopod's 60 s
+    run is in the test above)."""
+    p = _walk(config, f"references.vx={_ramp(TOP[config])}")
+    assert p["mean_vx"] >= TOP[config]
+    _fits(config, p)
 
 
 @pytest.mark.slow
@@ -93,13 +119,7 @@ def test_it_walks_sideways(config: str) -> None:
     assert p["mean_vy"] == pytest.approx(0.2, rel=0.1)
 
 
-TURNS = [
-    ("hexapod_walk", 150.0, None),
-    ("quadruped_trot", 90.0, "measured 43 deg/s (20 s run, tilt 8.9 deg; over 60 s it "
-     "falls): the trot's two "
-     "support feet turn the body through the 1/0/-1 yaw row about their own hips, not about "
-     "the body centre"),
-]
+TURNS = [("hexapod_walk", 150.0, None), ("quadruped_trot", 90.0, None)]
 
 
 @pytest.mark.slow

@@ -54,6 +54,8 @@ class Interface:
     of the joint coordinates and support :meth:`Plant.jacobian`; joints: the coordinates
     those jacobians are taken with respect to, and joint_rates the signal of each one's
     rate (how a ``jacobian`` linkage finds the column of a joint-rate controller);
+    velocities: readable names of the body's velocity that :meth:`Plant.body_rates` can
+    produce through the joints (a linkage's ``velocity_rows``);
     disturbances: kind -> target -> vector size.
 
     Metrics are reported under ``plant.`` from two sources. metrics: the keys
@@ -67,6 +69,7 @@ class Interface:
     signals: tuple[str, ...]
     actuators: tuple[str, ...]
     kinematics: tuple[str, ...] = ()
+    velocities: tuple[str, ...] = ()
     joints: tuple[str, ...] = ()
     joint_rates: tuple[str, ...] = ()
     disturbances: Mapping[str, Mapping[str, int]] = field(default_factory=dict)
@@ -298,6 +301,13 @@ class Plant(ABC, Generic[P]):
         Plants whose interface lists ``kinematics`` implement this and
         :meth:`kinematics_at`; it is the derivative of ``kinematics_at`` at offset 0."""
         raise PlantError(f"{self.spec.key} has no kinematic jacobian")
+
+    def body_rates(self, perceptions: Sequence[str], wrt: Sequence[str],
+                   damping: float) -> np.ndarray:
+        """The rate of each joint of ``wrt`` that moves the body at a unit rate of each of
+        ``perceptions`` (names of ``interface.velocities``), shape (len(p), len(wrt)): the
+        rows of a linkage's ``velocity_rows``."""
+        raise PlantError(f"{self.spec.key} cannot move its body through its joints")
 
     def kinematics_at(self, perceptions: Sequence[str], offset: np.ndarray) -> np.ndarray:
         """Kinematic functions ``perceptions`` evaluated with the joint coordinates moved

@@ -11,7 +11,7 @@ import numpy as np
 from hpct.backends.base import Interface
 from hpct.config.errors import Issue, Loc
 from hpct.config.models import ExperimentConfig, Linkage
-from hpct.config.resolved import LevelSpec
+from hpct.config.resolved import ControllerSpec, LevelSpec
 from hpct.control.patterns import ControllerInfo, PatternError, generate
 from hpct.suggest import did_you_mean
 
@@ -34,9 +34,9 @@ def check_linkages(model: ExperimentConfig, levels: list[LevelSpec], interface: 
                                 f"level {upper.name!r}"))
             continue
         shape = (len(upper.controllers), len(lower.controllers))
-        if link.jacobian_rows is not None and link.kind != "pattern":
-            issues.append(Issue((*loc, "jacobian_rows"), "jacobian_rows goes with a "
-                                "pattern linkage"))
+        for option in ("jacobian_rows", "velocity_rows"):
+            if getattr(link, option) is not None and link.kind != "pattern":
+                issues.append(Issue((*loc, option), f"{option} goes with a pattern linkage"))
         if link.kind == "identity":
             if shape[0] != shape[1]:
                 issues.append(Issue(loc, f"identity linkage needs equal counts; {upper.name!r} "
@@ -46,7 +46,8 @@ def check_linkages(model: ExperimentConfig, levels: list[LevelSpec], interface: 
         elif link.kind == "matrix":
             lower.matrix = _matrix(link, upper, lower, loc, issues)
         elif link.kind == "pattern":
-            rows = _jacobian_rows(link, upper, lower, interface, loc, issues)
+            jrows = _jacobian_rows(link, upper, lower, interface, loc, issues)
+            rows = jrows + _velocity_rows(link, upper, lower, interface, loc, issues)
             static = [i for i in range(shape[0]) if i not in rows]
             try:
                 part = generate(link.pattern or "", [_info(upper)[i] for i in static],
@@ -76,6 +77,46 @@ def _jacobian_rows(link: Linkage, upper: LevelSpec, lower: LevelSpec, interface:
     _check_jacobian(sub, lower, interface, loc, issues)
     lower.jacobian_rows = rows
     return rows
+
+
+def _velocity_rows(link: Linkage, upper: LevelSpec, lower: LevelSpec, interface: Interface,
+                   loc: Loc, issues: list[Issue]) -> list[int]:
+    """Rows of ``velocity_rows``: upper controllers perceiving one of the plant's body
+    velocities (``interface.velocities``) and matching the glob (no jacobian row can:
+    those perceive kinematic functions)."""
+    glob = link.velocity_rows
+    if glob is None:
+        return []
+    where = (*loc, "velocity_rows")
+    if not interface.velocities:
+        issues.append(Issue(where, "this plant cannot move its body through its joints "
+                            "(velocity_rows needs a legged robot)"))
+        return []
+    rows, matched, wrong = [], False, []
+    for i, c in enumerate(upper.controllers):
+        if not all(fnmatch.fnmatchcase(sig, glob) for sig in c.perception):
+            continue
+        matched = True
+        if len(c.perception) != 1 or next(iter(c.perception)) not in interface.velocities:
+            wrong.append(repr(c.name))
+        else:
+            rows.append(i)
+    if wrong:
+        which = f"controller {wrong[0]}, which does" if len(wrong) == 1 else \
+            f"controllers {', '.join(wrong)}, which do"
+        issues.append(Issue(where, f"{glob!r} matches {which} not perceive one of "
+                            + ", ".join(interface.velocities)))
+    if not matched:
+        issues.append(Issue(where, f"{glob!r} matches no controller of level {upper.name!r}"))
+    if any(not c.perception or not _is_joint_rate(c, interface) for c in lower.controllers):
+        issues.append(Issue(where, f"velocity_rows needs level {lower.name!r} to be joint-rate "
+                            "controllers (each perceiving one of the plant's joint rates)"))
+    lower.velocity_rows = rows
+    return rows
+
+
+def _is_joint_rate(c: ControllerSpec, interface: Interface) -> bool:
+    return len(c.perception) == 1 and next(iter(c.perception)) in interface.joint_rates
 
 
 def _matrix(link: Linkage, upper: LevelSpec, lower: LevelSpec, loc: Loc,

@@ -19,12 +19,12 @@ if TYPE_CHECKING:
 
 def dependent_linkage_rows(resolved: Resolved) -> list[tuple[int, tuple[str, ...]]]:
     """(level index, names of the rows) for every dependent set of rows of a static linkage
-    (rows evaluated from a jacobian and gait-switched linkages are left out)."""
+    (rows evaluated from the plant and gait-switched linkages are left out)."""
     from hpct.control.linkage import dependent_rows
 
     found: list[tuple[int, tuple[str, ...]]] = []
     for index, level in enumerate(resolved.levels):
-        if level.matrix is None or level.jacobian_rows:
+        if level.matrix is None or level.jacobian_rows or level.velocity_rows:
             continue
         if index >= 2 and resolved.levels[index - 2].gait is not None:
             continue  # switched per leg at run time

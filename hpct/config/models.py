@@ -177,6 +177,21 @@ class Linkage(Strict):
         "matches this glob (e.g. 'leg*.foot.*') take their rows from the plant's jacobian "
         "instead, re-evaluated every update_every ticks",
     )
+    velocity_rows: str | None = Field(
+        None, description="pattern linkage over a legged robot's joint-rate controllers: "
+        "upper controllers matching this glob that perceive one of the body's velocities "
+        "over its feet (body.ground_vx, ground_vy, ground_yaw_rate) or coordinates over "
+        "them (body.height, pitch, roll, yaw, surge, sway) take as their rows, every "
+        "update_every ticks, the joint rates that move the body at a unit rate of that "
+        "perception (1 m/s, or 1 rad/s about the body's centre) over feet that stay where "
+        "they are: each leg's foot velocity that motion needs, through the damped inverse "
+        "of the leg's jacobian (resolved rate). Their outputs are then body velocities "
+        "(m/s, rad/s); the paper's 1/0/-1 rows approximate them at the standing pose",
+    )
+    velocity_damping: float = Field(
+        0.05, ge=0, description="velocity_rows: damping of the inverse, m (damped least "
+        "squares: bounded joint rates where a leg nears a singular pose)",
+    )
     noise: NoiseConfig | None = Field(None, description="seeded noise on the entries")
 
     @model_validator(mode="before")

@@ -52,6 +52,7 @@ class LevelSpec:
     loc: Loc
     gait: GaitSettings | None = None
     jacobian_rows: list[int] = field(default_factory=list)  # rows evaluated from the plant
+    velocity_rows: list[int] = field(default_factory=list)  # rows of the plant's body_rates
 
     @property
     def names(self) -> list[str]:

@@ -3,7 +3,8 @@
 ``r_lower = L.T @ o_upper`` with ``L`` of shape (n_upper, n_lower). A static linkage is a
 fixed matrix (identity, explicit or generated), perturbed once by its seeded noise. A
 jacobian linkage re-evaluates ``L[i, j] = d(upper perception i)/d(joint of lower j)`` from
-the plant every ``update_every`` ticks.
+the plant every ``update_every`` ticks; a velocity linkage, the joint rates that move a
+legged body at a unit velocity over its planted feet (the inverse direction: resolved rate).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 JacobianFn = Callable[[Sequence[str], Sequence[str]], np.ndarray]
+RatesFn = Callable[[Sequence[str], Sequence[str], float], np.ndarray]
 
 
 @dataclass(frozen=True)
@@ -109,25 +111,51 @@ class JacobianLinkage:
         self.evaluations += 1
 
 
-class PartialJacobianLinkage:
-    """A static matrix whose rows ``rows`` come from a jacobian linkage (a walking robot's
-    foot rows beside its patterned body rows)."""
+class VelocityLinkage:
+    """Rows of joint rates that move a legged body at a unit rate of each upper perception
+    over feet that stay put (the plant's ``body_rates``, damped resolved rate), evaluated
+    every ``every`` ticks."""
 
-    def __init__(self, static: np.ndarray, rows: Sequence[int],
-                 jacobian: JacobianLinkage) -> None:
-        self.matrix = np.asarray(static, dtype=float).copy()
-        self.rows = np.asarray(rows, dtype=int)
-        self.jacobian = jacobian
-        self._seen = -1
+    def __init__(self, rates: RatesFn, perceptions: Sequence[str], joints: Sequence[str],
+                 every: int = 1, damping: float = 0.05) -> None:
+        self.rates = rates
+        self.perceptions = tuple(perceptions)
+        self.joints = tuple(joints)
+        self.every = every
+        self.damping = damping
+        self.matrix = np.zeros((len(self.perceptions), len(self.joints)))
+        self.evaluations = 0
 
     def update(self, tick: int) -> None:
-        self.jacobian.update(tick)
-        if self.jacobian.evaluations != self._seen:
-            self._seen = self.jacobian.evaluations
-            self.matrix[self.rows] = self.jacobian.matrix
+        if tick % self.every:
+            return
+        self.matrix = np.array(self.rates(self.perceptions, self.joints, self.damping),
+                               dtype=float)
+        self.evaluations += 1
 
 
-Linkage = StaticLinkage | JacobianLinkage | PartialJacobianLinkage
+class PartialJacobianLinkage:
+    """A static matrix some of whose rows come from linkages evaluated from the plant (a
+    walking robot's foot rows from a jacobian linkage, its body velocity rows from a
+    velocity linkage, beside its patterned rows). ``rows, part``: the rows ``part``
+    fills; further pairs in ``more``."""
+
+    def __init__(self, static: np.ndarray, rows: Sequence[int],
+                 jacobian: JacobianLinkage | VelocityLinkage,
+                 *more: tuple[Sequence[int], JacobianLinkage | VelocityLinkage]) -> None:
+        self.matrix = np.asarray(static, dtype=float).copy()
+        self.parts = [(np.asarray(r, dtype=int), p) for r, p in ((rows, jacobian), *more)]
+        self._seen = [-1] * len(self.parts)
+
+    def update(self, tick: int) -> None:
+        for k, (rows, part) in enumerate(self.parts):
+            part.update(tick)
+            if part.evaluations != self._seen[k]:
+                self._seen[k] = part.evaluations
+                self.matrix[rows] = part.matrix
+
+
+Linkage = StaticLinkage | JacobianLinkage | VelocityLinkage | PartialJacobianLinkage
 
 
 def dependent_rows(matrix: np.ndarray, tol: float = 1e-9) -> list[tuple[int, ...]]:

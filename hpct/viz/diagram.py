@@ -76,8 +76,9 @@ def _color(w: float, top: float) -> str:
 
 
 def _heatmap(node: str, upper: LevelSpec, lower: LevelSpec, matrix: np.ndarray,
-             jacobian_rows: list[int], title: str) -> str:
-    """An HTML-table node: one row per lower reference, one column per upper output."""
+             evaluated: dict[int, str], title: str) -> str:
+    """An HTML-table node: one row per lower reference, one column per upper output (the
+    rows ``evaluated`` from the plant marked with their letter)."""
     top = float(np.max(np.abs(matrix))) if matrix.size else 0.0
     cols = len(upper.controllers)
     head = ['<TR><TD BORDER="0"><I>r = Lᵀ o</I></TD>'
@@ -89,9 +90,9 @@ def _heatmap(node: str, upper: LevelSpec, lower: LevelSpec, matrix: np.ndarray,
         cells = [f'<TD ALIGN="RIGHT" BGCOLOR="#eef3fb"><FONT POINT-SIZE="8">{_esc(c.name)}'
                  '</FONT></TD>']
         for i in range(cols):
-            if i in jacobian_rows:
+            if i in evaluated:
                 cells.append(f'<TD PORT="e{i}_{j}" BGCOLOR="#e4e4e4">'
-                             '<FONT POINT-SIZE="8">J</FONT></TD>')
+                             f'<FONT POINT-SIZE="8">{evaluated[i]}</FONT></TD>')
                 continue
             w = float(matrix[i, j])
             ink = "#999999" if w == 0 else ("#ffffff" if abs(w) >= 0.6 * top else "#000000")
@@ -162,7 +163,7 @@ def _linkage_lines(resolved: Resolved, li: int, ids: list[list[str]],
         lines.append(f"  {node} -> {first_lower} [lhead=cluster_{li}];")
         return lines
     matrix = np.asarray(lower.matrix, dtype=float)
-    rows = list(lower.jacobian_rows)
+    rows = list(lower.jacobian_rows) + list(lower.velocity_rows)
     links = int(np.count_nonzero(np.delete(matrix, rows, axis=0))) if rows else \
         int(np.count_nonzero(matrix))
     switched = li >= 2 and resolved.levels[li - 2].gait is not None
@@ -176,11 +177,16 @@ def _linkage_lines(resolved: Resolved, li: int, ids: list[list[str]],
     heat[li] = node
     title = f"linkage {upper.name} → {lower.name} ({link.kind}"
     title += ", noisy)" if link.noise is not None else ")"
-    if rows:
+    if lower.jacobian_rows:
         title += f"; J: rows from the plant's jacobian every {link.update_every} tick(s)"
+    if lower.velocity_rows:
+        title += ("; V: rows of the joint rates that move the body at a unit velocity over "
+                  f"its feet, every {link.update_every} tick(s)")
     if switched:
         title += f"; switched per leg by the stance outputs of level {resolved.levels[li - 2].name}"
-    lines.append(_heatmap(node, upper, lower, matrix, rows, title))
+    evaluated = {**dict.fromkeys(lower.jacobian_rows, "J"),
+                 **dict.fromkeys(lower.velocity_rows, "V")}
+    lines.append(_heatmap(node, upper, lower, matrix, evaluated, title))
     for i, cid in enumerate(ids[li - 1]):
         lines.append(f"  {cid} -> {node}:u{i}:n;")
     lines.append(f"  {node} -> {first_lower} [lhead=cluster_{li}, penwidth=1.6, "

@@ -98,13 +98,18 @@ def _linkage(resolved: Resolved, index: int, console: Console) -> None:
     title = f"linkage {upper.name} -> {lower.name} ({link.kind}{noise})"
     matrix: Any = lower.matrix
     names = upper.names
-    if lower.jacobian_rows:  # show the patterned rows; say where the others come from
-        rows = lower.jacobian_rows
-        console.print(f"{title}: rows of {', '.join(names[i] for i in rows[:3])}"
-                      f"{' ...' if len(rows) > 3 else ''} ({len(rows)} in all) from the "
-                      f"plant's jacobian every {link.update_every} tick(s)", markup=False)
-        keep = [i for i in range(len(names)) if i not in rows]
-        matrix, names = matrix[keep], [names[i] for i in keep]
+    # show the patterned rows; say where the others come from
+    evaluated = [(lower.jacobian_rows, "the plant's jacobian"),
+                 (lower.velocity_rows, "the joint rates that move the body at a unit rate "
+                  f"over its feet (damping {link.velocity_damping:g} m)")]
+    for rows, source in evaluated:
+        if rows:
+            console.print(f"{title}: rows of {', '.join(names[i] for i in rows[:3])}"
+                          f"{' ...' if len(rows) > 3 else ''} ({len(rows)} in all) from "
+                          f"{source} every {link.update_every} tick(s)", markup=False)
+    keep = [i for i in range(len(names))
+            if i not in lower.jacobian_rows and i not in lower.velocity_rows]
+    matrix, names = matrix[keep], [names[i] for i in keep]
     if index >= 2 and resolved.levels[index - 2].gait is not None:
         console.print(f"{title}: switched per leg by the stance outputs of gait level "
                       f"{resolved.levels[index - 2].name!r} (support rows x stance, foot rows "

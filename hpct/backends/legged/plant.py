@@ -26,6 +26,7 @@ import numpy as np
 
 from hpct.backends.base import NameIndex, Plant, PlantSpec
 from hpct.backends.legged.body import BuiltinBody
+from hpct.backends.legged.body_rates import BodyRates
 from hpct.backends.legged.events import Events
 from hpct.backends.legged.gyro import Gyro
 from hpct.backends.legged.interface import (
@@ -56,7 +57,7 @@ from hpct.backends.legged.world import (
 START_CLEARANCE = 0.05  # m of body above ground a reused world needs (Bullet breaks contact: 0.02)
 
 
-class LeggedPlant(Sensing, Randomised, Events, Workspace, Plant[LeggedParams]):
+class LeggedPlant(Sensing, BodyRates, Randomised, Events, Workspace, Plant[LeggedParams]):
     """One BulletClient per plant, built on reset or taken over, restored, from an
     earlier plant with the same parameters (:mod:`hpct.backends.legged.world`)."""
     has_window = True  # Bullet's GUI, where a display exists
@@ -110,6 +111,7 @@ class LeggedPlant(Sensing, Randomised, Events, Workspace, Plant[LeggedParams]):
         self._read_rows = np.zeros(0, dtype=int)  # index (read and write get the same
         self._write_names: object = None  # tuple every tick: one identity test)
         self._jacobian_plans: dict[tuple[tuple[str, ...], tuple[str, ...]], Any] = {}
+        self._rates_plans: dict[tuple[tuple[str, ...], tuple[str, ...]], Any] = {}
         # the written columns, their low and high torque limits, all joints in order
         self._write: tuple[np.ndarray, np.ndarray, np.ndarray, bool] = (
             np.zeros(0, dtype=int), np.zeros(0), np.zeros(0), False)
