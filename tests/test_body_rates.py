@@ -104,3 +104,18 @@ def test_velocity_rows_need_a_legged_robot(tmp_path: Path) -> None:
     found = [p for p in info.value.problems if p.path.endswith("velocity_rows")]
     assert found and found[0].file == str(path) and found[0].line == 4, info.value.problems
     assert "legged robot" in found[0].message
+
+
+def test_the_plain_float_rates_are_the_arrays_rates() -> None:
+    """The three-joint fast path gives the array construction's numbers (to rounding)."""
+    from hpct.backends.legged.body_rates import resolved_rates3
+
+    rng = np.random.default_rng(3)
+    jac, feet = rng.normal(size=(6, 3, 3)), rng.normal(size=(6, 3))
+    twists = np.array([TWISTS[n] for n in (*GROUND, "body.pitch", "body.roll")])
+    for damping in (0.0, 0.05):
+        want = resolved_rates(jac, unit_foot_velocities(feet, twists), damping)
+        got = resolved_rates3(jac.reshape(-1).tolist(), feet.reshape(-1).tolist(),
+                              twists.tolist(), damping)
+        np.testing.assert_allclose(np.array(got), want.reshape(len(twists), -1),
+                                   rtol=1e-9, atol=1e-12)

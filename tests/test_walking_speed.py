@@ -137,3 +137,22 @@ def test_the_same_config_turns_in_place(config: str, rate: float) -> None:
     assert p["mean_yaw_rate_deg"] >= 0.99 * rate
     assert p["centroid_drift"] <= 0.1
     assert p["max_rel_tilt_deg"] <= 5.0
+
+
+@pytest.mark.xfail(strict=True, reason="measured 18 distinct gait options across the shipped "
+                   "configs (19 before issue 26): the rough-ground, stairs, kick, leg-loss and "
+                   "navigation configs still set their own footing options")
+def test_fewer_gait_options() -> None:
+    """Acceptance 6: at most half of the 19 gait options set before issue 26."""
+    import importlib.util
+
+    from tests.conftest import ROOT
+
+    spec = importlib.util.spec_from_file_location(
+        "gait_options", ROOT / "docs/scripts/gait_options.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    used = module.options()
+    assert "period" in used and "duty" in used  # it reads the configs
+    assert len(used) <= 19 // 2

@@ -46,10 +46,40 @@ def resolved_rates(jac: np.ndarray, velocities: np.ndarray, damping: float) -> n
     """Joint rates (rows, legs, joints per leg) giving each leg's foot ``velocities``
     (rows, legs, 3) through its jacobian ``jac`` (legs, 3, joints per leg), by damped
     least squares with ``damping`` (m)."""
-    gram = np.matmul(jac, jac.transpose(0, 2, 1)) + damping * damping * np.eye(3)
-    # solve per leg for every row at once: (legs, 3, rows)
-    x = np.linalg.solve(gram, velocities.transpose(1, 2, 0))
-    return np.matmul(jac.transpose(0, 2, 1), x).transpose(2, 0, 1)
+    jt = jac.transpose(0, 2, 1)
+    gram = np.matmul(jac, jt) + damping * damping * np.eye(3)
+    return np.matmul(np.matmul(jt, np.linalg.inv(gram))[None], velocities[..., None])[..., 0]
+
+
+def resolved_rates3(jac: list[float], feet: list[float], twists: list[list[float]],
+                    damping: float) -> list[list[float]]:
+    """:func:`resolved_rates` of :func:`unit_foot_velocities` for legs of three joints, in
+    plain floats (a few legs: several times cheaper than the arrays): ``jac`` the (3, 3)
+    blocks row by row and ``feet`` x, y, z per leg, flat; one row per twist, three joint
+    rates per leg. The 3 x 3 inverse is the adjugate over the determinant."""
+    d2 = damping * damping
+    out = [[0.0] * len(feet) for _ in twists]
+    for leg in range(len(feet) // 3):
+        j0, j1, j2, j3, j4, j5, j6, j7, j8 = jac[9 * leg:9 * leg + 9]
+        x, y, z = feet[3 * leg:3 * leg + 3]
+        # the gram matrix J J^T + d^2 I (symmetric) and its adjugate
+        a, b, c = j0 * j0 + j1 * j1 + j2 * j2 + d2, j0 * j3 + j1 * j4 + j2 * j5, \
+            j0 * j6 + j1 * j7 + j2 * j8
+        e, f, i = j3 * j3 + j4 * j4 + j5 * j5 + d2, j3 * j6 + j4 * j7 + j5 * j8, \
+            j6 * j6 + j7 * j7 + j8 * j8 + d2
+        aa, ab, ac = e * i - f * f, c * f - b * i, b * f - c * e
+        bb, bc, cc = a * i - c * c, b * c - a * f, a * e - b * b
+        det = a * aa + b * ab + c * ac
+        for row, (vx, vy, vz, wx, wy, wz) in zip(out, twists, strict=True):
+            u0, u1, u2 = -(vx + wy * z - wz * y), -(vy + wz * x - wx * z), \
+                -(vz + wx * y - wy * x)
+            g0 = (aa * u0 + ab * u1 + ac * u2) / det
+            g1 = (ab * u0 + bb * u1 + bc * u2) / det
+            g2 = (ac * u0 + bc * u1 + cc * u2) / det
+            row[3 * leg] = j0 * g0 + j3 * g1 + j6 * g2
+            row[3 * leg + 1] = j1 * g0 + j4 * g1 + j7 * g2
+            row[3 * leg + 2] = j2 * g0 + j5 * g1 + j8 * g2
+    return out
 
 
 class BodyRates:
@@ -61,6 +91,7 @@ class BodyRates:
     _fresh: bool
     _want_stepping: bool
     _feet: list[float]
+    _jac: list[float] | None
     _list: list[float]
     _jpl: int
     _legs: int
@@ -84,9 +115,14 @@ class BodyRates:
         twists, cols = plan
         q = self._list[6:6 + self._jpl * self._legs]
         feet = self._feet if self._want_stepping else self.kin.legs_at(q, False)[0]
-        velocities = unit_foot_velocities(np.reshape(feet, (self._legs, 3)), twists)
-        rates = resolved_rates(self._jacobians(), velocities, damping)
-        return rates.reshape(len(twists), -1)[:, cols]
+        jac = self._jacobians()
+        if self._jpl == 3:
+            assert self._jac is not None  # made with the array above
+            rows = np.array(resolved_rates3(self._jac, feet, twists.tolist(), damping))
+        else:
+            velocities = unit_foot_velocities(np.reshape(feet, (self._legs, 3)), twists)
+            rows = resolved_rates(jac, velocities, damping).reshape(len(twists), -1)
+        return rows[:, cols]
 
     def _rates_plan(self, perceptions: tuple[str, ...], wrt: tuple[str, ...]
                     ) -> tuple[np.ndarray, np.ndarray]:
