@@ -119,7 +119,10 @@ def test_it_walks_sideways(config: str) -> None:
     assert p["mean_vy"] == pytest.approx(0.2, rel=0.1)
 
 
-TURNS = [("hexapod_walk", 150.0, None), ("quadruped_trot", 90.0, None)]
+TURNS = [("hexapod_walk", 150.0, None), ("quadruped_trot", 90.0, None),
+         ("a1_walk", 90.0, "measured 21 deg/s (20 s run, tilt 13.2 deg): the A1's body yaw "
+          "perceives its heading over the feet through the URDF's static kinematic rows; "
+          "with velocity rows (body.ground_yaw_rate) it falls turning")]
 
 
 @pytest.mark.slow
