@@ -35,7 +35,8 @@ def test_the_rows_move_every_foot_as_the_body_motion_needs(legs: int) -> None:
     plant = _plant(legs)
     try:
         joints = list(plant.body.joints)
-        names = [*GROUND, "body.height", "body.pitch", "body.roll", "body.yaw"]
+        names = [*GROUND, "body.height", "body.pitch", "body.roll", "body.yaw",
+                 "body.gyro_yaw_rate"]
         rates = plant.body_rates(names, joints, 0.0)
         assert rates.shape == (len(names), 3 * legs)
         jac = plant._jacobians()
@@ -43,8 +44,8 @@ def test_the_rows_move_every_foot_as_the_body_motion_needs(legs: int) -> None:
         for leg in range(legs):
             moved = jac[leg] @ rates[:, 3 * leg:3 * leg + 3].T  # (3 axes, motions)
             x, y, z = feet[leg]
-            want = np.array([[-1, 0, y, 0, -z, 0, y], [0, -1, -x, 0, 0, z, -x],
-                             [0, 0, 0, -1, x, -y, 0]], dtype=float)
+            want = np.array([[-1, 0, y, 0, -z, 0, y, y], [0, -1, -x, 0, 0, z, -x, -x],
+                             [0, 0, 0, -1, x, -y, 0, 0]], dtype=float)
             np.testing.assert_allclose(moved, want, atol=1e-9)
         # turning, a corner foot also moves along its leg (pitch and knee turn); a middle
         # foot, beside its hip, only swings (about the hip and about the centre alike)

@@ -84,7 +84,8 @@ WOBBLE = ("measured lateral drift 3.0 % of the distance (20 s run; 60 s: 3.7 %, 
           "tilt 1.9 deg): at 0.8 m/s the heading wobbles +-1.6-1.9 deg within a stride, and "
           "the drift is measured off the heading at the window's start; the body yaw "
           "controller at kp 4 (not 0.8) halves the wobble (60 s drift 2.6 %), but then the "
-          "trot falls at 0.8 m/s and the hexapod turning at 150 deg/s")
+          "trot falls at 0.8 m/s and the hexapod turning at 150 deg/s; the yaw on the gyro's "
+          "rate gives 1.8 %, but the turn at 150 deg/s then drifts 0.149 m")
 
 
 @pytest.mark.slow

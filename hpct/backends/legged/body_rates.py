@@ -31,6 +31,7 @@ TWISTS = {
     "body.roll": (0, 0, 0, 1, 0, 0),
     "body.pitch": (0, 0, 0, 0, 1, 0),
     "body.ground_yaw_rate": (0, 0, 0, 0, 0, 1), "body.yaw": (0, 0, 0, 0, 0, 1),
+    "body.gyro_yaw_rate": (0, 0, 0, 0, 0, 1),
 }
 
 

@@ -78,7 +78,7 @@ def describe(p: LeggedParams) -> Interface:
         + contact_names(legs) + attached_names(legs) + p.objects.signals(),
         actuators=tuple(f"{j}.torque" for j in joints),
         kinematics=BODY + foot_names(legs),
-        velocities=GROUND + BODY,
+        velocities=GROUND + BODY + GYRO[:1],
         joints=joints,
         joint_rates=tuple(f"{j}.rate" for j in joints),
         disturbances={
