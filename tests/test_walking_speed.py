@@ -160,3 +160,18 @@ def test_fewer_gait_options() -> None:
     used = module.options()
     assert "period" in used and "duty" in used  # it reads the configs
     assert len(used) <= 19 // 2
+
+
+KICKS = ("disturbances=[{kind: velocity, target: body, random: {every: 3.0, magnitude: 0.5, "
+         "axes: [0, 1], start: 3.0}}]")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("config", ["hexapod_walk", "quadruped_trot"])
+def test_kicked_every_3_s_while_walking_at_04(config: str) -> None:
+    """Acceptance 4: 0.5 m/s kicks every 3 s (a seeded horizontal direction each) while
+    walking at 0.4 m/s: no fall, and the speed kept within 5 % (seed 0, 20 s; seeds 0-9
+    over 60 s in docs/results/walking.md)."""
+    p = _walk(config, f"references.vx={_ramp(0.4)}", KICKS)
+    assert p["fell"] is False
+    assert p["mean_vx"] == pytest.approx(0.4, rel=0.05)
