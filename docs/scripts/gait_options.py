@@ -1,40 +1,39 @@
-"""The gait options set across the shipped configs (issue 26, acceptance 6): each option
-written in a ``gait:`` block of ``configs/*.yaml``, with the configs that write it.
+"""Count the gait options set across the shipped configs (issue 26, acceptance 6): every
+field of a `gait:` block other than the pattern or offsets, in each config as resolved
+(its `extends:` chain applied), and the configs that set each.
 
-    python docs/scripts/gait_options.py [--without CONFIG ...]
+    python docs/scripts/gait_options.py            # one line per option, then the count
 """
 
 from __future__ import annotations
 
-import argparse
+import collections
 import sys
-from collections import defaultdict
 from pathlib import Path
 
 import yaml
 
+from hpct.config.loader import resolved_yaml
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def options(without: set[str]) -> dict[str, list[str]]:
-    """Each gait option written in a shipped config, and the configs (sorted) writing it."""
-    found: dict[str, set[str]] = defaultdict(set)
-    for path in sorted((ROOT / "configs").glob("*.yaml")):
-        if path.stem in without:
-            continue
-        for level in yaml.safe_load(path.read_text()).get("levels") or []:
-            for name in (level.get("gait") or {}) if isinstance(level, dict) else {}:
-                found[name].add(path.stem)
-    return {name: sorted(found[name]) for name in sorted(found)}
+def options(configs: Path = ROOT / "configs") -> dict[str, list[str]]:
+    """Each gait option set by a shipped config, with the names of the configs setting it."""
+    used: dict[str, list[str]] = collections.defaultdict(list)
+    for path in sorted(configs.glob("*.yaml")):
+        data = yaml.safe_load(resolved_yaml(path))
+        for level in data.get("levels", []):
+            for name in sorted(set(level.get("gait") or {}) - {"pattern", "offsets"}):
+                used[name].append(path.stem)
+    return dict(sorted(used.items()))
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--without", nargs="*", default=[])
-    found = options(set(ap.parse_args().without))
-    for name, configs in found.items():
-        print(f"{name}: {', '.join(configs)}")
-    print(f"{len(found)} distinct gait options")
+    used = options()
+    for name, configs in used.items():
+        print(f"{name:15s} {len(configs):2d}  {' '.join(configs)}")
+    print(f"{len(used)} distinct gait options")
     return 0
 
 
