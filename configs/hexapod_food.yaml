@@ -6,9 +6,7 @@ description: >
   perceives the direction of the nearest blob and how far it lies ahead (a direction
   sensor on the body, not the simulator's map) and sets the yaw_rate and vx commands: it
   turns toward the blob, walks to it, slower as it nears, and eats it on arrival; then
-  the next nearest is sensed. No planner, no map. Below the navigation level, the walking
-  hierarchy of hexapod_walk.yaml, level for level (a config that extends another cannot
-  put a new level on top). See docs/navigation.md.
+  the next nearest is sensed. No planner, no map. See docs/navigation.md.
 seed: 0
 plant:
   backend: pybullet
@@ -20,45 +18,53 @@ plant:
 timing: {duration: 120.0}
 levels:                                   # top first
   - name: navigate
+    # no planner, no map: turn toward the nearest blob, walk on as far as it lies ahead
     controllers:
       - {name: turn_to, perceive: {food.bearing: -1.0}, kp: 1.5, limit: 0.8}
       - {name: approach, perceive: {food.ahead: -1.0}, kp: 0.5, limit: [0.0, 0.15]}
-  - name: command                         # hexapod_walk.yaml's, its references from above
+  - name: command
     linkage:
       matrix:
         turn_to: {yaw_rate: 1.0}
         approach: {vx: 1.0}
-    defaults: {kp: 0.0, feedforward: 1.0, limit: 2.0}
+    # as the position-surge hexapod_walk_fast had it: the command is stepped at once (feedforward), the loop on the
+    # load-weighted odometry corrects the rest; i_limit: no windup while turning
+    defaults: {kp: 0.0, ki: 1.0, feedforward: 1.0, limit: 1.0, i_limit: 0.5}
     controllers:
-      - {name: vx, perceive: body.ground_vx}
+      - {name: vx, perceive: body.ground_vx, kp: 0.5, ki: 0.5, feedforward: 0.7}
       - {name: vy, perceive: body.ground_vy}
-      - {name: yaw_rate, perceive: body.gyro_yaw_rate, ki: 3.0, limit: 3.0}
-  - name: gait                            # hexapod_walk.yaml's
+      - {name: yaw_rate, perceive: body.ground_yaw_rate, limit: 1.5}
+  - name: gait
     linkage:
       matrix:
         vx: {stride_vx: 1.0}
         vy: {stride_vy: 1.0}
         yaw_rate: {stride_yaw_rate: 1.0}
-    gait: {pattern: tripod, period: 0.4, duty: 0.5}
-  - name: body                            # hexapod_walk.yaml's
-    linkage: {pattern: matching}
-    defaults: {limit: 2.0}
+    # hexapod_arc's 0.5 s tripod: turned feet are swung round the footprint centre
+    # the gait before issue 26 (a sine arc, landing half a stride of the period ahead,
+    # no placement loop, 0.1 m reach): the general walking hierarchy falls under the
+    # navigation's commands, which act from t = 0, before stepping begins
+    gait: {pattern: tripod, period: 0.5, duty: 0.5, step_height: 0.04, turn: rotate,
+           swing: arc, timed_swing: true, landing: stride, placement: 0.0, reach: 0.1}
+  - name: body
+    linkage: {pattern: matching}          # each step target to its foot controller
+    defaults: {limit: 2.0}                # joint-rate demand, rad/s
     controllers:
       - {name: height, perceive: body.height, kp: 20.0, limit: 0.6, settle_band: 0.005}
       - {name: pitch, perceive: body.pitch, kp: 15.0}
       - {name: roll, perceive: body.roll, kp: 15.0}
-      - {name: yaw, perceive: body.ground_yaw_rate, kp: 2.0, ki: 5.0, feedforward: 2.5,
-         limit: 12.0}
-      - {name: surge, perceive: body.ground_vx, kp: 6.0, ki: 20.0, feedforward: 7.8, limit: 12.0}
-      - {name: sway, perceive: body.ground_vy, kp: 6.0, ki: 5.0, feedforward: 2.0, limit: 12.0}
-      - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 150.0}
-  - name: joints                          # hexapod_walk.yaml's
+      - {name: yaw, perceive: body.yaw, kp: 8.0}
+      - {name: surge, perceive: body.surge, kp: 30.0, ki: 40.0, limit: 4.0}   # position surge (its own hierarchy)
+      - {name: sway, perceive: body.sway, kp: 20.0}
+      # foot position while stepping, through the leg's jacobian
+      - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 30.0}
+  - name: joints
     linkage: {pattern: legged, options: {knees: true}, jacobian_rows: "leg*.foot.*"}
     defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0}
     controllers:
-      - {each: "leg*.yaw.rate", perceive: "{signal}", actuator: "{stem}.torque", limit: 20.0}
-      - {each: "leg*.pitch.rate", perceive: "{signal}", actuator: "{stem}.torque", limit: 40.0}
-      - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque", limit: 30.0}
+      - {each: "leg*.yaw.rate", perceive: "{signal}", actuator: "{stem}.torque"}
+      - {each: "leg*.pitch.rate", perceive: "{signal}", actuator: "{stem}.torque"}
+      - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque"}
 references:
   height: 0.30
 expect:
