@@ -143,9 +143,11 @@ def test_the_same_config_turns_in_place(config: str, rate: float) -> None:
     assert p["max_rel_tilt_deg"] <= 5.0
 
 
-@pytest.mark.xfail(strict=True, reason="measured 18 distinct gait options across the shipped "
-                   "configs (19 before issue 26): the rough-ground, stairs, kick, leg-loss and "
-                   "navigation configs still set their own footing options")
+@pytest.mark.xfail(strict=True, reason="measured 16 distinct gait options across the shipped "
+                   "configs (19 before issue 26); 6 without the navigation configs "
+                   "(hexapod_food and the three that extend it), which keep the hierarchy "
+                   "before issue 26 (the general one falls under their commands, which act "
+                   "from t = 0, before stepping begins) and set its gait options explicitly")
 def test_fewer_gait_options() -> None:
     """Acceptance 6: at most half of the 19 gait options set before issue 26."""
     import importlib.util

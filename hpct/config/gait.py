@@ -15,6 +15,10 @@ from hpct.config.base import Strict
 from hpct.control.gait import patterns
 from hpct.control.gait.settings import GaitSettings
 
+# who still sets the options the arrive swing made unnecessary
+_NAV = ("the navigation configs (hexapod_food and those extending it), on the walking "
+        "hierarchy before issue 26")
+
 
 class Gait(Strict):
     """A stepping sequencer level (see :mod:`hpct.control.gait`): its controllers are
@@ -65,7 +69,7 @@ class Gait(Strict):
         "centre (the instantaneous centre of rotation when also moving) by half the "
         "stride's rotation, all scaled together within reach, swung round it, with an extra "
         "channel heading_lead (perceiving body.yaw) that holds the body the other half "
-        "ahead of its footprint",
+        "ahead of its footprint; `rotate` is set by " + _NAV + "",
     )
     swing: Literal["arc", "clear", "arrive"] = Field(
         "arrive", description="swing path: `arc` (a sine arc step_height over the straight "
@@ -89,23 +93,25 @@ class Gait(Strict):
         2.0, ge=0, description="gain (1/s) of the foot-placement loop: it perceives the "
         "mean offset of the support feet from their homes (reference 0) and integrates it "
         "into where the feet land, so that a body drifting ahead of (or beside) its "
-        "footprint is caught by the next steps (Raibert's placement; 0: off)",
+        "footprint is caught by the next steps (Raibert's placement; 0: off, set by " + _NAV + ")",
     )
     seek: bool = Field(
         False, description="a supporting foot sensed off the ground reaches down for it "
-        "(at descend_speed) instead of hanging; it counts as stepping meanwhile",
+        "(at descend_speed) instead of hanging; it counts as stepping meanwhile (the arrive "
+        "swing does this itself, after 20 ms; set by hexapod_food_rough, on " + _NAV + ")",
     )
     shift: float = Field(
         0.0, ge=0, le=1, description="before a leg lifts, send the body this fraction of "
         "the way to the centroid of the other legs' feet (over the footprint once the "
         "swings under way are over), blended over the legs by a window around each swing "
         "(adds the channels surge_shift and sway_shift, which set the body surge and sway "
-        "references; 0: off)",
+        "references; 0: off; no shipped config sets it)",
     )
     reseat_after: float | None = Field(
         None, gt=0, description="a support foot sensed off the ground this long (s) is "
         "lowered again by its foot controllers until it touches down; the cycle does not "
-        "wait for it (none: never)",
+        "wait for it (none: never; no shipped config sets it: the arrive swing reaches "
+        "down itself)",
     )
     shift_lead: float = Field(
         0.1, ge=0, le=0.5, description="fraction of a cycle over which the body shift "
@@ -113,35 +119,40 @@ class Gait(Strict):
     )
     recover: bool = Field(
         False, description="legs that share a phase offset lift together or not at all, "
-        "and while the cycle waits for support, feet that lost the ground are lowered",
+        "and while the cycle waits for support, feet that lost the ground are lowered "
+        "(set by hexapod_walk_leg_loss, whose regrouped legs lift in groups, and "
+        "hexapod_food_rough)",
     )
     leg_loss: Literal["none", "regroup"] = Field(
         "none", description="regroup: perceive leg<i>.attached (adds a channel "
         "leg<i>_attached per leg) and, when a leg is lost, step the legs that remain in "
         "the fewest groups that keep the footprint's centroid inside the support polygon, "
-        "each with the original swing time (none stable: the legs stand)",
+        "each with the original swing time (none stable: the legs stand; set by "
+        "hexapod_walk_leg_loss)",
     )
     timed_swing: bool = Field(
         False, description="a swing lasts its swing time from lift-off, on its own clock, "
-        "instead of following the central phase (which holds while a leg waits for support)",
+        "instead of following the central phase (which holds while a leg waits for "
+        "support; the arrive swing always does; set with the arc swing by " + _NAV + ")",
     )
     seek_standing: bool = Field(
         False, description="before walking begins, a foot sensed off the ground (for "
         "reseat_after, if set) reaches straight down for it at descend_speed, so the robot "
-        "stands on every foot when the first leg lifts",
+        "stands on every foot when the first leg lifts (the arrive swing does this itself; "
+        "set by hexapod_food_rough, on " + _NAV + ")",
     )
     search_depth: float | None = Field(
         None, gt=0, le=1.0, description="a descending or seeking foot that stays this far "
         "(m) above where it is sent down (it can go no further) without sensing the ground "
         "is stepped again, to its home (none: it keeps reaching down, and the cycle may "
-        "wait for it)",
+        "wait for it; set by hexapod_food_rough, on " + _NAV + ")",
     )
     stance_inward: float | None = Field(
         None, gt=0, le=1.0, description="a support foot drawn in toward the body's centre "
         "line (under its hip) is stepped again, to where a lift now would land, once that "
         "landing lies this far (m) further out from the centre line than the foot and "
         "more than min_support feet support the body; one foot at a time (none: it stays "
-        "until its step falls due)",
+        "until its step falls due; set by hexapod_food_rough, on " + _NAV + ")",
     )
     rehome: float | None = Field(
         None, ge=0, le=1, description="with leg_loss regroup: once regrouped, move the "
@@ -149,7 +160,8 @@ class Gait(Strict):
         "and hold the body over the new homes' centre, the rest of the way from the "
         "centroid of the remaining feet to where it stood on all its legs (adds the "
         "channels surge_shift and sway_shift, which set the body surge and sway "
-        "references); none: homes unchanged, the body over the centroid",
+        "references); none: homes unchanged, the body over the centroid; set by "
+        "hexapod_walk_leg_loss",
     )
     order: Literal["travel", "fixed"] = Field(
         "travel", description="for the back-to-front gaits (wave, crawl, ripple): `travel` "
