@@ -177,3 +177,47 @@ def test_kicked_every_3_s_while_walking_at_04(config: str) -> None:
     p = _walk(config, f"references.vx={_ramp(0.4)}", KICKS)
     assert p["fell"] is False
     assert p["mean_vx"] == pytest.approx(0.4, rel=0.05)
+
+
+def _ground(kind: str) -> list[str]:
+    if kind.startswith("rough"):
+        return [f"plant.params.terrain={{kind: rough, amplitude: {kind[5:]}, cell: 0.15, "
+                "size: 60.0}"]
+    riser, way = kind[6:].split("-")
+    landing = ", landing: 30.0" if way == "up" else ""
+    return [f"plant.params.terrain={{kind: stairs, riser: {riser}, tread: 0.3, count: 5, "
+            f"direction: {way}{landing}}}", "metrics.plant_window=[2.0, null]"]
+
+
+ROUGH = ("it falls (20 s, seed 0; 60 s: the hexapod at 0.000 m/s on +-4 and +-5 cm); "
+         "before the velocity rows the same footing walked +-4 cm at 0.386 m/s (hexapod) and "
+         "0.230 m/s (trot) without a fall (20 s, seed 0); what binds on the velocity rows was "
+         "not measured")
+UP = ("it falls at the first riser (20 s, seed 0; 60 s: 0 of 5 cleared, 0.022 m/s): the "
+      "front feet meet the riser on 5 cm steps (the stairs configs' 11 cm steps climb at "
+      "0.1 m/s)")
+TERRAIN: list[tuple[str, str, str | None]] = [
+    ("hexapod_walk", "rough0.04", ROUGH),
+    ("hexapod_walk", "rough0.05", ROUGH),
+    ("hexapod_walk", "stairs0.04-up", UP),
+    ("hexapod_walk", "stairs0.04-down", None),
+    ("quadruped_trot", "rough0.04", ROUGH),
+    ("quadruped_trot", "stairs0.04-up", UP),
+]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("config", "ground"), [
+    pytest.param(c, g, id=f"{c}-{g}",
+                 marks=[pytest.mark.xfail(strict=True, reason=why)] if why else [])
+    for c, g, why in TERRAIN])
+def test_the_same_config_on_terrain_at_04(config: str, ground: str) -> None:
+    """Acceptance 4 on seed 0 (20 s; 60 s in docs/results/walking.md): the general
+    config, only the terrain changed, told 0.4 m/s: no fall; rough ground at >= 70 % of
+    the flat 0.407; all five risers crossed."""
+    p = _walk(config, f"references.vx={_ramp(0.4)}", *_ground(ground))
+    assert p["fell"] is False
+    if ground.startswith("rough"):
+        assert p["mean_vx"] >= 0.7 * 0.407
+    else:
+        assert p["stairs_cleared"] == 5
