@@ -36,6 +36,7 @@ from hpct.control.linkage import (
     PartialJacobianLinkage,
     StaticLinkage,
 )
+from hpct.control.sequence import SequenceBank
 from hpct.metrics import (
     all_controller_metrics,
     check,
@@ -101,8 +102,7 @@ class Experiment:
             for i, c in enumerate(spec.controllers):
                 for s, w in c.perception.items():
                     perception[i, column[s]] += w
-            bank: Any = GaitSequencer(spec.gait, r.control_dt) if spec.gait is not None \
-                else ControllerBank(_gains(spec), r.control_dt)
+            bank = _bank(spec, r.control_dt)
             linkage = None
             if li > 0:
                 linkage = self._linkage(li, plant, noise_rng)
@@ -280,8 +280,18 @@ class Experiment:
         return claims
 
 
-def _gains(spec: LevelSpec) -> Gains:
-    cs = spec.controllers
+def _bank(spec: LevelSpec, dt: float) -> Any:
+    """A level's bank: a gait's sequencer, a sequence's bank, or its controllers' bank."""
+    if spec.gait is not None:
+        return GaitSequencer(spec.gait, dt)
+    if spec.sequence is not None:
+        n = spec.sequence.offset
+        return SequenceBank(spec.sequence, ControllerBank(_gains(spec, n), dt) if n else None)
+    return ControllerBank(_gains(spec), dt)
+
+
+def _gains(spec: LevelSpec, n: int | None = None) -> Gains:
+    cs = spec.controllers[:n]
 
     def col(attr: str) -> np.ndarray:
         return np.array([getattr(c, attr) for c in cs], dtype=float)

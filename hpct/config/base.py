@@ -1,9 +1,9 @@
 """The base of every config model, :class:`Strict`, and the field types several models
-share (a name, a time window)."""
+share (a name, a time window, a drive)."""
 
 from __future__ import annotations
 
-from typing import Annotated, Any, ClassVar
+from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import (
     AfterValidator,
@@ -12,6 +12,8 @@ from pydantic import (
     Field,
     ValidationError,
 )
+
+from hpct.control.drivable import DRIVABLE
 
 NAME = r"^[A-Za-z_][A-Za-z0-9_]*$"
 Name = Annotated[str, Field(pattern=NAME)]
@@ -53,3 +55,17 @@ def _ordered(window: tuple[float, float | None]) -> tuple[float, float | None]:
 
 # [t0, t1) in seconds, t1 null: to the end of the run
 TimeWindow = Annotated[tuple[float, float | None], AfterValidator(_ordered)]
+
+
+class DriveConfig(Strict):
+    """Route a controller's output to a parameter of the level below instead of through
+    the linkage: ``target`` is ``CONTROLLER.PARAM`` of the level below or
+    ``linkage.UPPER.LOWER`` of the level below's own linkage (the matrix between the level
+    below and the one under it)."""
+
+    target: str = Field(description=f"CONTROLLER.PARAM (PARAM one of {', '.join(DRIVABLE)}) "
+                        "or linkage.UPPER.LOWER")
+    gain: float = Field(1.0, description="multiplies the output")
+    mode: Literal["add", "set"] = Field(
+        "add", description="add to the configured value, or replace it"
+    )

@@ -5,6 +5,8 @@ under that level.
 
 from __future__ import annotations
 
+from typing import Any
+
 from hpct.config.errors import Issue, Loc
 from hpct.config.models import ExperimentConfig
 from hpct.config.resolved import Drive, LevelSpec
@@ -18,7 +20,9 @@ def check_drives(model: ExperimentConfig, levels: list[LevelSpec], issues: list[
         if level.gait is not None:
             continue  # generated channels drive nothing themselves
         for c in level.controllers:
-            raw = raw_level.controllers[c.loc[-1]]  # type: ignore[index]
+            index = int(c.loc[-1])
+            raw: Any = raw_level.controllers[index] if c.loc[-3] != "sequence" \
+                else raw_level.sequence.channels[index]  # type: ignore[union-attr]
             for di, d in enumerate(raw.drives):
                 dloc: Loc = (*c.loc, "drives", di, "target")
                 if li + 1 >= len(levels):

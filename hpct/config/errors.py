@@ -49,9 +49,10 @@ class Issue:
 
 class FieldError(ValueError):
     """A model validator's refusal of one of the model's fields: placed at that field
-    (its value, or the ``--set`` that gave it), not at the model as a whole."""
+    (its value, or the ``--set`` that gave it), not at the model as a whole; ``field`` a
+    name, or a path of names and list indices below the model."""
 
-    def __init__(self, field: str, message: str) -> None:
+    def __init__(self, field: str | tuple[str | int, ...], message: str) -> None:
         super().__init__(message)
         self.field = field
 

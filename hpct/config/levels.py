@@ -15,6 +15,8 @@ from hpct.config.errors import Issue, Loc
 from hpct.config.gait import settings as gait_settings
 from hpct.config.models import Controller, ExperimentConfig, GainsConfig, LevelConfig
 from hpct.config.resolved import ControllerSpec, LevelSpec
+from hpct.config.sequence import Channel, Sequence
+from hpct.config.sequence import settings as sequence_settings
 from hpct.control.gait import (
     GaitSettings,
     UnknownGaitPattern,
@@ -80,8 +82,42 @@ def resolve_levels(model: ExperimentConfig, interface: Interface,
                                         f"{spec.name!r}", ((*seen[spec.name], "name"),)))
                 seen[spec.name] = cloc
                 ctrls.append(spec)
-        levels.append(LevelSpec(level.name, ctrls, level.linkage, None, lloc, gait))
+        sequence = None
+        if level.sequence is not None:
+            sequence = sequence_settings(level.sequence, len(ctrls))
+            ctrls += _channels(level.sequence, lloc, seen, readable, issues)
+        levels.append(LevelSpec(level.name, ctrls, level.linkage, None, lloc, gait,
+                                sequence=sequence))
     return levels
+
+
+def _channels(seq: Sequence, loc: Loc, seen: dict[str, Loc], readable: set[str],
+              issues: list[Issue]) -> list[ControllerSpec]:
+    """A sequence's channels as controllers (after the level's own)."""
+    out = []
+    for ci, ch in enumerate(seq.channels):
+        cloc: Loc = (*loc, "sequence", "channels", ci)
+        if ch.name in seen:
+            issues.append(Issue((*cloc, "name"), f"duplicate controller name {ch.name!r}",
+                                ((*seen[ch.name], "name"),)))
+        seen[ch.name] = cloc
+        out.append(_channel(ch, cloc, readable, issues))
+    return out
+
+
+def _channel(ch: Channel, loc: Loc, readable: set[str], issues: list[Issue]) -> ControllerSpec:
+    """A sequence's channel as a controller: its perception, no gains of its own."""
+    raw = ch.perceive if ch.perceive is not None else {}
+    perception = {raw: 1.0} if isinstance(raw, str) else {k: float(w) for k, w in raw.items()}
+    for signal in perception:
+        if signal not in readable:
+            where = (*loc, "perceive") if isinstance(raw, str) else (*loc, "perceive", signal)
+            issues.append(Issue(where, f"the plant has no signal {signal!r}"
+                                f"{did_you_mean(signal, sorted(readable))}"))
+    return ControllerSpec(
+        name=ch.name, perception=perception, kp=0.0, ki=0.0, kd=0.0, d_filter=0.0,
+        low=-np.inf, high=np.inf, i_limit=np.inf, bias=0.0, settle_band=None,
+        actuator=None, drives=[], loc=loc)
 
 
 def _gait_level(level: LevelConfig, loc: Loc, interface: Interface, readable: set[str],

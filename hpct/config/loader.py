@@ -123,9 +123,12 @@ def _message(err: ErrorDetails, loc: Loc, root: type[BaseModel] = ExperimentConf
 
 
 def _field_loc(loc: Loc, err: ErrorDetails) -> Loc:
-    """A model validator's :class:`FieldError` is placed at its field."""
+    """A model validator's :class:`FieldError` is placed at its field (a path, for a
+    field inside a list or mapping)."""
     cause = (err.get("ctx") or {}).get("error")
-    return (*loc, cause.field) if isinstance(cause, FieldError) else loc
+    if not isinstance(cause, FieldError):
+        return loc
+    return (*loc, *cause.field) if isinstance(cause.field, tuple) else (*loc, cause.field)
 
 
 def _is_type_mismatch(kind: str) -> bool:

@@ -19,7 +19,7 @@ from pydantic import (
     model_validator,
 )
 
-from hpct.config.base import NAME, Name, Strict, TimeWindow
+from hpct.config.base import NAME, DriveConfig, Name, Strict, TimeWindow
 from hpct.config.errors import FieldError
 from hpct.config.gait import Gait
 from hpct.config.limits import MAX_SEED
@@ -32,7 +32,7 @@ from hpct.config.references import (  # noqa: F401
     Steps,
     Waypoints,
 )
-from hpct.control.drivable import DRIVABLE
+from hpct.config.sequence import Sequence
 from hpct.suggest import did_you_mean
 from hpct.timestep import substeps
 
@@ -92,20 +92,6 @@ class GainsConfig(Strict):
         if isinstance(v, float | int) and not isinstance(v, tuple) and v <= 0:
             raise ValueError("a symmetric limit must be positive")
         return v
-
-
-class DriveConfig(Strict):
-    """Route a controller's output to a parameter of the level below instead of through
-    the linkage: ``target`` is ``CONTROLLER.PARAM`` of the level below or
-    ``linkage.UPPER.LOWER`` of the level below's own linkage (the matrix between the level
-    below and the one under it)."""
-
-    target: str = Field(description=f"CONTROLLER.PARAM (PARAM one of {', '.join(DRIVABLE)}) "
-                        "or linkage.UPPER.LOWER")
-    gain: float = Field(1.0, description="multiplies the output")
-    mode: Literal["add", "set"] = Field(
-        "add", description="add to the configured value, or replace it"
-    )
 
 
 class Controller(GainsConfig):
@@ -219,17 +205,23 @@ class LevelConfig(Strict):
     defaults: GainsConfig = Field(default_factory=GainsConfig,
                                   description="gains its controllers inherit")
     controllers: list[Controller] = Field(
-        default_factory=list, description="at least one, unless the level is a `gait`"
+        default_factory=list, description="at least one, unless the level is a `gait` or "
+        "has a `sequence`"
     )
     gait: Gait | None = Field(None, description="make this level a stepping sequencer")
+    sequence: Sequence | None = Field(
+        None, description="states that set channels (controllers after the level's own) "
+        "and move on when a perception crosses a threshold")
     linkage: Linkage | None = Field(
         None, description="from the level above (required on every level but the top)"
     )
 
     @model_validator(mode="after")
     def _has_controllers(self) -> LevelConfig:
-        if self.gait is None and not self.controllers:
+        if self.gait is None and self.sequence is None and not self.controllers:
             raise ValueError("a level needs at least one controller")
+        if self.gait is not None and self.sequence is not None:
+            raise ValueError("a level is a gait or has a sequence, not both")
         if self.gait is not None and self.controllers:
             raise ValueError("a gait level generates its controllers: remove `controllers`")
         return self

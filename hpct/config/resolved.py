@@ -11,6 +11,7 @@ import numpy as np
 from hpct.backends.base import Interface, PlantParams, PlantSpec
 from hpct.config.errors import Loc
 from hpct.config.models import ExperimentConfig, Linkage, Reference
+from hpct.config.sequence import SequenceSettings
 from hpct.control.gait import GaitSettings
 from hpct.timestep import substeps
 
@@ -51,6 +52,7 @@ class LevelSpec:
     matrix: np.ndarray | None  # static linkage before noise; None for jacobian / top
     loc: Loc
     gait: GaitSettings | None = None
+    sequence: SequenceSettings | None = None  # its channels follow the controllers
     jacobian_rows: list[int] = field(default_factory=list)  # rows evaluated from the plant
 
     @property
