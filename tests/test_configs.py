@@ -232,9 +232,10 @@ CLAIMS: dict[str, list[Claim]] = {
        for name in ("gym_lunarlander", "gym_lunarlander_discrete")},
     # issue 27: it never falls over (the goal, 0.5 m/s, is a strict xfail in test_gymnasium)
     "gym_ant": [("status", "eq", "truncated", None)],
-    # issue 27: it stands (the acceptance, walking, is a strict xfail in test_gymnasium)
-    "gym_bipedalwalker": [("status", "eq", "truncated", None),
-                          ("plant.final_reward", "gt", -100.0, None)],
+    # issue 27: it walks at least half the course without a fall (a fall's last reward is
+    # -100; reaching the end terminates the episode too)
+    "gym_bipedalwalker": [("plant.final_reward", "gt", -100.0, None),
+                          ("plant.hull_x_final", "ge", 46.7, None)],
 }
 # The one config whose full run is quick enough for `-m "not slow"`; CI runs them all.
 FAST = {"two_level"}

@@ -223,23 +223,33 @@ def test_episodes_sweep_summarises_claims_and_return(tmp_path: Path) -> None:
 
 # ------------------------------------------------------------------ goals not reached
 
-# measured with `hpct sweep gym_bipedalwalker --seeds 100` (docs/gymnasium.md): the walker
-# stands (no fall on 99/100; seed 18 falls after 1,527 steps) but does not walk: its hull
-# ends at x = 1.72 on average (worst -0.004, best 2.76), from 4.67; half the course is at
-# 46.7; the return is -56.6 on average, best -51.2
-BIPEDAL = ("measured on seeds 0-99: no fall on 99/100, half the course on 0/100 (hull x "
-           "at the end 1.72 on average, best 2.76; half the course is x >= 46.7)")
+# measured with `hpct sweep gym_bipedalwalker --seeds 100` (docs/gymnasium.md): half the
+# course on 100/100, no fall on 99/100 (seed 39 falls at x = 61.7), return >= 300 on 0/100
+# (mean 285.4, best 291.6); seeds 1000-1099 (--set seed=1000): no fall and half the course
+# on 100/100, return >= 300 on 0/100 (mean 287.1)
+BIPEDAL = ("measured on seeds 0-99: half the course on 100/100 but no fall on 99/100 (seed "
+           "39 falls at x = 61.7; seeds 1000-1099: 100/100)")
+BIPEDAL_GOAL = "measured on seeds 0-99: return >= 300 on 0/100 (mean 285.4, best 291.6)"
 
 
-@pytest.mark.xfail(strict=True, reason=f"BipedalWalker-v3 acceptance not reached: {BIPEDAL}")
-def test_bipedalwalker_walks_half_the_course_without_falling() -> None:
-    m = _episode(CONFIGS / "gym_bipedalwalker.yaml", 0)
-    assert m["plant"]["final_reward"] != -100, m["plant"]  # it stands on seed 0
-    assert m["plant"]["hull_x_final"] >= 46.7, m["plant"]
+@pytest.mark.parametrize("seed", SEEDS)
+def test_bipedalwalker_walks_half_the_course_without_falling(seed: int) -> None:
+    """The sequence walks it (docs/gymnasium.md: all 100 seeds, and the held-out ones)."""
+    m = _episode(CONFIGS / "gym_bipedalwalker.yaml", seed)
+    assert m["plant"]["final_reward"] != -100, m["plant"]  # -100: the hull hit the ground
+    assert m["plant"]["hull_x_final"] >= 46.7, m["plant"]  # half the course
+    assert m["passed"], _claims(m)
 
 
-@pytest.mark.xfail(strict=True, reason="BipedalWalker-v3 goal (return >= 300 on >= 50/100) "
-                   "not reached: measured on seeds 0-99, return >= 300 on 0/100, best -51.2")
+@pytest.mark.xfail(strict=True, reason=f"BipedalWalker-v3 acceptance (no fall on 100/100) "
+                   f"not reached: {BIPEDAL}")
+def test_bipedalwalker_never_falls() -> None:
+    m = _episode(CONFIGS / "gym_bipedalwalker.yaml", 39)  # the one seed of 0-99 that falls
+    assert m["plant"]["final_reward"] != -100, m["plant"]
+
+
+@pytest.mark.xfail(strict=True, reason=f"BipedalWalker-v3 goal (return >= 300 on >= 50/100) "
+                   f"not reached: {BIPEDAL_GOAL}")
 def test_bipedalwalker_goal_return() -> None:
     m = _episode(CONFIGS / "gym_bipedalwalker.yaml", 1)
     assert m["plant"]["return"] >= 300.0, m["plant"]

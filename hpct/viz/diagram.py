@@ -53,8 +53,8 @@ def _perception(c: ControllerSpec) -> str:
 
 
 def _box(resolved: Resolved, c: ControllerSpec, gait: bool) -> str:
-    rows = [f"<B>{_esc(c.name)}</B>",
-            f'<FONT POINT-SIZE="9">perceives {_esc(_perception(c))}</FONT>']
+    seen = f"perceives {_esc(_perception(c))}" if c.perception else "a sequence's output"
+    rows = [f"<B>{_esc(c.name)}</B>", f'<FONT POINT-SIZE="9">{seen}</FONT>']
     gains = "" if gait else gains_text(c, at_most="≤")
     if gains:
         rows.append(f'<FONT POINT-SIZE="9">{_esc(gains)}</FONT>')
