@@ -54,6 +54,7 @@ class LevelSpec:
     gait: GaitSettings | None = None
     sequence: SequenceSettings | None = None  # its channels follow the controllers
     jacobian_rows: list[int] = field(default_factory=list)  # rows evaluated from the plant
+    velocity_rows: list[int] = field(default_factory=list)  # rows of the plant's body_rates
 
     @property
     def names(self) -> list[str]:
