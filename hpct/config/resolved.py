@@ -11,8 +11,8 @@ import numpy as np
 from hpct.backends.base import Interface, PlantParams, PlantSpec
 from hpct.config.errors import Loc
 from hpct.config.models import ExperimentConfig, Linkage, Reference
-from hpct.config.sequence import SequenceSettings
 from hpct.control.gait import GaitSettings
+from hpct.control.sequence import SequenceSettings
 from hpct.timestep import substeps
 
 

@@ -12,12 +12,11 @@ holds moves the sequence to its state, whose values are the tick's outputs.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 from pydantic import Field, model_validator
 
 from hpct.config.base import DriveConfig, Name, Strict
 from hpct.config.errors import FieldError
+from hpct.control.sequence import SequenceSettings
 from hpct.suggest import did_you_mean
 
 Perception = str | dict[str, float]
@@ -94,18 +93,6 @@ class Sequence(Strict):
                                      f"channel with a perception"
                                      f"{did_you_mean(t.when, sorted(watched))}")
         return self
-
-
-@dataclass(frozen=True)
-class SequenceSettings:
-    """What the core runs: per state its outputs (one per channel) and its transitions
-    as (next state, channel index, threshold, above)."""
-
-    offset: int  # the channels' first position in the level
-    outputs: tuple[tuple[float, ...], ...]
-    transitions: tuple[tuple[tuple[int, int, float, bool], ...], ...]
-    start: int
-    states: tuple[str, ...]
 
 
 def _threshold(t: Transition) -> float:

@@ -4,10 +4,23 @@ channels, whose outputs are the values of the state the sequence is in."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-from hpct.config.sequence import SequenceSettings
 from hpct.control.bank import ControllerBank
+
+
+@dataclass(frozen=True)
+class SequenceSettings:
+    """What the core runs: per state its outputs (one per channel) and its transitions
+    as (next state, channel index, threshold, above)."""
+
+    offset: int  # the channels' first position in the level
+    outputs: tuple[tuple[float, ...], ...]
+    transitions: tuple[tuple[tuple[int, int, float, bool], ...], ...]
+    start: int
+    states: tuple[str, ...]
 
 
 class SequenceBank:
