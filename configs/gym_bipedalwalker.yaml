@@ -46,9 +46,12 @@ levels:                                              # top first
         perceive: {hull.pitch: 1.0, hull.rate: 2.64}
         kp: 0.504
         drives: [{target: hip_1.bias, gain: -1.0}, {target: hip_2.bias, gain: -1.0}]
-      # output: how much further forward both hips are sent (a stepping hip lands its
-      # foot nearer when the walker is faster than asked)
-      - {name: stride, perceive: hull.vx, kp: 0.34}
+      # output: how much further forward both hips are sent (added to their references: a
+      # stepping hip lands its foot nearer when the walker is faster than asked)
+      - name: stride
+        perceive: hull.vx
+        kp: 0.34
+        drives: [{target: hip_1.reference}, {target: hip_2.reference}]
       # output: a torque on both knees (their bias) against the hull's bouncing
       - name: bounce
         perceive: hull.vy
@@ -97,7 +100,6 @@ levels:                                              # top first
   - name: joints
     linkage:
       matrix:
-        stride: {hip_1: 1.0, hip_2: 1.0}
         hip_1_target: {hip_1: 1.0}
         knee_1_target: {knee_1: 1.0}
         hip_2_target: {hip_2: 1.0}
