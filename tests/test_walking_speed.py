@@ -84,7 +84,8 @@ WOBBLE = ("measured lateral drift 3.0 % of the distance (20 s run; 60 s: 3.7 %, 
           "tilt 1.9 deg): at 0.8 m/s the heading wobbles +-1.6-1.9 deg within a stride, and "
           "the drift is measured off the heading at the window's start; the body yaw "
           "controller at kp 4 (not 0.8) halves the wobble (60 s drift 2.6 %), but then the "
-          "trot falls at 0.8 m/s and the hexapod turning at 150 deg/s")
+          "trot falls at 0.8 m/s and the hexapod turning at 150 deg/s; the yaw on the gyro's "
+          "rate gives 1.8 %, but the turn at 150 deg/s then drifts 0.149 m")
 
 
 @pytest.mark.slow
@@ -159,3 +160,18 @@ def test_fewer_gait_options() -> None:
     used = module.options()
     assert "period" in used and "duty" in used  # it reads the configs
     assert len(used) <= 19 // 2
+
+
+KICKS = ("disturbances=[{kind: velocity, target: body, random: {every: 3.0, magnitude: 0.5, "
+         "axes: [0, 1], start: 3.0}}]")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("config", ["hexapod_walk", "quadruped_trot"])
+def test_kicked_every_3_s_while_walking_at_04(config: str) -> None:
+    """Acceptance 4: 0.5 m/s kicks every 3 s (a seeded horizontal direction each) while
+    walking at 0.4 m/s: no fall, and the speed kept within 5 % (seed 0, 20 s; seeds 0-9
+    over 60 s in docs/results/walking.md)."""
+    p = _walk(config, f"references.vx={_ramp(0.4)}", KICKS)
+    assert p["fell"] is False
+    assert p["mean_vx"] == pytest.approx(0.4, rel=0.05)
