@@ -7,6 +7,7 @@ description: >
   and stepping (11 cm steps, `sensing.height: feet`). See docs/walking.md.
 remove:
   - plant.params.terrain.landing
+  - levels.gait.gait.step_height           # going down, the general 5 cm steps
 plant:
   params: {terrain: {direction: down}}
 expect:                                   # over the walk [2 s, end)

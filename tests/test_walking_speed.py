@@ -80,8 +80,9 @@ def test_the_same_config_walks_every_speed_within_five_percent(
     _fits(config, p)
 
 
-WOBBLE = ("measured lateral drift 3.0 % of the distance (20 s run; 60 s: 3.7 %, speed 0.848, "
-          "tilt 1.9 deg): at 0.8 m/s the heading wobbles +-1.6-1.9 deg within a stride, and "
+WOBBLE = ("measured lateral drift 3.65 % of the distance over 60 s (speed 0.848, tilt "
+          "1.9 deg; a 20 s run drifts 3.0 %, within the goal, so this case runs 60 s): "
+          "at 0.8 m/s the heading wobbles +-1.6-1.9 deg within a stride, and "
           "the drift is measured off the heading at the window's start; the body yaw "
           "controller at kp 4 (not 0.8) halves the wobble (60 s drift 2.6 %), but then the "
           "trot falls at 0.8 m/s and the hexapod turning at 150 deg/s; the yaw on the gyro's "
@@ -96,7 +97,8 @@ def test_the_top_speed_is_reached(config: str) -> None:
     """Acceptance 1: told its top speed (0.8 m/s, the crawl 0.3), at least that, tilt
     <= 5 deg (crawl 8), lateral drift <= 3 % of the distance, no fall (the octopod's 60 s
     run is in the test above)."""
-    p = _walk(config, f"references.vx={_ramp(TOP[config])}")
+    duration = 60.0 if config == "hexapod_walk" else 20.0  # (see WOBBLE)
+    p = _walk(config, f"references.vx={_ramp(TOP[config])}", duration=duration)
     assert p["mean_vx"] >= TOP[config]
     _fits(config, p)
 

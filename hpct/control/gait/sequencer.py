@@ -206,7 +206,7 @@ class GaitSequencer:
                   local: np.ndarray, due: np.ndarray) -> None:
         """Leg i's tick: seek, lift, swing, descend, search (in that order)."""
         footing = self.settings.footing
-        lost = self.state[i] == STANCE and not contact[i]
+        lost = self.state[i] == STANCE and not contact[i] and self.present[i]
         self.off[i] = self.off[i] + self.dt if lost else 0.0
         if lost and (footing.seek or (self._arrive and self.off[i] >= SEEK_AFTER - 1e-12)):
             self.state[i] = SEEK  # a support foot off the ground reaches down for it
