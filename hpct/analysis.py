@@ -3,8 +3,10 @@
 For plants with ``x' = A x + B u`` and ``signals = C x``, every controller is linear when
 its output limits are not reached: ``o = kp e + ki z + kd d``, with ``z' = e`` and the
 derivative on the measurement either filtered (state ``y_f' = (y - y_f)/d_filter``,
-``d = -(y - y_f)/d_filter``) or exact (``d = -P C A x``, allowed when ``P C B = 0``). The
-state of the closed loop is ``[x, z, y_f]``; references do not affect its eigenvalues.
+``d = -(y - y_f)/d_filter``) or exact (``d = -P C A x``, allowed when ``P C B = 0``). A
+filtered perception (``p_filter``) is a state too, ``y_p' = (y - y_p)/p_filter``, and the
+controller's ``y`` is then ``y_p``. The state of the closed loop is ``[x, z, y_f, y_p]``;
+references do not affect its eigenvalues.
 """
 
 from __future__ import annotations
@@ -170,9 +172,11 @@ def _build(experiment: Experiment, inputs: list[str]) -> _Loop:
     # integrator and filter states
     z_of = {c.name: i for i, c in enumerate(c for c in ctrls if c.ki != 0)}
     f_of = {c.name: i for i, c in enumerate(c for c in ctrls if c.kd != 0 and c.d_filter > 0)}
-    n = n_x + len(z_of) + len(f_of)
+    p_of = {c.name: i for i, c in enumerate(c for c in ctrls if c.p_filter > 0)}
+    n = n_x + len(z_of) + len(f_of) + len(p_of)
     state = [f"x{i}" for i in range(n_x)]
     state += [f"{name}.integral" for name in z_of] + [f"{name}.filter" for name in f_of]
+    state += [f"{name}.perception" for name in p_of]
     width = n + len(inputs)
 
     def perception(c: Any) -> np.ndarray:
@@ -196,7 +200,7 @@ def _build(experiment: Experiment, inputs: list[str]) -> _Loop:
                 ref = matrix.matrix[:, ci] @ upper
             if c.name in inputs:
                 ref[n + inputs.index(c.name)] += 1.0
-            rows.append(_output_row(c, y, ref, n_x, (z_of, f_of), deriv, (A, B)))
+            rows.append(_output_row(c, y, ref, n_x, (z_of, f_of, p_of), deriv, (A, B)))
         upper = np.array(rows)
     U = np.zeros((len(r.interface.actuators), width))
     actuators = list(r.interface.actuators)
@@ -209,12 +213,19 @@ def _build(experiment: Experiment, inputs: list[str]) -> _Loop:
 
 
 def _output_row(c: Any, y: np.ndarray, ref: np.ndarray, n_x: int,
-                states: tuple[dict[str, int], dict[str, int]], deriv: np.ndarray,
-                plant: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
+                states: tuple[dict[str, int], dict[str, int], dict[str, int]],
+                deriv: np.ndarray, plant: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
     """A controller's output as a row over the state (and inputs); fills its integrator's
-    and filter's rows of ``deriv``."""
-    z_of, f_of = states
+    and filters' rows of ``deriv``."""
+    z_of, f_of, p_of = states
     A, B = plant
+    rate = None  # the filtered perception's derivative, a row over the state
+    if c.name in p_of:
+        k = n_x + len(z_of) + len(f_of) + p_of[c.name]
+        filtered = np.zeros(y.size)
+        filtered[k] = 1.0
+        rate = deriv[k] = (y - filtered) / c.p_filter
+        y = filtered
     e = ref - y
     o = c.kp * e
     if c.name in z_of:
@@ -229,6 +240,8 @@ def _output_row(c: Any, y: np.ndarray, ref: np.ndarray, n_x: int,
             filt[k] = 1.0
             deriv[k] = (y - filt) / c.d_filter
             o = o - c.kd * (y - filt) / c.d_filter
+        elif rate is not None:
+            o = o - c.kd * rate
         else:
             pcb = y[:n_x] @ B
             if np.any(np.abs(pcb) > 1e-12):

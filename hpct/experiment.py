@@ -287,7 +287,7 @@ def _gains(spec: LevelSpec) -> Gains:
         return np.array([getattr(c, attr) for c in cs], dtype=float)
 
     return Gains(col("kp"), col("ki"), col("kd"), col("d_filter"), col("low"), col("high"),
-                 col("i_limit"), col("bias"), col("feedforward"))
+                 col("i_limit"), col("bias"), col("feedforward"), col("p_filter"))
 
 
 def _expand_disturbance(d: DisturbanceConfig, size: int, duration: float,

@@ -109,6 +109,8 @@ CASES = [
          pm("defaults: {kp: 4.0}", "defaults: {^kd_filter: 4.0}"),
          "levels.velocity.defaults.kd_filter",
          r"unknown key 'kd_filter' \(did you mean 'd_filter'\?\)"),
+    Case("negative_perception_filter", pm("kp: 1.0}", "kp: 1.0, ^p_filter: -0.01}"),
+         body("p_filter"), r"greater than or equal to 0 \(got -0\.01\)"),
     Case("wrong_type", pm("kp: 1.0}", '^kp: "fast"}'), body("kp"),
          r"valid number.*\(got 'fast'\)"),
     Case("wrong_type_in_combination", pm("perceive: mass.x,", "perceive: {^mass.x: a},"),

@@ -55,6 +55,38 @@ def test_derivative_acts_on_measurement_not_reference() -> None:
     assert bank.update(np.array([10.0]), np.array([1.0]))[0] == pytest.approx(-10.0)
 
 
+def test_perception_filter_is_a_first_order_lag() -> None:
+    """``p_filter``: the controller acts on ``y_p += dt / (T + dt) (y - y_p)``, starting at
+    the first reading; the error, and a derivative, are taken from the filtered value."""
+    dt, tau = 0.01, 0.04
+    beta = dt / (tau + dt)
+    bank = ControllerBank(gains(kp=1.0, p_filter=tau), dt)
+    assert bank.update(np.array([0.0]), np.array([0.0]))[0] == 0.0
+    for k in range(1, 30):  # a unit step of the perception: 1 - (1 - beta)^k
+        out = bank.update(np.array([0.0]), np.array([1.0]))[0]
+        assert out == pytest.approx(-(1.0 - (1.0 - beta) ** k))
+    bank.reset()  # starts again at the first reading
+    assert bank.update(np.array([0.0]), np.array([1.0]))[0] == -1.0
+    damped = ControllerBank(gains(kd=1.0, p_filter=tau), dt)
+    damped.update(np.array([0.0]), np.array([0.0]))
+    assert damped.update(np.array([0.0]), np.array([1.0]))[0] == pytest.approx(-beta / dt)
+
+
+def test_perception_filter_averages_noise_and_off_changes_nothing() -> None:
+    """White noise through the filter keeps sqrt(beta / (2 - beta)) of its deviation; a
+    p_filter of 0 is the unfiltered controller to the last bit."""
+    noise = np.random.default_rng(0).normal(size=(20000, 1))
+    dt, tau = 1 / 240, 0.02
+    beta = dt / (tau + dt)
+    filtered = ControllerBank(gains(kp=1.0, p_filter=tau), dt)
+    plain, off = (ControllerBank(gains(kp=1.0, ki=3.0, **kw), dt)
+                  for kw in ({}, {"p_filter": 0.0}))
+    out = np.array([filtered.update(np.zeros(1), y)[0] for y in noise])
+    assert np.std(out[100:]) == pytest.approx(np.sqrt(beta / (2 - beta)), rel=0.05)
+    for y in noise[:500]:
+        assert plain.update(np.ones(1), y)[0] == off.update(np.ones(1), y)[0]
+
+
 def test_bias_rate_integrates() -> None:
     bank = ControllerBank(gains(), 0.5)
     bank.bias_rate = np.array([2.0])

@@ -227,3 +227,26 @@ def test_shipped_linear_config_takes_the_fast_tick() -> None:
     h.tick(np.zeros(len(experiment.base_signals)), np.zeros(h.levels[-1].span.stop))
     assert h.fast_source is not None and "def tick" in h.fast_source
     plant.close()
+
+
+def _filtered(seed: int, fast_path: bool) -> tuple[Hierarchy, int]:
+    """A random hierarchy whose top level's controllers filter their perceptions."""
+    h, n_base = random_hierarchy(seed, fast_path)
+    top = h.levels[0]
+    g = top.bank.gains
+    g.p_filter = np.random.default_rng(seed + 3).choice([0.0, 0.01, 0.05], size=top.size)
+    g.p_filter[0] = 0.02
+    top.bank = ControllerBank(g, top.bank.dt)
+    return h, n_base
+
+
+def test_filtered_perceptions_take_the_fast_tick() -> None:
+    """A level with ``p_filter`` is called (its bank keeps the filter's state)."""
+    for seed in range(8):
+        quick, n_base = _filtered(seed, True)
+        general, _ = _filtered(seed, False)
+        assert run_both(quick, general, n_base, 80, seed) <= 1e-12, seed
+        assert quick.fast_source is not None and "B0.update" in quick.fast_source
+        quick.reset()
+        general.reset()
+        assert run_both(quick, general, n_base, 40, seed + 100) <= 1e-12, seed

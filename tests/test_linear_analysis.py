@@ -41,6 +41,21 @@ def test_two_level_eigenvalues_scale_with_k() -> None:
         assert abs(g - e) <= 1e-9 * abs(e)
 
 
+def test_a_perception_filter_is_one_more_state() -> None:
+    """``p_filter`` T adds the filter's state: as T shrinks, the loop's eigenvalues return to
+    the unfiltered ones and the new one goes to -1/T; a slow filter moves them."""
+    plain = _sorted(analyse(TWO_LEVEL, [f"{RHO}=3.0"]).eigenvalues)
+    quick = analyse(TWO_LEVEL, [f"{RHO}=3.0", "levels.position.controllers.x.p_filter=1e-4"])
+    assert "x.perception" in quick.state and len(quick.eigenvalues) == len(plain) + 1
+    fast_pole = min(quick.eigenvalues, key=lambda z: z.real)
+    assert fast_pole.real == pytest.approx(-1e4, rel=0.01)
+    rest = _sorted([z for z in quick.eigenvalues if z != fast_pole])
+    for g, e in zip(rest, plain, strict=True):
+        assert abs(g - e) <= 1e-3 * abs(e)
+    slow = analyse(TWO_LEVEL, [f"{RHO}=3.0", "levels.position.controllers.x.p_filter=0.5"])
+    assert max(z.real for z in slow.eigenvalues) > max(z.real for z in plain) + 0.05
+
+
 def test_root_locus_shape() -> None:
     """Circle of centre -k and radius k for rho < 4, double root at -2k at rho = 4, then
     one branch towards -k and one towards -infinity."""

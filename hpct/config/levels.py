@@ -165,6 +165,7 @@ def _controller(ctrl: Controller, values: dict[str, str], level: LevelConfig, lo
         bias=float(_gain(ctrl, d, "bias") or 0.0), settle_band=_gain(ctrl, d, "settle_band"),
         actuator=_fill(ctrl.actuator, values) if ctrl.actuator else None,
         drives=[], loc=loc, feedforward=float(_gain(ctrl, d, "feedforward") or 0.0),
+        p_filter=float(_gain(ctrl, d, "p_filter") or 0.0),
     )
 
 

@@ -71,6 +71,9 @@ class GainsConfig(Strict):
     ki: float | None = Field(None, description="integral gain (per s)")
     kd: float | None = Field(None, description="derivative gain (s), on the measurement")
     d_filter: float | None = Field(None, ge=0, description="derivative low-pass time constant, s")
+    p_filter: float | None = Field(
+        None, ge=0, description="perception low-pass time constant, s: the controller "
+        "controls its perception through a first-order filter (0 or unset: none)")
     limit: float | tuple[float, float] | None = Field(
         None, description="output limit: symmetric magnitude or [low, high]"
     )

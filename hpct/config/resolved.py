@@ -41,6 +41,7 @@ class ControllerSpec:
     drives: list[Drive]
     loc: Loc
     feedforward: float = 0.0
+    p_filter: float = 0.0  # perception low-pass time constant, s (0: none)
 
 
 @dataclass

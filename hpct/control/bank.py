@@ -6,6 +6,11 @@ saturated in the direction e pushes), and ``d`` the derivative of ``-y`` (on the
 measurement, so reference steps do not kick) through a first-order filter of time constant
 ``d_filter``. ``bias`` moves at ``bias_rate`` per second, which a higher controller may drive.
 ``ff`` (``feedforward``) passes the reference on directly, a reference feed-forward.
+
+A controller with ``p_filter > 0`` controls a low-passed perception: ``y`` goes through a
+first-order filter of that time constant (``y_p += dt / (p_filter + dt) (y - y_p)``,
+starting at the first ``y``) before the error and the derivative are taken from it, a
+perceptual input function that integrates (it averages sensor noise out, and adds lag).
 """
 
 from __future__ import annotations
@@ -26,6 +31,7 @@ class Gains:
     i_limit: np.ndarray
     bias: np.ndarray
     feedforward: np.ndarray | None = None  # multiplies the reference, added to the output
+    p_filter: np.ndarray | None = None  # perception low-pass time constants, s (0: none)
 
     @property
     def size(self) -> int:
@@ -44,6 +50,10 @@ class ControllerBank:
         self._y_filtered = np.zeros(n)
         self._started = False
         self._alpha = dt / (gains.d_filter + dt)  # 1: no filtering
+        self._has_p = gains.p_filter is not None and bool(np.any(gains.p_filter > 0))
+        self._beta = dt / (gains.p_filter + dt) if self._has_p else np.ones(n)  # type: ignore[operator]
+        self._y_perceived = np.zeros(n)
+        self._p_started = False
         self._has_d = bool(np.any(gains.kd != 0))
         self._has_i = bool(np.any(gains.ki != 0))
         self._has_bias = bool(np.any(gains.bias != 0))
@@ -70,6 +80,16 @@ class ControllerBank:
         self.bias_rate = np.zeros(self.gains.size)
         self._has_bias = bool(np.any(self.gains.bias != 0))
         self._started = False
+        self._p_started = False
+
+    def _perceive(self, y: np.ndarray) -> np.ndarray:
+        """The filtered perception this tick (the first ``y`` as it is)."""
+        if not self._p_started:
+            self._y_perceived[:] = y
+            self._p_started = True
+        else:
+            self._y_perceived += self._beta * (y - self._y_perceived)
+        return self._y_perceived.copy()
 
     def update(self, r: np.ndarray, y: np.ndarray, kp: np.ndarray | None = None,
                ki: np.ndarray | None = None, kd: np.ndarray | None = None,
@@ -77,6 +97,8 @@ class ControllerBank:
         """One tick; ``kp``/``ki``/``kd`` override the configured gains for this tick and
         ``offset`` is added to the bias for this tick only."""
         g = self.gains
+        if self._has_p:
+            y = self._perceive(y)
         e = r - y
         u = (g.kp if kp is None else kp) * e
         if self._bias_moving:

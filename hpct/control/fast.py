@@ -6,8 +6,8 @@ constants and the zero terms left out. What can change from tick to tick is comp
 the general tick computes it: a jacobian linkage is updated and read each tick, a gait's
 role switch and driven linkage entries rewrite the linkage on a copy, and a level whose
 bank is not a fixed :class:`ControllerBank` (a gait sequencer, parameters a level above
-drives, a moving bias) is called through its bank's ``update(r, y)`` or the hierarchy's
-driven update. Small levels
+drives, a moving bias, a filtered perception) is called through its bank's
+``update(r, y)`` or the hierarchy's driven update. Small levels
 (see ``SCALAR_MAX``) become statements on Python floats, which avoids
 numpy's per-call cost on 1-element arrays (a chain is a few float operations a level);
 wider levels become the bank's numpy calls with its flags resolved, into preallocated
@@ -48,7 +48,8 @@ def _opaque(level: Level) -> bool:
     """A level the generated tick calls (its bank's ``update``, or the hierarchy's driven
     update) rather than writes out."""
     bank = level.bank
-    return type(bank) is not ControllerBank or bool(level.drives) or bank._bias_moving
+    return type(bank) is not ControllerBank or bool(level.drives) or bank._bias_moving \
+        or bank._has_p
 
 
 def _lit(x: float) -> str:
