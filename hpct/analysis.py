@@ -154,6 +154,9 @@ def _check_linear(experiment: Experiment) -> None:
     r = experiment.resolved
     if not r.spec.linear:
         raise AnalysisError(f"{r.spec.key} is not a linear plant; analyze needs backend linear")
+    if any(c.rate_of for lv in r.levels for c in lv.controllers):
+        raise AnalysisError("a rate blend (`rate_of`) differences a signal each tick; not "
+                            "analysable")
     if any(c.drives for lv in r.levels for c in lv.controllers):
         raise AnalysisError("controllers with `drives` make the loop bilinear; not analysable")
     for lv in r.levels[1:]:

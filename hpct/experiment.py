@@ -36,6 +36,7 @@ from hpct.control.linkage import (
     PartialJacobianLinkage,
     StaticLinkage,
 )
+from hpct.control.perception import RateBlend
 from hpct.metrics import (
     all_controller_metrics,
     check,
@@ -71,6 +72,9 @@ class Experiment:
         for level in self.resolved.levels:
             for c in level.controllers:
                 names.extend(s for s in c.perception if s not in names)
+        for level in self.resolved.levels:  # after every perception: those keep their places
+            names.extend(c.rate_of for c in level.controllers
+                         if c.rate_of is not None and c.rate_of not in names)
         self.base_signals = tuple(names)
         records = self.resolved.interface.records
         self.read_signals = self.base_signals + tuple(s for s in records if s not in names)
@@ -106,7 +110,8 @@ class Experiment:
             linkage = None
             if li > 0:
                 linkage = self._linkage(li, plant, noise_rng)
-            levels.append(Level(spec.name, bank, perception, linkage, slice(start, start + n)))
+            levels.append(Level(spec.name, bank, perception, linkage, slice(start, start + n),
+                                blend=self._blend(spec, column)))
             start += n
         self._wire_drives(levels)
         self._wire_gaits(levels)
@@ -114,6 +119,17 @@ class Experiment:
         order = {c.actuator: i for i, c in enumerate(bottom.controllers)}
         index = np.array([order[a] for a in self.actuators], dtype=int)
         return Hierarchy(levels, index)
+
+    def _blend(self, spec: LevelSpec, column: dict[str, int]) -> RateBlend | None:
+        """The level's rate blends (``rate_of``), None if it has none."""
+        if not any(c.rate_of for c in spec.controllers):
+            return None
+        rows = np.zeros((len(spec.controllers), len(column)))
+        for i, c in enumerate(spec.controllers):
+            if c.rate_of is not None:
+                rows[i, column[c.rate_of]] = 1.0
+        tau = np.array([c.rate_blend if c.rate_of else 0.0 for c in spec.controllers])
+        return RateBlend(rows, tau, self.resolved.control_dt)
 
     @property
     def actuators(self) -> list[str]:

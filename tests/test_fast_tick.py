@@ -13,6 +13,7 @@ from hpct.control import fast
 from hpct.control.bank import ControllerBank, Gains
 from hpct.control.hierarchy import EntryDrive, Hierarchy, Level, ParamDrive, RoleSwitch
 from hpct.control.linkage import JacobianLinkage, Noise, NoiseSpec, StaticLinkage
+from hpct.control.perception import RateBlend
 
 KINDS = ("P", "PI", "PID", "mixed")
 
@@ -247,6 +248,31 @@ def test_filtered_perceptions_take_the_fast_tick() -> None:
         general, _ = _filtered(seed, False)
         assert run_both(quick, general, n_base, 80, seed) <= 1e-12, seed
         assert quick.fast_source is not None and "B0.update" in quick.fast_source
+        quick.reset()
+        general.reset()
+        assert run_both(quick, general, n_base, 40, seed + 100) <= 1e-12, seed
+
+
+def _blended(seed: int, fast_path: bool) -> tuple[Hierarchy, int]:
+    """A random hierarchy whose bottom level blends in other signals' rates (rate_of)."""
+    h, n_base = random_hierarchy(seed, fast_path)
+    bottom = h.levels[-1]
+    rng = np.random.default_rng(seed + 5)
+    rows = np.zeros((bottom.size, n_base))
+    rows[np.arange(bottom.size), rng.integers(n_base, size=bottom.size)] = 1.0
+    tau = rng.choice([0.0, 0.01, 0.05], size=bottom.size)
+    bottom.blend = RateBlend(rows, tau, bottom.bank.dt)
+    return h, n_base
+
+
+def test_blended_perceptions_take_the_fast_tick() -> None:
+    """A level with rate blends is called with its blended perceptions; the buffer keeps the
+    weighted sums in both ticks."""
+    for seed in range(8):
+        quick, n_base = _blended(seed, True)
+        general, _ = _blended(seed, False)
+        assert run_both(quick, general, n_base, 80, seed) <= 1e-12, seed
+        assert quick.fast_source is not None and "perceive(" in quick.fast_source
         quick.reset()
         general.reset()
         assert run_both(quick, general, n_base, 40, seed + 100) <= 1e-12, seed

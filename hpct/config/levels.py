@@ -166,7 +166,25 @@ def _controller(ctrl: Controller, values: dict[str, str], level: LevelConfig, lo
         actuator=_fill(ctrl.actuator, values) if ctrl.actuator else None,
         drives=[], loc=loc, feedforward=float(_gain(ctrl, d, "feedforward") or 0.0),
         p_filter=float(_gain(ctrl, d, "p_filter") or 0.0),
+        **_rate_blend(ctrl, values, d, loc, readable, issues),
     )
+
+
+def _rate_blend(ctrl: Controller, values: dict[str, str], d: GainsConfig, loc: Loc,
+                readable: set[str], issues: list[Issue]) -> dict[str, Any]:
+    """``rate_of`` (filled in, a readable signal) and its ``rate_blend``, which it needs."""
+    if ctrl.rate_of is None:
+        return {}
+    signal = _fill(ctrl.rate_of, values)
+    if signal not in readable:
+        issues.append(Issue((*loc, "rate_of"), f"the plant has no signal {signal!r}"
+                            f"{did_you_mean(signal, sorted(readable))}"))
+    blend = _gain(ctrl, d, "rate_blend")
+    if blend is None:
+        issues.append(Issue((*loc, "rate_of"), "rate_of needs rate_blend: the time "
+                            "constant, s, of the blend (here or in the level's defaults)"))
+        blend = 0.0
+    return {"rate_of": signal, "rate_blend": float(blend)}
 
 
 def check_actuators(model: ExperimentConfig, levels: list[LevelSpec], interface: Interface,

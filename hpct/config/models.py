@@ -74,6 +74,10 @@ class GainsConfig(Strict):
     p_filter: float | None = Field(
         None, ge=0, description="perception low-pass time constant, s: the controller "
         "controls its perception through a first-order filter (0 or unset: none)")
+    rate_blend: float | None = Field(
+        None, gt=0, description="with `rate_of`: the time constant, s, below which "
+        "(in time scale) the perceived rate follows `rate_of`'s rate of change instead of "
+        "the perceived signal")
     limit: float | tuple[float, float] | None = Field(
         None, description="output limit: symmetric magnitude or [low, high]"
     )
@@ -124,6 +128,11 @@ class Controller(GainsConfig):
         "may be used in name, perceive and actuator",
     )
     actuator: str | None = Field(None, description="bottom level: the plant input it drives")
+    rate_of: str | None = Field(
+        None, description="a signal whose rate of change corrects the perception at low "
+        "frequencies (a complementary filter with time constant `rate_blend`): a joint-rate "
+        "controller given `{stem}.angle` perceives the rate sensor's fast changes and the "
+        "encoder's slow ones (templates as for `perceive`)")
     drives: list[DriveConfig] = Field(
         default_factory=list, description="outputs routed to lower-level parameters"
     )

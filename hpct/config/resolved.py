@@ -42,6 +42,8 @@ class ControllerSpec:
     loc: Loc
     feedforward: float = 0.0
     p_filter: float = 0.0  # perception low-pass time constant, s (0: none)
+    rate_of: str | None = None  # a signal whose rate of change the perception blends in
+    rate_blend: float = 0.0  # the blend's time constant, s
 
 
 @dataclass

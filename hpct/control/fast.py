@@ -6,7 +6,7 @@ constants and the zero terms left out. What can change from tick to tick is comp
 the general tick computes it: a jacobian linkage is updated and read each tick, a gait's
 role switch and driven linkage entries rewrite the linkage on a copy, and a level whose
 bank is not a fixed :class:`ControllerBank` (a gait sequencer, parameters a level above
-drives, a moving bias, a filtered perception) is called through its bank's
+drives, a moving bias, a filtered or blended perception) is called through its bank's
 ``update(r, y)`` or the hierarchy's driven update. Small levels
 (see ``SCALAR_MAX``) become statements on Python floats, which avoids
 numpy's per-call cost on 1-element arrays (a chain is a few float operations a level);
@@ -49,7 +49,7 @@ def _opaque(level: Level) -> bool:
     update) rather than writes out."""
     bank = level.bank
     return type(bank) is not ControllerBank or bool(level.drives) or bank._bias_moving \
-        or bank._has_p
+        or bank._has_p or level.blend is not None
 
 
 def _lit(x: float) -> str:
@@ -303,11 +303,15 @@ def _opaque_update(src: _Source, emit: Callable[[str], None], h: Hierarchy, li: 
         emit(f"{r}[:] = own[{a}:{b}]")
     else:
         emit(f"np.add(own[{a}:{b}], up @ {link}, out={r})")
+    y = f"Y{li}"
+    if level.blend is not None:  # as the general tick: the buffer keeps the plain sums
+        emit(f"yb = {src.const(f'BL{li}', level.blend)}.perceive(Y{li}, signals)")
+        y = "yb"
     if level.drives and li > 0:  # the general tick's driven update, references included
         emit(f"{o}[:], {r}[:] = {src.const('DRIVEN', h._driven_update)}("
-             f"{src.const(f'LV{li}', level)}, {r}.copy(), Y{li}, up)")
+             f"{src.const(f'LV{li}', level)}, {r}.copy(), {y}, up)")
     else:
-        emit(f"{o}[:] = {src.const(f'B{li}', level.bank)}.update({r}, Y{li})")
+        emit(f"{o}[:] = {src.const(f'B{li}', level.bank)}.update({r}, {y})")
 
 
 def _vector_update(src: _Source, emit: Callable[[str], None], state: list[str],

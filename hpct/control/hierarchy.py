@@ -17,6 +17,7 @@ from hpct.control.bank import ControllerBank
 from hpct.control.drivable import DRIVABLE
 from hpct.control.fast import compile_tick
 from hpct.control.linkage import Linkage
+from hpct.control.perception import RateBlend
 
 PARAMS = DRIVABLE  # the name hpct.experiment imports
 
@@ -72,6 +73,7 @@ class Level:
     drives: dict[str, ParamDrive] = field(default_factory=dict)
     entry_drives: list[EntryDrive] = field(default_factory=list)
     role_switch: RoleSwitch | None = None
+    blend: RateBlend | None = None  # perceptions corrected by other signals' rates
 
     @property
     def size(self) -> int:
@@ -101,6 +103,8 @@ class Hierarchy:
     def reset(self) -> None:
         for level in self.levels:
             level.bank.reset()
+            if level.blend is not None:
+                level.blend.reset()
         self.__dict__.pop("tick", None)  # the generated tick, rebuilt at the next tick
         self.fast_source = None
         self.tick_count = 0
@@ -134,6 +138,8 @@ class Hierarchy:
         for index, level in enumerate(self.levels):
             span = level.span
             y = np.matmul(level.perception, signals, out=self.perceptions[span])
+            if level.blend is not None:  # the buffer keeps the perceived signal itself
+                y = level.blend.perceive(y, signals)
             r = self.references[span]
             if above is None or level.linkage is None:
                 r[:] = own_references[span]
