@@ -25,12 +25,18 @@ levels:                                   # top first
       - {name: sway, perceive: body.sway, kp: 20.0}
   - name: joints
     linkage: {pattern: legged, options: {knees: true}}
-    # rate loops: torque = kp (r - rate) + ki * integral; kp well under 2 I / dt
-    defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0}
+    # rate loops: torque = kp (r - rate) + ki * integral; kp well under 2 I / dt. Each
+    # perceives its joint's rate sensor corrected, slower than 10 ms, by the rate of change
+    # of its encoder angle (rate_of): a rate sensor's noise, integrated, would make the
+    # joints wander; the encoder's does not accumulate (docs/robustness.md)
+    defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0, rate_blend: 0.01}
     controllers:
-      - {each: "leg*.yaw.rate", perceive: "{signal}", actuator: "{stem}.torque"}
-      - {each: "leg*.pitch.rate", perceive: "{signal}", actuator: "{stem}.torque"}
-      - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque"}
+      - {each: "leg*.yaw.rate", perceive: "{signal}", rate_of: "{stem}.angle",
+         actuator: "{stem}.torque"}
+      - {each: "leg*.pitch.rate", perceive: "{signal}", rate_of: "{stem}.angle",
+         actuator: "{stem}.torque"}
+      - {each: "leg*.knee.rate", perceive: "{signal}", rate_of: "{stem}.angle",
+         actuator: "{stem}.torque"}
 references:
   height: 0.30
 metrics:

@@ -277,6 +277,23 @@ def test_the_docs_give_each_factors_breaking_point_and_its_command() -> None:
         assert f"hpct sweep sweeps/robust_{name}.yaml" in text
 
 
+LEGGED_GYM_NOISE = ("plant.params.randomise={noise: {joint_position: 0.01, "
+                    "joint_velocity: 1.5, body_rate: 0.2}}")
+
+
+def test_the_encoder_blend_keeps_the_stand_within_its_claims_under_sensor_noise() -> None:
+    """quadruped.yaml under legged_gym's sensor noise (5 s): its claims hold with the joint
+    rates blended with the encoders' (rate_of), and fail without the blend: the rate
+    sensors' noise, integrated by the rate loops, makes the joints wander (the height
+    leaves its 5 mm band; measured settling 4.7 s on this draw)."""
+    blended = _run("quadruped.yaml", LEGGED_GYM_NOISE, "timing.duration=5", seed=0)
+    assert blended.metrics["passed"], blended.metrics["expectations"]
+    plain = _run("quadruped.yaml", LEGGED_GYM_NOISE, "timing.duration=5",
+                 *(f"levels.joints.controllers.{i}.rate_of=null" for i in range(3)), seed=0)
+    assert not plain.metrics["passed"]
+    assert plain.metrics["controllers"]["height"]["settling_time"] > 2.0
+
+
 def _union(config: str) -> list[str]:
     """The sweep file's fixed overrides (the union of the published ranges), as --set."""
     import yaml
