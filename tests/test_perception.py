@@ -46,7 +46,7 @@ def test_a_rate_sensors_noise_no_longer_accumulates() -> None:
     assert abs(plain) > 0.1 > 0.03 > abs(blended)
 
 
-def test_rate_of_needs_a_signal_and_a_blend(tmp_path) -> None:
+def test_rate_of_needs_a_signal_and_a_blend() -> None:
     """``rate_of`` names a readable signal and needs ``rate_blend``: one located line."""
     from hpct.config.errors import ConfigError
 
@@ -54,7 +54,7 @@ def test_rate_of_needs_a_signal_and_a_blend(tmp_path) -> None:
         hpct.load(QUADRUPED, ["levels.joints.controllers.0.rate_of='{stem}.angel'",
                               "levels.joints.defaults.rate_blend=0.01"])
     with pytest.raises(ConfigError, match=r"rate_of needs rate_blend"):
-        hpct.load(QUADRUPED, ["levels.joints.controllers.0.rate_of='{stem}.angle'"])
+        hpct.load(QUADRUPED, ["levels.joints.defaults.rate_blend=null"])
     with pytest.raises(ConfigError, match=r"rate_blend: Input should be greater than 0"):
         hpct.load(QUADRUPED, ["levels.joints.controllers.0.rate_of='{stem}.angle'",
                               "levels.joints.defaults.rate_blend=0"])

@@ -294,6 +294,18 @@ def test_the_encoder_blend_keeps_the_stand_within_its_claims_under_sensor_noise(
     assert plain.metrics["controllers"]["height"]["settling_time"] > 2.0
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "issue 31: the standing quadruped under 0-6 ticks (25 ms) of actuation lag. Measured "
+    "(docs/robustness.md): one tick breaks its claims (roll error 0.073 rad over 8 s, the "
+    "joint-rate loops oscillating at 40 Hz), three ticks make it fall; no joint or body "
+    "gains tried (57 candidates) held three ticks on a physical draw"))
+def test_the_standing_quadruped_holds_its_claims_with_three_ticks_of_lag() -> None:
+    """4 s with 3 control ticks (12.5 ms) of actuation lag: measured a fall."""
+    result = _run("quadruped.yaml", "timing.duration=4",
+                  "plant.params.randomise.actuation_delay=3", seed=0)
+    assert result.metrics["passed"]
+
+
 def _union(config: str) -> list[str]:
     """The sweep file's fixed overrides (the union of the published ranges), as --set."""
     import yaml
@@ -317,10 +329,11 @@ def test_the_standing_quadruped_holds_its_claims_under_the_union() -> None:
 
 @pytest.mark.xfail(strict=True, reason=(
     "issue 31 acceptance 2 (>= 95 % of draws walking at 0.4 m/s, crawl 0.2, A1 0.6): the "
-    "issue-26 configs at 0.4 m/s under the union, 30 draws (seeds 0-29): hexapod 1/30, "
-    "trot 2/30 held no fall and the speed within 15 %; with the physical factors alone "
-    "30/30 and 28/30, with 0-6 ticks of lag 3/30 each; draw 0 fails both "
-    "(docs/robustness.md)"))
+    "issue-26 configs at 0.4 m/s under the union, 30 draws (seeds 0-29): hexapod 1/30 "
+    "(3/30 with the joint rates blended with the encoders), trot 2/30 held no fall and the "
+    "speed within 15 %; with the physical factors alone 30/30 and 28/30, with them and "
+    "legged_gym's noise and the blend 30/30 and 25/30, with 0-6 ticks of lag 3/30 each; "
+    "draw 0 fails both (docs/robustness.md)"))
 @pytest.mark.parametrize(("config", "speed"), [
     ("hexapod_walk", 0.4), ("quadruped_trot", 0.4), ("quadruped_walk", 0.2),
     ("a1_walk", 0.6)])
