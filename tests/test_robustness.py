@@ -315,10 +315,11 @@ def _union(config: str) -> list[str]:
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "issue 31 acceptance 1 (>= 99 % of draws): measured 0/200 draws (seeds 0-199) and "
-    "0/200 held-out (1000-1199) held every claim of quadruped.yaml under the union; one "
-    "control tick (4.2 ms) of actuation or sensing lag alone breaks the claims, and "
-    "legged_gym's joint-velocity noise alone does; without those and the push, 200/200 "
+    "issue 31 acceptance 1 (>= 99 % of draws): measured 3/200 draws (seeds 0-199) and "
+    "4/200 held-out (1000-1199) held every claim of quadruped.yaml under the union, with "
+    "its joint rates blended with the encoders (0/200 and 0/200 before); one control tick "
+    "(4.2 ms) of actuation lag alone breaks the claims (no draw with lag held), the push "
+    "at 15 s fails most of the rest; without lag and push, 200/200 and 200/200 held out "
     "(docs/robustness.md)"))
 def test_the_standing_quadruped_holds_its_claims_under_the_union() -> None:
     """Three draws of the union at the config's own 8 s (before the first push)."""
