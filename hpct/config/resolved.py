@@ -12,6 +12,7 @@ from hpct.backends.base import Interface, PlantParams, PlantSpec
 from hpct.config.errors import Loc
 from hpct.config.models import ExperimentConfig, Linkage, Reference
 from hpct.control.gait import GaitSettings
+from hpct.control.sequence import SequenceSettings
 from hpct.timestep import substeps
 
 
@@ -54,6 +55,7 @@ class LevelSpec:
     matrix: np.ndarray | None  # static linkage before noise; None for jacobian / top
     loc: Loc
     gait: GaitSettings | None = None
+    sequence: SequenceSettings | None = None  # its channels follow the controllers
     jacobian_rows: list[int] = field(default_factory=list)  # rows evaluated from the plant
     velocity_rows: list[int] = field(default_factory=list)  # rows of the plant's body_rates
 
