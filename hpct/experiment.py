@@ -38,6 +38,7 @@ from hpct.control.linkage import (
     StaticLinkage,
     VelocityLinkage,
 )
+from hpct.control.perception import RateBlend
 from hpct.control.sequence import SequenceBank
 from hpct.metrics import (
     all_controller_metrics,
@@ -74,6 +75,9 @@ class Experiment:
         for level in self.resolved.levels:
             for c in level.controllers:
                 names.extend(s for s in c.perception if s not in names)
+        for level in self.resolved.levels:  # after every perception: those keep their places
+            names.extend(c.rate_of for c in level.controllers
+                         if c.rate_of is not None and c.rate_of not in names)
         self.base_signals = tuple(names)
         records = self.resolved.interface.records
         self.read_signals = self.base_signals + tuple(s for s in records if s not in names)
@@ -108,7 +112,8 @@ class Experiment:
             linkage = None
             if li > 0:
                 linkage = self._linkage(li, plant, noise_rng)
-            levels.append(Level(spec.name, bank, perception, linkage, slice(start, start + n)))
+            levels.append(Level(spec.name, bank, perception, linkage, slice(start, start + n),
+                                blend=self._blend(spec, column)))
             start += n
         self._wire_drives(levels)
         self._wire_gaits(levels)
@@ -116,6 +121,17 @@ class Experiment:
         order = {c.actuator: i for i, c in enumerate(bottom.controllers)}
         index = np.array([order[a] for a in self.actuators], dtype=int)
         return Hierarchy(levels, index)
+
+    def _blend(self, spec: LevelSpec, column: dict[str, int]) -> RateBlend | None:
+        """The level's rate blends (``rate_of``), None if it has none."""
+        if not any(c.rate_of for c in spec.controllers):
+            return None
+        rows = np.zeros((len(spec.controllers), len(column)))
+        for i, c in enumerate(spec.controllers):
+            if c.rate_of is not None:
+                rows[i, column[c.rate_of]] = 1.0
+        tau = np.array([c.rate_blend if c.rate_of else 0.0 for c in spec.controllers])
+        return RateBlend(rows, tau, self.resolved.control_dt)
 
     @property
     def actuators(self) -> list[str]:
@@ -313,7 +329,7 @@ def _gains(spec: LevelSpec, n: int | None = None) -> Gains:
         return np.array([getattr(c, attr) for c in cs], dtype=float)
 
     return Gains(col("kp"), col("ki"), col("kd"), col("d_filter"), col("low"), col("high"),
-                 col("i_limit"), col("bias"), col("feedforward"))
+                 col("i_limit"), col("bias"), col("feedforward"), col("p_filter"))
 
 
 def _expand_disturbance(d: DisturbanceConfig, size: int, duration: float,

@@ -277,6 +277,35 @@ def test_the_docs_give_each_factors_breaking_point_and_its_command() -> None:
         assert f"hpct sweep sweeps/robust_{name}.yaml" in text
 
 
+LEGGED_GYM_NOISE = ("plant.params.randomise={noise: {joint_position: 0.01, "
+                    "joint_velocity: 1.5, body_rate: 0.2}}")
+
+
+def test_the_encoder_blend_keeps_the_stand_within_its_claims_under_sensor_noise() -> None:
+    """quadruped.yaml under legged_gym's sensor noise (5 s): its claims hold with the joint
+    rates blended with the encoders' (rate_of), and fail without the blend: the rate
+    sensors' noise, integrated by the rate loops, makes the joints wander (the height
+    leaves its 5 mm band; measured settling 4.7 s on this draw)."""
+    blended = _run("quadruped.yaml", LEGGED_GYM_NOISE, "timing.duration=5", seed=0)
+    assert blended.metrics["passed"], blended.metrics["expectations"]
+    plain = _run("quadruped.yaml", LEGGED_GYM_NOISE, "timing.duration=5",
+                 *(f"levels.joints.controllers.{i}.rate_of=null" for i in range(3)), seed=0)
+    assert not plain.metrics["passed"]
+    assert plain.metrics["controllers"]["height"]["settling_time"] > 2.0
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "issue 31: the standing quadruped under 0-6 ticks (25 ms) of actuation lag. Measured "
+    "(docs/robustness.md): one tick breaks its claims (roll error 0.073 rad over 8 s, the "
+    "joint-rate loops oscillating at 40 Hz), three ticks make it fall; no joint or body "
+    "gains tried (57 candidates) held three ticks on a physical draw"))
+def test_the_standing_quadruped_holds_its_claims_with_three_ticks_of_lag() -> None:
+    """4 s with 3 control ticks (12.5 ms) of actuation lag: measured a fall."""
+    result = _run("quadruped.yaml", "timing.duration=4",
+                  "plant.params.randomise.actuation_delay=3", seed=0)
+    assert result.metrics["passed"]
+
+
 def _union(config: str) -> list[str]:
     """The sweep file's fixed overrides (the union of the published ranges), as --set."""
     import yaml
@@ -286,10 +315,11 @@ def _union(config: str) -> list[str]:
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "issue 31 acceptance 1 (>= 99 % of draws): measured 0/200 draws (seeds 0-199) and "
-    "0/200 held-out (1000-1199) held every claim of quadruped.yaml under the union; one "
-    "control tick (4.2 ms) of actuation or sensing lag alone breaks the claims, and "
-    "legged_gym's joint-velocity noise alone does; without those and the push, 200/200 "
+    "issue 31 acceptance 1 (>= 99 % of draws): measured 3/200 draws (seeds 0-199) and "
+    "4/200 held-out (1000-1199) held every claim of quadruped.yaml under the union, with "
+    "its joint rates blended with the encoders (0/200 and 0/200 before); one control tick "
+    "(4.2 ms) of actuation lag alone breaks the claims (no draw with lag held), the push "
+    "at 15 s fails most of the rest; without lag and push, 200/200 and 200/200 held out "
     "(docs/robustness.md)"))
 def test_the_standing_quadruped_holds_its_claims_under_the_union() -> None:
     """Three draws of the union at the config's own 8 s (before the first push)."""
@@ -300,10 +330,11 @@ def test_the_standing_quadruped_holds_its_claims_under_the_union() -> None:
 
 @pytest.mark.xfail(strict=True, reason=(
     "issue 31 acceptance 2 (>= 95 % of draws walking at 0.4 m/s, crawl 0.2, A1 0.6): the "
-    "issue-26 configs at 0.4 m/s under the union, 30 draws (seeds 0-29): hexapod 1/30, "
-    "trot 2/30 held no fall and the speed within 15 %; with the physical factors alone "
-    "30/30 and 28/30, with 0-6 ticks of lag 3/30 each; draw 0 fails both "
-    "(docs/robustness.md)"))
+    "issue-26 configs at 0.4 m/s under the union, 30 draws (seeds 0-29): hexapod 1/30 "
+    "(3/30 with the joint rates blended with the encoders), trot 2/30 held no fall and the "
+    "speed within 15 %; with the physical factors alone 30/30 and 28/30, with them and "
+    "legged_gym's noise and the blend 30/30 and 25/30, with 0-6 ticks of lag 3/30 each; "
+    "draw 0 fails both (docs/robustness.md)"))
 @pytest.mark.parametrize(("config", "speed"), [
     ("hexapod_walk", 0.4), ("quadruped_trot", 0.4), ("quadruped_walk", 0.2),
     ("a1_walk", 0.6)])
