@@ -22,49 +22,58 @@ levels:                                   # top first
     controllers:
       - {name: turn_to, perceive: {food.bearing: -1.0}, kp: 1.5, limit: 0.8}
       - {name: approach, perceive: {food.ahead: -1.0}, kp: 0.5, limit: [0.0, 0.15]}
-  - name: command
+  - name: command                         # hexapod_walk.yaml's, its references from above
     linkage:
       matrix:
         turn_to: {yaw_rate: 1.0}
         approach: {vx: 1.0}
-    # as the position-surge hexapod_walk_fast had it: the command is stepped at once (feedforward), the loop on the
-    # load-weighted odometry corrects the rest; i_limit: no windup while turning
-    defaults: {kp: 0.0, ki: 1.0, feedforward: 1.0, limit: 1.0, i_limit: 0.5}
+    defaults: {kp: 0.0, feedforward: 1.0, limit: 2.0}
     controllers:
-      - {name: vx, perceive: body.ground_vx, kp: 0.5, ki: 0.5, feedforward: 0.7}
+      - {name: vx, perceive: body.ground_vx}
       - {name: vy, perceive: body.ground_vy}
-      - {name: yaw_rate, perceive: body.ground_yaw_rate, limit: 1.5}
-  - name: gait
+      # its heading integral clamped (0.5 rad/s): the navigation's turn, asked for from
+      # t = 0 while the robot stands, would wind it up (it fell on seed 1 without)
+      - {name: yaw_rate, perceive: body.gyro_yaw_rate, ki: 3.0, i_limit: 0.5, limit: 3.0}
+  - name: gait                            # hexapod_walk.yaml's
     linkage:
       matrix:
         vx: {stride_vx: 1.0}
         vy: {stride_vy: 1.0}
         yaw_rate: {stride_yaw_rate: 1.0}
-    # hexapod_arc's 0.5 s tripod: turned feet are swung round the footprint centre
-    # the gait before issue 26 (a sine arc, landing half a stride of the period ahead,
-    # no placement loop, 0.1 m reach): the general walking hierarchy falls under the
-    # navigation's commands, which act from t = 0, before stepping begins
-    gait: {pattern: tripod, period: 0.5, duty: 0.5, step_height: 0.04, turn: rotate,
-           swing: arc, timed_swing: true, landing: stride, placement: 0.0, reach: 0.1}
-  - name: body
-    linkage: {pattern: matching}          # each step target to its foot controller
+    gait: {pattern: tripod, period: 0.4, duty: 0.5}
+  - name: body                            # hexapod_walk.yaml's
+    linkage: {pattern: matching}          # each stride and step target to its controller
     defaults: {limit: 2.0}                # joint-rate demand, rad/s
     controllers:
       - {name: height, perceive: body.height, kp: 20.0, limit: 0.6, settle_band: 0.005}
       - {name: pitch, perceive: body.pitch, kp: 15.0}
       - {name: roll, perceive: body.roll, kp: 15.0}
-      - {name: yaw, perceive: body.yaw, kp: 8.0}
-      - {name: surge, perceive: body.surge, kp: 30.0, ki: 40.0, limit: 4.0}   # position surge (its own hierarchy)
-      - {name: sway, perceive: body.sway, kp: 20.0}
-      # foot position while stepping, through the leg's jacobian
-      - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 30.0}
-  - name: joints
-    linkage: {pattern: legged, options: {knees: true}, jacobian_rows: "leg*.foot.*"}
-    defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0}
+      # the body's velocity over its feet (PI with a feed-forward of the stride): their
+      # outputs are body velocities (m/s, rad/s), which the velocity rows of the linkage
+      # below turn into the support legs' joint rates
+      - {name: yaw, perceive: body.ground_yaw_rate, kp: 0.8, ki: 2.0, feedforward: 1.0, limit: 5.0}
+      - {name: surge, perceive: body.ground_vx, kp: 0.8, ki: 2.5, feedforward: 1.0, limit: 1.5}
+      - {name: sway, perceive: body.ground_vy, kp: 0.8, ki: 0.6, feedforward: 1.0, limit: 1.5}
+      # foot position while stepping, through the leg's jacobian; limit 150, not 30 (at 30
+      # the feet sat at the limit in half the swing ticks)
+      - {each: "leg*.foot.*", name: "{sid}", kp: 1500.0, limit: 150.0}
+  - name: joints                          # hexapod_walk.yaml's
+    # height, pitch and roll: the paper's 1/0/-1 rows; the body's velocities: each tick,
+    # the support legs' joint rates that move the body at 1 m/s (1 rad/s about its
+    # centre) over its planted feet (velocity_rows); the feet: each leg's jacobian
+    linkage: {pattern: legged, options: {knees: true}, jacobian_rows: "leg*.foot.*",
+              velocity_rows: "body.ground_*"}
+    # limited at the motor torques (N m), so the integral freezes at a joint stop; each
+    # perceives its rate sensor corrected, slower than 10 ms, by its encoder angle's rate
+    # of change (rate_of: sensor noise no longer makes the joints wander; docs/robustness.md)
+    defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0, rate_blend: 0.01}
     controllers:
-      - {each: "leg*.yaw.rate", perceive: "{signal}", actuator: "{stem}.torque"}
-      - {each: "leg*.pitch.rate", perceive: "{signal}", actuator: "{stem}.torque"}
-      - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque"}
+      - {each: "leg*.yaw.rate", perceive: "{signal}", rate_of: "{stem}.angle",
+         actuator: "{stem}.torque", limit: 20.0}
+      - {each: "leg*.pitch.rate", perceive: "{signal}", rate_of: "{stem}.angle",
+         actuator: "{stem}.torque", limit: 40.0}
+      - {each: "leg*.knee.rate", perceive: "{signal}", rate_of: "{stem}.angle",
+         actuator: "{stem}.torque", limit: 30.0}
 references:
   height: 0.30
 expect:

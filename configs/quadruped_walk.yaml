@@ -63,12 +63,17 @@ levels:                                   # top first
     # centre) over its planted feet (velocity_rows); the feet: each leg's jacobian
     linkage: {pattern: legged, options: {knees: true}, jacobian_rows: "leg*.foot.*",
               velocity_rows: "body.ground_*"}
-    # limited at the motor torques (N m), so the integral freezes at a joint stop
-    defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0}
+    # limited at the motor torques (N m), so the integral freezes at a joint stop; each
+    # perceives its rate sensor corrected, slower than 10 ms, by its encoder angle's rate
+    # of change (rate_of: sensor noise no longer makes the joints wander; docs/robustness.md)
+    defaults: {kp: 3.0, ki: 60.0, i_limit: 40.0, rate_blend: 0.01}
     controllers:
-      - {each: "leg*.yaw.rate", perceive: "{signal}", actuator: "{stem}.torque", limit: 20.0}
-      - {each: "leg*.pitch.rate", perceive: "{signal}", actuator: "{stem}.torque", limit: 40.0}
-      - {each: "leg*.knee.rate", perceive: "{signal}", actuator: "{stem}.torque", limit: 30.0}
+      - {each: "leg*.yaw.rate", perceive: "{signal}", rate_of: "{stem}.angle",
+         actuator: "{stem}.torque", limit: 20.0}
+      - {each: "leg*.pitch.rate", perceive: "{signal}", rate_of: "{stem}.angle",
+         actuator: "{stem}.torque", limit: 40.0}
+      - {each: "leg*.knee.rate", perceive: "{signal}", rate_of: "{stem}.angle",
+         actuator: "{stem}.torque", limit: 30.0}
 references:
   height: 0.30
   vx: {steps: [[2.0, 0.1]]}   # faster commands ramped: docs/results/walking.md

@@ -15,9 +15,8 @@ from hpct.config.base import Strict
 from hpct.control.gait import patterns
 from hpct.control.gait.settings import GaitSettings
 
-# who still sets the options the arrive swing made unnecessary
-_NAV = ("the navigation configs (hexapod_food and those extending it), on the walking "
-        "hierarchy before issue 26")
+# the options the issue-26 design made unnecessary: kept for configs written before it
+_OLD = "no shipped config sets it (the walking hierarchy before issue 26 did)"
 
 
 class Gait(Strict):
@@ -69,7 +68,7 @@ class Gait(Strict):
         "centre (the instantaneous centre of rotation when also moving) by half the "
         "stride's rotation, all scaled together within reach, swung round it, with an extra "
         "channel heading_lead (perceiving body.yaw) that holds the body the other half "
-        "ahead of its footprint; `rotate` is set by " + _NAV + "",
+        "ahead of its footprint; `rotate`: " + _OLD,
     )
     swing: Literal["arc", "clear", "arrive"] = Field(
         "arrive", description="swing path: `arc` (a sine arc step_height over the straight "
@@ -93,12 +92,12 @@ class Gait(Strict):
         2.0, ge=0, description="gain (1/s) of the foot-placement loop: it perceives the "
         "mean offset of the support feet from their homes (reference 0) and integrates it "
         "into where the feet land, so that a body drifting ahead of (or beside) its "
-        "footprint is caught by the next steps (Raibert's placement; 0: off, set by " + _NAV + ")",
+        "footprint is caught by the next steps (Raibert's placement; 0: off, which " + _OLD + ")",
     )
     seek: bool = Field(
         False, description="a supporting foot sensed off the ground reaches down for it "
         "(at descend_speed) instead of hanging; it counts as stepping meanwhile (the arrive "
-        "swing does this itself, after 20 ms; set by hexapod_food_rough, on " + _NAV + ")",
+        "swing does this itself, after 20 ms; " + _OLD + ")",
     )
     shift: float = Field(
         0.0, ge=0, le=1, description="before a leg lifts, send the body this fraction of "
@@ -120,8 +119,7 @@ class Gait(Strict):
     recover: bool = Field(
         False, description="legs that share a phase offset lift together or not at all, "
         "and while the cycle waits for support, feet that lost the ground are lowered "
-        "(set by hexapod_walk_leg_loss, whose regrouped legs lift in groups, and "
-        "hexapod_food_rough)",
+        "(set by hexapod_walk_leg_loss, whose regrouped legs lift in groups)",
     )
     leg_loss: Literal["none", "regroup"] = Field(
         "none", description="regroup: perceive leg<i>.attached (adds a channel "
@@ -133,26 +131,26 @@ class Gait(Strict):
     timed_swing: bool = Field(
         False, description="a swing lasts its swing time from lift-off, on its own clock, "
         "instead of following the central phase (which holds while a leg waits for "
-        "support; the arrive swing always does; set with the arc swing by " + _NAV + ")",
+        "support; the arrive swing always does; " + _OLD + ")",
     )
     seek_standing: bool = Field(
         False, description="before walking begins, a foot sensed off the ground (for "
         "reseat_after, if set) reaches straight down for it at descend_speed, so the robot "
         "stands on every foot when the first leg lifts (the arrive swing does this itself; "
-        "set by hexapod_food_rough, on " + _NAV + ")",
+        + _OLD + ")",
     )
     search_depth: float | None = Field(
         None, gt=0, le=1.0, description="a descending or seeking foot that stays this far "
         "(m) above where it is sent down (it can go no further) without sensing the ground "
         "is stepped again, to its home (none: it keeps reaching down, and the cycle may "
-        "wait for it; set by hexapod_food_rough, on " + _NAV + ")",
+        "wait for it; " + _OLD + ")",
     )
     stance_inward: float | None = Field(
         None, gt=0, le=1.0, description="a support foot drawn in toward the body's centre "
         "line (under its hip) is stepped again, to where a lift now would land, once that "
         "landing lies this far (m) further out from the centre line than the foot and "
         "more than min_support feet support the body; one foot at a time (none: it stays "
-        "until its step falls due; set by hexapod_food_rough, on " + _NAV + ")",
+        "until its step falls due; " + _OLD + ")",
     )
     rehome: float | None = Field(
         None, ge=0, le=1, description="with leg_loss regroup: once regrouped, move the "

@@ -1,7 +1,8 @@
 """The gait level's channels: its controllers' names and the signal each perceives.
 
 In output order: the stride (``stride_vx``, ``stride_vy``, ``stride_yaw_rate``, perceiving
-the ground velocities; each reference passed through), then per leg ``leg<i>_step_x|y|z``
+the ground velocities; each reference passed through once stepping has begun, zero
+before it: the body is held still over its feet), then per leg ``leg<i>_step_x|y|z``
 (the foot position, body frame, its foot controllers are sent to while it steps) and
 ``leg<i>_stance`` (1 while it supports the body: the output that switches the linkage two
 levels down), then ``heading_lead`` (``turn: rotate``), ``surge_shift`` and ``sway_shift``

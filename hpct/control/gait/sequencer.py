@@ -102,7 +102,8 @@ class GaitSequencer:
         feet, contact = legs[:, :3], legs[:, 3] > 0.5
         self._feet = feet
         out = self._start_outputs(stride, feet, y)
-        if not self._clock(stride):
+        if not self._clock(stride):  # standing: the body is held still over its feet
+            out[:3] = 0.0
             self._stand(out, feet, contact)
             return out
         self._begin(feet, stride)
@@ -118,9 +119,9 @@ class GaitSequencer:
 
     def _start_outputs(self, stride: np.ndarray, feet: np.ndarray, y: np.ndarray
                        ) -> np.ndarray:
-        """The outputs before stepping: the stride passed through, every foot sent where
-        it is, no heading lead or body shift; with regroup, the legs' attachment passed
-        on and sensed."""
+        """The outputs of a stepping tick before the legs' own: the stride passed through,
+        every foot sent where it is, no heading lead or body shift; with regroup, the
+        legs' attachment passed on and sensed."""
         n = self.legs
         out = np.empty(self.size)
         out[:3] = stride
