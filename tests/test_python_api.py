@@ -68,7 +68,8 @@ def quadruped() -> hpct.Config:
     """configs/quadruped.yaml, built in Python."""
     loaded = load("quadruped").model
     joints = [hpct.Controller(each=f"leg*.{j}.rate", perceive="{signal}",
-                              actuator="{stem}.torque") for j in ("yaw", "pitch", "knee")]
+                              rate_of="{stem}.angle", actuator="{stem}.torque")
+              for j in ("yaw", "pitch", "knee")]
     body = [hpct.Controller(name="height", perceive="body.height", kp=20.0, limit=0.6,
                             settle_band=0.005)]
     body += [hpct.Controller(name=n, perceive=f"body.{n}", kp=kp)
@@ -84,7 +85,8 @@ def quadruped() -> hpct.Config:
                 hpct.Level(name="joints",
                            linkage=hpct.Linkage(kind="pattern", pattern="legged",
                                                 options={"knees": True}),
-                           defaults=hpct.Gains(kp=3.0, ki=60.0, i_limit=40.0),
+                           defaults=hpct.Gains(kp=3.0, ki=60.0, i_limit=40.0,
+                                               rate_blend=0.01),
                            controllers=joints)],
         references={"height": 0.30},
         metrics=hpct.Metrics(plant_window=window),

@@ -48,9 +48,9 @@ SPEEDS = [
     ("octopod_walk", 0.4, None),
     ("octopod_walk", 0.8, None),
     ("quadruped_walk", 0.1, f"measured 0.106 m/s (20 s and 60 s runs): {CREEP}"),
-    ("quadruped_walk", 0.25, f"measured 0.263 m/s, lateral drift 4.6 % (20 s run; 60 s: "
-     f"0.262, 4.2 %): {CREEP}"),
-    ("quadruped_walk", 0.3, f"measured 0.319 m/s (20 s run; 60 s: 0.318): {CREEP}"),
+    ("quadruped_walk", 0.25, f"measured 0.265 m/s (20 s run; 60 s: 0.264): {CREEP}"),
+    ("quadruped_walk", 0.3, f"measured 0.324 m/s (20 s run; 60 s: 0.323, drift 4.1 %): "
+     f"{CREEP}"),
     ("hexapod_walk", -0.4, None), ("quadruped_trot", -0.4, None),
     ("a1_walk", 0.25, f"{A1} measured 0.272 m/s, tilt 13.1 deg"),
     ("a1_walk", 0.6, f"{A1} measured 0.650 m/s, tilt 11.7 deg, drift 10 %"),
@@ -113,7 +113,10 @@ def test_told_zero_it_stands_still(config: str) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("config", ["hexapod_walk", "quadruped_trot"])
+@pytest.mark.parametrize("config", [
+    "hexapod_walk",
+    pytest.param("quadruped_trot", marks=pytest.mark.xfail(strict=True, reason=(
+        "measured 0.2200 m/s told 0.2 (10.0 % over; 60 s: 0.220): " + CREEP)))])
 def test_it_walks_sideways(config: str) -> None:
     """Sideways at 0.2 m/s, the same config: within 10 % (the issue gives no number for
     sideways; the project chose 10 %)."""

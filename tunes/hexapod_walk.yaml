@@ -16,14 +16,16 @@ description: >
 config: ../configs/hexapod_walk.yaml
 set:
   references.vx: {steps: [[2.0, 0.4]]}
+  levels.gait.gait.step_height: 0.05      # the defaults, written so that trial 0 has them
+  levels.gait.gait.placement: 2.0
   disturbances: [{kind: velocity, target: body, random: {every: 3.0, magnitude: 0.3, axes: [0, 1], start: 3.0}}]
 params:
   levels.gait.gait.period: 0.3:1.0                              # s, 0.4
   levels.gait.gait.duty: 0.5:0.7                                # 0.5 (tripod: >= 0.5)
   levels.gait.gait.step_height: 0.03:0.08                       # m, 0.05
   levels.gait.gait.placement: 0.5:8:log                         # 1/s, 2
-  levels.body.controllers.surge.kp: 2:20:log                    # 6
-  levels.body.controllers.surge.ki: 5:60:log                    # 20
+  levels.body.controllers.surge.kp: 0.2:3:log                   # 0.8 (a body velocity, m/s)
+  levels.body.controllers.surge.ki: 0.5:10:log                  # 2.5
   levels.body.controllers.height.kp: 10:40:log                  # 20
 maximize: plant.mean_vx                   # m/s over the plant window [10 s, end)
 aggregate: worst                          # the slowest of the 3 seeds
