@@ -113,24 +113,25 @@ class BodyRates:
         plan = self._rates_plans.get(key)
         if plan is None:
             plan = self._rates_plans[key] = self._rates_plan(*key)
-        twists, cols = plan
+        twists, twist_list, cols = plan
         q = self._list[6:6 + self._jpl * self._legs]
         feet = self._feet if self._want_stepping else self.kin.legs_at(q, False)[0]
-        jac = self._jacobians()
+        jac = self._jacobians()  # the tick's, shared with the jacobian rows
         if self._jpl == 3:
-            assert self._jac is not None  # made with the array above
-            rows = np.array(resolved_rates3(self._jac, feet, twists.tolist(), damping))
+            assert self._jac is not None  # its flat floats, made with the array
+            rows = np.array(resolved_rates3(self._jac, feet, twist_list, damping))
         else:
             velocities = unit_foot_velocities(np.reshape(feet, (self._legs, 3)), twists)
             rows = resolved_rates(jac, velocities, damping).reshape(len(twists), -1)
         return rows[:, cols]
 
     def _rates_plan(self, perceptions: tuple[str, ...], wrt: tuple[str, ...]
-                    ) -> tuple[np.ndarray, np.ndarray]:
-        """The unit twist of each perception, and the flat (leg, joint) index of each joint
-        of ``wrt``."""
+                    ) -> tuple[np.ndarray, list[list[float]], np.ndarray]:
+        """The unit twist of each perception (as an array and as plain floats, made once,
+        not every tick), and the flat (leg, joint) index of each joint of ``wrt``."""
         unknown = [p for p in perceptions if p not in TWISTS]
         if unknown:
             raise PlantError(f"body_rates: {unknown[0]!r} is not one of {', '.join(TWISTS)}")
-        return np.array([TWISTS[p] for p in perceptions], dtype=float), np.array(
+        twists = np.array([TWISTS[p] for p in perceptions], dtype=float)
+        return twists, twists.tolist(), np.array(
             [self.body.joints.index(w) for w in wrt], dtype=int)
