@@ -253,26 +253,39 @@ def test_filtered_perceptions_take_the_fast_tick() -> None:
         assert run_both(quick, general, n_base, 40, seed + 100) <= 1e-12, seed
 
 
-def _blended(seed: int, fast_path: bool) -> tuple[Hierarchy, int]:
-    """A random hierarchy whose bottom level blends in other signals' rates (rate_of)."""
+def _blended(seed: int, fast_path: bool, mixed: bool = False) -> tuple[Hierarchy, int]:
+    """A random hierarchy whose bottom level blends in other signals' rates (rate_of), of
+    one signal each, weighted or not (``mixed``: one blend of two signals)."""
     h, n_base = random_hierarchy(seed, fast_path)
     bottom = h.levels[-1]
     rng = np.random.default_rng(seed + 5)
     rows = np.zeros((bottom.size, n_base))
-    rows[np.arange(bottom.size), rng.integers(n_base, size=bottom.size)] = 1.0
+    rows[np.arange(bottom.size), rng.integers(n_base, size=bottom.size)] = \
+        rng.choice([1.0, 1.0, -0.5, 2.0], size=bottom.size)
     tau = rng.choice([0.0, 0.01, 0.05], size=bottom.size)
+    tau[0] = 0.02
+    if mixed:
+        rows[0, :2] += 1.0
     bottom.blend = RateBlend(rows, tau, bottom.bank.dt)
     return h, n_base
 
 
-def test_blended_perceptions_take_the_fast_tick() -> None:
-    """A level with rate blends is called with its blended perceptions; the buffer keeps the
-    weighted sums in both ticks."""
+@pytest.mark.parametrize("scalar_max", [0, 16, 1000])
+def test_blended_perceptions_take_the_fast_tick(monkeypatch: pytest.MonkeyPatch,
+                                                scalar_max: int) -> None:
+    """A level with rate blends: written out as float statements (a small level; its blends
+    of one signal each) or through the blend's ``perceive`` (a wide level, or a blend of
+    two signals); the buffer keeps the weighted sums in both ticks, equal bit for bit."""
+    monkeypatch.setattr(fast, "SCALAR_MAX", scalar_max)
     for seed in range(8):
-        quick, n_base = _blended(seed, True)
-        general, _ = _blended(seed, False)
-        assert run_both(quick, general, n_base, 80, seed) <= 1e-12, seed
-        assert quick.fast_source is not None and "perceive(" in quick.fast_source
-        quick.reset()
-        general.reset()
-        assert run_both(quick, general, n_base, 40, seed + 100) <= 1e-12, seed
+        for mixed in (False, True):
+            quick, n_base = _blended(seed, True, mixed)
+            general, _ = _blended(seed, False, mixed)
+            assert run_both(quick, general, n_base, 80, seed) == 0.0, seed
+            assert quick.fast_source is not None
+            written = fast._scalar(quick.levels[-1].size, quick.levels[-1].bank) and not mixed
+            assert ("perceive(" in quick.fast_source) != written
+            assert ("XC" in quick.fast_source) == written
+            quick.reset()
+            general.reset()
+            assert run_both(quick, general, n_base, 40, seed + 100) == 0.0, seed

@@ -3,11 +3,13 @@
 Run (one simulation at a time):
     python docs/scripts/compare_metrics.py run TREE OUT.json   # TREE: a checkout's root
     python docs/scripts/compare_metrics.py run TREE OUT.json --all-legged
+    python docs/scripts/compare_metrics.py run TREE OUT.json --only quadruped_trot,hexapod_walk
     python docs/scripts/compare_metrics.py diff BEFORE.json AFTER.json
 
 ``run`` runs ``hpct run CONFIG --json`` with TREE's ``hpct`` package for every
 non-legged config at its own duration and for LEGGED (with ``--all-legged``: every legged
-config) at ``timing.duration=5`` (LATE: longer, past their disturbances).
+config) at ``timing.duration=5`` (LATE: longer, past their disturbances); ``--only`` runs
+the named configs alone (a subset while iterating; ``diff`` reports the others not run).
 ``diff`` compares every numeric leaf but the wall-clock ones to 1e-9 (relative above 1).
 """
 
@@ -40,10 +42,12 @@ def configs(all_legged: bool = False) -> list[tuple[str, list[str]]]:
     return out
 
 
-def run(tree: str, out: str, all_legged: bool = False) -> None:
+def run(tree: str, out: str, all_legged: bool = False, only: set[str] | None = None) -> None:
     results = {}
     main = LAUNCH + "sys.argv[0] = 'hpct'\nfrom hpct.__main__ import main\nmain()\n"
-    for name, extra in configs(all_legged):
+    for name, extra in configs(all_legged or only is not None):
+        if only is not None and name not in only:
+            continue
         cmd = [sys.executable, "-c", main, tree, "run",
                str(ROOT / "configs" / f"{name}.yaml"), "--json", *extra]
         proc = subprocess.run(cmd, capture_output=True, text=True)
@@ -96,6 +100,8 @@ def diff(before: str, after: str) -> int:
 
 if __name__ == "__main__":
     if sys.argv[1] == "run":
-        run(sys.argv[2], sys.argv[3], "--all-legged" in sys.argv[4:])
+        rest = sys.argv[4:]
+        picked = set(rest[rest.index("--only") + 1].split(",")) if "--only" in rest else None
+        run(sys.argv[2], sys.argv[3], "--all-legged" in rest, picked)
     else:
         raise SystemExit(diff(sys.argv[2], sys.argv[3]))

@@ -26,12 +26,14 @@ from __future__ import annotations
 
 import struct
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from hpct.control.bank import ControllerBank
+from hpct.control.fast_code import Source, lit, single_rows, terms
+from hpct.control.fast_scalar import blend_plan, scalar_blend, scalar_update
+from hpct.control.fast_vector import opaque_update, vector_update
 from hpct.control.linkage import StaticLinkage
 
 if TYPE_CHECKING:
@@ -49,32 +51,8 @@ def _opaque(level: Level) -> bool:
     update) rather than writes out."""
     bank = level.bank
     return type(bank) is not ControllerBank or bool(level.drives) or bank._bias_moving \
-        or bank._has_p or level.blend is not None
+        or bank._has_p
 
-
-def _lit(x: float) -> str:
-    x = float(x)
-    if np.isfinite(x):
-        return repr(x)
-    return "INF" if x > 0 else "-INF"
-
-
-def _terms(weights: np.ndarray, names: list[str]) -> str | None:
-    """``w0 * a + w1 * b`` over the non-zero weights (left to right), None if all zero."""
-    parts = []
-    for w, name in zip(weights.tolist(), names, strict=True):
-        if w != 0.0:
-            parts.append(name if w == 1.0 else f"{_lit(w)} * {name}")
-    return " + ".join(parts) if parts else None
-
-
-class _Source:
-    def __init__(self) -> None:
-        self.consts: dict[str, object] = {"np": np, "INF": np.inf}
-
-    def const(self, name: str, value: object) -> str:
-        self.consts[name] = value
-        return name
 
 
 class _TickWriter:
@@ -84,11 +62,16 @@ class _TickWriter:
     def __init__(self, h: Hierarchy) -> None:
         assert h.buffer.dtype == np.float64 and h.buffer.flags.c_contiguous
         self.h = h
-        self.src = _Source()
+        self.src = Source()
         self.buf = self.src.const("buf", h.buffer)
         self.n = h.levels[-1].span.stop
-        self.scalar = [not _opaque(lv) and _scalar(lv.size, lv.bank) for lv in h.levels]
-        self.singles = [_single_rows(lv.perception) for lv in h.levels]
+        # each controller's rate blend as (weight, signal, beta), None for none; None for
+        # a level without blends or one whose blends the float statements cannot take
+        self.blends = [None if lv.blend is None else blend_plan(lv.blend) for lv in h.levels]
+        self.scalar = [not _opaque(lv) and _scalar(lv.size, lv.bank)
+                       and (lv.blend is None or plan is not None)
+                       for lv, plan in zip(h.levels, self.blends, strict=True)]
+        self.singles = [single_rows(lv.perception) for lv in h.levels]
         self.state: list[str] = []  # state variables (closure cells), zeroed by reset
         self.body: list[str] = []
         self.emit = self.body.append
@@ -100,8 +83,8 @@ class _TickWriter:
     def prelude(self) -> None:
         """The plant's signals and the own references as Python floats, if any level reads
         them that way."""
-        if any(sc and one is not None for sc, one in zip(self.scalar, self.singles,
-                                                         strict=True)):
+        if any(sc and (one is not None or plan is not None) for sc, one, plan
+               in zip(self.scalar, self.singles, self.blends, strict=True)):
             self.emit("s = signals.tolist()")
         if any(self.scalar):
             self.emit("w = own.tolist()")
@@ -153,7 +136,7 @@ class _TickWriter:
             if d.mode == "set":
                 self.emit(f"lm[{d.upper}, {d.lower}] = 0.0")
         for d in drives:
-            self.emit(f"lm[{d.upper}, {d.lower}] += {_lit(d.gain)} * tu[{d.source}]")
+            self.emit(f"lm[{d.upper}, {d.lower}] += {lit(d.gain)} * tu[{d.source}]")
 
     def _perceive(self, li: int) -> None:
         """Level ``li``'s perceptions into its view of the buffer, unless a scalar level
@@ -181,9 +164,9 @@ class _TickWriter:
         elif (linked or level.drives) and li > 0:
             self.emit(f"up = O{li - 1}")
         if _opaque(level):
-            _opaque_update(self.src, self.emit, self.h, li, link_expr)
+            opaque_update(self.src, self.emit, self.h, li, link_expr)
         else:
-            _vector_update(self.src, self.emit, self.state, self.h, li, link_expr)
+            vector_update(self.src, self.emit, self.state, self.h, li, link_expr)
         self.above_kind = "array"
         self.outputs_of.append(f"O{li}")
 
@@ -208,24 +191,34 @@ class _TickWriter:
         for i in range(level.size):
             k = level.span.start + i
             self._scalar_perception(one, i, k)
+            y = self._scalar_blend(li, i, k)
             if sums:
                 self.emit(f"r{k} = w[{k}] + lk[{i}]")
             else:
-                link = _terms(matrix[:, i], self.above_names) if linked else None  # type: ignore[index]
+                link = terms(matrix[:, i], self.above_names) if linked else None  # type: ignore[index]
                 self.emit(f"r{k} = w[{k}]" + (f" + {link}" if link else ""))
             self.written.append((self.n + k, f"r{k}"))
-            _scalar_update(self.emit, self.state, level.bank, i, k)
+            scalar_update(self.emit, self.state, level.bank, i, k, y)
             self.written.append((2 * self.n + k, f"o{k}"))
             names.append(f"o{k}")
         self.above_names, self.above_kind = names, "list"
         self.outputs_of.append(f"np.array([{', '.join(names)}])")
+
+    def _scalar_blend(self, li: int, i: int, k: int) -> str:
+        """The name of controller ``k``'s perception as its update takes it: ``y{k}``, or
+        its blended perception."""
+        blend, plan = self.h.levels[li].blend, self.blends[li]
+        one = None if plan is None else plan[i]
+        if blend is None or one is None:
+            return f"y{k}"
+        return scalar_blend(self.emit, self.state, one, k, blend.dt)
 
     def _scalar_perception(self, one: list[tuple[float, int]] | None, i: int, k: int) -> None:
         if one is None:
             self.emit(f"y{k} = yl[{i}]")
             return
         wt, j = one[i]
-        self.emit(f"y{k} = " + (f"s[{j}]" if wt == 1.0 else f"{_lit(wt)} * s[{j}]"))
+        self.emit(f"y{k} = " + (f"s[{j}]" if wt == 1.0 else f"{lit(wt)} * s[{j}]"))
         self.written.append((k, f"y{k}"))
 
     def finish(self) -> None:
@@ -243,14 +236,14 @@ class _TickWriter:
             packer = self.src.const(f"S{ri}", struct.Struct(f"{len(run)}d"))
             self.emit(f"{packer}.pack_into(MV, {8 * run[0][0]}, "
                       f"{', '.join(v for _, v in run)})")
-        if any(v.startswith("F") for v in self.state):
+        if any(v.startswith(("F", "XP")) for v in self.state):
             self.emit("started = True")
         if "ticks" in self.state:
             self.emit("ticks += 1")
         h = self.h
         command = 2 * self.n + h.levels[-1].span.start + np.asarray(h.actuator_index, dtype=int)
         self.emit(f"return {self.buf}[{self.src.const('CMD', command)}]")
-        if any(v.startswith("F") for v in self.state):
+        if any(v.startswith(("F", "XP")) for v in self.state):
             self.state.append("started")
 
     def source(self) -> str:
@@ -291,118 +284,6 @@ def _initial(name: str) -> str:
     return f"np.zeros({name.split('_')[1]})" if "_" in name else "0.0"
 
 
-def _opaque_update(src: _Source, emit: Callable[[str], None], h: Hierarchy, li: int,
-                   link: str | None) -> None:
-    """Level ``li``'s references as the general tick computes them, then its bank's own
-    ``update``, into the level's outputs."""
-    level = h.levels[li]
-    a, b = level.span.start, level.span.stop
-    r = src.const(f"R{li}", h.references[a:b])
-    o = src.const(f"O{li}", h.outputs[a:b])
-    if link is None:
-        emit(f"{r}[:] = own[{a}:{b}]")
-    else:
-        emit(f"np.add(own[{a}:{b}], up @ {link}, out={r})")
-    y = f"Y{li}"
-    if level.blend is not None:  # as the general tick: the buffer keeps the plain sums
-        emit(f"yb = {src.const(f'BL{li}', level.blend)}.perceive(Y{li}, signals)")
-        y = "yb"
-    if level.drives and li > 0:  # the general tick's driven update, references included
-        emit(f"{o}[:], {r}[:] = {src.const('DRIVEN', h._driven_update)}("
-             f"{src.const(f'LV{li}', level)}, {r}.copy(), {y}, up)")
-    else:
-        emit(f"{o}[:] = {src.const(f'B{li}', level.bank)}.update({r}, {y})")
-
-
-def _vector_update(src: _Source, emit: Callable[[str], None], state: list[str],
-                   h: Hierarchy, li: int, link: str | None) -> None:
-    """Level ``li`` as numpy calls into preallocated arrays: the operations of
-    :meth:`ControllerBank.update`, in its order, with the level's flags resolved."""
-    level = h.levels[li]
-    bank, g = level.bank, level.bank.gains
-    a, b, m = level.span.start, level.span.stop, level.size
-    v = _Vector(src, emit, li, f"Y{li}", src.const(f"R{li}", h.references[a:b]),
-                src.const(f"O{li}", h.outputs[a:b]), src.const(f"E{li}", np.zeros(m)),
-                src.const(f"U{li}", np.zeros(m)))
-    if link is None:
-        emit(f"{v.r}[:] = own[{a}:{b}]")
-    else:
-        emit(f"np.add(own[{a}:{b}], up @ {link}, out={v.r})")
-    if not (bank._has_bias or bank._has_ff or bank._has_d or bank._has_i or bank._limited):
-        emit(f"np.subtract({v.r}, {v.y}, out={v.e})")  # P controllers: u is the output
-        emit(f"np.multiply({v.c('KP', g.kp)}, {v.e}, out={v.o})")
-        return
-    emit(f"np.subtract({v.r}, {v.y}, out={v.e})")
-    emit(f"np.multiply({v.c('KP', g.kp)}, {v.e}, out={v.u})")
-    _vector_terms(v, state, bank, m)
-    if bank._has_i:
-        _vector_integral(v, state, bank, m)
-    elif bank._limited:
-        emit(f"np.minimum(np.maximum({v.u}, {v.c('LOW', g.low)}), {v.c('HIGH', g.high)}, "
-             f"out={v.o})")
-    else:
-        emit(f"{v.o}[:] = {v.u}")
-
-
-@dataclass
-class _Vector:
-    """The names a vector level's statements use: its perception, reference, output,
-    error and pre-integral output arrays."""
-
-    src: _Source
-    emit: Callable[[str], None]
-    li: int
-    y: str
-    r: str
-    o: str
-    e: str
-    u: str
-
-    def c(self, name: str, value: np.ndarray) -> str:
-        """A constant array of the level, named ``name<li>``."""
-        return self.src.const(f"{name}{self.li}", np.array(value, dtype=float))
-
-
-def _vector_terms(v: _Vector, state: list[str], bank: ControllerBank, m: int) -> None:
-    """The bias, feed-forward and derivative terms added to ``u``."""
-    g, emit = bank.gains, v.emit
-    if bank._has_bias:
-        emit(f"np.add({v.u}, {v.c('BIAS', bank.bias)}, out={v.u})")
-    if bank._has_ff:
-        emit(f"np.add({v.u}, {v.c('FF', g.feedforward)} * {v.r}, out={v.u})")  # type: ignore[arg-type]
-    if bank._has_d:
-        f = f"F{v.li}_{m}"
-        state.append(f)
-        emit(f"if not started: {f}[:] = {v.y}")
-        emit(f"prev = {f}.copy()")
-        emit(f"{f} += {v.c('ALPHA', bank._alpha)} * ({v.y} - {f})")
-        emit(f"np.subtract({v.u}, {v.c('KD', g.kd)} * ({f} - prev) / {_lit(bank.dt)}, "
-             f"out={v.u})")
-
-
-def _vector_integral(v: _Vector, state: list[str], bank: ControllerBank, m: int) -> None:
-    """The integral term (capped, held while a limited output pushes past its limit) and
-    the output."""
-    g, emit = bank.gains, v.emit
-    integral = f"I{v.li}_{m}"
-    state.append(integral)
-    emit(f"t = {integral} + {v.e} * {_lit(bank.dt)}")
-    if bank._i_capped:
-        emit(f"t = np.minimum(np.maximum(t, {v.c('NCAP', -bank._i_cap)}), "
-             f"{v.c('CAP', bank._i_cap)})")
-    ki = v.c("KI", g.ki)
-    if bank._limited:
-        low, high = v.c("LOW", g.low), v.c("HIGH", g.high)
-        emit(f"un = {v.u} + {ki} * t")
-        emit(f"np.minimum(np.maximum(un, {low}), {high}, out={v.o})")
-        emit(f"if ({v.o} != un).any():")
-        emit(f"    hold = ((un > {high}) & ({v.e} * {ki} > 0)) | "
-             f"((un < {low}) & ({v.e} * {ki} < 0))")
-        emit(f"    t = np.where(hold, {integral}, t)")
-        emit(f"    np.minimum(np.maximum({v.u} + {ki} * t, {low}), {high}, out={v.o})")
-    else:
-        emit(f"np.add({v.u}, {ki} * t, out={v.o})")
-    emit(f"{integral} = t")
 
 
 def _scalar(size: int, bank: ControllerBank) -> bool:
@@ -411,85 +292,3 @@ def _scalar(size: int, bank: ControllerBank) -> bool:
     return size <= (3 * SCALAR_MAX if costly else SCALAR_MAX)
 
 
-def _single_rows(perception: np.ndarray) -> list[tuple[float, int]] | None:
-    """(weight, signal) of each row if every row reads exactly one signal, else None."""
-    out = []
-    for row in perception:
-        nz = np.flatnonzero(row)
-        if nz.size != 1:
-            return None
-        out.append((float(row[nz[0]]), int(nz[0])))
-    return out
-
-
-def _scalar_update(emit: Callable[[str], None], state: list[str], bank: ControllerBank,
-                   i: int, k: int) -> None:
-    """Controller ``i`` of ``bank`` as float statements: ``r{k}``, ``y{k}`` in, ``o{k}``
-    out. Mirrors :meth:`ControllerBank.update` term by term (zero terms dropped)."""
-    gains = bank.gains
-    kp, ki, kd = float(gains.kp[i]), float(gains.ki[i]), float(gains.kd[i])
-    low, high = float(gains.low[i]), float(gains.high[i])
-    bias = float(bank.bias[i])
-    ff = 0.0 if gains.feedforward is None else float(gains.feedforward[i])
-    limited = bool(np.isfinite(low) or np.isfinite(high))
-    error = f"(r{k} - y{k})"
-    if bias == 0.0 and ff == 0.0 and kd == 0.0 and ki == 0.0 and not limited:  # P
-        emit(f"o{k} = " + ("0.0" if kp == 0.0 else error if kp == 1.0
-                           else f"{_lit(kp)} * {error}"))
-        return
-    emit(f"e = {error[1:-1]}")
-    emit("u = " + ("0.0" if kp == 0.0 else "e" if kp == 1.0 else f"{_lit(kp)} * e"))
-    if bias != 0.0:
-        emit(f"u += {_lit(bias)}")
-    if ff != 0.0:
-        emit(f"u += {_lit(ff)} * r{k}")
-    if kd != 0.0:
-        f = f"F{k}"
-        state.append(f)
-        emit(f"if not started: {f} = y{k}")
-        emit(f"prev = {f}")
-        emit(f"{f} += {_lit(bank._alpha[i])} * (y{k} - {f})")
-        emit(f"u -= {_lit(kd)} * ({f} - prev) / {_lit(bank.dt)}")
-    if ki != 0.0:
-        _scalar_integral(emit, state, bank, i, k)
-    elif limited:
-        _clip(emit, "u", f"o{k}", low, high)
-    else:
-        emit(f"o{k} = u")
-
-
-def _clip(emit: Callable[[str], None], x: str, out: str, low: float, high: float,
-          indent: str = "") -> None:
-    """``out = x`` within [low, high]: maximum, then minimum, as numpy (a NaN stays NaN)."""
-    if x != out:
-        emit(f"{indent}{out} = {x}")
-    if np.isfinite(low):
-        emit(f"{indent}if {out} < {_lit(low)}: {out} = {_lit(low)}")
-    if np.isfinite(high):
-        emit(f"{indent}if {out} > {_lit(high)}: {out} = {_lit(high)}")
-
-
-def _scalar_integral(emit: Callable[[str], None], state: list[str], bank: ControllerBank,
-                     i: int, k: int) -> None:
-    """Controller ``i``'s integral (capped, held while a limited output pushes past its
-    limit) and its output ``o{k}``."""
-    gains = bank.gains
-    ki, low, high = float(gains.ki[i]), float(gains.low[i]), float(gains.high[i])
-    integral = f"I{k}"
-    state.append(integral)
-    emit(f"t = {integral} + e * {_lit(bank.dt)}")
-    cap = float(bank._i_cap[i])
-    if np.isfinite(cap):
-        emit(f"if t < {_lit(-cap)}: t = {_lit(-cap)}")
-        emit(f"if t > {_lit(cap)}: t = {_lit(cap)}")
-    emit(f"un = u + {_lit(ki)} * t")
-    if np.isfinite(low) or np.isfinite(high):
-        _clip(emit, "un", f"o{k}", low, high)
-        emit(f"if o{k} != un and ((un > {_lit(high)} and e * {_lit(ki)} > 0) or "
-             f"(un < {_lit(low)} and e * {_lit(ki)} < 0)):")
-        emit(f"    t = {integral}")
-        emit(f"    o{k} = u + {_lit(ki)} * t")
-        _clip(emit, f"o{k}", f"o{k}", low, high, indent="    ")
-    else:
-        emit(f"o{k} = un")
-    emit(f"{integral} = t")
