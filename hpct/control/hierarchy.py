@@ -58,9 +58,21 @@ class RoleSwitch:
     # (-1: a column of no leg, always support)
     support_rows: np.ndarray  # (n_upper, 1) bool
 
+    def __post_init__(self) -> None:
+        self._rows = self.support_rows[:, 0]
+        self._ext: np.ndarray | None = None  # the outputs two up, then 1.0
+        self._factor = np.empty((self.support_rows.shape[0], self.stance.shape[0]))
+
     def apply(self, matrix: np.ndarray, two_up: np.ndarray) -> np.ndarray:
-        s = np.append(two_up, 1.0)[self.stance][None, :]
-        return matrix * np.where(self.support_rows, s, 1.0 - s)
+        """``matrix`` with each column scaled, by ``s`` on support rows and ``1 - s`` on
+        the others (the stance output ``s`` of its leg, 1 for no leg)."""
+        if self._ext is None or self._ext.shape[0] != two_up.shape[0] + 1:
+            self._ext = np.ones(two_up.shape[0] + 1)
+        self._ext[:-1] = two_up
+        s = self._ext.take(self.stance)
+        self._factor[:] = 1.0 - s
+        self._factor[self._rows] = s
+        return matrix * self._factor
 
 
 @dataclass

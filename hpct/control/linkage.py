@@ -144,7 +144,7 @@ class PartialJacobianLinkage:
                  jacobian: JacobianLinkage | VelocityLinkage,
                  *more: tuple[Sequence[int], JacobianLinkage | VelocityLinkage]) -> None:
         self.matrix = np.asarray(static, dtype=float).copy()
-        self.parts = [(np.asarray(r, dtype=int), p) for r, p in ((rows, jacobian), *more)]
+        self.parts = [(_rows(r), p) for r, p in ((rows, jacobian), *more)]
         self._seen = [-1] * len(self.parts)
 
     def update(self, tick: int) -> None:
@@ -153,6 +153,14 @@ class PartialJacobianLinkage:
             if part.evaluations != self._seen[k]:
                 self._seen[k] = part.evaluations
                 self.matrix[rows] = part.matrix
+
+
+def _rows(rows: Sequence[int]) -> np.ndarray | slice:
+    """Row indexes as a slice when they are consecutive (a cheaper assignment)."""
+    index = np.asarray(rows, dtype=int)
+    if index.size and bool((np.diff(index) == 1).all()):
+        return slice(int(index[0]), int(index[-1]) + 1)
+    return index
 
 
 Linkage = StaticLinkage | JacobianLinkage | VelocityLinkage | PartialJacobianLinkage
