@@ -57,7 +57,8 @@ SPLIT_FROM = 2.5  # s: the split counts the ticks after this
 # process's CPU time (on a loaded machine, nearer what an idle one's wall time would be)
 CLOCKS = {"wall": time.perf_counter, "cpu": time.process_time}
 CLOCK = CLOCKS["wall"]
-PARTS = ("physics", "bullet_io", "plant", "jacobian", "sequencer", "hierarchy_rest", "loop")
+PARTS = ("physics", "bullet_io", "plant", "jacobian", "velocity", "sequencer", "hierarchy_rest",
+         "loop")
 
 
 def overrides(row: str, seconds: float) -> list[str]:
@@ -143,7 +144,7 @@ class Split:
     def __init__(self, end: float) -> None:
         self.end = end  # s: the run's last tick
         self.spent = dict.fromkeys(("physics", "bullet_io", "plant_all", "jacobian",
-                                    "sequencer", "hierarchy"), 0.0)
+                                    "velocity", "sequencer", "hierarchy"), 0.0)
         self.mark: dict[str, Any] = {}
         self.patched: list[tuple[Any, str, Any]] = []
 
@@ -220,8 +221,10 @@ class Split:
         whole = (t1 - t0) * 1e6 / n
         out = {"physics": d["physics"], "bullet_io": d["bullet_io"],
                "plant": d["plant_all"] - d["physics"] - d["bullet_io"],
-               "jacobian": d["jacobian"], "sequencer": d["sequencer"],
-               "hierarchy_rest": d["hierarchy"] - d["jacobian"] - d["sequencer"]}
+               "jacobian": d["jacobian"], "velocity": d["velocity"],
+               "sequencer": d["sequencer"],
+               "hierarchy_rest": d["hierarchy"] - d["jacobian"] - d["velocity"]
+               - d["sequencer"]}
         out["loop"] = whole - sum(out.values())
         out["whole"] = whole
         # the process's CPU time over the same ticks: each part scaled by it (time taken
@@ -239,8 +242,9 @@ def split(row: str, seconds: float) -> dict[str, float]:
     * ``plant``: the plant's own Python (read, write, step and after_tick, less the two
       above);
     * ``jacobian``: the plant's jacobian callback, called by the hierarchy's jacobian
-      linkage; ``sequencer``: the gait sequencer's update; ``hierarchy_rest``: the rest
-      of ``Hierarchy.tick``;
+      linkage; ``velocity``: its ``body_rates`` callback, called by the velocity rows;
+      ``sequencer``: the gait sequencer's update; ``hierarchy_rest``: the rest of
+      ``Hierarchy.tick``;
     * ``loop``: the rest of the run loop; ``whole``: the loop's wall time per tick;
       ``whole_cpu``: the process's CPU time per tick over the same ticks.
     """
@@ -254,6 +258,7 @@ def split(row: str, seconds: float) -> dict[str, float]:
             timers.patch(cls, name, timers.counting("plant_all"))
         timers.patch(cls, "after_tick", timers.after_tick)
         timers.patch(cls, "jacobian", timers.counting("jacobian"))
+        timers.patch(cls, "body_rates", timers.counting("velocity"))
         timers.patch(Experiment, "build_hierarchy", timers.build_hierarchy)
         try:
             from hpct.control.gait.sequencer import GaitSequencer
@@ -269,7 +274,9 @@ def split(row: str, seconds: float) -> dict[str, float]:
 def plant_tick(row: str, seconds: float) -> dict[str, Any]:
     """The plant's own work per tick, alone: CPU µs of ``after_tick`` (the refresh and
     its checks), ``read``, the jacobian linkages' update and ``write``, repeated on the
-    state the run reached at 3 s (min of 7 x 1000), and of its Bullet I/O calls alone."""
+    state the run reached at 3 s (min of 7 x 1000), and of its Bullet I/O calls alone;
+    and (``linkage``) the hierarchy's linkages evaluated from the plant (jacobian and
+    velocity rows) with a gait's role switch, alone on the same state."""
     import hpct
 
     sim = hpct.Simulation(str(config(row)), overrides=overrides(row, max(seconds, 4.0)))
@@ -290,6 +297,18 @@ def plant_tick(row: str, seconds: float) -> dict[str, Any]:
             link.update(0)
         plant.write(actuators, command)
 
+    levels = hierarchy.levels
+    dynamic = [(lv, hierarchy.outputs[levels[li - 2].span] if li >= 2 else None)
+               for li, lv in enumerate(levels)
+               if type(lv.linkage).__name__ not in ("StaticLinkage", "NoneType")]
+
+    def linkage() -> None:
+        plant._fresh = True
+        for lv, two_up in dynamic:
+            lv.linkage.update(0)
+            if lv.role_switch is not None:
+                lv.role_switch.apply(lv.linkage.matrix, two_up)
+
     def io() -> None:
         cid, robot = plant._cid, plant.robot
         plant._states(robot, plant.jids, physicsClientId=cid)
@@ -299,7 +318,7 @@ def plant_tick(row: str, seconds: float) -> dict[str, Any]:
                      physicsClientId=cid)
 
     out = {}
-    for key, fn in (("tick", tick), ("io", io)):
+    for key, fn in (("tick", tick), ("io", io), ("linkage", linkage)):
         best = math.inf
         for _ in range(7):
             start = time.process_time()
@@ -322,8 +341,8 @@ def plant_rows(args: argparse.Namespace) -> None:
                 got = in_tree(tree, "plant", row, args.seconds)
                 if got["tick"] < best.get(key, {"tick": math.inf})["tick"]:
                     best[key] = got
-        line = "  ".join(f"{key} {b['tick']:.1f} µs (Bullet I/O {b['io']:.1f})"
-                         for key, b in best.items())
+        line = "  ".join(f"{key} {b['tick']:.1f} µs (Bullet I/O {b['io']:.1f}, linkages "
+                         f"{b['linkage']:.1f})" for key, b in best.items())
         if "prev" in best:
             line += f"  this/prev {best['this']['tick'] / best['prev']['tick']:.2f}"
         print(f"{row:>7} plant per tick: {line}", flush=True)
