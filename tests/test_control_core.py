@@ -6,8 +6,14 @@ import numpy as np
 import pytest
 
 from hpct.control.bank import ControllerBank, Gains
-from hpct.control.hierarchy import EntryDrive, Hierarchy, Level, ParamDrive
-from hpct.control.linkage import JacobianLinkage, Noise, NoiseSpec, StaticLinkage
+from hpct.control.hierarchy import EntryDrive, Hierarchy, Level, ParamDrive, RoleSwitch
+from hpct.control.linkage import (
+    JacobianLinkage,
+    Noise,
+    NoiseSpec,
+    PartialJacobianLinkage,
+    StaticLinkage,
+)
 
 
 def gains(n: int = 1, **kw: float) -> Gains:
@@ -178,3 +184,30 @@ def test_any_linkage_object_is_updated_every_tick() -> None:
     for _ in range(3):
         h.tick(np.zeros(3), np.zeros(4))
     assert Counting.calls == 3
+
+
+def test_a_role_switch_scales_each_column_by_its_legs_stance_exactly() -> None:
+    """The factor filled in place gives the formula's floats (support rows times ``s``,
+    the others times ``1 - s``, ``s`` 1 for a column of no leg), also when the outputs
+    two levels up change size."""
+    rng = np.random.default_rng(2)
+    for case in range(40):
+        n_up, n_low, n_two = (int(x) for x in rng.integers(1, 20, size=3))
+        stance = rng.integers(-1, n_two, size=n_low)
+        support = rng.random((n_up, 1)) < 0.5
+        switch = RoleSwitch(stance, support)
+        for size in (n_two, n_two + 2):
+            matrix, two_up = rng.normal(size=(n_up, n_low)), rng.random(size)
+            s = np.append(two_up, 1.0)[np.where(stance < 0, size, stance)][None, :]
+            want = matrix * np.where(support, s, 1.0 - s)
+            assert np.array_equal(switch.apply(matrix, two_up), want), case
+
+
+def test_a_partial_linkage_fills_scattered_and_consecutive_rows() -> None:
+    def part(rows: int, value: float) -> JacobianLinkage:
+        return JacobianLinkage(lambda _b, _j: np.full((rows, 3), value), ["x"] * rows,
+                               np.eye(rows), ["a", "b", "c"])
+
+    link = PartialJacobianLinkage(np.zeros((5, 3)), [0, 3], part(2, 1.0), ([1, 2], part(2, 2.0)))
+    link.update(0)
+    np.testing.assert_array_equal(link.matrix[:, 0], [1.0, 2.0, 2.0, 1.0, 0.0])
