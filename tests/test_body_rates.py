@@ -122,22 +122,21 @@ def test_the_plain_float_rates_are_the_arrays_rates() -> None:
                                    rtol=1e-9, atol=1e-12)
 
 
-def test_the_unit_twist_rates_are_the_plain_float_rates_bit_for_bit() -> None:
-    """:func:`unit_rates3` (zero terms left out, joints placed in the asked order, some
-    left out) gives :func:`resolved_rates3`'s floats exactly, for every unit twist."""
-    from hpct.backends.legged.body_rates import resolved_rates3, unit_rates3
+def test_the_written_out_unit_twist_rates_are_the_plain_float_rates_bit_for_bit() -> None:
+    """:func:`unit_rates` (written out leg by leg, zero terms left out, joints placed in
+    the asked order, some left out) gives :func:`resolved_rates3`'s floats exactly."""
+    from hpct.backends.legged.body_rates import resolved_rates3, unit_rates
 
     rng = np.random.default_rng(4)
-    axes = [5, 0, 1, 2, 3, 4]
-    twists = np.eye(6)[axes].tolist()
-    for case in range(300):
+    for case in range(200):
         legs = int(rng.integers(1, 7))
+        axes = [int(a) for a in rng.permutation(6)[:int(rng.integers(1, 7))]]
         jac, feet = rng.normal(size=9 * legs).tolist(), rng.normal(size=3 * legs).tolist()
         cols = rng.permutation(3 * legs)[:int(rng.integers(1, 3 * legs + 1))]
         place = [-1] * (3 * legs)
         for m, col in enumerate(cols):
             place[col] = int(m)
         damping = (0.0, 0.05)[case % 2]
-        want = np.array(resolved_rates3(jac, feet, twists, damping))[:, cols]
-        got = np.array(unit_rates3(jac, feet, axes, damping, place)).reshape(6, len(cols))
-        assert np.array_equal(got, want), case
+        want = np.array(resolved_rates3(jac, feet, np.eye(6)[axes].tolist(), damping))
+        got = unit_rates(axes, place)(jac, feet, damping * damping)
+        assert np.array_equal(np.reshape(got, (len(axes), len(cols))), want[:, cols]), case

@@ -83,49 +83,63 @@ def resolved_rates3(jac: list[float], feet: list[float], twists: list[list[float
     return out
 
 
-def unit_rates3(jac: list[float], feet: list[float], axes: list[int], damping: float,
-                place: list[int]) -> list[float]:
-    """:func:`resolved_rates3` for unit twists (``axes``: each twist's one component of
-    1, 0-5 for vx, vy, vz, wx, wy, wz), with the zero terms left out (the same floats:
-    a sum loses only a term that is exactly zero), flat and row by row: joint ``j`` of
-    the leg block (3 leg + joint) of twist row ``t`` goes to ``t * width + place[j]``
-    (``place[j]`` -1: not wanted; ``width`` the number of wanted joints)."""
-    d2 = damping * damping
+# each unit twist's (g0, g1, g2): the adjugate (aa ab ac / ab bb bc / ac bc cc) times the
+# foot's velocity u = -(v + w x r) over det, with the terms of u's zero components left out
+# (the same floats: a sum loses only terms that are exactly zero)
+_UNIT = (
+    ("-aa / det", "-ab / det", "-ac / det"),  # vx: u = (-1, 0, 0)
+    ("-ab / det", "-bb / det", "-bc / det"),  # vy
+    ("-ac / det", "-bc / det", "-cc / det"),  # vz
+    ("(ab * z - ac * y) / det", "(bb * z - bc * y) / det", "(bc * z - cc * y) / det"),  # wx
+    ("(ac * x - aa * z) / det", "(bc * x - ab * z) / det", "(cc * x - ac * z) / det"),  # wy
+    ("(aa * y - ab * x) / det", "(ab * y - bb * x) / det", "(ac * y - bc * x) / det"),  # wz
+)
+_GRAM = """\
+    j0, j1, j2, j3, j4, j5, j6, j7, j8 = jac[{j}:{j9}]
+    a = j0 * j0 + j1 * j1 + j2 * j2 + d2
+    b = j0 * j3 + j1 * j4 + j2 * j5
+    c = j0 * j6 + j1 * j7 + j2 * j8
+    e = j3 * j3 + j4 * j4 + j5 * j5 + d2
+    f = j3 * j6 + j4 * j7 + j5 * j8
+    i = j6 * j6 + j7 * j7 + j8 * j8 + d2
+    aa = e * i - f * f
+    ab = c * f - b * i
+    ac = b * f - c * e
+    bb = a * i - c * c
+    bc = b * c - a * f
+    cc = a * e - b * b
+    det = a * aa + b * ab + c * ac"""
+
+
+def unit_rates_source(axes: list[int], place: list[int]) -> str:
+    """Python source of ``rates(jac, feet, d2)``: :func:`resolved_rates3` for legs of
+    three joints and unit twists (``axes``: each twist's one component of 1, 0-5 for vx,
+    vy, vz, wx, wy, wz), written out leg by leg with the zero terms left out (the same
+    floats), ``d2`` the damping squared. It returns the rates flat, row by row: joint
+    ``j`` of the leg block (3 leg + joint) of twist row ``t`` at ``t * width + place[j]``
+    (``place[j]`` -1: not asked for; ``width`` the joints asked for)."""
     width = sum(p >= 0 for p in place)
-    out = [0.0] * (width * len(axes))
-    for leg in range(len(feet) // 3):
-        j0, j1, j2, j3, j4, j5, j6, j7, j8 = jac[9 * leg:9 * leg + 9]
-        x, y, z = feet[3 * leg:3 * leg + 3]
-        a, b, c = j0 * j0 + j1 * j1 + j2 * j2 + d2, j0 * j3 + j1 * j4 + j2 * j5, \
-            j0 * j6 + j1 * j7 + j2 * j8
-        e, f, i = j3 * j3 + j4 * j4 + j5 * j5 + d2, j3 * j6 + j4 * j7 + j5 * j8, \
-            j6 * j6 + j7 * j7 + j8 * j8 + d2
-        aa, ab, ac = e * i - f * f, c * f - b * i, b * f - c * e
-        bb, bc, cc = a * i - c * c, b * c - a * f, a * e - b * b
-        det = a * aa + b * ab + c * ac
-        p0, p1, p2 = place[3 * leg:3 * leg + 3]
+    lines = ["def rates(jac, feet, d2):"]
+    for leg in range(len(place) // 3):
+        lines.append(_GRAM.format(j=9 * leg, j9=9 * leg + 9))
+        if any(axis >= 3 for axis in axes):
+            lines.append(f"    x, y, z = feet[{3 * leg}:{3 * leg + 3}]")
         for row, axis in enumerate(axes):
-            # the adjugate (symmetric) times the foot's velocity u = -(v + w x r)
-            if axis < 3:  # u = -e_axis: minus the adjugate's column over det
-                g0, g1, g2 = ((-aa, -ab, -ac), (-ab, -bb, -bc), (-ac, -bc, -cc))[axis]
-                g0, g1, g2 = g0 / det, g1 / det, g2 / det
-            elif axis == 3:  # u = (0, z, -y)
-                g0, g1, g2 = (ab * z - ac * y) / det, (bb * z - bc * y) / det, \
-                    (bc * z - cc * y) / det
-            elif axis == 4:  # u = (-z, 0, x)
-                g0, g1, g2 = (ac * x - aa * z) / det, (bc * x - ab * z) / det, \
-                    (cc * x - ac * z) / det
-            else:  # u = (y, -x, 0)
-                g0, g1, g2 = (aa * y - ab * x) / det, (ab * y - bb * x) / det, \
-                    (ac * y - bc * x) / det
-            base = row * width
-            if p0 >= 0:
-                out[base + p0] = j0 * g0 + j3 * g1 + j6 * g2
-            if p1 >= 0:
-                out[base + p1] = j1 * g0 + j4 * g1 + j7 * g2
-            if p2 >= 0:
-                out[base + p2] = j2 * g0 + j5 * g1 + j8 * g2
-    return out
+            lines += [f"    g{k} = {_UNIT[axis][k]}" for k in range(3)]
+            for k in range(3):  # J^T g, the leg's joint k
+                if place[3 * leg + k] >= 0:
+                    lines.append(f"    v{row * width + place[3 * leg + k]} = "
+                                 f"j{k} * g0 + j{k + 3} * g1 + j{k + 6} * g2")
+    lines.append(f"    return [{', '.join(f'v{n}' for n in range(width * len(axes)))}]")
+    return "\n".join(lines) + "\n"
+
+
+def unit_rates(axes: list[int], place: list[int]
+               ) -> Callable[[list[float], list[float], float], list[float]]:
+    """The compiled :func:`unit_rates_source`."""
+    namespace: dict[str, Any] = {}
+    exec(compile(unit_rates_source(axes, place), "<hpct body rates>", "exec"), namespace)
+    return namespace["rates"]
 
 
 class BodyRates:
@@ -158,14 +172,14 @@ class BodyRates:
         plan = self._rates_plans.get(key)
         if plan is None:
             plan = self._rates_plans[key] = self._rates_plan(*key)
-        twists, axes, place, cols = plan
+        twists, fast, cols = plan
         q = self._list[6:6 + self._jpl * self._legs]
         feet = self._feet if self._want_stepping else self.kin.legs_at(q, False)[0]
         jac = self._jacobians()  # the tick's, shared with the jacobian rows
-        if place is not None:
+        if fast is not None:
             assert self._jac is not None  # its flat floats, made with the array
-            return np.array(unit_rates3(self._jac, feet, axes, damping, place)).reshape(
-                len(axes), len(cols))
+            return np.array(fast(self._jac, feet, damping * damping)).reshape(
+                len(twists), len(cols))
         if self._jpl == 3:
             assert self._jac is not None
             rows = np.array(resolved_rates3(self._jac, feet, twists.tolist(), damping))
@@ -175,20 +189,19 @@ class BodyRates:
         return rows[:, cols]
 
     def _rates_plan(self, perceptions: tuple[str, ...], wrt: tuple[str, ...]
-                    ) -> tuple[np.ndarray, list[int], list[int] | None, np.ndarray]:
-        """The unit twist of each perception (as an array, and as the axis of its one
-        component), the flat (leg, joint) index of each joint of ``wrt``, and for legs of
-        three joints each (leg, joint)'s column in the result, -1 for none
-        (:func:`unit_rates3`; None: a joint asked for twice, or other legs)."""
+                    ) -> tuple[np.ndarray, Any, np.ndarray]:
+        """The unit twist of each perception, the rates written out for legs of three
+        joints (:func:`unit_rates`; None: other legs, or a joint asked for twice), and
+        the flat (leg, joint) index of each joint of ``wrt``."""
         unknown = [p for p in perceptions if p not in TWISTS]
         if unknown:
             raise PlantError(f"body_rates: {unknown[0]!r} is not one of {', '.join(TWISTS)}")
         twists = np.array([TWISTS[p] for p in perceptions], dtype=float)
         cols = [self.body.joints.index(w) for w in wrt]
-        place: list[int] | None = None
+        fast = None
         if self._jpl == 3 and len(set(cols)) == len(cols):
             place = [-1] * (3 * self._legs)
             for m, col in enumerate(cols):
                 place[col] = m
-        axes = [TWISTS[p].index(1) for p in perceptions]
-        return twists, axes, place, np.array(cols, dtype=int)
+            fast = unit_rates([TWISTS[p].index(1) for p in perceptions], place)
+        return twists, fast, np.array(cols, dtype=int)
