@@ -6,20 +6,26 @@ constants and the zero terms left out. What can change from tick to tick is comp
 the general tick computes it: a jacobian linkage is updated and read each tick, a gait's
 role switch and driven linkage entries rewrite the linkage on a copy, and a level whose
 bank is not a fixed :class:`ControllerBank` (a gait sequencer, parameters a level above
-drives, a moving bias, a filtered or blended perception) is called through its bank's
+drives, a moving bias, a filtered perception) is called through its bank's
 ``update(r, y)`` or the hierarchy's driven update. Small levels
 (see ``SCALAR_MAX``) become statements on Python floats, which avoids
 numpy's per-call cost on 1-element arrays (a chain is a few float operations a level);
 wider levels become the bank's numpy calls with its flags resolved, into preallocated
-arrays. The tick writes the perceptions, references and outputs in one buffer write.
+arrays. A level's rate blends (``rate_of``) are float statements in a small level (each
+blend of one weighted signal) and the blend's own ``perceive`` otherwise. The tick writes
+the perceptions, references and outputs in one buffer write.
 
 The results are the general tick's, bit for bit: each float operation is the one
-:meth:`ControllerBank.update` does, in its order; a perception or reference that sums
-several products is the general tick's own matrix product (BLAS may group a sum
-differently from a loop); only terms that are exactly zero are skipped, so a non-finite
-value does not spread through a zero weight as it does through a matrix product.
+:meth:`ControllerBank.update` (or :meth:`RateBlend.perceive`) does, in its order; a
+perception or reference that sums several products is the general tick's own matrix
+product (BLAS may group a sum differently from a loop); only terms that are exactly zero
+are skipped, so a non-finite value does not spread through a zero weight as it does
+through a matrix product (a blend of time constant 0 is no blend).
 ``tests/test_fast_tick.py`` checks this against the general tick on random hierarchies.
-The generated tick keeps the integral and filter state itself, not in the banks' arrays.
+The generated tick keeps the integral, filter and blend state itself, not in the banks'
+arrays. This module writes the tick level by level; the statements come from
+:mod:`hpct.control.fast_scalar` (floats) and :mod:`hpct.control.fast_vector` (numpy
+calls, called banks), their names and literals from :mod:`hpct.control.fast_code`.
 """
 
 from __future__ import annotations
