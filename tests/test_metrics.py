@@ -273,6 +273,21 @@ def test_turn_radius_of_an_arc_and_none_for_a_straight_walk() -> None:
     assert legged.turn_radius(np.ones(5), np.ones(5)) is None  # all in one place
 
 
+def test_lateral_drift_is_off_the_mean_start_heading_not_the_first_tick_s() -> None:
+    """A 3.2 m straight walk that drifts 1 % to the left while its heading swings +-3 deg
+    at 2.5 Hz (a tripod's stride wobble), starting at the swing's peak: the drift is
+    measured off the mean heading of the first 2 s, 0.032 m; off the first tick's heading
+    it would be 0.14 m."""
+    t = np.arange(400) * DT
+    x = 0.8 * t
+    wobble = np.radians(3.0) * np.cos(2 * math.pi * 2.5 * t)
+    m = _ground_track(x, 0.01 * x, wobble)
+    assert m["lateral_drift"] == pytest.approx(0.01 * x[-1], rel=1e-6)
+    assert abs(-math.sin(wobble[0]) * x[-1] + 0.01 * x[-1]) > 0.13  # the first tick's line
+    m = _ground_track(x, math.tan(0.01) * x, np.full(x.size, 0.01))  # on a heading 0.01
+    assert m["lateral_drift"] == pytest.approx(0.0, abs=1e-12)
+
+
 def test_centroid_drift_is_the_largest_distance_from_the_mean_position() -> None:
     """Turning in place (heading 2 turns) while the body circles a point 3 cm away and
     slides 4 cm: the drift is the largest distance of the track from its mean."""

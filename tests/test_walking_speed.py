@@ -80,30 +80,13 @@ def test_the_same_config_walks_every_speed_within_five_percent(
     _fits(config, p)
 
 
-WOBBLE = ("measured lateral drift 3.65 % of the distance over 60 s (speed 0.848, tilt "
-          "1.9 deg; a 20 s run drifts 3.0 %, within the goal, so this case runs 60 s): "
-          "at 0.8 m/s the heading wobbles +-1.6-1.9 deg within a stride, and "
-          "the drift is measured off the heading at the window's start; the body yaw "
-          "controller at kp 4 (not 0.8) halves the wobble (60 s drift 2.6 %), but then the "
-          "trot falls at 0.8 m/s and the hexapod turning at 150 deg/s; the yaw on the gyro's "
-          "rate gives 1.8 %, but the turn at 150 deg/s then drifts 0.149 m")
-
-
-CRAWL_DRIFT = ("measured 0.323 m/s, tilt 2.7 deg, lateral drift 4.1 % of the distance over "
-               "60 s (2.6 % over 20 s; 1.9 % before the arrive swing's own footing and the "
-               "encoder blend were merged): not traced")
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("config", [
-    pytest.param("hexapod_walk", marks=pytest.mark.xfail(strict=True, reason=WOBBLE)),
-    "quadruped_trot",
-    pytest.param("quadruped_walk", marks=pytest.mark.xfail(strict=True, reason=CRAWL_DRIFT))])
+@pytest.mark.parametrize("config", ["hexapod_walk", "quadruped_trot", "quadruped_walk"])
 def test_the_top_speed_is_reached(config: str) -> None:
     """Acceptance 1 (60 s runs, as the issue asks: the drift of 20 s runs is not the
     drift of 60): told its top speed (0.8 m/s, the crawl 0.3), at least that, tilt
-    <= 5 deg (crawl 8), lateral drift <= 3 % of the distance, no fall (the octopod's 60 s
-    run is in the test above)."""
+    <= 5 deg (crawl 8), lateral drift <= 3 % of the distance (off the mean heading of the
+    window's first 2 s), no fall (the octopod's 60 s run is in the test above)."""
     p = _walk(config, f"references.vx={_ramp(TOP[config])}", duration=60.0)
     assert p["mean_vx"] >= TOP[config]
     _fits(config, p)

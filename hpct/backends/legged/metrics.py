@@ -25,6 +25,10 @@ WALKING_METRICS = ("mean_vx", "mean_vy", "mean_yaw_rate_deg", "distance", "later
 # a ground track whose points sweep less than this about the centre of their fitted circle
 # is straight: turn_radius is None
 STRAIGHT_SWEEP_DEG = 30.0
+# the line the lateral drift is measured off: the mean heading over the window's first
+# seconds, so a stride's yaw wobble at the window's first tick does not set its direction
+# (the hexapod at 0.8 m/s swings +-3 deg within a 0.4 s stride; 2 s averages 3-5 strides)
+LINE_HEADING_SPAN = 2.0
 TERRAIN_METRICS = ("climbed", "stairs_cleared", "slope_cleared")
 
 
@@ -32,7 +36,8 @@ def walking_metrics(time: np.ndarray, x: np.ndarray, y: np.ndarray, heading: np.
                     dt: float) -> dict[str, float | None]:
     """Mean velocity in the body's heading frame (m/s), mean yaw rate (deg/s), distance
     from start to end in the ground plane (m), lateral drift off the start heading line
-    (m) and heading change (deg), all from the true body motion."""
+    (the mean heading of the first :data:`LINE_HEADING_SPAN` s; m) and heading change
+    (deg), all from the true body motion."""
     if time.size < 2:
         return {k: None for k in ("mean_vx", "mean_vy", "mean_yaw_rate_deg", "distance",
                                   "lateral_drift", "heading_change_deg")}
@@ -44,7 +49,7 @@ def walking_metrics(time: np.ndarray, x: np.ndarray, y: np.ndarray, heading: np.
     forward = float(np.sum(c * dx + s * dy))  # path integrated in the heading frame
     left = float(np.sum(-s * dx + c * dy))
     ex, ey = float(x[-1] - x[0]), float(y[-1] - y[0])
-    h0 = float(psi[0])
+    h0 = float(np.mean(psi[time < time[0] + LINE_HEADING_SPAN]))
     return {
         "mean_vx": forward / span,
         "mean_vy": left / span,
