@@ -1,15 +1,18 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
 name: gym_bipedalwalker
 description: >
-  Gymnasium's BipedalWalker-v3 walked by a two-level hierarchy. The gait level's sequence
-  takes each leg in turn through three states, each ended by a perceived event: swung
-  forward with its knee bent until the other leg is behind the hull, put down until its
-  foot touches, then the other leg pushes off until its knee is straight or the walker is
-  fast. Its channels set the joints' angle references and switch each hip's angle loop on
-  (stepping) or off (supporting). Beside it the pitch loop (led by the hull's rate) and the
-  bounce loop add torque to both hips and both knees, and the stride loop sends both hips
-  less far forward when the walker is faster than asked. The joint angle loops, led by
-  their rates, write the four torques. See docs/gymnasium.md.
+  Gymnasium's BipedalWalker-v3 walked by a two-level hierarchy. The gait level's
+  sequence takes each leg in turn through three states, each ended by a perceived event:
+  swung forward with its knee bent until the other leg is behind the hull, put down
+  until its foot touches, then the other leg pushes off until its knee is straight or
+  the walker is fast. A fourth state catches a stall: if the support leg's hip swings
+  far forward instead (the hull has stopped behind that foot and would tip backwards),
+  the stepping leg is put down behind the hull and pushes off from there. Its channels
+  set the joints' angle references and switch each hip's angle loop on (stepping) or off
+  (supporting). Beside it the pitch loop (led by the hull's rate) and the bounce loop
+  add torque to both hips and both knees, and the stride loop sends both hips less far
+  forward when the walker is faster than asked. The joint angle loops, led by their
+  rates, write the four torques. See docs/gymnasium.md.
 seed: 0
 plant:
   backend: gymnasium
@@ -77,7 +80,9 @@ levels:                                              # top first
       states:
         - name: swing_1              # leg 1 steps: swung forward, its knee bent
           set: {hip_1_target: 1.08, hip_1_on: 1.0, knee_1_target: -1.02, knee_2_target: 0.0985}
-          next: [{to: down_1, when: hip_2_seen, below: 0.105}]   # the support leg is behind
+          next:
+            - {to: down_1, when: hip_2_seen, below: 0.105}    # the support leg is behind
+            - {to: catch_1, when: hip_2_seen, above: 1.0}     # its foot far ahead: a stall
         - name: down_1               # leg 1 is put down
           set: {hip_1_target: 0.331, hip_1_on: 1.0, knee_1_target: 0.0985, knee_2_target: 0.0985}
           next: [{to: push_1, when: contact_1, above: 0.5}]             # it touches down
@@ -86,9 +91,15 @@ levels:                                              # top first
           next:
             - {to: swing_2, when: knee_2_seen, above: 0.88}   # leg 2's knee is straight
             - {to: swing_2, when: speed_seen, above: 0.331}
+        - name: catch_1              # leg 2's foot is far ahead of the hull, which has stalled
+          # behind it: leg 1 is put down behind the hull, then pushes off as after a step
+          set: {hip_1_target: -0.2, hip_1_on: 1.0, knee_1_target: 0.0985, knee_2_target: 0.0985}
+          next: [{to: push_2, when: contact_1, above: 0.5}]             # it touches down
         - name: swing_2              # leg 2 steps: swung forward, its knee bent
           set: {hip_2_target: 1.08, hip_2_on: 1.0, knee_2_target: -1.02, knee_1_target: 0.0985}
-          next: [{to: down_2, when: hip_1_seen, below: 0.105}]   # the support leg is behind
+          next:
+            - {to: down_2, when: hip_1_seen, below: 0.105}    # the support leg is behind
+            - {to: catch_2, when: hip_1_seen, above: 1.0}     # its foot far ahead: a stall
         - name: down_2               # leg 2 is put down
           set: {hip_2_target: 0.331, hip_2_on: 1.0, knee_2_target: 0.0985, knee_1_target: 0.0985}
           next: [{to: push_2, when: contact_2, above: 0.5}]             # it touches down
@@ -97,6 +108,10 @@ levels:                                              # top first
           next:
             - {to: swing_1, when: knee_1_seen, above: 0.88}   # leg 1's knee is straight
             - {to: swing_1, when: speed_seen, above: 0.331}
+        - name: catch_2              # leg 1's foot is far ahead of the hull, which has stalled
+          # behind it: leg 2 is put down behind the hull, then pushes off as after a step
+          set: {hip_2_target: -0.2, hip_2_on: 1.0, knee_2_target: 0.0985, knee_1_target: 0.0985}
+          next: [{to: push_1, when: contact_2, above: 0.5}]             # it touches down
   - name: joints
     linkage:
       matrix:

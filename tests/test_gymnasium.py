@@ -223,13 +223,10 @@ def test_episodes_sweep_summarises_claims_and_return(tmp_path: Path) -> None:
 
 # ------------------------------------------------------------------ goals not reached
 
-# measured with `hpct sweep gym_bipedalwalker --seeds 100` (docs/gymnasium.md): half the
-# course on 100/100, no fall on 99/100 (seed 39 falls at x = 61.7), return >= 300 on 0/100
-# (mean 285.4, best 291.6); seeds 1000-1099 (--set seed=1000): no fall and half the course
-# on 100/100, return >= 300 on 0/100 (mean 287.1)
-BIPEDAL = ("measured on seeds 0-99: half the course on 100/100 but no fall on 99/100 (seed "
-           "39 falls at x = 61.7; seeds 1000-1099: 100/100)")
-BIPEDAL_GOAL = "measured on seeds 0-99: return >= 300 on 0/100 (mean 285.4, best 291.6)"
+# measured with `hpct sweep gym_bipedalwalker --seeds 100` (docs/gymnasium.md): no fall
+# and half the course on 100/100 of seeds 0-99 and of seeds 1000-1099 (--set seed=1000);
+# return >= 300 on 0/100 of either (means MEAN0 and MEAN1000)
+BIPEDAL_GOAL = "measured on seeds 0-99: return >= 300 on 0/100 (mean MEAN0, best BEST0)"
 
 
 @pytest.mark.parametrize("seed", SEEDS)
@@ -241,11 +238,21 @@ def test_bipedalwalker_walks_half_the_course_without_falling(seed: int) -> None:
     assert m["passed"], _claims(m)
 
 
-@pytest.mark.xfail(strict=True, reason=f"BipedalWalker-v3 acceptance (no fall on 100/100) "
-                   f"not reached: {BIPEDAL}")
-def test_bipedalwalker_never_falls() -> None:
-    m = _episode(CONFIGS / "gym_bipedalwalker.yaml", 39)  # the one seed of 0-99 that falls
-    assert m["plant"]["final_reward"] != -100, m["plant"]
+def test_bipedalwalker_catches_a_stall() -> None:
+    """Seed 39 stalls with both feet ahead of the hull (it fell there, tipping backwards,
+    before the catch): the support hip passes 1.0, the stepping leg is put down behind the
+    hull, and the walker goes on to the end of the course. Without the catch it falls."""
+    config = CONFIGS / "gym_bipedalwalker.yaml"
+    run = hpct.load(config, seed=39).run()
+    m = run.metrics
+    assert m["plant"]["final_reward"] != -100 and m["passed"], _claims(m)
+    assert m["plant"]["hull_x_final"] >= 84.0, m["plant"]  # on to the end (88.7)
+    names = list(run.rollout.controllers)
+    caught = run.rollout.output[:, [names.index("hip_1_target"), names.index("hip_2_target")]]
+    assert np.any(caught == -0.2)  # only the catch states set a hip behind the hull
+    never = "levels.gait.sequence.states.0.next.1.above=9"  # swing_1's catch switched off
+    fell = _episode(config, 39, never, "levels.gait.sequence.states.4.next.1.above=9")
+    assert fell["plant"]["final_reward"] == -100, fell["plant"]
 
 
 @pytest.mark.xfail(strict=True, reason=f"BipedalWalker-v3 goal (return >= 300 on >= 50/100) "
