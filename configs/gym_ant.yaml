@@ -1,13 +1,13 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
 name: gym_ant
 description: >
-  Gymnasium's Ant-v5 (MuJoCo's quadruped) trotting by a hierarchy like the legged robot's:
-  the body's height over the four ankles, eight joint-angle loops whose references are a
-  trot (diagonal legs together, each hip swinging +-0.4 rad at 2 Hz, each ankle lifting a
-  quarter period ahead), and eight joint-rate loops driving the motors. The gait is timed
-  by its references, not sensed, and it does not carry the ant forward: it shuffles in
-  place for the 1000 steps (mean forward speed -0.15 to 0.12 m/s on seeds 0-9), never
-  unhealthy. The goal, 0.5 m/s, is not reached: see docs/gymnasium.md.
+  Gymnasium's Ant-v5 (MuJoCo's quadruped) trotting by a two-level hierarchy. The gait
+  level's sequence has two states, one per diagonal pair of legs (1 and 3, 2 and 4): the
+  pair's ankles lift and its hips swing the feet forward while the other pair's hips
+  sweep its feet back on the ground; the state ends when the swinging pair's hips are
+  perceived to have come forward, and the other pair swings. No clock times the steps.
+  Eight joint-angle loops, each led by its joint's rate, write the eight torques. See
+  docs/gymnasium.md.
 seed: 0
 plant:
   backend: gymnasium
@@ -16,6 +16,7 @@ plant:
     include_cfrc_ext_in_observation: false      # 27 components: no contact forces
     observation:
       - {index: 0, name: torso.z, unit: m}
+      - {index: 4, name: torso.qz}                # the orientation quaternion's z: sin(yaw / 2)
       - {index: 13, name: torso.vx, unit: m/s}
       - {index: 5, name: hip_1.angle, unit: rad}
       - {index: 6, name: ankle_1.angle, unit: rad}
@@ -45,30 +46,56 @@ plant:
     info: [x_velocity]
 timing: {physics_dt: 0.05, duration: 50.0}       # 5 MuJoCo steps of 0.01 s per env step
 levels:                                           # top first
-  - name: body
+  - name: gait
     controllers:
-      # output: how far the ankles push down (rad), on each leg's own sign
-      - {name: height, perceive: torso.z, kp: 0.5, limit: 0.1}
+      # output: how far all four hips turn (rad, added to their references): the stance
+      # legs turn the torso back to the heading it started on (+x)
+      - {name: heading, perceive: {torso.qz: 2.0}, kp: 1.0, limit: 0.2}
+    sequence:
+      channels:
+        # the joints' angle references
+        - {name: hip_1_target}
+        - {name: ankle_1_target}
+        - {name: hip_2_target}
+        - {name: ankle_2_target}
+        - {name: hip_3_target}
+        - {name: ankle_3_target}
+        - {name: hip_4_target}
+        - {name: ankle_4_target}
+        # how far forward a pair's feet have swung (a hip's angle on its leg's sign:
+        # a positive angle sends legs 1 and 2 back, legs 3 and 4 forward)
+        - {name: pair_a_seen, perceive: {hip_1.angle: 0.5, hip_3.angle: -0.5}}
+        - {name: pair_b_seen, perceive: {hip_2.angle: 0.5, hip_4.angle: -0.5}}
+      states:
+        - name: swing_a          # legs 1 and 3 lift and swing forward, 2 and 4 sweep back
+          set: {hip_1_target: -0.5, ankle_1_target: 0.5, hip_2_target: 0.5, ankle_2_target: -0.7, hip_3_target: 0.5, ankle_3_target: -0.5, hip_4_target: -0.5, ankle_4_target: 0.7}
+          next: [{to: swing_b, when: pair_a_seen, below: -0.3}]   # 1 and 3 have come forward
+        - name: swing_b          # legs 2 and 4 lift and swing forward, 1 and 3 sweep back
+          set: {hip_1_target: 0.5, ankle_1_target: 0.7, hip_2_target: -0.5, ankle_2_target: -0.5, hip_3_target: -0.5, ankle_3_target: -0.7, hip_4_target: 0.5, ankle_4_target: 0.5}
+          next: [{to: swing_a, when: pair_b_seen, below: -0.3}]   # 2 and 4 have come forward
   - name: joints
     linkage:
       matrix:
-        height: {ankle_1: 1.0, ankle_2: -1.0, ankle_3: -1.0, ankle_4: 1.0}
+        heading: {hip_1: 1.0, hip_2: 1.0, hip_3: 1.0, hip_4: 1.0}
+        hip_1_target: {hip_1: 1.0}
+        ankle_1_target: {ankle_1: 1.0}
+        hip_2_target: {hip_2: 1.0}
+        ankle_2_target: {ankle_2: 1.0}
+        hip_3_target: {hip_3: 1.0}
+        ankle_3_target: {ankle_3: 1.0}
+        hip_4_target: {hip_4: 1.0}
+        ankle_4_target: {ankle_4: 1.0}
+    defaults: {limit: 1.0}
     controllers:
-      - {each: "*.angle", name: "{stem}", kp: 20.0}
-  - name: rates
-    linkage: identity
-    controllers:
-      - {each: "*.rate", name: "{stem}_rate", kp: 0.1, actuator: "{stem}.torque"}
-references:
-  height: 0.6
-  hip_1: {sine: {amplitude: 0.4, period: 0.5, phase: 0.000000}}
-  hip_2: {sine: {amplitude: 0.4, period: 0.5, phase: 3.141593}}
-  hip_3: {sine: {amplitude: 0.4, period: 0.5, phase: 0.000000}}
-  hip_4: {sine: {amplitude: 0.4, period: 0.5, phase: 3.141593}}
-  ankle_1: {sine: {amplitude: 0.2, period: 0.5, phase: -1.570796}}
-  ankle_2: {sine: {amplitude: 0.2, period: 0.5, phase: -1.570796}}
-  ankle_3: {sine: {amplitude: 0.2, period: 0.5, phase: 1.570796}}
-  ankle_4: {sine: {amplitude: 0.2, period: 0.5, phase: 1.570796}}
-
+      # angle loops led by their rates
+      - {name: hip_1, perceive: {hip_1.angle: 1.0, hip_1.rate: 0.2}, kp: 0.5, actuator: hip_1.torque}
+      - {name: ankle_1, perceive: {ankle_1.angle: 1.0, ankle_1.rate: 0.2}, kp: 0.5, actuator: ankle_1.torque}
+      - {name: hip_2, perceive: {hip_2.angle: 1.0, hip_2.rate: 0.2}, kp: 0.5, actuator: hip_2.torque}
+      - {name: ankle_2, perceive: {ankle_2.angle: 1.0, ankle_2.rate: 0.2}, kp: 0.5, actuator: ankle_2.torque}
+      - {name: hip_3, perceive: {hip_3.angle: 1.0, hip_3.rate: 0.2}, kp: 0.5, actuator: hip_3.torque}
+      - {name: ankle_3, perceive: {ankle_3.angle: 1.0, ankle_3.rate: 0.2}, kp: 0.5, actuator: ankle_3.torque}
+      - {name: hip_4, perceive: {hip_4.angle: 1.0, hip_4.rate: 0.2}, kp: 0.5, actuator: hip_4.torque}
+      - {name: ankle_4, perceive: {ankle_4.angle: 1.0, ankle_4.rate: 0.2}, kp: 0.5, actuator: ankle_4.torque}
 expect:
   - {metric: status, eq: truncated}                # 1000 steps, never unhealthy
+  - {metric: plant.x_velocity_mean, ge: 0.5}       # forward at 0.5 m/s or more

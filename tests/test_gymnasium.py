@@ -262,14 +262,12 @@ def test_bipedalwalker_goal_return() -> None:
     assert m["plant"]["return"] >= 300.0, m["plant"]
 
 
-ANT = ("measured with `hpct run gym_ant --seed S` for S in 0-9: 10/10 run the 1000 steps "
-       "without terminating, mean forward speed -0.150 .. 0.124 m/s (none >= 0.5)")
-
-
-@pytest.mark.xfail(strict=True, reason=f"Ant-v5 goal (>= 0.5 m/s for 1000 steps on 10/10) "
-                   f"not reached: {ANT}")
-def test_ant_walks_half_a_metre_a_second() -> None:
+@pytest.mark.parametrize("seed", SEEDS[:2])
+def test_ant_trots_half_a_metre_a_second(seed: int) -> None:
+    """Ant-v5's sequence trot: 1000 steps without terminating, >= 0.5 m/s forward
+    (docs/gymnasium.md: seeds 0-9 and the held-out 1000-1009)."""
     pytest.importorskip("mujoco")
-    m = _episode(CONFIGS / "gym_ant.yaml", 0)
-    assert m["status"] == "truncated", m["status"]
+    m = _episode(CONFIGS / "gym_ant.yaml", seed)
+    assert m["status"] == "truncated" and m["plant"]["episode_steps"] == 1000, m["plant"]
     assert m["plant"]["x_velocity_mean"] >= 0.5, m["plant"]
+    assert m["passed"], _claims(m)
