@@ -231,8 +231,8 @@ CLAIMS: dict[str, list[Claim]] = {
     **{name: [("status", "eq", "terminated", None), ("plant.final_reward", "gt", 50.0, None),
               ("plant.return", "ge", 200.0, None)]
        for name in ("gym_lunarlander", "gym_lunarlander_discrete")},
-    # issue 27: it never falls over (the goal, 0.5 m/s, is a strict xfail in test_gymnasium)
-    "gym_ant": [("status", "eq", "truncated", None)],
+    # issue 27: it trots the 1000 steps without falling over, at 0.5 m/s or more
+    "gym_ant": [("status", "eq", "truncated", None), ("plant.x_velocity_mean", "ge", 0.5, None)],
     # issue 27: it walks at least half the course without a fall (a fall's last reward is
     # -100; reaching the end terminates the episode too)
     "gym_bipedalwalker": [("plant.final_reward", "gt", -100.0, None),

@@ -225,8 +225,8 @@ def test_episodes_sweep_summarises_claims_and_return(tmp_path: Path) -> None:
 
 # measured with `hpct sweep gym_bipedalwalker --seeds 100` (docs/gymnasium.md): no fall
 # and half the course on 100/100 of seeds 0-99 and of seeds 1000-1099 (--set seed=1000);
-# return >= 300 on 0/100 of either (means MEAN0 and MEAN1000)
-BIPEDAL_GOAL = "measured on seeds 0-99: return >= 300 on 0/100 (mean MEAN0, best BEST0)"
+# return >= 300 on 0/100 of either (means 287.5 and 287.4)
+BIPEDAL_GOAL = "measured on seeds 0-99: return >= 300 on 0/100 (mean 287.5, best 291.6)"
 
 
 @pytest.mark.parametrize("seed", SEEDS)
