@@ -68,10 +68,12 @@ levels:                                           # top first
         - {name: pair_b_seen, perceive: {hip_2.angle: 0.5, hip_4.angle: -0.5}}
       states:
         - name: swing_a          # legs 1 and 3 lift and swing forward, 2 and 4 sweep back
-          set: {hip_1_target: -0.5, ankle_1_target: 0.5, hip_2_target: 0.5, ankle_2_target: -0.7, hip_3_target: 0.5, ankle_3_target: -0.5, hip_4_target: -0.5, ankle_4_target: 0.7}
+          set: {hip_1_target: -0.5, ankle_1_target: 0.5, hip_3_target: 0.5, ankle_3_target: -0.5,
+                hip_2_target: 0.5, ankle_2_target: -0.7, hip_4_target: -0.5, ankle_4_target: 0.7}
           next: [{to: swing_b, when: pair_a_seen, below: -0.3}]   # 1 and 3 have come forward
         - name: swing_b          # legs 2 and 4 lift and swing forward, 1 and 3 sweep back
-          set: {hip_1_target: 0.5, ankle_1_target: 0.7, hip_2_target: -0.5, ankle_2_target: -0.5, hip_3_target: -0.5, ankle_3_target: -0.7, hip_4_target: 0.5, ankle_4_target: 0.5}
+          set: {hip_2_target: -0.5, ankle_2_target: -0.5, hip_4_target: 0.5, ankle_4_target: 0.5,
+                hip_1_target: 0.5, ankle_1_target: 0.7, hip_3_target: -0.5, ankle_3_target: -0.7}
           next: [{to: swing_a, when: pair_b_seen, below: -0.3}]   # 2 and 4 have come forward
   - name: joints
     linkage:
