@@ -186,6 +186,17 @@ def test_frames_make_a_video(tmp_path: Path) -> None:
         assert img.size[0] > 0 and getattr(img, "n_frames", 1) >= 2
 
 
+def test_frames_make_a_report(tmp_path: Path) -> None:
+    """`--report` on an env: the page, its traces and a video of the env's frames."""
+    out = tmp_path / "report"
+    result = runner.invoke(app, ["run", str(CONFIGS / "gym_cartpole.yaml"), "--set",
+                                 "timing.duration=0.4", "--report", str(out)])
+    assert result.exit_code in (0, 1), result.output
+    assert (out / "report.html").stat().st_size > 0 and (out / "trace.npz").exists()
+    videos = [p for p in out.iterdir() if p.stem == "video"]
+    assert videos and videos[0].stat().st_size > 0, sorted(p.name for p in out.iterdir())
+
+
 # ------------------------------------------------------------------ the shipped hierarchies
 
 
