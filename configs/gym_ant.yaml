@@ -1,4 +1,5 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
+# docs/gym/ant.md: this hierarchy's figure, numbers and how they were found
 name: gym_ant
 description: >
   Gymnasium's Ant-v5 (MuJoCo's quadruped) trotting by a two-level hierarchy. The gait

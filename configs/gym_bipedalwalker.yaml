@@ -1,4 +1,5 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
+# docs/gym/bipedalwalker.md: this hierarchy's figure, numbers and how they were found
 name: gym_bipedalwalker
 description: >
   Gymnasium's BipedalWalker-v3 walked by a two-level hierarchy. The gait level's

@@ -1,4 +1,5 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
+# docs/gym/cartpole.md: this hierarchy's figure, numbers and how they were found
 name: gym_cartpole
 description: >
   Gymnasium's CartPole-v1 balanced for the whole 500-step episode by four proportional

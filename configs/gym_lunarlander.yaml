@@ -1,4 +1,5 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
+# docs/gym/lunarlander.md: this hierarchy's figure, numbers and how they were found
 name: gym_lunarlander
 description: >
   Gymnasium's LunarLanderContinuous-v3 landed on the pad by two cascades of proportional

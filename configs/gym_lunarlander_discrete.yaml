@@ -1,4 +1,5 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
+# docs/gym/lunarlander_discrete.md: this hierarchy's figure, numbers and how they were found
 name: gym_lunarlander_discrete
 description: >
   Gymnasium's LunarLander-v3 (four discrete actions: nothing, left engine, main engine,

@@ -1,4 +1,5 @@
 # yaml-language-server: $schema=../schema/hpct.schema.json
+# docs/gym/mountaincar.md: this hierarchy's figure, numbers and how they were found
 name: gym_mountaincar
 description: >
   Gymnasium's MountainCarContinuous-v0 driven up the right-hand hill by two loops: the car's
