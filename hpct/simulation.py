@@ -257,7 +257,7 @@ class Simulation:
                 command = hierarchy.tick(signals, own[k])
                 plant.write(actuators, command)
             else:
-                command = hierarchy.tick(channel.sense(signals), own[k])
+                command = channel.tick(hierarchy, signals, own[k])
                 plant.write(actuators, channel.act(command))
             for _ in range(substeps):
                 plant.step()
@@ -320,7 +320,7 @@ class Simulation:
                     command = hierarchy.tick(signals, own[k])
                     plant.write(actuators, command)
                 else:  # the hierarchy sees noisy, late signals; the plant acts late
-                    command = hierarchy.tick(channel.sense(signals), own[k])
+                    command = channel.tick(hierarchy, signals, own[k])
                     plant.write(actuators, channel.act(command))
                 for _ in range(substeps):
                     plant.step()
@@ -406,8 +406,8 @@ class Simulation:
             signals = self._readings[k, :self._n_base]
             channel = self._channel
             if command is None:
-                command = hierarchy.tick(signals if channel is None
-                                         else channel.sense(signals), self._own[k])
+                command = hierarchy.tick(signals, self._own[k]) if channel is None \
+                    else channel.tick(hierarchy, signals, self._own[k])
                 state = hierarchy.buffer if state is None else state
             command = np.asarray(command, dtype=float)
             plant.write(tuple(self.actuators),

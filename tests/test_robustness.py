@@ -159,6 +159,63 @@ def test_lag_changes_the_run_and_no_lag_does_not() -> None:
     assert late["plant"]["max_angle_deg"] != base["plant"]["max_angle_deg"]
 
 
+class _Split:
+    """What Channel.tick hands a hierarchy split by ``delay_above``."""
+
+    def __init__(self) -> None:
+        self.levels = [type("L", (), {"name": n})() for n in ("body", "joints")]
+        self.down: list[float] = []
+
+    def tick_split(self, late: np.ndarray, fresh: np.ndarray, own: np.ndarray, split: int,
+                   delay: Any) -> np.ndarray:
+        assert split == 1
+        self.down.append(float(delay(np.array([late[0]]))[0]))
+        return fresh[:1] * 10.0
+
+
+def test_delays_above_a_level_reach_it_late_and_leave_the_plant_fresh() -> None:
+    """``delay_above``: the upper levels see the late readings, the outputs they send down
+    arrive ``actuation_delay`` ticks late (zero until then), and the named level's command
+    reaches the plant at once, computed from this tick's reading."""
+    ch = Channel(np.zeros(1), 1, 2, 1, stream(0, "noise"))
+    ch.above = "joints"
+    h, applied = _Split(), []
+    for k in range(5):
+        applied.append(ch.act(ch.tick(h, np.array([float(k + 1)]), np.zeros(1)))[0])
+    assert h.down == [0, 0, 1, 1, 2]  # read one tick late, sent down two ticks late
+    assert applied == [10, 20, 30, 40, 50]  # this tick's reading, no actuation delay
+
+
+def test_lag_above_the_joints_is_survived_where_lag_at_the_joints_falls() -> None:
+    """quadruped.yaml, 4 s, 3 control ticks (12.5 ms) of sensing and of actuation lag: with
+    the lag above the joint-rate servo (as the published lag acts above a PD servo) every
+    claim holds; the same lag at the joints makes the stand fall."""
+    lag = "plant.params.randomise={sensing_delay: 3, actuation_delay: 3}"
+    above = _run("quadruped.yaml", "timing.duration=4", lag,
+                 "plant.params.randomise.delay_above=joints", seed=0)
+    assert above.metrics["passed"], above.metrics["expectations"]
+    assert above.metrics["plant"]["randomised"]["actuation_delay"] == 3
+    everywhere = _run("quadruped.yaml", "timing.duration=4", lag, seed=0)
+    assert everywhere.metrics["plant"]["fell"]
+
+
+@pytest.mark.parametrize(("value", "message"), [
+    ("jionts", "no level named 'jionts' (did you mean 'joints'?)"),
+    ("body", "'body' is the top level"),
+])
+@pytest.mark.parametrize("command", ["validate", "run"])
+def test_a_bad_delay_above_is_one_located_line(value: str, message: str, command: str,
+                                               tmp_path: Path) -> None:
+    path = tmp_path / "bad.yaml"
+    path.write_text(f"extends: {CONFIGS / 'quadruped.yaml'}\nplant:\n  params:\n"
+                    f"    randomise:\n      actuation_delay: 3\n      delay_above: {value}\n")
+    result = CliRunner().invoke(app, [command, str(path)])
+    assert result.exit_code == 2, result.output
+    lines = result.output.strip().splitlines()
+    assert len(lines) == 1 and LOCATED.match(lines[0]), result.output
+    assert lines[0].startswith(f"{path}:6:7: plant.params.randomise.delay_above: {message}")
+
+
 # ------------------------------------------------------------------ bad input
 
 

@@ -16,7 +16,11 @@ between the plant and the hierarchy):
 * ``sensing_delay``: the hierarchy sees the (noisy) readings this many control ticks late
   (the first reading until there are enough);
 * ``actuation_delay``: the plant applies the hierarchy's command this many control ticks
-  late (zero until then).
+  late (zero until then);
+* ``delay_above: LEVEL``: the delays enter above that level instead (a servo's place):
+  the levels above it see the late readings and their outputs reach it
+  ``actuation_delay`` ticks late (zero until then); it and the levels below see this
+  tick's readings (noisy: the noise stays on every level) and drive the plant at once.
 
 The hierarchy sees only the noisy, late signals; the plant's metrics and the controllers'
 metrics use the truth (each controller's perception recomputed from the true readings).
@@ -109,6 +113,11 @@ class RandomiseParams(BaseModel):
         None, description="control ticks the plant applies the commands late: N or a range "
         "[lo, hi] drawn per run")
 
+    delay_above: str | None = Field(
+        None, description="a level's name: the delays enter above it (its references "
+        "arrive late, the levels above see late readings); it and the levels below run on "
+        "this tick's readings, as a servo does (none: the delays reach the whole hierarchy)")
+
     @field_validator("noise")
     @classmethod
     def _kinds(cls, v: dict[str, float]) -> dict[str, float]:
@@ -159,8 +168,10 @@ class RandomiseParams(BaseModel):
                 plant: Any = None) -> Channel:
         """The run's sensing and actuation between ``plant`` and the hierarchy."""
         d = self.delays(seed)
-        return Channel(self.noise_std(signals), d.get("sensing_delay", 0),
-                       d.get("actuation_delay", 0), n_actuators, stream(seed, "noise"))
+        ch = Channel(self.noise_std(signals), d.get("sensing_delay", 0),
+                     d.get("actuation_delay", 0), n_actuators, stream(seed, "noise"))
+        ch.above = self.delay_above
+        return ch
 
 
 class Channel:
@@ -177,12 +188,42 @@ class Channel:
         self._seen = np.zeros((sensing_delay + 1, std.size))
         self._sent = np.zeros((actuation_delay + 1, n_actuators))
         self._k = 0
+        # delay_above: the level the delays enter above (its index, once known), this
+        # tick's undelayed reading, and the outputs sent down to that level
+        self.above: str | None = None
+        self._split: int | None = None
+        self._now = self._seen[0]
+        self._down: np.ndarray | None = None
+
+    def tick(self, hierarchy: Any, signals: np.ndarray, own: np.ndarray) -> np.ndarray:
+        """The hierarchy's tick on the true ``signals``: on what it sees of them, and with
+        ``delay_above`` the levels from that one down on this tick's reading, their
+        references late (:meth:`hpct.control.hierarchy.Hierarchy.tick_split`)."""
+        late = self.sense(signals)
+        if self.above is None:
+            return hierarchy.tick(late, own)
+        if self._split is None:
+            self._split = [lv.name for lv in hierarchy.levels].index(self.above)
+        return hierarchy.tick_split(late, self._now, own,
+                                    self._split, self._late_outputs)
+
+    def _late_outputs(self, outputs: np.ndarray) -> np.ndarray:
+        """The outputs reaching the level under the split: ``actuation_delay`` ticks
+        late, zero until then."""
+        d, k = self.actuation_delay, self._k
+        if d == 0:
+            return outputs
+        if self._down is None:
+            self._down = np.zeros((d + 1, outputs.size))
+        self._down[k % (d + 1)] = outputs
+        return self._down[(k - d) % (d + 1)] if k >= d else np.zeros_like(outputs)
 
     def sense(self, signals: np.ndarray) -> np.ndarray:
         """What the hierarchy sees this tick of the true ``signals``."""
         x = signals if self.computed is None else self.computed.apply(signals)
         if self._std is not None:
             x = x + self._std * self._normal(signals.size)
+        self._now = x
         d = self.sensing_delay
         if d == 0:
             return x
@@ -193,10 +234,10 @@ class Channel:
 
     def act(self, command: np.ndarray) -> np.ndarray:
         """What the plant applies this tick of the hierarchy's ``command``; ends the
-        tick."""
+        tick. With ``delay_above`` (once :meth:`tick` has run) the command as it is."""
         d = self.actuation_delay
         k, self._k = self._k, self._k + 1
-        if d == 0:
+        if d == 0 or self._split is not None:  # delay_above: the delay was upstream
             return command
         self._sent[k % (d + 1)] = command
         if k < d:

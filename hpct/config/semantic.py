@@ -85,10 +85,27 @@ def resolve(model: ExperimentConfig, source: str = "") -> Resolved:
     check_disturbances(model, interface, issues)
     check_leg_removals(model, interface, issues)
     check_expectations(model, level_of, interface, issues)
+    _check_delay_above(getattr(params, "randomise", None), levels, issues)
     if issues:
         raise SemanticError(issues)
     return Resolved(model, spec, params, interface, levels, physics_dt, control_dt,
                     dict(model.references), source, level_of)
+
+
+def _check_delay_above(randomise: object, levels: list[LevelSpec],
+                       issues: list[Issue]) -> None:
+    """``plant.params.randomise.delay_above`` names a level with a level above it."""
+    name = getattr(randomise, "delay_above", None)
+    if name is None:
+        return
+    names = [lv.name for lv in levels]
+    loc = ("plant", "params", "randomise", "delay_above")
+    if name not in names:
+        issues.append(Issue(loc, f"no level named {name!r}" + (
+            did_you_mean(name, names) or f"; levels: {', '.join(names)}")))
+    elif names.index(name) == 0:
+        issues.append(Issue(loc, f"{name!r} is the top level: no level is above it for the "
+                            "delays to enter (leave delay_above out for the whole hierarchy)"))
 
 
 def _check_size(model: ExperimentConfig, levels: list[LevelSpec], interface: Interface,

@@ -9,6 +9,7 @@ entries of the linkage under that level; levels are never skipped.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -133,9 +134,28 @@ class Hierarchy:
             fast_tick, self.fast_source = compile_tick(self)
             self.tick = fast_tick  # type: ignore[method-assign, assignment]
             return fast_tick(signals, own_references)
-        above = None
+        above = self._levels(signals, own_references, 0, None)
+        self.tick_count += 1
+        return above[self.actuator_index]
+
+    def tick_split(self, late: np.ndarray, fresh: np.ndarray, own_references: np.ndarray,
+                   split: int, delay: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
+        """One control tick with the sensing and actuation delays above level ``split``
+        (``plant.params.randomise.delay_above``): the levels above it perceive ``late``,
+        it and the levels below ``fresh``, and the outputs of the level above reach it
+        through ``delay``. Always the general tick."""
+        above = self._levels(late, own_references, 0, None, stop=split)
+        above = self._levels(fresh, own_references, split, delay(above))
+        self.tick_count += 1
+        return above[self.actuator_index]
+
+    def _levels(self, signals: np.ndarray, own_references: np.ndarray, start: int,
+                above: np.ndarray | None, stop: int | None = None) -> np.ndarray:
+        """Levels ``start`` to ``stop`` (the bottom when None) of this tick, ``above`` the
+        outputs reaching the first; returns the last one's outputs."""
         tick = self.tick_count
-        for index, level in enumerate(self.levels):
+        for index in range(start, len(self.levels) if stop is None else stop):
+            level = self.levels[index]
             span = level.span
             y = np.matmul(level.perception, signals, out=self.perceptions[span])
             if level.blend is not None:  # the buffer keeps the perceived signal itself
@@ -155,8 +175,8 @@ class Hierarchy:
                 o = level.bank.update(r, y)
             self.outputs[span] = o
             above = o
-        self.tick_count = tick + 1
-        return above[self.actuator_index]  # type: ignore[index]
+        assert above is not None
+        return above
 
     @staticmethod
     def _driven_update(level: Level, r: np.ndarray, y: np.ndarray,
