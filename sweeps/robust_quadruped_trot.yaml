@@ -4,10 +4,11 @@
 # error). Each seed draws from the union of published training ranges
 # (docs/robustness.md): friction 0.1-3.0, payload -1..+3 kg, every link's mass +-20 %,
 # centre of mass +-5 cm, motor strength 0.9-1.1, joint offsets +-0.02 rad, legged_gym's
-# sensor noise, 0-6 control ticks of actuation lag, and 1 m/s pushes every 15 s. The run
-# is shortened to 20 s (the claims' window [10 s, end) is then 10 s long, with the push
-# at 15 s in it). `hpct sweep` prints the fraction of draws that held every claim and
-# the worst draw. Run from the repository root (held-out draws: add --set seed=1000):
+# sensor noise, 0-6 control ticks of actuation lag above the joint-rate level, and 1 m/s
+# pushes every 15 s. The run is shortened to 20 s (the claims' window [10 s, end) is then
+# 10 s long, with the push at 15 s in it). `hpct sweep` prints the fraction of draws that
+# held every claim and the worst draw. Run from the repository root (held-out draws: add
+# --set seed=1000):
 #   hpct sweep sweeps/robust_quadruped_trot.yaml --workers 1
 name: robust_quadruped_trot
 description: >
@@ -25,6 +26,9 @@ set:
     joint_offset: 0.02              # walk-these-ways' motor offset, rad
     noise: {joint_position: 0.01, joint_velocity: 1.5, body_rate: 0.2}   # legged_gym
     actuation_delay: [0, 6]         # control ticks (1/240 s each here)
+    delay_above: joints             # the lag enters above the joint-rate servo, as the
+                                    # published lag enters above a PD servo (the lag at
+                                    # the joints too: --set ...delay_above=null)
   disturbances:                     # legged_gym: up to 1 m/s every 15 s
     - kind: velocity
       target: body
