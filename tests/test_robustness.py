@@ -302,7 +302,8 @@ def test_a_robustness_sweep_prints_the_fraction_and_the_worst_draw(tmp_path: Pat
     result = CliRunner().invoke(app, [
         "sweep", str(ROOT / "sweeps" / "robust_quadruped.yaml"), "--seeds", "3",
         "--workers", "1", "-q", "--store", str(tmp_path / "s.sqlite"),
-        "--set", "timing.duration=2.5", "--set", "disturbances=[]"])
+        "--set", "timing.duration=2.5", "--set", "disturbances=[]",
+        "--set", "plant.params.randomise.delay_above=null"])  # the lag at the joints: falls
     assert result.exit_code in (0, 1), result.output
     assert "every claim" in result.output and "worst draw: seed" in result.output
 
@@ -352,7 +353,8 @@ def test_the_encoder_blend_keeps_the_stand_within_its_claims_under_sensor_noise(
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "issue 31: the standing quadruped under 0-6 ticks (25 ms) of actuation lag. Measured "
+    "issue 31: the standing quadruped under 0-6 ticks (25 ms) of actuation lag at the "
+    "joints (without delay_above; above the joints it holds 48 ticks, 200 ms). Measured "
     "(docs/robustness.md): one tick breaks its claims (roll error 0.073 rad over 8 s, the "
     "joint-rate loops oscillating at 40 Hz), three ticks make it fall; no joint or body "
     "gains tried (57 candidates) held three ticks on a physical draw"))
@@ -371,18 +373,26 @@ def _union(config: str) -> list[str]:
     return [f"{k}={json.dumps(v)}" for k, v in data["set"].items()]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "issue 31 acceptance 1 (>= 99 % of draws): measured 3/200 draws (seeds 0-199) and "
-    "4/200 held-out (1000-1199) held every claim of quadruped.yaml under the union, with "
-    "its joint rates blended with the encoders (0/200 and 0/200 before); one control tick "
-    "(4.2 ms) of actuation lag alone breaks the claims (no draw with lag held), the push "
-    "at 15 s fails most of the rest; without lag and push, 200/200 and 200/200 held out "
-    "(docs/robustness.md)"))
-def test_the_standing_quadruped_holds_its_claims_under_the_union() -> None:
-    """Three draws of the union at the config's own 8 s (before the first push)."""
+def test_the_standing_quadruped_holds_its_claims_under_the_union_but_the_push() -> None:
+    """Three draws of the union (its lag above the joints), at the config's own 8 s: every
+    claim holds (measured 200/200 draws, docs/robustness.md)."""
     for seed in (0, 1, 2):
         overrides = [*_union("quadruped"), "timing.duration=8", "disturbances=[]"]
         assert _run("quadruped.yaml", *overrides, seed=seed).metrics["passed"], seed
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "issue 31 acceptance 1 (>= 99 % of draws): with the lag above the joints, measured "
+    "25/200 draws (12.5 %, seeds 0-199) and HELDOUT held every claim of quadruped.yaml "
+    "under the union, none fell; the 1 m/s push at 15 s fails the rest (pitch over "
+    "1 deg on 141 draws, the height out of its 5 mm band after it on 113), on feet that "
+    "grip (friction under 0.5: 19 of 28 held; over 1: 1 of 139); with the lag at the "
+    "joints 3/200 and 4/200 (docs/robustness.md)"))
+def test_the_standing_quadruped_holds_its_claims_under_the_union() -> None:
+    """Draw 0 of the union to 17 s, past the push at 15 s (measured: pitch error 0.031 rad
+    against 0.01745, the height out of its band after the push)."""
+    overrides = [*_union("quadruped"), "timing.duration=17"]
+    assert _run("quadruped.yaml", *overrides, seed=0).metrics["passed"]
 
 
 @pytest.mark.xfail(strict=True, reason=(

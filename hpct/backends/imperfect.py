@@ -18,8 +18,9 @@ between the plant and the hierarchy):
 * ``actuation_delay``: the plant applies the hierarchy's command this many control ticks
   late (zero until then);
 * ``delay_above: LEVEL``: the delays enter above that level instead (a servo's place):
-  the levels above it see the late readings and their outputs reach it
-  ``actuation_delay`` ticks late (zero until then); it and the levels below see this
+  the levels above it see the late readings and their outputs (the references, a gait's
+  rewrite of the linkage into it) reach it ``actuation_delay`` ticks late (zero until
+  then); it and the levels below see this
   tick's readings (noisy: the noise stays on every level) and drive the plant at once.
 
 The hierarchy sees only the noisy, late signals; the plant's metrics and the controllers'
@@ -208,8 +209,8 @@ class Channel:
                                     self._split, self._late_outputs)
 
     def _late_outputs(self, outputs: np.ndarray) -> np.ndarray:
-        """The outputs reaching the level under the split: ``actuation_delay`` ticks
-        late, zero until then."""
+        """The upper levels' outputs as they reach the level under the split:
+        ``actuation_delay`` ticks late, zero until then."""
         d, k = self.actuation_delay, self._k
         if d == 0:
             return outputs

@@ -142,10 +142,15 @@ class Hierarchy:
                    split: int, delay: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
         """One control tick with the sensing and actuation delays above level ``split``
         (``plant.params.randomise.delay_above``): the levels above it perceive ``late``,
-        it and the levels below ``fresh``, and the outputs of the level above reach it
-        through ``delay``. Always the general tick."""
-        above = self._levels(late, own_references, 0, None, stop=split)
-        above = self._levels(fresh, own_references, split, delay(above))
+        it and the levels below ``fresh``, and every output of the levels above reaches it
+        through ``delay`` (its references, and a gait's rewrite of the linkage into it).
+        Always the general tick."""
+        self._levels(late, own_references, 0, None, stop=split)
+        upper = self.outputs[:self.levels[split].span.start]
+        sent = upper.copy()
+        upper[:] = delay(sent)  # as they arrive, for the levels below; then as sent
+        above = self._levels(fresh, own_references, split, upper[self.levels[split - 1].span])
+        upper[:] = sent
         self.tick_count += 1
         return above[self.actuator_index]
 
