@@ -20,8 +20,8 @@ between the plant and the hierarchy):
 * ``delay_above: LEVEL``: the delays enter above that level instead (a servo's place):
   the levels above it see the late readings and their outputs (the references, a gait's
   rewrite of the linkage into it) reach it ``actuation_delay`` ticks late (zero until
-  then); it and the levels below see this
-  tick's readings (noisy: the noise stays on every level) and drive the plant at once.
+  then); it and the levels below see this tick's readings (noisy: the noise stays on
+  every level) and drive the plant at once.
 
 The hierarchy sees only the noisy, late signals; the plant's metrics and the controllers'
 metrics use the truth (each controller's perception recomputed from the true readings).
@@ -198,8 +198,8 @@ class Channel:
 
     def tick(self, hierarchy: Any, signals: np.ndarray, own: np.ndarray) -> np.ndarray:
         """The hierarchy's tick on the true ``signals``: on what it sees of them, and with
-        ``delay_above`` the levels from that one down on this tick's reading, their
-        references late (:meth:`hpct.control.hierarchy.Hierarchy.tick_split`)."""
+        ``delay_above`` the levels from that one down on this tick's reading, what the
+        levels above send them late (:meth:`hpct.control.hierarchy.Hierarchy.tick_split`)."""
         late = self.sense(signals)
         if self.above is None:
             return hierarchy.tick(late, own)
