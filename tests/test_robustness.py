@@ -383,7 +383,8 @@ def test_the_standing_quadruped_holds_its_claims_under_the_union_but_the_push() 
 
 @pytest.mark.xfail(strict=True, reason=(
     "issue 31 acceptance 1 (>= 99 % of draws): with the lag above the joints, measured "
-    "25/200 draws (12.5 %, seeds 0-199) and HELDOUT held every claim of quadruped.yaml "
+    "25/200 draws (12.5 %, seeds 0-199) and 22/200 (11.0 %) held out (1000-1199) held "
+    "every claim of quadruped.yaml "
     "under the union, none fell; the 1 m/s push at 15 s fails the rest (pitch over "
     "1 deg on 141 draws, the height out of its 5 mm band after it on 113), on feet that "
     "grip (friction under 0.5: 19 of 28 held; over 1: 1 of 139); with the lag at the "
@@ -396,7 +397,10 @@ def test_the_standing_quadruped_holds_its_claims_under_the_union() -> None:
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "issue 31 acceptance 2 (>= 95 % of draws walking at 0.4 m/s, crawl 0.2, A1 0.6): the "
+    "issue 31 acceptance 2 (>= 95 % of draws walking at 0.4 m/s, crawl 0.2, A1 0.6): with "
+    "the lag above the joints, 30 draws (seeds 0-29), hexapod 6/30 and trot 5/30 held no "
+    "fall and the speed within 15 %, every draw with 2 or more ticks falling (draw 0 has "
+    "3; crawl and A1 not swept with it); with the lag at the joints, the "
     "issue-26 configs at 0.4 m/s under the union, 30 draws (seeds 0-29): hexapod 1/30 "
     "(3/30 with the joint rates blended with the encoders), trot 2/30 held no fall and the "
     "speed within 15 %; with the physical factors alone 30/30 and 28/30, with them and "
