@@ -424,7 +424,8 @@ def test_walking_at_the_issues_speed_holds_under_the_union(config: str,
     "and 151/200 (75.5 %) held out (1000-1199) kept every claim of pendulum.yaml under "
     "+-30 % physics, sensor noise and 0-3 ticks of lag; the velocity noise (0.1 m/s) is "
     "what fails it, draw 2 the first; with bob_vx blended with the bob position's rate "
-    "(rate_of, given with --set, not in the config) 200/200 (docs/robustness.md)"))
+    "(rate_of, given with --set, not in the config) 200/200, held out 197/200 "
+    "(docs/robustness.md)"))
 def test_the_cart_pole_keeps_its_claims_under_the_union() -> None:
     """Draws 0-2 of the cart-pole's union, the whole 24 s (a pymunk run is short)."""
     for seed in (0, 1, 2):
