@@ -400,7 +400,7 @@ def test_the_standing_quadruped_holds_its_claims_under_the_union() -> None:
     "issue 31 acceptance 2 (>= 95 % of draws walking at 0.4 m/s, crawl 0.2, A1 0.6): with "
     "the lag above the joints, 30 draws (seeds 0-29), hexapod 6/30 and trot 5/30 held no "
     "fall and the speed within 15 %, every draw with 2 or more ticks falling (draw 0 has "
-    "3; crawl and A1 not swept with it); with the lag at the joints, the "
+    "3; crawl 3/30, A1 1/30 with the encoder blend); with the lag at the joints, the "
     "issue-26 configs at 0.4 m/s under the union, 30 draws (seeds 0-29): hexapod 1/30 "
     "(3/30 with the joint rates blended with the encoders), trot 2/30 held no fall and the "
     "speed within 15 %; with the physical factors alone 30/30 and 28/30, with them and "
