@@ -7,6 +7,14 @@ derivative on the measurement either filtered (state ``y_f' = (y - y_f)/d_filter
 filtered perception (``p_filter``) is a state too, ``y_p' = (y - y_p)/p_filter``, and the
 controller's ``y`` is then ``y_p``. The state of the closed loop is ``[x, z, y_f, y_p]``;
 references do not affect its eigenvalues.
+
+A rate blend (``rate_of: s``, ``rate_blend: T``) perceives ``y + c`` with
+``c' = (s' - y - c) / T`` and ``c = 0`` at the start. When ``y`` is the rate of ``s``
+itself (``P C = S C A`` and ``S C B = 0``, ``S`` picking ``s``), ``s' = y`` and ``c``
+stays 0: noise-free and in continuous time the blend is the perception itself, so it adds
+no state and no term. (A run differences ``s`` once a tick, which differs from ``y`` by
+about half the tick's change of ``y``; the analysis ignores the tick throughout.) A blend
+with any other signal is refused.
 """
 
 from __future__ import annotations
@@ -154,9 +162,6 @@ def _check_linear(experiment: Experiment) -> None:
     r = experiment.resolved
     if not r.spec.linear:
         raise AnalysisError(f"{r.spec.key} is not a linear plant; analyze needs backend linear")
-    if any(c.rate_of for lv in r.levels for c in lv.controllers):
-        raise AnalysisError("a rate blend (`rate_of`) differences a signal each tick; not "
-                            "analysable")
     if any(c.drives for lv in r.levels for c in lv.controllers):
         raise AnalysisError("controllers with `drives` make the loop bilinear; not analysable")
     for lv in r.levels[1:]:
@@ -190,6 +195,10 @@ def _build(experiment: Experiment, inputs: list[str]) -> _Loop:
             p[row[s]] += w
         return p @ C  # row over x
 
+    for c in ctrls:
+        if c.rate_of is not None:
+            _check_blend(c, perception(c), C[row[c.rate_of]] if c.rate_of in row else None,
+                         (A, B))
     deriv = np.zeros((n, width))  # filled row by row for z and y_f
     upper: np.ndarray | None = None
     for li, lv in enumerate(r.levels):
@@ -213,6 +222,22 @@ def _build(experiment: Experiment, inputs: list[str]) -> _Loop:
     closed = deriv.copy()
     closed[:n_x] = np.hstack([A, np.zeros((n_x, width - n_x))]) + B @ U
     return _Loop(closed, state, perception)
+
+
+def _check_blend(c: Any, y: np.ndarray, s: np.ndarray | None,
+                 plant: tuple[np.ndarray, np.ndarray]) -> None:
+    """Accept ``c``'s rate blend only where it is its perception itself: ``y`` (a row over
+    the plant state) the rate of ``s`` (the row of its ``rate_of`` signal), see above."""
+    A, B = plant
+    if s is not None:
+        rate, direct = s @ A, s @ B
+        scale = max(float(np.max(np.abs(rate))), float(np.max(np.abs(y))), 1.0)
+        if np.allclose(rate, y, rtol=0.0, atol=1e-12 * scale) and \
+                np.allclose(direct, 0.0, rtol=0.0, atol=1e-12 * scale):
+            return
+    raise AnalysisError(f"{c.name!r}: rate_of {c.rate_of!r} is not the signal whose rate "
+                        "the controller perceives; only such a blend (the perception "
+                        "itself, noise-free) is analysable")
 
 
 def _output_row(c: Any, y: np.ndarray, ref: np.ndarray, n_x: int,

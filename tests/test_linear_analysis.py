@@ -56,6 +56,32 @@ def test_a_perception_filter_is_one_more_state() -> None:
     assert max(z.real for z in slow.eigenvalues) > max(z.real for z in plain) + 0.05
 
 
+BLEND = "levels.velocity.controllers.vx.rate_of"
+
+
+def test_a_rate_blended_with_its_own_position_is_the_rate_itself() -> None:
+    """``vx`` perceiving ``mass.vx`` blended with ``mass.x``'s rate: the analysis keeps the
+    unblended eigenvalues (no state added), and a noise-free run settles as without the
+    blend (the run differences ``mass.x`` once a 1 ms tick)."""
+    blend = [f"{RHO}=3.0", f"{BLEND}=mass.x", "levels.velocity.defaults.rate_blend=0.2"]
+    plain = analyse(TWO_LEVEL, [f"{RHO}=3.0"])
+    blended = analyse(TWO_LEVEL, blend)
+    assert blended.state == plain.state
+    assert np.array_equal(blended.matrix, plain.matrix)
+    runs = [hpct.load(TWO_LEVEL, o).run().metrics["controllers"]["x"]["settling_time"]
+            for o in ([f"{RHO}=3.0"], blend)]
+    assert runs[1] == pytest.approx(runs[0], abs=0.002)
+
+
+def test_a_blend_with_another_signal_is_refused() -> None:
+    """A blend whose signal's rate is not the perception (``mass.vx`` blended with its own
+    rate, an acceleration) would be a filter the analysis does not model: refused."""
+    from hpct.analysis import AnalysisError
+
+    with pytest.raises(AnalysisError, match=r"rate_of 'mass\.vx' is not the signal whose rate"):
+        analyse(TWO_LEVEL, [f"{BLEND}=mass.vx", "levels.velocity.defaults.rate_blend=0.2"])
+
+
 def test_root_locus_shape() -> None:
     """Circle of centre -k and radius k for rho < 4, double root at -2k at rho = 4, then
     one branch towards -k and one towards -infinity."""
