@@ -69,12 +69,14 @@ def episode(env: Any, act: Any, seed: int, on_reset: Any = None) -> dict[str, An
 
 
 def hierarchy_params() -> int:
-    """Numbers the hierarchy is set by: every non-default gain, limit and linkage weight."""
+    """Numbers the hierarchy is set by: every non-default gain, limit, rate blend time
+    constant and linkage weight."""
     model = hpct.load("pendulum").model
     count = 0
     for level in model.levels:
         for c in level.controllers:
-            count += sum(1 for k in ("kp", "ki", "kd", "limit") if getattr(c, k) is not None)
+            count += sum(1 for k in ("kp", "ki", "kd", "limit", "rate_blend")
+                         if getattr(c, k) is not None)
         if level.linkage is not None and level.linkage.kind == "matrix":
             count += int(np.size(level.linkage.matrix))
     return count

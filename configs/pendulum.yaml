@@ -29,8 +29,11 @@ levels:                                   # top first
   - name: bob_velocity
     linkage: identity
     controllers:
-      # output: lean reference (m); the bob accelerates at about g * lean / rod_length
-      - {name: bob_vx, perceive: bob.vx, kp: 0.45}
+      # output: lean reference (m); the bob accelerates at about g * lean / rod_length.
+      # The perceived velocity is corrected, slower than 0.2 s, by the rate of change of
+      # bob.x (rate_of): a noisy velocity sensor then does not make the bob wander; without
+      # noise it is the velocity itself (docs/robustness.md, issue 31 acceptance 3)
+      - {name: bob_vx, perceive: bob.vx, kp: 0.45, rate_of: bob.x, rate_blend: 0.2}
   - name: lean
     linkage: identity
     controllers:

@@ -18,7 +18,7 @@ expect:
   - {metric: status, eq: ok}
   - {metric: plant.fell, eq: true}
   - {metric: plant.hit_track_end, eq: false}
-  # dragged at about 5.5 g the pole trails at most 55 deg from upright (measured 55.1)
+  # dragged at about 5.5 g the pole trails at most 55 deg from upright (measured 55.3)
   - {metric: plant.min_angle_deg, gt: 50.0}
   - {metric: plant.final_angle_deg, gt: 90.0}
   # the bob never gets to +1 m: the cart ends 1.95 km the other way

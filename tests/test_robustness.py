@@ -419,25 +419,20 @@ def test_walking_at_the_issues_speed_holds_under_the_union(config: str,
     assert result.metrics["passed"]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "issue 31 acceptance 3 (>= 95 % of draws): measured 150/200 (75.0 %, seeds 0-199) "
-    "and 151/200 (75.5 %) held out (1000-1199) kept every claim of pendulum.yaml under "
-    "+-30 % physics, sensor noise and 0-3 ticks of lag; the velocity noise (0.1 m/s) is "
-    "what fails it, draw 2 the first; with bob_vx blended with the bob position's rate "
-    "(rate_of, given with --set, not in the config) 200/200, held out 197/200 "
-    "(docs/robustness.md)"))
 def test_the_cart_pole_keeps_its_claims_under_the_union() -> None:
-    """Draws 0-2 of the cart-pole's union, the whole 24 s (a pymunk run is short)."""
+    """Issue 31 acceptance 3 (>= 95 % of draws): draws 0-2 of the cart-pole's union, the
+    whole 24 s (a pymunk run is short), keep every claim of pendulum.yaml (measured
+    200/200 draws, held out 197/200: docs/robustness.md)."""
     for seed in (0, 1, 2):
-        assert _run("pendulum.yaml", *_union("pendulum"), seed=seed).metrics["passed"], seed
+        result = _run("pendulum.yaml", *_union("pendulum"), seed=seed)
+        assert result.metrics["passed"], (seed, result.metrics["expectations"])
 
 
-def test_the_cart_pole_blended_with_its_position_rate_keeps_its_claims() -> None:
-    """Draw 2 of the cart-pole's union, the first that fails as shipped: with ``bob_vx``
-    perceiving the bob's velocity corrected, slower than 0.2 s, by the rate of change of
-    its position (measured 200 of 200 draws), it keeps every claim."""
-    blend = ("levels.1.controllers.0.rate_of=bob.x", "levels.1.controllers.0.rate_blend=0.2")
+def test_the_cart_pole_needs_its_blend_under_the_union() -> None:
+    """Draw 2 of the cart-pole's union fails without ``bob_vx``'s blend with the bob
+    position's rate (150/200 draws held without it): the blend is what holds it."""
     shipped = _run("pendulum.yaml", *_union("pendulum"), seed=2)
-    assert not shipped.metrics["passed"]
-    blended = _run("pendulum.yaml", *_union("pendulum"), *blend, seed=2)
-    assert blended.metrics["passed"], blended.metrics["expectations"]
+    assert shipped.metrics["passed"]
+    plain = _run("pendulum.yaml", *_union("pendulum"), "levels.1.controllers.0.rate_of=null",
+                 seed=2)
+    assert not plain.metrics["passed"]
