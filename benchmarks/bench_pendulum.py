@@ -3,11 +3,12 @@
 Both sides drive the same pymunk plant (``configs/pendulum.yaml``: 1 ms physics, 4 ms
 control, 24 s with both reference steps and the push) with the same four proportional
 controllers, in this one process. The hand loop is what one would write without hpct:
-read six signals, four lines of P control (with the bob_x output cap), write the force,
-step, ``after_tick``. It reproduces the hpct run's bob trajectory to the last bit, which
-this script checks, so both sides do the same work. Runs are interleaved and the best of
-``--repeat`` is kept for each side (the machine may be shared). Goal: ratio >= 0.8
-(issue 16; issue 3 asked 0.5). Numbers: docs/performance.md.
+read four signals, four lines of P control (with the bob_x output cap) and three of
+bob_vx's rate blend (its velocity corrected by the bob position's differenced rate,
+``rate_of``), write the force, step, ``after_tick``. It reproduces the hpct run's bob
+trajectory to the last bit, which this script checks, so both sides do the same work.
+Runs are interleaved and the best of ``--repeat`` is kept for each side (the machine may
+be shared). Goal: ratio >= 0.8 (issue 16; issue 3 asked 0.5). Numbers: docs/performance.md.
 
     python benchmarks/bench_pendulum.py [--repeat 5]
 """
@@ -37,12 +38,16 @@ def hpct_loop() -> tuple[float, int, np.ndarray]:
     return wall, int(result.metrics["steps"]), ro.perception[:, ro.index("bob_x")]
 
 
-def _gain(experiment: hpct.experiment.Experiment, name: str, attr: str) -> float:
+def _gain_of(experiment: hpct.experiment.Experiment, name: str, attr: str) -> object:
     for level in experiment.resolved.levels:
         for c in level.controllers:
             if c.name == name:
-                return float(getattr(c, attr))
+                return getattr(c, attr)
     raise KeyError(name)
+
+
+def _gain(experiment: hpct.experiment.Experiment, name: str, attr: str) -> float:
+    return float(_gain_of(experiment, name, attr))  # type: ignore[arg-type]
 
 
 def hand_loop() -> tuple[float, int, np.ndarray]:
@@ -52,6 +57,10 @@ def hand_loop() -> tuple[float, int, np.ndarray]:
     k0, k1, k2, k3 = (_gain(experiment, n, "kp") for n in ("bob_x", "bob_vx", "lean",
                                                            "cart_vx"))
     cap = _gain(experiment, "bob_x", "high")
+    assert _gain_of(experiment, "bob_vx", "rate_of") == "bob.x"  # the blend written below
+    dt = r.control_dt
+    beta = dt / (_gain(experiment, "bob_vx", "rate_blend") + dt)
+    previous = correction = 0.0
     ticks = round(r.model.timing.duration / r.control_dt)
     names = [c.name for lv in r.levels for c in lv.controllers]
     reference = experiment.reference_table(np.arange(ticks) * r.control_dt)[:, names.index("bob_x")]
@@ -72,7 +81,10 @@ def hand_loop() -> tuple[float, int, np.ndarray]:
         b, bv, c, cv = plant.read(NAMES)
         bob[k] = b
         velocity = min(max(k0 * (reference[k] - b), -cap), cap)   # bob_x
-        lean = k1 * (velocity - bv)                                  # bob_vx
+        rate = (b - previous) / dt if k else bv                      # bob_vx's blend
+        previous = b
+        correction += beta * ((rate - bv) - correction)
+        lean = k1 * (velocity - (bv + correction))                   # bob_vx
         cart_velocity = -k2 * (lean - (b - c))                       # lean, linkage -1
         command[0] = k3 * (cart_velocity - cv)                       # cart_vx -> force
         plant.write(force, command)
