@@ -744,3 +744,61 @@ def test_with_the_arrive_swing_a_support_foot_off_the_ground_reaches_down() -> N
         assert gait.state[1] == STANCE  # 10 ms off: still support
         gait.update(np.zeros(3), _perceptions(home, contact))
         assert gait.state[1] == after
+
+
+def test_a_step_that_lands_off_the_plane_of_the_other_feet_raises_the_swings() -> None:
+    """Flat ground, however the body sways: no extra height; a step that lands 4 cm off
+    its lift-off's height over the plane of the other support feet: step_height more."""
+    from hpct.control.gait.terrain import UNEVEN_BAND, Unevenness
+
+    feet, down = _home(4), np.ones(4, dtype=bool)
+    uneven = Unevenness(4)
+    uneven.start(feet)
+    down[0] = False
+    tilted = feet.copy()
+    tilted[:, 2] += 0.01 + 0.05 * tilted[:, 0]  # the body rose 1 cm and pitched 3 deg
+    uneven.lift(0, feet, down)
+    uneven.touch(0, tilted, down)
+    assert uneven.value == pytest.approx(0.0, abs=1e-9)
+    assert uneven.extra(0.05) == 0.0
+    uneven.lift(0, feet, down)
+    feet[0, 2] += 0.04  # landed on a 4 cm bump
+    uneven.touch(0, feet, down)
+    assert uneven.value == pytest.approx(0.04)
+    assert uneven.extra(0.05) == pytest.approx(0.05)
+    for _ in range(1000):  # 10 s: forgotten slowly
+        uneven.tick(DT)
+    assert UNEVEN_BAND < uneven.value < 0.04
+
+
+def test_feet_standing_off_one_plane_when_walking_begins_raise_the_swings() -> None:
+    from hpct.control.gait.terrain import Unevenness, plane_height
+
+    feet = _home(6)
+    flat = Unevenness(6)
+    flat.start(feet)
+    assert flat.extra(0.05) == 0.0
+    feet[3, 2] -= 0.04  # one foot in a hollow
+    rough = Unevenness(6)
+    rough.start(feet)
+    assert rough.extra(0.05) == pytest.approx(0.05)
+    line = np.zeros((3, 3))
+    line[:, 0] = [0.2, 0.0, -0.2]
+    line[:, 1] = [0.001, -0.001, 0.001]  # nearly in a line: no plane across it
+    line[1, 2] = 0.01
+    assert abs(plane_height(line, np.ones(3, dtype=bool), 0.0, 0.3)) < 0.5
+
+
+def test_the_sequencer_swings_higher_once_a_step_has_landed_off_the_plane() -> None:
+    gait = GaitSequencer(_settings(swing="arrive"), DT)
+    feet, contact = _home(4), np.ones(4)
+    stride = np.array([0.1, 0.0, 0.0])
+    gait.update(stride, _perceptions(feet, contact))
+    assert gait.state[2] == SWING  # the wave lifts the rear left leg first
+    feet[2, 2] += 0.04  # and it lands on a bump
+    for _ in range(30):
+        gait.update(stride, _perceptions(feet, contact))
+        if gait.state[2] == STANCE:
+            break
+    assert gait.state[2] == STANCE
+    assert gait.uneven.extra(0.05) == pytest.approx(0.05)

@@ -27,6 +27,7 @@ from hpct.control.gait.patterns import TRAVEL
 from hpct.control.gait.settings import GaitSettings
 from hpct.control.gait.support import body_shift, regroup, support_offsets
 from hpct.control.gait.swing import heading_lead, landing, swing_point, turned
+from hpct.control.gait.terrain import Unevenness
 
 STANCE, SWING, DESCEND, SEEK = 0, 1, 2, 3
 TRAVEL_BAND = 0.03  # m/s of stride: the hysteresis of a switch of travel order
@@ -90,6 +91,7 @@ class GaitSequencer:
         self.place = np.zeros(2)  # (x, y) the placement loop adds to every landing
         self.ground = np.full(n, np.nan)  # arrive: the highest support foot at lift-off
         self.off = np.zeros(n)  # s a support foot has been sensed off the ground (arrive)
+        self.uneven = Unevenness(n)  # arrive: the ground's unevenness, felt by the feet
 
     # ------------------------------------------------------------------ the tick's phases
 
@@ -107,6 +109,7 @@ class GaitSequencer:
             self._stand(out, feet, contact)
             return out
         self._begin(feet, stride)
+        self.uneven.tick(self.dt)
         self._place(feet, contact)
         self._advance_phase()
         local, due = self._windows()
@@ -159,6 +162,7 @@ class GaitSequencer:
         remaining leg is stepping, and the order of the direction of travel."""
         if self.home is None:
             self.home = feet.copy()
+            self.uneven.start(feet)
         if self.regroup_pending and bool((self.state[self.present] == STANCE).all()):
             self._regroup()
         if self.settings.cycle.travel_offsets is not None:
@@ -431,6 +435,7 @@ class GaitSequencer:
                             self.settings.step.reach)
 
     def _start_swing(self, i: int, foot: np.ndarray, land: np.ndarray) -> None:
+        self.uneven.lift(i, self._feet, self.state == STANCE)
         self.ground[i] = np.nan
         self.state[i] = SWING
         self.reseating[i] = False
@@ -485,9 +490,10 @@ class GaitSequencer:
         """Leg i's target on its swing now."""
         ground = None if np.isnan(self.ground[i]) else float(self.ground[i])
         return swing_point(self.lift[i], self.land[i], self.progress[i], self.settings.step,
-                           self.home, ground)
+                           self.home, ground, self.uneven.extra(self.settings.step.step_height))
 
     def _touch(self, i: int) -> None:
+        self.uneven.touch(i, self._feet, self.state == STANCE)
         self.state[i] = STANCE
         self.reseating[i] = False
         self.touchdowns += 1

@@ -87,17 +87,19 @@ def rotated(home: np.ndarray, stride: np.ndarray, period: float) -> np.ndarray:
 
 
 def swing_point(a: np.ndarray, b: np.ndarray, s: float, step: StepSettings,
-                home: np.ndarray | None, ground: float | None = None) -> np.ndarray:
+                home: np.ndarray | None, ground: float | None = None, extra: float = 0.0
+                ) -> np.ndarray:
     """The foot's target at progress ``s`` of a swing from ``a`` to ``b``: a sine arc
     ``step_height`` high over the chord (``swing: arc``), swung round the footprint centre
     for ``turn: rotate`` (angle and radius about it eased together), the ``clear`` path,
-    or the ``arrive`` path, which clears ``step_height`` over the highest of lift-off,
-    landing and ``ground`` (the highest support foot, body frame; none: not counted)."""
+    or the ``arrive`` path, which clears ``step_height`` (plus ``extra``, for uneven ground)
+    over the highest of lift-off, landing and ``ground`` (the highest support foot, body
+    frame; none: not counted)."""
     if step.swing == "clear":
         return _clear(a, b, s, step.step_height)
     if step.swing == "arrive":
         top = max(a[2], b[2]) if ground is None else max(a[2], b[2], ground)
-        return _arrive(a, b, s, top + step.step_height)
+        return _arrive(a, b, s, top + step.step_height + extra)
     ease = s * s * (3.0 - 2.0 * s)
     z = a[2] + (b[2] - a[2]) * s + step.step_height * math.sin(math.pi * s)
     if step.turn == "rotate" and home is not None:
