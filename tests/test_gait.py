@@ -749,8 +749,11 @@ def test_with_the_arrive_swing_a_support_foot_off_the_ground_reaches_down() -> N
 def test_a_step_that_lands_off_the_plane_of_the_other_feet_raises_the_swings() -> None:
     """Flat ground, however the body sways: no extra height; a step that lands 4 cm off
     its lift-off's height over the plane of the other support feet: step_height more."""
+    from hpct.control.gait.settings import StepSettings
     from hpct.control.gait.terrain import UNEVEN_BAND, Unevenness
 
+    step, a, b = StepSettings(step_height=0.05, reach=0.15), np.zeros(3), np.zeros(3)
+    b[0] = 0.15  # a step of reach: the whole amount
     feet, down = _home(4), np.ones(4, dtype=bool)
     uneven = Unevenness(4)
     uneven.start(feet)
@@ -760,28 +763,31 @@ def test_a_step_that_lands_off_the_plane_of_the_other_feet_raises_the_swings() -
     uneven.lift(0, feet, down)
     uneven.touch(0, tilted, down)
     assert uneven.value == pytest.approx(0.0, abs=1e-9)
-    assert uneven.extra(0.05) == 0.0
+    assert uneven.extra(step, a, b) == 0.0
     uneven.lift(0, feet, down)
     feet[0, 2] += 0.04  # landed on a 4 cm bump
     uneven.touch(0, feet, down)
     assert uneven.value == pytest.approx(0.04)
-    assert uneven.extra(0.05) == pytest.approx(0.05)
+    assert uneven.extra(step, a, b) == pytest.approx(0.05)
+    assert uneven.extra(step, a, b / 4) == pytest.approx(0.0125)  # a quarter as long
     for _ in range(1000):  # 10 s: forgotten slowly
         uneven.tick(DT)
     assert UNEVEN_BAND < uneven.value < 0.04
 
 
 def test_feet_standing_off_one_plane_when_walking_begins_raise_the_swings() -> None:
+    from hpct.control.gait.settings import StepSettings
     from hpct.control.gait.terrain import Unevenness, plane_height
 
+    step, a, b = StepSettings(step_height=0.05, reach=0.15), np.zeros(3), np.full(3, 0.2)
     feet = _home(6)
     flat = Unevenness(6)
     flat.start(feet)
-    assert flat.extra(0.05) == 0.0
+    assert flat.extra(step, a, b) == 0.0
     feet[3, 2] -= 0.04  # one foot in a hollow
     rough = Unevenness(6)
     rough.start(feet)
-    assert rough.extra(0.05) == pytest.approx(0.05)
+    assert rough.extra(step, a, b) == pytest.approx(0.05)
     line = np.zeros((3, 3))
     line[:, 0] = [0.2, 0.0, -0.2]
     line[:, 1] = [0.001, -0.001, 0.001]  # nearly in a line: no plane across it
@@ -801,4 +807,4 @@ def test_the_sequencer_swings_higher_once_a_step_has_landed_off_the_plane() -> N
         if gait.state[2] == STANCE:
             break
     assert gait.state[2] == STANCE
-    assert gait.uneven.extra(0.05) == pytest.approx(0.05)
+    assert gait.uneven.extra(gait.settings.step, np.zeros(3), np.ones(3)) == pytest.approx(0.05)

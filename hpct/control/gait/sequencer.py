@@ -489,8 +489,9 @@ class GaitSequencer:
     def _arc(self, i: int) -> np.ndarray:
         """Leg i's target on its swing now."""
         ground = None if np.isnan(self.ground[i]) else float(self.ground[i])
+        extra = self.uneven.extra(self.settings.step, self.lift[i], self.land[i])
         return swing_point(self.lift[i], self.land[i], self.progress[i], self.settings.step,
-                           self.home, ground, self.uneven.extra(self.settings.step.step_height))
+                           self.home, ground, extra)
 
     def _touch(self, i: int) -> None:
         self.uneven.touch(i, self._feet, self.state == STANCE)

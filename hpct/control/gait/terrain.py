@@ -5,7 +5,11 @@ A step that lands higher or lower than it lifted off, measured against the plane
 other support feet (so that the body's own rise, pitch and roll cancel), says the ground
 is uneven; so do feet that stand off one plane when walking begins. The largest such
 offset is held, decaying slowly; once it passes UNEVEN_BAND the swings rise by up to
-``step_height`` more (the full amount UNEVEN_SPAN above the band). On flat ground the
+``step_height`` more (the full amount UNEVEN_SPAN above the band), in proportion to the
+step's length up to ``reach``: a long step crosses more of the ground the foot has not
+felt (at 0.4 m/s the tripod's and the trot's steps take the whole amount; the trot's
+rough-ground config at 0.1 m/s, whose steps are a quarter as long, tilted 5.3 deg with it
+all, over its 5 deg claim, 4.0 deg without). On flat ground the
 offsets stay under the band (measured at every speed and turn the walking configs take:
 at most 17 mm, the crawl at 0.3 m/s), so the swings there are unchanged.
 """
@@ -13,6 +17,8 @@ at most 17 mm, the crawl at 0.3 m/s), so the swings there are unchanged.
 from __future__ import annotations
 
 import numpy as np
+
+from hpct.control.gait.settings import StepSettings
 
 UNEVEN_BAND = 0.02  # m: an offset up to this is flat ground (the body's own sway)
 UNEVEN_SPAN = 0.005  # m above the band over which the extra height rises to step_height
@@ -71,6 +77,9 @@ class Unevenness:
             self.value = max(self.value, abs(self._over(i, feet, down) - self._lift[i]))
         self._lift[i] = np.nan
 
-    def extra(self, step_height: float) -> float:
-        """The swing height to add (m): 0 on flat ground, up to ``step_height``."""
-        return step_height * min(1.0, max(0.0, (self.value - UNEVEN_BAND) / UNEVEN_SPAN))
+    def extra(self, step: StepSettings, a: np.ndarray, b: np.ndarray) -> float:
+        """The height to add to a swing from ``a`` to ``b`` (m): 0 on flat ground, up to
+        ``step_height`` for a step of ``reach`` or longer."""
+        uneven = min(1.0, max(0.0, (self.value - UNEVEN_BAND) / UNEVEN_SPAN))
+        length = min(1.0, float(np.hypot(*(b - a)[:2])) / step.reach)
+        return step.step_height * uneven * length
