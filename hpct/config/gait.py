@@ -78,7 +78,10 @@ class Gait(Strict):
         "travel over the ground done by three quarters of the swing, then down past the "
         "landing point; a foot not down when its swing time is over descends on without "
         "holding the cycle; the swing runs on its own clock, clears step_height over the "
-        "highest support foot as well (a riser the feet ahead stand on), and a support foot "
+        "highest support foot as well (a riser the feet ahead stand on), and up to "
+        "step_height higher on ground the feet have felt to be uneven (steps landing over "
+        "2 cm off the plane of the other feet; in proportion to the step's length up to "
+        "reach); a support foot "
         "sensed off the ground for 20 ms reaches down for it, also while standing: the "
         "default, every shipped walking config's)",
     )
