@@ -199,19 +199,15 @@ def _ground(kind: str) -> list[str]:
             f"direction: {way}{landing}}}", "metrics.plant_window=[2.0, null]"]
 
 
-ROUGH = ("it falls (20 s, seed 0; 60 s: the hexapod at 0.000 m/s on +-4 and +-5 cm); "
-         "before the velocity rows the same footing walked +-4 cm at 0.386 m/s (hexapod) and "
-         "0.230 m/s (trot) without a fall (20 s, seed 0); what binds on the velocity rows was "
-         "not measured")
 UP = ("it falls at the first riser (20 s, seed 0; 60 s: 0 of 5 cleared, 0.022 m/s): the "
       "front feet meet the riser on 5 cm steps (the stairs configs' 11 cm steps climb at "
       "0.1 m/s)")
 TERRAIN: list[tuple[str, str, str | None]] = [
-    ("hexapod_walk", "rough0.04", ROUGH),
-    ("hexapod_walk", "rough0.05", ROUGH),
+    ("hexapod_walk", "rough0.04", None),
+    ("hexapod_walk", "rough0.05", None),
     ("hexapod_walk", "stairs0.04-up", UP),
     ("hexapod_walk", "stairs0.04-down", None),
-    ("quadruped_trot", "rough0.04", ROUGH),
+    ("quadruped_trot", "rough0.04", None),
     ("quadruped_trot", "stairs0.04-up", UP),
 ]
 

@@ -7,9 +7,12 @@ is uneven; so do feet that stand off one plane when walking begins. The largest 
 offset is held, decaying slowly; once it passes UNEVEN_BAND the swings rise by up to
 ``step_height`` more (the full amount UNEVEN_SPAN above the band), in proportion to the
 step's length up to ``reach``: a long step crosses more of the ground the foot has not
-felt (at 0.4 m/s the tripod's and the trot's steps take the whole amount; the trot's
-rough-ground config at 0.1 m/s, whose steps are a quarter as long, tilted 5.3 deg with it
-all, over its 5 deg claim, 4.0 deg without). On flat ground the
+felt (the hexapod's steps at 0.4 m/s on +-4 cm ground are 12 cm long on average and
+rise 3.9 cm more; the trot's rough-ground config at 0.1 m/s, with 3 cm steps, 1.0 cm
+more: with the whole amount it tilted 5.3 deg, over its 5 deg claim, 4.0 deg without,
+4.2 deg with this). On rough ground the offsets are larger than the ground's own
+(tens of cm at times: a plane fitted over support feet nearly in a line is poorly
+fixed across it, hence MAX_SLOPE), so there the measure acts as a switch. On flat ground the
 offsets stay under the band (measured at every speed and turn the walking configs take:
 at most 17 mm, the crawl at 0.3 m/s), so the swings there are unchanged.
 """
