@@ -32,14 +32,12 @@ MAX_SLOPE = 1.0  # the steepest plane of the feet fitted (45 deg)
 def plane_height(feet: np.ndarray, down: np.ndarray, x: float, y: float) -> float:
     """The height (body frame) at (x, y) of the plane through the feet ``down`` (a least
     squares fit about their centroid, no steeper than MAX_SLOPE either way: feet nearly
-    in a line fix no plane across it; their mean height with fewer than three; nan with
-    none)."""
+    in a line fix no plane across it); nan with fewer than three feet (two fix no plane:
+    the A1's trot rocks its third foot 3-5 cm about the line of the other two)."""
     f = feet[down]
-    if len(f) == 0:
+    if len(f) < 3:
         return float("nan")
     m = f.mean(axis=0)
-    if len(f) < 3:
-        return float(m[2])
     d = f - m
     slope = np.linalg.lstsq(d[:, :2], d[:, 2], rcond=None)[0]
     sx, sy = np.clip(slope, -MAX_SLOPE, MAX_SLOPE)
@@ -67,8 +65,8 @@ class Unevenness:
     def _over(self, i: int, feet: np.ndarray, down: np.ndarray) -> float:
         others = down.copy()
         others[i] = False
-        base = plane_height(feet, others, float(feet[i][0]), float(feet[i][1]))
-        return float(feet[i][2]) - (float(feet[i][2]) if np.isnan(base) else base)
+        return float(feet[i][2]) - plane_height(feet, others, float(feet[i][0]),
+                                                float(feet[i][1]))
 
     def lift(self, i: int, feet: np.ndarray, down: np.ndarray) -> None:
         """Leg i lifts off; ``down``: the legs in support."""
@@ -76,8 +74,9 @@ class Unevenness:
 
     def touch(self, i: int, feet: np.ndarray, down: np.ndarray) -> None:
         """Leg i's step ends on the ground: how far it landed off its lift-off's height."""
-        if not np.isnan(self._lift[i]):
-            self.value = max(self.value, abs(self._over(i, feet, down) - self._lift[i]))
+        rise = abs(self._over(i, feet, down) - self._lift[i])
+        if not np.isnan(rise):  # both ends measured over a plane of three feet or more
+            self.value = max(self.value, rise)
         self._lift[i] = np.nan
 
     def extra(self, step: StepSettings, a: np.ndarray, b: np.ndarray) -> float:
