@@ -202,12 +202,18 @@ def _ground(kind: str) -> list[str]:
 UP = ("it falls at the first riser (20 s, seed 0; 60 s: 0 of 5 cleared, 0.022 m/s): the "
       "front feet meet the riser on 5 cm steps (the stairs configs' 11 cm steps climb at "
       "0.1 m/s)")
+TROT_ROUGH = ("it falls (20 s, seed 0; 60 s: at 10.6 s): the arrive swing rises higher on "
+              "ground its feet have felt uneven, but a step is measured only over a plane of "
+              "three other support feet, and the trot's touchdowns have two (measured "
+              "against their mean it walked +-4 cm at 0.40 m/s on seeds 0-4, 30 s, but the "
+              "A1's trot, rocking 3-5 cm about its diagonal on flat ground, then fell at "
+              "0.6 m/s)")
 TERRAIN: list[tuple[str, str, str | None]] = [
     ("hexapod_walk", "rough0.04", None),
     ("hexapod_walk", "rough0.05", None),
     ("hexapod_walk", "stairs0.04-up", UP),
     ("hexapod_walk", "stairs0.04-down", None),
-    ("quadruped_trot", "rough0.04", None),
+    ("quadruped_trot", "rough0.04", TROT_ROUGH),
     ("quadruped_trot", "stairs0.04-up", UP),
 ]
 

@@ -2,19 +2,20 @@
 height.
 
 A step that lands higher or lower than it lifted off, measured against the plane of the
-other support feet (so that the body's own rise, pitch and roll cancel), says the ground
-is uneven; so do feet that stand off one plane when walking begins. The largest such
-offset is held, decaying slowly; once it passes UNEVEN_BAND the swings rise by up to
-``step_height`` more (the full amount UNEVEN_SPAN above the band), in proportion to the
-step's length up to ``reach``: a long step crosses more of the ground the foot has not
-felt (the hexapod's steps at 0.4 m/s on +-4 cm ground are 12 cm long on average and
-rise 3.9 cm more; the trot's rough-ground config at 0.1 m/s, with 3 cm steps, 1.0 cm
-more: with the whole amount it tilted 5.3 deg, over its 5 deg claim, 4.0 deg without,
-4.2 deg with this). On rough ground the offsets are larger than the ground's own
-(tens of cm at times: a plane fitted over support feet nearly in a line is poorly
-fixed across it, hence MAX_SLOPE), so there the measure acts as a switch. On flat ground the
-offsets stay under the band (measured at every speed and turn the walking configs take:
-at most 17 mm, the crawl at 0.3 m/s), so the swings there are unchanged.
+other support feet (so that the body's own rise, pitch and roll cancel; only where three
+or more fix one, at lift-off and at touchdown), says the ground is uneven; so do feet
+that stand off one plane when walking begins. The largest such offset is held, decaying
+slowly; once it passes UNEVEN_BAND the swings rise by up to ``step_height`` more (the
+full amount UNEVEN_SPAN above the band), in proportion to the step's length up to
+``reach``: a long step crosses more of the ground the foot has not felt (the hexapod's
+steps at 0.4 m/s on +-4 cm ground are 12 cm long on average and rise 3.9 cm more;
+measured against the mean of two feet where no plane was fixed, the trot's rough-ground
+config at 0.1 m/s tilted 5.3 deg with the whole amount on its 3 cm steps, over its 5 deg
+claim, 4.2 deg with this). On rough ground the offsets read larger than the ground's own
+(tens of cm at times: a plane fitted over support feet nearly in a line is poorly fixed
+across it, hence MAX_SLOPE), so there the measure acts as a switch. On flat ground the
+offsets stay under the band (measured at every speed and turn of the walking matrix: at
+most 17 mm, the crawl at 0.3 m/s), so the swings there are unchanged.
 """
 
 from __future__ import annotations
