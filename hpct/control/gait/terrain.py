@@ -15,7 +15,8 @@ claim, 4.2 deg with this). On rough ground the offsets read larger than the grou
 (tens of cm at times: a plane fitted over support feet nearly in a line is poorly fixed
 across it, hence MAX_SLOPE), so there the measure acts as a switch. On flat ground the
 offsets stay under the band (measured at every speed and turn of the walking matrix: at
-most 17 mm, the crawl at 0.3 m/s), so the swings there are unchanged.
+most 17 mm, the crawl at 0.3 m/s, with the two-foot mean still counted; the worst cases
+again since: at most 13.5 mm, the A1 at 0.6 m/s), so the swings there are unchanged.
 """
 
 from __future__ import annotations
