@@ -199,9 +199,11 @@ def _ground(kind: str) -> list[str]:
             f"direction: {way}{landing}}}", "metrics.plant_window=[2.0, null]"]
 
 
-UP = ("it falls at the first riser (20 s, seed 0; 60 s: 0 of 5 cleared, 0.022 m/s): the "
-      "front feet meet the riser on 5 cm steps (the stairs configs' 11 cm steps climb at "
-      "0.1 m/s)")
+UP = ("it falls (20 s, seed 0; 60 s: the hexapod clears 3 of 5 risers, 0.027 m/s, the trot "
+      "0 of 5, 0.028 m/s): the front feet meet each riser unwarned on 5 cm steps; once a step "
+      "has landed a riser higher the swings rise 10 cm, but the middle and rear feet still "
+      "come down late on the lower tread, the tripod waits for support and the front feet "
+      "lose the ground (the stairs configs' 11 cm steps climb at 0.1 m/s)")
 TROT_ROUGH = ("it falls (20 s, seed 0; 60 s: at 10.6 s): the arrive swing rises higher on "
               "ground its feet have felt uneven, but a step is measured only over a plane of "
               "three other support feet, and the trot's touchdowns have two (measured "
@@ -213,6 +215,8 @@ TERRAIN: list[tuple[str, str, str | None]] = [
     ("hexapod_walk", "rough0.05", None),
     ("hexapod_walk", "stairs0.04-up", UP),
     ("hexapod_walk", "stairs0.04-down", None),
+    ("hexapod_walk", "stairs0.06-down", None),
+    ("hexapod_walk", "stairs0.08-down", None),
     ("quadruped_trot", "rough0.04", TROT_ROUGH),
     ("quadruped_trot", "stairs0.04-up", UP),
 ]
