@@ -34,9 +34,13 @@ CREEP = ("the leg odometry reads the speed low: loaded support feet creep forwar
          "Bullet's contact (crawl at 0.25 m/s: 12 mm/s load-weighted, measured from the foot "
          "centres' world velocity; foot friction 2.0 does not change it), which no joint "
          "sensor sees")
-A1 = ("the A1 trots on the body gains of its standing config (kp 3; kp 6 and 10 fall), "
-      "which let it rock 10-13 deg on its diagonals, and its odometry reads 8 % low; 20 s "
-      "runs:")
+A1 = ("the A1's leg odometry reads its speed 7-9 % low (stance feet creeping forward in "
+      "Bullet's contact, as the built-in robots' do), so the surge loop, on the odometry, "
+      "carries the body that much over the command; faster, the reading falls further "
+      "behind (at 0.8 m/s, 0.70 told 0.80 while the body makes 0.83-1.00), the surge "
+      "integral winds up to its limit 1.5, the body pitches 4-7 deg nose down, the stance "
+      "feet sweep 0.26-0.33 m and it falls, no joint at its torque limit before the fall "
+      "(docs/urdf.md); 20 s runs:")
 # acceptance 2 at 0.1, 0.25, 0.4 and 80 % of top; the top speed too, the project's claim
 # (acceptance 1 asks only >= top: test_the_top_speed_is_reached)
 SPEEDS = [
@@ -52,9 +56,11 @@ SPEEDS = [
     ("quadruped_walk", 0.3, f"measured 0.324 m/s (20 s run; 60 s: 0.323, drift 4.1 %): "
      f"{CREEP}"),
     ("hexapod_walk", -0.4, None), ("quadruped_trot", -0.4, None),
-    ("a1_walk", 0.25, f"{A1} measured 0.272 m/s, tilt 13.1 deg"),
-    ("a1_walk", 0.6, f"{A1} measured 0.650 m/s, tilt 11.7 deg, drift 10 %"),
-    ("a1_walk", 1.0, f"{A1} it falls (tilt 14.9 deg when it does)"),
+    ("a1_walk", 0.1, f"{A1} measured 0.113 m/s, tilt 7.2 deg"),
+    ("a1_walk", 0.25, None), ("a1_walk", 0.4, None),
+    ("a1_walk", 0.6, f"{A1} measured 0.667 m/s, tilt 5.3 deg"),
+    ("a1_walk", 0.8, f"{A1} it falls at 6.8 s (the command ramped to 0.8 by 6 s)"),
+    ("a1_walk", 1.0, f"{A1} it falls (tilt 31 deg when it does)"),
 ]
 CASES = [pytest.param(c, v, id=f"{c}-{v:g}",
                       marks=[pytest.mark.xfail(strict=True, reason=why)] if why else [])
@@ -93,7 +99,7 @@ def test_the_top_speed_is_reached(config: str) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("config", sorted(TOP))
+@pytest.mark.parametrize("config", [*sorted(TOP), "a1_walk"])
 def test_told_zero_it_stands_still(config: str) -> None:
     """Acceptance 2: told 0 (stepping in place), |mean_vx| < 0.01 m/s."""
     p = _walk(config, "references.vx=0.0")
@@ -115,9 +121,10 @@ def test_it_walks_sideways(config: str) -> None:
 
 
 TURNS = [("hexapod_walk", 150.0, None), ("quadruped_trot", 90.0, None),
-         ("a1_walk", 90.0, "measured 21 deg/s (20 s run, tilt 13.2 deg): the A1's body yaw "
-          "perceives its heading over the feet through the URDF's static kinematic rows; "
-          "with velocity rows (body.ground_yaw_rate) it falls turning")]
+         ("a1_walk", 90.0, "measured 89.97 deg/s and a centroid drift of 0.098 m (20 s "
+          "run), but a tilt of 8.4 deg, mostly roll (std 3.1 deg): turning, the trot "
+          "loses its diagonal pairing (56 % of the ticks on three feet), no joint at its "
+          "torque limit; pitch and roll at kp 6 tilt 8.2 deg turning and fall at 0.6 m/s")]
 
 
 @pytest.mark.slow
