@@ -34,13 +34,13 @@ CREEP = ("the leg odometry reads the speed low: loaded support feet creep forwar
          "Bullet's contact (crawl at 0.25 m/s: 12 mm/s load-weighted, measured from the foot "
          "centres' world velocity; foot friction 2.0 does not change it), which no joint "
          "sensor sees")
-A1 = ("the A1's leg odometry reads its speed 7-9 % low (stance feet creeping forward in "
+A1 = ("the A1's leg odometry reads its speed low (stance feet creeping forward in "
       "Bullet's contact, as the built-in robots' do), so the surge loop, on the odometry, "
-      "carries the body that much over the command; faster, the reading falls further "
-      "behind (at 0.8 m/s, 0.70 told 0.80 while the body makes 0.83-1.00), the surge "
-      "integral winds up to its limit 1.5, the body pitches 4-7 deg nose down, the stance "
-      "feet sweep 0.26-0.33 m and it falls, no joint at its torque limit before the fall "
-      "(docs/urdf.md); 20 s runs:")
+      "carries the body over the command (4-5 % at 0.25 and 0.4 m/s); faster, the "
+      "reading falls further behind (at 0.8 m/s, 0.70 told 0.80 while the body makes "
+      "0.83-1.00), the surge integral winds up to its limit 1.5, the body pitches 4-7 deg "
+      "nose down, the stance feet sweep 0.26-0.33 m and it falls, no joint at its torque "
+      "limit before the fall (docs/urdf.md); 20 s runs:")
 # acceptance 2 at 0.1, 0.25, 0.4 and 80 % of top; the top speed too, the project's claim
 # (acceptance 1 asks only >= top: test_the_top_speed_is_reached)
 SPEEDS = [
@@ -124,7 +124,8 @@ TURNS = [("hexapod_walk", 150.0, None), ("quadruped_trot", 90.0, None),
          ("a1_walk", 90.0, "measured 89.97 deg/s and a centroid drift of 0.098 m (20 s "
           "run), but a tilt of 8.4 deg, mostly roll (std 3.1 deg): turning, the trot "
           "loses its diagonal pairing (56 % of the ticks on three feet), no joint at its "
-          "torque limit; pitch and roll at kp 6 tilt 8.2 deg turning and fall at 0.6 m/s")]
+          "torque limit; pitch and roll at kp 6 tilt 8.2 deg turning and fall at 0.6 m/s; "
+          "60 s: it falls at 41.4 s (docs/urdf.md)")]
 
 
 @pytest.mark.slow
