@@ -159,6 +159,63 @@ def test_lag_changes_the_run_and_no_lag_does_not() -> None:
     assert late["plant"]["max_angle_deg"] != base["plant"]["max_angle_deg"]
 
 
+class _Split:
+    """What Channel.tick hands a hierarchy split by ``delay_above``."""
+
+    def __init__(self) -> None:
+        self.levels = [type("L", (), {"name": n})() for n in ("body", "joints")]
+        self.down: list[float] = []
+
+    def tick_split(self, late: np.ndarray, fresh: np.ndarray, own: np.ndarray, split: int,
+                   delay: Any) -> np.ndarray:
+        assert split == 1
+        self.down.append(float(delay(np.array([late[0]]))[0]))
+        return fresh[:1] * 10.0
+
+
+def test_delays_above_a_level_reach_it_late_and_leave_the_plant_fresh() -> None:
+    """``delay_above``: the upper levels see the late readings, the outputs they send down
+    arrive ``actuation_delay`` ticks late (zero until then), and the named level's command
+    reaches the plant at once, computed from this tick's reading."""
+    ch = Channel(np.zeros(1), 1, 2, 1, stream(0, "noise"))
+    ch.above = "joints"
+    h, applied = _Split(), []
+    for k in range(5):
+        applied.append(ch.act(ch.tick(h, np.array([float(k + 1)]), np.zeros(1)))[0])
+    assert h.down == [0, 0, 1, 1, 2]  # read one tick late, sent down two ticks late
+    assert applied == [10, 20, 30, 40, 50]  # this tick's reading, no actuation delay
+
+
+def test_lag_above_the_joints_is_survived_where_lag_at_the_joints_falls() -> None:
+    """quadruped.yaml, 4 s, 3 control ticks (12.5 ms) of sensing and of actuation lag: with
+    the lag above the joint-rate servo (as the published lag acts above a PD servo) every
+    claim holds; the same lag at the joints makes the stand fall."""
+    lag = "plant.params.randomise={sensing_delay: 3, actuation_delay: 3}"
+    above = _run("quadruped.yaml", "timing.duration=4", lag,
+                 "plant.params.randomise.delay_above=joints", seed=0)
+    assert above.metrics["passed"], above.metrics["expectations"]
+    assert above.metrics["plant"]["randomised"]["actuation_delay"] == 3
+    everywhere = _run("quadruped.yaml", "timing.duration=4", lag, seed=0)
+    assert everywhere.metrics["plant"]["fell"]
+
+
+@pytest.mark.parametrize(("value", "message"), [
+    ("jionts", "no level named 'jionts' (did you mean 'joints'?)"),
+    ("body", "'body' is the top level"),
+])
+@pytest.mark.parametrize("command", ["validate", "run"])
+def test_a_bad_delay_above_is_one_located_line(value: str, message: str, command: str,
+                                               tmp_path: Path) -> None:
+    path = tmp_path / "bad.yaml"
+    path.write_text(f"extends: {CONFIGS / 'quadruped.yaml'}\nplant:\n  params:\n"
+                    f"    randomise:\n      actuation_delay: 3\n      delay_above: {value}\n")
+    result = CliRunner().invoke(app, [command, str(path)])
+    assert result.exit_code == 2, result.output
+    lines = result.output.strip().splitlines()
+    assert len(lines) == 1 and LOCATED.match(lines[0]), result.output
+    assert lines[0].startswith(f"{path}:6:7: plant.params.randomise.delay_above: {message}")
+
+
 # ------------------------------------------------------------------ bad input
 
 
@@ -245,7 +302,8 @@ def test_a_robustness_sweep_prints_the_fraction_and_the_worst_draw(tmp_path: Pat
     result = CliRunner().invoke(app, [
         "sweep", str(ROOT / "sweeps" / "robust_quadruped.yaml"), "--seeds", "3",
         "--workers", "1", "-q", "--store", str(tmp_path / "s.sqlite"),
-        "--set", "timing.duration=2.5", "--set", "disturbances=[]"])
+        "--set", "timing.duration=2.5", "--set", "disturbances=[]",
+        "--set", "plant.params.randomise.delay_above=null"])  # the lag at the joints: falls
     assert result.exit_code in (0, 1), result.output
     assert "every claim" in result.output and "worst draw: seed" in result.output
 
@@ -295,7 +353,8 @@ def test_the_encoder_blend_keeps_the_stand_within_its_claims_under_sensor_noise(
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "issue 31: the standing quadruped under 0-6 ticks (25 ms) of actuation lag. Measured "
+    "issue 31: the standing quadruped under 0-6 ticks (25 ms) of actuation lag at the "
+    "joints (without delay_above; above the joints it holds 48 ticks, 200 ms). Measured "
     "(docs/robustness.md): one tick breaks its claims (roll error 0.073 rad over 8 s, the "
     "joint-rate loops oscillating at 40 Hz), three ticks make it fall; no joint or body "
     "gains tried (57 candidates) held three ticks on a physical draw"))
@@ -314,22 +373,34 @@ def _union(config: str) -> list[str]:
     return [f"{k}={json.dumps(v)}" for k, v in data["set"].items()]
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "issue 31 acceptance 1 (>= 99 % of draws): measured 3/200 draws (seeds 0-199) and "
-    "4/200 held-out (1000-1199) held every claim of quadruped.yaml under the union, with "
-    "its joint rates blended with the encoders (0/200 and 0/200 before); one control tick "
-    "(4.2 ms) of actuation lag alone breaks the claims (no draw with lag held), the push "
-    "at 15 s fails most of the rest; without lag and push, 200/200 and 200/200 held out "
-    "(docs/robustness.md)"))
-def test_the_standing_quadruped_holds_its_claims_under_the_union() -> None:
-    """Three draws of the union at the config's own 8 s (before the first push)."""
+def test_the_standing_quadruped_holds_its_claims_under_the_union_but_the_push() -> None:
+    """Three draws of the union (its lag above the joints), at the config's own 8 s: every
+    claim holds (measured 200/200 draws, docs/robustness.md)."""
     for seed in (0, 1, 2):
         overrides = [*_union("quadruped"), "timing.duration=8", "disturbances=[]"]
         assert _run("quadruped.yaml", *overrides, seed=seed).metrics["passed"], seed
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "issue 31 acceptance 2 (>= 95 % of draws walking at 0.4 m/s, crawl 0.2, A1 0.6): the "
+    "issue 31 acceptance 1 (>= 99 % of draws): with the lag above the joints, measured "
+    "25/200 draws (12.5 %, seeds 0-199) and 22/200 (11.0 %) held out (1000-1199) held "
+    "every claim of quadruped.yaml "
+    "under the union, none fell; the 1 m/s push at 15 s fails the rest (pitch over "
+    "1 deg on 141 draws, the height out of its 5 mm band after it on 113), on feet that "
+    "grip (friction under 0.5: 19 of 28 held; over 1: 1 of 139); with the lag at the "
+    "joints 3/200 and 4/200 (docs/robustness.md)"))
+def test_the_standing_quadruped_holds_its_claims_under_the_union() -> None:
+    """Draw 0 of the union to 17 s, past the push at 15 s (measured: pitch error 0.031 rad
+    against 0.01745, the height out of its band after the push)."""
+    overrides = [*_union("quadruped"), "timing.duration=17"]
+    assert _run("quadruped.yaml", *overrides, seed=0).metrics["passed"]
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "issue 31 acceptance 2 (>= 95 % of draws walking at 0.4 m/s, crawl 0.2, A1 0.6): with "
+    "the lag above the joints, 30 draws (seeds 0-29), hexapod 6/30 and trot 5/30 held no "
+    "fall and the speed within 15 %, every draw with 2 or more ticks falling (draw 0 has "
+    "3; crawl 3/30, A1 1/30 with the encoder blend); with the lag at the joints, the "
     "issue-26 configs at 0.4 m/s under the union, 30 draws (seeds 0-29): hexapod 1/30 "
     "(3/30 with the joint rates blended with the encoders), trot 2/30 held no fall and the "
     "speed within 15 %; with the physical factors alone 30/30 and 28/30, with them and "
@@ -352,8 +423,21 @@ def test_walking_at_the_issues_speed_holds_under_the_union(config: str,
     "issue 31 acceptance 3 (>= 95 % of draws): measured 150/200 (75.0 %, seeds 0-199) "
     "and 151/200 (75.5 %) held out (1000-1199) kept every claim of pendulum.yaml under "
     "+-30 % physics, sensor noise and 0-3 ticks of lag; the velocity noise (0.1 m/s) is "
-    "what fails it, draw 2 the first (docs/robustness.md)"))
+    "what fails it, draw 2 the first; with bob_vx blended with the bob position's rate "
+    "(rate_of, given with --set, not in the config) 200/200, held out 197/200 "
+    "(docs/robustness.md)"))
 def test_the_cart_pole_keeps_its_claims_under_the_union() -> None:
     """Draws 0-2 of the cart-pole's union, the whole 24 s (a pymunk run is short)."""
     for seed in (0, 1, 2):
         assert _run("pendulum.yaml", *_union("pendulum"), seed=seed).metrics["passed"], seed
+
+
+def test_the_cart_pole_blended_with_its_position_rate_keeps_its_claims() -> None:
+    """Draw 2 of the cart-pole's union, the first that fails as shipped: with ``bob_vx``
+    perceiving the bob's velocity corrected, slower than 0.2 s, by the rate of change of
+    its position (measured 200 of 200 draws), it keeps every claim."""
+    blend = ("levels.1.controllers.0.rate_of=bob.x", "levels.1.controllers.0.rate_blend=0.2")
+    shipped = _run("pendulum.yaml", *_union("pendulum"), seed=2)
+    assert not shipped.metrics["passed"]
+    blended = _run("pendulum.yaml", *_union("pendulum"), *blend, seed=2)
+    assert blended.metrics["passed"], blended.metrics["expectations"]
