@@ -40,7 +40,8 @@ A1 = ("the A1's leg odometry reads its speed low (stance feet creeping forward i
       "reading falls further behind (at 0.8 m/s, 0.70 told 0.80 while the body makes "
       "0.83-1.00), the surge integral winds up to its limit 1.5, the body pitches 4-7 deg "
       "nose down, the stance feet sweep 0.26-0.33 m and it falls, no joint at its torque "
-      "limit before the fall (docs/urdf.md); 20 s runs:")
+      "limit before the fall (the surge limited at 1.0 falls too: docs/urdf.md); 20 s "
+      "runs:")
 # acceptance 2 at 0.1, 0.25, 0.4 and 80 % of top; the top speed too, the project's claim
 # (acceptance 1 asks only >= top: test_the_top_speed_is_reached)
 SPEEDS = [
