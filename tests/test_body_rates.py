@@ -120,3 +120,23 @@ def test_the_plain_float_rates_are_the_arrays_rates() -> None:
                               twists.tolist(), damping)
         np.testing.assert_allclose(np.array(got), want.reshape(len(twists), -1),
                                    rtol=1e-9, atol=1e-12)
+
+
+def test_the_written_out_unit_twist_rates_are_the_plain_float_rates_bit_for_bit() -> None:
+    """:func:`unit_rates` (written out leg by leg, zero terms left out, joints placed in
+    the asked order, some left out) gives :func:`resolved_rates3`'s floats exactly."""
+    from hpct.backends.legged.body_rates import resolved_rates3, unit_rates
+
+    rng = np.random.default_rng(4)
+    for case in range(200):
+        legs = int(rng.integers(1, 7))
+        axes = [int(a) for a in rng.permutation(6)[:int(rng.integers(1, 7))]]
+        jac, feet = rng.normal(size=9 * legs).tolist(), rng.normal(size=3 * legs).tolist()
+        cols = rng.permutation(3 * legs)[:int(rng.integers(1, 3 * legs + 1))]
+        place = [-1] * (3 * legs)
+        for m, col in enumerate(cols):
+            place[col] = int(m)
+        damping = (0.0, 0.05)[case % 2]
+        want = np.array(resolved_rates3(jac, feet, np.eye(6)[axes].tolist(), damping))
+        got = unit_rates(axes, place)(jac, feet, damping * damping)
+        assert np.array_equal(np.reshape(got, (len(axes), len(cols))), want[:, cols]), case

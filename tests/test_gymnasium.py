@@ -186,6 +186,17 @@ def test_frames_make_a_video(tmp_path: Path) -> None:
         assert img.size[0] > 0 and getattr(img, "n_frames", 1) >= 2
 
 
+def test_frames_make_a_report(tmp_path: Path) -> None:
+    """`--report` on an env: the page, its traces and a video of the env's frames."""
+    out = tmp_path / "report"
+    result = runner.invoke(app, ["run", str(CONFIGS / "gym_cartpole.yaml"), "--set",
+                                 "timing.duration=0.4", "--report", str(out)])
+    assert result.exit_code in (0, 1), result.output
+    assert (out / "report.html").stat().st_size > 0 and (out / "trace.npz").exists()
+    videos = [p for p in out.iterdir() if p.stem == "video"]
+    assert videos and videos[0].stat().st_size > 0, sorted(p.name for p in out.iterdir())
+
+
 # ------------------------------------------------------------------ the shipped hierarchies
 
 
@@ -223,13 +234,10 @@ def test_episodes_sweep_summarises_claims_and_return(tmp_path: Path) -> None:
 
 # ------------------------------------------------------------------ goals not reached
 
-# measured with `hpct sweep gym_bipedalwalker --seeds 100` (docs/gymnasium.md): half the
-# course on 100/100, no fall on 99/100 (seed 39 falls at x = 61.7), return >= 300 on 0/100
-# (mean 285.4, best 291.6); seeds 1000-1099 (--set seed=1000): no fall and half the course
-# on 100/100, return >= 300 on 0/100 (mean 287.1)
-BIPEDAL = ("measured on seeds 0-99: half the course on 100/100 but no fall on 99/100 (seed "
-           "39 falls at x = 61.7; seeds 1000-1099: 100/100)")
-BIPEDAL_GOAL = "measured on seeds 0-99: return >= 300 on 0/100 (mean 285.4, best 291.6)"
+# measured with `hpct sweep gym_bipedalwalker --seeds 100` (docs/gymnasium.md): no fall
+# and half the course on 100/100 of seeds 0-99 and of seeds 1000-1099 (--set seed=1000);
+# return >= 300 on 0/100 of either (means 287.5 and 287.4)
+BIPEDAL_GOAL = "measured on seeds 0-99: return >= 300 on 0/100 (mean 287.5, best 291.6)"
 
 
 @pytest.mark.parametrize("seed", SEEDS)
@@ -241,11 +249,21 @@ def test_bipedalwalker_walks_half_the_course_without_falling(seed: int) -> None:
     assert m["passed"], _claims(m)
 
 
-@pytest.mark.xfail(strict=True, reason=f"BipedalWalker-v3 acceptance (no fall on 100/100) "
-                   f"not reached: {BIPEDAL}")
-def test_bipedalwalker_never_falls() -> None:
-    m = _episode(CONFIGS / "gym_bipedalwalker.yaml", 39)  # the one seed of 0-99 that falls
-    assert m["plant"]["final_reward"] != -100, m["plant"]
+def test_bipedalwalker_catches_a_stall() -> None:
+    """Seed 39 stalls with both feet ahead of the hull (it fell there, tipping backwards,
+    before the catch): the support hip passes 1.0, the stepping leg is put down behind the
+    hull, and the walker goes on to the end of the course. Without the catch it falls."""
+    config = CONFIGS / "gym_bipedalwalker.yaml"
+    run = hpct.load(config, seed=39).run()
+    m = run.metrics
+    assert m["plant"]["final_reward"] != -100 and m["passed"], _claims(m)
+    assert m["plant"]["hull_x_final"] >= 84.0, m["plant"]  # on to the end (88.7)
+    names = list(run.rollout.controllers)
+    caught = run.rollout.output[:, [names.index("hip_1_target"), names.index("hip_2_target")]]
+    assert np.any(caught == -0.2)  # only the catch states set a hip behind the hull
+    never = "levels.gait.sequence.states.0.next.1.above=9"  # swing_1's catch switched off
+    fell = _episode(config, 39, never, "levels.gait.sequence.states.4.next.1.above=9")
+    assert fell["plant"]["final_reward"] == -100, fell["plant"]
 
 
 @pytest.mark.xfail(strict=True, reason=f"BipedalWalker-v3 goal (return >= 300 on >= 50/100) "
@@ -255,14 +273,12 @@ def test_bipedalwalker_goal_return() -> None:
     assert m["plant"]["return"] >= 300.0, m["plant"]
 
 
-ANT = ("measured with `hpct run gym_ant --seed S` for S in 0-9: 10/10 run the 1000 steps "
-       "without terminating, mean forward speed -0.150 .. 0.124 m/s (none >= 0.5)")
-
-
-@pytest.mark.xfail(strict=True, reason=f"Ant-v5 goal (>= 0.5 m/s for 1000 steps on 10/10) "
-                   f"not reached: {ANT}")
-def test_ant_walks_half_a_metre_a_second() -> None:
+@pytest.mark.parametrize("seed", SEEDS[:2])
+def test_ant_trots_half_a_metre_a_second(seed: int) -> None:
+    """Ant-v5's sequence trot: 1000 steps without terminating, >= 0.5 m/s forward
+    (docs/gymnasium.md: seeds 0-9 and the held-out 1000-1009)."""
     pytest.importorskip("mujoco")
-    m = _episode(CONFIGS / "gym_ant.yaml", 0)
-    assert m["status"] == "truncated", m["status"]
+    m = _episode(CONFIGS / "gym_ant.yaml", seed)
+    assert m["status"] == "truncated" and m["plant"]["episode_steps"] == 1000, m["plant"]
     assert m["plant"]["x_velocity_mean"] >= 0.5, m["plant"]
+    assert m["passed"], _claims(m)

@@ -34,8 +34,13 @@ CREEP = ("the leg odometry reads the speed low: loaded support feet creep forwar
          "Bullet's contact (crawl at 0.25 m/s: 12 mm/s load-weighted, measured from the foot "
          "centres' world velocity; foot friction 2.0 does not change it), which no joint "
          "sensor sees")
-A1 = ("the A1 trots on the body gains of its standing config (kp 3; kp 6 and 10 fall), "
-      "which let it rock 10-13 deg on its diagonals, and its odometry reads 8 % low; 20 s "
+A1 = ("the A1's leg odometry reads its speed low (stance feet creeping forward in "
+      "Bullet's contact, as the built-in robots' do), so the surge loop, on the odometry, "
+      "carries the body over the command (4-5 % at 0.25 and 0.4 m/s); faster, the "
+      "reading falls further behind (at 0.8 m/s, 0.70 told 0.80 while the body makes "
+      "0.83-1.00), the surge integral winds up to its limit 1.5, the body pitches 4-7 deg "
+      "nose down, the stance feet sweep 0.26-0.33 m and it falls, no joint at its torque "
+      "limit before the fall (the surge limited at 1.0 falls too: docs/urdf.md); 20 s "
       "runs:")
 # acceptance 2 at 0.1, 0.25, 0.4 and 80 % of top; the top speed too, the project's claim
 # (acceptance 1 asks only >= top: test_the_top_speed_is_reached)
@@ -52,9 +57,11 @@ SPEEDS = [
     ("quadruped_walk", 0.3, f"measured 0.324 m/s (20 s run; 60 s: 0.323, drift 4.1 %): "
      f"{CREEP}"),
     ("hexapod_walk", -0.4, None), ("quadruped_trot", -0.4, None),
-    ("a1_walk", 0.25, f"{A1} measured 0.272 m/s, tilt 13.1 deg"),
-    ("a1_walk", 0.6, f"{A1} measured 0.650 m/s, tilt 11.7 deg, drift 10 %"),
-    ("a1_walk", 1.0, f"{A1} it falls (tilt 14.9 deg when it does)"),
+    ("a1_walk", 0.1, f"{A1} measured 0.113 m/s, tilt 7.2 deg"),
+    ("a1_walk", 0.25, None), ("a1_walk", 0.4, None),
+    ("a1_walk", 0.6, f"{A1} measured 0.667 m/s, tilt 5.3 deg"),
+    ("a1_walk", 0.8, f"{A1} it falls at 6.8 s (the command ramped to 0.8 by 6 s)"),
+    ("a1_walk", 1.0, f"{A1} it falls (tilt 31 deg when it does)"),
 ]
 CASES = [pytest.param(c, v, id=f"{c}-{v:g}",
                       marks=[pytest.mark.xfail(strict=True, reason=why)] if why else [])
@@ -80,37 +87,20 @@ def test_the_same_config_walks_every_speed_within_five_percent(
     _fits(config, p)
 
 
-WOBBLE = ("measured lateral drift 3.65 % of the distance over 60 s (speed 0.848, tilt "
-          "1.9 deg; a 20 s run drifts 3.0 %, within the goal, so this case runs 60 s): "
-          "at 0.8 m/s the heading wobbles +-1.6-1.9 deg within a stride, and "
-          "the drift is measured off the heading at the window's start; the body yaw "
-          "controller at kp 4 (not 0.8) halves the wobble (60 s drift 2.6 %), but then the "
-          "trot falls at 0.8 m/s and the hexapod turning at 150 deg/s; the yaw on the gyro's "
-          "rate gives 1.8 %, but the turn at 150 deg/s then drifts 0.149 m")
-
-
-CRAWL_DRIFT = ("measured 0.323 m/s, tilt 2.7 deg, lateral drift 4.1 % of the distance over "
-               "60 s (2.6 % over 20 s; 1.9 % before the arrive swing's own footing and the "
-               "encoder blend were merged): not traced")
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("config", [
-    pytest.param("hexapod_walk", marks=pytest.mark.xfail(strict=True, reason=WOBBLE)),
-    "quadruped_trot",
-    pytest.param("quadruped_walk", marks=pytest.mark.xfail(strict=True, reason=CRAWL_DRIFT))])
+@pytest.mark.parametrize("config", ["hexapod_walk", "quadruped_trot", "quadruped_walk"])
 def test_the_top_speed_is_reached(config: str) -> None:
     """Acceptance 1 (60 s runs, as the issue asks: the drift of 20 s runs is not the
     drift of 60): told its top speed (0.8 m/s, the crawl 0.3), at least that, tilt
-    <= 5 deg (crawl 8), lateral drift <= 3 % of the distance, no fall (the octopod's 60 s
-    run is in the test above)."""
+    <= 5 deg (crawl 8), lateral drift <= 3 % of the distance (off the mean heading of the
+    window's first 2 s), no fall (the octopod's 60 s run is in the test above)."""
     p = _walk(config, f"references.vx={_ramp(TOP[config])}", duration=60.0)
     assert p["mean_vx"] >= TOP[config]
     _fits(config, p)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("config", sorted(TOP))
+@pytest.mark.parametrize("config", [*sorted(TOP), "a1_walk"])
 def test_told_zero_it_stands_still(config: str) -> None:
     """Acceptance 2: told 0 (stepping in place), |mean_vx| < 0.01 m/s."""
     p = _walk(config, "references.vx=0.0")
@@ -132,9 +122,11 @@ def test_it_walks_sideways(config: str) -> None:
 
 
 TURNS = [("hexapod_walk", 150.0, None), ("quadruped_trot", 90.0, None),
-         ("a1_walk", 90.0, "measured 21 deg/s (20 s run, tilt 13.2 deg): the A1's body yaw "
-          "perceives its heading over the feet through the URDF's static kinematic rows; "
-          "with velocity rows (body.ground_yaw_rate) it falls turning")]
+         ("a1_walk", 90.0, "measured 89.97 deg/s and a centroid drift of 0.098 m (20 s "
+          "run), but a tilt of 8.4 deg, mostly roll (std 3.1 deg): turning, the trot "
+          "loses its diagonal pairing (56 % of the ticks on three feet), no joint at its "
+          "torque limit; pitch and roll at kp 6 tilt 8.2 deg turning and fall at 0.6 m/s; "
+          "60 s: it falls at 41.4 s (docs/urdf.md)")]
 
 
 @pytest.mark.slow

@@ -83,6 +83,65 @@ def resolved_rates3(jac: list[float], feet: list[float], twists: list[list[float
     return out
 
 
+# each unit twist's (g0, g1, g2): the adjugate (aa ab ac / ab bb bc / ac bc cc) times the
+# foot's velocity u = -(v + w x r) over det, with the terms of u's zero components left out
+# (the same floats: a sum loses only terms that are exactly zero)
+_UNIT = (
+    ("-aa / det", "-ab / det", "-ac / det"),  # vx: u = (-1, 0, 0)
+    ("-ab / det", "-bb / det", "-bc / det"),  # vy
+    ("-ac / det", "-bc / det", "-cc / det"),  # vz
+    ("(ab * z - ac * y) / det", "(bb * z - bc * y) / det", "(bc * z - cc * y) / det"),  # wx
+    ("(ac * x - aa * z) / det", "(bc * x - ab * z) / det", "(cc * x - ac * z) / det"),  # wy
+    ("(aa * y - ab * x) / det", "(ab * y - bb * x) / det", "(ac * y - bc * x) / det"),  # wz
+)
+_GRAM = """\
+    j0, j1, j2, j3, j4, j5, j6, j7, j8 = jac[{j}:{j9}]
+    a = j0 * j0 + j1 * j1 + j2 * j2 + d2
+    b = j0 * j3 + j1 * j4 + j2 * j5
+    c = j0 * j6 + j1 * j7 + j2 * j8
+    e = j3 * j3 + j4 * j4 + j5 * j5 + d2
+    f = j3 * j6 + j4 * j7 + j5 * j8
+    i = j6 * j6 + j7 * j7 + j8 * j8 + d2
+    aa = e * i - f * f
+    ab = c * f - b * i
+    ac = b * f - c * e
+    bb = a * i - c * c
+    bc = b * c - a * f
+    cc = a * e - b * b
+    det = a * aa + b * ab + c * ac"""
+
+
+def unit_rates_source(axes: list[int], place: list[int]) -> str:
+    """Python source of ``rates(jac, feet, d2)``: :func:`resolved_rates3` for legs of
+    three joints and unit twists (``axes``: each twist's one component of 1, 0-5 for vx,
+    vy, vz, wx, wy, wz), written out leg by leg with the zero terms left out (the same
+    floats), ``d2`` the damping squared. It returns the rates flat, row by row: joint
+    ``j`` of the leg block (3 leg + joint) of twist row ``t`` at ``t * width + place[j]``
+    (``place[j]`` -1: not asked for; ``width`` the joints asked for)."""
+    width = sum(p >= 0 for p in place)
+    lines = ["def rates(jac, feet, d2):"]
+    for leg in range(len(place) // 3):
+        lines.append(_GRAM.format(j=9 * leg, j9=9 * leg + 9))
+        if any(axis >= 3 for axis in axes):
+            lines.append(f"    x, y, z = feet[{3 * leg}:{3 * leg + 3}]")
+        for row, axis in enumerate(axes):
+            lines += [f"    g{k} = {_UNIT[axis][k]}" for k in range(3)]
+            for k in range(3):  # J^T g, the leg's joint k
+                if place[3 * leg + k] >= 0:
+                    lines.append(f"    v{row * width + place[3 * leg + k]} = "
+                                 f"j{k} * g0 + j{k + 3} * g1 + j{k + 6} * g2")
+    lines.append(f"    return [{', '.join(f'v{n}' for n in range(width * len(axes)))}]")
+    return "\n".join(lines) + "\n"
+
+
+def unit_rates(axes: list[int], place: list[int]
+               ) -> Callable[[list[float], list[float], float], list[float]]:
+    """The compiled :func:`unit_rates_source`."""
+    namespace: dict[str, Any] = {}
+    exec(compile(unit_rates_source(axes, place), "<hpct body rates>", "exec"), namespace)
+    return namespace["rates"]
+
+
 class BodyRates:
     """:meth:`body_rates` of :class:`hpct.backends.legged.plant.LeggedPlant` (a part of
     it, which sets the attributes used)."""
@@ -113,25 +172,36 @@ class BodyRates:
         plan = self._rates_plans.get(key)
         if plan is None:
             plan = self._rates_plans[key] = self._rates_plan(*key)
-        twists, twist_list, cols = plan
+        twists, fast, cols = plan
         q = self._list[6:6 + self._jpl * self._legs]
         feet = self._feet if self._want_stepping else self.kin.legs_at(q, False)[0]
         jac = self._jacobians()  # the tick's, shared with the jacobian rows
-        if self._jpl == 3:
+        if fast is not None:
             assert self._jac is not None  # its flat floats, made with the array
-            rows = np.array(resolved_rates3(self._jac, feet, twist_list, damping))
+            return np.array(fast(self._jac, feet, damping * damping)).reshape(
+                len(twists), len(cols))
+        if self._jpl == 3:
+            assert self._jac is not None
+            rows = np.array(resolved_rates3(self._jac, feet, twists.tolist(), damping))
         else:
             velocities = unit_foot_velocities(np.reshape(feet, (self._legs, 3)), twists)
             rows = resolved_rates(jac, velocities, damping).reshape(len(twists), -1)
         return rows[:, cols]
 
     def _rates_plan(self, perceptions: tuple[str, ...], wrt: tuple[str, ...]
-                    ) -> tuple[np.ndarray, list[list[float]], np.ndarray]:
-        """The unit twist of each perception (as an array and as plain floats, made once,
-        not every tick), and the flat (leg, joint) index of each joint of ``wrt``."""
+                    ) -> tuple[np.ndarray, Any, np.ndarray]:
+        """The unit twist of each perception, the rates written out for legs of three
+        joints (:func:`unit_rates`; None: other legs, or a joint asked for twice), and
+        the flat (leg, joint) index of each joint of ``wrt``."""
         unknown = [p for p in perceptions if p not in TWISTS]
         if unknown:
             raise PlantError(f"body_rates: {unknown[0]!r} is not one of {', '.join(TWISTS)}")
         twists = np.array([TWISTS[p] for p in perceptions], dtype=float)
-        return twists, twists.tolist(), np.array(
-            [self.body.joints.index(w) for w in wrt], dtype=int)
+        cols = [self.body.joints.index(w) for w in wrt]
+        fast = None
+        if self._jpl == 3 and len(set(cols)) == len(cols):
+            place = [-1] * (3 * self._legs)
+            for m, col in enumerate(cols):
+                place[col] = m
+            fast = unit_rates([TWISTS[p].index(1) for p in perceptions], place)
+        return twists, fast, np.array(cols, dtype=int)
