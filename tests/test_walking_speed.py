@@ -196,12 +196,13 @@ UP = ("it falls (20 s, seed 0; 60 s: the hexapod clears 3 of 5 risers, 0.027 m/s
       "has landed a riser higher the swings rise 10 cm, but the middle and rear feet still "
       "come down late on the lower tread, the tripod waits for support and the front feet "
       "lose the ground (the stairs configs' 11 cm steps climb at 0.1 m/s)")
-TROT_ROUGH = ("it falls (20 s, seed 0; 60 s: at 10.6 s): the arrive swing rises higher on "
+TROT_ROUGH = ("it falls (20 s, seed 0; 30 s: at 10.6 s; 60 s: 0.008 m/s): the arrive swing "
+              "rises higher on "
               "ground its feet have felt uneven, but a step is measured only over a plane of "
               "three other support feet, and the trot's touchdowns have two (measured "
               "against their mean it walked +-4 cm at 0.40 m/s on seeds 0-4, 30 s, but the "
-              "A1's trot, rocking 3-5 cm about its diagonal on flat ground, then fell at "
-              "0.6 m/s)")
+              "A1's trot (a1_walk as of 82613a5), reading up to 5.1 cm that way on flat "
+              "ground, then fell at 0.6 m/s)")
 TERRAIN: list[tuple[str, str, str | None]] = [
     ("hexapod_walk", "rough0.04", None),
     ("hexapod_walk", "rough0.05", None),
