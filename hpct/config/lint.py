@@ -1,6 +1,7 @@
 """Advice on a valid config: things that run but are probably not what was meant.
 
-Today one check: two rows of a static linkage that are linearly dependent. The paper's
+Today one check: two rows of a static linkage that are linearly dependent (of the upper
+level's controllers: a sequence's channels close no loop). The paper's
 condition for controlling every upper perception at once is that no two rows of the
 linkage act on the same combination of lower controllers; with dependent rows the
 upper controllers fight over one direction and some other direction is not controlled.
@@ -19,7 +20,8 @@ if TYPE_CHECKING:
 
 def dependent_linkage_rows(resolved: Resolved) -> list[tuple[int, tuple[str, ...]]]:
     """(level index, names of the rows) for every dependent set of rows of a static linkage
-    (rows evaluated from the plant and gait-switched linkages are left out)."""
+    (rows evaluated from the plant and gait-switched linkages are left out, and so are a
+    sequence's channels: they output a state's values and close no loop to fight over)."""
     from hpct.control.linkage import dependent_rows
 
     found: list[tuple[int, tuple[str, ...]]] = []
@@ -28,8 +30,10 @@ def dependent_linkage_rows(resolved: Resolved) -> list[tuple[int, tuple[str, ...
             continue
         if index >= 2 and resolved.levels[index - 2].gait is not None:
             continue  # switched per leg at run time
-        names = resolved.levels[index - 1].names
-        found += [(index, tuple(names[i] for i in rows)) for rows in dependent_rows(level.matrix)]
+        upper = resolved.levels[index - 1]
+        loops = upper.sequence.offset if upper.sequence is not None else len(upper.names)
+        found += [(index, tuple(upper.names[i] for i in rows))
+                  for rows in dependent_rows(level.matrix[:loops])]
     return found
 
 
