@@ -119,9 +119,10 @@ def test_hexapod_eats_its_first_blob_within_20_s() -> None:
 
 @pytest.mark.slow
 def test_hexapod_eats_four_on_rough_ground_on_every_seed() -> None:
-    """Issue 13, acceptance 3: at least 4 of 8 in 120 s on every seed (met with
-    stance_inward, seeds 0-9 in docs/navigation.md); seed 7 turned over at 37.0 s and
-    ate 2 without it."""
+    """Issue 13, acceptance 3: at least 4 of 8 in 120 s on every seed (seeds 0-9 in
+    docs/navigation.md; on the general walking hierarchy since issue 26, 8 of 8 on each):
+    seed 7, which turned over at 37.0 s on the hierarchy before issue 26 without
+    stance_inward."""
     result = hpct.load(CONFIGS / "hexapod_food_rough.yaml", seed=7,
                        overrides=["expect=[]"]).run()
     plant = result.metrics["plant"]

@@ -42,7 +42,8 @@ def pendulum() -> hpct.Config:
                 hpct.Controller(name="bob_x", perceive="bob.x", kp=0.6, limit=0.6,
                                 settle_band=0.02)]),
             hpct.Level(name="bob_velocity", linkage="identity", controllers=[
-                hpct.Controller(name="bob_vx", perceive="bob.vx", kp=0.45)]),
+                hpct.Controller(name="bob_vx", perceive="bob.vx", kp=0.45, rate_of="bob.x",
+                                rate_blend=0.2)]),
             hpct.Level(name="lean", linkage="identity", controllers=[
                 hpct.Controller(name="lean", perceive={"bob.x": 1, "cart.x": -1}, kp=6.0)]),
             hpct.Level(name="cart_velocity", linkage=[[-1.0]], controllers=[

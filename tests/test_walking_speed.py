@@ -146,12 +146,9 @@ def test_the_same_config_turns_in_place(config: str, rate: float) -> None:
     assert p["max_rel_tilt_deg"] <= 5.0
 
 
-@pytest.mark.xfail(strict=True, reason="measured 16 distinct gait options across the shipped "
-                   "configs (19 before issue 26); 6 without hexapod_food_rough, which keeps "
-                   "the walking hierarchy before issue 26 and its footing options: on the "
-                   "general one the rough forage fell within 120 s on seeds 3, 5 and 6")
 def test_fewer_gait_options() -> None:
-    """Acceptance 6: at most half of the 19 gait options set before issue 26."""
+    """Acceptance 6: at most half of the 19 gait options set before issue 26 (6 since
+    hexapod_food_rough walks on the general hierarchy)."""
     import importlib.util
 
     from tests.conftest import ROOT
