@@ -177,8 +177,7 @@ def test_delays_above_a_level_reach_it_late_and_leave_the_plant_fresh() -> None:
     """``delay_above``: the upper levels see the late readings, the outputs they send down
     arrive ``actuation_delay`` ticks late (zero until then), and the named level's command
     reaches the plant at once, computed from this tick's reading."""
-    ch = Channel(np.zeros(1), 1, 2, 1, stream(0, "noise"))
-    ch.above = "joints"
+    ch = Channel(np.zeros(1), 1, 2, 1, stream(0, "noise"), above="joints")
     h, applied = _Split(), []
     for k in range(5):
         applied.append(ch.act(ch.tick(h, np.array([float(k + 1)]), np.zeros(1)))[0])
@@ -206,14 +205,22 @@ def test_lag_above_the_joints_is_survived_where_lag_at_the_joints_falls() -> Non
 @pytest.mark.parametrize("command", ["validate", "run"])
 def test_a_bad_delay_above_is_one_located_line(value: str, message: str, command: str,
                                                tmp_path: Path) -> None:
+    path, line = _located_error(tmp_path, command,
+                                f"actuation_delay: 3\n      delay_above: {value}")
+    assert line.startswith(f"{path}:6:7: plant.params.randomise.delay_above: {message}")
+
+
+def _located_error(tmp_path: Path, command: str, randomise: str) -> tuple[Path, str]:
+    """``hpct COMMAND`` on quadruped.yaml with ``randomise`` (YAML lines under it): it
+    exits 2 with one located line, returned with the file's path."""
     path = tmp_path / "bad.yaml"
     path.write_text(f"extends: {CONFIGS / 'quadruped.yaml'}\nplant:\n  params:\n"
-                    f"    randomise:\n      actuation_delay: 3\n      delay_above: {value}\n")
+                    f"    randomise:\n      {randomise}\n")
     result = CliRunner().invoke(app, [command, str(path)])
     assert result.exit_code == 2, result.output
     lines = result.output.strip().splitlines()
     assert len(lines) == 1 and LOCATED.match(lines[0]), result.output
-    assert lines[0].startswith(f"{path}:6:7: plant.params.randomise.delay_above: {message}")
+    return path, lines[0]
 
 
 # ------------------------------------------------------------------ bad input
@@ -237,15 +244,9 @@ def test_a_bad_delay_above_is_one_located_line(value: str, message: str, command
 @pytest.mark.parametrize("command", ["validate", "run"])
 def test_a_bad_range_is_one_located_line(entry: str, message: str, command: str,
                                          tmp_path: Path) -> None:
-    path = tmp_path / "bad.yaml"
-    path.write_text(f"extends: {CONFIGS / 'quadruped.yaml'}\nplant:\n  params:\n"
-                    f"    randomise:\n      {entry}\n")
-    result = CliRunner().invoke(app, [command, str(path)])
-    assert result.exit_code == 2, result.output
-    lines = result.output.strip().splitlines()
-    assert len(lines) == 1 and LOCATED.match(lines[0]), result.output
-    assert message in lines[0]
-    assert f"{path}:" in lines[0]
+    path, line = _located_error(tmp_path, command, entry)
+    assert message in line
+    assert f"{path}:" in line
 
 
 @pytest.mark.parametrize("value", ["1.0", "-0.1", "{rod: 0.1}"])

@@ -169,32 +169,56 @@ class RandomiseParams(BaseModel):
                 plant: Any = None) -> Channel:
         """The run's sensing and actuation between ``plant`` and the hierarchy."""
         d = self.delays(seed)
-        ch = Channel(self.noise_std(signals), d.get("sensing_delay", 0),
-                     d.get("actuation_delay", 0), n_actuators, stream(seed, "noise"))
-        ch.above = self.delay_above
-        return ch
+        return Channel(self.noise_std(signals), d.get("sensing_delay", 0),
+                       d.get("actuation_delay", 0), n_actuators, stream(seed, "noise"),
+                       self.delay_above)
+
+
+class DelayLine:
+    """A ring buffer of ``delay`` + 1 control ticks: :meth:`at` stores tick ``k``'s value
+    and returns tick ``k - delay``'s; before that, the value of tick 0 (``hold_first``, a
+    sensor's first reading) or zero (a command not yet sent)."""
+
+    def __init__(self, delay: int, hold_first: bool) -> None:
+        self.delay = delay
+        self._hold_first = hold_first
+        self._buffer: np.ndarray | None = None
+
+    def at(self, k: int, x: np.ndarray) -> np.ndarray:
+        d = self.delay
+        if d == 0:
+            return x
+        if self._buffer is None:
+            self._buffer = np.zeros((d + 1, x.size))
+        if k == 0 and self._hold_first:
+            self._buffer[:] = x
+        self._buffer[k % (d + 1)] = x
+        if k < d and not self._hold_first:
+            return np.zeros_like(x)
+        return self._buffer[(k - d) % (d + 1)].copy()
 
 
 class Channel:
-    """Sensor noise and ring-buffer delays for one run (see the module docstring)."""
+    """Sensor noise and ring-buffer delays for one run (see the module docstring);
+    ``above``: the level the delays enter above (``delay_above``; None: the whole
+    hierarchy)."""
 
     def __init__(self, std: np.ndarray, sensing_delay: int, actuation_delay: int,
-                 n_actuators: int, rng: np.random.Generator) -> None:
+                 n_actuators: int, rng: np.random.Generator, above: str | None = None
+                 ) -> None:
         self._std = std if bool(std.any()) else None
         self._normal: Callable[[int], np.ndarray] = rng.standard_normal
         # a sensing error the plant computes into the signals (the legged plant's joint
         # encoders: hpct.backends.legged.randomise.EncoderError); applied first
         self.computed: Any = None
         self.sensing_delay, self.actuation_delay = sensing_delay, actuation_delay
-        self._seen = np.zeros((sensing_delay + 1, std.size))
-        self._sent = np.zeros((actuation_delay + 1, n_actuators))
-        self._k = 0
-        # delay_above: the level the delays enter above (its index, once known), this
-        # tick's undelayed reading, and the outputs sent down to that level
-        self.above: str | None = None
-        self._split: int | None = None
-        self._now = self._seen[0]
-        self._down: np.ndarray | None = None
+        self._seen = DelayLine(sensing_delay, hold_first=True)
+        # the commands to the plant, or with delay_above the outputs sent down to that level
+        self._sent = DelayLine(actuation_delay, hold_first=False)
+        self.above = above
+        self._split: int | None = None  # the index of the level ``above`` names
+        self._now = np.zeros(std.size)  # this tick's undelayed (noisy) reading
+        self._k = 0  # the control tick, ended by act()
 
     def tick(self, hierarchy: Any, signals: np.ndarray, own: np.ndarray) -> np.ndarray:
         """The hierarchy's tick on the true ``signals``: on what it sees of them, and with
@@ -205,19 +229,7 @@ class Channel:
             return hierarchy.tick(late, own)
         if self._split is None:
             self._split = [lv.name for lv in hierarchy.levels].index(self.above)
-        return hierarchy.tick_split(late, self._now, own,
-                                    self._split, self._late_outputs)
-
-    def _late_outputs(self, outputs: np.ndarray) -> np.ndarray:
-        """The upper levels' outputs as they reach the level under the split:
-        ``actuation_delay`` ticks late, zero until then."""
-        d, k = self.actuation_delay, self._k
-        if d == 0:
-            return outputs
-        if self._down is None:
-            self._down = np.zeros((d + 1, outputs.size))
-        self._down[k % (d + 1)] = outputs
-        return self._down[(k - d) % (d + 1)] if k >= d else np.zeros_like(outputs)
+        return hierarchy.tick_split(late, self._now, own, self._split, self._sent_down)
 
     def sense(self, signals: np.ndarray) -> np.ndarray:
         """What the hierarchy sees this tick of the true ``signals``."""
@@ -225,25 +237,18 @@ class Channel:
         if self._std is not None:
             x = x + self._std * self._normal(signals.size)
         self._now = x
-        d = self.sensing_delay
-        if d == 0:
-            return x
-        if self._k == 0:
-            self._seen[:] = x  # the first reading until there are enough
-        self._seen[self._k % (d + 1)] = x
-        return self._seen[(self._k - d) % (d + 1)].copy()
+        return self._seen.at(self._k, x)
+
+    def _sent_down(self, outputs: np.ndarray) -> np.ndarray:
+        """With ``delay_above``: the upper levels' outputs as they reach that level."""
+        return self._sent.at(self._k, outputs)
 
     def act(self, command: np.ndarray) -> np.ndarray:
         """What the plant applies this tick of the hierarchy's ``command``; ends the
-        tick. With ``delay_above`` (once :meth:`tick` has run) the command as it is."""
-        d = self.actuation_delay
+        tick. With ``delay_above`` (once :meth:`tick` has run) the command as it is: the
+        delay was upstream."""
         k, self._k = self._k, self._k + 1
-        if d == 0 or self._split is not None:  # delay_above: the delay was upstream
-            return command
-        self._sent[k % (d + 1)] = command
-        if k < d:
-            return np.zeros_like(command)
-        return self._sent[(k - d) % (d + 1)].copy()
+        return command if self._split is not None else self._sent.at(k, command)
 
     def drawn(self) -> dict[str, Any]:
         """The run's draws (delays, and the computed error's)."""
